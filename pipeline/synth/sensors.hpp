@@ -1,0 +1,119 @@
+// Sensor models of the synthetic drives, set from measurements of the real comma2k19 segment
+// (docs/synthetic-data.md): CAN speed, steering and wheel speeds, the IMU accelerometer and gyro,
+// the u-blox GNSS fixes and the global_pose truth, in the dtypes, shapes, axes and signs of the
+// real files.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/npy.hpp"
+#include "synth/random.hpp"
+#include "synth/vehicle.hpp"
+
+namespace gnssguard::synth {
+
+/// Every number here was measured on the real segment (Example_1, segment 40) unless noted.
+struct SensorParameters {
+  // CAN: 82.9 Hz mean with broad spacing (0.2..26 ms); modelled as a 12.06 ms grid + U(+-5 ms).
+  double can_period_s = 0.01206;
+  double can_jitter_s = 0.005;
+  double can_speed_scale = 0.9915;  ///< CAN/GNSS speed ratio (0.9915 real)
+  std::array<double, 4> wheel_scale = {1.0011, 1.0011, 0.9991, 0.9987};  ///< FL FR RL RR / mean
+  double wheel_speed_noise_mps = 0.05;
+  double wheel_speed_quantum_mps = 0.01 / 3.6;  ///< 0.01 km/h; CAN speed is the mean of the four
+  double half_track_m = 0.8;                    ///< inner/outer wheel difference in turns (assumed)
+  double steering_offset_deg = -0.18;
+  double steering_noise_deg = 0.04;
+  double steering_quantum_deg = 0.1;
+  double steering_time_offset_s = -0.0055;  ///< steering message time minus speed message time
+  double steering_time_jitter_s = 0.001;
+  // IMU: 104.2 Hz, accelerometer and gyro share timestamps; FRD axes, specific force (gravity
+  // reads -g on the down axis), yaw rate positive clockwise on the down axis.
+  double imu_period_s = 0.0096;
+  double imu_period_jitter_s = 0.00001;
+  std::array<double, 3> accel_bias_mps2 = {-0.71, -0.13, 0.15};
+  std::array<double, 3> accel_noise_mps2 = {0.55, 0.37, 0.49};  ///< engine and road vibration
+  double accel_quantum_mps2 = 0.00238037109375;
+  std::array<double, 3> gyro_bias_radps = {-7.2e-4, 4.5e-4, -4.4e-4};
+  std::array<double, 3> gyro_noise_radps = {0.0089, 0.0189, 0.0029};
+  double gyro_quantum_radps = 0.0012054443359375;
+  // u-blox: 10 Hz on the UTC grid, 3.3 % dropped epochs (19 of 578), never two in a row.
+  double gnss_period_s = 0.1;
+  double gnss_drop_probability = 0.033;
+  double gnss_bias_horizontal_sigma_m = 1.5;  ///< per axis; about 2 m total as on the real segment
+  double gnss_bias_vertical_sigma_m = 2.5;
+  double gnss_bias_tau_s = 300.0;
+  double gnss_noise_horizontal_m = 0.007;     ///< white, per axis: sets the step error (~1 cm)
+  double gnss_noise_vertical_m = 0.02;
+  double gnss_speed_noise_mps = 0.06;
+  double gnss_bearing_noise_deg = 0.1;
+  double gnss_log_lag_s = 0.2024;             ///< log time t minus the fix's time (frame clock)
+  double gnss_log_jitter_s = 0.009;
+  double gnss_log_jitter_min_s = -0.021;
+  double gnss_log_jitter_max_s = 0.039;
+  // global_pose: 20 Hz frames.
+  double pose_period_s = 0.05;
+  double pose_jitter_s = 0.0001;
+};
+
+/// The true states over a time span on the uniform internal grid, with interpolation.
+class TrajectoryWindow {
+ public:
+  explicit TrajectoryWindow(std::vector<TrueState> states);
+  TrueState at(double t_s) const;
+  double begin_s() const { return states_.front().t_s; }
+  double end_s() const { return states_.back().t_s; }
+
+ private:
+  std::vector<TrueState> states_;
+};
+
+/// One stream as written: `t` (N,) and `value` with the real file's shape.
+struct StreamArrays {
+  NpyArray t;
+  NpyArray value;
+};
+
+/// The arrays of one segment, keyed by their path under the segment folder
+/// ("processed_log/CAN/speed", "global_pose/frame_times", ...).
+struct SegmentArrays {
+  std::map<std::string, StreamArrays> streams;
+  std::map<std::string, NpyArray> global_pose;
+};
+
+/// The sample-time grids of one stream (persistent across segments so a drive is seamless).
+struct StreamClock {
+  double first_s = 0.0;
+  double period_s = 0.0;
+  std::uint64_t next_index = 0;
+};
+
+/// CAN and IMU models. Their clocks and random streams carry on from segment to segment.
+class VehicleSensors {
+ public:
+  VehicleSensors(SensorParameters parameters, std::uint64_t seed, double start_time_s);
+  /// Adds processed_log/CAN/{speed,steering_angle,wheel_speed} and IMU/{accelerometer,gyro} for
+  /// samples with t in [t_begin_s, t_end_s).
+  void generate(const TrajectoryWindow& truth, double t_begin_s, double t_end_s, SegmentArrays& out);
+
+ private:
+  void generate_can(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
+  void generate_imu(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
+
+  SensorParameters parameters_;
+  Rng rng_;
+  std::uint64_t timing_seed_;
+  StreamClock can_clock_;
+  StreamClock imu_clock_;
+};
+
+/// Rounds to a multiple of `quantum`.
+double quantize(double value, double quantum);
+/// The value a float32 would hold (the real u-blox speed and bearing are float32).
+double round_to_float32(double value);
+
+}  // namespace gnssguard::synth

@@ -1,0 +1,56 @@
+// gnssguard's default data: synthetic drives written as a comma2k19-shaped tree of .npy files
+// (DIR/Chunk_k/<dongle>|<start>/<segment>/{processed_log,global_pose}/...), so they go through the
+// same ingest as real data. One segment is generated and written at a time: memory does not grow
+// with the number of segments.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/manifest.hpp"
+#include "synth/gnss_model.hpp"
+#include "synth/road.hpp"
+#include "synth/sensors.hpp"
+#include "synth/vehicle.hpp"
+
+namespace gnssguard::synth {
+
+struct SynthOptions {
+  std::string road = "freeway";   ///< a name under roads_dir ("freeway", "urban") or a .toml path
+  std::filesystem::path roads_dir = default_roads_dir();
+  int segments = 6;               ///< segments in total
+  int segments_per_route = 3;     ///< consecutive segments of one drive (a route folder)
+  int routes_per_chunk = 10;      ///< route folders per Chunk_k folder
+  std::uint64_t seed = 1;
+  double duration_s = 60.0;       ///< per segment; comma2k19 segments are one minute
+  std::filesystem::path output_dir;
+  bool overwrite = false;         ///< replace an existing output_dir (only once the new tree is complete)
+  VehicleParameters vehicle;
+  DriverParameters driver;
+  SensorParameters sensors;
+  std::function<void(int segments_done, int segments_total)> progress;  ///< optional
+
+  /// Reads [synth]: road, roads_dir, segments, segments_per_route, routes_per_chunk, seed,
+  /// duration_s, overwrite. Unknown keys are ConfigError.
+  static SynthOptions from_manifest(ManifestSection& section);
+  /// Throws ConfigError naming the synth.* key, the value and the constraint.
+  void validate() const;
+};
+
+struct SynthSummary {
+  std::vector<std::filesystem::path> segment_dirs;  ///< final paths, in generation order
+  double distance_driven_m = 0.0;
+};
+
+/// Generates the whole tree into a temporary sibling "<output_dir>.partial" and renames it into
+/// place at the end, so an interrupted run leaves nothing that looks finished. Same options and seed
+/// give byte-identical files.
+SynthSummary write_synthetic_tree(const SynthOptions& options);
+
+/// The route folder name "<dongle>|YYYY-MM-DD--HH-MM-SS" of route `route_index` (UTC start time).
+std::string route_folder_name(std::uint64_t seed, int route_index);
+
+}  // namespace gnssguard::synth
