@@ -1,0 +1,311 @@
+// Injection of spoofing scenarios into clean aligned segments. Every fake track is built on the
+// sphere the detectors measure with (Haversine distance, initial bearing, destination point), so a
+// spoofer that "keeps the true step length" keeps it exactly in the detector's metric.
+#include "attack/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/error.hpp"
+#include "geo/haversine.hpp"
+
+namespace gnssguard {
+namespace {
+
+constexpr const char* kAttackNames[] = {"route", "turn_by_turn", "overshoot", "stop", "start", "wrong_turn",
+                                        "jump",  "drift",        "rotate",    "replay", "freeze"};
+
+struct Window {
+  Eigen::Index onset = 0;
+  Eigen::Index end = 0;  // one past the last attacked fix
+};
+
+Window attack_window(const AlignedSegment& clean, const ScenarioSpec& spec) {
+  const Eigen::Index n = clean.fix_count();
+  if (n < 2) throw DataError(clean.source, "t_boot_s", fmt::format("expected at least 2 fixes, got {}", n));
+  const double onset_time_s = clean.t_boot_s[0] + spec.onset_s;
+  Window window{n, n};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (clean.t_boot_s[i] >= onset_time_s) {
+      window.onset = i;
+      break;
+    }
+  }
+  if (window.onset == n) {
+    throw DataError(clean.source, spec.name,
+                    fmt::format("onset {} s is past the last fix at {} s", spec.onset_s,
+                                clean.t_boot_s[n - 1] - clean.t_boot_s[0]));
+  }
+  if (spec.duration_s > 0) {
+    const double end_time_s = clean.t_boot_s[window.onset] + spec.duration_s;
+    for (Eigen::Index i = window.onset; i < n; ++i) {
+      if (clean.t_boot_s[i] >= end_time_s) {
+        window.end = i;
+        break;
+      }
+    }
+  }
+  return window;
+}
+
+// Course of the clean step i -> i+1 (the last fix reuses the step before it).
+double clean_course_deg(const AlignedSegment& clean, Eigen::Index i) {
+  const Eigen::Index j = std::min(i, clean.fix_count() - 2);
+  return initial_bearing_deg(clean.lat_deg[j], clean.lon_deg[j], clean.lat_deg[j + 1], clean.lon_deg[j + 1]);
+}
+
+double clean_step_m(const AlignedSegment& clean, Eigen::Index i) {
+  return haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], clean.lat_deg[i + 1], clean.lon_deg[i + 1]);
+}
+
+// Heading the car had just before the onset: the course into the onset fix.
+double pre_onset_course_deg(const AlignedSegment& clean, Eigen::Index onset) {
+  return onset > 0 ? clean_course_deg(clean, onset - 1) : clean_course_deg(clean, onset);
+}
+
+using Track = std::vector<GeoPoint>;
+
+Track clean_points(const AlignedSegment& clean) {
+  Track track(clean.fix_count());
+  for (Eigen::Index i = 0; i < clean.fix_count(); ++i) track[i] = {clean.lat_deg[i], clean.lon_deg[i]};
+  return track;
+}
+
+// Dead-reckons the fake from the onset fix: step i has length step_m(i) and bearing bearing_deg(i).
+template <typename StepFn, typename BearingFn>
+void integrate_steps(const AlignedSegment& clean, Eigen::Index onset, Track& fake, StepFn step_m,
+                     BearingFn bearing_deg) {
+  for (Eigen::Index i = onset; i + 1 < clean.fix_count(); ++i) {
+    fake[i + 1] = destination_point(fake[i].lat_deg, fake[i].lon_deg, bearing_deg(i), step_m(i));
+  }
+}
+
+// Heading offset from the true course, deg, at tau seconds after onset.
+double heading_offset_deg(const ScenarioSpec& spec, double tau_s) {
+  switch (spec.type) {
+    case AttackType::rotate:
+      return spec.rate_degps * tau_s;
+    case AttackType::turn_by_turn:
+      return std::copysign(std::min(std::abs(spec.rate_degps) * tau_s, spec.max_angle_deg), spec.rate_degps);
+    case AttackType::wrong_turn:
+      return spec.angle_deg * std::min(tau_s / spec.turn_s, 1.0);
+    default:
+      return 0.0;
+  }
+}
+
+void bent_heading(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+  const double t0 = clean.t_boot_s[onset];
+  const double held_course_deg = pre_onset_course_deg(clean, onset);
+  integrate_steps(
+      clean, onset, fake, [&](Eigen::Index i) { return clean_step_m(clean, i); },
+      [&](Eigen::Index i) {
+        if (spec.type == AttackType::overshoot) return held_course_deg;
+        return clean_course_deg(clean, i) + heading_offset_deg(spec, clean.t_boot_s[i] - t0);
+      });
+}
+
+// Fake speed profile for stop/start: a linear ramp clamped at 0 (stop) or at the top speed (start),
+// with its distance in closed form so a stopped fake stands exactly still.
+void speed_ramp(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+  const double t0 = clean.t_boot_s[onset];
+  const bool stop = spec.type == AttackType::stop;
+  const double v0 = clean.gnss_speed_mps[onset];
+  auto distance = [&](double tau_s) {
+    if (stop) {
+      const double moving_s = std::min(tau_s, v0 / spec.decel_mps2);
+      return v0 * moving_s - 0.5 * spec.decel_mps2 * moving_s * moving_s;
+    }
+    const double ramp_s = spec.accel_mps2 > 0 ? std::min(tau_s, spec.speed_mps / spec.accel_mps2) : 0.0;
+    return 0.5 * spec.accel_mps2 * ramp_s * ramp_s + spec.speed_mps * (tau_s - ramp_s);
+  };
+  const double held_course_deg = pre_onset_course_deg(clean, onset);
+  integrate_steps(
+      clean, onset, fake,
+      [&](Eigen::Index i) { return distance(clean.t_boot_s[i + 1] - t0) - distance(clean.t_boot_s[i] - t0); },
+      [&](Eigen::Index i) { return stop ? clean_course_deg(clean, i) : held_course_deg; });
+}
+
+void offset_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+  const double t0 = clean.t_boot_s[onset];
+  for (Eigen::Index i = onset; i < clean.fix_count(); ++i) {
+    const double tau_s = clean.t_boot_s[i] - t0;
+    double offset_m = spec.offset_m, bearing_deg = spec.bearing_deg;
+    if (spec.type == AttackType::drift) {
+      offset_m = spec.rate_mps * tau_s + 0.5 * spec.accel_mps2 * tau_s * tau_s;
+      if (spec.direction == DriftDirection::along) bearing_deg = clean_course_deg(clean, i);
+      if (spec.direction == DriftDirection::across) bearing_deg = clean_course_deg(clean, i) + 90.0;
+    }
+    fake[i] = destination_point(clean.lat_deg[i], clean.lon_deg[i], bearing_deg, offset_m);
+  }
+}
+
+void replay_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+  const Eigen::Index n = clean.fix_count();
+  Eigen::Index k = 0;  // clean.t_boot_s[k] <= t < clean.t_boot_s[k + 1], advanced monotonically
+  for (Eigen::Index i = onset; i < n; ++i) {
+    const double t = clean.t_boot_s[i] - spec.delay_s;
+    if (t <= clean.t_boot_s[0]) {
+      fake[i] = {clean.lat_deg[0], clean.lon_deg[0]};
+      continue;
+    }
+    while (k + 2 < n && clean.t_boot_s[k + 1] <= t) ++k;
+    const double w = std::clamp((t - clean.t_boot_s[k]) / (clean.t_boot_s[k + 1] - clean.t_boot_s[k]), 0.0, 1.0);
+    fake[i] = {clean.lat_deg[k] + w * (clean.lat_deg[k + 1] - clean.lat_deg[k]),
+               clean.lon_deg[k] + w * (clean.lon_deg[k + 1] - clean.lon_deg[k])};
+  }
+}
+
+void route_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset,
+                  const std::vector<GeoPoint>* route, Track& fake) {
+  if (route == nullptr || route->size() < 2) {
+    throw DataError(clean.source, spec.name, "route attack needs a route of at least 2 points");
+  }
+  const Eigen::Index n = clean.fix_count();
+  if (spec.route_mode == RouteMode::naive) {
+    const Track vertices = spec.route_spacing_m > 0 ? resample_route(*route, spec.route_spacing_m) : *route;
+    for (Eigen::Index i = onset; i < n; ++i) {
+      fake[i] = vertices[std::min<std::size_t>(static_cast<std::size_t>(i - onset), vertices.size() - 1)];
+    }
+    return;
+  }
+  double along_m = 0.0;
+  for (Eigen::Index i = onset; i < n; ++i) {
+    fake[i] = point_along_route(*route, along_m);
+    if (i + 1 < n) along_m += clean.can_speed_mps[i] * clean.dt_s[i];
+  }
+}
+
+// White east/north noise on the attacked fixes: Box-Muller in polar form (a Rayleigh radius in a
+// uniform direction) on explicit 53-bit uniforms.
+void add_noise(const ScenarioSpec& spec, const Window& window, Track& fake) {
+  if (spec.noise_m <= 0) return;
+  std::mt19937_64 engine(spec.seed);
+  auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
+  for (Eigen::Index i = window.onset; i < window.end; ++i) {
+    const double radius = spec.noise_m * std::sqrt(-2.0 * std::log(uniform()));
+    const double angle_deg = 360.0 * uniform();
+    fake[i] = destination_point(fake[i].lat_deg, fake[i].lon_deg, angle_deg, radius);
+  }
+}
+
+}  // namespace
+
+AttackType parse_attack_type(const std::string& text, const std::string& key) {
+  for (std::size_t i = 0; i < std::size(kAttackNames); ++i) {
+    if (text == kAttackNames[i]) return static_cast<AttackType>(i);
+  }
+  throw ConfigError("", key,
+                    fmt::format("unknown attack type '{}', expected one of {}", text, fmt::join(kAttackNames, ", ")));
+}
+
+std::string to_string(AttackType type) { return kAttackNames[static_cast<std::size_t>(type)]; }
+
+RouteMode parse_route_mode(const std::string& text, const std::string& key) {
+  if (text == "naive") return RouteMode::naive;
+  if (text == "true_speed") return RouteMode::true_speed;
+  throw ConfigError("", key, fmt::format("unknown route mode '{}', expected naive or true_speed", text));
+}
+
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key) {
+  if (text == "along") return DriftDirection::along;
+  if (text == "across") return DriftDirection::across;
+  if (text == "bearing") return DriftDirection::bearing;
+  throw ConfigError("", key, fmt::format("unknown drift direction '{}', expected along, across or bearing", text));
+}
+
+void ScenarioSpec::validate() const {
+  auto check = [&](const char* key, double value, bool positive) {
+    if (!std::isfinite(value) || value < 0 || (positive && value == 0)) {
+      throw ConfigError("", fmt::format("{}.{}", name, key),
+                        fmt::format("expected a finite value {} 0, got {}", positive ? ">" : ">=", value));
+    }
+  };
+  check("onset_s", onset_s, false);
+  check("noise_m", noise_m, false);
+  if (!std::isfinite(duration_s)) check("duration_s", duration_s, false);
+  switch (type) {
+    case AttackType::route: check("route_spacing_m", route_spacing_m, false); break;
+    case AttackType::jump: check("offset_m", offset_m, false); break;
+    case AttackType::drift: check("rate_mps", rate_mps, false); check("accel_mps2", accel_mps2, false); break;
+    case AttackType::turn_by_turn: check("max_angle_deg", max_angle_deg, false); break;
+    case AttackType::wrong_turn: check("turn_s", turn_s, true); break;
+    case AttackType::stop: check("decel_mps2", decel_mps2, true); break;
+    case AttackType::start: check("speed_mps", speed_mps, false); check("accel_mps2", accel_mps2, false); break;
+    case AttackType::replay: check("delay_s", delay_s, false); break;
+    default: break;
+  }
+}
+
+std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m) {
+  if (route.size() < 2 || !(spacing_m > 0)) return route;
+  double length_m = 0.0;
+  for (std::size_t k = 0; k + 1 < route.size(); ++k) {
+    length_m += haversine_distance_m(route[k].lat_deg, route[k].lon_deg, route[k + 1].lat_deg, route[k + 1].lon_deg);
+  }
+  std::vector<GeoPoint> resampled;
+  const auto count = static_cast<std::size_t>(std::floor(length_m / spacing_m));
+  for (std::size_t k = 0; k <= count; ++k) resampled.push_back(point_along_route(route, static_cast<double>(k) * spacing_m));
+  if (length_m - static_cast<double>(count) * spacing_m > 1e-9) resampled.push_back(route.back());
+  return resampled;
+}
+
+GeoPoint point_along_route(const std::vector<GeoPoint>& route, double distance_m) {
+  double remaining_m = std::max(distance_m, 0.0);
+  for (std::size_t k = 0; k + 1 < route.size(); ++k) {
+    const GeoPoint& a = route[k];
+    const GeoPoint& b = route[k + 1];
+    const double segment_m = haversine_distance_m(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg);
+    if (remaining_m <= segment_m) {
+      return destination_point(a.lat_deg, a.lon_deg, initial_bearing_deg(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg),
+                               remaining_m);
+    }
+    remaining_m -= segment_m;
+  }
+  return route.back();
+}
+
+SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec,
+                           const std::vector<GeoPoint>* route) {
+  spec.validate();
+  const Window window = attack_window(clean, spec);
+  const Eigen::Index n = clean.fix_count();
+  Track fake = clean_points(clean);
+  switch (spec.type) {
+    case AttackType::route: route_attack(clean, spec, window.onset, route, fake); break;
+    case AttackType::turn_by_turn:
+    case AttackType::overshoot:
+    case AttackType::wrong_turn:
+    case AttackType::rotate: bent_heading(clean, spec, window.onset, fake); break;
+    case AttackType::stop:
+    case AttackType::start: speed_ramp(clean, spec, window.onset, fake); break;
+    case AttackType::jump:
+    case AttackType::drift: offset_attack(clean, spec, window.onset, fake); break;
+    case AttackType::replay: replay_attack(clean, spec, window.onset, fake); break;
+    case AttackType::freeze: {
+      const GeoPoint held = fake[window.onset];
+      std::fill(fake.begin() + window.onset, fake.end(), held);
+      break;
+    }
+  }
+  add_noise(spec, window, fake);
+
+  SpoofedTrack spoofed{clean.lat_deg, clean.lon_deg, clean.gnss_speed_mps,
+                       std::vector<std::uint8_t>(n, 0), window.onset};
+  for (Eigen::Index i = window.onset; i < window.end; ++i) {
+    spoofed.attacked[i] = 1;
+    spoofed.lat_deg[i] = fake[i].lat_deg;
+    spoofed.lon_deg[i] = fake[i].lon_deg;
+    const bool has_next = i + 1 < n && clean.dt_s[i] > 0;
+    spoofed.speed_mps[i] =
+        has_next ? haversine_distance_m(fake[i].lat_deg, fake[i].lon_deg, fake[i + 1].lat_deg, fake[i + 1].lon_deg) /
+                       clean.dt_s[i]
+                 : (i > window.onset ? spoofed.speed_mps[i - 1] : 0.0);
+  }
+  return spoofed;
+}
+
+}  // namespace gnssguard

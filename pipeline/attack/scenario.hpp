@@ -1,0 +1,98 @@
+// GNSS spoofing scenarios: what a spoofer makes the receiver report, injected into a clean aligned
+// segment. The `route` attack is the paper's (Dasgupta et al., TRB 2021: a fake exit drawn in
+// Google Maps, one polyline vertex per fix); the others follow the attack taxonomy of the
+// authors' follow-up work on transformer-based detection (turn-by-turn, overshoot, stop, wrong
+// turn) and the generic spoofing profiles of the literature (jump, drift, rotate, replay, freeze).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "align/aligned_segment.hpp"
+#include "attack/route_file.hpp"
+
+namespace gnssguard {
+
+enum class AttackType {
+  route,         ///< fake position follows a route polyline (route_mode: naive or true_speed)
+  turn_by_turn,  ///< fake heading bent away from the true one at rate_degps, up to max_angle_deg
+  overshoot,     ///< fake keeps the pre-onset heading at the true speed while the car turns
+  stop,          ///< fake decelerates at decel_mps2 to standstill and stays there
+  start,         ///< fake drives off from the onset position at accel_mps2 up to speed_mps
+  wrong_turn,    ///< fake turns by angle_deg (sign = direction, + clockwise) over turn_s
+  jump,          ///< sudden offset_m towards bearing_deg, kept afterwards
+  drift,         ///< offset growing as rate_mps * tau + accel_mps2 * tau^2 / 2 in `direction`
+  rotate,        ///< every step keeps its true length, turned by an angle rate_degps * tau
+  replay,        ///< the true track delayed by delay_s: fake(t) = clean(t - delay_s)
+  freeze,        ///< position held at the onset fix, reported speed 0
+};
+
+enum class RouteMode {
+  naive,       ///< one route vertex per fix (the paper's spoofer), then held at the last vertex
+  true_speed,  ///< moves along the route at CAN speed x dt per step, then held at its end
+};
+
+enum class DriftDirection { along, across, bearing };
+
+/// Parses the manifest spelling of each enum ("turn_by_turn", "true_speed", "across" ...).
+/// Throw ConfigError naming `key` with the accepted values.
+AttackType parse_attack_type(const std::string& text, const std::string& key = "type");
+RouteMode parse_route_mode(const std::string& text, const std::string& key = "route_mode");
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key = "direction");
+std::string to_string(AttackType type);
+
+/// One attack on one segment. Only the parameters of `type` are used; defaults are typical values.
+struct ScenarioSpec {
+  std::string name;
+  AttackType type = AttackType::jump;
+  std::size_t segment = 0;  ///< index of the segment in align.h5 (the caller picks the segment)
+  double onset_s = 10.0;     ///< attack starts at the first fix with t_boot_s >= t_boot_s[0] + onset_s
+  double duration_s = 0.0;   ///< <= 0: to the end of the segment; afterwards the receiver is clean again
+
+  RouteMode route_mode = RouteMode::naive;
+  double route_spacing_m = 0.0;  ///< naive: resample the route to this vertex spacing first (0: as given)
+
+  double offset_m = 10.0;     ///< jump
+  double bearing_deg = 90.0;  ///< jump, and drift with direction = bearing (clockwise from north)
+  double rate_mps = 0.5;      ///< drift: offset growth rate
+  double accel_mps2 = 0.0;    ///< drift: offset acceleration; start: acceleration of the fake
+  DriftDirection direction = DriftDirection::across;  ///< drift: along/across the true course, or bearing_deg
+  double rate_degps = 5.0;       ///< rotate, turn_by_turn: growth rate of the heading offset
+  double max_angle_deg = 30.0;   ///< turn_by_turn: the heading offset stops growing at this size
+  double angle_deg = 90.0;       ///< wrong_turn: total turn, + = clockwise (right), - = left
+  double turn_s = 3.0;           ///< wrong_turn: time over which the turn is made
+  double decel_mps2 = 3.0;       ///< stop: deceleration of the fake
+  double speed_mps = 10.0;       ///< start: top speed of the fake
+  double delay_s = 2.0;          ///< replay
+  double noise_m = 0.0;          ///< std of white noise on each fake fix (east and north), m
+  std::uint64_t seed = 1;        ///< seeds the fake-fix noise
+
+  /// Throws ConfigError naming "<name>.<key>" for a negative or non-finite parameter of `type`.
+  void validate() const;
+};
+
+struct SpoofedTrack {
+  Eigen::VectorXd lat_deg;
+  Eigen::VectorXd lon_deg;
+  Eigen::VectorXd speed_mps;        ///< the speed the spoofed receiver reports
+  std::vector<std::uint8_t> attacked;  ///< 1 while the attack is active at this fix
+  Eigen::Index onset_fix = 0;       ///< first attacked fix
+};
+
+/// Injects `spec` into `clean`. Before the onset (and after the attack ends) spoofed == clean.
+/// `route` is needed only for AttackType::route (DataError when missing or shorter than 2 points).
+/// The reported speed of an attacked fix is the spoofer's own step length / dt (the next step),
+/// so a consistent spoofer never contradicts itself. Throws DataError when the onset is past the
+/// last fix or the segment has fewer than 2 fixes.
+SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec,
+                           const std::vector<GeoPoint>* route);
+
+/// Resamples a polyline at equal arc-length spacing (along great circles), keeping both ends.
+std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m);
+
+/// The point at arc length `distance_m` along the polyline, clamped to its ends.
+GeoPoint point_along_route(const std::vector<GeoPoint>& route, double distance_m);
+
+}  // namespace gnssguard
