@@ -3,7 +3,7 @@
 // its default and range, and calls finish(), which rejects every key it did not read.
 #pragma once
 
-#include <toml++/toml.hpp>
+#include <toml++/toml.h>
 
 #include <filesystem>
 #include <optional>

@@ -1,0 +1,202 @@
+// Interpolating CAN/IMU at GNSS fixes, and align.h5 I/O.
+#include "align/align.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/progress.hpp"
+#include "ingest/ingest_file.hpp"
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+#include "signal/interpolate.hpp"
+
+namespace gnssguard {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Column {
+  const char* name;
+  const char* units;
+  Eigen::VectorXd AlignedSegment::*member;
+};
+
+const std::vector<Column>& fix_columns() {
+  static const std::vector<Column> columns = {
+      {"t_boot_s", "s", &AlignedSegment::t_boot_s},
+      {"t_utc_s", "s", &AlignedSegment::t_utc_s},
+      {"dt_s", "s", &AlignedSegment::dt_s},
+      {"lat_deg", "deg", &AlignedSegment::lat_deg},
+      {"lon_deg", "deg", &AlignedSegment::lon_deg},
+      {"gnss_speed_mps", "m/s", &AlignedSegment::gnss_speed_mps},
+      {"bearing_deg", "deg", &AlignedSegment::bearing_deg},
+      {"can_speed_mps", "m/s", &AlignedSegment::can_speed_mps},
+      {"steering_deg", "deg", &AlignedSegment::steering_deg},
+      {"accel_forward_mps2", "m/s^2", &AlignedSegment::accel_forward_mps2},
+      {"accel_right_mps2", "m/s^2", &AlignedSegment::accel_right_mps2},
+      {"accel_down_mps2", "m/s^2", &AlignedSegment::accel_down_mps2},
+  };
+  return columns;
+}
+
+const std::vector<Column>& gyro_columns() {
+  static const std::vector<Column> columns = {
+      {"gyro_forward_radps", "rad/s", &AlignedSegment::gyro_forward_radps},
+      {"gyro_right_radps", "rad/s", &AlignedSegment::gyro_right_radps},
+      {"gyro_down_radps", "rad/s", &AlignedSegment::gyro_down_radps},
+  };
+  return columns;
+}
+
+Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column, const std::vector<double>& query_s) {
+  const Eigen::Map<const Eigen::VectorXd> queries(query_s.data(), static_cast<Eigen::Index>(query_s.size()));
+  return interpolate_column_sorted(stream.t_boot_s, stream.value, column, queries);
+}
+
+}  // namespace
+
+AlignOptions AlignOptions::from_manifest(ManifestSection section) {
+  AlignOptions options;
+  options.latency_s = section.number("latency_s", options.latency_s, -1.0, 1.0);
+  options.nominal_step_s = section.number("nominal_step_s", options.nominal_step_s, 1e-3, 10.0);
+  options.gap_factor = section.number("gap_factor", options.gap_factor, 1.0, 100.0);
+  section.finish();
+  return options;
+}
+
+AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& options, AlignedSegmentSummary& summary) {
+  std::vector<const SensorStream*> interpolated = {&streams.can_speed, &streams.can_steering, &streams.accelerometer};
+  if (streams.gyro) interpolated.push_back(&*streams.gyro);
+  double span_begin_s = -std::numeric_limits<double>::infinity();
+  double span_end_s = std::numeric_limits<double>::infinity();
+  for (const SensorStream* stream : interpolated) {
+    span_begin_s = std::max(span_begin_s, stream->t_boot_s[0]);
+    span_end_s = std::min(span_end_s, stream->t_boot_s[stream->size() - 1]);
+  }
+
+  const SensorStream& gnss = streams.gnss_ublox;
+  summary.fixes_in = static_cast<std::size_t>(gnss.size());
+  std::vector<Eigen::Index> kept;
+  std::vector<double> query_s;
+  for (Eigen::Index i = 0; i < gnss.size(); ++i) {
+    const double t_query_s = gnss.t_boot_s[i] + options.latency_s;
+    if (t_query_s >= span_begin_s && t_query_s <= span_end_s) {
+      kept.push_back(i);
+      query_s.push_back(t_query_s);
+    }
+  }
+  summary.fixes_dropped_outside_span = summary.fixes_in - kept.size();
+  if (kept.empty()) {
+    throw DataError(streams.source, "", fmt::format("no GNSS fix inside the CAN/IMU time span [{:.3f}, {:.3f}] s", span_begin_s, span_end_s));
+  }
+
+  AlignedSegment segment;
+  segment.source = streams.source;
+  const Eigen::Index count = static_cast<Eigen::Index>(kept.size());
+  auto gnss_column = [&](Eigen::Index column) {
+    Eigen::VectorXd values(count);
+    for (Eigen::Index k = 0; k < count; ++k) values[k] = gnss.value(kept[static_cast<std::size_t>(k)], column);
+    return values;
+  };
+  segment.t_boot_s = gnss_column(0);
+  for (Eigen::Index k = 0; k < count; ++k) segment.t_boot_s[k] = gnss.t_boot_s[kept[static_cast<std::size_t>(k)]];
+  segment.t_utc_s = gnss_column(kGnssUtcMs) / 1000.0;
+  segment.lat_deg = gnss_column(kGnssLat);
+  segment.lon_deg = gnss_column(kGnssLon);
+  segment.gnss_speed_mps = gnss_column(kGnssSpeed);
+  segment.bearing_deg = gnss_column(kGnssBearing);
+  segment.can_speed_mps = interpolate_at(streams.can_speed, 0, query_s);
+  segment.steering_deg = interpolate_at(streams.can_steering, 0, query_s);
+  segment.accel_forward_mps2 = interpolate_at(streams.accelerometer, 0, query_s);
+  segment.accel_right_mps2 = interpolate_at(streams.accelerometer, 1, query_s);
+  segment.accel_down_mps2 = interpolate_at(streams.accelerometer, 2, query_s);
+  if (streams.gyro) {
+    segment.gyro_forward_radps = interpolate_at(*streams.gyro, 0, query_s);
+    segment.gyro_right_radps = interpolate_at(*streams.gyro, 1, query_s);
+    segment.gyro_down_radps = interpolate_at(*streams.gyro, 2, query_s);
+  }
+
+  segment.dt_s = Eigen::VectorXd::Constant(count, kNaN);
+  segment.gap.assign(static_cast<std::size_t>(count), 0);
+  const double gap_threshold_s = options.gap_factor * options.nominal_step_s;
+  for (Eigen::Index k = 0; k + 1 < count; ++k) {
+    segment.dt_s[k] = segment.t_utc_s[k + 1] - segment.t_utc_s[k];
+    if (segment.dt_s[k] > gap_threshold_s) {
+      segment.gap[static_cast<std::size_t>(k)] = 1;
+      ++summary.gaps;
+    }
+  }
+  return segment;
+}
+
+void write_aligned_segment(Hdf5Writer& writer, const std::string& group, const AlignedSegment& segment) {
+  writer.create_group(group);
+  writer.set_attribute(group, "source", segment.source);
+  for (const Column& column : fix_columns()) {
+    writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
+  }
+  if (segment.has_gyro()) {
+    for (const Column& column : gyro_columns()) {
+      writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
+    }
+  }
+  writer.write(group + "/gap", segment.gap, {"1", {}, "1 where the step from this fix to the next is a dropped epoch"});
+}
+
+AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string& group) {
+  AlignedSegment segment;
+  segment.source = reader.string_attribute(group, "source");
+  segment.t_boot_s = reader.read_vector(group + "/t_boot_s");
+  const Eigen::Index count = segment.t_boot_s.size();
+  for (const Column& column : fix_columns()) segment.*column.member = reader.read_vector(group + "/" + column.name, count);
+  if (reader.has(group + "/gyro_down_radps")) {
+    for (const Column& column : gyro_columns()) segment.*column.member = reader.read_vector(group + "/" + column.name, count);
+  }
+  segment.gap = reader.read_uint8(group + "/gap", count);
+  return segment;
+}
+
+std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  std::vector<AlignedSegment> segments;
+  for (const std::string& name : reader.members("/segments")) segments.push_back(read_aligned_segment(reader, "/segments/" + name));
+  return segments;
+}
+
+void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output, const AlignOptions& options,
+               const Provenance& provenance) {
+  const Hdf5Reader reader(ingest_file);
+  const std::vector<std::string> names = reader.members("/segments");
+  Hdf5Writer writer(output);
+  Progress progress("align", "segments", names.size());
+  std::size_t fixes_in = 0, dropped = 0, gaps = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string group = "/segments/" + names[i];
+    AlignedSegmentSummary summary;
+    const AlignedSegment segment = align_segment(read_segment_streams(reader, group), options, summary);
+    write_aligned_segment(writer, group, segment);
+    writer.set_attribute(group, "fixes_in", static_cast<std::int64_t>(summary.fixes_in));
+    writer.set_attribute(group, "fixes_dropped_outside_span", static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
+    writer.set_attribute(group, "gaps", static_cast<std::int64_t>(summary.gaps));
+    fixes_in += summary.fixes_in;
+    dropped += summary.fixes_dropped_outside_span;
+    gaps += summary.gaps;
+    progress.update(i + 1);
+  }
+  progress.finish();
+  writer.create_group("/summary");
+  writer.set_attribute("/summary", "segments", static_cast<std::int64_t>(names.size()));
+  writer.set_attribute("/summary", "fixes_in", static_cast<std::int64_t>(fixes_in));
+  writer.set_attribute("/summary", "fixes_dropped_outside_span", static_cast<std::int64_t>(dropped));
+  writer.set_attribute("/summary", "gaps", static_cast<std::int64_t>(gaps));
+  writer.set_attribute("/summary", "latency_s", options.latency_s);
+  writer.set_attribute("/summary", "gap_threshold_s", options.gap_factor * options.nominal_step_s);
+  write_provenance(writer, provenance);
+  writer.commit();
+}
+
+}  // namespace gnssguard

@@ -1,0 +1,126 @@
+// SHA-256 (OpenSSL) and the provenance attributes every output file carries.
+#include "core/provenance.hpp"
+
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+#include <openssl/evp.h>
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+
+#include "core/error.hpp"
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+
+namespace gnssguard {
+namespace {
+
+class Sha256 {
+ public:
+  Sha256() : context_(EVP_MD_CTX_new(), EVP_MD_CTX_free) { EVP_DigestInit_ex(context_.get(), EVP_sha256(), nullptr); }
+  void update(const void* data, std::size_t size) { EVP_DigestUpdate(context_.get(), data, size); }
+  std::string hex() {
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int length = 0;
+    EVP_DigestFinal_ex(context_.get(), digest, &length);
+    std::string text;
+    for (unsigned int i = 0; i < length; ++i) text += fmt::format("{:02x}", digest[i]);
+    return text;
+  }
+
+ private:
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> context_;
+};
+
+std::string utc_now_iso8601() {
+  const auto now = std::chrono::floor<std::chrono::seconds>(std::chrono::system_clock::now());
+  return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", now);
+}
+
+}  // namespace
+
+std::string sha256_hex(std::string_view bytes) {
+  Sha256 hash;
+  hash.update(bytes.data(), bytes.size());
+  return hash.hex();
+}
+
+std::string sha256_file(const std::filesystem::path& path) {
+  std::ifstream stream(path, std::ios::binary);
+  if (!stream) throw DataError(path.string(), "", "cannot open for hashing");
+  Sha256 hash;
+  std::vector<char> buffer(1 << 20);
+  while (stream) {
+    stream.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    hash.update(buffer.data(), static_cast<std::size_t>(stream.gcount()));
+  }
+  return hash.hex();
+}
+
+std::string tool_version() { return GNSSGUARD_VERSION; }
+std::string tool_git_commit() { return GNSSGUARD_GIT_COMMIT; }
+
+bool Provenance::same_origin(const Provenance& other) const {
+  if (tool_version != other.tool_version || git_commit != other.git_commit || stage != other.stage ||
+      settings_sha256 != other.settings_sha256 || seed != other.seed || inputs.size() != other.inputs.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (inputs[i].sha256 != other.inputs[i].sha256) return false;
+  }
+  return true;
+}
+
+Provenance make_provenance(const std::string& stage, const std::string& settings_text, std::uint64_t seed,
+                           const std::vector<ProvenanceInput>& inputs) {
+  Provenance provenance;
+  provenance.tool_version = tool_version();
+  provenance.git_commit = tool_git_commit();
+  provenance.stage = stage;
+  provenance.settings_text = settings_text;
+  provenance.settings_sha256 = sha256_hex(settings_text);
+  provenance.seed = seed;
+  provenance.inputs = inputs;
+  provenance.created_utc = utc_now_iso8601();
+  return provenance;
+}
+
+void write_provenance(Hdf5Writer& writer, const Provenance& provenance) {
+  writer.set_attribute("/", "gnssguard_version", provenance.tool_version);
+  writer.set_attribute("/", "git_commit", provenance.git_commit);
+  writer.set_attribute("/", "stage", provenance.stage);
+  writer.set_attribute("/", "settings", provenance.settings_text);
+  writer.set_attribute("/", "settings_sha256", provenance.settings_sha256);
+  writer.set_attribute("/", "seed", static_cast<std::int64_t>(provenance.seed));
+  std::vector<std::string> paths;
+  std::vector<std::string> hashes;
+  for (const auto& input : provenance.inputs) {
+    paths.push_back(input.path);
+    hashes.push_back(input.sha256);
+  }
+  writer.set_attribute("/", "input_paths", paths);
+  writer.set_attribute("/", "input_sha256", hashes);
+  writer.set_attribute("/", "created_utc", provenance.created_utc);
+}
+
+Provenance read_provenance(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  Provenance provenance;
+  if (!reader.optional_string_attribute("/", "stage")) {
+    throw DataError(path.string(), "/", "no provenance attributes: not written by gnssguard");
+  }
+  provenance.tool_version = reader.string_attribute("/", "gnssguard_version");
+  provenance.git_commit = reader.string_attribute("/", "git_commit");
+  provenance.stage = reader.string_attribute("/", "stage");
+  provenance.settings_text = reader.string_attribute("/", "settings");
+  provenance.settings_sha256 = reader.string_attribute("/", "settings_sha256");
+  provenance.seed = static_cast<std::uint64_t>(reader.integer_attribute("/", "seed"));
+  const auto paths = reader.strings_attribute("/", "input_paths");
+  const auto hashes = reader.strings_attribute("/", "input_sha256");
+  for (std::size_t i = 0; i < paths.size() && i < hashes.size(); ++i) provenance.inputs.push_back({paths[i], hashes[i]});
+  provenance.created_utc = reader.string_attribute("/", "created_utc");
+  return provenance;
+}
+
+}  // namespace gnssguard

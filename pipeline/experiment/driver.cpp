@@ -1,0 +1,104 @@
+// Running stages as child processes, in order, with the up-to-date check.
+#include "experiment/driver.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+
+#include "core/error.hpp"
+
+extern char** environ;
+
+namespace gnssguard {
+
+std::filesystem::path executable_dir() {
+  std::error_code error;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", error);
+  return error ? std::filesystem::current_path() : self.parent_path();
+}
+
+int run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments) {
+  std::vector<std::string> storage = {program.string()};
+  storage.insert(storage.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& argument : storage) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    throw DataError(program.string(), "", "cannot start the stage executable");
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+namespace {
+
+std::size_t stage_position(const std::vector<StagePlan>& plans, const std::string& stage, const std::string& flag) {
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (plans[i].stage == stage) return i;
+  }
+  std::vector<std::string> names;
+  for (const auto& plan : plans) names.push_back(plan.stage);
+  throw ConfigError("", flag, fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(names, ", ")));
+}
+
+std::vector<std::string> stage_arguments(const StagePlan& plan, const DriverOptions& options, std::uint64_t seed) {
+  std::vector<std::string> arguments = {"--manifest", options.manifest.string(), "--seed", std::to_string(seed),
+                                        "--threads", std::to_string(options.threads), "--out", plan.output.string()};
+  for (const auto& input : plan.inputs) {
+    arguments.push_back("--in");
+    arguments.push_back(input.string());
+  }
+  return arguments;
+}
+
+}  // namespace
+
+std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
+  const Manifest manifest = Manifest::load(options.manifest);
+  const ExperimentSettings settings = read_experiment(manifest, options.overrides);
+  const std::vector<StagePlan> plans = plan_experiment(settings);
+  const std::size_t first = options.from_stage.empty() ? 0 : stage_position(plans, options.from_stage, "--from");
+  const std::size_t last = options.until_stage.empty() ? plans.size() - 1 : stage_position(plans, options.until_stage, "--until");
+  if (first > last) throw ConfigError("", "--from", fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
+
+  std::cout << fmt::format("experiment {} (seed {}): {} -> {}\n", settings.name, settings.seed, options.manifest.string(),
+                           settings.run_dir().string());
+  std::vector<StageOutcome> outcomes;
+  for (std::size_t i = first; i <= last; ++i) {
+    const StagePlan& plan = plans[i];
+    const std::string tag = fmt::format("[{}/{}] {}", i + 1, plans.size(), plan.stage);
+    if (!options.force && stage_up_to_date(plan, manifest, settings.seed)) {
+      std::cout << fmt::format("{}: up to date ({})\n", tag, plan.output.string()) << std::flush;
+      outcomes.push_back({plan.stage, true, 0.0});
+      continue;
+    }
+    const std::filesystem::path program = options.bin_dir / ("gnssguard-" + plan.stage);
+    const std::vector<std::string> arguments = stage_arguments(plan, options, settings.seed);
+    if (options.dry_run) {
+      std::cout << fmt::format("{}: would run {} {}\n", tag, program.string(), fmt::join(arguments, " "));
+      continue;
+    }
+    std::cout << fmt::format("{}: running\n", tag) << std::flush;
+    const auto start = std::chrono::steady_clock::now();
+    const int exit_code = run_program(program, arguments);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (exit_code != 0) {
+      throw DataError(options.manifest.string(), plan.stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds));
+    }
+    std::cout << fmt::format("{}: done in {:.1f} s\n", tag, seconds) << std::flush;
+    outcomes.push_back({plan.stage, false, seconds});
+  }
+  return outcomes;
+}
+
+}  // namespace gnssguard

@@ -1,0 +1,149 @@
+// The experiment plan and the up-to-date check that lets re-runs and sweeps reuse finished stages.
+#include "experiment/experiment.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/error.hpp"
+
+namespace gnssguard {
+
+const std::vector<std::string>& all_stage_names() {
+  static const std::vector<std::string> names = {"synth", "ingest", "align", "label", "train", "evaluate",
+                                                  "attack-inject", "detect", "report"};
+  return names;
+}
+
+ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOverrides& overrides) {
+  for (const auto& [key, node] : manifest.root()) {
+    const std::string name(key.str());
+    const auto& names = all_stage_names();
+    if (name != "experiment" && name != "sweep" && std::find(names.begin(), names.end(), name) == names.end()) {
+      throw ConfigError(manifest.source(), fmt::format("[{}] (line {})", name, node.source().begin.line),
+                        fmt::format("unknown table; expected [experiment], [sweep] or one of {}", fmt::join(names, ", ")));
+    }
+  }
+  ManifestSection section = manifest.section("experiment");
+  ExperimentSettings settings;
+  settings.manifest_path = manifest.source();
+  settings.name = section.string("name", std::filesystem::path(manifest.source()).stem().string());
+  if (settings.name.empty() || settings.name.find('/') != std::string::npos) {
+    throw ConfigError(manifest.source(), section.key_name("name"), "must be a non-empty name without '/'");
+  }
+  settings.seed = static_cast<std::uint64_t>(section.integer("seed", 1, 0));
+  std::vector<std::string> default_stages(all_stage_names().begin() + 1, all_stage_names().end());
+  settings.stages = section.strings("stages", default_stages, all_stage_names());
+  for (std::size_t i = 1; i < settings.stages.size(); ++i) {
+    const auto& names = all_stage_names();
+    if (std::find(names.begin(), names.end(), settings.stages[i]) <=
+        std::find(names.begin(), names.end(), settings.stages[i - 1])) {
+      throw ConfigError(manifest.source(), section.key_name("stages"),
+                        fmt::format("stages must be listed once each, in pipeline order ({})", fmt::join(names, ", ")));
+    }
+  }
+  settings.data_root = section.string("data_root", "");
+  settings.reports_dir = section.string("reports_dir", "reports");
+  section.finish();
+
+  if (overrides.seed) settings.seed = *overrides.seed;
+  if (!overrides.data_root.empty()) settings.data_root = overrides.data_root;
+  if (!overrides.runs_dir.empty()) settings.runs_dir = overrides.runs_dir;
+  const bool synthesises = std::find(settings.stages.begin(), settings.stages.end(), "synth") != settings.stages.end();
+  if (synthesises) settings.data_root = settings.run_dir() / "synth";
+  return settings;
+}
+
+std::filesystem::path StagePlan::provenance_file() const {
+  if (stage == "synth" || stage == "report") return output / (stage + ".h5");
+  return output;
+}
+
+std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings) {
+  const std::filesystem::path run = settings.run_dir();
+  auto file = [&](const char* name) { return run / name; };
+  std::vector<StagePlan> plans;
+  for (const std::string& stage : settings.stages) {
+    StagePlan plan{stage, {}, {}};
+    if (stage == "synth") {
+      plan.output = run / "synth";
+    } else if (stage == "ingest") {
+      if (settings.data_root.empty()) {
+        throw ConfigError(settings.manifest_path.string(), "experiment.data_root",
+                          "no data: give --data-root, set GNSSGUARD_DATA, set [experiment].data_root, or run synth first");
+      }
+      plan.inputs = {settings.data_root};
+      plan.output = file("ingest.h5");
+    } else if (stage == "align") {
+      plan.inputs = {file("ingest.h5")};
+      plan.output = file("align.h5");
+    } else if (stage == "label") {
+      plan.inputs = {file("align.h5")};
+      plan.output = file("label.h5");
+    } else if (stage == "train") {
+      plan.inputs = {file("label.h5")};
+      plan.output = file("model.h5");
+    } else if (stage == "evaluate") {
+      plan.inputs = {file("model.h5"), file("label.h5")};
+      plan.output = file("evaluate.h5");
+    } else if (stage == "attack-inject") {
+      plan.inputs = {file("align.h5")};
+      plan.output = file("attacks.h5");
+    } else if (stage == "detect") {
+      plan.inputs = {file("model.h5"), file("evaluate.h5"), file("attacks.h5"), file("align.h5"), file("label.h5")};
+      plan.output = file("detect.h5");
+    } else if (stage == "report") {
+      for (const char* name : {"align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
+        plan.inputs.push_back(file(name));
+      }
+      plan.output = settings.reports_dir / settings.name;
+    }
+    plans.push_back(std::move(plan));
+  }
+  return plans;
+}
+
+std::string fingerprint_input(const std::filesystem::path& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    std::vector<std::string> entries;
+    for (auto it = std::filesystem::recursive_directory_iterator(path, error);
+         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
+      if (!it->is_regular_file(error)) continue;
+      const auto modified = std::filesystem::last_write_time(it->path(), error).time_since_epoch();
+      entries.push_back(fmt::format("{}\t{}\t{}", std::filesystem::relative(it->path(), path).string(),
+                                    it->file_size(error), std::chrono::duration_cast<std::chrono::nanoseconds>(modified).count()));
+    }
+    std::sort(entries.begin(), entries.end());
+    return sha256_hex(fmt::format("{}", fmt::join(entries, "\n")));
+  }
+  if (!std::filesystem::exists(path, error)) return "missing";
+  return sha256_file(path);
+}
+
+std::string stage_settings_text(const Manifest* manifest, const std::string& stage) {
+  if (!manifest) return {};
+  return manifest->section(stage).canonical_text();
+}
+
+Provenance expected_provenance(const std::string& stage, const Manifest* manifest, std::uint64_t seed,
+                               const std::vector<std::filesystem::path>& inputs) {
+  std::vector<ProvenanceInput> recorded;
+  for (const auto& input : inputs) recorded.push_back({input.string(), fingerprint_input(input)});
+  return make_provenance(stage, stage_settings_text(manifest, stage), seed, recorded);
+}
+
+bool stage_up_to_date(const StagePlan& plan, const Manifest& manifest, std::uint64_t seed) {
+  std::error_code error;
+  if (!std::filesystem::exists(plan.provenance_file(), error)) return false;
+  try {
+    const Provenance recorded = read_provenance(plan.provenance_file());
+    return recorded.same_origin(expected_provenance(plan.stage, &manifest, seed, plan.inputs));
+  } catch (const Error&) {
+    return false;  // unreadable or foreign: not up to date, the stage will overwrite it
+  }
+}
+
+}  // namespace gnssguard

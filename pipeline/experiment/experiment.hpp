@@ -1,0 +1,66 @@
+// An experiment: the [experiment] table of a manifest and the plan of stages it implies, with the
+// input and output file of each. Shared by the driver (to run and skip stages) and by the stages
+// (to compute the provenance they record).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/manifest.hpp"
+#include "core/provenance.hpp"
+
+namespace gnssguard {
+
+/// Every stage, in pipeline order.
+const std::vector<std::string>& all_stage_names();
+
+struct ExperimentSettings {
+  std::string name = "experiment";          ///< [experiment].name; outputs go to <runs_dir>/<name>/
+  std::uint64_t seed = 1;                   ///< [experiment].seed, overridden by --seed
+  std::vector<std::string> stages;          ///< [experiment].stages, in pipeline order
+  std::filesystem::path data_root;          ///< input tree for ingest, unless synth runs first
+  std::filesystem::path runs_dir = "runs";  ///< --out of the driver
+  std::filesystem::path reports_dir = "reports";
+  std::filesystem::path manifest_path;
+
+  std::filesystem::path run_dir() const { return runs_dir / name; }
+};
+
+struct ExperimentOverrides {
+  std::optional<std::uint64_t> seed;
+  std::filesystem::path data_root;  ///< --data-root, else GNSSGUARD_DATA
+  std::filesystem::path runs_dir;
+};
+
+/// Reads [experiment] and checks that every top-level table is a known stage (unknown ones are errors).
+/// Relative data roots in the manifest are taken relative to the working directory.
+ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOverrides& overrides);
+
+/// One stage's place in an experiment: what it reads and what it writes.
+struct StagePlan {
+  std::string stage;
+  std::vector<std::filesystem::path> inputs;
+  std::filesystem::path output;  ///< an .h5 file, or a folder for synth and report
+  std::filesystem::path provenance_file() const;  ///< where its provenance is stored
+};
+
+std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings);
+
+/// SHA-256 of a file's bytes; for a folder, of its listing (relative path, size and modification
+/// time of every file below it), so a 100 GB dataset is fingerprinted without reading it.
+std::string fingerprint_input(const std::filesystem::path& path);
+
+/// The settings a stage's output depends on: its own manifest table (canonical TOML).
+std::string stage_settings_text(const Manifest* manifest, const std::string& stage);
+
+/// What the stage would record if run now on these inputs.
+Provenance expected_provenance(const std::string& stage, const Manifest* manifest, std::uint64_t seed,
+                               const std::vector<std::filesystem::path>& inputs);
+
+/// True when `plan`'s output exists and its recorded provenance equals the expected one.
+bool stage_up_to_date(const StagePlan& plan, const Manifest& manifest, std::uint64_t seed);
+
+}  // namespace gnssguard

@@ -1,0 +1,42 @@
+// ingest.h5: one group per segment (/segments/<k>/) holding its native-rate streams; see
+// docs/hdf5-schema.md. Segments are written and read one at a time, so memory stays flat.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/manifest.hpp"
+#include "core/provenance.hpp"
+#include "ingest/segment_streams.hpp"
+
+namespace gnssguard {
+
+class Hdf5Writer;
+class Hdf5Reader;
+
+void write_segment_streams(Hdf5Writer& writer, const std::string& group, const SegmentStreams& streams);
+SegmentStreams read_segment_streams(const Hdf5Reader& reader, const std::string& group);
+
+/// Settings of the ingest stage ([ingest] in the manifest).
+struct IngestOptions {
+  /// "fail": stop at the first bad segment with its reason. "skip": warn, skip it, count it.
+  std::string on_bad_segment = "fail";
+
+  static IngestOptions from_manifest(ManifestSection section);
+};
+
+struct IngestSummary {
+  std::size_t segments_found = 0;
+  std::size_t segments_ingested = 0;
+  std::vector<std::string> skipped;  ///< "<segment>: <reason>" for each skipped segment
+};
+
+/// Reads every segment under `data_root` and writes `output` (atomically) with the provenance.
+/// `warn` receives one line per skipped segment.
+IngestSummary run_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,
+                         const IngestOptions& options, const Provenance& provenance,
+                         const std::function<void(const std::string&)>& warn);
+
+}  // namespace gnssguard

@@ -1,0 +1,204 @@
+// HDF5 input with shape checks and context-carrying errors.
+#include "io/hdf5_reader.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+
+#include "core/error.hpp"
+
+namespace gnssguard {
+namespace {
+
+bool all_integers(const std::vector<std::string>& names) {
+  return std::all_of(names.begin(), names.end(), [](const std::string& name) {
+    return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+  });
+}
+
+std::string shape_text(const std::vector<hsize_t>& dims) {
+  return fmt::format("({})", fmt::join(dims, ", "));
+}
+
+}  // namespace
+
+Hdf5Reader::Hdf5Reader(std::filesystem::path path) : path_(std::move(path)) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path_, error)) {
+    throw DataError(path_.string(), "", "cannot open: no such file");
+  }
+  H5::Exception::dontPrint();
+  if (H5Fis_hdf5(path_.c_str()) <= 0) throw DataError(path_.string(), "", "not an HDF5 file (bad signature or truncated)");
+  try {
+    file_ = std::make_unique<H5::H5File>(path_.string(), H5F_ACC_RDONLY);
+  } catch (const H5::Exception& exception) {
+    throw DataError(path_.string(), "", fmt::format("cannot open as HDF5: {}", exception.getDetailMsg()));
+  }
+}
+
+bool Hdf5Reader::has(const std::string& path) const {
+  if (path == "/") return true;
+  // nameExists fails on missing intermediate groups; walk the path one link at a time.
+  std::size_t start = 1;
+  while (start <= path.size()) {
+    std::size_t end = path.find('/', start);
+    if (end == std::string::npos) end = path.size();
+    if (H5Lexists(file_->getId(), path.substr(0, end).c_str(), H5P_DEFAULT) <= 0) return false;
+    start = end + 1;
+  }
+  return true;
+}
+
+std::vector<std::string> Hdf5Reader::members(const std::string& group_path) const {
+  if (!has(group_path)) throw DataError(path_.string(), group_path, "missing group");
+  H5::Group group = file_->openGroup(group_path);
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < group.getNumObjs(); ++i) names.push_back(group.getObjnameByIdx(i));
+  if (all_integers(names)) {
+    std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
+      return a.size() != b.size() ? a.size() < b.size() : a < b;
+    });
+  } else {
+    std::sort(names.begin(), names.end());
+  }
+  return names;
+}
+
+std::vector<hsize_t> Hdf5Reader::dims(const H5::DataSet& dataset) const {
+  const H5::DataSpace space = dataset.getSpace();
+  std::vector<hsize_t> result(static_cast<std::size_t>(space.getSimpleExtentNdims()));
+  if (!result.empty()) space.getSimpleExtentDims(result.data());
+  return result;
+}
+
+H5::DataSet Hdf5Reader::open_dataset(const std::string& path, int expected_rank) const {
+  if (!has(path)) throw DataError(path_.string(), path, "missing dataset");
+  if (file_->childObjType(path) != H5O_TYPE_DATASET) throw DataError(path_.string(), path, "expected a dataset, found a group");
+  H5::DataSet dataset = file_->openDataSet(path);
+  const std::vector<hsize_t> shape = dims(dataset);
+  if (static_cast<int>(shape.size()) != expected_rank) {
+    throw DataError(path_.string(), path, fmt::format("expected a {}-D dataset, found shape {}", expected_rank, shape_text(shape)));
+  }
+  return dataset;
+}
+
+Eigen::VectorXd Hdf5Reader::read_vector(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+  H5::DataSet dataset = open_dataset(path, 1);
+  if (dataset.getTypeClass() != H5T_FLOAT && dataset.getTypeClass() != H5T_INTEGER) {
+    throw DataError(path_.string(), path, "expected numbers");
+  }
+  Eigen::VectorXd values(static_cast<Eigen::Index>(dims(dataset)[0]));
+  if (expected_size && values.size() != *expected_size) {
+    throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
+  }
+  if (values.size() > 0) dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE);
+  return values;
+}
+
+Eigen::MatrixXd Hdf5Reader::read_matrix(const std::string& path, std::optional<Eigen::Index> expected_cols) const {
+  H5::DataSet dataset = open_dataset(path, 2);
+  const std::vector<hsize_t> shape = dims(dataset);
+  if (expected_cols && static_cast<Eigen::Index>(shape[1]) != *expected_cols) {
+    throw DataError(path_.string(), path, fmt::format("expected {} columns, found shape {}", *expected_cols, shape_text(shape)));
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values(static_cast<Eigen::Index>(shape[0]),
+                                                                               static_cast<Eigen::Index>(shape[1]));
+  if (values.size() > 0) dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE);
+  return values;
+}
+
+std::vector<std::int64_t> Hdf5Reader::read_int64(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+  H5::DataSet dataset = open_dataset(path, 1);
+  if (dataset.getTypeClass() != H5T_INTEGER) throw DataError(path_.string(), path, "expected integers");
+  std::vector<std::int64_t> values(dims(dataset)[0]);
+  if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
+    throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
+  }
+  if (!values.empty()) dataset.read(values.data(), H5::PredType::NATIVE_INT64);
+  return values;
+}
+
+std::vector<std::uint8_t> Hdf5Reader::read_uint8(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+  H5::DataSet dataset = open_dataset(path, 1);
+  if (dataset.getTypeClass() != H5T_INTEGER) throw DataError(path_.string(), path, "expected integers");
+  std::vector<std::uint8_t> values(dims(dataset)[0]);
+  if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
+    throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
+  }
+  if (!values.empty()) dataset.read(values.data(), H5::PredType::NATIVE_UINT8);
+  return values;
+}
+
+std::vector<std::string> Hdf5Reader::read_strings(const std::string& path) const {
+  H5::DataSet dataset = open_dataset(path, 1);
+  if (dataset.getTypeClass() != H5T_STRING) throw DataError(path_.string(), path, "expected strings");
+  std::vector<char*> pointers(dims(dataset)[0]);
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  if (!pointers.empty()) dataset.read(pointers.data(), type);
+  std::vector<std::string> values(pointers.begin(), pointers.end());
+  H5Dvlen_reclaim(type.getId(), dataset.getSpace().getId(), H5P_DEFAULT, pointers.data());
+  return values;
+}
+
+H5::Attribute Hdf5Reader::open_attribute(const std::string& object_path, const std::string& name) const {
+  if (!has(object_path)) throw DataError(path_.string(), object_path, "missing object");
+  if (H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
+    throw DataError(path_.string(), object_path, fmt::format("missing attribute '{}'", name));
+  }
+  return H5::Attribute(H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT));
+}
+
+std::string Hdf5Reader::string_attribute(const std::string& object_path, const std::string& name) const {
+  H5::Attribute attribute = open_attribute(object_path, name);
+  if (attribute.getTypeClass() != H5T_STRING) {
+    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a string", name));
+  }
+  std::string value;
+  attribute.read(attribute.getStrType(), value);
+  return value;
+}
+
+std::optional<std::string> Hdf5Reader::optional_string_attribute(const std::string& object_path, const std::string& name) const {
+  if (!has(object_path) || H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
+    return std::nullopt;
+  }
+  return string_attribute(object_path, name);
+}
+
+std::vector<std::string> Hdf5Reader::strings_attribute(const std::string& object_path, const std::string& name) const {
+  H5::Attribute attribute = open_attribute(object_path, name);
+  if (attribute.getTypeClass() != H5T_STRING) {
+    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a list of strings", name));
+  }
+  const H5::DataSpace space = attribute.getSpace();
+  hssize_t count = space.getSimpleExtentNpoints();
+  std::vector<char*> pointers(static_cast<std::size_t>(count));
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  if (count > 0) attribute.read(type, pointers.data());
+  std::vector<std::string> values(pointers.begin(), pointers.end());
+  if (count > 0) H5Dvlen_reclaim(type.getId(), space.getId(), H5P_DEFAULT, pointers.data());
+  return values;
+}
+
+double Hdf5Reader::number_attribute(const std::string& object_path, const std::string& name) const {
+  H5::Attribute attribute = open_attribute(object_path, name);
+  if (attribute.getTypeClass() != H5T_FLOAT && attribute.getTypeClass() != H5T_INTEGER) {
+    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a number", name));
+  }
+  double value = 0;
+  attribute.read(H5::PredType::NATIVE_DOUBLE, &value);
+  return value;
+}
+
+std::int64_t Hdf5Reader::integer_attribute(const std::string& object_path, const std::string& name) const {
+  H5::Attribute attribute = open_attribute(object_path, name);
+  if (attribute.getTypeClass() != H5T_INTEGER) {
+    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not an integer", name));
+  }
+  std::int64_t value = 0;
+  attribute.read(H5::PredType::NATIVE_INT64, &value);
+  return value;
+}
+
+}  // namespace gnssguard

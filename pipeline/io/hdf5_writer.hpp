@@ -1,0 +1,64 @@
+// Writing gnssguard's HDF5 outputs: datasets with units and column names, written under a temporary
+// name and renamed into place by commit(), so an interrupted stage never leaves a finished-looking file.
+#pragma once
+
+#include <Eigen/Core>
+#include <H5Cpp.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace gnssguard {
+
+/// Attributes of one dataset: `units` (always written, "1" for dimensionless), optional column names.
+struct DatasetAttributes {
+  std::string units = "1";
+  std::vector<std::string> column_names;  ///< one per column of a 2-D dataset
+  std::string description;
+};
+
+class Hdf5Writer {
+ public:
+  /// Creates `<final_path>.partial-<pid>`; nothing appears at final_path until commit().
+  explicit Hdf5Writer(std::filesystem::path final_path);
+  ~Hdf5Writer();  ///< without commit(): removes the temporary file
+  Hdf5Writer(const Hdf5Writer&) = delete;
+  Hdf5Writer& operator=(const Hdf5Writer&) = delete;
+
+  /// Creates the group and its parents ("/segments/0"); existing groups are kept.
+  void create_group(const std::string& path);
+
+  void write(const std::string& path, const Eigen::VectorXd& values, const DatasetAttributes& attributes);
+  /// Stored row-major as rows x cols, the natural layout for h5py and h5dump.
+  void write(const std::string& path, const Eigen::MatrixXd& values, const DatasetAttributes& attributes);
+  void write(const std::string& path, const std::vector<std::int64_t>& values, const DatasetAttributes& attributes);
+  void write(const std::string& path, const std::vector<std::uint8_t>& values, const DatasetAttributes& attributes);
+  void write(const std::string& path, const std::vector<std::string>& values, const DatasetAttributes& attributes);
+
+  /// Attributes on a group or dataset ("/" for the root).
+  void set_attribute(const std::string& object_path, const std::string& name, const std::string& value);
+  void set_attribute(const std::string& object_path, const std::string& name, const std::vector<std::string>& values);
+  void set_attribute(const std::string& object_path, const std::string& name, double value);
+  void set_attribute(const std::string& object_path, const std::string& name, std::int64_t value);
+
+  /// Closes the file and renames it to the final path (atomic on one file system).
+  void commit();
+
+  const std::filesystem::path& final_path() const { return final_path_; }
+
+ private:
+  H5::DataSet create_dataset(const std::string& path, const H5::DataType& type, const std::vector<hsize_t>& dims);
+  void write_dataset_attributes(H5::DataSet& dataset, const DatasetAttributes& attributes);
+  H5::Attribute create_attribute(const std::string& object_path, const std::string& name, const H5::DataType& type,
+                                 const H5::DataSpace& space);
+
+  std::filesystem::path final_path_;
+  std::filesystem::path temporary_path_;
+  std::unique_ptr<H5::H5File> file_;
+  bool committed_ = false;
+};
+
+}  // namespace gnssguard

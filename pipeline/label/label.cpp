@@ -1,0 +1,204 @@
+// Building, writing and reading the label table (label.h5).
+#include "label/label.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+
+namespace gnssguard {
+namespace {
+
+const Eigen::VectorXd* feature_column(const AlignedSegment& segment, const std::string& name) {
+  if (name == "can_speed_mps") return &segment.can_speed_mps;
+  if (name == "steering_deg") return &segment.steering_deg;
+  if (name == "accel_forward_mps2") return &segment.accel_forward_mps2;
+  if (name == "accel_right_mps2") return &segment.accel_right_mps2;
+  if (name == "accel_down_mps2") return &segment.accel_down_mps2;
+  if (name == "dt_s") return &segment.dt_s;
+  if (name == "gnss_speed_mps") return &segment.gnss_speed_mps;
+  if (name == "gyro_down_radps") return segment.has_gyro() ? &segment.gyro_down_radps : nullptr;
+  if (name == "gyro_forward_radps") return segment.has_gyro() ? &segment.gyro_forward_radps : nullptr;
+  if (name == "gyro_right_radps") return segment.has_gyro() ? &segment.gyro_right_radps : nullptr;
+  return nullptr;
+}
+
+void assign_splits(LabelSet& labels, const LabelOptions& options, const std::string& manifest_file) {
+  const auto total = static_cast<std::int64_t>(labels.size());
+  labels.split.assign(static_cast<std::size_t>(total), kSplitTest);
+  if (options.split == "segments") {
+    const std::int64_t segment_count = labels.segment.empty() ? 0 : labels.segment.back() + 1;
+    const auto train_segments = static_cast<std::int64_t>(std::llround(options.train_fraction * static_cast<double>(segment_count)));
+    const auto validation_segments = static_cast<std::int64_t>(std::llround(options.validation_fraction * static_cast<double>(segment_count)));
+    if (train_segments < 1 || validation_segments < 1) {
+      throw ConfigError(manifest_file, "label.split", fmt::format("\"segments\" needs at least one training and one validation segment; there are {} segments", segment_count));
+    }
+    for (std::size_t i = 0; i < labels.split.size(); ++i) {
+      const std::int64_t segment = labels.segment[i];
+      labels.split[i] = segment < train_segments ? kSplitTrain : segment < train_segments + validation_segments ? kSplitValidation : kSplitTest;
+    }
+    return;
+  }
+  std::int64_t train = options.train_count;
+  std::int64_t validation = options.validation_count;
+  if (options.split == "fractions") {
+    train = static_cast<std::int64_t>(std::floor(options.train_fraction * static_cast<double>(total)));
+    validation = static_cast<std::int64_t>(std::floor(options.validation_fraction * static_cast<double>(total)));
+  } else if (train + validation > total) {
+    throw ConfigError(manifest_file, "label.train_count",
+                      fmt::format("train_count {} + validation_count {} exceeds the {} samples available", train, validation, total));
+  }
+  if (train < 1 || validation < 1) {
+    throw ConfigError(manifest_file, "label.split", fmt::format("{} samples give an empty training or validation split", total));
+  }
+  for (std::int64_t i = 0; i < total; ++i) {
+    labels.split[static_cast<std::size_t>(i)] = i < train ? kSplitTrain : i < train + validation ? kSplitValidation : kSplitTest;
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& available_feature_names() {
+  static const std::vector<std::string> names = {"can_speed_mps", "steering_deg", "accel_forward_mps2", "accel_right_mps2",
+                                                 "accel_down_mps2", "dt_s", "gnss_speed_mps", "gyro_forward_radps",
+                                                 "gyro_right_radps", "gyro_down_radps"};
+  return names;
+}
+
+LabelOptions LabelOptions::from_manifest(ManifestSection section) {
+  LabelOptions options;
+  options.features = section.strings("features", options.features, available_feature_names());
+  if (options.features.empty()) throw ConfigError(section.file(), section.key_name("features"), "needs at least one feature");
+  options.earth_radius_m = section.number("earth_radius_m", options.earth_radius_m, 6.0e6, 6.5e6);
+  options.split = section.string("split", options.split, {"counts", "fractions", "segments"});
+  options.train_count = section.integer("train_count", options.train_count, 1);
+  options.validation_count = section.integer("validation_count", options.validation_count, 1);
+  options.train_fraction = section.number("train_fraction", options.train_fraction, 0.0, 1.0);
+  options.validation_fraction = section.number("validation_fraction", options.validation_fraction, 0.0, 1.0);
+  if (options.train_fraction + options.validation_fraction > 1.0 + 1e-12) {
+    throw ConfigError(section.file(), section.key_name("validation_fraction"),
+                      fmt::format("train_fraction + validation_fraction = {} exceeds 1", options.train_fraction + options.validation_fraction));
+  }
+  options.gap_policy = section.string("gap_policy", options.gap_policy, {"drop", "keep"});
+  section.finish();
+  return options;
+}
+
+std::size_t LabelSet::count(SplitId id) const {
+  return static_cast<std::size_t>(std::count(split.begin(), split.end(), static_cast<std::int64_t>(id)));
+}
+
+LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file) {
+  LabelSet labels;
+  labels.feature_names = options.features;
+  std::vector<std::vector<double>> rows;
+  std::vector<double> target, dt, can_speed, gnss_speed;
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    const AlignedSegment& segment = segments[s];
+    std::vector<const Eigen::VectorXd*> columns;
+    for (const std::string& name : options.features) {
+      const Eigen::VectorXd* column = feature_column(segment, name);
+      if (!column) {
+        throw ConfigError(manifest_file, "label.features", fmt::format("feature \"{}\" is not available in segment {} ({}): it has no gyro", name, s, segment.source));
+      }
+      columns.push_back(column);
+    }
+    for (Eigen::Index i = 0; i + 1 < segment.fix_count(); ++i) {
+      const bool gap = segment.gap[static_cast<std::size_t>(i)] != 0;
+      if (gap && options.gap_policy == "drop") {
+        ++labels.gap_steps_dropped;
+        continue;
+      }
+      std::vector<double> row;
+      for (const Eigen::VectorXd* column : columns) row.push_back((*column)[i]);
+      rows.push_back(std::move(row));
+      target.push_back(haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], segment.lat_deg[i + 1], segment.lon_deg[i + 1],
+                                            options.earth_radius_m));
+      dt.push_back(segment.dt_s[i]);
+      can_speed.push_back(segment.can_speed_mps[i]);
+      gnss_speed.push_back(segment.gnss_speed_mps[i]);
+      labels.segment.push_back(static_cast<std::int64_t>(s));
+      labels.fix_index.push_back(i);
+      labels.gap.push_back(gap ? 1 : 0);
+    }
+  }
+  const auto count = static_cast<Eigen::Index>(rows.size());
+  const auto feature_count = static_cast<Eigen::Index>(options.features.size());
+  labels.features.resize(count, feature_count);
+  for (Eigen::Index r = 0; r < count; ++r) {
+    for (Eigen::Index c = 0; c < feature_count; ++c) labels.features(r, c) = rows[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
+  }
+  labels.target_step_m = Eigen::Map<Eigen::VectorXd>(target.data(), count);
+  labels.dt_s = Eigen::Map<Eigen::VectorXd>(dt.data(), count);
+  labels.can_speed_mps = Eigen::Map<Eigen::VectorXd>(can_speed.data(), count);
+  labels.gnss_speed_mps = Eigen::Map<Eigen::VectorXd>(gnss_speed.data(), count);
+  assign_splits(labels, options, manifest_file);
+
+  labels.normalization_min = Eigen::VectorXd::Constant(feature_count, std::numeric_limits<double>::infinity());
+  labels.normalization_max = Eigen::VectorXd::Constant(feature_count, -std::numeric_limits<double>::infinity());
+  for (Eigen::Index r = 0; r < count; ++r) {
+    if (labels.split[static_cast<std::size_t>(r)] != kSplitTrain) continue;
+    labels.normalization_min = labels.normalization_min.cwiseMin(labels.features.row(r).transpose());
+    labels.normalization_max = labels.normalization_max.cwiseMax(labels.features.row(r).transpose());
+  }
+  return labels;
+}
+
+void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelOptions& options,
+                      const Provenance& provenance) {
+  Hdf5Writer writer(output);
+  const std::string units = units_from_names(labels.feature_names);
+  writer.write("/samples/features", labels.features, {units, labels.feature_names, "raw, not normalised"});
+  writer.write("/samples/target_step_m", labels.target_step_m, {"m", {}, "Haversine distance from fix i to fix i+1"});
+  writer.write("/samples/dt_s", labels.dt_s, {"s", {}, "utc_timestamp step from fix i to fix i+1"});
+  writer.write("/samples/can_speed_mps", labels.can_speed_mps, {"m/s", {}, "CAN speed at fix i (for baselines)"});
+  writer.write("/samples/gnss_speed_mps", labels.gnss_speed_mps, {"m/s", {}, "u-blox speed at fix i (for baselines)"});
+  writer.write("/samples/segment", labels.segment, {"1", {}, "segment index in align.h5"});
+  writer.write("/samples/fix_index", labels.fix_index, {"1", {}, "fix index within the segment"});
+  writer.write("/samples/split", labels.split, {"1", {}, "0 train, 1 validation, 2 test"});
+  writer.write("/samples/gap", labels.gap, {"1", {}, "1 where the step is a dropped epoch (gap_policy keep)"});
+  writer.write("/normalization/min", labels.normalization_min, {units, labels.feature_names, "training split"});
+  writer.write("/normalization/max", labels.normalization_max, {units, labels.feature_names, "training split"});
+  writer.create_group("/summary");
+  writer.set_attribute("/summary", "samples", static_cast<std::int64_t>(labels.size()));
+  writer.set_attribute("/summary", "train", static_cast<std::int64_t>(labels.count(kSplitTrain)));
+  writer.set_attribute("/summary", "validation", static_cast<std::int64_t>(labels.count(kSplitValidation)));
+  writer.set_attribute("/summary", "test", static_cast<std::int64_t>(labels.count(kSplitTest)));
+  writer.set_attribute("/summary", "gap_steps_dropped", static_cast<std::int64_t>(labels.gap_steps_dropped));
+  writer.set_attribute("/summary", "gap_policy", options.gap_policy);
+  writer.set_attribute("/summary", "split", options.split);
+  writer.set_attribute("/summary", "earth_radius_m", options.earth_radius_m);
+  write_provenance(writer, provenance);
+  writer.commit();
+}
+
+LabelSet read_label_file(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  LabelSet labels;
+  labels.features = reader.read_matrix("/samples/features");
+  const Eigen::Index count = labels.features.rows();
+  labels.feature_names = reader.strings_attribute("/samples/features", "names");
+  if (static_cast<Eigen::Index>(labels.feature_names.size()) != labels.features.cols()) {
+    throw DataError(path.string(), "/samples/features", fmt::format("{} names for {} columns", labels.feature_names.size(), labels.features.cols()));
+  }
+  labels.target_step_m = reader.read_vector("/samples/target_step_m", count);
+  labels.dt_s = reader.read_vector("/samples/dt_s", count);
+  labels.can_speed_mps = reader.read_vector("/samples/can_speed_mps", count);
+  labels.gnss_speed_mps = reader.read_vector("/samples/gnss_speed_mps", count);
+  labels.segment = reader.read_int64("/samples/segment", count);
+  labels.fix_index = reader.read_int64("/samples/fix_index", count);
+  labels.split = reader.read_int64("/samples/split", count);
+  labels.gap = reader.read_uint8("/samples/gap", count);
+  labels.normalization_min = reader.read_vector("/normalization/min", labels.features.cols());
+  labels.normalization_max = reader.read_vector("/normalization/max", labels.features.cols());
+  labels.gap_steps_dropped = static_cast<std::size_t>(reader.integer_attribute("/summary", "gap_steps_dropped"));
+  return labels;
+}
+
+}  // namespace gnssguard

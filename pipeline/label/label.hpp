@@ -1,0 +1,71 @@
+// label: the paper's training table. One sample per step (fix i -> fix i+1 of the same segment):
+// features at fix i, target the Haversine distance to fix i+1 (the paper's equation 1), a split,
+// and min-max normalisation fitted on the training split only.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "align/aligned_segment.hpp"
+#include "core/manifest.hpp"
+#include "core/provenance.hpp"
+#include "geo/haversine.hpp"
+
+namespace gnssguard {
+
+enum SplitId : std::int64_t { kSplitTrain = 0, kSplitValidation = 1, kSplitTest = 2 };
+
+/// Settings of the label stage ([label]).
+struct LabelOptions {
+  /// Feature columns by name; the paper's three by default. See available_feature_names().
+  std::vector<std::string> features = {"can_speed_mps", "steering_deg", "accel_forward_mps2"};
+  double earth_radius_m = kMeanEarthRadiusM;
+  /// "counts": chronological, train_count then validation_count, the rest test (the paper: 4500/1487).
+  /// "fractions": chronological by fractions. "segments": whole segments to each split by fractions.
+  std::string split = "fractions";
+  std::int64_t train_count = 4500;
+  std::int64_t validation_count = 1487;
+  double train_fraction = 0.6;
+  double validation_fraction = 0.2;
+  /// "drop": gap steps (dropped epochs) leave the samples (paper-faithful: its model cannot know dt).
+  /// "keep": kept and flagged in /samples/gap.
+  std::string gap_policy = "drop";
+
+  static LabelOptions from_manifest(ManifestSection section);
+};
+
+const std::vector<std::string>& available_feature_names();
+
+struct LabelSet {
+  std::vector<std::string> feature_names;
+  Eigen::MatrixXd features;         ///< N x F, raw (not normalised)
+  Eigen::VectorXd target_step_m;    ///< Haversine distance from fix i to fix i+1
+  Eigen::VectorXd dt_s;
+  Eigen::VectorXd can_speed_mps;    ///< kept for baselines whatever the features
+  Eigen::VectorXd gnss_speed_mps;
+  std::vector<std::int64_t> segment;
+  std::vector<std::int64_t> fix_index;
+  std::vector<std::int64_t> split;
+  std::vector<std::uint8_t> gap;
+  Eigen::VectorXd normalization_min;  ///< per feature, on the training split
+  Eigen::VectorXd normalization_max;
+  std::size_t gap_steps_dropped = 0;
+
+  Eigen::Index size() const { return target_step_m.size(); }
+  std::size_t count(SplitId id) const;
+};
+
+/// Builds the table from aligned segments; bad settings for the data (more samples asked than there
+/// are, an unknown feature, a missing gyro) are ConfigErrors naming the key.
+LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file);
+
+void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelOptions& options,
+                      const Provenance& provenance);
+/// Reads label.h5 checking every path and shape; errors name the dataset.
+LabelSet read_label_file(const std::filesystem::path& path);
+
+}  // namespace gnssguard
