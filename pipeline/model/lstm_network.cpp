@@ -3,6 +3,7 @@
 #include "model/lstm_network.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "core/error.hpp"
 
@@ -20,6 +21,21 @@ Eigen::Map<RowMajorMatrixX<Scalar>> weights(VectorX<Scalar>& parameters, Eigen::
                                             Eigen::Index cols) {
   return Eigen::Map<RowMajorMatrixX<Scalar>>(parameters.data() + offset, rows, cols);
 }
+
+// Eigen splits large products across OpenMP threads by itself. At batch widths of tens of samples
+// the fork/join costs far more than it saves (15x slower training on a loaded 2-core machine), so
+// the evaluator's products run on the calling thread; callers parallelise over batches instead.
+// omp_set_num_threads changes only the calling thread's setting, restored on scope exit.
+class SerialProductsScope {
+ public:
+  SerialProductsScope() : saved_threads_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SerialProductsScope() { omp_set_num_threads(saved_threads_); }
+  SerialProductsScope(const SerialProductsScope&) = delete;
+  SerialProductsScope& operator=(const SerialProductsScope&) = delete;
+
+ private:
+  int saved_threads_;
+};
 
 }  // namespace
 
@@ -100,6 +116,7 @@ const typename LstmBatchEvaluator<Scalar>::Vector& LstmBatchEvaluator<Scalar>::f
                                 window_ * features_, window_, features_, batch.rows()));
   }
   resize(batch.cols());
+  const SerialProductsScope serial;
   for (std::size_t l = 0; l < layout_.layers.size(); ++l) forward_layer(parameters, l, batch);
   const Eigen::Index top = layout_.b_out - layout_.w_out;
   const Matrix& last = at(hidden_, layout_.layers.size() - 1, window_ - 1);
@@ -172,6 +189,7 @@ void LstmBatchEvaluator<Scalar>::backward(const Vector& parameters, const Eigen:
                     fmt::format("expected {} values (the last batch), got {}", batch_width_, d_prediction.size()));
   }
   gradient.setZero(layout_.parameter_count);
+  const SerialProductsScope serial;
   const std::size_t top_layer = layout_.layers.size() - 1;
   const Eigen::Index top = layout_.b_out - layout_.w_out;
   const auto w_out = parameters.segment(layout_.w_out, top);
