@@ -1,0 +1,266 @@
+// Reading the report's inputs with Hdf5Reader, path by path as docs/hdf5-schema.md lists them.
+#include "report/report_data.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "core/error.hpp"
+#include "io/hdf5_reader.hpp"
+
+namespace gnssguard::report {
+namespace {
+
+std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
+  if (!reader.has(object)) return std::nullopt;
+  try {
+    return reader.number_attribute(object, name);
+  } catch (const DataError&) {
+    return std::nullopt;  // absent attribute: the figure or table cell that needs it says so
+  }
+}
+
+std::string optional_string(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
+  if (!reader.has(object)) return {};
+  return reader.optional_string_attribute(object, name).value_or("");
+}
+
+/// A 2-D dataset with its `names` attribute, and row names from `rows_path` (or numbered rows).
+NamedTable read_named_matrix(const Hdf5Reader& reader, const std::string& path, const std::string& rows_path) {
+  NamedTable table;
+  table.values = reader.read_matrix(path);
+  table.column_names = reader.strings_attribute(path, "names");
+  if (static_cast<Eigen::Index>(table.column_names.size()) != table.values.cols()) {
+    throw DataError(reader.path().string(), path, fmt::format("names attribute has {} entries, dataset has {} columns",
+                                                              table.column_names.size(), table.values.cols()));
+  }
+  if (!rows_path.empty()) {
+    table.row_names = reader.read_strings(rows_path);
+    if (static_cast<Eigen::Index>(table.row_names.size()) != table.values.rows()) {
+      throw DataError(reader.path().string(), rows_path, fmt::format("{} row names for {} rows",
+                                                                     table.row_names.size(), table.values.rows()));
+    }
+  } else {
+    for (Eigen::Index row = 0; row < table.values.rows(); ++row) table.row_names.push_back(std::to_string(row));
+  }
+  return table;
+}
+
+}  // namespace
+
+std::optional<double> NamedTable::find(const std::string& row, const std::string& column) const {
+  const auto row_it = std::find(row_names.begin(), row_names.end(), row);
+  const auto col_it = std::find(column_names.begin(), column_names.end(), column);
+  if (row_it == row_names.end() || col_it == column_names.end()) return std::nullopt;
+  return values(row_it - row_names.begin(), col_it - column_names.begin());
+}
+
+const DetectorInfo* DetectData::detector(const std::string& name) const {
+  for (const DetectorInfo& info : detectors) {
+    if (info.name == name) return &info;
+  }
+  return nullptr;
+}
+
+Eigen::Index DetectData::result_row(const std::string& scenario, const std::string& detector_name) const {
+  for (std::size_t row = 0; row < result_scenarios.size() && row < result_detectors.size(); ++row) {
+    if (result_scenarios[row] == scenario && result_detectors[row] == detector_name) return static_cast<Eigen::Index>(row);
+  }
+  return -1;
+}
+
+const InputFile& ReportData::input(const std::string& role) const {
+  for (const InputFile& file : inputs) {
+    if (file.role == role) return file;
+  }
+  throw DataError("", role, "no such report input role");
+}
+
+AlignData read_align_data(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  AlignData data;
+  for (const std::string& segment : reader.members("/segments")) {
+    const std::string group = "/segments/" + segment;
+    data.segment_sources.push_back(reader.string_attribute(group, "source"));
+    data.fixes += reader.read_vector(group + "/lat_deg").size();
+  }
+  data.gaps = static_cast<std::int64_t>(optional_number(reader, "/summary", "gaps").value_or(0.0));
+  return data;
+}
+
+LabelData read_label_data(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  LabelData data;
+  data.target_step_m = reader.read_vector("/samples/target_step_m");
+  data.split = reader.read_int64("/samples/split", data.target_step_m.size());
+  data.gap_policy = optional_string(reader, "/summary", "gap_policy");
+  return data;
+}
+
+ModelData read_model_data(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  ModelData data;
+  data.train_loss = reader.read_vector("/training/train_loss");
+  data.validation_loss = reader.read_vector("/training/validation_loss");
+  data.loss_name = optional_string(reader, "/training", "loss");
+  data.best_epoch = static_cast<std::int64_t>(optional_number(reader, "/training", "best_epoch").value_or(-1.0));
+  if (reader.has("/search/objective")) {
+    SearchTrace search;
+    search.objective = reader.read_vector("/search/objective");
+    search.objective_name = optional_string(reader, "/search", "objective");
+    search.algorithm = optional_string(reader, "/search", "algorithm");
+    search.best_trial = static_cast<std::int64_t>(optional_number(reader, "/search", "best_trial").value_or(-1.0));
+    data.search = std::move(search);
+  }
+  return data;
+}
+
+namespace {
+
+void read_evaluate_splits(const Hdf5Reader& reader, EvaluateData& data) {
+  if (reader.has("/predictions")) {
+    for (const std::string& split : reader.members("/predictions")) {
+      const std::string group = "/predictions/" + split;
+      SplitPredictions predictions;
+      predictions.target_step_m = reader.read_vector(group + "/target_step_m");
+      const Eigen::Index n = predictions.target_step_m.size();
+      predictions.predicted_step_m = reader.read_vector(group + "/predicted_step_m", n);
+      predictions.abs_error_m = reader.read_vector(group + "/abs_error_m", n);
+      data.predictions[split] = std::move(predictions);
+    }
+  }
+  if (reader.has("/metrics")) {
+    for (const std::string& name : reader.members("/metrics")) {
+      if (name.ends_with("_methods")) continue;
+      data.metrics[name] = read_named_matrix(reader, "/metrics/" + name, "/metrics/" + name + "_methods");
+    }
+  }
+  if (reader.has("/histogram")) {
+    for (const std::string& split : reader.members("/histogram")) {
+      Histogram histogram;
+      histogram.bin_edges_m = reader.read_vector("/histogram/" + split + "/bin_edges_m");
+      histogram.counts = reader.read_vector("/histogram/" + split + "/counts", histogram.bin_edges_m.size() - 1);
+      data.histograms[split] = std::move(histogram);
+    }
+  }
+  if (reader.has("/threshold_terms")) {
+    for (const std::string& split : reader.members("/threshold_terms")) {
+      const std::string path = "/threshold_terms/" + split;
+      NamedTable terms;
+      const Eigen::VectorXd values = reader.read_vector(path);
+      terms.column_names = reader.strings_attribute(path, "names");
+      if (static_cast<Eigen::Index>(terms.column_names.size()) != values.size()) {
+        throw DataError(reader.path().string(), path, fmt::format("names attribute has {} entries, dataset has {} values",
+                                                                  terms.column_names.size(), values.size()));
+      }
+      terms.row_names = {"lstm"};
+      terms.values = values.transpose();
+      data.threshold_terms[split] = std::move(terms);
+    }
+  }
+}
+
+}  // namespace
+
+EvaluateData read_evaluate_data(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  EvaluateData data;
+  read_evaluate_splits(reader, data);
+  if (reader.has("/seeds/metrics")) {
+    data.seed_metrics = read_named_matrix(reader, "/seeds/metrics", "");
+    const Eigen::VectorXd seeds = reader.read_vector("/seeds/seed", data.seed_metrics->values.rows());
+    for (Eigen::Index row = 0; row < seeds.size(); ++row) {
+      data.seed_metrics->row_names[static_cast<std::size_t>(row)] = fmt::format("{}", static_cast<std::int64_t>(seeds(row)));
+    }
+  }
+  if (reader.has("/seeds/summary")) data.seed_summary = read_named_matrix(reader, "/seeds/summary", "/seeds/summary_rows");
+  if (reader.has("/dt_feature/metrics")) data.dt_feature_metrics = read_named_matrix(reader, "/dt_feature/metrics", "");
+  data.primary_split = optional_string(reader, "/", "primary_split");
+  data.rmse_formula = optional_string(reader, "/", "rmse_formula");
+  data.can_speed_scale = optional_number(reader, "/", "can_speed_scale");
+  data.step_latency_us_median = optional_number(reader, "/", "step_latency_us_median");
+  return data;
+}
+
+AttacksData read_attacks_data(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  AttacksData data;
+  for (const std::string& id : reader.members("/scenarios")) {
+    const std::string group = "/scenarios/" + id;
+    AttackScenario scenario;
+    scenario.name = reader.string_attribute(group, "name");
+    scenario.type = optional_string(reader, group, "type");
+    scenario.segment = static_cast<std::int64_t>(optional_number(reader, group, "segment").value_or(0.0));
+    scenario.onset_s = reader.number_attribute(group, "onset_s");
+    scenario.duration_s = optional_number(reader, group, "duration_s").value_or(0.0);
+    scenario.onset_fix = static_cast<std::int64_t>(reader.number_attribute(group, "onset_fix"));
+    scenario.t_boot_s = reader.read_vector(group + "/t_boot_s");
+    const Eigen::Index n = scenario.t_boot_s.size();
+    scenario.true_lat_deg = reader.read_vector(group + "/true_lat_deg", n);
+    scenario.true_lon_deg = reader.read_vector(group + "/true_lon_deg", n);
+    scenario.spoofed_lat_deg = reader.read_vector(group + "/spoofed_lat_deg", n);
+    scenario.spoofed_lon_deg = reader.read_vector(group + "/spoofed_lon_deg", n);
+    scenario.attacked = reader.read_uint8(group + "/attacked", n);
+    scenario.offset_m = reader.read_vector(group + "/offset_m", n);
+    data.scenario_ids.push_back(id);
+    data.scenarios.push_back(std::move(scenario));
+  }
+  return data;
+}
+
+namespace {
+
+DetectorInfo read_detector_info(const Hdf5Reader& reader, const std::string& name) {
+  const std::string group = "/detectors/" + name;
+  DetectorInfo info;
+  info.name = name;
+  info.threshold = reader.number_attribute(group, "threshold");
+  info.threshold_rule = optional_string(reader, group, "threshold_rule");
+  info.units = optional_string(reader, group, "units");
+  info.description = optional_string(reader, group, "description");
+  info.false_alarms_per_hour = optional_number(reader, "/clean/" + name, "false_alarms_per_hour");
+  info.clean_hours = optional_number(reader, "/clean/" + name, "clean_hours");
+  const std::string roc = "/roc/" + name;
+  if (reader.has(roc + "/false_alarm_rate")) {
+    info.roc_false_alarm_rate = reader.read_vector(roc + "/false_alarm_rate");
+    info.roc_detection_probability = reader.read_vector(roc + "/detection_probability", info.roc_false_alarm_rate.size());
+    info.auc = optional_number(reader, roc, "auc");
+  }
+  info.step_us_median = optional_number(reader, "/latency", name + "_step_us_median");
+  return info;
+}
+
+}  // namespace
+
+DetectData read_detect_data(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  DetectData data;
+  for (const std::string& name : reader.strings_attribute("/detectors", "names")) {
+    data.detectors.push_back(read_detector_info(reader, name));
+  }
+  if (reader.has("/scenarios")) {
+    for (const std::string& id : reader.members("/scenarios")) {
+      for (const DetectorInfo& info : data.detectors) {
+        const std::string group = "/scenarios/" + id + "/" + info.name;
+        if (!reader.has(group + "/score")) continue;
+        DetectorTrace trace;
+        trace.score = reader.read_vector(group + "/score");
+        trace.alarm = reader.read_uint8(group + "/alarm", trace.score.size());
+        data.traces[id][info.name] = std::move(trace);
+      }
+    }
+  }
+  if (reader.has("/results/table")) {
+    data.results = read_named_matrix(reader, "/results/table", "");
+    data.result_scenarios = reader.read_strings("/results/scenario");
+    data.result_detectors = reader.read_strings("/results/detector");
+    const auto rows = static_cast<std::size_t>(data.results.values.rows());
+    if (data.result_scenarios.size() != rows || data.result_detectors.size() != rows) {
+      throw DataError(path.string(), "/results", fmt::format("{} rows but {} scenario and {} detector labels", rows,
+                                                              data.result_scenarios.size(), data.result_detectors.size()));
+    }
+  }
+  return data;
+}
+
+}  // namespace gnssguard::report

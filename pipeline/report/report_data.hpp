@@ -1,0 +1,171 @@
+// What the report reads from each stage's HDF5 file (docs/hdf5-schema.md), as plain values. Every
+// number in the report comes from here; nothing is typed in except the paper's own (paper_reference.hpp).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/provenance.hpp"
+
+namespace gnssguard::report {
+
+/// A matrix with named rows and columns (evaluate `/metrics/<split>`, detect `/results/table`).
+struct NamedTable {
+  std::vector<std::string> row_names;
+  std::vector<std::string> column_names;
+  Eigen::MatrixXd values;
+
+  /// The value at (row, column) by name; nullopt when either is absent.
+  std::optional<double> find(const std::string& row, const std::string& column) const;
+};
+
+struct AlignData {
+  std::vector<std::string> segment_sources;  ///< the `source` attribute of each segment
+  std::int64_t fixes = 0;
+  std::int64_t gaps = 0;
+};
+
+struct LabelData {
+  Eigen::VectorXd target_step_m;
+  std::vector<std::int64_t> split;  ///< 0 train, 1 validation, 2 test
+  std::string gap_policy;
+};
+
+struct SearchTrace {
+  Eigen::VectorXd objective;
+  std::string objective_name;
+  std::string algorithm;
+  std::int64_t best_trial = -1;
+};
+
+struct ModelData {
+  Eigen::VectorXd train_loss;
+  Eigen::VectorXd validation_loss;
+  std::string loss_name;
+  std::int64_t best_epoch = -1;
+  std::optional<SearchTrace> search;
+};
+
+struct SplitPredictions {
+  Eigen::VectorXd target_step_m;
+  Eigen::VectorXd predicted_step_m;
+  Eigen::VectorXd abs_error_m;
+};
+
+struct Histogram {
+  Eigen::VectorXd bin_edges_m;
+  Eigen::VectorXd counts;
+};
+
+struct EvaluateData {
+  std::map<std::string, SplitPredictions> predictions;  ///< by split name
+  std::map<std::string, NamedTable> metrics;
+  std::map<std::string, Histogram> histograms;
+  std::map<std::string, NamedTable> threshold_terms;  ///< one row "lstm"
+  std::optional<NamedTable> seed_metrics;             ///< rows: the seeds
+  std::optional<NamedTable> seed_summary;             ///< rows mean, sd, min, max
+  std::optional<NamedTable> dt_feature_metrics;
+  std::string primary_split;
+  std::string rmse_formula;
+  std::optional<double> can_speed_scale;
+  std::optional<double> step_latency_us_median;
+};
+
+struct AttackScenario {
+  std::string name;
+  std::string type;
+  std::int64_t segment = 0;
+  double onset_s = 0.0;
+  double duration_s = 0.0;
+  std::int64_t onset_fix = 0;
+  Eigen::VectorXd t_boot_s;
+  Eigen::VectorXd true_lat_deg, true_lon_deg;
+  Eigen::VectorXd spoofed_lat_deg, spoofed_lon_deg;
+  std::vector<std::uint8_t> attacked;
+  Eigen::VectorXd offset_m;
+};
+
+struct AttacksData {
+  std::vector<std::string> scenario_ids;  ///< the group names under /scenarios, matched by detect.h5
+  std::vector<AttackScenario> scenarios;
+};
+
+struct DetectorInfo {
+  std::string name;
+  double threshold = 0.0;
+  std::string threshold_rule;
+  std::string units;
+  std::string description;
+  std::optional<double> false_alarms_per_hour;  ///< /clean/<d>
+  std::optional<double> clean_hours;
+  std::optional<double> auc;                    ///< /roc/<d>
+  Eigen::VectorXd roc_false_alarm_rate;
+  Eigen::VectorXd roc_detection_probability;
+  std::optional<double> step_us_median;         ///< /latency
+};
+
+struct DetectorTrace {
+  Eigen::VectorXd score;
+  std::vector<std::uint8_t> alarm;
+};
+
+struct DetectData {
+  std::vector<DetectorInfo> detectors;
+  /// traces[scenario id][detector name]
+  std::map<std::string, std::map<std::string, DetectorTrace>> traces;
+  NamedTable results;  ///< rows "scenario / detector"
+  std::vector<std::string> result_scenarios;
+  std::vector<std::string> result_detectors;
+
+  const DetectorInfo* detector(const std::string& name) const;
+  /// The results row of (scenario name, detector name), or -1.
+  Eigen::Index result_row(const std::string& scenario, const std::string& detector) const;
+};
+
+/// One input file of the report: where it is and, when present, its provenance.
+struct InputFile {
+  std::string role;  ///< align, label, train, evaluate, attack-inject, detect
+  std::filesystem::path path;
+  bool given = false;    ///< named by an --in argument
+  bool present = false;  ///< given and the file exists
+  std::optional<Provenance> provenance;
+};
+
+/// Everything the report shows; each part is absent when its file is.
+struct ReportData {
+  std::vector<InputFile> inputs;  ///< one per role, in pipeline order
+  std::optional<AlignData> align;
+  std::optional<LabelData> label;
+  std::optional<ModelData> model;
+  std::optional<EvaluateData> evaluate;
+  std::optional<AttacksData> attacks;
+  std::optional<DetectData> detect;
+
+  const InputFile& input(const std::string& role) const;
+};
+
+AlignData read_align_data(const std::filesystem::path& path);
+LabelData read_label_data(const std::filesystem::path& path);
+ModelData read_model_data(const std::filesystem::path& path);
+EvaluateData read_evaluate_data(const std::filesystem::path& path);
+AttacksData read_attacks_data(const std::filesystem::path& path);
+DetectData read_detect_data(const std::filesystem::path& path);
+
+/// The report's input roles in pipeline order and the file name each has in a run folder.
+const std::vector<std::pair<std::string, std::string>>& input_roles();
+
+/// Assigns each given path a role: an existing file by the `stage` in its provenance, a missing one
+/// by its file name (align.h5, label.h5, model.h5, evaluate.h5, attacks.h5, detect.h5). Two files
+/// of one role, or a missing file whose name is none of these, are ConfigErrors naming --in.
+std::vector<InputFile> classify_inputs(const std::vector<std::filesystem::path>& paths);
+
+/// Reads every present input.
+ReportData read_report_data(const std::vector<std::filesystem::path>& paths);
+
+}  // namespace gnssguard::report

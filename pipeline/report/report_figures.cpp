@@ -1,0 +1,224 @@
+// Building each figure's series from the report data.
+#include "report/report_figures.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "geo/enu.hpp"
+
+namespace gnssguard::report {
+namespace {
+
+Series xy_series(std::string title, std::vector<std::string> names, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
+                 SeriesStyle style) {
+  Series series{std::move(title), std::move(names), Eigen::MatrixXd(x.size(), 2), style};
+  series.columns.col(0) = x;
+  series.columns.col(1) = y;
+  return series;
+}
+
+Eigen::VectorXd counting_from(double first, Eigen::Index count) {
+  return Eigen::VectorXd::LinSpaced(count, first, first + static_cast<double>(count) - 1.0);
+}
+
+/// Seconds since the scenario's first fix, so figures of different segments read alike.
+Eigen::VectorXd seconds_since_start(const AttackScenario& scenario) {
+  if (scenario.t_boot_s.size() == 0) return {};
+  return scenario.t_boot_s.array() - scenario.t_boot_s(0);
+}
+
+double onset_time_s(const AttackScenario& scenario) {
+  const Eigen::Index onset = std::clamp<Eigen::Index>(scenario.onset_fix, 0, std::max<Eigen::Index>(scenario.t_boot_s.size() - 1, 0));
+  return scenario.t_boot_s.size() == 0 ? NAN : scenario.t_boot_s(onset) - scenario.t_boot_s(0);
+}
+
+const char* split_label(std::int64_t split) {
+  switch (split) {
+    case 0: return "train";
+    case 1: return "validation";
+    case 2: return "test";
+    default: return "other";
+  }
+}
+
+}  // namespace
+
+std::string shown_split(const EvaluateData& evaluate) {
+  for (const std::string& split : {evaluate.primary_split, std::string("test"), std::string("validation")}) {
+    if (!split.empty() && (evaluate.predictions.count(split) || evaluate.metrics.count(split))) return split;
+  }
+  if (!evaluate.predictions.empty()) return evaluate.predictions.begin()->first;
+  if (!evaluate.metrics.empty()) return evaluate.metrics.begin()->first;
+  return {};
+}
+
+Figure step_distance_figure(const LabelData& label) {
+  Figure figure{"fig3_step_distance", "Step distance to the next fix (paper Figure 3)",
+                "Haversine distance from each fix to the next, the LSTM's target, by sample and split.",
+                "sample index", "step distance (m)", {}, {}, false, false};
+  for (std::int64_t split = 0; split <= 2; ++split) {
+    std::vector<Eigen::Index> rows;
+    for (std::size_t i = 0; i < label.split.size(); ++i) {
+      if (label.split[i] == split) rows.push_back(static_cast<Eigen::Index>(i));
+    }
+    if (rows.empty()) continue;
+    Eigen::VectorXd x(static_cast<Eigen::Index>(rows.size()));
+    Eigen::VectorXd y(x.size());
+    for (Eigen::Index k = 0; k < x.size(); ++k) {
+      x(k) = static_cast<double>(rows[static_cast<std::size_t>(k)]);
+      y(k) = label.target_step_m(rows[static_cast<std::size_t>(k)]);
+    }
+    figure.series.push_back(xy_series(fmt::format("{} ({} samples)", split_label(split), rows.size()),
+                                      {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints));
+  }
+  return figure;
+}
+
+Figure loss_figure(const ModelData& model) {
+  const std::string loss = model.loss_name.empty() ? "loss" : model.loss_name;
+  Figure figure{"fig4_loss", fmt::format("Training and validation {} per epoch (paper Figure 4)", loss),
+                "Loss of the LSTM on the training and validation splits after each epoch.",
+                "epoch", fmt::format("{} (m)", loss), {}, {}, false, false};
+  figure.series.push_back(xy_series("training", {"epoch", "train_loss_m"}, counting_from(1, model.train_loss.size()),
+                                    model.train_loss, SeriesStyle::kLines));
+  figure.series.push_back(xy_series("validation", {"epoch", "validation_loss_m"},
+                                    counting_from(1, model.validation_loss.size()), model.validation_loss,
+                                    SeriesStyle::kLines));
+  if (model.best_epoch >= 0) {
+    figure.markers.push_back({Marker::Axis::kVertical, static_cast<double>(model.best_epoch),
+                              fmt::format("best epoch {}", model.best_epoch)});
+  }
+  return figure;
+}
+
+Figure search_figure(const SearchTrace& search) {
+  const Eigen::Index trials = search.objective.size();
+  Eigen::VectorXd best(trials);
+  double best_so_far = INFINITY;
+  for (Eigen::Index i = 0; i < trials; ++i) {
+    if (std::isfinite(search.objective(i))) best_so_far = std::min(best_so_far, search.objective(i));
+    best(i) = std::isfinite(best_so_far) ? best_so_far : NAN;
+  }
+  const std::string objective = search.objective_name.empty() ? "objective" : search.objective_name;
+  Figure figure{"search_trace",
+                fmt::format("Hyperparameter search{}: {} per trial", search.algorithm.empty() ? "" : " (" + search.algorithm + ")", objective),
+                "Objective of every NLopt trial in trial order and the best found so far.",
+                "trial", fmt::format("{} (m)", objective), {}, {}, false, false};
+  const Eigen::VectorXd trial = counting_from(1, trials);
+  figure.series.push_back(xy_series("trial", {"trial", "objective_m"}, trial, search.objective, SeriesStyle::kPoints));
+  figure.series.push_back(xy_series("best so far", {"trial", "best_objective_m"}, trial, best, SeriesStyle::kSteps));
+  return figure;
+}
+
+Figure prediction_figure(const EvaluateData& evaluate, const std::string& split) {
+  const SplitPredictions& predictions = evaluate.predictions.at(split);
+  Figure figure{"fig5_prediction_" + split, fmt::format("True and predicted step distance, {} split (paper Figure 5)", split),
+                fmt::format("Ground-truth Haversine step distance and the LSTM's prediction for each {} sample.", split),
+                "sample of the split", "step distance (m)", {}, {}, false, false};
+  const Eigen::VectorXd index = counting_from(0, predictions.target_step_m.size());
+  figure.series.push_back(xy_series("ground truth", {"sample", "target_step_m"}, index, predictions.target_step_m,
+                                    SeriesStyle::kLines));
+  figure.series.push_back(xy_series("LSTM prediction", {"sample", "predicted_step_m"}, index,
+                                    predictions.predicted_step_m, SeriesStyle::kLines));
+  return figure;
+}
+
+Figure error_histogram_figure(const EvaluateData& evaluate, const std::string& split) {
+  const Histogram& histogram = evaluate.histograms.at(split);
+  const Eigen::Index bins = histogram.counts.size();
+  Series boxes{"absolute error", {"bin_centre_m", "count", "bin_width_m"}, Eigen::MatrixXd(bins, 3), SeriesStyle::kBoxes};
+  for (Eigen::Index b = 0; b < bins; ++b) {
+    const double left = histogram.bin_edges_m(b);
+    const double right = histogram.bin_edges_m(b + 1);
+    boxes.columns.row(b) << 0.5 * (left + right), histogram.counts(b), right - left;
+  }
+  Figure figure{"fig8_error_histogram_" + split, fmt::format("Absolute prediction error, {} split (paper Figure 8)", split),
+                "Histogram of |predicted - true| step distance with the maximum and upper percentiles.",
+                "absolute error (m)", "samples", {std::move(boxes)}, {}, false, false};
+  const auto terms = evaluate.threshold_terms.find(split);
+  if (terms != evaluate.threshold_terms.end()) {
+    for (const char* term : {"max", "p95", "p99", "p99_9"}) {
+      if (const auto value = terms->second.find("lstm", term)) {
+        figure.markers.push_back({Marker::Axis::kVertical, *value, fmt::format("{} {:.4g} m", term, *value)});
+      }
+    }
+  }
+  return figure;
+}
+
+Figure offset_figure(const std::string& scenario_id, const AttackScenario& scenario) {
+  Figure figure{"fig9a_offset_" + scenario_id,
+                fmt::format("Scenario {} ({}): true-to-spoofed distance (paper Figure 9a)", scenario.name, scenario.type),
+                "Distance between the true and the spoofed position at each fix; the dashed line is the attack onset.",
+                "time since segment start (s)", "true-to-spoofed distance (m)", {}, {}, false, false};
+  figure.series.push_back(xy_series("offset", {"t_s", "offset_m"}, seconds_since_start(scenario), scenario.offset_m,
+                                    SeriesStyle::kLines));
+  figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
+  return figure;
+}
+
+Eigen::Index first_alarm_at_or_after(const std::vector<std::uint8_t>& alarm, std::int64_t onset_fix) {
+  for (std::size_t i = static_cast<std::size_t>(std::max<std::int64_t>(onset_fix, 0)); i < alarm.size(); ++i) {
+    if (alarm[i] != 0) return static_cast<Eigen::Index>(i);
+  }
+  return -1;
+}
+
+Figure residual_figure(const std::string& scenario_id, const AttackScenario& scenario, const DetectorInfo& detector,
+                       const DetectorTrace& trace) {
+  const std::string units = detector.units.empty() ? "" : " (" + detector.units + ")";
+  Figure figure{"fig9b_residual_" + scenario_id,
+                fmt::format("Scenario {}: {} detector score against its threshold (paper Figure 9b)", scenario.name, detector.name),
+                fmt::format("The {} detector's statistic at each fix, its threshold ({}), the attack onset and the first alarm.",
+                            detector.name, detector.threshold_rule.empty() ? "rule not recorded" : detector.threshold_rule),
+                "time since segment start (s)", "score" + units, {}, {}, false, false};
+  const Eigen::VectorXd t_s = seconds_since_start(scenario);
+  if (t_s.size() == trace.score.size()) {
+    figure.series.push_back(xy_series(detector.name + " score", {"t_s", "score"}, t_s, trace.score, SeriesStyle::kLines));
+  }
+  figure.markers.push_back({Marker::Axis::kHorizontal, detector.threshold, fmt::format("threshold {:.4g}", detector.threshold)});
+  figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
+  const Eigen::Index first = first_alarm_at_or_after(trace.alarm, scenario.onset_fix);
+  if (first >= 0 && first < t_s.size()) {
+    figure.markers.push_back({Marker::Axis::kVertical, t_s(first), fmt::format("first alarm {:.2f} s", t_s(first))});
+  }
+  return figure;
+}
+
+Figure track_figure(const std::string& scenario_id, const AttackScenario& scenario) {
+  Figure figure{"track_" + scenario_id, fmt::format("Scenario {}: true and spoofed tracks", scenario.name),
+                "Positions in metres east and north of the first true fix (exact WGS-84 ENU frame).",
+                "east (m)", "north (m)", {}, {}, true, false};
+  const Eigen::Index n = scenario.true_lat_deg.size();
+  if (n == 0) return figure;
+  const EnuFrame frame(Geodetic{scenario.true_lat_deg(0), scenario.true_lon_deg(0), 0.0});
+  auto to_enu = [&](const Eigen::VectorXd& lat, const Eigen::VectorXd& lon, const std::string& title) {
+    Eigen::VectorXd east(n), north(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Vector3d enu = frame.enu_from_geodetic(Geodetic{lat(i), lon(i), 0.0});
+      east(i) = enu.x();
+      north(i) = enu.y();
+    }
+    return xy_series(title, {"east_m", "north_m"}, east, north, SeriesStyle::kLines);
+  };
+  figure.series.push_back(to_enu(scenario.true_lat_deg, scenario.true_lon_deg, "true track"));
+  figure.series.push_back(to_enu(scenario.spoofed_lat_deg, scenario.spoofed_lon_deg, "spoofed track"));
+  return figure;
+}
+
+std::optional<Figure> roc_figure(const DetectData& detect) {
+  Figure figure{"roc", "ROC per detector", "Fraction of attacks detected against the fraction of clean fixes that alarm, over a threshold sweep.",
+                "false-alarm rate (clean fixes)", "detection probability (attacks)", {}, {}, false, false};
+  for (const DetectorInfo& info : detect.detectors) {
+    if (info.roc_false_alarm_rate.size() == 0) continue;
+    const std::string title = info.auc ? fmt::format("{} (AUC {:.3f})", info.name, *info.auc) : info.name;
+    figure.series.push_back(xy_series(title, {"false_alarm_rate", "detection_probability"}, info.roc_false_alarm_rate,
+                                      info.roc_detection_probability, SeriesStyle::kLinesPoints));
+  }
+  if (figure.series.empty()) return std::nullopt;
+  return figure;
+}
+
+}  // namespace gnssguard::report

@@ -1,0 +1,279 @@
+// Building the report's tables; only the paper's column comes from paper_reference.hpp.
+#include "report/report_tables.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "report/paper_reference.hpp"
+#include "report/report_figures.hpp"
+
+namespace gnssguard::report {
+namespace {
+
+constexpr const char* kAbsent = "—";
+
+std::string format_difference(std::optional<double> ours, double paper_value) {
+  if (!ours || !std::isfinite(*ours)) return kAbsent;
+  return fmt::format("{:+.4g}", *ours - paper_value);
+}
+
+bool is_synthetic_source(const std::filesystem::path& source) {
+  std::error_code error;
+  for (std::filesystem::path folder = source; !folder.empty() && folder != folder.root_path();
+       folder = folder.parent_path()) {
+    if (folder.filename() == "synth" || std::filesystem::exists(folder / "synth.h5", error)) return true;
+  }
+  return false;
+}
+
+/// The results row of (scenario, detector): detect labels rows by scenario name, or else by id.
+Eigen::Index result_row(const DetectData& detect, const AttacksData& attacks, std::size_t scenario,
+                        const std::string& detector) {
+  const Eigen::Index by_name = detect.result_row(attacks.scenarios[scenario].name, detector);
+  return by_name >= 0 ? by_name : detect.result_row(attacks.scenario_ids[scenario], detector);
+}
+
+std::optional<double> result_value(const DetectData& detect, Eigen::Index row, const std::string& column) {
+  if (row < 0) return std::nullopt;
+  const auto& names = detect.results.column_names;
+  const auto it = std::find(names.begin(), names.end(), column);
+  if (it == names.end()) return std::nullopt;
+  return detect.results.values(row, it - names.begin());
+}
+
+std::vector<std::string> metric_row(const std::string& label, std::optional<double> paper_value,
+                                    std::optional<double> ours, const std::string& note) {
+  return {label, paper_value ? format_number(paper_value) : kAbsent, format_number(ours),
+          paper_value ? format_difference(ours, *paper_value) : kAbsent, note};
+}
+
+std::vector<std::string> exit_ramp_row(const ReportData& data, const std::string& detector) {
+  const std::string label = "exit-ramp attack: time to detect (s)";
+  const std::string paper_text = "at onset (0)";
+  if (!data.attacks || !data.detect) return {label, paper_text, kAbsent, kAbsent, "needs attacks.h5 and detect.h5"};
+  const auto scenario = exit_ramp_scenario(*data.attacks);
+  if (!scenario) return {label, paper_text, kAbsent, kAbsent, "attacks.h5 holds no scenario"};
+  const Eigen::Index row = result_row(*data.detect, *data.attacks, *scenario, detector);
+  const auto detected = result_value(*data.detect, row, "detected");
+  const auto time_to_detect = result_value(*data.detect, row, "time_to_detect_s");
+  const std::string note = fmt::format("scenario '{}' ({}), detector '{}'; the paper's step is 0.1 s",
+                                       data.attacks->scenarios[*scenario].name, data.attacks->scenarios[*scenario].type, detector);
+  if (!detected) return {label, paper_text, kAbsent, kAbsent, note + "; no result row in detect.h5"};
+  if (*detected == 0.0) return {label, paper_text, "not detected", kAbsent, note};
+  return {label, paper_text, format_number(time_to_detect), format_difference(time_to_detect, paper::kTimeToDetectS), note};
+}
+
+std::vector<std::string> latency_row(const ReportData& data, const std::string& detector) {
+  const std::string label = "latency per detection step (ms)";
+  std::optional<double> ours_ms;
+  std::string note = "different hardware from the paper's";
+  const DetectorInfo* info = data.detect ? data.detect->detector(detector) : nullptr;
+  if (info && info->step_us_median) {
+    ours_ms = *info->step_us_median / 1000.0;
+    note = fmt::format("median, detect.h5 /latency {}_step_us_median; {}", detector, note);
+  } else if (data.evaluate && data.evaluate->step_latency_us_median) {
+    ours_ms = *data.evaluate->step_latency_us_median / 1000.0;
+    note = "median LSTM prediction only (evaluate.h5; no detect.h5 latency); " + note;
+  } else {
+    note = "needs detect.h5 /latency or evaluate.h5 step_latency_us_median";
+  }
+  return metric_row(label, paper::kStepLatencyMs, ours_ms, note);
+}
+
+std::vector<std::string> gamma_row(const ReportData& data, const std::string& detector, std::optional<double> our_max_m) {
+  const std::string label = "gamma, detection threshold (m)";
+  const DetectorInfo* info = data.detect ? data.detect->detector(detector) : nullptr;
+  if (info) {
+    return metric_row(label, paper::kGammaM, info->threshold,
+                      fmt::format("detect.h5 detector '{}' threshold ({})", detector,
+                                  info->threshold_rule.empty() ? "rule not recorded" : info->threshold_rule));
+  }
+  std::optional<double> computed;
+  if (our_max_m) computed = paper::kGnssPositionErrorM + *our_max_m;
+  return metric_row(label, paper::kGammaM, computed,
+                    computed ? "no detect.h5: the paper's 1.5 m GNSS error + our max abs error" : "needs evaluate.h5 or detect.h5");
+}
+
+}  // namespace
+
+std::string format_number(std::optional<double> value) {
+  if (!value || !std::isfinite(*value)) return kAbsent;
+  return fmt::format("{:.4g}", *value);
+}
+
+std::string data_source_description(const ReportData& data) {
+  if (!data.align) return "unknown (no align.h5)";
+  std::size_t synthetic = 0;
+  for (const std::string& source : data.align->segment_sources) synthetic += is_synthetic_source(source) ? 1 : 0;
+  const std::size_t total = data.align->segment_sources.size();
+  if (total > 0 && synthetic == total) return fmt::format("synthetic (gnssguard synth, {} segments)", total);
+  if (synthetic == 0) return fmt::format("real comma2k19 ({} segments)", total);
+  return fmt::format("mixed ({} of {} segments synthetic)", synthetic, total);
+}
+
+std::optional<std::size_t> exit_ramp_scenario(const AttacksData& attacks) {
+  if (attacks.scenarios.empty()) return std::nullopt;
+  for (std::size_t i = 0; i < attacks.scenarios.size(); ++i) {
+    if (attacks.scenarios[i].name.find("exit") != std::string::npos) return i;
+  }
+  for (std::size_t i = 0; i < attacks.scenarios.size(); ++i) {
+    if (attacks.scenarios[i].type == "route") return i;
+  }
+  return 0;
+}
+
+Table paper_comparison_table(const ReportData& data, const std::string& detector) {
+  Table table{"Paper versus ours", {"quantity", "paper", "ours", "ours − paper", "note"}, {}, {}};
+  std::string split;
+  const NamedTable* metrics = nullptr;
+  if (data.evaluate) {
+    split = shown_split(*data.evaluate);
+    const auto it = data.evaluate->metrics.find(split);
+    if (it != data.evaluate->metrics.end()) metrics = &it->second;
+  }
+  auto ours = [&](const char* column) { return metrics ? metrics->find("lstm", column) : std::nullopt; };
+  const std::string where = metrics ? fmt::format("LSTM, {} split", split) : "needs evaluate.h5 /metrics";
+  table.rows.push_back(metric_row("RMSE (m)", paper::kRmseM, ours("rmse_m"),
+                                  where + (metrics ? "; real RMSE sqrt(mean e²): the paper prints (1/N)·sqrt(Σe²), a typo" : "")));
+  table.rows.push_back(metric_row("MAE (m)", paper::kMaeM, ours("mae_m"), where));
+  table.rows.push_back(metric_row("max absolute error (m)", paper::kMaxAbsErrorM, ours("max_m"), where));
+  table.rows.push_back(metric_row("min absolute error (m)", paper::kMinAbsErrorM, ours("min_m"), where));
+  table.rows.push_back(gamma_row(data, detector, ours("max_m")));
+  table.rows.push_back(exit_ramp_row(data, detector));
+  table.rows.push_back(latency_row(data, detector));
+  const std::string source = data_source_description(data);
+  table.notes.push_back(fmt::format("Data: ours {}; the paper's real comma2k19 (one chunk, {} training and {} validation samples).",
+                                    source, paper::kTrainingSamples, paper::kValidationSamples));
+  if (source.rfind("real", 0) != 0) table.notes.push_back("Not like for like: our data are not the paper's real drives.");
+  if (data.evaluate && !data.evaluate->rmse_formula.empty()) {
+    table.notes.push_back("RMSE formula (evaluate.h5): " + data.evaluate->rmse_formula);
+  }
+  return table;
+}
+
+std::vector<Table> baseline_tables(const EvaluateData& evaluate) {
+  std::vector<Table> tables;
+  for (const auto& [split, metrics] : evaluate.metrics) {
+    Table table{fmt::format("Baselines, {} split (m)", split), {"method"}, {}, {}};
+    table.header.insert(table.header.end(), metrics.column_names.begin(), metrics.column_names.end());
+    for (Eigen::Index row = 0; row < metrics.values.rows(); ++row) {
+      std::vector<std::string> cells = {metrics.row_names[static_cast<std::size_t>(row)]};
+      for (Eigen::Index col = 0; col < metrics.values.cols(); ++col) cells.push_back(format_number(metrics.values(row, col)));
+      table.rows.push_back(std::move(cells));
+    }
+    table.notes.push_back("gnss_speed_dt uses the GNSS speed, which a spoofer controls: a reference, not a detector input.");
+    if (evaluate.can_speed_scale) {
+      table.notes.push_back(fmt::format("can_speed_dt_scaled uses the CAN speed scale {} fitted on the training split.",
+                                        format_number(evaluate.can_speed_scale)));
+    }
+    tables.push_back(std::move(table));
+  }
+  return tables;
+}
+
+std::optional<Table> seed_table(const EvaluateData& evaluate) {
+  if (!evaluate.seed_summary && !evaluate.seed_metrics) return std::nullopt;
+  const NamedTable& shape = evaluate.seed_summary ? *evaluate.seed_summary : *evaluate.seed_metrics;
+  Table table{"LSTM over seeds (m)", {"seed / statistic"}, {}, {}};
+  table.header.insert(table.header.end(), shape.column_names.begin(), shape.column_names.end());
+  const NamedTable* seeds = evaluate.seed_metrics ? &*evaluate.seed_metrics : nullptr;
+  const NamedTable* summary = evaluate.seed_summary ? &*evaluate.seed_summary : nullptr;
+  for (const NamedTable* part : {seeds, summary}) {
+    if (!part) continue;
+    for (Eigen::Index row = 0; row < part->values.rows(); ++row) {
+      const std::string& name = part->row_names[static_cast<std::size_t>(row)];
+      std::vector<std::string> cells = {part == summary ? name : "seed " + name};
+      for (const std::string& column : shape.column_names) {
+        const auto it = std::find(part->column_names.begin(), part->column_names.end(), column);
+        cells.push_back(it == part->column_names.end() ? kAbsent : format_number(part->values(row, it - part->column_names.begin())));
+      }
+      table.rows.push_back(std::move(cells));
+    }
+  }
+  table.notes.push_back("Each seed retrains the LSTM; compare methods by these spreads, not by one run.");
+  return table;
+}
+
+Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_count) {
+  Table table{"Threshold ablation: detectors and their threshold rules",
+              {"detector", "rule", "threshold", "units", "attacks detected", "median time to detect (s)",
+               "largest undetected offset (m)", "clean false alarms / h", "clean hours", "ROC AUC"},
+              {},
+              {}};
+  for (const DetectorInfo& info : detect.detectors) {
+    std::size_t detected = 0;
+    std::size_t rows = 0;
+    std::vector<double> times;
+    double largest_undetected_m = -INFINITY;
+    for (std::size_t row = 0; row < detect.result_detectors.size(); ++row) {
+      if (detect.result_detectors[row] != info.name) continue;
+      ++rows;
+      const auto r = static_cast<Eigen::Index>(row);
+      if (const auto value = result_value(detect, r, "detected"); value && *value != 0.0) {
+        ++detected;
+        if (const auto t = result_value(detect, r, "time_to_detect_s"); t && std::isfinite(*t)) times.push_back(*t);
+      }
+      if (const auto offset = result_value(detect, r, "max_undetected_offset_m"); offset && std::isfinite(*offset)) {
+        largest_undetected_m = std::max(largest_undetected_m, *offset);
+      }
+    }
+    std::optional<double> median_s;
+    if (!times.empty()) {
+      std::sort(times.begin(), times.end());
+      const std::size_t mid = times.size() / 2;
+      median_s = times.size() % 2 == 1 ? times[mid] : 0.5 * (times[mid - 1] + times[mid]);
+    }
+    table.rows.push_back({info.name, info.threshold_rule.empty() ? kAbsent : info.threshold_rule, format_number(info.threshold),
+                          info.units.empty() ? kAbsent : info.units, fmt::format("{} of {}", detected, rows),
+                          format_number(median_s),
+                          format_number(std::isfinite(largest_undetected_m) ? std::optional<double>(largest_undetected_m) : std::nullopt),
+                          format_number(info.false_alarms_per_hour), format_number(info.clean_hours), format_number(info.auc)});
+  }
+  table.notes.push_back(fmt::format("Attack suite of {} scenarios (detect.h5 /results); false alarms on the held-out clean "
+                                    "drives (detect.h5 /clean).", scenario_count));
+  return table;
+}
+
+Table attack_suite_table(const AttacksData& attacks, const DetectData* detect) {
+  Table table{"Attack suite", {"scenario", "name", "type", "segment", "onset (s)", "duration (s)", "largest offset (m)"}, {}, {}};
+  if (detect) {
+    for (const DetectorInfo& info : detect->detectors) table.header.push_back(info.name + ": time to detect (s)");
+  }
+  for (std::size_t i = 0; i < attacks.scenarios.size(); ++i) {
+    const AttackScenario& scenario = attacks.scenarios[i];
+    const double largest_offset_m = scenario.offset_m.size() > 0 ? scenario.offset_m.maxCoeff() : NAN;
+    std::vector<std::string> cells = {attacks.scenario_ids[i], scenario.name, scenario.type, std::to_string(scenario.segment),
+                                      format_number(scenario.onset_s), format_number(scenario.duration_s),
+                                      format_number(largest_offset_m)};
+    if (detect) {
+      for (const DetectorInfo& info : detect->detectors) {
+        const Eigen::Index row = result_row(*detect, attacks, i, info.name);
+        const auto detected = result_value(*detect, row, "detected");
+        cells.push_back(!detected ? kAbsent : (*detected == 0.0 ? "missed" : format_number(result_value(*detect, row, "time_to_detect_s"))));
+      }
+    }
+    table.rows.push_back(std::move(cells));
+  }
+  if (!detect) table.notes.push_back("No detect.h5: times to detect are missing.");
+  return table;
+}
+
+Table provenance_table(const ReportData& data) {
+  Table table{"Provenance", {"input", "file", "stage", "git commit", "seed", "settings SHA-256", "created (UTC)"}, {}, {}};
+  for (const InputFile& file : data.inputs) {
+    if (!file.provenance) {
+      table.rows.push_back({file.role, file.path.string(), "missing", kAbsent, kAbsent, kAbsent, kAbsent});
+      continue;
+    }
+    const Provenance& p = *file.provenance;
+    table.rows.push_back({file.role, file.path.string(), p.stage, p.git_commit, std::to_string(p.seed),
+                          p.settings_sha256.substr(0, 12), p.created_utc});
+  }
+  table.notes.push_back("Data source: " + data_source_description(data));
+  return table;
+}
+
+}  // namespace gnssguard::report

@@ -1,0 +1,50 @@
+// The report's tables as text cells: the paper's numbers beside ours (every one of ours read from
+// HDF5), the baselines, seeds, threshold ablation, attack suite and provenance.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "report/report_data.hpp"
+
+namespace gnssguard::report {
+
+struct Table {
+  std::string title;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;  ///< each as long as header
+  std::vector<std::string> notes;              ///< shown under the table
+};
+
+/// A number with 4 significant digits ("0.02421", "1.565", "4.6e-05"); "—" when absent or not finite.
+std::string format_number(std::optional<double> value);
+
+/// How the data compare with the paper's (real comma2k19, one chunk): "synthetic (…)", "real comma2k19
+/// (…)" or "unknown (…)", decided from align.h5's segment `source` paths (a synthetic tree holds synth.h5).
+std::string data_source_description(const ReportData& data);
+
+/// The scenario standing for the paper's exit-ramp spoof: the first whose name holds "exit", else
+/// the first of type "route", else the first; nullopt without scenarios.
+std::optional<std::size_t> exit_ramp_scenario(const AttacksData& attacks);
+
+/// Paper versus ours: RMSE, MAE, max, min, gamma, exit-ramp detection, latency per detection step.
+/// `detector` is the detector that stands for the paper's (normally "paper").
+Table paper_comparison_table(const ReportData& data, const std::string& detector);
+
+/// One table per split of evaluate `/metrics/<split>`.
+std::vector<Table> baseline_tables(const EvaluateData& evaluate);
+
+/// The LSTM retrained per seed: each seed's metrics and the mean/sd/min/max summary.
+std::optional<Table> seed_table(const EvaluateData& evaluate);
+
+/// Each detector's threshold rule with its detections over the attack suite and clean false alarms.
+Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_count);
+
+/// Each scenario (name, type, onset, duration, largest offset) and each detector's time to detect.
+Table attack_suite_table(const AttacksData& attacks, const DetectData* detect);
+
+/// One row per input: stage, commit, seed, settings hash, creation time.
+Table provenance_table(const ReportData& data);
+
+}  // namespace gnssguard::report
