@@ -136,8 +136,9 @@ void offset_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen:
     double offset_m = spec.offset_m, bearing_deg = spec.bearing_deg;
     if (spec.type == AttackType::drift) {
       offset_m = spec.rate_mps * tau_s + 0.5 * spec.accel_mps2 * tau_s * tau_s;
-      if (spec.direction == DriftDirection::along) bearing_deg = clean_course_deg(clean, i);
-      if (spec.direction == DriftDirection::across) bearing_deg = clean_course_deg(clean, i) + 90.0;
+      // The receiver's own course over ground: smooth, unlike the bearing between two noisy fixes.
+      if (spec.direction == DriftDirection::along) bearing_deg = clean.bearing_deg[i];
+      if (spec.direction == DriftDirection::across) bearing_deg = clean.bearing_deg[i] + 90.0;
     }
     fake[i] = destination_point(clean.lat_deg[i], clean.lon_deg[i], bearing_deg, offset_m);
   }

@@ -58,7 +58,7 @@ struct ScenarioSpec {
   double bearing_deg = 90.0;  ///< jump, and drift with direction = bearing (clockwise from north)
   double rate_mps = 0.5;      ///< drift: offset growth rate
   double accel_mps2 = 0.0;    ///< drift: offset acceleration; start: acceleration of the fake
-  DriftDirection direction = DriftDirection::across;  ///< drift: along/across the true course, or bearing_deg
+  DriftDirection direction = DriftDirection::across;  ///< drift: along/right of the clean bearing_deg (course over ground), or bearing_deg
   double rate_degps = 5.0;       ///< rotate, turn_by_turn: growth rate of the heading offset
   double max_angle_deg = 30.0;   ///< turn_by_turn: the heading offset stops growing at this size
   double angle_deg = 90.0;       ///< wrong_turn: total turn, + = clockwise (right), - = left

@@ -94,7 +94,7 @@ TEST_F(Scenario, DriftGrowsAtTheRate) {
   // Across = to the right of the course.
   const Eigen::Index i = fake.onset_fix + 30;
   const double side = wrap_deg(initial_bearing_deg(clean_.lat_deg[i], clean_.lon_deg[i], fake.lat_deg[i], fake.lon_deg[i]) -
-                               course_deg(clean_.lat_deg, clean_.lon_deg, i));
+                               clean_.bearing_deg[i]);
   EXPECT_NEAR(side, 90.0, 1e-3);
 }
 

@@ -1,0 +1,29 @@
+// Thresholds calibrated on clean held-out data: the maximum or a percentile of the clean scores,
+// times a margin. The DESIGN's ablation "max versus percentile error" uses exactly these rules.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+namespace gnssguard {
+
+struct ThresholdRule {
+  enum class Kind { max, percentile };
+  Kind kind = Kind::max;
+  double percentile = 100.0;  ///< in [0, 100], for Kind::percentile
+  double margin = 1.0;        ///< the threshold is margin x the rule's value (> 0)
+};
+
+/// Parses "max" or "percentile:<p>" (p in [0, 100]), optionally followed by "*<margin>", e.g.
+/// "percentile:99.5*1.2". Throws ConfigError naming `key`.
+ThresholdRule parse_threshold_rule(const std::string& text, const std::string& key = "threshold");
+
+/// The rule applied to the finite values of `clean_scores` (NaN are skipped); percentiles
+/// interpolate linearly between order statistics (numpy's default). Throws DataError when no
+/// score is finite.
+double calibrate_threshold(const Eigen::VectorXd& clean_scores, const ThresholdRule& rule);
+
+/// Percentile p in [0, 100] of the finite values (linear interpolation); NaN when there are none.
+double finite_percentile(const Eigen::VectorXd& values, double p);
+
+}  // namespace gnssguard
