@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "geo/enu.hpp"
+
 namespace gnssguard::synth {
 namespace {
 
@@ -16,47 +18,6 @@ constexpr double kMinMovingSpeedMps = 0.5;  // below this the receiver holds its
 constexpr std::uint64_t kDropStream = 401;
 constexpr std::uint64_t kLogLagStream = 402;
 constexpr std::uint64_t kPoseTimingStream = 403;
-
-// TEMPORARY WGS-84 helpers until geo/enu.hpp lands; then these call geo/ (no duplicated geodesy).
-constexpr double kWgs84A = 6378137.0;
-constexpr double kWgs84F = 1.0 / 298.257223563;
-constexpr double kWgs84E2 = kWgs84F * (2.0 - kWgs84F);
-
-Eigen::Vector3d ecef_from_geodetic(double lat_deg, double lon_deg, double alt_m) {
-  const double lat = lat_deg * kDegToRad, lon = lon_deg * kDegToRad;
-  const double n = kWgs84A / std::sqrt(1.0 - kWgs84E2 * std::sin(lat) * std::sin(lat));
-  return {(n + alt_m) * std::cos(lat) * std::cos(lon), (n + alt_m) * std::cos(lat) * std::sin(lon),
-          (n * (1.0 - kWgs84E2) + alt_m) * std::sin(lat)};
-}
-
-Eigen::Vector3d geodetic_from_ecef(const Eigen::Vector3d& ecef) {
-  const double lon = std::atan2(ecef.y(), ecef.x());
-  const double p = std::hypot(ecef.x(), ecef.y());
-  double lat = std::atan2(ecef.z(), p * (1.0 - kWgs84E2));
-  double alt = 0.0;
-  for (int i = 0; i < 6; ++i) {
-    const double n = kWgs84A / std::sqrt(1.0 - kWgs84E2 * std::sin(lat) * std::sin(lat));
-    alt = p / std::cos(lat) - n;
-    lat = std::atan2(ecef.z(), p * (1.0 - kWgs84E2 * n / (n + alt)));
-  }
-  return {lat / kDegToRad, lon / kDegToRad, alt};
-}
-
-// Columns: east, north, up unit vectors in ECEF at (lat, lon).
-Eigen::Matrix3d ecef_from_enu_rotation(double lat_deg, double lon_deg) {
-  const double lat = lat_deg * kDegToRad, lon = lon_deg * kDegToRad;
-  Eigen::Matrix3d r;
-  r << -std::sin(lon), -std::sin(lat) * std::cos(lon), std::cos(lat) * std::cos(lon),  //
-      std::cos(lon), -std::sin(lat) * std::sin(lon), std::cos(lat) * std::sin(lon),    //
-      0.0, std::cos(lat), std::sin(lat);
-  return r;
-}
-// End of TEMPORARY helpers.
-
-Eigen::Vector3d ecef_of(const GeodeticOrigin& origin, const Eigen::Vector3d& enu_m) {
-  return ecef_from_geodetic(origin.lat_deg, origin.lon_deg, origin.alt_m) +
-         ecef_from_enu_rotation(origin.lat_deg, origin.lon_deg) * enu_m;
-}
 
 Eigen::Vector3d enu_of(const TrueState& state) { return {state.pose.east_m, state.pose.north_m, state.pose.up_m}; }
 
@@ -95,16 +56,16 @@ NpyArray matrix_array(std::vector<double> values, std::size_t cols) {
 
 }  // namespace
 
-GnssAndPoseModel::GnssAndPoseModel(SensorParameters parameters, std::uint64_t seed, GeodeticOrigin origin,
+GnssAndPoseModel::GnssAndPoseModel(SensorParameters parameters, std::uint64_t seed, const Geodetic& origin,
                                    RouteClock clock, double start_time_s)
     : parameters_(parameters),
-      origin_(origin),
+      frame_(origin),
       clock_(clock),
       rng_(seed, 501),
       timing_seed_(mix_seed(seed, 502)),
-      bias_east_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s, rng_),
-      bias_north_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s, rng_),
-      bias_up_m_(parameters.gnss_bias_vertical_sigma_m, parameters.gnss_bias_tau_s, rng_),
+      bias_east_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s, parameters.gnss_bias_smoothing_s, rng_),
+      bias_north_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s, parameters.gnss_bias_smoothing_s, rng_),
+      bias_up_m_(parameters.gnss_bias_vertical_sigma_m, parameters.gnss_bias_tau_s, parameters.gnss_bias_smoothing_s, rng_),
       first_fix_utc_ms_(std::ceil((start_time_s + clock.utc_minus_boot_s) * 10.0) * 100.0),
       pose_clock_{start_time_s + 0.5 * parameters.pose_period_s, parameters.pose_period_s, 0} {}
 
@@ -139,7 +100,7 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
     const TrueState s = truth.at(fix_boot_s);
     const Eigen::Vector3d noise(p.gnss_noise_horizontal_m * rng_.normal(), p.gnss_noise_horizontal_m * rng_.normal(),
                                 p.gnss_noise_vertical_m * rng_.normal());
-    const Eigen::Vector3d geodetic = geodetic_from_ecef(ecef_of(origin_, enu_of(s) + bias + noise));
+    const Geodetic fix = frame_.geodetic_from_enu(enu_of(s) + bias + noise);
     const double speed = std::abs(s.speed_mps * std::cos(s.pitch_rad) + p.gnss_speed_noise_mps * rng_.normal());
     const double bearing_noise = p.gnss_bearing_noise_deg * rng_.normal();
     if (s.speed_mps >= kMinMovingSpeedMps) {
@@ -147,8 +108,8 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
       last_bearing_deg_ = bearing - 360.0 * std::floor(bearing / 360.0);
     }
     // u-blox units: 1e-7 deg, mm, float32 speed and bearing, integer ms.
-    rows.insert(rows.end(), {std::round(geodetic.x() * 1e7) / 1e7, std::round(geodetic.y() * 1e7) / 1e7,
-                             round_to_float32(speed), utc_ms, std::round(geodetic.z() * 1000.0) / 1000.0,
+    rows.insert(rows.end(), {std::round(fix.lat_deg * 1e7) / 1e7, std::round(fix.lon_deg * 1e7) / 1e7,
+                             round_to_float32(speed), utc_ms, std::round(fix.height_m * 1000.0) / 1000.0,
                              round_to_float32(last_bearing_deg_)});
     t_log.push_back(t);
   }
@@ -157,7 +118,7 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
 
 void GnssAndPoseModel::generate_pose(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out) {
   const SensorParameters& p = parameters_;
-  const Eigen::Matrix3d ecef_from_enu = ecef_from_enu_rotation(origin_.lat_deg, origin_.lon_deg);
+  const Eigen::Matrix3d ecef_from_enu = frame_.enu_from_ecef_rotation().transpose();
   std::vector<double> times, gps_times, positions, velocities, orientations;
   for (;; ++pose_clock_.next_index) {
     const std::uint64_t k = pose_clock_.next_index;
@@ -167,7 +128,7 @@ void GnssAndPoseModel::generate_pose(const TrajectoryWindow& truth, double t_end
     const TrueState s = truth.at(t);
     const double gps_s = t + clock_.utc_minus_boot_s + kGpsMinusUtcS - kGpsEpochUnixS;
     const double week = std::floor(gps_s / kGpsWeekS);
-    const Eigen::Vector3d position = ecef_of(origin_, enu_of(s));
+    const Eigen::Vector3d position = frame_.ecef_from_enu(enu_of(s));
     const Eigen::Vector3d velocity = ecef_from_enu * velocity_enu(s);
     const Eigen::Quaterniond attitude(ecef_from_enu * enu_from_body_rotation(s));
     times.push_back(t);

@@ -6,16 +6,10 @@
 
 #include <cstdint>
 
+#include "geo/enu.hpp"
 #include "synth/sensors.hpp"
 
 namespace gnssguard::synth {
-
-/// Geodetic origin of the road's tangent plane.
-struct GeodeticOrigin {
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-  double alt_m = 0.0;
-};
 
 /// Relation of the device boot clock (every `t`) to UTC for one drive: utc_s = t_boot_s + offset.
 struct RouteClock {
@@ -29,7 +23,7 @@ inline constexpr double kGpsEpochUnixS = 315964800.0;  // 1980-01-06T00:00:00Z
 /// u-blox fixes on the 100 ms UTC grid and global_pose frames at 20 Hz; state carries on across segments.
 class GnssAndPoseModel {
  public:
-  GnssAndPoseModel(SensorParameters parameters, std::uint64_t seed, GeodeticOrigin origin, RouteClock clock,
+  GnssAndPoseModel(SensorParameters parameters, std::uint64_t seed, const Geodetic& origin, RouteClock clock,
                    double start_time_s);
   /// Adds processed_log/GNSS/live_gnss_ublox and global_pose/* for samples before t_end_s. The truth
   /// window must start at least 0.3 s before the first fix's log time (the log lags the fix).
@@ -41,13 +35,13 @@ class GnssAndPoseModel {
   bool fix_dropped(std::uint64_t index) const;
 
   SensorParameters parameters_;
-  GeodeticOrigin origin_;
+  EnuFrame frame_;
   RouteClock clock_;
   Rng rng_;
   std::uint64_t timing_seed_;
-  GaussMarkov bias_east_m_;
-  GaussMarkov bias_north_m_;
-  GaussMarkov bias_up_m_;
+  SmoothGaussMarkov bias_east_m_;
+  SmoothGaussMarkov bias_north_m_;
+  SmoothGaussMarkov bias_up_m_;
   double first_fix_utc_ms_;
   std::uint64_t next_fix_ = 0;
   double last_bearing_deg_ = 0.0;

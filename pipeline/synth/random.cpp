@@ -53,4 +53,13 @@ double GaussMarkov::step(double dt_s, Rng& rng) {
   return value_;
 }
 
+SmoothGaussMarkov::SmoothGaussMarkov(double sigma, double tau_s, double smoothing_s, Rng& rng)
+    : driver_(sigma, tau_s, rng), smoothing_s_(smoothing_s), value_(driver_.value()) {}
+
+double SmoothGaussMarkov::step(double dt_s, Rng& rng) {
+  const double target = driver_.step(dt_s, rng);
+  value_ += (target - value_) * (1.0 - std::exp(-dt_s / smoothing_s_));
+  return value_;
+}
+
 }  // namespace gnssguard::synth

@@ -44,6 +44,21 @@ class GaussMarkov {
   double value_;
 };
 
+/// A Gauss-Markov process passed through a first-order low-pass (a second-order Gauss-Markov
+/// process): the same metre-level slow wander, but smooth from one 100 ms epoch to the next, as GNSS
+/// position biases are (their fix-to-fix change is millimetres on the real segment).
+class SmoothGaussMarkov {
+ public:
+  SmoothGaussMarkov(double sigma, double tau_s, double smoothing_s, Rng& rng);
+  double step(double dt_s, Rng& rng);
+  double value() const { return value_; }
+
+ private:
+  GaussMarkov driver_;
+  double smoothing_s_;
+  double value_;
+};
+
 /// Uniform in [0, 1) that depends only on (seed, stream, index): sample timing that does not shift
 /// when a segment boundary moves.
 double indexed_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index);

@@ -174,7 +174,7 @@ std::vector<PlanePose> sample_branch(const Road& road, const RoadBranch& branch,
 Road load_road(const std::filesystem::path& path) {
   const Manifest manifest = Manifest::load(path);
   const std::string file = path.string();
-  ManifestSection root(&manifest.root(), "", file);
+  ManifestSection root(&manifest.root(), "road", file);
   Road road;
   road.name = root.string("name", path.stem().string());
   road.origin_lat_deg = required_number(root, "origin_lat_deg", -89.0, 89.0);

@@ -23,7 +23,7 @@ struct SensorParameters {
   double can_jitter_s = 0.005;
   double can_speed_scale = 0.9915;  ///< CAN/GNSS speed ratio (0.9915 real)
   std::array<double, 4> wheel_scale = {1.0011, 1.0011, 0.9991, 0.9987};  ///< FL FR RL RR / mean
-  double wheel_speed_noise_mps = 0.05;
+  double wheel_speed_noise_mps = 0.058;
   double wheel_speed_quantum_mps = 0.01 / 3.6;  ///< 0.01 km/h; CAN speed is the mean of the four
   double half_track_m = 0.8;                    ///< inner/outer wheel difference in turns (assumed)
   double steering_offset_deg = -0.18;
@@ -36,25 +36,26 @@ struct SensorParameters {
   double imu_period_s = 0.0096;
   double imu_period_jitter_s = 0.00001;
   std::array<double, 3> accel_bias_mps2 = {-0.71, -0.13, 0.15};
-  std::array<double, 3> accel_noise_mps2 = {0.55, 0.37, 0.49};  ///< engine and road vibration
+  std::array<double, 3> accel_noise_mps2 = {0.57, 0.39, 0.51};  ///< engine and road vibration
   double accel_quantum_mps2 = 0.00238037109375;
   std::array<double, 3> gyro_bias_radps = {-7.2e-4, 4.5e-4, -4.4e-4};
   std::array<double, 3> gyro_noise_radps = {0.0089, 0.0189, 0.0029};
   double gyro_quantum_radps = 0.0012054443359375;
   // u-blox: 10 Hz on the UTC grid, 3.3 % dropped epochs (19 of 578), never two in a row.
   double gnss_period_s = 0.1;
-  double gnss_drop_probability = 0.033;
+  double gnss_drop_probability = 0.0342;  ///< raw draw; 0.033 after the no-two-in-a-row rule
   double gnss_bias_horizontal_sigma_m = 1.5;  ///< per axis; about 2 m total as on the real segment
   double gnss_bias_vertical_sigma_m = 2.5;
   double gnss_bias_tau_s = 300.0;
-  double gnss_noise_horizontal_m = 0.007;     ///< white, per axis: sets the step error (~1 cm)
+  double gnss_bias_smoothing_s = 30.0;       ///< low-pass on the bias: smooth fix-to-fix changes (mm)
+  double gnss_noise_horizontal_m = 0.010;     ///< white, per axis: sets the step error (~1 cm)
   double gnss_noise_vertical_m = 0.02;
   double gnss_speed_noise_mps = 0.06;
   double gnss_bearing_noise_deg = 0.1;
   double gnss_log_lag_s = 0.2024;             ///< log time t minus the fix's time (frame clock)
   double gnss_log_jitter_s = 0.009;
-  double gnss_log_jitter_min_s = -0.021;
-  double gnss_log_jitter_max_s = 0.039;
+  double gnss_log_jitter_min_s = -0.015;
+  double gnss_log_jitter_max_s = 0.015;
   // global_pose: 20 Hz frames.
   double pose_period_s = 0.05;
   double pose_jitter_s = 0.0001;

@@ -50,7 +50,7 @@ double write_route(const SynthOptions& options, const Road& road, int route_inde
                    const std::filesystem::path& final_route_dir) {
   const Route route = plan_route(options.seed, route_index, road);
   const std::uint64_t route_seed = mix_seed(options.seed, 2000 + static_cast<std::uint64_t>(route_index));
-  const GeodeticOrigin origin{road.origin_lat_deg, road.origin_lon_deg, road.origin_alt_m};
+  const Geodetic origin{road.origin_lat_deg, road.origin_lon_deg, road.origin_alt_m};
   DriveSimulator car(road, options.vehicle, options.driver, route_seed, route.boot_start_s - kTruthTailS,
                      route.start_station_m);
   VehicleSensors vehicle_sensors(options.sensors, route_seed, route.boot_start_s);

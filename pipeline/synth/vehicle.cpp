@@ -9,7 +9,7 @@ namespace gnssguard::synth {
 namespace {
 
 constexpr double kStopMarginM = 2.0;        // the driver aims to stop this far before the line
-constexpr double kStoppedSpeedMps = 0.3;    // below this near a line the car counts as stopping
+constexpr double kStoppingDecelMps2 = 1.0;  // least braking once committed to stop (no creeping)
 constexpr double kStopCaptureM = 5.0;
 constexpr double kMinCurveSpeedMps = 3.0;
 
@@ -123,8 +123,7 @@ void DriveSimulator::update_stop_state(double dt_s) {
   const RoadPiece& piece = cursor_.piece();
   const double to_line_m = piece.length_m - cursor_.station_in_piece_m();
   const double line_station_m = cursor_.station_m() + to_line_m;
-  if (piece.stop_at_end && to_line_m < kStopCaptureM && state_.speed_mps < kStoppedSpeedMps &&
-      line_station_m > served_stop_station_m_ + 1.0) {
+  if (piece.stop_at_end && to_line_m < kStopCaptureM && line_station_m > served_stop_station_m_ + 1.0) {
     stopped_for_s_ = 0.0;
     stop_duration_s_ = rng_.uniform(driver_.stop_duration_min_s, driver_.stop_duration_max_s);
     served_stop_station_m_ = line_station_m;
@@ -139,8 +138,9 @@ void DriveSimulator::step(double dt_s) {
   // Longitudinal: proportional speed tracking, limited in acceleration and jerk.
   const double v_target = target_speed_mps();
   const double brake_limit = vehicle_.max_brake_mps2;
-  const double accel_command =
+  double accel_command =
       std::clamp(driver_.speed_gain_1ps * (v_target - state_.speed_mps), -brake_limit, vehicle_.max_accel_mps2);
+  if (stopped_for_s_ >= 0.0 && state_.speed_mps > 0.0) accel_command = std::min(accel_command, -kStoppingDecelMps2);
   const double max_change = vehicle_.max_jerk_mps3 * dt_s;
   double accel = state_.accel_forward_mps2 + std::clamp(accel_command - state_.accel_forward_mps2, -max_change, max_change);
   double speed = state_.speed_mps + accel * dt_s;
