@@ -310,6 +310,11 @@ NpyArray decode_data(std::span<const std::uint8_t> data, const HeaderFields& hea
     return array;
   }
   array.values.resize(count);
+  if (info.dtype == NpyDtype::kFloat64 && !info.big_endian && !fortran &&
+      std::endian::native == std::endian::little) {
+    if (count > 0) std::memcpy(array.values.data(), data.data(), count * 8);  // the common case, as stored
+    return array;
+  }
   for (std::size_t k = 0; k < count; ++k) {
     array.values[row_major_index(k, rows, cols, fortran)] =
         decode_number(data.data() + k * info.item_size, info);
@@ -398,8 +403,14 @@ NpyArray read_npy(const std::filesystem::path& path) {
   const std::string source = path.string();
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(source, "cannot open file");
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(source, "read error");
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) fail(source, fmt::format("cannot read file size: {}", error.message()));
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (static_cast<std::uintmax_t>(in.gcount()) != size) {
+    fail(source, fmt::format("read error: expected {} bytes, read {}", size, in.gcount()));
+  }
   return parse_npy(bytes, source);
 }
 
