@@ -223,20 +223,46 @@ struct DtypeInfo {
   bool big_endian = false;
 };
 
+// The numeric element types: numpy code, bytes, how the writer marks the byte order, and the range
+// (and integrality) a value must have to be written.
+struct NumericType {
+  NpyDtype dtype;
+  const char* code;
+  std::size_t item_size;
+  char write_order;
+  double low;
+  double high;
+  bool integral;
+};
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kFloatMax = std::numeric_limits<float>::max();
+constexpr NumericType kNumericTypes[] = {
+    {NpyDtype::kFloat64, "f8", 8, '<', -kInf, kInf, false},
+    {NpyDtype::kFloat32, "f4", 4, '<', -kFloatMax, kFloatMax, false},
+    // -2^63 fits in int64, 2^63 does not: the high bound is the largest double below 2^63.
+    {NpyDtype::kInt64, "i8", 8, '<', -9223372036854775808.0, 9223372036854774784.0, true},
+    {NpyDtype::kInt32, "i4", 4, '<', -2147483648.0, 2147483647.0, true},
+    {NpyDtype::kUInt8, "u1", 1, '|', 0.0, 255.0, true},
+    {NpyDtype::kBool, "b1", 1, '|', 0.0, 1.0, true},
+};
+
+const NumericType& numeric_type(NpyDtype dtype) {
+  for (const NumericType& type : kNumericTypes) {
+    if (type.dtype == dtype) return type;
+  }
+  throw std::invalid_argument("numeric_type: kBytes is not numeric");
+}
+
 DtypeInfo parse_descr(const std::string& descr, const std::string& source) {
   auto unsupported = [&]() -> DtypeInfo { fail(source, fmt::format("unsupported dtype '{}'", descr)); };
   if (descr.size() < 3) return unsupported();
   const char order = descr[0];
   if (order != '<' && order != '>' && order != '|' && order != '=') return unsupported();
   const std::string code = descr.substr(1);
-  DtypeInfo info;
-  info.big_endian = order == '>';  // '=' and '|' mean native, which is little endian here
-  if (code == "f8") return {NpyDtype::kFloat64, 8, info.big_endian};
-  if (code == "f4") return {NpyDtype::kFloat32, 4, info.big_endian};
-  if (code == "i8") return {NpyDtype::kInt64, 8, info.big_endian};
-  if (code == "i4") return {NpyDtype::kInt32, 4, info.big_endian};
-  if (code == "u1") return {NpyDtype::kUInt8, 1, false};
-  if (code == "b1") return {NpyDtype::kBool, 1, false};
+  const bool big_endian = order == '>';  // '=' and '|' mean native, which is little endian here
+  for (const NumericType& type : kNumericTypes) {
+    if (code == type.code) return {type.dtype, type.item_size, big_endian && type.item_size > 1};
+  }
   if (code[0] != 'S' || code.size() > 19) return unsupported();  // 18 digits cannot overflow
   std::size_t length = 0;
   for (std::size_t i = 1; i < code.size(); ++i) {
@@ -423,45 +449,22 @@ void store_unsigned_le(std::vector<std::uint8_t>& out, std::uint64_t value, std:
   for (std::size_t i = 0; i < size; ++i) out.push_back(static_cast<std::uint8_t>(value >> (8 * i)));
 }
 
-// Checks that `value` (element `index`) is an integer in [low, high] and returns it.
-std::int64_t checked_integer(double value, double low, double high, std::size_t index,
-                             const std::string& descr) {
-  if (!(value >= low && value <= high) || std::trunc(value) != value) {
-    fail("", fmt::format("cannot store value {} at index {} as {}", value, index, descr));
+void append_number(std::vector<std::uint8_t>& out, const NumericType& type, double value, std::size_t index) {
+  const bool in_range =
+      (value >= type.low && value <= type.high) || (!type.integral && !std::isfinite(value));
+  if (!in_range || (type.integral && std::trunc(value) != value)) {
+    fail("",
+         fmt::format("cannot store value {} at index {} as {}{}", value, index, type.write_order, type.code));
   }
-  return static_cast<std::int64_t>(value);
-}
-
-void append_number(std::vector<std::uint8_t>& out, NpyDtype dtype, double value, std::size_t index,
-                   const std::string& descr) {
-  constexpr double kInt64Low = -9223372036854775808.0;  // -2^63; 2^63 itself does not fit
-  constexpr double kInt64High = 9223372036854774784.0;  // largest double below 2^63
-  switch (dtype) {
-    case NpyDtype::kFloat64:
-      return store_unsigned_le(out, std::bit_cast<std::uint64_t>(value), 8);
-    case NpyDtype::kFloat32: {
-      if (std::isfinite(value) && std::fabs(value) > std::numeric_limits<float>::max()) {
-        fail("", fmt::format("cannot store value {} at index {} as {}", value, index, descr));
-      }
-      return store_unsigned_le(out, std::bit_cast<std::uint32_t>(static_cast<float>(value)), 4);
-    }
-    case NpyDtype::kInt64:
-      return store_unsigned_le(
-          out, std::bit_cast<std::uint64_t>(checked_integer(value, kInt64Low, kInt64High, index, descr)), 8);
-    case NpyDtype::kInt32: {
-      const auto v =
-          static_cast<std::int32_t>(checked_integer(value, -2147483648.0, 2147483647.0, index, descr));
-      return store_unsigned_le(out, std::bit_cast<std::uint32_t>(v), 4);
-    }
-    case NpyDtype::kUInt8:
-      return store_unsigned_le(
-          out, static_cast<std::uint64_t>(checked_integer(value, 0.0, 255.0, index, descr)), 1);
-    case NpyDtype::kBool:
-      return store_unsigned_le(out,
-                               static_cast<std::uint64_t>(checked_integer(value, 0.0, 1.0, index, descr)), 1);
-    case NpyDtype::kBytes:
-      break;
+  std::uint64_t raw = 0;
+  if (type.dtype == NpyDtype::kFloat64) {
+    raw = std::bit_cast<std::uint64_t>(value);
+  } else if (type.dtype == NpyDtype::kFloat32) {
+    raw = std::bit_cast<std::uint32_t>(static_cast<float>(value));
+  } else {
+    raw = static_cast<std::uint64_t>(static_cast<std::int64_t>(value));  // two's complement, low bytes kept
   }
+  store_unsigned_le(out, raw, type.item_size);
 }
 
 void validate_for_writing(const NpyArray& array) {
@@ -500,23 +503,9 @@ std::string header_text(const NpyArray& array) {
 }  // namespace
 
 std::string npy_descr(const NpyArray& array) {
-  switch (array.dtype) {
-    case NpyDtype::kFloat64:
-      return "<f8";
-    case NpyDtype::kFloat32:
-      return "<f4";
-    case NpyDtype::kInt64:
-      return "<i8";
-    case NpyDtype::kInt32:
-      return "<i4";
-    case NpyDtype::kUInt8:
-      return "|u1";
-    case NpyDtype::kBool:
-      return "|b1";
-    case NpyDtype::kBytes:
-      return fmt::format("|S{}", array.bytes_length);
-  }
-  return "?";
+  if (array.dtype == NpyDtype::kBytes) return fmt::format("|S{}", array.bytes_length);
+  const NumericType& type = numeric_type(array.dtype);
+  return fmt::format("{}{}", type.write_order, type.code);
 }
 
 std::string npy_shape_string(const std::vector<std::size_t>& shape) {
@@ -541,10 +530,9 @@ std::vector<std::uint8_t> serialize_npy(const NpyArray& array) {
     }
     return out;
   }
-  const std::string descr = npy_descr(array);
-  out.reserve(out.size() + array.values.size() * 8);
-  for (std::size_t i = 0; i < array.values.size(); ++i)
-    append_number(out, array.dtype, array.values[i], i, descr);
+  const NumericType& type = numeric_type(array.dtype);
+  out.reserve(out.size() + array.values.size() * type.item_size);
+  for (std::size_t i = 0; i < array.values.size(); ++i) append_number(out, type, array.values[i], i);
   return out;
 }
 

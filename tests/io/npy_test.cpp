@@ -182,6 +182,31 @@ TEST(NpyRead, ReadsNumpySavedBytes) {
   EXPECT_THAT(array.values, ElementsAre(7, -1));
 }
 
+TEST(NpyRead, AcceptsByteOrderMarksOnSingleByteTypes) {
+  EXPECT_THAT(
+      parse_npy(npy_bytes(1, "{'descr': '<u1', 'fortran_order': False, 'shape': (2,)}", {1, 2}), "x").values,
+      ElementsAre(1, 2));
+  EXPECT_THAT(
+      parse_npy(npy_bytes(1, "{'descr': '>b1', 'fortran_order': False, 'shape': (2,)}", {0, 9}), "x").values,
+      ElementsAre(0, 1));
+}
+
+// Found while writing the fuzz target's round-trip invariant: values are doubles, so an int64 near
+// 2^63 rounds up to 2^63 on reading and can then not be written back as <i8. Pinned here, so the
+// limitation stays a clear error and not a silent wrap-around.
+TEST(NpyRead, Int64NearLimitRoundsToDoubleAndIsNotWrittenBackSilently) {
+  const Bytes max_i8 = {0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0x7f};
+  const auto array =
+      parse_npy(npy_bytes(1, "{'descr': '<i8', 'fortran_order': False, 'shape': (1,)}", max_i8), "x");
+  EXPECT_EQ(array.values[0], 9223372036854775808.0);
+  try {
+    serialize_npy(array);
+    FAIL() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_STREQ(error.what(), "cannot store value 9.223372036854776e+18 at index 0 as <i8");
+  }
+}
+
 TEST(NpyArray, AtThrowsOutsideTheShape) {
   const auto array = make_npy_float64({1, 2, 3, 4}, {2, 2});
   EXPECT_EQ(array.at(1, 1), 4.0);
