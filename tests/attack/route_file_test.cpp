@@ -105,6 +105,13 @@ TEST_F(RouteFile, OutOfRangeOrNanCoordinatesAreErrors) {
               HasSubstr("line 3: expected a number, got '37x'"));
 }
 
+TEST_F(RouteFile, ReadsTheShippedExitRampRoute) {
+  const auto route = read_route(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "data/routes/freeway-exit-spoof.kml");
+  ASSERT_GE(route.size(), 2u);
+  EXPECT_NEAR(route[0].lat_deg, 37.3273299, 1e-7);
+  EXPECT_NEAR(route[0].lon_deg, -122.0673631, 1e-7);
+}
+
 TEST_F(RouteFile, UnknownExtensionIsAnError) {
   EXPECT_THAT(message_of(write("r.json", "{}")), HasSubstr("unknown route extension '.json', expected .kml, .gpx or .csv"));
 }
