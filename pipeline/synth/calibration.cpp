@@ -12,6 +12,7 @@
 #include "geo/enu.hpp"
 #include "geo/haversine.hpp"
 #include "io/npy.hpp"
+#include "signal/interpolate.hpp"
 #include "synth/gnss_model.hpp"
 
 namespace gnssguard::synth {
@@ -29,15 +30,11 @@ Vector column(const NpyArray& array, std::size_t col) {
   return out;
 }
 
-// Linear interpolation at sorted or unsorted queries, clamped at the ends (like numpy.interp).
-// TODO(synth): use signal/interpolate.hpp once it lands.
+// Linear interpolation; NaN outside the samples (signal/interpolate.hpp never extrapolates).
 double interpolate(const Vector& t, const Vector& v, double query) {
-  if (query <= t.front()) return v.front();
-  if (query >= t.back()) return v.back();
-  const auto upper = std::upper_bound(t.begin(), t.end(), query);
-  const std::size_t i = static_cast<std::size_t>(upper - t.begin());
-  const double w = (query - t[i - 1]) / (t[i] - t[i - 1]);
-  return v[i - 1] + w * (v[i] - v[i - 1]);
+  const Eigen::Map<const Eigen::VectorXd> t_map(t.data(), static_cast<Eigen::Index>(t.size()));
+  const Eigen::Map<const Eigen::VectorXd> v_map(v.data(), static_cast<Eigen::Index>(v.size()));
+  return interpolate_linear(t_map, v_map, query);
 }
 
 double percentile(Vector values, double fraction) {
@@ -158,8 +155,9 @@ void measure_gnss(const std::filesystem::path& dir, const Truth& truth, SegmentS
   const Vector can_v = load(dir, "processed_log/CAN/speed/value").values;
   double cross = 0.0, square = 0.0;
   for (std::size_t i = 0; i < t.size(); ++i) {
-    if (speed[i] < kMinMovingSpeedMps) continue;  // |v + noise| is biased near standstill
-    cross += interpolate(can_t, can_v, t[i]) * speed[i];
+    const double can_speed = interpolate(can_t, can_v, t[i]);
+    if (speed[i] < kMinMovingSpeedMps || std::isnan(can_speed)) continue;  // |v + noise| biased when stopped
+    cross += can_speed * speed[i];
     square += speed[i] * speed[i];
   }
   s.can_gnss_speed_ratio = cross / square;
