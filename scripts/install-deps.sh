@@ -2,18 +2,18 @@
 # Installs every Debian package gnssguard builds, tests or reports with. Idempotent: installs only
 # what is missing, so a second run is fast and changes nothing. Uses sudo when not root.
 #   scripts/install-deps.sh            build + test + report packages
-#   scripts/install-deps.sh --extras   also the optional tools (PyTorch comparison, Chromium, clang fuzzing)
+#   scripts/install-deps.sh --extras   also the optional tools (PyTorch comparison, clang fuzzing, clang-tidy)
 set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
   libhdf5-dev hdf5-tools libeigen3-dev libnlopt-dev libnlopt-cxx-dev libfmt-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   libtomlplusplus-dev libcli11-dev libpugixml-dev
-  gnuplot-nox python3 python3-numpy python3-h5py
+  gnuplot-nox python3 python3-numpy python3-h5py chromium
 )
 if [[ "${1:-}" == "--extras" ]]; then
-  packages+=(python3-torch chromium clang libclang-rt-14-dev clang-tidy)
+  packages+=(python3-torch clang libclang-rt-14-dev clang-tidy)
 fi
 
 missing=()

@@ -134,7 +134,8 @@ std::vector<std::string> Hdf5Reader::read_strings(const std::string& path) const
   H5::DataSet dataset = open_dataset(path, 1);
   if (dataset.getTypeClass() != H5T_STRING) throw DataError(path_.string(), path, "expected strings");
   std::vector<char*> pointers(dims(dataset)[0]);
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  const H5::StrType type = dataset.getStrType();
+  if (!type.isVariableStr()) throw DataError(path_.string(), path, "expected variable-length strings");
   if (!pointers.empty()) dataset.read(pointers.data(), type);
   std::vector<std::string> values(pointers.begin(), pointers.end());
   H5Dvlen_reclaim(type.getId(), dataset.getSpace().getId(), H5P_DEFAULT, pointers.data());
@@ -174,7 +175,8 @@ std::vector<std::string> Hdf5Reader::strings_attribute(const std::string& object
   const H5::DataSpace space = attribute.getSpace();
   hssize_t count = space.getSimpleExtentNpoints();
   std::vector<char*> pointers(static_cast<std::size_t>(count));
-  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  const H5::StrType type = attribute.getStrType();
+  if (!type.isVariableStr()) throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a list of variable-length strings", name));
   if (count > 0) attribute.read(type, pointers.data());
   std::vector<std::string> values(pointers.begin(), pointers.end());
   if (count > 0) H5Dvlen_reclaim(type.getId(), space.getId(), H5P_DEFAULT, pointers.data());

@@ -1,0 +1,108 @@
+// HDF5 writing and reading: round trips with units, atomic commit, and errors naming file and dataset.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.hpp"
+#include "core/provenance.hpp"
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+#include "support/test_support.hpp"
+
+namespace gnssguard {
+namespace {
+
+TEST(Hdf5Writer, RoundTripsVectorsMatricesAndAttributes) {
+  testing::ScratchDir dir("hdf5");
+  const auto path = dir / "x.h5";
+  Eigen::VectorXd speed(3);
+  speed << 1.0, 2.5, -3.0;
+  Eigen::MatrixXd table(2, 3);
+  table << 1, 2, 3, 4, 5, 6;
+  {
+    Hdf5Writer writer(path);
+    writer.write("/a/speed_mps", speed, {"m/s", {}, ""});
+    writer.write("/a/table", table, {"m", {"x_m", "y_m", "z_m"}, ""});
+    writer.write("/a/flags", std::vector<std::uint8_t>{0, 1}, {"1", {}, ""});
+    writer.set_attribute("/a", "source", std::string("seg|1"));
+    writer.commit();
+  }
+  const Hdf5Reader reader(path);
+  EXPECT_EQ(reader.read_vector("/a/speed_mps"), speed);
+  EXPECT_EQ(reader.read_matrix("/a/table"), table);
+  EXPECT_EQ(reader.string_attribute("/a/speed_mps", "units"), "m/s");
+  EXPECT_EQ(reader.strings_attribute("/a/table", "names"), (std::vector<std::string>{"x_m", "y_m", "z_m"}));
+  EXPECT_EQ(reader.string_attribute("/a", "source"), "seg|1");
+  EXPECT_EQ(reader.read_uint8("/a/flags"), (std::vector<std::uint8_t>{0, 1}));
+}
+
+TEST(Hdf5Writer, NothingAppearsUntilCommitAndAbandonedWritesLeaveNoFile) {
+  testing::ScratchDir dir("hdf5");
+  const auto path = dir / "out.h5";
+  {
+    Hdf5Writer writer(path);
+    writer.write("/v", Eigen::VectorXd(Eigen::VectorXd::Ones(4)), {"m", {}, ""});
+    EXPECT_FALSE(std::filesystem::exists(path));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+TEST(Hdf5Reader, MissingDatasetNamesFileAndPath) {
+  testing::ScratchDir dir("hdf5");
+  const auto path = dir / "x.h5";
+  {
+    Hdf5Writer writer(path);
+    writer.write("/samples/features", Eigen::MatrixXd(Eigen::MatrixXd::Zero(2, 3)), {"1", {"a", "b", "c"}, ""});
+    writer.commit();
+  }
+  const Hdf5Reader reader(path);
+  try {
+    reader.read_vector("/samples/target_step_m");
+    FAIL() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()), path.string() + ": /samples/target_step_m: missing dataset");
+  }
+  try {
+    reader.read_matrix("/samples/features", 4);
+    FAIL() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()), path.string() + ": /samples/features: expected 4 columns, found shape (2, 3)");
+  }
+}
+
+TEST(Hdf5Reader, NonHdf5FileIsADataError) {
+  testing::ScratchDir dir("hdf5");
+  const auto path = dir / "notes.h5";
+  std::ofstream(path) << "not hdf5";
+  try {
+    Hdf5Reader reader(path);
+    FAIL() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()), path.string() + ": not an HDF5 file (bad signature or truncated)");
+  }
+}
+
+TEST(Provenance, RoundTripsAndIgnoresCreationTime) {
+  testing::ScratchDir dir("hdf5");
+  const auto path = dir / "p.h5";
+  Provenance written = make_provenance("align", "[align]\nlatency_s = 0.0\n", 7, {{"in.h5", "abc"}});
+  {
+    Hdf5Writer writer(path);
+    write_provenance(writer, written);
+    writer.commit();
+  }
+  Provenance read = read_provenance(path);
+  EXPECT_TRUE(read.same_origin(written));
+  read.created_utc = "1999-01-01T00:00:00Z";
+  EXPECT_TRUE(read.same_origin(written));
+  read.inputs[0].sha256 = "def";
+  EXPECT_FALSE(read.same_origin(written));
+}
+
+TEST(Sha256, MatchesKnownDigest) {
+  EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+}  // namespace
+}  // namespace gnssguard

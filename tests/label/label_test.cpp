@@ -1,0 +1,103 @@
+// The label table on the real segment: Haversine targets, gap policies, splits and train-only scaling.
+#include "label/label.hpp"
+
+#include <gtest/gtest.h>
+
+#include "align/align.hpp"
+#include "core/error.hpp"
+#include "ingest/segment_reader.hpp"
+#include "support/test_support.hpp"
+
+namespace gnssguard {
+namespace {
+
+std::vector<AlignedSegment> real_aligned() {
+  AlignedSegmentSummary summary;
+  return {align_segment(read_segment(testing::real_segment_dir()), AlignOptions{}, summary)};
+}
+
+TEST(MakeLabels, KeepingGapsGivesEveryStepFromPointEightOneToThreeNinetyNineMetres) {
+  LabelOptions options;
+  options.gap_policy = "keep";
+  const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
+  ASSERT_EQ(labels.size(), 578);
+  EXPECT_NEAR(labels.target_step_m.minCoeff(), 0.81, 0.005);
+  EXPECT_NEAR(labels.target_step_m.maxCoeff(), 3.99, 0.005);
+  EXPECT_EQ(std::count(labels.gap.begin(), labels.gap.end(), 1), 19);
+}
+
+TEST(MakeLabels, DroppingGapsRemovesTheNineteenDoubleSteps) {
+  const LabelSet labels = make_labels(real_aligned(), LabelOptions{}, "m.toml");
+  EXPECT_EQ(labels.size(), 559);
+  EXPECT_EQ(labels.gap_steps_dropped, 19u);
+  EXPECT_LT(labels.target_step_m.maxCoeff(), 2.1);
+  EXPECT_EQ(labels.feature_names, (std::vector<std::string>{"can_speed_mps", "steering_deg", "accel_forward_mps2"}));
+}
+
+TEST(MakeLabels, TargetIsTheHaversineDistanceToTheNextFix) {
+  const auto segments = real_aligned();
+  const LabelSet labels = make_labels(segments, LabelOptions{}, "m.toml");
+  const auto i = labels.fix_index[42];
+  const AlignedSegment& s = segments[0];
+  EXPECT_DOUBLE_EQ(labels.target_step_m[42], haversine_distance_m(s.lat_deg[i], s.lon_deg[i], s.lat_deg[i + 1], s.lon_deg[i + 1]));
+  EXPECT_DOUBLE_EQ(labels.features(42, 0), s.can_speed_mps[i]);
+}
+
+TEST(MakeLabels, CountSplitIsChronologicalAndTheRestIsTest) {
+  LabelOptions options;
+  options.split = "counts";
+  options.train_count = 300;
+  options.validation_count = 100;
+  const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
+  EXPECT_EQ(labels.count(kSplitTrain), 300u);
+  EXPECT_EQ(labels.count(kSplitValidation), 100u);
+  EXPECT_EQ(labels.count(kSplitTest), 159u);
+  EXPECT_EQ(labels.split[299], kSplitTrain);
+  EXPECT_EQ(labels.split[300], kSplitValidation);
+}
+
+TEST(MakeLabels, AskingForMoreSamplesThanThereAreNamesTheKey) {
+  LabelOptions options;
+  options.split = "counts";
+  try {
+    make_labels(real_aligned(), options, "paper.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()), "paper.toml: label.train_count: train_count 4500 + validation_count 1487 exceeds the 559 samples available");
+  }
+}
+
+TEST(MakeLabels, NormalisationUsesTheTrainingSplitOnly) {
+  LabelOptions options;
+  options.split = "counts";
+  options.train_count = 100;
+  options.validation_count = 100;
+  const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
+  const Eigen::MatrixXd train = labels.features.topRows(100);
+  EXPECT_EQ(labels.normalization_min, train.colwise().minCoeff().transpose());
+  EXPECT_EQ(labels.normalization_max, train.colwise().maxCoeff().transpose());
+  EXPECT_NE(labels.normalization_max, labels.features.colwise().maxCoeff().transpose());
+}
+
+TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
+  auto segments = real_aligned();
+  segments.push_back(segments[0]);
+  segments.push_back(segments[0]);
+  LabelOptions options;
+  options.split = "segments";
+  options.train_fraction = 0.34;
+  options.validation_fraction = 0.33;
+  const LabelSet labels = make_labels(segments, options, "m.toml");
+  for (Eigen::Index i = 0; i < labels.size(); ++i) EXPECT_EQ(labels.split[i], labels.segment[i]);
+}
+
+TEST(MakeLabels, DtCanBeAFeature) {
+  LabelOptions options;
+  options.features = {"can_speed_mps", "dt_s"};
+  options.gap_policy = "keep";
+  const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
+  EXPECT_NEAR(labels.features.col(1).maxCoeff(), 0.2, 1e-6);
+}
+
+}  // namespace
+}  // namespace gnssguard

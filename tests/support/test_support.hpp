@@ -1,0 +1,47 @@
+// Shared helpers for tests: scratch folders, the real comma2k19 segment, running stage executables
+// with captured output, and comparing HDF5 files dataset by dataset.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gnssguard::testing {
+
+/// A fresh folder under the system temp dir, removed when the object goes away.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& child) const { return path_ / child; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// ../shared/data/comma2k19 (the data root holding Example_1/).
+std::filesystem::path real_data_root();
+/// The one real segment folder.
+std::filesystem::path real_segment_dir();
+/// Copies the real segment to `destination` (a segment folder path, created with its parents).
+void copy_real_segment(const std::filesystem::path& destination);
+
+struct CommandResult {
+  int exit_code = 0;
+  std::string output;  ///< stdout and stderr together
+};
+/// Runs a gnssguard executable from the build's bin folder (e.g. "gnssguard-ingest") with a shell.
+CommandResult run_tool(const std::string& tool, const std::vector<std::string>& arguments);
+
+/// Every dataset path in an HDF5 file, sorted.
+std::vector<std::string> dataset_paths(const std::filesystem::path& file);
+/// True when both files hold the same datasets with the same raw bytes (attributes aside).
+bool same_datasets(const std::filesystem::path& a, const std::filesystem::path& b, std::string* difference = nullptr);
+
+/// Lines of `text` that are not empty.
+std::vector<std::string> non_empty_lines(const std::string& text);
+
+}  // namespace gnssguard::testing
