@@ -9,6 +9,9 @@
 
 #include "core/error.hpp"
 #include "core/manifest.hpp"
+#include "core/provenance.hpp"
+#include "experiment/stage_context.hpp"
+#include "io/hdf5_writer.hpp"
 #include "core/stage_main.hpp"
 #include "synth/calibration.hpp"
 #include "synth/route_kml.hpp"
@@ -75,12 +78,23 @@ int main(int argc, char** argv) {
         if (arguments.seed) options.seed = *arguments.seed;
         if (!flags.kml.empty()) return write_kml(options, flags.kml);
         options.output_dir = arguments.output;
+        // A folder holding synth.h5 is a finished earlier run: it is replaced, once the new tree is complete.
+        const std::filesystem::path provenance_file = options.output_dir / "synth.h5";
+        if (std::filesystem::exists(provenance_file)) options.overwrite = true;
+        const StageContext context = make_stage_context(arguments, {});
         if (isatty(STDERR_FILENO)) {
           options.progress = [](int done, int total) {
             std::cerr << fmt::format("\rsynth: {}/{} segments", done, total) << (done == total ? "\n" : "") << std::flush;
           };
         }
         const synth::SynthSummary summary = synth::write_synthetic_tree(options);
+        // Written last: the driver takes the tree as up to date only once this file exists.
+        Hdf5Writer writer(provenance_file);
+        writer.set_attribute("/", "road", options.road);
+        writer.set_attribute("/", "segments", static_cast<std::int64_t>(summary.segment_dirs.size()));
+        writer.set_attribute("/", "distance_driven_m", summary.distance_driven_m);
+        write_provenance(writer, context.provenance);
+        writer.commit();
         std::cout << fmt::format("synth: {} segments, {:.1f} km driven on \"{}\" (seed {}) -> {}\n",
                                  summary.segment_dirs.size(), summary.distance_driven_m / 1000.0, options.road,
                                  options.seed, options.output_dir.string());

@@ -42,6 +42,11 @@ ManifestSection ManifestSection::empty(std::string path, std::string file) {
 
 bool ManifestSection::has(std::string_view key) const { return table_ && table_->contains(key); }
 
+bool ManifestSection::is_array(std::string_view key) const {
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  return node && node->is_array();
+}
+
 const toml::node* ManifestSection::find(std::string_view key) {
   read_keys_.emplace(key);
   return table_ ? table_->get(key) : nullptr;

@@ -94,6 +94,18 @@ std::size_t LabelSet::count(SplitId id) const {
   return static_cast<std::size_t>(std::count(split.begin(), split.end(), static_cast<std::int64_t>(id)));
 }
 
+Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names, const std::string& manifest_file) {
+  Eigen::MatrixXd features(segment.fix_count(), static_cast<Eigen::Index>(names.size()));
+  for (std::size_t c = 0; c < names.size(); ++c) {
+    const Eigen::VectorXd* column = feature_column(segment, names[c]);
+    if (!column) {
+      throw ConfigError(manifest_file, "label.features", fmt::format("feature \"{}\" is not available in {}: it has no gyro", names[c], segment.source));
+    }
+    features.col(static_cast<Eigen::Index>(c)) = *column;
+  }
+  return features;
+}
+
 LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file) {
   LabelSet labels;
   labels.feature_names = options.features;
@@ -101,23 +113,15 @@ LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOpt
   std::vector<double> target, dt, can_speed, gnss_speed;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const AlignedSegment& segment = segments[s];
-    std::vector<const Eigen::VectorXd*> columns;
-    for (const std::string& name : options.features) {
-      const Eigen::VectorXd* column = feature_column(segment, name);
-      if (!column) {
-        throw ConfigError(manifest_file, "label.features", fmt::format("feature \"{}\" is not available in segment {} ({}): it has no gyro", name, s, segment.source));
-      }
-      columns.push_back(column);
-    }
+    const Eigen::MatrixXd features = feature_matrix(segment, options.features, manifest_file);
     for (Eigen::Index i = 0; i + 1 < segment.fix_count(); ++i) {
       const bool gap = segment.gap[static_cast<std::size_t>(i)] != 0;
       if (gap && options.gap_policy == "drop") {
         ++labels.gap_steps_dropped;
         continue;
       }
-      std::vector<double> row;
-      for (const Eigen::VectorXd* column : columns) row.push_back((*column)[i]);
-      rows.push_back(std::move(row));
+      rows.emplace_back();
+      for (Eigen::Index c = 0; c < features.cols(); ++c) rows.back().push_back(features(i, c));
       target.push_back(haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], segment.lat_deg[i + 1], segment.lon_deg[i + 1],
                                             options.earth_radius_m));
       dt.push_back(segment.dt_s[i]);

@@ -59,6 +59,10 @@ struct LabelSet {
   std::size_t count(SplitId id) const;
 };
 
+/// The named feature columns at every fix of one segment (F columns); a feature the segment lacks
+/// (gyro) is a ConfigError naming label.features.
+Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names, const std::string& manifest_file);
+
 /// Builds the table from aligned segments; bad settings for the data (more samples asked than there
 /// are, an unknown feature, a missing gyro) are ConfigErrors naming the key.
 LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file);

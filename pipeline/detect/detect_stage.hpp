@@ -1,0 +1,40 @@
+// The detect stage: model.h5 + evaluate.h5 + attacks.h5 + align.h5 + label.h5 -> detect.h5.
+// Runs every detector on every attack scenario and on the clean held-out drives: thresholds are
+// calibrated on the validation split's clean fixes, false alarms counted on the test split's.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/manifest.hpp"
+#include "core/provenance.hpp"
+#include "detect/step_detector.hpp"
+#include "detect/threshold.hpp"
+
+namespace gnssguard {
+
+/// [detect].
+struct DetectOptions {
+  std::vector<std::string> detectors = {"paper", "calibrated", "cusum", "displacement", "heading"};
+  double gnss_error_m = 1.5;                 ///< paper: u-blox M8 2.5 m, 40% better with Laika
+  std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
+  std::vector<std::string> calibrated_rules = {"max", "percentile:99"};  ///< one calibrated detector each
+  std::string cusum_drift_rule = "percentile:95";
+  std::string cusum_threshold_rule = "max*1.2";
+  std::string motion_threshold_rule = "max*1.2";  ///< displacement and heading
+  double window_s = 1.0;                     ///< displacement/heading window
+  std::string gap_policy = "skip";           ///< skip, scale_prediction, as_is (see detect/step_detector.hpp)
+  int roc_points = 40;
+
+  static DetectOptions from_manifest(ManifestSection section);
+};
+
+struct DetectInputs {
+  std::filesystem::path model, evaluate, attacks, align, label;
+};
+
+void run_detect(const DetectInputs& inputs, const std::filesystem::path& output, const DetectOptions& options,
+                const Provenance& provenance, const std::string& manifest_file);
+
+}  // namespace gnssguard
