@@ -179,10 +179,10 @@ TEST_F(ReportStage, InputsAreRecognisedByTheirProvenanceInAnyOrder) {
 }
 
 TEST_F(ReportStage, TwoInputsOfOneStageAreAConfigError) {
-  const auto inputs = testing::write_experiment(folder_);
-  std::filesystem::copy_file(inputs[0], folder_ / "align-copy.h5");
+  testing::write_align(folder_ / "align.h5", {});
+  testing::write_align(folder_ / "align-copy.h5", {});
   try {
-    classify_inputs({inputs[0], folder_ / "align-copy.h5"});
+    classify_inputs({folder_ / "align.h5", folder_ / "align-copy.h5"});
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& error) {
     EXPECT_THAT(error.what(), HasSubstr("--in: two inputs for align: "));
