@@ -164,11 +164,11 @@ std::string gnuplot_script_text(const Figure& figure, bool with_png) {
   }
   std::string plot = "plot ";
   for (std::size_t i = 0; i < clauses.size(); ++i) plot += (i > 0 ? ", \\\n     " : "") + clauses[i];
-  gp << "set terminal svg size 860,480 dynamic font 'sans,12' background rgb 'white'\n"
+  gp << "set terminal svg size 860,480 dynamic noenhanced font 'sans,12' background rgb 'white'\n"
      << "set output " << quoted(figure.name + ".svg") << "\n"
      << plot << "\n";
   if (with_png) {
-    gp << "set terminal pngcairo size 1290,720 font 'sans,12' background rgb 'white'\n"
+    gp << "set terminal pngcairo size 1290,720 noenhanced font 'sans,12' background rgb 'white'\n"
        << "set output " << quoted(figure.name + ".png") << "\nreplot\n";
   }
   gp << "unset output\n";

@@ -57,6 +57,9 @@ TEST(GnuplotFigure, ScriptReadsItsDataAndWritesSvgAndPng) {
   EXPECT_THAT(script, HasSubstr("'demo.dat' index 0 using 1:2 with lines"));
   EXPECT_THAT(script, HasSubstr("'demo.dat' index 1 using 1:2 with points"));
   EXPECT_THAT(script, HasSubstr("set output 'demo.svg'"));
+  // Underscores in names stay literal: enhanced text mode is off on each terminal.
+  EXPECT_THAT(script, HasSubstr("set terminal svg size 860,480 dynamic noenhanced"));
+  EXPECT_THAT(script, HasSubstr("set terminal pngcairo size 1290,720 noenhanced"));
   EXPECT_THAT(script, HasSubstr("set output 'demo.png'\nreplot"));
   EXPECT_THAT(gnuplot_script_text(two_series_figure(), false), ::testing::Not(HasSubstr("png")));
 }

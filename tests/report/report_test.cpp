@@ -100,6 +100,8 @@ TEST_F(ReportStage, EverySvgIsWellFormedAndHoldsItsSeries) {
     points += fig3.select_nodes(fmt::format("//g[@id='gnuplot_plot_{}']//use", group).c_str()).size();
   }
   EXPECT_EQ(points, 119u + 3u);
+  // Names with underscores are drawn literally (no gnuplot enhanced-text subscripts).
+  EXPECT_THAT(read_text(output_ / "fig9b_residual_0.svg"), HasSubstr("Scenario exit_ramp: paper detector score"));
 }
 
 TEST_F(ReportStage, PaperVersusOursTableFollowsTheHdf5Inputs) {
