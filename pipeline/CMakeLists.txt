@@ -3,9 +3,10 @@
 file(GLOB_RECURSE pipeline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pipeline STATIC ${pipeline_sources})
 target_include_directories(pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(pipeline PRIVATE
-  GNSSGUARD_VERSION="${PROJECT_VERSION}" GNSSGUARD_GIT_COMMIT="${GNSSGUARD_GIT_COMMIT}"
-  GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(pipeline PRIVATE GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Only provenance.cpp sees the commit, so a new commit rebuilds one file, not the library.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GNSSGUARD_VERSION=\"${PROJECT_VERSION}\";GNSSGUARD_GIT_COMMIT=\"${GNSSGUARD_GIT_COMMIT}\"")
 target_include_directories(pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(pipeline
   PUBLIC Eigen3::Eigen fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES}

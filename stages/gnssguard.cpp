@@ -21,6 +21,7 @@ int run_command(int argc, char** argv) {
   app.add_option("manifest", options.manifest, "Experiment manifest (TOML)")->required();
   app.add_option("--data-root", options.overrides.data_root, "comma2k19-shaped data folder (else GNSSGUARD_DATA, else [experiment].data_root)");
   app.add_option("--out", options.overrides.runs_dir, "Folder for run outputs (default runs/); files go to <out>/<experiment>/");
+  app.add_option("--reports", options.overrides.reports_dir, "Folder for reports (default reports/); the report goes to <reports>/<experiment>/");
   app.add_option("--from", options.from_stage, "First stage to run");
   app.add_option("--until", options.until_stage, "Last stage to run");
   app.add_flag("--force", options.force, "Re-run stages even when up to date");
@@ -48,7 +49,7 @@ int run_command(int argc, char** argv) {
 void print_usage() {
   std::cout << "gnssguard: GNSS spoofing detection from a vehicle's own sensors (Dasgupta et al., TRB 2021, and beyond)\n\n"
                "Usage:\n"
-               "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--from S] [--until S] [--force] [--threads N]\n"
+               "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] [--force] [--threads N]\n"
                "  gnssguard <stage> [stage options]      run one stage; see gnssguard <stage> --help\n\n"
                "Stages, in order: synth ingest align label train evaluate attack-inject detect report\n";
 }

@@ -51,6 +51,7 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
   if (overrides.seed) settings.seed = *overrides.seed;
   if (!overrides.data_root.empty()) settings.data_root = overrides.data_root;
   if (!overrides.runs_dir.empty()) settings.runs_dir = overrides.runs_dir;
+  if (!overrides.reports_dir.empty()) settings.reports_dir = overrides.reports_dir;
   const bool synthesises = std::find(settings.stages.begin(), settings.stages.end(), "synth") != settings.stages.end();
   if (synthesises) settings.data_root = settings.run_dir() / "synth";
   return settings;

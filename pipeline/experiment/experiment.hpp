@@ -33,6 +33,7 @@ struct ExperimentOverrides {
   std::optional<std::uint64_t> seed;
   std::filesystem::path data_root;  ///< --data-root, else GNSSGUARD_DATA
   std::filesystem::path runs_dir;
+  std::filesystem::path reports_dir;  ///< --reports; else [experiment].reports_dir, else reports/
 };
 
 /// Reads [experiment] and checks that every top-level table is a known stage (unknown ones are errors).
