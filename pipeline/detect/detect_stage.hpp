@@ -24,7 +24,9 @@ struct DetectOptions {
   std::string cusum_threshold_rule = "max*1.2";
   std::string motion_threshold_rule = "max*1.2";  ///< displacement and heading
   double window_s = 1.0;                     ///< displacement/heading window
-  std::string gap_policy = "skip";           ///< skip, scale_prediction, as_is (see detect/step_detector.hpp)
+  /// scale_prediction (default): predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
+  /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature.
+  std::string gap_policy = "scale_prediction";
   int roc_points = 40;
 
   static DetectOptions from_manifest(ManifestSection section);
