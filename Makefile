@@ -27,11 +27,16 @@ test: test-release test-asan
 test-release: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600
 
-ASAN_LABELS = core|io|ingest|align|label|experiment|attack|reliability
+# Parsers, file I/O and the end-to-end runs (which run the sanitized stage executables); -O1 -g1
+# keeps the sanitized build quick.
+ASAN_LABELS  = core|io|ingest|align|label|experiment|attack|pipeline
+ASAN_TARGETS = test_core test_io test_ingest test_align test_label test_experiment test_attack test_pipeline \
+               gnssguard gnssguard-synth gnssguard-ingest gnssguard-align gnssguard-label gnssguard-train \
+               gnssguard-evaluate gnssguard-attack-inject gnssguard-detect gnssguard-report
 test-asan: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGNSSGUARD_SANITIZE=ON \
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DGNSSGUARD_SANITIZE=ON \
 	  -DGNSSGUARD_BUILD_BENCH=OFF > $(ASAN_BUILD).configure.log 2>&1 || (cat $(ASAN_BUILD).configure.log; exit 1)
-	@cmake --build $(ASAN_BUILD) -j$(JOBS)
+	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target $(ASAN_TARGETS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS) --timeout 900 -L '$(ASAN_LABELS)'
 
