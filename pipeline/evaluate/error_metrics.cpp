@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "detect/threshold.hpp"
 
 namespace gnssguard {
 
@@ -24,13 +25,8 @@ std::vector<double> ErrorMetrics::as_row() const {
 }
 
 double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return std::nan("");
-  std::sort(values.begin(), values.end());
-  const double position = p / 100.0 * static_cast<double>(values.size() - 1);
-  const auto lower = static_cast<std::size_t>(std::floor(position));
-  const std::size_t upper = std::min(lower + 1, values.size() - 1);
-  const double fraction = position - static_cast<double>(lower);
-  return values[lower] + (values[upper] - values[lower]) * fraction;
+  // One percentile definition for the whole tool: the detectors' threshold rules use the same.
+  return finite_percentile(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())), p);
 }
 
 ErrorMetrics compute_error_metrics(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target) {
