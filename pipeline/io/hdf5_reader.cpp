@@ -108,26 +108,25 @@ Eigen::MatrixXd Hdf5Reader::read_matrix(const std::string& path, std::optional<E
   return values;
 }
 
-std::vector<std::int64_t> Hdf5Reader::read_int64(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+template <typename Integer>
+std::vector<Integer> Hdf5Reader::read_integers(const std::string& path, const H5::PredType& memory_type,
+                                               std::optional<Eigen::Index> expected_size) const {
   H5::DataSet dataset = open_dataset(path, 1);
   if (dataset.getTypeClass() != H5T_INTEGER) throw DataError(path_.string(), path, "expected integers");
-  std::vector<std::int64_t> values(dims(dataset)[0]);
+  std::vector<Integer> values(dims(dataset)[0]);
   if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
     throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
   }
-  if (!values.empty()) dataset.read(values.data(), H5::PredType::NATIVE_INT64);
+  if (!values.empty()) dataset.read(values.data(), memory_type);
   return values;
 }
 
+std::vector<std::int64_t> Hdf5Reader::read_int64(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+  return read_integers<std::int64_t>(path, H5::PredType::NATIVE_INT64, expected_size);
+}
+
 std::vector<std::uint8_t> Hdf5Reader::read_uint8(const std::string& path, std::optional<Eigen::Index> expected_size) const {
-  H5::DataSet dataset = open_dataset(path, 1);
-  if (dataset.getTypeClass() != H5T_INTEGER) throw DataError(path_.string(), path, "expected integers");
-  std::vector<std::uint8_t> values(dims(dataset)[0]);
-  if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
-    throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
-  }
-  if (!values.empty()) dataset.read(values.data(), H5::PredType::NATIVE_UINT8);
-  return values;
+  return read_integers<std::uint8_t>(path, H5::PredType::NATIVE_UINT8, expected_size);
 }
 
 std::vector<std::string> Hdf5Reader::read_strings(const std::string& path) const {

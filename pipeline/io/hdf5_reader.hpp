@@ -39,6 +39,9 @@ class Hdf5Reader {
 
  private:
   H5::DataSet open_dataset(const std::string& path, int expected_rank) const;
+  template <typename Integer>
+  std::vector<Integer> read_integers(const std::string& path, const H5::PredType& memory_type,
+                                     std::optional<Eigen::Index> expected_size) const;
   H5::Attribute open_attribute(const std::string& object_path, const std::string& name) const;
   std::vector<hsize_t> dims(const H5::DataSet& dataset) const;
 
