@@ -161,15 +161,18 @@ AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string&
 }
 
 std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
+  Hdf5Reader reader(path);
   std::vector<AlignedSegment> segments;
-  for (const std::string& name : reader.members("/segments")) segments.push_back(read_aligned_segment(reader, "/segments/" + name));
+  for (const std::string& name : reader.members("/segments")) {
+    segments.push_back(read_aligned_segment(reader, "/segments/" + name));
+    reader.release_cached_metadata();
+  }
   return segments;
 }
 
 void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output, const AlignOptions& options,
                const Provenance& provenance) {
-  const Hdf5Reader reader(ingest_file);
+  Hdf5Reader reader(ingest_file);
   const std::vector<std::string> names = reader.members("/segments");
   Hdf5Writer writer(output);
   Progress progress("align", "segments", names.size());
@@ -182,6 +185,8 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
     writer.set_attribute(group, "fixes_in", static_cast<std::int64_t>(summary.fixes_in));
     writer.set_attribute(group, "fixes_dropped_outside_span", static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
     writer.set_attribute(group, "gaps", static_cast<std::int64_t>(summary.gaps));
+    writer.release_cached_metadata();
+    reader.release_cached_metadata();
     fixes_in += summary.fixes_in;
     dropped += summary.fixes_dropped_outside_span;
     gaps += summary.gaps;

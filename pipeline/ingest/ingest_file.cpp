@@ -95,6 +95,7 @@ IngestSummary run_ingest(const std::filesystem::path& data_root, const std::file
     try {
       const SegmentStreams streams = read_segment(segments[i]);
       write_segment_streams(writer, fmt::format("/segments/{}", summary.segments_ingested), streams);
+      writer.release_cached_metadata();
       ++summary.segments_ingested;
     } catch (const DataError& error) {
       if (options.on_bad_segment == "fail") throw;

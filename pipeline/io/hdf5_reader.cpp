@@ -37,6 +37,15 @@ Hdf5Reader::Hdf5Reader(std::filesystem::path path) : path_(std::move(path)) {
   }
 }
 
+void Hdf5Reader::release_cached_metadata() {
+  try {
+    file_->close();
+    file_ = std::make_unique<H5::H5File>(path_.string(), H5F_ACC_RDONLY);
+  } catch (const H5::Exception& exception) {
+    throw DataError(path_.string(), "", fmt::format("cannot reopen: {}", exception.getDetailMsg()));
+  }
+}
+
 bool Hdf5Reader::has(const std::string& path) const {
   if (path == "/") return true;
   // nameExists fails on missing intermediate groups; walk the path one link at a time.
@@ -146,7 +155,11 @@ H5::Attribute Hdf5Reader::open_attribute(const std::string& object_path, const s
   if (H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
     throw DataError(path_.string(), object_path, fmt::format("missing attribute '{}'", name));
   }
-  return H5::Attribute(H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT));
+  const hid_t id = H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0) throw DataError(path_.string(), object_path, fmt::format("cannot open attribute '{}'", name));
+  H5::Attribute attribute(id);
+  H5Idec_ref(id);  // the wrapper took a reference of its own; this one would keep the attribute open
+  return attribute;
 }
 
 std::string Hdf5Reader::string_attribute(const std::string& object_path, const std::string& name) const {

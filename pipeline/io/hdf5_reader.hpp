@@ -18,6 +18,10 @@ class Hdf5Reader {
   /// Opens read-only; a missing file or one that is not HDF5 is a DataError naming it.
   explicit Hdf5Reader(std::filesystem::path path);
 
+  /// Closes and reopens the file: HDF5's metadata cache grows with every object read until the
+  /// file is closed, so a stage reading many segments calls this between them to keep memory flat.
+  void release_cached_metadata();
+
   bool has(const std::string& path) const;
   /// Names of the members of a group, sorted as integers when they all are ("0","1","10").
   std::vector<std::string> members(const std::string& group_path) const;

@@ -134,40 +134,53 @@ void Hdf5Writer::write(const std::string& path, const std::vector<std::string>& 
   write_dataset_attributes(dataset, attributes);
 }
 
-H5::Attribute Hdf5Writer::create_attribute(const std::string& object_path, const std::string& name,
-                                           const H5::DataType& type, const H5::DataSpace& space) {
+void Hdf5Writer::write_attribute(const std::string& object_path, const std::string& name, const H5::DataType& file_type,
+                                 const H5::DataSpace& space, const H5::DataType& memory_type, const void* data) {
   const std::string path = object_path.empty() ? "/" : object_path;
   if (path != "/" && !file_->nameExists(path)) {
     throw DataError(final_path_.string(), path, "no such object for an attribute");
   }
-  const hid_t attribute = H5Acreate_by_name(file_->getId(), path.c_str(), name.c_str(), type.getId(), space.getId(),
+  // The C API, closed here: wrapping the id in H5::Attribute adds a reference that is never
+  // released, which kept one object per attribute open until the file closed (memory grew).
+  const hid_t attribute = H5Acreate_by_name(file_->getId(), path.c_str(), name.c_str(), file_type.getId(), space.getId(),
                                             H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (attribute < 0) throw DataError(final_path_.string(), path, fmt::format("cannot create attribute '{}'", name));
-  return H5::Attribute(attribute);
+  const herr_t written = data ? H5Awrite(attribute, memory_type.getId(), data) : 0;
+  H5Aclose(attribute);
+  if (written < 0) throw DataError(final_path_.string(), path, fmt::format("cannot write attribute '{}'", name));
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, const std::string& value) {
   const H5::StrType string_type = variable_string_type();
   const char* text = value.c_str();
-  create_attribute(object_path, name, string_type, H5::DataSpace(H5S_SCALAR)).write(string_type, &text);
+  write_attribute(object_path, name, string_type, H5::DataSpace(H5S_SCALAR), string_type, &text);
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, const std::vector<std::string>& values) {
   const H5::StrType string_type = variable_string_type();
   const hsize_t count = values.size();
   std::vector<const char*> pointers = c_strings(values);
-  H5::Attribute attribute = create_attribute(object_path, name, string_type, H5::DataSpace(1, &count));
-  if (!values.empty()) attribute.write(string_type, pointers.data());
+  write_attribute(object_path, name, string_type, H5::DataSpace(1, &count), string_type,
+                  values.empty() ? nullptr : pointers.data());
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, double value) {
-  create_attribute(object_path, name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR))
-      .write(H5::PredType::NATIVE_DOUBLE, &value);
+  write_attribute(object_path, name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR), H5::PredType::NATIVE_DOUBLE,
+                  &value);
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, std::int64_t value) {
-  create_attribute(object_path, name, H5::PredType::STD_I64LE, H5::DataSpace(H5S_SCALAR))
-      .write(H5::PredType::NATIVE_INT64, &value);
+  write_attribute(object_path, name, H5::PredType::STD_I64LE, H5::DataSpace(H5S_SCALAR), H5::PredType::NATIVE_INT64,
+                  &value);
+}
+
+void Hdf5Writer::release_cached_metadata() {
+  try {
+    file_->close();
+    file_ = std::make_unique<H5::H5File>(temporary_path_.string(), H5F_ACC_RDWR);
+  } catch (const H5::Exception& exception) {
+    throw DataError(final_path_.string(), "", fmt::format("cannot reopen the output file: {}", exception.getDetailMsg()));
+  }
 }
 
 void Hdf5Writer::commit() {

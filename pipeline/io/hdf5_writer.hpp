@@ -44,6 +44,11 @@ class Hdf5Writer {
   void set_attribute(const std::string& object_path, const std::string& name, double value);
   void set_attribute(const std::string& object_path, const std::string& name, std::int64_t value);
 
+  /// Closes and reopens the temporary file. HDF5 keeps the metadata of every object written in its
+  /// cache and free lists until the file is closed, so a writer of many segments calls this between
+  /// segments to keep memory flat (evict-on-close bounds memory too, but makes writing quadratic).
+  void release_cached_metadata();
+
   /// Closes the file and renames it to the final path (atomic on one file system).
   void commit();
 
@@ -52,8 +57,8 @@ class Hdf5Writer {
  private:
   H5::DataSet create_dataset(const std::string& path, const H5::DataType& type, const std::vector<hsize_t>& dims);
   void write_dataset_attributes(H5::DataSet& dataset, const DatasetAttributes& attributes);
-  H5::Attribute create_attribute(const std::string& object_path, const std::string& name, const H5::DataType& type,
-                                 const H5::DataSpace& space);
+  void write_attribute(const std::string& object_path, const std::string& name, const H5::DataType& file_type,
+                       const H5::DataSpace& space, const H5::DataType& memory_type, const void* data);
 
   std::filesystem::path final_path_;
   std::filesystem::path temporary_path_;

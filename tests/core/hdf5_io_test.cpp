@@ -36,6 +36,43 @@ TEST(Hdf5Writer, RoundTripsVectorsMatricesAndAttributes) {
   EXPECT_EQ(reader.read_uint8("/a/flags"), (std::vector<std::uint8_t>{0, 1}));
 }
 
+// An attribute id left open keeps its file (and all its cached metadata) alive: ingest's memory
+// grew by about 0.5 MB per segment until writer and reader closed every attribute they opened.
+TEST(Hdf5Writer, LeavesNoAttributeOrFileOpenAfterCommit) {
+  testing::ScratchDir dir("hdf5");
+  {
+    Hdf5Writer writer(dir / "x.h5");
+    writer.create_group("/segments/0");
+    writer.set_attribute("/segments/0", "source", std::string("seg|1"));
+    writer.set_attribute("/segments/0", "names", std::vector<std::string>{"a", "b"});
+    writer.set_attribute("/segments/0", "fixes", std::int64_t{3});
+    writer.set_attribute("/", "gamma_m", 1.5);
+    writer.commit();
+  }
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ATTR), 0);
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
+}
+
+TEST(Hdf5Reader, ClosesEveryAttributeItReads) {
+  testing::ScratchDir dir("hdf5");
+  {
+    Hdf5Writer writer(dir / "x.h5");
+    writer.write("/a/speed_mps", Eigen::MatrixXd(Eigen::MatrixXd::Ones(2, 1)), {"m/s", {"v"}, ""});
+    writer.set_attribute("/a", "source", std::string("seg|1"));
+    writer.set_attribute("/a", "fixes", std::int64_t{3});
+    writer.commit();
+  }
+  Hdf5Reader reader(dir / "x.h5");
+  EXPECT_EQ(reader.string_attribute("/a", "source"), "seg|1");
+  EXPECT_EQ(reader.integer_attribute("/a", "fixes"), 3);
+  EXPECT_EQ(reader.number_attribute("/a", "fixes"), 3.0);
+  EXPECT_EQ(reader.strings_attribute("/a/speed_mps", "names"), std::vector<std::string>{"v"});
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ATTR), 0);
+  reader.release_cached_metadata();
+  EXPECT_EQ(reader.string_attribute("/a", "source"), "seg|1");  // still readable after reopening
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 1);
+}
+
 TEST(Hdf5Writer, NothingAppearsUntilCommitAndAbandonedWritesLeaveNoFile) {
   testing::ScratchDir dir("hdf5");
   const auto path = dir / "out.h5";

@@ -111,5 +111,26 @@ TEST_F(PaperExperiment, OneAndTwoThreadsGiveBitIdenticalDatasets) {
   EXPECT_TRUE(testing::same_datasets(run_file("evaluate.h5"), dir_->path() / "b/runs/paper/evaluate.h5", &difference)) << difference;
 }
 
+// Users read the outputs with other tools: every file must open in h5dump and in h5py, every dataset
+// and attribute must be readable there (Debian's hdf5-tools and python3-h5py).
+TEST_F(PaperExperiment, EveryOutputOpensInH5dumpAndH5py) {
+  ASSERT_EQ(first_.exit_code, 0) << first_.output;
+  const char* read_everything =
+      "import sys, h5py\n"
+      "def visit(name, item):\n"
+      "    for key in item.attrs: item.attrs[key]\n"
+      "    if isinstance(item, h5py.Dataset): item[()]\n"
+      "with h5py.File(sys.argv[1], 'r') as f:\n"
+      "    [f.attrs[key] for key in f.attrs]\n"
+      "    f.visititems(visit)\n"
+      "    print('datasets', sum(1 for _ in f.values()))\n";
+  for (const char* file : {"ingest.h5", "align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
+    const auto dump = testing::run_command("h5dump", {"-o", (dir_->path() / "dump.txt").string(), run_file(file).string()});
+    EXPECT_EQ(dump.exit_code, 0) << file << ": " << dump.output;
+    const auto python = testing::run_command("/usr/bin/python3", {"-c", read_everything, run_file(file).string()});
+    EXPECT_EQ(python.exit_code, 0) << file << ": " << python.output;
+  }
+}
+
 }  // namespace
 }  // namespace gnssguard

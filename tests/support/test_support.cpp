@@ -50,7 +50,11 @@ std::string shell_quote(const std::string& text) {
 }  // namespace
 
 CommandResult run_tool(const std::string& tool, const std::vector<std::string>& arguments) {
-  std::string command = shell_quote((fs::path(GNSSGUARD_BIN_DIR) / tool).string());
+  return run_command((fs::path(GNSSGUARD_BIN_DIR) / tool).string(), arguments);
+}
+
+CommandResult run_command(const std::string& program, const std::vector<std::string>& arguments) {
+  std::string command = shell_quote(program);
   for (const auto& argument : arguments) command += " " + shell_quote(argument);
   command += " 2>&1";
   CommandResult result;

@@ -35,6 +35,8 @@ struct CommandResult {
 };
 /// Runs a gnssguard executable from the build's bin folder (e.g. "gnssguard-ingest") with a shell.
 CommandResult run_tool(const std::string& tool, const std::vector<std::string>& arguments);
+/// Runs any program (a path, or a name found on PATH) with a shell, capturing its output.
+CommandResult run_command(const std::string& program, const std::vector<std::string>& arguments);
 
 /// Every dataset path in an HDF5 file, sorted.
 std::vector<std::string> dataset_paths(const std::filesystem::path& file);
