@@ -17,8 +17,9 @@ int main(int argc, char** argv) {
       argc, argv, {}, [](const StageArguments& arguments) {
         const StageContext context = make_stage_context(arguments, {"align.h5"});
         const LabelOptions options = LabelOptions::from_manifest(context.section());
-        const LabelSet labels = make_labels(read_aligned_file(context.inputs[0]), options,
-                                            context.manifest ? context.manifest->source() : "");
+        LabelBuilder builder(options, context.manifest ? context.manifest->source() : "");
+        for_each_aligned_segment(context.inputs[0], [&](const AlignedSegment& segment) { builder.add_segment(segment); });
+        const LabelSet labels = std::move(builder).finish();
         write_label_file(context.output, labels, options, context.provenance);
         std::cout << fmt::format("label: {} samples (train {}, validation {}, test {}; {} gap steps dropped) -> {}\n",
                                  labels.size(), labels.count(kSplitTrain), labels.count(kSplitValidation),

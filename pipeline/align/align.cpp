@@ -160,13 +160,17 @@ AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string&
   return segment;
 }
 
-std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path) {
+void for_each_aligned_segment(const std::filesystem::path& path, const std::function<void(const AlignedSegment&)>& visit) {
   Hdf5Reader reader(path);
-  std::vector<AlignedSegment> segments;
   for (const std::string& name : reader.members("/segments")) {
-    segments.push_back(read_aligned_segment(reader, "/segments/" + name));
+    visit(read_aligned_segment(reader, "/segments/" + name));
     reader.release_cached_metadata();
   }
+}
+
+std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path) {
+  std::vector<AlignedSegment> segments;
+  for_each_aligned_segment(path, [&](const AlignedSegment& segment) { segments.push_back(segment); });
   return segments;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "align/aligned_segment.hpp"
@@ -36,8 +37,10 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
 
 void write_aligned_segment(Hdf5Writer& writer, const std::string& group, const AlignedSegment& segment);
 AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string& group);
-/// Every segment of an align.h5 (small: a few hundred kB per segment).
+/// Every segment of an align.h5 (about 130 kB per segment).
 std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path);
+/// Calls `visit` with each segment of an align.h5 in order, holding one segment at a time.
+void for_each_aligned_segment(const std::filesystem::path& path, const std::function<void(const AlignedSegment&)>& visit);
 
 /// The stage: ingest.h5 -> align.h5, one segment at a time.
 void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output,

@@ -106,43 +106,50 @@ Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<
   return features;
 }
 
-LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file) {
-  LabelSet labels;
-  labels.feature_names = options.features;
-  std::vector<std::vector<double>> rows;
-  std::vector<double> target, dt, can_speed, gnss_speed;
-  for (std::size_t s = 0; s < segments.size(); ++s) {
-    const AlignedSegment& segment = segments[s];
-    const Eigen::MatrixXd features = feature_matrix(segment, options.features, manifest_file);
-    for (Eigen::Index i = 0; i + 1 < segment.fix_count(); ++i) {
-      const bool gap = segment.gap[static_cast<std::size_t>(i)] != 0;
-      if (gap && options.gap_policy == "drop") {
-        ++labels.gap_steps_dropped;
-        continue;
-      }
-      rows.emplace_back();
-      for (Eigen::Index c = 0; c < features.cols(); ++c) rows.back().push_back(features(i, c));
-      target.push_back(haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], segment.lat_deg[i + 1], segment.lon_deg[i + 1],
-                                            options.earth_radius_m));
-      dt.push_back(segment.dt_s[i]);
-      can_speed.push_back(segment.can_speed_mps[i]);
-      gnss_speed.push_back(segment.gnss_speed_mps[i]);
-      labels.segment.push_back(static_cast<std::int64_t>(s));
-      labels.fix_index.push_back(i);
-      labels.gap.push_back(gap ? 1 : 0);
+LabelBuilder::LabelBuilder(LabelOptions options, std::string manifest_file)
+    : options_(std::move(options)), manifest_file_(std::move(manifest_file)) {
+  labels_.feature_names = options_.features;
+}
+
+void LabelBuilder::add_segment(const AlignedSegment& segment) {
+  const Eigen::MatrixXd features = feature_matrix(segment, options_.features, manifest_file_);
+  for (Eigen::Index i = 0; i + 1 < segment.fix_count(); ++i) {
+    const bool gap = segment.gap[static_cast<std::size_t>(i)] != 0;
+    if (gap && options_.gap_policy == "drop") {
+      ++labels_.gap_steps_dropped;
+      continue;
     }
+    for (Eigen::Index c = 0; c < features.cols(); ++c) feature_values_.push_back(features(i, c));
+    target_step_m_.push_back(haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], segment.lat_deg[i + 1],
+                                                  segment.lon_deg[i + 1], options_.earth_radius_m));
+    dt_s_.push_back(segment.dt_s[i]);
+    can_speed_mps_.push_back(segment.can_speed_mps[i]);
+    gnss_speed_mps_.push_back(segment.gnss_speed_mps[i]);
+    labels_.segment.push_back(segments_added_);
+    labels_.fix_index.push_back(i);
+    labels_.gap.push_back(gap ? 1 : 0);
   }
-  const auto count = static_cast<Eigen::Index>(rows.size());
-  const auto feature_count = static_cast<Eigen::Index>(options.features.size());
-  labels.features.resize(count, feature_count);
-  for (Eigen::Index r = 0; r < count; ++r) {
-    for (Eigen::Index c = 0; c < feature_count; ++c) labels.features(r, c) = rows[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)];
-  }
-  labels.target_step_m = Eigen::Map<Eigen::VectorXd>(target.data(), count);
-  labels.dt_s = Eigen::Map<Eigen::VectorXd>(dt.data(), count);
-  labels.can_speed_mps = Eigen::Map<Eigen::VectorXd>(can_speed.data(), count);
-  labels.gnss_speed_mps = Eigen::Map<Eigen::VectorXd>(gnss_speed.data(), count);
-  assign_splits(labels, options, manifest_file);
+  ++segments_added_;
+}
+
+LabelSet LabelBuilder::finish() && {
+  LabelSet labels = std::move(labels_);
+  const auto count = static_cast<Eigen::Index>(target_step_m_.size());
+  const auto feature_count = static_cast<Eigen::Index>(options_.features.size());
+  // Each buffer is released as soon as it is copied, so the peak stays near one copy of the table.
+  const auto take_column = [count](std::vector<double>& buffer) {
+    Eigen::VectorXd column = Eigen::Map<const Eigen::VectorXd>(buffer.data(), count);
+    std::vector<double>().swap(buffer);
+    return column;
+  };
+  labels.features = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      feature_values_.data(), count, feature_count);
+  std::vector<double>().swap(feature_values_);
+  labels.target_step_m = take_column(target_step_m_);
+  labels.dt_s = take_column(dt_s_);
+  labels.can_speed_mps = take_column(can_speed_mps_);
+  labels.gnss_speed_mps = take_column(gnss_speed_mps_);
+  assign_splits(labels, options_, manifest_file_);
 
   labels.normalization_min = Eigen::VectorXd::Constant(feature_count, std::numeric_limits<double>::infinity());
   labels.normalization_max = Eigen::VectorXd::Constant(feature_count, -std::numeric_limits<double>::infinity());
@@ -152,6 +159,12 @@ LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOpt
     labels.normalization_max = labels.normalization_max.cwiseMax(labels.features.row(r).transpose());
   }
   return labels;
+}
+
+LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file) {
+  LabelBuilder builder(options, manifest_file);
+  for (const AlignedSegment& segment : segments) builder.add_segment(segment);
+  return std::move(builder).finish();
 }
 
 void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelOptions& options,

@@ -63,8 +63,27 @@ struct LabelSet {
 /// (gyro) is a ConfigError naming label.features.
 Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names, const std::string& manifest_file);
 
-/// Builds the table from aligned segments; bad settings for the data (more samples asked than there
-/// are, an unknown feature, a missing gyro) are ConfigErrors naming the key.
+/// Builds the table one aligned segment at a time, so the stage holds the samples and never every
+/// segment (2019 comma2k19 segments are about 270 MB aligned, 90 MB as samples). Segment indices
+/// count the segments added. Bad settings for the data (more samples asked than there are, an
+/// unknown feature, a missing gyro) are ConfigErrors naming the key.
+class LabelBuilder {
+ public:
+  LabelBuilder(LabelOptions options, std::string manifest_file);
+  void add_segment(const AlignedSegment& segment);
+  /// Splits and normalisation need every sample, so they are computed here.
+  LabelSet finish() &&;
+
+ private:
+  LabelOptions options_;
+  std::string manifest_file_;
+  LabelSet labels_;
+  std::vector<double> feature_values_;  // row-major N x F, copied into labels_.features at the end
+  std::vector<double> target_step_m_, dt_s_, can_speed_mps_, gnss_speed_mps_;
+  std::int64_t segments_added_ = 0;
+};
+
+/// The whole table from a list of aligned segments (a LabelBuilder over them).
 LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file);
 
 void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelOptions& options,
