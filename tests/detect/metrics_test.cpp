@@ -3,6 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
+
+#include "core/error.hpp"
+#include "detect/detector.hpp"
 #include "geo/haversine.hpp"
 
 namespace gnssguard {
@@ -77,6 +82,62 @@ TEST(Metrics, RocThresholdsSpanFromEverythingToNothingAlarming) {
   EXPECT_DOUBLE_EQ(roc.points.front().false_alarm_rate, 1.0);
   EXPECT_DOUBLE_EQ(roc.points.back().detection_probability, 0.0);
   EXPECT_DOUBLE_EQ(roc.auc, 1.0);  // every attack score is above every clean score
+}
+
+// Hand-computed: one clean hour, scores 5 . 3 . 4 4 with NaN gaps between the runs.
+TEST(Metrics, EqualFalseAlarmThresholdMeetsTheBudgetFromBelow) {
+  Eigen::VectorXd score(7);
+  score << 5.0, NAN, 3.0, NAN, 4.0, 4.0, 1.0;
+  const std::vector<CleanScores> clean{{score, 3600.0}};
+  const FalseAlarmOperatingPoint none = threshold_for_false_alarm_rate(clean, 0.0);
+  EXPECT_DOUBLE_EQ(none.threshold, 5.0);  // the largest clean score: nothing above it
+  EXPECT_EQ(none.alarm_events, 0u);
+  const FalseAlarmOperatingPoint one = threshold_for_false_alarm_rate(clean, 1.0);
+  EXPECT_DOUBLE_EQ(one.threshold, 4.0);  // 5 alarms alone; below 4 the run 4 4 adds a second event
+  EXPECT_EQ(one.alarm_events, 1u);
+  EXPECT_DOUBLE_EQ(one.false_alarms_per_hour, 1.0);
+  const FalseAlarmOperatingPoint two = threshold_for_false_alarm_rate(clean, 2.5);  // budgets between steps round down
+  EXPECT_DOUBLE_EQ(two.threshold, 3.0);
+  EXPECT_EQ(two.alarm_events, 2u);
+  const FalseAlarmOperatingPoint all = threshold_for_false_alarm_rate(clean, 100.0);
+  EXPECT_LT(all.threshold, 1.0);  // everything alarms: 5 | 3 | 4 4 1 are three events
+  EXPECT_EQ(all.alarm_events, 3u);
+  EXPECT_THROW(threshold_for_false_alarm_rate(clean, -1.0), DataError);
+  EXPECT_THROW(threshold_for_false_alarm_rate({{score, 0.0}}, 1.0), DataError);
+}
+
+// Events are not monotone in the threshold (lowering it can merge two runs into one); the point must
+// hold the budget at every higher threshold, checked here against counting alarms directly.
+TEST(Metrics, EqualFalseAlarmThresholdAgreesWithCountingEventsAtEveryThreshold) {
+  std::mt19937_64 engine(3);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<CleanScores> clean;
+  for (int drive = 0; drive < 3; ++drive) {
+    Eigen::VectorXd score(200);
+    for (Eigen::Index i = 0; i < score.size(); ++i) score[i] = i % 17 == 5 ? NAN : std::round(uniform(engine) * 50.0) / 10.0;
+    clean.push_back({score, 600.0});
+  }
+  auto events_per_hour = [&](double threshold) {
+    std::vector<std::vector<std::uint8_t>> alarms;
+    std::vector<double> durations;
+    for (const CleanScores& drive : clean) {
+      alarms.push_back(alarms_above(drive.score, threshold));
+      durations.push_back(drive.duration_s);
+    }
+    return false_alarms_per_hour(alarms, durations);
+  };
+  for (double target : {0.0, 2.0, 20.0, 100.0, 400.0}) {
+    const FalseAlarmOperatingPoint point = threshold_for_false_alarm_rate(clean, target);
+    EXPECT_DOUBLE_EQ(point.false_alarms_per_hour, events_per_hour(point.threshold)) << target;
+    EXPECT_LE(point.false_alarms_per_hour, target) << target;
+    for (double above = point.threshold; above <= 5.0; above += 0.05) EXPECT_LE(events_per_hour(above), target) << target;
+    // Letting the fixes at the threshold alarm too breaks the budget (unless everything already alarms).
+    bool a_score_at_threshold = false;
+    for (const CleanScores& drive : clean) a_score_at_threshold = a_score_at_threshold || (drive.score.array() == point.threshold).any();
+    if (a_score_at_threshold) {
+      EXPECT_GT(events_per_hour(std::nextafter(point.threshold, -INFINITY)), target) << target;
+    }
+  }
 }
 
 }  // namespace
