@@ -35,17 +35,6 @@ const std::vector<NumericKey>& numeric_keys() {
   return keys;
 }
 
-fs::path resolve_route(const std::string& text, const std::string& manifest_file) {
-  const fs::path route(text);
-  std::error_code error;
-  if (route.is_absolute() || fs::exists(route, error)) return route;
-  const fs::path manifest_dir = fs::path(manifest_file).parent_path();
-  for (const fs::path& base : {manifest_dir, manifest_dir.parent_path()}) {
-    if (fs::exists(base / route, error)) return base / route;
-  }
-  return route;  // read_route names it in its error
-}
-
 double distance_to_m(const AlignedSegment& segment, const GeoPoint& point, Eigen::Index* nearest) {
   double best = INFINITY;
   for (Eigen::Index i = 0; i < segment.fix_count(); ++i) {
@@ -61,6 +50,17 @@ double distance_to_m(const AlignedSegment& segment, const GeoPoint& point, Eigen
 constexpr double kRouteStartToleranceM = 30.0;
 
 }  // namespace
+
+fs::path resolve_manifest_path(const std::string& text, const std::string& manifest_file) {
+  const fs::path route(text);
+  std::error_code error;
+  if (route.is_absolute() || fs::exists(route, error)) return route;
+  const fs::path manifest_dir = fs::path(manifest_file).parent_path();
+  for (const fs::path& base : {manifest_dir, manifest_dir.parent_path()}) {
+    if (fs::exists(base / route, error)) return base / route;
+  }
+  return route;  // the reader names it in its error
+}
 
 std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
   std::vector<ScenarioPlan> plans;
@@ -80,7 +80,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
       base.segment_rule = "last";
     }
     if (table.has("onset") ) base.onset_at_route_start = table.string("onset", "route_start", {"route_start"}) == "route_start";
-    if (table.has("route")) base.route_file = resolve_route(table.string("route", ""), table.file());
+    if (table.has("route")) base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
     spec.route_mode = parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"));
     base.anchor_route = table.boolean("anchor_route", spec.route_mode == RouteMode::true_speed);
     spec.direction = parse_drift_direction(table.string("direction", "across"), table.key_name("direction"));
