@@ -9,6 +9,7 @@
 
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "detect/external_trace.hpp"
 #include "detect/step_detector.hpp"
 #include "detect/threshold.hpp"
 
@@ -28,14 +29,23 @@ struct DetectOptions {
   /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature.
   std::string gap_policy = "scale_prediction";
   int roc_points = 40;
+  /// Common false-alarm budgets (alarm events per clean test hour): every detector's threshold is
+  /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are
+  /// scored again there, so detectors are compared at equal false-alarm rates (/equal_far).
+  std::vector<double> equal_false_alarm_per_hour = {0.0};
+  /// [[detect.trace]]: external spoofed tracks, scored next to attacks.h5's scenarios.
+  std::vector<ExternalTrace> traces;
 
   static DetectOptions from_manifest(ManifestSection section);
 };
 
 struct DetectInputs {
-  std::filesystem::path model, evaluate, attacks, align, label;
+  std::filesystem::path model, evaluate;
+  std::filesystem::path attacks;  ///< may be empty when external traces are given
+  std::filesystem::path align, label;
 };
 
+/// Throws ConfigError when there is nothing to score (no attacks.h5 and no trace).
 void run_detect(const DetectInputs& inputs, const std::filesystem::path& output, const DetectOptions& options,
                 const Provenance& provenance, const std::string& manifest_file);
 
