@@ -248,7 +248,19 @@ DetectData read_detect_data(const std::filesystem::path& path) {
         trace.alarm = reader.read_uint8(group + "/alarm", trace.score.size());
         data.traces[id][info.name] = std::move(trace);
       }
+      const std::string group = "/scenarios/" + id;
+      if (optional_number(reader, group, "external").value_or(0.0) != 0.0) {
+        data.external_scenarios.push_back({id, optional_string(reader, group, "name"), optional_string(reader, group, "source"),
+                                           reader.integer_attribute(group, "segment"), reader.integer_attribute(group, "onset_fix")});
+      }
     }
+  }
+  if (reader.has("/equal_far/summary")) {
+    EqualFalseAlarmData equal;
+    equal.summary = read_named_matrix(reader, "/equal_far/summary", "/equal_far/summary_detector");
+    equal.clean_hours = reader.number_attribute("/equal_far", "clean_hours");
+    equal.resolution_per_hour = reader.number_attribute("/equal_far", "resolution_per_hour");
+    data.equal_false_alarm = std::move(equal);
   }
   if (reader.has("/results/table")) {
     data.results = read_named_matrix(reader, "/results/table", "");

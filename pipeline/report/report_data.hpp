@@ -115,8 +115,26 @@ struct DetectorTrace {
   std::vector<std::uint8_t> alarm;
 };
 
+/// A spoofed track detect read from an external trace file (/scenarios/<id> with external = 1).
+struct ExternalScenario {
+  std::string id;
+  std::string name;
+  std::string source;
+  std::int64_t segment = 0;
+  std::int64_t onset_fix = 0;
+};
+
+/// /equal_far: every detector at common false-alarm budgets on the clean test drives.
+struct EqualFalseAlarmData {
+  NamedTable summary;  ///< rows: detector ids (one per budget), columns as in docs/hdf5-schema.md
+  double clean_hours = 0.0;
+  double resolution_per_hour = 0.0;
+};
+
 struct DetectData {
   std::vector<DetectorInfo> detectors;
+  std::vector<ExternalScenario> external_scenarios;
+  std::optional<EqualFalseAlarmData> equal_false_alarm;
   /// traces[scenario id][detector name]
   std::map<std::string, std::map<std::string, DetectorTrace>> traces;
   NamedTable results;  ///< rows "scenario / detector"

@@ -135,6 +135,8 @@ Section attack_section(const ReportData& data, const ReportOptions& options) {
   if (data.attacks) section.tables.push_back(attack_suite_table(*data.attacks, data.detect ? &*data.detect : nullptr));
   if (data.detect) {
     section.tables.push_back(threshold_ablation_table(*data.detect, data.attacks ? data.attacks->scenarios.size() : 0));
+    if (auto equal = equal_false_alarm_table(*data.detect)) section.tables.push_back(std::move(*equal));
+    if (auto external = external_trace_table(*data.detect)) section.tables.push_back(std::move(*external));
     if (auto roc = roc_figure(*data.detect)) section.figures.push_back(std::move(*roc));
   }
   if (data.attacks) add_scenario_figures(section, data, options);

@@ -261,6 +261,53 @@ Table attack_suite_table(const AttacksData& attacks, const DetectData* detect) {
   return table;
 }
 
+std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
+  if (!detect.equal_false_alarm) return std::nullopt;
+  const EqualFalseAlarmData& equal = *detect.equal_false_alarm;
+  Table table{"Detectors at equal false-alarm rates",
+              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h", "attacks detected", "median time to detect (s)"},
+              {},
+              {}};
+  auto column = [&](Eigen::Index row, const std::string& name) -> std::optional<double> {
+    const auto& names = equal.summary.column_names;
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) return std::nullopt;
+    return equal.summary.values(row, it - names.begin());
+  };
+  for (Eigen::Index row = 0; row < equal.summary.values.rows(); ++row) {
+    const auto detected = column(row, "detected_scenarios");
+    const auto rate = column(row, "detection_rate");
+    const std::string detected_text = detected && rate && *rate > 0.0 ? fmt::format("{:.0f} of {:.0f}", *detected, *detected / *rate)
+                                      : detected ? fmt::format("{:.0f}", *detected) : kAbsent;
+    table.rows.push_back({equal.summary.row_names[static_cast<std::size_t>(row)], format_number(column(row, "target_per_hour")),
+                          format_number(column(row, "threshold")), format_number(column(row, "false_alarms_per_hour")), detected_text,
+                          format_number(column(row, "median_time_to_detect_s"))});
+  }
+  table.notes.push_back(fmt::format("Each threshold is the lowest at which the detector raises at most the target number of alarm "
+                                    "events per hour on the clean test drives (in-sample: a point of its ROC). With {} clean hours a "
+                                    "rate can only be a multiple of {} per hour, so targets between multiples round down.",
+                                    format_number(equal.clean_hours), format_number(equal.resolution_per_hour)));
+  return table;
+}
+
+std::optional<Table> external_trace_table(const DetectData& detect) {
+  if (detect.external_scenarios.empty()) return std::nullopt;
+  Table table{"External traces", {"trace", "file", "segment", "onset fix"}, {}, {}};
+  for (const DetectorInfo& info : detect.detectors) table.header.push_back(info.name + ": time to detect (s)");
+  for (const ExternalScenario& scenario : detect.external_scenarios) {
+    std::vector<std::string> cells = {scenario.name, scenario.source, std::to_string(scenario.segment), std::to_string(scenario.onset_fix)};
+    for (const DetectorInfo& info : detect.detectors) {
+      const Eigen::Index row = detect.result_row(scenario.name, info.name);
+      const auto detected = result_value(detect, row, "detected");
+      cells.push_back(!detected ? kAbsent : (*detected == 0.0 ? "missed" : format_number(result_value(detect, row, "time_to_detect_s"))));
+    }
+    table.rows.push_back(std::move(cells));
+  }
+  table.notes.push_back("Spoofed tracks supplied as files (gnssguard detect --trace, [[detect.trace]]), scored with the same detectors, "
+                        "thresholds and metrics as the injected attacks.");
+  return table;
+}
+
 Table provenance_table(const ReportData& data) {
   Table table{"Provenance", {"input", "file", "stage", "git commit", "seed", "settings SHA-256", "created (UTC)"}, {}, {}};
   for (const InputFile& file : data.inputs) {

@@ -44,6 +44,14 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
 /// Each scenario (name, type, onset, duration, largest offset) and each detector's time to detect.
 Table attack_suite_table(const AttacksData& attacks, const DetectData* detect);
 
+/// Every detector at each common false-alarm budget (detect.h5 /equal_far): its threshold there,
+/// the rate it achieves, and how many attacks it then detects and how fast; nullopt without /equal_far.
+std::optional<Table> equal_false_alarm_table(const DetectData& detect);
+
+/// The external traces detect scored (--trace, [[detect.trace]]) with each detector's time to
+/// detect; nullopt when there were none.
+std::optional<Table> external_trace_table(const DetectData& detect);
+
 /// One row per input: stage, commit, seed, settings hash, creation time.
 Table provenance_table(const ReportData& data);
 
