@@ -429,7 +429,7 @@ void write_equal_false_alarm(Hdf5Writer& writer, const std::vector<DetectorSpec>
   if (targets.empty() || runs.empty() || tests.empty() || tests.front().scores.empty()) return;
   const auto target_count = targets.size();
   Eigen::MatrixXd summary(static_cast<Eigen::Index>(specs.size() * target_count), 7);
-  Eigen::MatrixXd table(static_cast<Eigen::Index>(runs.size() * specs.size() * target_count), 6);
+  Eigen::MatrixXd table(static_cast<Eigen::Index>(runs.size() * specs.size() * target_count), 7);
   std::vector<std::string> summary_detector, row_scenario, row_detector;
   Eigen::Index row = 0;
   for (std::size_t d = 0; d < specs.size(); ++d) {
@@ -442,7 +442,7 @@ void write_equal_false_alarm(Hdf5Writer& writer, const std::vector<DetectorSpec>
             score_attack(segment.t_boot_s, segment.lat_deg, segment.lon_deg, run.track, alarms_above(run.outputs[d].score, point.threshold));
         if (detection.detected) times_s.push_back(detection.time_to_detect_s);
         table.row(row++) << targets[t], point.threshold, (detection.detected ? 1.0 : 0.0), detection.time_to_detect_s,
-            detection.offset_at_detection_m, detection.max_undetected_offset_m;
+            detection.offset_at_detection_m, detection.max_undetected_offset_m, static_cast<double>(detection.false_alarms_before_onset);
         row_scenario.push_back(run.name);
         row_detector.push_back(specs[d].id);
       }
@@ -466,7 +466,8 @@ void write_equal_false_alarm(Hdf5Writer& writer, const std::vector<DetectorSpec>
                 "per (detector, target): the operating point and how many scenarios it detects"});
   writer.write("/equal_far/summary_detector", summary_detector, {"1", {}, "row labels of summary"});
   writer.write("/equal_far/table", table,
-               {"1/h,threshold units,1,s,m,m", {"target_per_hour", "threshold", "detected", "time_to_detect_s", "offset_at_detection_m", "max_undetected_offset_m"},
+               {"1/h,threshold units,1,s,m,m,1",
+                {"target_per_hour", "threshold", "detected", "time_to_detect_s", "offset_at_detection_m", "max_undetected_offset_m", "false_alarms_before_onset"},
                 "per (detector, target, scenario)"});
   writer.write("/equal_far/scenario", row_scenario, {"1", {}, "row labels of table"});
   writer.write("/equal_far/detector", row_detector, {"1", {}, "row labels of table"});

@@ -9,6 +9,8 @@
 
 #include "attack/route_file.hpp"
 #include "io/hdf5_reader.hpp"
+#include "report/report_data.hpp"
+#include "report/report_tables.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -78,8 +80,9 @@ class DetectStage : public ::testing::Test {
   static void TearDownTestSuite() { delete dir_; }
   static fs::path run_file(const std::string& name) { return dir_->path() / "runs/trace" / name; }
   /// gnssguard detect on the run's inputs (attacks.h5 only when `with_attacks`) plus `extra`.
-  static testing::CommandResult detect(bool with_attacks, const fs::path& out, const std::vector<std::string>& extra) {
-    std::vector<std::string> arguments = {"detect", "--manifest", (dir_->path() / "trace.toml").string()};
+  static testing::CommandResult detect(bool with_attacks, const fs::path& out, const std::vector<std::string>& extra,
+                                       const fs::path& manifest = {}) {
+    std::vector<std::string> arguments = {"detect", "--manifest", (manifest.empty() ? dir_->path() / "trace.toml" : manifest).string()};
     for (const char* input : {"model.h5", "evaluate.h5", "attacks.h5", "align.h5", "label.h5"}) {
       if (!with_attacks && std::string(input) == "attacks.h5") continue;
       arguments.insert(arguments.end(), {"--in", run_file(input).string()});
@@ -158,7 +161,7 @@ TEST_F(DetectStage, EqualFalseAlarmThresholdsHoldTheirBudgetOnTheCleanTestDrives
     }
   }
   // The paper detector and the calibrated ones share one score, so at equal rates they agree.
-  const Eigen::MatrixXd table = detect_file.read_matrix("/equal_far/table", 6);
+  const Eigen::MatrixXd table = detect_file.read_matrix("/equal_far/table", 7);
   EXPECT_EQ(table_row(detect_file, "/equal_far", "drift", "paper", 0.0)[2], table_row(detect_file, "/equal_far", "drift", "calibrated_max", 0.0)[2]);
 }
 
@@ -185,6 +188,41 @@ TEST_F(DetectStage, BadTracesAreOneLineErrorsNamingTheFileAndTheProblem) {
   // A route needs its segment; trace settings need a trace.
   expect_error({"--trace", (dir_->path() / "long.kml").string()}, 2, {"long.kml", "segment"});
   expect_error({"--segment", "0"}, 2, {"--trace"});
+}
+
+// The shipped example trace for the real drive, given in the manifest instead of on the command line.
+TEST_F(DetectStage, ManifestTraceTablesAreScoredAndShownInTheReportTables) {
+  ASSERT_EQ(pipeline_.exit_code, 0) << pipeline_.output;
+  const fs::path gpx = fs::path(GNSSGUARD_SOURCE_DIR) / "data/routes/comma2k19-example-exit-spoof.gpx";
+  const fs::path manifest = dir_->path() / "with-trace.toml";
+  std::ofstream(manifest) << kManifest << "\n[[detect.trace]]\nfile = \"" << gpx.string() << "\"\nsegment = 0\nname = \"fake_exit\"\n";
+  const fs::path out = dir_->path() / "manifest-trace.h5";
+  const testing::CommandResult run = detect(true, out, {}, manifest);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const report::DetectData data = report::read_detect_data(out);
+  ASSERT_EQ(data.external_scenarios.size(), 1u);
+  EXPECT_EQ(data.external_scenarios[0].name, "fake_exit");
+  EXPECT_EQ(data.external_scenarios[0].source, gpx.string());
+  const auto external = report::external_trace_table(data);
+  ASSERT_TRUE(external);
+  ASSERT_EQ(external->rows.size(), 1u);
+  EXPECT_EQ(external->rows[0].size(), external->header.size());
+  EXPECT_EQ(external->rows[0][0], "fake_exit");
+  // Sideways at 0.3 m/s^2: 0.15 m after 1 s, a step of that size in the wrong direction; the
+  // displacement detector must see it within a few seconds.
+  const std::vector<double> displacement = table_row(Hdf5Reader(out), "/results", "fake_exit", "displacement");
+  ASSERT_FALSE(displacement.empty());
+  EXPECT_EQ(displacement[0], 1.0);
+  EXPECT_LT(displacement[1], 3.0);
+  const auto equal = report::equal_false_alarm_table(data);
+  ASSERT_TRUE(equal);
+  EXPECT_EQ(equal->rows.size(), data.detectors.size() * 2);
+  EXPECT_FALSE(report::external_trace_table(report::read_detect_data(run_file("detect.h5"))));  // no trace, no table
+
+  std::ofstream(dir_->path() / "typo.toml") << kManifest << "\n[[detect.trace]]\nfile = \"" << gpx.string() << "\"\nsegment = 0\nonset = 3\n";
+  const testing::CommandResult typo = detect(true, out, {}, dir_->path() / "typo.toml");
+  EXPECT_EQ(typo.exit_code, 2) << typo.output;
+  EXPECT_NE(typo.output.find("onset"), std::string::npos) << typo.output;
 }
 
 }  // namespace
