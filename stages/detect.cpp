@@ -29,9 +29,11 @@ int main(int argc, char** argv) {
       argc, argv,
       [&](CLI::App& app) {
         app.add_option("--trace", trace_file, "External spoofed trace: route file (.kml/.gpx/.csv) or attacks.h5-layout HDF5");
-        segment_option = app.add_option("--segment", segment, "Route trace: index of the align.h5 segment it is played against");
+        segment_option = app.add_option("--segment", segment, "Route trace (required): index of the align.h5 segment it is played against")
+            ->default_str("");
         onset_option = app.add_option("--onset-s", onset_s, "Route trace: onset, s after the segment's first fix (default: the fix nearest the trace's first point)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(CLI::NonNegativeNumber)
+            ->default_str("");
         app.add_option("--name", trace_name, "Route trace: its name in detect.h5 (default trace:<file stem>)");
       },
       [&](const StageArguments& arguments) {
