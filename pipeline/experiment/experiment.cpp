@@ -62,44 +62,50 @@ std::filesystem::path StagePlan::provenance_file() const {
   return output;
 }
 
-std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings) {
-  const std::filesystem::path run = settings.run_dir();
-  auto file = [&](const char* name) { return run / name; };
+std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const RunLayout& layout) {
+  const std::filesystem::path shared = settings.run_dir();
+  auto folder_of = [&](const char* stage) {
+    return layout.per_run_stages.contains(stage) ? layout.run_folder(settings) : shared;
+  };
+  // Each file with the stage that writes it, so a run's per-run stages find shared inputs.
+  auto file = [&](const char* name, const char* writer) { return folder_of(writer) / name; };
+  const bool synthesises = std::find(settings.stages.begin(), settings.stages.end(), "synth") != settings.stages.end();
   std::vector<StagePlan> plans;
   for (const std::string& stage : settings.stages) {
     StagePlan plan{stage, {}, {}};
     if (stage == "synth") {
-      plan.output = run / "synth";
+      plan.output = folder_of("synth") / "synth";
     } else if (stage == "ingest") {
-      if (settings.data_root.empty()) {
+      if (!synthesises && settings.data_root.empty()) {
         throw ConfigError(settings.manifest_path.string(), "experiment.data_root",
                           "no data: give --data-root, set GNSSGUARD_DATA, set [experiment].data_root, or run synth first");
       }
-      plan.inputs = {settings.data_root};
-      plan.output = file("ingest.h5");
+      plan.inputs = {synthesises ? folder_of("synth") / "synth" : settings.data_root};
+      plan.output = file("ingest.h5", "ingest");
     } else if (stage == "align") {
-      plan.inputs = {file("ingest.h5")};
-      plan.output = file("align.h5");
+      plan.inputs = {file("ingest.h5", "ingest")};
+      plan.output = file("align.h5", "align");
     } else if (stage == "label") {
-      plan.inputs = {file("align.h5")};
-      plan.output = file("label.h5");
+      plan.inputs = {file("align.h5", "align")};
+      plan.output = file("label.h5", "label");
     } else if (stage == "train") {
-      plan.inputs = {file("label.h5")};
-      plan.output = file("model.h5");
+      plan.inputs = {file("label.h5", "label")};
+      plan.output = file("model.h5", "train");
     } else if (stage == "evaluate") {
-      plan.inputs = {file("model.h5"), file("label.h5")};
-      plan.output = file("evaluate.h5");
+      plan.inputs = {file("model.h5", "train"), file("label.h5", "label")};
+      plan.output = file("evaluate.h5", "evaluate");
     } else if (stage == "attack-inject") {
-      plan.inputs = {file("align.h5")};
-      plan.output = file("attacks.h5");
+      plan.inputs = {file("align.h5", "align")};
+      plan.output = file("attacks.h5", "attack-inject");
     } else if (stage == "detect") {
-      plan.inputs = {file("model.h5"), file("evaluate.h5"), file("attacks.h5"), file("align.h5"), file("label.h5")};
-      plan.output = file("detect.h5");
+      plan.inputs = {file("model.h5", "train"), file("evaluate.h5", "evaluate"), file("attacks.h5", "attack-inject"),
+                     file("align.h5", "align"), file("label.h5", "label")};
+      plan.output = file("detect.h5", "detect");
     } else if (stage == "report") {
-      for (const char* name : {"align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
-        plan.inputs.push_back(file(name));
-      }
+      plan.inputs = {file("align.h5", "align"), file("label.h5", "label"), file("model.h5", "train"),
+                     file("evaluate.h5", "evaluate"), file("attacks.h5", "attack-inject"), file("detect.h5", "detect")};
       plan.output = settings.reports_dir / settings.name;
+      if (layout.per_run_stages.contains("report")) plan.output /= layout.run_id;
     }
     plans.push_back(std::move(plan));
   }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -48,7 +49,19 @@ struct StagePlan {
   std::filesystem::path provenance_file() const;  ///< where its provenance is stored
 };
 
-std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings);
+/// Where one run of a sweep puts its outputs. Stages in `per_run_stages` write into
+/// <run_dir>/<run_id>/ (the report into <reports_dir>/<name>/<run_id>/); every other stage's output
+/// stays in <run_dir>/, shared by all runs, and the per-run stages read it from there.
+struct RunLayout {
+  std::string run_id;  ///< empty for a plain experiment: everything in <run_dir>/
+  std::set<std::string> per_run_stages;
+
+  std::filesystem::path run_folder(const ExperimentSettings& settings) const { return settings.run_dir() / run_id; }
+};
+
+/// The stages of `settings` with their inputs and outputs; each input is read from the folder of the
+/// stage that writes it (a file no listed stage writes is expected in <run_dir>/).
+std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const RunLayout& layout = {});
 
 /// SHA-256 of a file's bytes; for a folder, of its listing (relative path, size and modification
 /// time of every file below it), so a 100 GB dataset is fingerprinted without reading it.
