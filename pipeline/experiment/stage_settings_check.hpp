@@ -1,0 +1,16 @@
+// Checking a manifest's stage tables without running the stages: each table is read by the same
+// from_manifest the stage executable uses, so a sweep rejects a bad expanded run before anything runs,
+// with exactly the stage's own message (unknown key, wrong type, out of range).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "core/manifest.hpp"
+
+namespace gnssguard {
+
+/// Reads `stage`'s table of `manifest` with the stage's own option parser; throws its ConfigError.
+void check_stage_settings(const Manifest& manifest, const std::string& stage, std::uint64_t seed);
+
+}  // namespace gnssguard
