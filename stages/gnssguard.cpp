@@ -1,5 +1,6 @@
-// gnssguard: the driver. `gnssguard run MANIFEST` runs an experiment; `gnssguard <stage> ...` runs
-// one stage executable (git-style), passing the arguments through.
+// gnssguard: the driver. `gnssguard run MANIFEST` runs an experiment, or every run of a sweep when the
+// manifest has [sweep]; `gnssguard <stage> ...` runs one stage executable (git-style), passing the
+// arguments through.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -16,7 +17,9 @@ int run_command(int argc, char** argv) {
   using namespace gnssguard;
   DriverOptions options;
   options.bin_dir = executable_dir();
-  CLI::App app{"Run an experiment manifest: every stage in order, skipping stages whose outputs are up to date.",
+  CLI::App app{"Run an experiment manifest: every stage in order, skipping stages whose outputs are up to date.\n"
+               "With [sweep], every run of the sweep: stages no axis changes once (shared), the others per run in\n"
+               "<out>/<experiment>/<run-id>/, and the table <out>/<experiment>/sweep.csv and sweep.h5.",
                "gnssguard run"};
   app.add_option("manifest", options.manifest, "Experiment manifest (TOML)")->required();
   app.add_option("--data-root", options.overrides.data_root, "comma2k19-shaped data folder (else GNSSGUARD_DATA, else [experiment].data_root)");
@@ -25,7 +28,7 @@ int run_command(int argc, char** argv) {
   app.add_option("--from", options.from_stage, "First stage to run");
   app.add_option("--until", options.until_stage, "Last stage to run");
   app.add_flag("--force", options.force, "Re-run stages even when up to date");
-  app.add_flag("--dry-run", options.dry_run, "Print what would run");
+  app.add_flag("--dry-run", options.dry_run, "Print what would run (for a sweep: every run, its id and stages)");
   app.add_option("--threads,-j", options.threads, "OpenMP threads per stage")->check(CLI::Range(1, 64));
   std::uint64_t seed = 0;
   CLI::Option* seed_option = app.add_option("--seed", seed, "Override [experiment].seed");
@@ -49,7 +52,8 @@ int run_command(int argc, char** argv) {
 void print_usage() {
   std::cout << "gnssguard: GNSS spoofing detection from a vehicle's own sensors (Dasgupta et al., TRB 2021, and beyond)\n\n"
                "Usage:\n"
-               "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] [--force] [--threads N]\n"
+               "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] [--force] [--dry-run] [--threads N]\n"
+               "                                          an experiment, or every run of a sweep ([sweep] in the manifest)\n"
                "  gnssguard <stage> [stage options]      run one stage; see gnssguard <stage> --help\n\n"
                "Stages, in order: synth ingest align label train evaluate attack-inject detect report\n";
 }

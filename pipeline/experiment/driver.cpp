@@ -12,6 +12,8 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "experiment/sweep.hpp"
+#include "experiment/sweep_driver.hpp"
 
 extern char** environ;
 
@@ -42,18 +44,16 @@ int run_program(const std::filesystem::path& program, const std::vector<std::str
 
 namespace {
 
-std::size_t stage_position(const std::vector<StagePlan>& plans, const std::string& stage, const std::string& flag) {
-  for (std::size_t i = 0; i < plans.size(); ++i) {
-    if (plans[i].stage == stage) return i;
-  }
-  std::vector<std::string> names;
-  for (const auto& plan : plans) names.push_back(plan.stage);
-  throw ConfigError("", flag, fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(names, ", ")));
+std::size_t stage_position(const std::vector<std::string>& stages, const std::string& stage, const std::string& flag) {
+  const auto it = std::find(stages.begin(), stages.end(), stage);
+  if (it != stages.end()) return static_cast<std::size_t>(it - stages.begin());
+  throw ConfigError("", flag, fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
 }
 
-std::vector<std::string> stage_arguments(const StagePlan& plan, const DriverOptions& options, std::uint64_t seed) {
-  std::vector<std::string> arguments = {"--manifest", options.manifest.string(), "--seed", std::to_string(seed),
-                                        "--threads", std::to_string(options.threads), "--out", plan.output.string()};
+std::vector<std::string> stage_arguments(const StagePlan& plan, const std::filesystem::path& manifest_path, std::uint64_t seed,
+                                         int threads) {
+  std::vector<std::string> arguments = {"--manifest", manifest_path.string(), "--seed", std::to_string(seed),
+                                        "--threads", std::to_string(threads), "--out", plan.output.string()};
   for (const auto& input : plan.inputs) {
     arguments.push_back("--in");
     arguments.push_back(input.string());
@@ -63,40 +63,50 @@ std::vector<std::string> stage_arguments(const StagePlan& plan, const DriverOpti
 
 }  // namespace
 
+std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options) {
+  const std::size_t first = options.from_stage.empty() ? 0 : stage_position(stages, options.from_stage, "--from");
+  const std::size_t last = options.until_stage.empty() ? stages.size() - 1 : stage_position(stages, options.until_stage, "--until");
+  if (first > last) throw ConfigError("", "--from", fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
+  return {first, last};
+}
+
+StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const std::filesystem::path& manifest_path,
+                       std::uint64_t seed, const DriverOptions& options, const std::string& tag) {
+  if (!options.force && stage_up_to_date(plan, manifest, seed)) {
+    std::cout << fmt::format("{}: up to date ({})\n", tag, plan.output.string()) << std::flush;
+    return {plan.stage, "", true, 0.0};
+  }
+  const std::filesystem::path program = options.bin_dir / ("gnssguard-" + plan.stage);
+  const std::vector<std::string> arguments = stage_arguments(plan, manifest_path, seed, options.threads);
+  if (options.dry_run) {
+    std::cout << fmt::format("{}: would run {} {}\n", tag, program.string(), fmt::join(arguments, " "));
+    return {plan.stage, "", false, 0.0};
+  }
+  std::cout << fmt::format("{}: running\n", tag) << std::flush;
+  const auto start = std::chrono::steady_clock::now();
+  const int exit_code = run_program(program, arguments);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (exit_code != 0) {
+    throw DataError(manifest_path.string(), plan.stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds));
+  }
+  std::cout << fmt::format("{}: done in {:.1f} s\n", tag, seconds) << std::flush;
+  return {plan.stage, "", false, seconds};
+}
+
 std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
   const Manifest manifest = Manifest::load(options.manifest);
+  if (const std::optional<SweepSpec> sweep = read_sweep(manifest)) return run_sweep(options, manifest, *sweep);
   const ExperimentSettings settings = read_experiment(manifest, options.overrides);
   const std::vector<StagePlan> plans = plan_experiment(settings);
-  const std::size_t first = options.from_stage.empty() ? 0 : stage_position(plans, options.from_stage, "--from");
-  const std::size_t last = options.until_stage.empty() ? plans.size() - 1 : stage_position(plans, options.until_stage, "--until");
-  if (first > last) throw ConfigError("", "--from", fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
+  const auto [first, last] = stage_window(settings.stages, options);
 
   std::cout << fmt::format("experiment {} (seed {}): {} -> {}\n", settings.name, settings.seed, options.manifest.string(),
                            settings.run_dir().string());
   std::vector<StageOutcome> outcomes;
   for (std::size_t i = first; i <= last; ++i) {
-    const StagePlan& plan = plans[i];
-    const std::string tag = fmt::format("[{}/{}] {}", i + 1, plans.size(), plan.stage);
-    if (!options.force && stage_up_to_date(plan, manifest, settings.seed)) {
-      std::cout << fmt::format("{}: up to date ({})\n", tag, plan.output.string()) << std::flush;
-      outcomes.push_back({plan.stage, true, 0.0});
-      continue;
-    }
-    const std::filesystem::path program = options.bin_dir / ("gnssguard-" + plan.stage);
-    const std::vector<std::string> arguments = stage_arguments(plan, options, settings.seed);
-    if (options.dry_run) {
-      std::cout << fmt::format("{}: would run {} {}\n", tag, program.string(), fmt::join(arguments, " "));
-      continue;
-    }
-    std::cout << fmt::format("{}: running\n", tag) << std::flush;
-    const auto start = std::chrono::steady_clock::now();
-    const int exit_code = run_program(program, arguments);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (exit_code != 0) {
-      throw DataError(options.manifest.string(), plan.stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds));
-    }
-    std::cout << fmt::format("{}: done in {:.1f} s\n", tag, seconds) << std::flush;
-    outcomes.push_back({plan.stage, false, seconds});
+    const std::string tag = fmt::format("[{}/{}] {}", i + 1, plans.size(), plans[i].stage);
+    StageOutcome outcome = run_stage(plans[i], manifest, options.manifest, settings.seed, options, tag);
+    if (!options.dry_run || outcome.skipped) outcomes.push_back(std::move(outcome));
   }
   return outcomes;
 }

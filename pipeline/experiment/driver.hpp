@@ -1,10 +1,12 @@
 // The `gnssguard run` driver: runs an experiment's stages in order as separate executables,
-// skipping each stage whose output's provenance still matches its inputs and settings.
+// skipping each stage whose output's provenance still matches its inputs and settings. A manifest
+// with [sweep] runs as a sweep (experiment/sweep_driver.hpp).
 #pragma once
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "experiment/experiment.hpp"
@@ -24,13 +26,22 @@ struct DriverOptions {
 
 struct StageOutcome {
   std::string stage;
+  std::string run_id;    ///< the sweep run; empty for a plain experiment and for a sweep's shared stages
   bool skipped = false;  ///< up to date
   double seconds = 0.0;
 };
 
-/// Runs the experiment; a failing stage stops it with a DataError/ConfigError-like message naming the
-/// stage and its exit code (the stage itself has printed the reason).
+/// Runs the experiment (or, with [sweep], every run of the sweep); a failing stage stops it with a
+/// DataError naming the stage and its exit code (the stage itself has printed the reason).
 std::vector<StageOutcome> run_experiment(const DriverOptions& options);
+
+/// Positions in `stages` of --from and --until (first and last stage when not given).
+std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options);
+
+/// Runs one stage with `manifest_path` unless it is up to date (or options.force is set), printing
+/// "<tag>: up to date | running | done in s | would run ..."; a failing stage is a DataError naming it.
+StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const std::filesystem::path& manifest_path,
+                       std::uint64_t seed, const DriverOptions& options, const std::string& tag);
 
 /// Runs `program` with `arguments`, inheriting stdout/stderr; returns its exit code (128+signal if killed).
 int run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments);

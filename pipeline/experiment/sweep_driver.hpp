@@ -1,0 +1,21 @@
+// Running a sweep: the shared stages once (runs/<experiment>/), then each run's own stages in
+// runs/<experiment>/<run-id>/ with the run's manifest written there, then the summary table
+// runs/<experiment>/sweep.csv and sweep.h5. Every stage is skipped when its output is up to date,
+// so re-running a finished sweep runs nothing and a grown sweep runs only its new runs.
+#pragma once
+
+#include <vector>
+
+#include "core/manifest.hpp"
+#include "experiment/driver.hpp"
+#include "experiment/sweep.hpp"
+
+namespace gnssguard {
+
+/// Runs the sweep of `manifest` (loaded from options.manifest). A failing run is reported and marked
+/// failed in the table; the others run unless [sweep].on_failure = "stop". When any run failed, the
+/// table is still written and then a DataError lists the failed runs. A failing shared stage stops
+/// the sweep (no run could use it).
+std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec);
+
+}  // namespace gnssguard

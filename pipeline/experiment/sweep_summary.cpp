@@ -1,0 +1,227 @@
+// Reading each run's key results and writing the sweep's table as CSV and HDF5.
+#include "experiment/sweep_summary.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "core/error.hpp"
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+
+namespace gnssguard {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const StagePlan* plan_of(const std::vector<StagePlan>& plans, const std::string& stage,
+                         const std::vector<std::filesystem::path>& outputs_to_read) {
+  for (const StagePlan& plan : plans) {
+    if (plan.stage != stage) continue;
+    const bool readable = std::find(outputs_to_read.begin(), outputs_to_read.end(), plan.output) != outputs_to_read.end();
+    return readable ? &plan : nullptr;
+  }
+  return nullptr;
+}
+
+void add_training_results(const Hdf5Reader& model, std::vector<NamedValue>& results) {
+  const std::int64_t best_epoch = model.integer_attribute("/training", "best_epoch");
+  results.push_back({"train_seconds", model.number_attribute("/training", "seconds")});
+  results.push_back({"epochs_run", static_cast<double>(model.integer_attribute("/training", "epochs_run"))});
+  results.push_back({"best_epoch", static_cast<double>(best_epoch)});
+  const Eigen::VectorXd validation_loss = model.read_vector("/training/validation_loss");
+  results.push_back({"best_validation_loss", best_epoch >= 1 && best_epoch <= validation_loss.size() ? validation_loss[best_epoch - 1] : kNaN});
+}
+
+double column_of(const Eigen::MatrixXd& table, Eigen::Index row, const std::vector<std::string>& names, const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? kNaN : table(row, static_cast<Eigen::Index>(it - names.begin()));
+}
+
+void add_evaluation_results(const Hdf5Reader& evaluation, std::vector<NamedValue>& results) {
+  for (const std::string split : {"validation", "test"}) {
+    const std::string path = "/metrics/" + split;
+    if (!evaluation.has(path)) continue;
+    const std::vector<std::string> names = evaluation.strings_attribute(path, "names");
+    const std::vector<std::string> methods = evaluation.read_strings(path + "_methods");
+    const Eigen::MatrixXd table = evaluation.read_matrix(path, static_cast<Eigen::Index>(names.size()));
+    const auto lstm = std::find(methods.begin(), methods.end(), "lstm");
+    if (lstm == methods.end()) continue;
+    const auto row = static_cast<Eigen::Index>(lstm - methods.begin());
+    for (const char* metric : {"mae_m", "rmse_m", "max_m", "p99_m"}) {
+      results.push_back({split + "_" + metric, column_of(table, row, names, metric)});
+    }
+  }
+  if (evaluation.has("/seeds/summary")) {
+    const std::vector<std::string> names = evaluation.strings_attribute("/seeds/summary", "names");
+    const Eigen::MatrixXd summary = evaluation.read_matrix("/seeds/summary", static_cast<Eigen::Index>(names.size()));
+    results.push_back({"seeds_mae_mean_m", column_of(summary, 0, names, "mae_m")});
+    results.push_back({"seeds_mae_sd_m", column_of(summary, 1, names, "mae_m")});
+    results.push_back({"seeds_max_mean_m", column_of(summary, 0, names, "max_m")});
+  }
+}
+
+void add_detection_results(const Hdf5Reader& detection, std::vector<NamedValue>& results) {
+  const std::vector<std::string> detectors = detection.strings_attribute("/detectors", "names");
+  const std::vector<std::string> row_detector = detection.read_strings("/results/detector");
+  const Eigen::MatrixXd table = detection.read_matrix("/results/table");
+  const std::vector<std::string> names = detection.strings_attribute("/results/table", "names");
+  const auto detected_column = static_cast<Eigen::Index>(std::find(names.begin(), names.end(), "detected") - names.begin());
+  const auto time_column = static_cast<Eigen::Index>(std::find(names.begin(), names.end(), "time_to_detect_s") - names.begin());
+  if (detected_column >= table.cols() || time_column >= table.cols()) {
+    throw DataError(detection.path().string(), "/results/table", "no detected or time_to_detect_s column (attr names)");
+  }
+  for (const std::string& detector : detectors) {
+    results.push_back({detector + "_threshold", detection.number_attribute("/detectors/" + detector, "threshold")});
+    double scenarios = 0.0, detected = 0.0, time_sum_s = 0.0;
+    for (std::size_t r = 0; r < row_detector.size() && static_cast<Eigen::Index>(r) < table.rows(); ++r) {
+      if (row_detector[r] != detector) continue;
+      const auto row = static_cast<Eigen::Index>(r);
+      scenarios += 1.0;
+      if (table(row, detected_column) > 0.5) {
+        detected += 1.0;
+        time_sum_s += table(row, time_column);
+      }
+    }
+    results.push_back({detector + "_detection_rate", scenarios > 0.0 ? detected / scenarios : kNaN});
+    results.push_back({detector + "_mean_time_to_detect_s", detected > 0.0 ? time_sum_s / detected : kNaN});
+    const std::string clean = "/clean/" + detector;
+    results.push_back({detector + "_false_alarms_per_hour",
+                       detection.has(clean) ? detection.number_attribute(clean, "false_alarms_per_hour") : kNaN});
+  }
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+/// One unit per column, comma-separated as detect.h5's /results/table does; axis values and counts are "1".
+std::string column_units(const std::string& column) {
+  if (column.ends_with("_per_hour")) return "1/h";
+  if (column.ends_with("_m")) return "m";
+  if (column.ends_with("_s") || column.ends_with("_seconds")) return "s";
+  return "1";
+}
+
+std::optional<double> result_of(const SweepRow& row, const std::string& name) {
+  for (const NamedValue& value : row.results) {
+    if (value.name == name) return value.value;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<NamedValue> read_run_results(const std::vector<StagePlan>& plans,
+                                         const std::vector<std::filesystem::path>& outputs_to_read) {
+  std::vector<NamedValue> results;
+  if (const StagePlan* train = plan_of(plans, "train", outputs_to_read)) add_training_results(Hdf5Reader(train->output), results);
+  if (const StagePlan* evaluate = plan_of(plans, "evaluate", outputs_to_read)) add_evaluation_results(Hdf5Reader(evaluate->output), results);
+  if (const StagePlan* detect = plan_of(plans, "detect", outputs_to_read)) add_detection_results(Hdf5Reader(detect->output), results);
+  return results;
+}
+
+std::vector<std::string> SweepTable::result_names() const {
+  std::vector<std::string> names;
+  for (const SweepRow& row : rows) {
+    for (const NamedValue& value : row.results) {
+      if (std::find(names.begin(), names.end(), value.name) == names.end()) names.push_back(value.name);
+    }
+  }
+  return names;
+}
+
+std::vector<std::size_t> SweepTable::numeric_axes() const {
+  std::vector<std::size_t> axes;
+  for (std::size_t a = 0; a < axis_keys.size(); ++a) {
+    const bool numeric = std::all_of(rows.begin(), rows.end(), [&](const SweepRow& row) { return row.value_numbers[a].has_value(); });
+    if (numeric && !rows.empty()) axes.push_back(a);
+  }
+  return axes;
+}
+
+std::string format_sweep_csv(const SweepTable& table) {
+  const std::vector<std::string> results = table.result_names();
+  std::string text = "run,status,failed_stage";
+  for (const std::string& key : table.axis_keys) text += "," + csv_field(key);
+  for (const std::string& name : results) text += "," + csv_field(name);
+  text += "\n";
+  for (const SweepRow& row : table.rows) {
+    text += csv_field(row.run_id) + "," + row.status + "," + csv_field(row.failed_stage);
+    for (const std::string& value : row.value_texts) text += "," + csv_field(value);
+    for (const std::string& name : results) {
+      const std::optional<double> value = result_of(row, name);
+      text += ",";
+      if (value && std::isfinite(*value)) text += fmt::format("{}", *value);
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const std::string& manifest_source,
+                         const std::filesystem::path& csv_path, const std::filesystem::path& h5_path) {
+  {
+    const std::filesystem::path partial = csv_path.string() + fmt::format(".partial-{}", getpid());
+    std::ofstream(partial) << format_sweep_csv(table);
+    std::error_code error;
+    std::filesystem::rename(partial, csv_path, error);
+    if (error) throw DataError(csv_path.string(), "", "cannot write the sweep table: " + error.message());
+  }
+
+  Hdf5Writer writer(h5_path);
+  std::vector<std::string> ids, statuses, failed_stages;
+  for (const SweepRow& row : table.rows) {
+    ids.push_back(row.run_id);
+    statuses.push_back(row.status);
+    failed_stages.push_back(row.failed_stage);
+  }
+  writer.write("/runs/id", ids, {"1", {}, "run folder under runs/<experiment>/"});
+  writer.write("/runs/status", statuses, {"1", {}, "ok, failed or not_run"});
+  writer.write("/runs/failed_stage", failed_stages, {"1", {}, "the stage that failed, empty otherwise"});
+  for (std::size_t a = 0; a < table.axis_keys.size(); ++a) {
+    std::vector<std::string> values;
+    for (const SweepRow& row : table.rows) values.push_back(row.value_texts[a]);
+    writer.write("/axes/" + table.axis_keys[a], values, {"1", {}, "axis value of each run (as in the run id)"});
+  }
+  std::vector<std::string> columns;
+  for (std::size_t a : table.numeric_axes()) columns.push_back(table.axis_keys[a]);
+  const std::vector<std::string> results = table.result_names();
+  columns.insert(columns.end(), results.begin(), results.end());
+  if (!columns.empty()) {
+    Eigen::MatrixXd values(static_cast<Eigen::Index>(table.rows.size()), static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t r = 0; r < table.rows.size(); ++r) {
+      const SweepRow& row = table.rows[r];
+      std::size_t c = 0;
+      for (std::size_t a : table.numeric_axes()) values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c++)) = *row.value_numbers[a];
+      for (const std::string& name : results) {
+        values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c++)) = result_of(row, name).value_or(kNaN);
+      }
+    }
+    std::vector<std::string> units;
+    for (const std::string& column : columns) units.push_back(column_units(column));
+    writer.write("/table", values, {fmt::format("{}", fmt::join(units, ",")), columns,
+                                    "one row per run: numeric axes, then results; NaN where a run has no such result"});
+  }
+  std::int64_t failed = 0;
+  for (const SweepRow& row : table.rows) failed += row.status == "failed" ? 1 : 0;
+  writer.set_attribute("/", "manifest", manifest_source);
+  writer.set_attribute("/", "mode", std::string(spec.mode == SweepMode::grid ? "grid" : "zip"));
+  writer.set_attribute("/", "axes", table.axis_keys);
+  writer.set_attribute("/", "runs", static_cast<std::int64_t>(table.rows.size()));
+  writer.set_attribute("/", "failed", failed);
+  writer.commit();
+}
+
+}  // namespace gnssguard
