@@ -153,21 +153,21 @@ std::vector<std::size_t> SweepTable::numeric_axes() const {
 
 std::string format_sweep_csv(const SweepTable& table) {
   const std::vector<std::string> results = table.result_names();
-  std::string text = "run,status,failed_stage";
-  for (const std::string& key : table.axis_keys) text += "," + csv_field(key);
-  for (const std::string& name : results) text += "," + csv_field(name);
-  text += "\n";
+  std::vector<std::string> lines;
+  std::vector<std::string> header = {"run", "status", "failed_stage"};
+  for (const std::string& key : table.axis_keys) header.push_back(csv_field(key));
+  for (const std::string& name : results) header.push_back(csv_field(name));
+  lines.push_back(fmt::format("{}", fmt::join(header, ",")));
   for (const SweepRow& row : table.rows) {
-    text += csv_field(row.run_id) + "," + row.status + "," + csv_field(row.failed_stage);
-    for (const std::string& value : row.value_texts) text += "," + csv_field(value);
+    std::vector<std::string> fields = {csv_field(row.run_id), row.status, csv_field(row.failed_stage)};
+    for (const std::string& value : row.value_texts) fields.push_back(csv_field(value));
     for (const std::string& name : results) {
       const std::optional<double> value = result_of(row, name);
-      text += ",";
-      if (value && std::isfinite(*value)) text += fmt::format("{}", *value);
+      fields.push_back(value && std::isfinite(*value) ? fmt::format("{}", *value) : std::string());
     }
-    text += "\n";
+    lines.push_back(fmt::format("{}", fmt::join(fields, ",")));
   }
-  return text;
+  return fmt::format("{}\n", fmt::join(lines, "\n"));
 }
 
 void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const std::string& manifest_source,

@@ -76,7 +76,7 @@ TEST(SweepExpansion, AxesKeepTheManifestsOrderNotTheAlphabet) {
 
 TEST(SweepExpansion, NestedTablesAndLabelsNameTheRuns) {
   const auto runs = expand(
-      "[experiment]\nstages = [\"label\", \"train\"]\n\n"
+      "[experiment]\nstages = [\"label\", \"train\"]\n\n[train.search]\nhidden_units = [8, 64]\n\n"
       "[sweep.axes]\n\"label.features\" = [[\"can_speed_mps\", \"steering_deg\", \"accel_forward_mps2\"],\n"
       "                    [\"can_speed_mps\", \"steering_deg\", \"accel_forward_mps2\", \"dt_s\"]]\n"
       "\"train.search.max_trials\" = [2]\n"
@@ -195,14 +195,26 @@ std::size_t count_of(const std::string& text, const std::string& pattern) {
   return static_cast<std::size_t>(std::distance(std::sregex_iterator(text.begin(), text.end(), expression), std::sregex_iterator()));
 }
 
+/// Rows of a CSV file; a quoted field may hold commas and doubled quotes.
 std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
   std::ifstream in(path);
   std::vector<std::vector<std::string>> rows;
   for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> fields;
-    std::stringstream stream(line);
-    for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    std::vector<std::string> fields(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = !quoted;
+      } else if (c == ',' && !quoted) {
+        fields.emplace_back();
+      } else {
+        fields.back() += c;
+      }
+    }
     rows.push_back(fields);
   }
   return rows;
