@@ -242,15 +242,18 @@ std::vector<SweepRun> expand_sweep(const Manifest& manifest, const SweepSpec& sp
       run.value_texts.push_back(axis.value_texts[indexes[r][a]]);
       run.value_numbers.push_back(scalar_number(value));
       id_parts.push_back(readable_id_part(axis.key, run.value_texts.back()));
-      header_parts.push_back(fmt::format("{} = {}", axis.key, sweep_value_text(value)));
+      std::ostringstream toml_value;
+      toml_value << toml::toml_formatter{value};
+      header_parts.push_back(fmt::format("#   {} = {}\n", axis.key, toml_value.str()));
     }
     run.id = fmt::format("{}", fmt::join(id_parts, ","));
     readable = readable && run.id.size() <= kMaxReadableIdLength;
     std::ostringstream text;
     text << fmt::format("# Run {} of {} of the sweep {} ({}), written by gnssguard run: the sweep's\n"
-                        "# manifest without [sweep], with {}. Stages that no axis changes ran once, shared.\n\n",
+                        "# manifest without [sweep], with\n{}"
+                        "# Stages that no axis changes ran once, shared, in the folder above this one.\n\n",
                         r + 1, indexes.size(), manifest.source(), spec.mode == SweepMode::grid ? "grid" : "zip",
-                        fmt::join(header_parts, ", "))
+                        fmt::join(header_parts, ""))
          << toml::toml_formatter{root} << "\n";
     run.manifest_text = text.str();
     runs.push_back(std::move(run));
