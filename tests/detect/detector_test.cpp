@@ -108,7 +108,9 @@ TEST(StepDetector, CusumCatchesSlowDriftTheStepThresholdMisses) {
   EXPECT_TRUE(d.detected);
   EXPECT_LT(d.time_to_detect_s, 6.0);  // 4 s, 0.8 m off, with k = 1.9 cm and h = 9 cm
   // The per-step threshold sees the 2 cm/step excess only when noise adds to it, if ever.
-  if (step.detected) EXPECT_GT(step.time_to_detect_s, 2.0 * d.time_to_detect_s);
+  if (step.detected) {
+    EXPECT_GT(step.time_to_detect_s, 2.0 * d.time_to_detect_s);
+  }
   EXPECT_LT(d.offset_at_detection_m, 1.5);
 }
 

@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -395,7 +396,7 @@ TEST(NpyWrite, RoundTripsSpecialDoublesBitExactly) {
 }
 
 TEST(NpyWrite, WritesIdenticalFilesForIdenticalInput) {
-  const auto dir = std::filesystem::temp_directory_path() / "gnssguard_npy_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("gnssguard_npy_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const NpyArray array = make_npy_float64({0.1, 0.2, 0.3}, {3, 1});
   write_npy(dir / "a", array);

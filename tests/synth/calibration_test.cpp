@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_support.hpp"
 #include "synth/synthetic_tree.hpp"
 
 namespace gnssguard::synth {
@@ -13,15 +14,17 @@ namespace fs = std::filesystem;
 const fs::path kRealSegment =
     fs::path(GNSSGUARD_SHARED_DATA) / "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
 
-// One synthetic minute of each road, generated once for the suite.
+// One synthetic minute of each road, generated once for the suite. ctest runs every test in its own
+// process, two at a time: each process writes its own scratch folder (a shared one raced).
 class Calibration : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    scratch_ = new gnssguard::testing::ScratchDir("calibration");
     real_ = new SegmentStatistics(measure_segment_statistics(kRealSegment));
     for (const std::string road : {"freeway", "urban"}) {
       SynthOptions options;
       options.road = road;
-      options.output_dir = fs::temp_directory_path() / ("gnssguard_synth_calibration_" + road);
+      options.output_dir = scratch_->path() / road;
       options.overwrite = true;
       options.segments = 2;
       options.segments_per_route = 2;
@@ -30,10 +33,15 @@ class Calibration : public ::testing::Test {
       synthetic_.push_back(measure_segment_statistics(summary.segment_dirs[1]));
     }
   }
-  static void TearDownTestSuite() { delete real_; }
+  static void TearDownTestSuite() {
+    delete real_;
+    delete scratch_;
+  }
+  static gnssguard::testing::ScratchDir* scratch_;
   static SegmentStatistics* real_;
   static std::vector<SegmentStatistics> synthetic_;
 };
+gnssguard::testing::ScratchDir* Calibration::scratch_ = nullptr;
 SegmentStatistics* Calibration::real_ = nullptr;
 std::vector<SegmentStatistics> Calibration::synthetic_;
 

@@ -3,6 +3,7 @@
 #include "synth/road.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -19,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path write_road(const std::string& name, const std::string& text) {
-  const fs::path path = fs::temp_directory_path() / ("gnssguard_road_" + name + ".toml");
+  const fs::path path = fs::temp_directory_path() / ("gnssguard_road_" + name + "_" + std::to_string(getpid()) + ".toml");
   std::ofstream(path) << text;
   return path;
 }

@@ -2,6 +2,7 @@
 #include "synth/synthetic_tree.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <iterator>
@@ -30,7 +31,7 @@ const std::vector<std::string> kFiles = {
     "global_pose/frame_orientations"};
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("gnssguard_synth_test_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("gnssguard_synth_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   return dir;
 }
