@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "model/lstm_predictor.hpp"
-#include "model/random_numbers.hpp"
+#include "core/random_numbers.hpp"
 #include "model/trainer.hpp"
 
 namespace gnssguard {

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "model/random_numbers.hpp"
+#include "core/random_numbers.hpp"
 
 namespace gnssguard {
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/random_numbers.hpp"
+
 namespace gnssguard::synth {
 
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t id) {
@@ -15,7 +17,7 @@ std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t id) {
 }
 
 double indexed_uniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
-  return static_cast<double>(mix_seed(mix_seed(seed, stream), index) >> 11) * 0x1.0p-53;
+  return unit_interval(mix_seed(mix_seed(seed, stream), index));
 }
 
 double indexed_normal(std::uint64_t seed, std::uint64_t stream, std::uint64_t index) {
@@ -26,7 +28,7 @@ double indexed_normal(std::uint64_t seed, std::uint64_t stream, std::uint64_t in
 
 Rng::Rng(std::uint64_t seed, std::uint64_t stream_id) : engine_(mix_seed(seed, stream_id)) {}
 
-double Rng::uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+double Rng::uniform() { return unit_interval(engine_()); }
 
 double Rng::normal() {
   if (has_cached_normal_) {

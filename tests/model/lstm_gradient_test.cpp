@@ -7,7 +7,7 @@
 
 #include "model/lstm_model.hpp"
 #include "model/lstm_network.hpp"
-#include "model/random_numbers.hpp"
+#include "core/random_numbers.hpp"
 
 namespace gnssguard {
 namespace {
@@ -85,10 +85,11 @@ INSTANTIATE_TEST_SUITE_P(
                       GradientCase{{5, 3}, 3, LossKind::kMse, Initialization::kPyTorch},
                       GradientCase{{5, 3}, 3, LossKind::kHuber, Initialization::kKeras},
                       GradientCase{{3, 4, 2}, 2, LossKind::kMse, Initialization::kPyTorch}),
-    [](const ::testing::TestParamInfo<GradientCase>& info) {
-      std::string name = "layers" + std::to_string(info.param.hidden_units.size()) + "_window" +
-                         std::to_string(info.param.window) + "_" + to_string(info.param.loss);
-      return name + (info.param.init == Initialization::kKeras ? "_keras" : "_pytorch");
+    [](const ::testing::TestParamInfo<GradientCase>& case_info) {
+      const GradientCase& c = case_info.param;
+      std::string name = "layers" + std::to_string(c.hidden_units.size()) + "_window" + std::to_string(c.window) + "_" +
+                         to_string(c.loss);
+      return name + (c.init == Initialization::kKeras ? "_keras" : "_pytorch");
     });
 
 TEST(LstmGradient, HuberUsesBothBranchesCorrectly) {

@@ -10,7 +10,7 @@
 #include "model/lstm_model.hpp"
 #include "model/lstm_network.hpp"
 #include "model/lstm_predictor.hpp"
-#include "model/random_numbers.hpp"
+#include "core/random_numbers.hpp"
 #include "model/sequence_set.hpp"
 
 // Counting malloc (glibc interposition): Eigen and operator new both allocate through malloc,

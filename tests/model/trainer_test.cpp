@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "model/lstm_predictor.hpp"
-#include "model/random_numbers.hpp"
+#include "core/random_numbers.hpp"
 #include "model/trainer.hpp"
 
 namespace gnssguard {

@@ -1,5 +1,6 @@
-// Explicitly seeded random numbers for weight initialisation and shuffling, built from raw
-// std::mt19937_64 bits so the values do not depend on a standard library's distributions.
+// Explicitly seeded random numbers built from raw std::mt19937_64 bits, so the values do not depend
+// on a standard library's distributions: weight initialisation, shuffling, and (through
+// synth/random.hpp) the synthetic sensors.
 #pragma once
 
 #include <cmath>
@@ -9,10 +10,11 @@
 
 namespace gnssguard {
 
-/// Uniform in [0, 1) from the top 53 bits of one engine draw.
-inline double uniform_01(std::mt19937_64& engine) {
-  return static_cast<double>(engine() >> 11) * 0x1.0p-53;
-}
+/// Uniform in [0, 1) from the top 53 bits of 64 random bits.
+inline double unit_interval(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+/// Uniform in [0, 1) from one engine draw.
+inline double uniform_01(std::mt19937_64& engine) { return unit_interval(engine()); }
 
 /// Uniform in [lower, upper).
 inline double uniform_between(std::mt19937_64& engine, double lower, double upper) {
