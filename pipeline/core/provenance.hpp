@@ -8,13 +8,12 @@
 #include <string_view>
 #include <vector>
 
+#include "core/sha256.hpp"
+
 namespace gnssguard {
 
 class Hdf5Writer;
 
-std::string sha256_hex(std::string_view bytes);
-/// SHA-256 of a file's contents; a missing file is a DataError naming it.
-std::string sha256_file(const std::filesystem::path& path);
 
 struct ProvenanceInput {
   std::string path;    ///< as given on the command line

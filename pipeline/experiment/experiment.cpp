@@ -112,19 +112,37 @@ std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const
   return plans;
 }
 
+namespace {
+
+// One folder at a time, its entries sorted by name, so memory stays at the largest folder's listing
+// however many segments lie below (a whole listing of comma2k19 is 40 000 files).
+void hash_folder_listing(const std::filesystem::path& root, const std::filesystem::path& folder, Sha256& hash) {
+  std::error_code error;
+  std::vector<std::filesystem::directory_entry> entries;
+  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
+       it.increment(error)) {
+    entries.push_back(*it);
+  }
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
+  for (const auto& entry : entries) {
+    if (entry.is_directory(error) && !entry.is_symlink(error)) {  // as before: no loops through links
+      hash_folder_listing(root, entry.path(), hash);
+    } else if (entry.is_regular_file(error)) {
+      const auto modified = std::filesystem::last_write_time(entry.path(), error).time_since_epoch();
+      hash.update(fmt::format("{}\t{}\t{}\n", std::filesystem::relative(entry.path(), root).string(), entry.file_size(error),
+                              std::chrono::duration_cast<std::chrono::nanoseconds>(modified).count()));
+    }
+  }
+}
+
+}  // namespace
+
 std::string fingerprint_input(const std::filesystem::path& path) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
-    std::vector<std::string> entries;
-    for (auto it = std::filesystem::recursive_directory_iterator(path, error);
-         !error && it != std::filesystem::recursive_directory_iterator(); it.increment(error)) {
-      if (!it->is_regular_file(error)) continue;
-      const auto modified = std::filesystem::last_write_time(it->path(), error).time_since_epoch();
-      entries.push_back(fmt::format("{}\t{}\t{}", std::filesystem::relative(it->path(), path).string(),
-                                    it->file_size(error), std::chrono::duration_cast<std::chrono::nanoseconds>(modified).count()));
-    }
-    std::sort(entries.begin(), entries.end());
-    return sha256_hex(fmt::format("{}", fmt::join(entries, "\n")));
+    Sha256 hash;
+    hash_folder_listing(path, path, hash);
+    return hash.hex();
   }
   if (!std::filesystem::exists(path, error)) return "missing";
   return sha256_file(path);
