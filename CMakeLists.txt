@@ -48,3 +48,6 @@ if(GNSSGUARD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+if(GNSSGUARD_BUILD_FUZZ)
+  add_subdirectory(fuzz)  # fuzz/run.sh (make fuzz, make test-fuzz) builds it with clang in build-fuzz
+endif()

@@ -1,17 +1,26 @@
-# libFuzzer targets (clang only): fuzz_npy attacks the .npy parser. Used from the top-level build
-# with -DGNSSGUARD_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++, or standalone:
+# libFuzzer targets (clang only), each attacking one parser the stages use on user input:
+#   fuzz_npy          the .npy parser (comma2k19 streams)
+#   fuzz_manifest     TOML manifest validation ([experiment], [ingest], [align], [label], [attack-inject])
+#   fuzz_route        spoofed-route files (KML, GPX, CSV) and the KML writer round trip
+#   fuzz_hdf5_schema  stage readers given HDF5 files of the wrong schema (see hdf5_schema.hpp)
+# Built from the top level with -DGNSSGUARD_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ (fuzz/run.sh
+# does that in build-fuzz, seeds the corpora and runs each target for FUZZ_SECONDS), or standalone:
 #   CXX=clang++ cmake -S fuzz -B build-fuzz && cmake --build build-fuzz --target fuzz_npy
-#   cmake --build build-fuzz --target fuzz_npy_corpus && build-fuzz/fuzz_npy -max_total_time=60 \
-#     -dict=fuzz/npy.dict build-fuzz/corpus/npy
-# It compiles its own sanitised copy of the few pipeline sources it needs, so the pipeline library
-# itself stays uninstrumented.
+# The targets compile their own sanitised, coverage-instrumented copy of the few pipeline sources
+# they need, so the pipeline library itself stays uninstrumented and the fuzz build stays small.
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.25)
-  project(gnssguard_fuzz LANGUAGES CXX)
+  project(gnssguard_fuzz VERSION 0.1.0 LANGUAGES C CXX)
   set(CMAKE_CXX_STANDARD 20)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  find_package(HDF5 REQUIRED COMPONENTS C CXX)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
   find_package(fmt REQUIRED)
+  find_package(tomlplusplus REQUIRED)
+  find_package(pugixml REQUIRED)
+  find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+  set(GNSSGUARD_GIT_COMMIT "fuzz")
 endif()
 
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -19,16 +28,42 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 set(gnssguard_pipeline_dir ${CMAKE_CURRENT_SOURCE_DIR}/../pipeline)
-set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-add_executable(fuzz_npy npy_fuzz.cpp ${gnssguard_pipeline_dir}/io/npy.cpp ${gnssguard_pipeline_dir}/core/error.cpp)
-target_include_directories(fuzz_npy PRIVATE ${gnssguard_pipeline_dir})
-target_compile_options(fuzz_npy PRIVATE ${fuzz_flags} -g -O1)
-target_link_options(fuzz_npy PRIVATE ${fuzz_flags})
-target_link_libraries(fuzz_npy PRIVATE Eigen3::Eigen fmt::fmt)
-set_target_properties(fuzz_npy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# The parsers and the stage readers with their dependencies, instrumented for coverage and sanitised.
+set(fuzz_pipeline_sources
+  core/error.cpp core/manifest.cpp core/progress.cpp core/provenance.cpp core/units.cpp
+  io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp
+  ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
+  attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
+  experiment/experiment.cpp)
+list(TRANSFORM fuzz_pipeline_sources PREPEND ${gnssguard_pipeline_dir}/)
+add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
+target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fuzz_pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(fuzz_pipeline PUBLIC ${HDF5_DEFINITIONS} PRIVATE GNSSGUARD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
+set_source_files_properties(${gnssguard_pipeline_dir}/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GNSSGUARD_VERSION=\"${PROJECT_VERSION}\";GNSSGUARD_GIT_COMMIT=\"${GNSSGUARD_GIT_COMMIT}\"")
+target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g -O1 PRIVATE -fsanitize=fuzzer-no-link)
+target_link_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers})
+target_link_libraries(fuzz_pipeline PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
+                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE pugixml::pugixml OpenSSL::Crypto)
 
-# Seed corpus in the build tree (never in the repository).
+foreach(target npy manifest route hdf5_schema)
+  add_executable(fuzz_${target} ${target}_fuzz.cpp)
+  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${target} PRIVATE fuzz_pipeline)
+  set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()
+
+# Not a fuzzer: writes the schema fuzzer's seeds from ingest/align/label files of the real segment.
+add_executable(fuzz_hdf5_schema_seed hdf5_schema_seed.cpp)
+target_link_libraries(fuzz_hdf5_schema_seed PRIVATE fuzz_pipeline)
+target_link_options(fuzz_hdf5_schema_seed PRIVATE -fsanitize=fuzzer-no-link)
+set_target_properties(fuzz_hdf5_schema_seed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Seed corpus of the npy target in the build tree (never in the repository); run.sh seeds them all.
 add_custom_target(fuzz_npy_corpus
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_corpus.sh ${CMAKE_BINARY_DIR}/corpus/npy
   COMMENT "Seeding ${CMAKE_BINARY_DIR}/corpus/npy")
