@@ -33,7 +33,8 @@ Hdf5Reader::Hdf5Reader(std::filesystem::path path) : path_(std::move(path)) {
   try {
     file_ = std::make_unique<H5::H5File>(path_.string(), H5F_ACC_RDONLY);
   } catch (const H5::Exception& exception) {
-    throw DataError(path_.string(), "", fmt::format("cannot open as HDF5: {}", exception.getDetailMsg()));
+    // The signature is there but the file does not open: the usual cause is a cut-off copy.
+    throw DataError(path_.string(), "", fmt::format("truncated or corrupted HDF5 file ({})", exception.getDetailMsg()));
   }
 }
 
@@ -146,7 +147,13 @@ H5::Attribute Hdf5Reader::open_attribute(const std::string& object_path, const s
   if (H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
     throw DataError(path_.string(), object_path, fmt::format("missing attribute '{}'", name));
   }
-  return H5::Attribute(H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT));
+  const hid_t id = H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0) throw DataError(path_.string(), object_path, fmt::format("cannot open attribute '{}'", name));
+  // H5::Attribute(id) takes a reference of its own; without dropping the one H5Aopen_by_name gave,
+  // the attribute never closes and keeps the whole file open after the reader is gone.
+  H5::Attribute attribute(id);
+  H5Idec_ref(id);
+  return attribute;
 }
 
 std::string Hdf5Reader::string_attribute(const std::string& object_path, const std::string& name) const {
