@@ -177,7 +177,14 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string group = "/segments/" + names[i];
     AlignedSegmentSummary summary;
-    const AlignedSegment segment = align_segment(read_segment_streams(reader, group), options, summary);
+    const SegmentStreams streams = read_segment_streams(reader, group);
+    AlignedSegment segment;
+    try {
+      segment = align_segment(streams, options, summary);
+    } catch (const DataError& error) {
+      // align_segment names the segment's source folder; the user also needs the file it came in.
+      throw DataError(ingest_file.string(), group, fmt::format("segment {}: {}", error.file(), error.reason()));
+    }
     write_aligned_segment(writer, group, segment);
     writer.set_attribute(group, "fixes_in", static_cast<std::int64_t>(summary.fixes_in));
     writer.set_attribute(group, "fixes_dropped_outside_span", static_cast<std::int64_t>(summary.fixes_dropped_outside_span));

@@ -16,9 +16,19 @@ namespace {
 
 constexpr double kSecondsPerGpsWeek = 604800.0;
 
+/// Every stream holds numbers; an S<n> (bytes) array is a wrong file, named here rather than
+/// failing later in a conversion that does not know the file.
+NpyArray read_numeric_npy(const fs::path& path) {
+  NpyArray array = read_npy(path);
+  if (array.dtype == NpyDtype::kBytes) {
+    throw DataError(path.string(), "", fmt::format("expected numbers, found dtype {}", npy_descr(array)));
+  }
+  return array;
+}
+
 /// A time vector may be stored as (N,) or (N,1).
 Eigen::VectorXd read_time_vector(const fs::path& path) {
-  const NpyArray array = read_npy(path);
+  const NpyArray array = read_numeric_npy(path);
   if (array.shape.size() == 2 && array.cols() != 1) {
     throw DataError(path.string(), "", fmt::format("expected a time vector, found shape {}", npy_shape_string(array.shape)));
   }
@@ -50,7 +60,7 @@ SensorStream read_stream(const fs::path& dir, const std::vector<std::string>& co
   stream.columns = columns;
   stream.t_boot_s = read_time_vector(dir / "t");
   const fs::path value_path = dir / "value";
-  const NpyArray value = read_npy(value_path);
+  const NpyArray value = read_numeric_npy(value_path);
   if (value.cols() != columns.size()) {
     throw DataError(value_path.string(), "", fmt::format("expected {} column(s), found shape {}", columns.size(), npy_shape_string(value.shape)));
   }
@@ -89,14 +99,14 @@ std::optional<GlobalPose> read_global_pose(const fs::path& dir) {
   GlobalPose pose;
   pose.t_boot_s = read_time_vector(dir / "frame_times");
   // frame_gps_times is (N, 2): GPS week and time of week; one continuous GPS time is simpler downstream.
-  const NpyArray gps_times = read_npy(dir / "frame_gps_times");
+  const NpyArray gps_times = read_numeric_npy(dir / "frame_gps_times");
   if (gps_times.cols() == 2) {
     pose.gps_time_s = npy_column(gps_times, 0) * kSecondsPerGpsWeek + npy_column(gps_times, 1);
   } else {
     pose.gps_time_s = read_time_vector(dir / "frame_gps_times");
   }
   const auto read_xyz = [&](const char* name) {
-    const NpyArray array = read_npy(dir / name);
+    const NpyArray array = read_numeric_npy(dir / name);
     if (array.cols() != 3 || array.rows() != static_cast<std::size_t>(pose.t_boot_s.size())) {
       throw DataError((dir / name).string(), "", fmt::format("expected shape ({}, 3), found {}", pose.t_boot_s.size(), npy_shape_string(array.shape)));
     }
