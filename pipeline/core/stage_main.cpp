@@ -11,13 +11,15 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "io/hdf5_writer.hpp"
 
 namespace gnssguard {
 namespace {
 
 extern "C" void on_interrupt(int) {
   // Only async-signal-safe calls here. Outputs are written under a temporary name and renamed when
-  // complete, so stopping now leaves nothing that looks finished.
+  // complete, so stopping now leaves nothing that looks finished; the temporaries go too.
+  remove_open_temporary_files();
   static const char message[] = "interrupted: stopped before writing any output\n";
   const ssize_t ignored = write(STDERR_FILENO, message, sizeof(message) - 1);
   (void)ignored;

@@ -5,6 +5,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cstring>
+
 #include "core/error.hpp"
 
 namespace gnssguard {
@@ -23,7 +26,42 @@ std::vector<const char*> c_strings(const std::vector<std::string>& values) {
   return pointers;
 }
 
+// The temporary paths of the open writers, for remove_open_temporary_files() in a signal handler:
+// fixed storage, a slot is claimed (kClaimed) before its path is copied and read only when kOpen.
+enum SlotState : int { kFree, kClaimed, kOpen };
+constexpr std::size_t kInterruptSlots = 16;
+constexpr std::size_t kInterruptPathBytes = 4096;
+struct InterruptSlot {
+  std::atomic<int> state{kFree};
+  char path[kInterruptPathBytes] = {};
+};
+InterruptSlot interrupt_slots[kInterruptSlots];
+static_assert(std::atomic<int>::is_always_lock_free, "slots are read from a signal handler");
+
+int register_for_interrupt(const std::filesystem::path& path) {
+  const std::string& text = path.native();
+  if (text.size() >= kInterruptPathBytes) return -1;
+  for (std::size_t i = 0; i < kInterruptSlots; ++i) {
+    int expected = kFree;
+    if (!interrupt_slots[i].state.compare_exchange_strong(expected, kClaimed)) continue;
+    std::memcpy(interrupt_slots[i].path, text.c_str(), text.size() + 1);
+    interrupt_slots[i].state.store(kOpen);
+    return static_cast<int>(i);
+  }
+  return -1;  // more open writers than slots: the extra ones are only cleaned up normally
+}
+
+void unregister_for_interrupt(int slot) {
+  if (slot >= 0) interrupt_slots[slot].state.store(kFree);
+}
+
 }  // namespace
+
+void remove_open_temporary_files() noexcept {
+  for (InterruptSlot& slot : interrupt_slots) {
+    if (slot.state.load() == kOpen) unlink(slot.path);
+  }
+}
 
 Hdf5Writer::Hdf5Writer(std::filesystem::path final_path) : final_path_(std::move(final_path)) {
   temporary_path_ = final_path_;
@@ -37,9 +75,11 @@ Hdf5Writer::Hdf5Writer(std::filesystem::path final_path) : final_path_(std::move
   } catch (const H5::Exception& exception) {
     throw DataError(final_path_.string(), "", fmt::format("cannot create output file: {}", exception.getDetailMsg()));
   }
+  interrupt_slot_ = register_for_interrupt(temporary_path_);
 }
 
 Hdf5Writer::~Hdf5Writer() {
+  unregister_for_interrupt(interrupt_slot_);
   if (committed_) return;
   try {
     file_.reset();
@@ -175,6 +215,10 @@ void Hdf5Writer::commit() {
   file_.reset();
   std::error_code error;
   std::filesystem::rename(temporary_path_, final_path_, error);
+  if (!error) {
+    unregister_for_interrupt(interrupt_slot_);  // after the rename: an interrupt now keeps the output
+    interrupt_slot_ = -1;
+  }
   if (error) {
     throw DataError(final_path_.string(), "", fmt::format("cannot rename the finished output into place: {}", error.message()));
   }

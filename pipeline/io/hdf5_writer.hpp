@@ -59,6 +59,13 @@ class Hdf5Writer {
   std::filesystem::path temporary_path_;
   std::unique_ptr<H5::H5File> file_;
   bool committed_ = false;
+  int interrupt_slot_ = -1;  ///< where remove_open_temporary_files() finds temporary_path_
 };
+
+/// Removes the temporary file of every Hdf5Writer still open in this process. Async-signal-safe
+/// (fixed storage, atomics and unlink only): the SIGINT/SIGTERM handler of stage_main calls it, so
+/// an interrupted stage leaves no .partial file. A SIGKILL cannot be handled: its .partial-<pid>
+/// file stays, and never looks like a finished output.
+void remove_open_temporary_files() noexcept;
 
 }  // namespace gnssguard
