@@ -53,6 +53,11 @@ bool Hdf5Reader::has(const std::string& path) const {
 
 std::vector<std::string> Hdf5Reader::members(const std::string& group_path) const {
   if (!has(group_path)) throw DataError(path_.string(), group_path, "missing group");
+  H5O_info_t info;
+  if (H5Oget_info_by_name2(file_->getId(), group_path.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
+      info.type != H5O_TYPE_GROUP) {
+    throw DataError(path_.string(), group_path, "expected a group, found a dataset");
+  }
   H5::Group group = file_->openGroup(group_path);
   std::vector<std::string> names;
   for (hsize_t i = 0; i < group.getNumObjs(); ++i) names.push_back(group.getObjnameByIdx(i));
@@ -156,8 +161,18 @@ H5::Attribute Hdf5Reader::open_attribute(const std::string& object_path, const s
   return attribute;
 }
 
+void Hdf5Reader::check_single_value(const H5::Attribute& attribute, const std::string& object_path,
+                                    const std::string& name) const {
+  // Reading a list into one value would make HDF5 write every element into the space of one.
+  const hssize_t count = attribute.getSpace().getSimpleExtentNpoints();
+  if (count != 1) {
+    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' holds {} values, expected one", name, count));
+  }
+}
+
 std::string Hdf5Reader::string_attribute(const std::string& object_path, const std::string& name) const {
   H5::Attribute attribute = open_attribute(object_path, name);
+  check_single_value(attribute, object_path, name);
   if (attribute.getTypeClass() != H5T_STRING) {
     throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a string", name));
   }
@@ -191,6 +206,7 @@ std::vector<std::string> Hdf5Reader::strings_attribute(const std::string& object
 
 double Hdf5Reader::number_attribute(const std::string& object_path, const std::string& name) const {
   H5::Attribute attribute = open_attribute(object_path, name);
+  check_single_value(attribute, object_path, name);
   if (attribute.getTypeClass() != H5T_FLOAT && attribute.getTypeClass() != H5T_INTEGER) {
     throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a number", name));
   }
@@ -201,6 +217,7 @@ double Hdf5Reader::number_attribute(const std::string& object_path, const std::s
 
 std::int64_t Hdf5Reader::integer_attribute(const std::string& object_path, const std::string& name) const {
   H5::Attribute attribute = open_attribute(object_path, name);
+  check_single_value(attribute, object_path, name);
   if (attribute.getTypeClass() != H5T_INTEGER) {
     throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not an integer", name));
   }

@@ -43,6 +43,7 @@ class Hdf5Reader {
   std::vector<Integer> read_integers(const std::string& path, const H5::PredType& memory_type,
                                      std::optional<Eigen::Index> expected_size) const;
   H5::Attribute open_attribute(const std::string& object_path, const std::string& name) const;
+  void check_single_value(const H5::Attribute& attribute, const std::string& object_path, const std::string& name) const;
   std::vector<hsize_t> dims(const H5::DataSet& dataset) const;
 
   std::filesystem::path path_;

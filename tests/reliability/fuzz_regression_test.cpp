@@ -3,6 +3,8 @@
 
 #include <hdf5.h>
 
+#include "align/align.hpp"
+#include "core/error.hpp"
 #include "core/provenance.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
@@ -40,6 +42,49 @@ TEST(FuzzRegression, ReadingAttributesLeavesNoHdf5ObjectOpen) {
   // The same path can be written again right away (it could not while the old file was held open).
   Hdf5Writer again(dir / "provenance.h5");
   again.commit();
+}
+
+// fuzz_hdf5_schema, second run: an align.h5 whose /segments is a dataset, not a group. members()
+// let H5::FileIException escape (no file named, "HDF5: openGroup" at best), which in the fuzzer
+// was an uncaught exception; now a DataError naming the file and the path.
+TEST(FuzzRegression, GroupThatIsADatasetIsADataErrorNamingFileAndPath) {
+  ScratchDir dir("fuzz regression");
+  {
+    Hdf5Writer writer(dir / "align.h5");
+    const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(3, 0.0, 2.0);
+    writer.write("/segments", times, {"s", {}, ""});
+    writer.commit();
+  }
+  try {
+    read_aligned_file(dir / "align.h5");
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()), (dir / "align.h5").string() + ": /segments: expected a group, found a dataset");
+  }
+}
+
+// fuzz_hdf5_schema, third run: a provenance file whose "stage" attribute is a list of two strings.
+// string_attribute read it into one std::string: HDF5 wrote two string pointers into the space of
+// one (LeakSanitizer saw the second string leak). number_attribute and integer_attribute had the
+// same overrun with numeric lists. A list where one value belongs is now a DataError.
+TEST(FuzzRegression, AttributeListWhereOneValueBelongsIsADataError) {
+  ScratchDir dir("fuzz regression");
+  {
+    Hdf5Writer writer(dir / "label.h5");
+    writer.set_attribute("/", "stage", std::vector<std::string>{"label", "align"});
+    writer.create_group("/summary");
+    writer.set_attribute("/summary", "samples", std::vector<std::string>{"1", "2", "3"});
+    writer.commit();
+  }
+  const Hdf5Reader reader(dir / "label.h5");
+  try {
+    reader.string_attribute("/", "stage");
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()), (dir / "label.h5").string() + ": /: attribute 'stage' holds 2 values, expected one");
+  }
+  EXPECT_THROW(read_provenance(dir / "label.h5"), DataError);
+  EXPECT_THROW(reader.integer_attribute("/summary", "samples"), DataError);
 }
 
 }  // namespace
