@@ -161,7 +161,9 @@ void add_record(hid_t file, ByteStream& bytes) {
 }
 
 const fs::path& scratch_file() {
-  static const fs::path path = fs::temp_directory_path() / ("gnssguard-fuzz-schema-" + std::to_string(getpid()) + ".h5");
+  // In memory when the system has /dev/shm: one file is written and read per execution.
+  static const fs::path folder = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
+  static const fs::path path = folder / ("gnssguard-fuzz-schema-" + std::to_string(getpid()) + ".h5");
   return path;
 }
 

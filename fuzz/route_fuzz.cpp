@@ -16,9 +16,12 @@
 namespace {
 namespace fs = std::filesystem;
 
-// One folder per fuzzing process (libFuzzer -jobs/-workers run several), removed at exit.
+// One folder per fuzzing process (libFuzzer -jobs/-workers run several), removed at exit; in
+// memory when the system has /dev/shm, since every execution writes and reads two files.
+fs::path scratch_root() { return fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path(); }
+
 struct ScratchFolder {
-  ScratchFolder() : path(fs::temp_directory_path() / ("gnssguard-fuzz-route-" + std::to_string(getpid()))) {
+  ScratchFolder() : path(scratch_root() / ("gnssguard-fuzz-route-" + std::to_string(getpid()))) {
     fs::create_directories(path);
   }
   ~ScratchFolder() {
