@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= 2
 MANIFEST   ?= experiments/paper.toml
 
-.PHONY: all deps build demo test test-release test-asan bench fuzz clean
+.PHONY: all deps build demo test test-release test-asan test-fuzz bench fuzz tidy clean
 
 all: build
 
@@ -21,16 +21,17 @@ demo: build
 	@$(BUILD)/bin/gnssguard run $(MANIFEST)
 	@echo "report: $$(pwd)/reports/paper/index.html (Markdown: reports/paper/report.md)"
 
-# The whole suite in Release, then the parser and end-to-end tests again under ASan+UBSan.
-test: test-release test-asan
+# The whole suite in Release, then the parser and end-to-end tests again under ASan+UBSan, then a
+# short bounded fuzzing pass over every parser.
+test: test-release test-asan test-fuzz
 
 test-release: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600
 
 # Parsers, file I/O and the end-to-end runs (which run the sanitized stage executables); -O1 -g1
 # keeps the sanitized build quick.
-ASAN_LABELS  = core|io|ingest|align|label|experiment|attack|pipeline
-ASAN_TARGETS = test_core test_io test_ingest test_align test_label test_experiment test_attack test_pipeline \
+ASAN_LABELS  = core|io|ingest|align|label|experiment|attack|pipeline|reliability
+ASAN_TARGETS = test_core test_io test_ingest test_align test_label test_experiment test_attack test_pipeline test_reliability \
                gnssguard gnssguard-synth gnssguard-ingest gnssguard-align gnssguard-label gnssguard-train \
                gnssguard-evaluate gnssguard-attack-inject gnssguard-detect gnssguard-report
 test-asan: deps
@@ -45,9 +46,22 @@ bench: deps
 	@cmake --build $(BUILD) -j$(JOBS)
 	@for b in $(BUILD)/bin/bench_*; do echo "== $$b"; $$b; done
 
+# Every libFuzzer target for FUZZ_SECONDS each (clang build in build-fuzz; see fuzz/run.sh).
+FUZZ_SECONDS ?= 60
 fuzz:
-	@bash scripts/install-deps.sh --extras
-	@bash fuzz/run.sh
+	@bash scripts/install-deps.sh --clang
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash fuzz/run.sh
+
+# The CI pass: each target for 15 s from its seeded corpus (about 3 minutes with the clang build).
+test-fuzz:
+	@bash scripts/install-deps.sh --clang
+	@FUZZ_SECONDS=15 JOBS=$(JOBS) bash fuzz/run.sh
+
+# clang-tidy's bugprone checks (.clang-tidy) on the pipeline library, from the Release build's
+# compile_commands.json; any finding fails.
+tidy: build
+	@bash scripts/install-deps.sh --clang
+	@JOBS=$(JOBS) bash scripts/run-tidy.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) $(BUILD).configure.log $(ASAN_BUILD).configure.log
+	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz $(BUILD).configure.log $(ASAN_BUILD).configure.log build-fuzz.configure.log

@@ -2,6 +2,7 @@
 # Installs every Debian package gnssguard builds, tests or reports with. Idempotent: installs only
 # what is missing, so a second run is fast and changes nothing. Uses sudo when not root.
 #   scripts/install-deps.sh            build + test + report packages
+#   scripts/install-deps.sh --clang    also clang, its libFuzzer/sanitizer runtimes and clang-tidy (make test-fuzz, make tidy)
 #   scripts/install-deps.sh --extras   also the optional tools (PyTorch comparison, clang fuzzing, clang-tidy)
 set -euo pipefail
 
@@ -12,8 +13,11 @@ packages=(
   libtomlplusplus-dev libcli11-dev libpugixml-dev
   gnuplot-nox python3 python3-numpy python3-h5py chromium
 )
-if [[ "${1:-}" == "--extras" ]]; then
-  packages+=(python3-torch clang libclang-rt-14-dev clang-tidy)
+clang_packages=(clang libclang-rt-14-dev clang-tidy)
+if [[ "${1:-}" == "--clang" ]]; then
+  packages+=("${clang_packages[@]}")
+elif [[ "${1:-}" == "--extras" ]]; then
+  packages+=(python3-torch "${clang_packages[@]}")
 fi
 
 missing=()
