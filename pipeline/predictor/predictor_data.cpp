@@ -32,12 +32,12 @@ SequenceSet make_split_sequences(const LabelSet& labels, SplitId split, int wind
   SequenceSet set;
   set.window = window;
   set.features = feature_count;
-  set.inputs.resize(static_cast<Eigen::Index>(kept.size()), window * feature_count);
+  set.inputs.resize(static_cast<Eigen::Index>(kept.size()), static_cast<Eigen::Index>(window) * feature_count);
   set.targets.resize(static_cast<Eigen::Index>(kept.size()));
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const Eigen::Index row = kept[k];
     for (int step = 0; step < window; ++step) {
-      set.inputs.row(static_cast<Eigen::Index>(k)).segment(step * feature_count, feature_count) = scaled.row(row - window + 1 + step);
+      set.inputs.row(static_cast<Eigen::Index>(k)).segment(static_cast<Eigen::Index>(step) * feature_count, feature_count) = scaled.row(row - window + 1 + step);
     }
     set.targets[static_cast<Eigen::Index>(k)] = static_cast<float>(labels.target_step_m[row]);
   }
