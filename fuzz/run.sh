@@ -17,7 +17,8 @@ jobs=${JOBS:-2}
 targets=${FUZZ_TARGETS:-"npy manifest route hdf5_schema"}
 data_dir=${GNSSGUARD_SHARED_DATA:-$repo_dir/../shared/data}/comma2k19
 
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE= -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+# Debug: asserts stay on (Release would define NDEBUG); the targets add -O1 themselves.
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DGNSSGUARD_BUILD_FUZZ=ON -DGNSSGUARD_BUILD_TESTS=OFF -DGNSSGUARD_BUILD_BENCH=OFF \
   > "$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
 build_targets=(fuzz_hdf5_schema_seed)
