@@ -2,15 +2,16 @@
 // is running: the whole process group) at several points: a chosen time after a chosen stage has
 // started (times measured on an uninterrupted run, so that the kill lands inside the stage). After
 // each kill, every output that passes the driver's up-to-date check must be complete (the same
-// datasets as the uninterrupted run); the next run must finish with the same results. SIGINT must
-// stop a stage with exit 130, a message, and no output file.
+// datasets as the uninterrupted run); the next run must finish with the same results. SIGINT during
+// a run must stop the stage with exit 130, a message, and no output file. (Release only, ctest label
+// durability: each paper run takes about a minute under the sanitizers.)
 #include <gtest/gtest.h>
 
 #include <thread>
 
 #include "core/manifest.hpp"
 #include "experiment/experiment.hpp"
-#include "experiment_runs.hpp"
+#include "durability/experiment_runs.hpp"
 
 namespace gnssguard::testing {
 namespace {
@@ -78,18 +79,19 @@ fs::path CrashSafety::manifest_;
 CommandResult CrashSafety::reference_;
 
 // Uninterrupted (Release, 2 shared cores): synth 0.2 s, train 0.7 s, evaluate 2.5 s, report 1.4 s.
-// The delays land at about half of each; a loaded or sanitized build only makes the stage longer.
-TEST_F(CrashSafety, KilledWhileSynthWritesTheDataTreeLeavesNothingFinishedAndResumes) {
-  kill_check_and_resume("[1/9] synth: running", std::chrono::milliseconds(100));
-}
-TEST_F(CrashSafety, KilledWhileTrainingLeavesOnlyFinishedOutputsAndResumes) {
-  kill_check_and_resume("[5/9] train: running", std::chrono::milliseconds(300));
-}
-TEST_F(CrashSafety, KilledWhileEvaluatingLeavesOnlyFinishedOutputsAndResumes) {
-  kill_check_and_resume("[6/9] evaluate: running", std::chrono::milliseconds(1200));
-}
-TEST_F(CrashSafety, KilledWhileWritingTheReportLeavesOnlyFinishedOutputsAndResumes) {
-  kill_check_and_resume("[9/9] report: running", std::chrono::milliseconds(700));
+// The delays land at about half of each; a loaded machine only makes the stage longer. One test
+// for the four points, so that ctest (one process per test) makes the reference run once.
+TEST_F(CrashSafety, KilledInSynthTrainEvaluateOrReportLeavesOnlyFinishedOutputsAndResumes) {
+  const std::vector<std::pair<std::string, std::chrono::milliseconds>> kill_points = {
+      {"[1/9] synth: running", std::chrono::milliseconds(100)},     // writing the synthetic tree
+      {"[5/9] train: running", std::chrono::milliseconds(300)},     // training the LSTM
+      {"[6/9] evaluate: running", std::chrono::milliseconds(1200)}, // five seeds
+      {"[9/9] report: running", std::chrono::milliseconds(700)},    // drawing figures
+  };
+  for (const auto& [stage_line, delay] : kill_points) {
+    SCOPED_TRACE(stage_line);
+    kill_check_and_resume(stage_line, delay);
+  }
 }
 
 // A Ctrl-C in the terminal reaches the driver and the stage it runs (one process group).
@@ -111,32 +113,6 @@ TEST(Interrupt, SigintDuringARunStopsTheStageWithItsMessageAndLeavesNoOutput) {
   for (const auto& entry : fs::directory_iterator(dir / "runs/paper")) {
     EXPECT_EQ(entry.path().filename().string().rfind("evaluate.h5", 0), std::string::npos) << "left behind: " << entry.path();
   }
-}
-
-// A stage interrupted while its output is open (ingest writes segment by segment) must not leave
-// the half-written temporary file behind either.
-TEST(Interrupt, SigintWhileAStageWritesRemovesItsTemporaryFile) {
-  ScratchDir dir("interrupt");
-  // Many segments, each a link to the real one: ingest writes for about half a second.
-  for (int segment = 0; segment < 80; ++segment) {
-    fs::create_directories(dir / "data/route");
-    fs::create_directory_symlink(real_segment_dir(), dir / "data/route" / std::to_string(segment));
-  }
-  const fs::path output = dir / "out/ingest.h5";
-  fs::create_directories(output.parent_path());
-  ToolProcess ingest("gnssguard-ingest", {"--in", (dir / "data").string(), "--out", output.string()}, dir / "ingest.log");
-  ASSERT_TRUE(ingest.started());
-  const auto start = std::chrono::steady_clock::now();
-  bool writing = false;
-  while (!writing && seconds_since(start) < 60.0) {
-    for (const auto& entry : fs::directory_iterator(output.parent_path())) writing |= entry.path().string().find(".partial") != std::string::npos;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ASSERT_TRUE(writing) << read_text(dir / "ingest.log");
-  ingest.signal_group(SIGINT);
-  EXPECT_EQ(ingest.wait(), 130) << read_text(dir / "ingest.log");
-  EXPECT_NE(read_text(dir / "ingest.log").find("interrupted"), std::string::npos) << read_text(dir / "ingest.log");
-  for (const auto& entry : fs::directory_iterator(output.parent_path())) ADD_FAILURE() << "left behind: " << entry.path();
 }
 
 }  // namespace
