@@ -13,6 +13,14 @@
 namespace gnssguard {
 namespace {
 
+// toml++ refuses value<double>() for an integer a double cannot hold exactly (beyond 2^53), which
+// escaped as std::bad_optional_access (found by fuzz_manifest). Such a number is outside every
+// range a setting has: take the nearest double and let the range check name the key.
+double number_value(const toml::node& node) {
+  if (const auto* integer = node.as_integer()) return static_cast<double>(integer->get());
+  return node.as_floating_point()->get();
+}
+
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::string: return "a string";
@@ -68,7 +76,7 @@ double ManifestSection::number(std::string_view key, double default_value, doubl
   if (!node->is_number()) {
     throw ConfigError(file_, key_name(key), fmt::format("expected a number, found {}", type_name(*node)));
   }
-  const double value = node->value<double>().value();
+  const double value = number_value(*node);
   if (!std::isfinite(value) || value < min || value > max) {
     throw ConfigError(file_, key_name(key), fmt::format("{} is outside [{}, {}]", value, min, max));
   }
@@ -149,7 +157,7 @@ std::vector<double> ManifestSection::numbers(std::string_view key, const std::ve
     if (!element.is_number()) {
       throw ConfigError(file_, key_name(key), fmt::format("expected an array of numbers, found {} in it", type_name(element)));
     }
-    const double value = element.value<double>().value();
+    const double value = number_value(element);
     if (!std::isfinite(value) || value < min || value > max) {
       throw ConfigError(file_, key_name(key), fmt::format("{} is outside [{}, {}]", value, min, max));
     }

@@ -5,6 +5,7 @@
 
 #include "align/align.hpp"
 #include "core/error.hpp"
+#include "core/manifest.hpp"
 #include "core/provenance.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
@@ -85,6 +86,24 @@ TEST(FuzzRegression, AttributeListWhereOneValueBelongsIsADataError) {
   }
   EXPECT_THROW(read_provenance(dir / "label.h5"), DataError);
   EXPECT_THROW(reader.integer_attribute("/summary", "samples"), DataError);
+}
+
+// fuzz_manifest, the CI pass: `rate_degps = 9223372036854775807` in an attack scenario. toml++ gives
+// no double for an integer a double cannot hold exactly, and ManifestSection::number took .value()
+// of the empty optional: std::bad_optional_access, exit 1, no key named. Now the range check names it.
+TEST(FuzzRegression, IntegerBeyondDoublePrecisionIsOutOfRangeNamingTheKey) {
+  const Manifest manifest = Manifest::parse("[label]\ntrain_fraction = 9223372036854775807\n"
+                                            "values = [0.5, 9007199254740993]\n", "huge.toml");
+  ManifestSection label = manifest.section("label");
+  try {
+    label.number("train_fraction", 0.6, 0.0, 1.0);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind("huge.toml: label.train_fraction (line 2): 9.223372036854776e+18 is outside [0, 1]", 0), 0u)
+        << error.what();
+  }
+  EXPECT_THROW(label.numbers("values", {}, 0.0, 1.0), ConfigError);
+  EXPECT_EQ(label.numbers("values", {}, 0.0, 1e20).back(), 9007199254740992.0);  // the nearest double
 }
 
 }  // namespace
