@@ -42,7 +42,7 @@ class CrashSafety : public ::testing::Test {
   /// Kills the run `delay` after the driver printed `stage_line`, checks what is left, resumes it.
   static void kill_check_and_resume(const std::string& stage_line, std::chrono::milliseconds delay) {
     ASSERT_EQ(reference_.exit_code, 0) << reference_.output;
-    const fs::path out = dir_->path() / ("killed in " + stage_line.substr(0, 5));
+    const fs::path out = dir_->path() / ("killed in stage " + stage_line.substr(1, 1));  // "[5/9] ..." -> 5
     fs::create_directories(out);
     {
       ToolProcess driver("gnssguard", run_arguments(manifest_, out, 2), out / "killed.log");
