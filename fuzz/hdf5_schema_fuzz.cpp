@@ -160,11 +160,22 @@ void add_record(hid_t file, ByteStream& bytes) {
   H5Pclose(links);
 }
 
+// One file per fuzzing process, removed at exit; in memory when the system has /dev/shm, since
+// one file is written and read per execution.
+struct ScratchFile {
+  ScratchFile()
+      : path((fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path()) /
+             ("gnssguard-fuzz-schema-" + std::to_string(getpid()) + ".h5")) {}
+  ~ScratchFile() {
+    std::error_code ignored;
+    fs::remove(path, ignored);
+  }
+  fs::path path;
+};
+
 const fs::path& scratch_file() {
-  // In memory when the system has /dev/shm: one file is written and read per execution.
-  static const fs::path folder = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
-  static const fs::path path = folder / ("gnssguard-fuzz-schema-" + std::to_string(getpid()) + ".h5");
-  return path;
+  static const ScratchFile file;
+  return file.path;
 }
 
 void read_with_stage_reader(Reader reader, const fs::path& path) {
