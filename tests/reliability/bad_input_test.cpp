@@ -60,7 +60,7 @@ TEST_P(BadInput, FailsWithOneLineNamingFileAndProblemAndLeavesNoOutput) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(bad_input_cases()),
-                         [](const ::testing::TestParamInfo<BadInputCase>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<BadInputCase>& case_info) { return case_info.param.name; });
 
 // Odd inputs that are fine: the result must be the same as from the real segment as published.
 class OddInput : public ::testing::Test {
