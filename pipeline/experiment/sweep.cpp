@@ -200,7 +200,8 @@ std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
   if (const toml::table* labels = sweep.get_as<toml::table>("labels")) {
     for (const auto& [key, node] : *labels) {
       const std::string label_name = fmt::format("sweep.labels.\"{}\" (line {})", key.str(), node.source().begin.line);
-      const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a) { return a.key == key.str(); });
+      const std::string axis_key(key.str());  // clang 14 cannot capture a structured binding
+      const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a) { return a.key == axis_key; });
       if (axis == spec.axes.end()) throw ConfigError(manifest.source(), label_name, "labels for an axis that [sweep.axes] does not have");
       const toml::array* texts = node.as_array();
       if (!texts || texts->size() != axis->values.size() || !texts->is_homogeneous(toml::node_type::string)) {

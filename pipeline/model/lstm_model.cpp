@@ -92,7 +92,8 @@ void initialise_keras(const LstmLayout& layout, Eigen::VectorXd& parameters, std
 void initialise_pytorch(const LstmLayout& layout, Eigen::VectorXd& parameters, std::mt19937_64& engine) {
   for (const LstmLayerLayout& layer : layout.layers) {
     const double limit = 1.0 / std::sqrt(static_cast<double>(layer.hidden_units));
-    fill_uniform(parameters, layer.w_ih, layer.b_hh + 4 * layer.hidden_units - layer.w_ih, limit, engine);
+    fill_uniform(parameters, layer.w_ih, layer.b_hh + 4 * static_cast<Eigen::Index>(layer.hidden_units) - layer.w_ih, limit,
+                 engine);
   }
   const Eigen::Index top = layout.b_out - layout.w_out;
   const double limit = 1.0 / std::sqrt(static_cast<double>(top));

@@ -70,15 +70,15 @@ LstmStepPredictor::LstmStepPredictor(LstmModel model) : model_(std::move(model))
 }
 
 float LstmStepPredictor::predict(std::span<const float> window_features) {
-  const int features = model_.config.input_features;
-  const int window = model_.config.window;
+  const Eigen::Index features = model_.config.input_features;
+  const Eigen::Index window = model_.config.window;
   if (window_features.size() != static_cast<std::size_t>(window * features)) {
     throw DataError("", "window_features",
                     fmt::format("expected {} values (window {} x {} features), got {}", window * features, window,
                                 features, window_features.size()));
   }
   const float* parameters = model_.parameters.data();
-  for (int t = 0; t < window; ++t) {
+  for (Eigen::Index t = 0; t < window; ++t) {
     for (std::size_t l = 0; l < layout_.layers.size(); ++l) {
       const LstmLayerLayout& layer = layout_.layers[l];
       const Eigen::Index units = layer.hidden_units;
