@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "attack/attack_stage.hpp"
 #include "core/error.hpp"
 
 namespace gnssguard {
@@ -148,9 +149,37 @@ std::string fingerprint_input(const std::filesystem::path& path) {
   return sha256_file(path);
 }
 
+namespace {
+
+// Keys that name a file a stage reads besides its --in inputs: attack-inject's scenario `route`
+// and detect's `[[detect.trace]] file`.
+bool names_a_read_file(std::string_view key) { return key == "route" || key == "file"; }
+
+void collect_referenced_files(const toml::node& node, const std::string& manifest_file,
+                              std::vector<std::filesystem::path>& files) {
+  if (const toml::table* table = node.as_table()) {
+    for (const auto& [key, value] : *table) {
+      if (names_a_read_file(key.str()) && value.is_string()) {
+        files.push_back(resolve_manifest_path(*value.value<std::string>(), manifest_file));
+      } else {
+        collect_referenced_files(value, manifest_file, files);
+      }
+    }
+  } else if (const toml::array* array = node.as_array()) {
+    for (const toml::node& element : *array) collect_referenced_files(element, manifest_file, files);
+  }
+}
+
+}  // namespace
+
 std::string stage_settings_text(const Manifest* manifest, const std::string& stage) {
   if (!manifest) return {};
-  return manifest->section(stage).canonical_text();
+  std::string text = manifest->section(stage).canonical_text();
+  // A route or trace file's contents are settings too: editing one must re-run the stage that reads it.
+  std::vector<std::filesystem::path> files;
+  if (const toml::node* table = manifest->root().get(stage)) collect_referenced_files(*table, manifest->source(), files);
+  for (const auto& file : files) text += fmt::format("\n# reads {} sha256 {}", file.string(), fingerprint_input(file));
+  return text;
 }
 
 Provenance expected_provenance(const std::string& stage, const Manifest* manifest, std::uint64_t seed,

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "core/manifest.hpp"
 #include "experiment/experiment.hpp"
 #include "support/test_support.hpp"
 
@@ -50,6 +51,29 @@ TEST(Fingerprint, FileIsHashedByContentAndMissingPathSaysSo) {
   write_file(dir / "x.h5", "abc");
   EXPECT_EQ(fingerprint_input(dir / "x.h5"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(fingerprint_input(dir / "nothing.h5"), "missing");
+}
+
+// attack-inject reads its routes and detect its traces by name from the manifest: the driver must
+// see an edited file as a changed setting, or it would keep results made from the old file.
+TEST(Fingerprint, EditingARouteOrTraceFileChangesTheSettingsOfTheStageThatReadsIt) {
+  testing::ScratchDir dir("fingerprint");
+  write_file(dir / "ramp.kml", "<kml>one</kml>");
+  write_file(dir / "fake.gpx", "<gpx>one</gpx>");
+  const std::string text =
+      "[[attack-inject.scenario]]\ntype = \"route\"\nroute = \"ramp.kml\"\n\n"
+      "[[detect.trace]]\nfile = \"fake.gpx\"\nsegment = 0\n\n[label]\nsplit = \"fractions\"\n";
+  const Manifest manifest = Manifest::parse(text, (dir / "m.toml").string());
+  const std::string attack_before = stage_settings_text(&manifest, "attack-inject");
+  const std::string detect_before = stage_settings_text(&manifest, "detect");
+  const std::string label_before = stage_settings_text(&manifest, "label");
+  EXPECT_NE(attack_before.find("ramp.kml"), std::string::npos);
+
+  write_file(dir / "ramp.kml", "<kml>two</kml>");
+  EXPECT_NE(stage_settings_text(&manifest, "attack-inject"), attack_before);
+  EXPECT_EQ(stage_settings_text(&manifest, "detect"), detect_before);
+  write_file(dir / "fake.gpx", "<gpx>two</gpx>");
+  EXPECT_NE(stage_settings_text(&manifest, "detect"), detect_before);
+  EXPECT_EQ(stage_settings_text(&manifest, "label"), label_before);
 }
 
 }  // namespace
