@@ -22,7 +22,8 @@ struct DatasetAttributes {
 
 class Hdf5Writer {
  public:
-  /// Creates `<final_path>.partial-<pid>`; nothing appears at final_path until commit().
+  /// Creates `<final_path>.partial-<pid>`; nothing appears at final_path until commit(). Temporaries
+  /// of the same output left by processes that no longer exist (a killed stage) are removed.
   explicit Hdf5Writer(std::filesystem::path final_path);
   ~Hdf5Writer();  ///< without commit(): removes the temporary file
   Hdf5Writer(const Hdf5Writer&) = delete;

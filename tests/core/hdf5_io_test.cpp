@@ -1,6 +1,9 @@
 // HDF5 writing and reading: round trips with units, atomic commit, and errors naming file and dataset.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <fstream>
 
 #include "core/error.hpp"
@@ -71,6 +74,24 @@ TEST(Hdf5Reader, ClosesEveryAttributeItReads) {
   reader.release_cached_metadata();
   EXPECT_EQ(reader.string_attribute("/a", "source"), "seg|1");  // still readable after reopening
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 1);
+}
+
+// pid 2^30 cannot exist (Linux pid_max is at most 2^22); the test's own pid is alive.
+TEST(Hdf5Writer, RemovesTemporariesOfKilledWritersAndKeepsLiveOnes) {
+  testing::ScratchDir dir("hdf5");
+  const auto abandoned = dir / "x.h5.partial-1073741824";
+  const auto live = dir / fmt::format("x.h5.partial-{}", getppid());
+  const auto other_output = dir / "y.h5.partial-1073741824";
+  for (const auto& path : {abandoned, live, other_output}) std::ofstream(path) << "half a file";
+  {
+    Hdf5Writer writer(dir / "x.h5");
+    writer.write("/v", Eigen::VectorXd(Eigen::VectorXd::Zero(1)), {"1", {}, ""});
+    writer.commit();
+  }
+  EXPECT_FALSE(std::filesystem::exists(abandoned));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(other_output));  // another output's: not this writer's to judge
+  EXPECT_TRUE(std::filesystem::exists(dir / "x.h5"));
 }
 
 TEST(Hdf5Writer, NothingAppearsUntilCommitAndAbandonedWritesLeaveNoFile) {
