@@ -64,10 +64,11 @@ BENCHMARK(IngestStageManySegments)->Arg(1)->Arg(8)->Arg(32)->Arg(96)->Unit(bench
 // align reads ingest.h5 one segment at a time and writes align.h5 one segment at a time: flat too.
 void AlignStageManySegments(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));
-  const fs::path ingest_output = make_copies(count).string() + "-ingest.h5";
+  const fs::path root = make_copies(count);
+  const fs::path ingest_output = root.string() + "-ingest.h5";
+  if (!fs::exists(ingest_output)) run_ingest(root, ingest_output, IngestOptions{}, make_provenance("ingest", "", 1, {}), {});
+  const fs::path output = root.string() + "-align.h5";
   const Provenance provenance = make_provenance("align", "", 1, {});
-  if (!fs::exists(ingest_output)) run_ingest(make_copies(count), ingest_output, IngestOptions{}, make_provenance("ingest", "", 1, {}), {});
-  const fs::path output = make_copies(count).string() + "-align.h5";
   for (auto _ : state) run_align(ingest_output, output, AlignOptions{}, provenance);
   state.counters["segments"] = count;
   state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_kb()) / 1024.0;

@@ -6,7 +6,6 @@
 // exception escaping, a crash or a sanitizer report is a finding.
 #include <H5Cpp.h>
 #include <hdf5.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +19,7 @@
 #include "ingest/ingest_file.hpp"
 #include "io/hdf5_reader.hpp"
 #include "label/label.hpp"
+#include "scratch_folder.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -160,22 +160,10 @@ void add_record(hid_t file, ByteStream& bytes) {
   H5Pclose(links);
 }
 
-// One file per fuzzing process, removed at exit; in memory when the system has /dev/shm, since
-// one file is written and read per execution.
-struct ScratchFile {
-  ScratchFile()
-      : path((fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path()) /
-             ("gnssguard-fuzz-schema-" + std::to_string(getpid()) + ".h5")) {}
-  ~ScratchFile() {
-    std::error_code ignored;
-    fs::remove(path, ignored);
-  }
-  fs::path path;
-};
-
 const fs::path& scratch_file() {
-  static const ScratchFile file;
-  return file.path;
+  static const gnssguard::fuzz::ScratchFolder folder("schema");
+  static const fs::path file = folder.path() / "input.h5";
+  return file;
 }
 
 void read_with_stage_reader(Reader reader, const fs::path& path) {

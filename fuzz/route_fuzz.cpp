@@ -2,7 +2,6 @@
 // the rest is the file's content, written to a temporary file because the readers take a path (as
 // attack-inject does). A route that reads must be what read_route promises (at least 2 finite,
 // in-range points) and must survive write_kml_route -> read_route unchanged.
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -12,28 +11,14 @@
 
 #include "attack/route_file.hpp"
 #include "core/error.hpp"
+#include "scratch_folder.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
-// One folder per fuzzing process (libFuzzer -jobs/-workers run several), removed at exit; in
-// memory when the system has /dev/shm, since every execution writes and reads two files.
-fs::path scratch_root() { return fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path(); }
-
-struct ScratchFolder {
-  ScratchFolder() : path(scratch_root() / ("gnssguard-fuzz-route-" + std::to_string(getpid()))) {
-    fs::create_directories(path);
-  }
-  ~ScratchFolder() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  fs::path path;
-};
-
 const fs::path& scratch() {
-  static const ScratchFolder folder;
-  return folder.path;
+  static const gnssguard::fuzz::ScratchFolder folder("route");
+  return folder.path();
 }
 
 void check_route(const std::vector<gnssguard::GeoPoint>& route) {
