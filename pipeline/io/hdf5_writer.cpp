@@ -3,15 +3,13 @@
 #include "io/hdf5_writer.hpp"
 
 #include <fmt/format.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <cerrno>
 #include <cstring>
-#include <limits>
 
 #include "core/error.hpp"
+#include "io/partial_output.hpp"
 
 namespace gnssguard {
 namespace {
@@ -58,26 +56,6 @@ void unregister_for_interrupt(int slot) {
   if (slot >= 0) interrupt_slots[slot].state.store(kFree);
 }
 
-// A killed stage (SIGKILL, power loss) leaves its `<output>.partial-<pid>`. Such a file never passes
-// the up-to-date check, but it takes disk space: the next writer of the same output removes every
-// one whose process is gone (kill(pid, 0) fails with ESRCH). A live writer's file is kept.
-void remove_abandoned_temporaries(const std::filesystem::path& final_path) {
-  std::error_code error;
-  const std::filesystem::path folder = final_path.has_parent_path() ? final_path.parent_path() : ".";
-  const std::string prefix = final_path.filename().string() + ".partial-";
-  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
-       it.increment(error)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string pid_text = name.substr(prefix.size());
-    if (pid_text.empty() || pid_text.size() > 10 || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long long pid_value = std::stoll(pid_text);
-    if (pid_value > std::numeric_limits<pid_t>::max()) continue;
-    const auto pid = static_cast<pid_t>(pid_value);
-    if (pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove(it->path(), error);
-  }
-}
-
 }  // namespace
 
 void remove_open_temporary_files() noexcept {
@@ -87,19 +65,21 @@ void remove_open_temporary_files() noexcept {
 }
 
 Hdf5Writer::Hdf5Writer(std::filesystem::path final_path) : final_path_(std::move(final_path)) {
-  temporary_path_ = final_path_;
-  temporary_path_ += fmt::format(".partial-{}", getpid());
+  temporary_path_ = partial_output_path(final_path_);
   std::error_code error;
   if (final_path_.has_parent_path()) std::filesystem::create_directories(final_path_.parent_path(), error);
-  remove_abandoned_temporaries(final_path_);
+  remove_abandoned_partial_outputs(final_path_);
+  // Registered before the file exists: an interrupt between creating and registering it would
+  // otherwise leave it behind (unlinking a path not yet created is harmless).
+  interrupt_slot_ = register_for_interrupt(temporary_path_);
   try {
     H5::FileCreatPropList creation;
     H5Pset_obj_track_times(creation.getId(), false);
     file_ = std::make_unique<H5::H5File>(temporary_path_.string(), H5F_ACC_TRUNC, creation);
   } catch (const H5::Exception& exception) {
+    unregister_for_interrupt(interrupt_slot_);
     throw DataError(final_path_.string(), "", fmt::format("cannot create output file: {}", exception.getDetailMsg()));
   }
-  interrupt_slot_ = register_for_interrupt(temporary_path_);
 }
 
 Hdf5Writer::~Hdf5Writer() {

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/partial_output.hpp"
 #include "report/gnuplot_figure.hpp"
 
 namespace gnssguard::report {
@@ -19,7 +20,9 @@ namespace {
 /// Removes the partly built folder unless the report reached its final place.
 class PartialFolder {
  public:
-  explicit PartialFolder(std::filesystem::path path) : path_(std::move(path)) {
+  /// The partial folder of `target`; the ones killed writers left behind go first.
+  explicit PartialFolder(const std::filesystem::path& target) : path_(partial_output_path(target)) {
+    remove_abandoned_partial_outputs(target);
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -119,7 +122,7 @@ ReportSummary run_report(const std::vector<std::filesystem::path>& inputs, const
   }
   const std::filesystem::path target = output_dir.has_filename() ? output_dir : output_dir.parent_path();
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  PartialFolder partial(target.string() + fmt::format(".partial-{}", getpid()));
+  PartialFolder partial(target);
   for (const Figure* figure : document.figures()) draw_figure(*figure, partial.path(), gnuplot, options.png);
   write_text(partial.path() / "report.md", render_markdown(document));
   write_text(partial.path() / "index.html", render_html(document));

@@ -1,6 +1,6 @@
 // Crash safety: the driver running experiments/paper.toml is killed with SIGKILL (with the stage it
-// is running: the whole process group) at several points: a chosen time after a chosen stage has
-// started (times measured on an uninterrupted run, so that the kill lands inside the stage). After
+// is running: the whole process group) inside several stages: half-way through the stage's duration
+// in an uninterrupted run, and sooner when the stage finished first this time. After
 // each kill, every output that passes the driver's up-to-date check must be complete (the same
 // datasets as the uninterrupted run); the next run must finish with the same results. SIGINT during
 // a run must stop the stage with exit 130, a message, and no output file. (Release only, ctest label
@@ -39,24 +39,47 @@ class CrashSafety : public ::testing::Test {
     return current;
   }
 
-  /// Kills the run `delay` after the driver printed `stage_line`, checks what is left, resumes it.
-  static void kill_check_and_resume(const std::string& stage_line, std::chrono::milliseconds delay) {
-    ASSERT_EQ(reference_.exit_code, 0) << reference_.output;
-    const fs::path out = dir_->path() / ("killed in stage " + stage_line.substr(1, 1));  // "[5/9] ..." -> 5
+  /// How long the uninterrupted run took in the stage that prints `stage_line` ("[5/9] train: running").
+  static std::chrono::milliseconds reference_stage_duration(const std::string& stage_line) {
+    const std::string done_line = stage_line.substr(0, stage_line.rfind("running")) + "done in ";
+    const std::size_t at = reference_.output.find(done_line);
+    if (at == std::string::npos) return std::chrono::milliseconds(0);
+    const double seconds = std::stod(reference_.output.substr(at + done_line.size()));
+    return std::chrono::milliseconds(static_cast<long>(seconds * 1000.0));
+  }
+
+  /// Starts a run in `out`, kills it `delay` after the driver printed `stage_line`; true when the
+  /// kill landed inside that stage (the stage had not printed "done in").
+  static bool kill_inside_stage(const fs::path& out, const std::string& stage_line, std::chrono::milliseconds delay) {
     fs::create_directories(out);
-    {
-      ToolProcess driver("gnssguard", run_arguments(manifest_, out, 2), out / "killed.log");
-      ASSERT_TRUE(driver.started());
-      const auto start = std::chrono::steady_clock::now();
-      while (read_text(out / "killed.log").find(stage_line) == std::string::npos && seconds_since(start) < 300.0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      }
-      std::this_thread::sleep_for(delay);
-      driver.signal_group(SIGKILL);
-      EXPECT_EQ(driver.wait(), 128 + SIGKILL) << "the run ended before the kill: " << read_text(out / "killed.log");
-      EXPECT_EQ(read_text(out / "killed.log").find("done in", read_text(out / "killed.log").find(stage_line)), std::string::npos)
-          << "the kill did not land inside the stage: " << read_text(out / "killed.log");
+    ToolProcess driver("gnssguard", run_arguments(manifest_, out, 2), out / "killed.log");
+    EXPECT_TRUE(driver.started());
+    const auto start = std::chrono::steady_clock::now();
+    while (read_text(out / "killed.log").find(stage_line) == std::string::npos && seconds_since(start) < 300.0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    std::this_thread::sleep_for(delay);
+    driver.signal_group(SIGKILL);
+    const int exit_code = driver.wait();
+    const std::string log = read_text(out / "killed.log");
+    return exit_code == 128 + SIGKILL && log.find("done in", log.find(stage_line)) == std::string::npos;
+  }
+
+  /// Kills the run inside the stage that prints `stage_line`, checks what is left, resumes it. The
+  /// kill comes at half the stage's duration in the reference run; when the machine was faster this
+  /// time and the stage finished first, it is tried again sooner (a quarter, an eighth, ... and at
+  /// last right after the stage started), so the test never depends on the machine's speed.
+  static void kill_check_and_resume(const std::string& stage_line) {
+    ASSERT_EQ(reference_.exit_code, 0) << reference_.output;
+    std::chrono::milliseconds delay = reference_stage_duration(stage_line) / 2;
+    fs::path out;
+    bool landed = false;
+    for (int attempt = 1; attempt <= 5 && !landed; ++attempt) {
+      out = dir_->path() / attempt_folder(stage_line, attempt);
+      landed = kill_inside_stage(out, stage_line, attempt == 5 ? std::chrono::milliseconds(0) : delay);
+      delay /= 2;
+    }
+    ASSERT_TRUE(landed) << "no kill landed inside the stage: " << read_text(out / "killed.log");
     for (const StagePlan& plan : up_to_date_stages(out)) {
       // Folder outputs (synth tree, report) are compared file by file below; .h5 outputs here.
       if (plan.output.extension() != ".h5") continue;
@@ -70,6 +93,11 @@ class CrashSafety : public ::testing::Test {
     for (const std::string& difference : run_differences(dir_->path() / "reference", out)) ADD_FAILURE() << difference;
   }
 
+  /// "[5/9] train: running", attempt 2 -> "killed in stage 5, attempt 2".
+  static std::string attempt_folder(const std::string& stage_line, int attempt) {
+    return "killed in stage " + stage_line.substr(1, 1) + ", attempt " + std::to_string(attempt);
+  }
+
   static ScratchDir* dir_;
   static fs::path manifest_;
   static CommandResult reference_;
@@ -78,41 +106,45 @@ ScratchDir* CrashSafety::dir_ = nullptr;
 fs::path CrashSafety::manifest_;
 CommandResult CrashSafety::reference_;
 
-// Uninterrupted (Release, 2 shared cores): synth 0.2 s, train 0.7 s, evaluate 2.5 s, report 1.4 s.
-// The delays land at about half of each; a loaded machine only makes the stage longer. One test
-// for the four points, so that ctest (one process per test) makes the reference run once.
+// Each kill lands at about half of the stage's duration in the reference run (synth, train,
+// evaluate's five seeds, report's figures). One test for the four points, so that ctest (one
+// process per test) makes the reference run once.
 TEST_F(CrashSafety, KilledInSynthTrainEvaluateOrReportLeavesOnlyFinishedOutputsAndResumes) {
-  const std::vector<std::pair<std::string, std::chrono::milliseconds>> kill_points = {
-      {"[1/9] synth: running", std::chrono::milliseconds(100)},     // writing the synthetic tree
-      {"[5/9] train: running", std::chrono::milliseconds(300)},     // training the LSTM
-      {"[6/9] evaluate: running", std::chrono::milliseconds(1200)}, // five seeds
-      {"[9/9] report: running", std::chrono::milliseconds(700)},    // drawing figures
-  };
-  for (const auto& [stage_line, delay] : kill_points) {
+  for (const std::string stage_line :
+       {"[1/9] synth: running", "[5/9] train: running", "[6/9] evaluate: running", "[9/9] report: running"}) {
     SCOPED_TRACE(stage_line);
-    kill_check_and_resume(stage_line, delay);
+    kill_check_and_resume(stage_line);
   }
 }
 
-// A Ctrl-C in the terminal reaches the driver and the stage it runs (one process group).
+// A Ctrl-C in the terminal reaches the driver and the stage it runs (one process group). It comes
+// 800 ms into evaluate (about 2.5 s uninterrupted); if evaluate was done by then, sooner.
 TEST(Interrupt, SigintDuringARunStopsTheStageWithItsMessageAndLeavesNoOutput) {
   ScratchDir dir("interrupt");
   const fs::path manifest = paper_manifest(dir.path());
-  ToolProcess driver("gnssguard", run_arguments(manifest, dir.path(), 2), dir / "run.log");
-  ASSERT_TRUE(driver.started());
-  const auto start = std::chrono::steady_clock::now();
-  while (read_text(dir / "run.log").find("[6/9] evaluate: running") == std::string::npos && seconds_since(start) < 300.0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  std::chrono::milliseconds delay(800);
+  for (int attempt = 1; attempt <= 5; ++attempt, delay /= 4) {
+    const fs::path out = dir / ("attempt " + std::to_string(attempt));
+    fs::create_directories(out);
+    ToolProcess driver("gnssguard", run_arguments(manifest, out, 2), out / "run.log");
+    ASSERT_TRUE(driver.started());
+    const auto start = std::chrono::steady_clock::now();
+    while (read_text(out / "run.log").find("[6/9] evaluate: running") == std::string::npos && seconds_since(start) < 300.0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::this_thread::sleep_for(delay);
+    driver.signal_group(SIGINT);
+    const int exit_code = driver.wait();
+    const std::string output = read_text(out / "run.log");
+    if (output.find("[6/9] evaluate: done") != std::string::npos) continue;  // too late: try sooner
+    EXPECT_EQ(exit_code, 130);  // the driver dies of SIGINT (128 + 2) as the stage exits with 130
+    EXPECT_NE(output.find("interrupted: stopped before writing any output"), std::string::npos) << output;
+    for (const auto& entry : fs::directory_iterator(out / "runs/paper")) {
+      EXPECT_EQ(entry.path().filename().string().rfind("evaluate.h5", 0), std::string::npos) << "left behind: " << entry.path();
+    }
+    return;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // evaluate takes 2.5 s
-  driver.signal_group(SIGINT);
-  EXPECT_EQ(driver.wait(), 130);  // the driver dies of SIGINT (128 + 2) as the stage exits with 130
-  const std::string output = read_text(dir / "run.log");
-  EXPECT_NE(output.find("interrupted: stopped before writing any output"), std::string::npos) << output;
-  EXPECT_EQ(output.find("[6/9] evaluate: done"), std::string::npos) << output;
-  for (const auto& entry : fs::directory_iterator(dir / "runs/paper")) {
-    EXPECT_EQ(entry.path().filename().string().rfind("evaluate.h5", 0), std::string::npos) << "left behind: " << entry.path();
-  }
+  ADD_FAILURE() << "evaluate finished before every SIGINT";
 }
 
 }  // namespace

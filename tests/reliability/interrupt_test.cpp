@@ -14,8 +14,9 @@ namespace {
 // the half-written temporary file behind either.
 TEST(Interrupt, SigintWhileAStageWritesRemovesItsTemporaryFile) {
   ScratchDir dir("interrupt");
-  // Many segments, each a link to the real one: ingest writes for about half a second.
-  for (int segment = 0; segment < 80; ++segment) {
+  // Many segments, each a link to the real one: ingest writes for about a second (Release), so the
+  // signal, sent as soon as the temporary file appears, finds it still open.
+  for (int segment = 0; segment < 400; ++segment) {
     fs::create_directories(dir / "data/route");
     fs::create_directory_symlink(real_segment_dir(), dir / "data/route" / std::to_string(segment));
   }

@@ -70,6 +70,20 @@ TEST_F(ReportStage, WritesTheWholeFolderForASmallExperiment) {
   EXPECT_EQ(reader.integer_attribute("/summary", "figures"), 12);
 }
 
+// A report killed half-way leaves its partial folder; the next report of the same target removes it
+// (its process is gone) and keeps a live writer's.
+TEST_F(ReportStage, RemovesThePartialFoldersOfKilledReportsAndKeepsALiveOnes) {
+  const auto abandoned = output_.string() + ".partial-1073741824";  // above Linux's pid_max
+  const auto live = output_.string() + fmt::format(".partial-{}", getppid());
+  for (const auto& folder : {abandoned, live}) {
+    std::filesystem::create_directories(folder);
+    std::ofstream(folder + "/figure.svg") << "half a figure";
+  }
+  run_report(testing::write_experiment(folder_), output_, ReportOptions{}, report_provenance());
+  EXPECT_FALSE(std::filesystem::exists(abandoned));
+  EXPECT_TRUE(std::filesystem::exists(live));
+}
+
 TEST_F(ReportStage, EverySvgIsWellFormedAndHoldsItsSeries) {
   run_report(testing::write_experiment(folder_), output_, ReportOptions{}, report_provenance());
   std::size_t checked = 0;

@@ -1,0 +1,39 @@
+#include "io/partial_output.hpp"
+
+#include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <limits>
+
+namespace gnssguard {
+
+std::filesystem::path partial_output_path(const std::filesystem::path& output) {
+  std::filesystem::path partial = output;
+  partial += fmt::format(".partial-{}", getpid());
+  return partial;
+}
+
+void remove_abandoned_partial_outputs(const std::filesystem::path& output) {
+  std::error_code error;
+  const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
+  const std::string prefix = output.filename().string() + ".partial-";
+  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
+       it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.size() > 10 || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long long pid_value = std::stoll(pid_text);
+    if (pid_value > std::numeric_limits<pid_t>::max()) continue;
+    const auto pid = static_cast<pid_t>(pid_value);
+    // kill(pid, 0) fails with ESRCH only when no such process exists.
+    if (pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      std::filesystem::remove_all(it->path(), ignored);
+    }
+  }
+}
+
+}  // namespace gnssguard

@@ -1,0 +1,18 @@
+// Outputs are written under `<output>.partial-<pid>` and renamed into place when complete. A killed
+// writer (SIGKILL, power loss) leaves its partial file or folder behind; it never passes the
+// up-to-date check, but it takes disk space.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace gnssguard {
+
+/// `<output>.partial-<pid of this process>`.
+std::filesystem::path partial_output_path(const std::filesystem::path& output);
+
+/// Removes every `<output>.partial-<pid>` (file or folder) whose process is gone. A live writer's
+/// partial output, and this process's own, are kept.
+void remove_abandoned_partial_outputs(const std::filesystem::path& output);
+
+}  // namespace gnssguard
