@@ -52,10 +52,11 @@ fuzz:
 	@bash scripts/install-deps.sh --clang
 	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash fuzz/run.sh
 
-# The CI pass: each target for 15 s from its seeded corpus (about 3 minutes with the clang build).
+# The CI pass: each target for 15 s from its seeded corpus (about 3 minutes with the clang build),
+# with a fixed libFuzzer seed so that a failing pass can be replayed; `make fuzz` explores anew.
 test-fuzz:
 	@bash scripts/install-deps.sh --clang
-	@FUZZ_SECONDS=15 JOBS=$(JOBS) bash fuzz/run.sh
+	@FUZZ_SECONDS=15 FUZZ_SEED=1 JOBS=$(JOBS) bash fuzz/run.sh
 
 # clang-tidy's bugprone checks (.clang-tidy) on the pipeline library, from the Release build's
 # compile_commands.json; any finding fails.

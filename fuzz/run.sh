@@ -7,6 +7,8 @@
 #   FUZZ_SECONDS=60 fuzz/run.sh            every target, 60 s each (make fuzz)
 #   FUZZ_SECONDS=15 fuzz/run.sh            the CI pass (make test-fuzz)
 #   FUZZ_TARGETS="route" fuzz/run.sh       some targets only
+#   FUZZ_SEED=1 fuzz/run.sh                libFuzzer's random seed (default: a new one each run;
+#                                          the CI pass fixes it, so that a red CI run can be replayed)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo_dir=$(pwd)
@@ -15,6 +17,8 @@ seconds=${FUZZ_SECONDS:-60}
 build_dir=${FUZZ_BUILD:-build-fuzz}
 jobs=${JOBS:-2}
 targets=${FUZZ_TARGETS:-"npy manifest route hdf5_schema"}
+seed_option=()
+if [[ -n ${FUZZ_SEED:-} ]]; then seed_option=(-seed="$FUZZ_SEED"); fi
 data_dir=${GNSSGUARD_SHARED_DATA:-$repo_dir/../shared/data}/comma2k19
 
 # Debug: asserts stay on (Release would define NDEBUG); the targets add -O1 themselves.
@@ -61,7 +65,7 @@ for target in $targets; do
   status=0
   # -timeout: an input taking 10 s is a hang; -rss_limit_mb: a 2 GB allocation is a finding too.
   nice "$build_dir/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$findings/" "${dictionary[@]}" "$corpus/$target" > "$log" 2>&1 || status=$?
+    -artifact_prefix="$findings/" "${seed_option[@]}" "${dictionary[@]}" "$corpus/$target" > "$log" 2>&1 || status=$?
   executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   if [[ $status -ne 0 ]]; then
     failed=1
