@@ -49,5 +49,5 @@ if(GNSSGUARD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(GNSSGUARD_BUILD_FUZZ)
-  add_subdirectory(fuzz)  # fuzz/run.sh (make fuzz, make test-fuzz) builds it with clang in build-fuzz
+  add_subdirectory(tests/fuzz)  # tests/fuzz/run.sh (make fuzz, make test-fuzz) builds it with clang in build-fuzz
 endif()

@@ -46,17 +46,17 @@ bench: deps
 	@cmake --build $(BUILD) -j$(JOBS)
 	@for b in $(BUILD)/bin/bench_*; do echo "== $$b"; $$b; done
 
-# Every libFuzzer target for FUZZ_SECONDS each (clang build in build-fuzz; see fuzz/run.sh).
+# Every libFuzzer target for FUZZ_SECONDS each (clang build in build-fuzz; see tests/fuzz/run.sh).
 FUZZ_SECONDS ?= 60
 fuzz:
 	@bash scripts/install-deps.sh --clang
-	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash fuzz/run.sh
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash tests/fuzz/run.sh
 
 # The CI pass: each target for 15 s from its seeded corpus (about 3 minutes with the clang build),
 # with a fixed libFuzzer seed so that a failing pass can be replayed; `make fuzz` explores anew.
 test-fuzz:
 	@bash scripts/install-deps.sh --clang
-	@FUZZ_SECONDS=15 FUZZ_SEED=1 JOBS=$(JOBS) bash fuzz/run.sh
+	@FUZZ_SECONDS=15 FUZZ_SEED=1 JOBS=$(JOBS) bash tests/fuzz/run.sh
 
 # clang-tidy's bugprone checks (.clang-tidy) on the pipeline library, from the Release build's
 # compile_commands.json; any finding fails.

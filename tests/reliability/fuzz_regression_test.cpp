@@ -1,4 +1,4 @@
-// Regression tests for what the fuzzers (fuzz/) found, each with the input that triggered it.
+// Regression tests for what the fuzzers (tests/fuzz/) found, each with the input that triggered it.
 #include <gtest/gtest.h>
 
 #include <hdf5.h>

@@ -4,13 +4,13 @@
 # target for FUZZ_SECONDS. Fails when a target reports a crash, a timeout (hang), a leak or a
 # sanitizer error; the reproducer is left in $FUZZ_BUILD/findings/<target>/ and becomes a
 # regression test (tests/reliability/fuzz_regression_test.cpp).
-#   FUZZ_SECONDS=60 fuzz/run.sh            every target, 60 s each (make fuzz)
-#   FUZZ_SECONDS=15 fuzz/run.sh            the CI pass (make test-fuzz)
-#   FUZZ_TARGETS="route" fuzz/run.sh       some targets only
-#   FUZZ_SEED=1 fuzz/run.sh                libFuzzer's random seed (default: a new one each run;
+#   FUZZ_SECONDS=60 tests/fuzz/run.sh      every target, 60 s each (make fuzz)
+#   FUZZ_SECONDS=15 tests/fuzz/run.sh      the CI pass (make test-fuzz)
+#   FUZZ_TARGETS="route" tests/fuzz/run.sh some targets only
+#   FUZZ_SEED=1 tests/fuzz/run.sh          libFuzzer's random seed (default: a new one each run;
 #                                          the CI pass fixes it, so that a red CI run can be replayed)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 repo_dir=$(pwd)
 
 seconds=${FUZZ_SECONDS:-60}
@@ -34,7 +34,7 @@ seed_corpus() {
   local target=$1 dir=$corpus/$1
   mkdir -p "$dir"
   case $target in
-    npy) fuzz/make_corpus.sh "$dir" "$data_dir" > /dev/null ;;
+    npy) tests/fuzz/make_corpus.sh "$dir" "$data_dir" > /dev/null ;;
     manifest)
       for file in experiments/*.toml tests/data/bad/manifests/*.toml; do cp "$file" "$dir/$(basename "$file")"; done ;;
     route)
@@ -59,7 +59,7 @@ for target in $targets; do
   findings=$build_dir/findings/$target
   mkdir -p "$findings"
   dictionary=()
-  if [[ -f fuzz/$target.dict ]]; then dictionary=(-dict="fuzz/$target.dict"); fi
+  if [[ -f tests/fuzz/$target.dict ]]; then dictionary=(-dict="tests/fuzz/$target.dict"); fi
   log=$build_dir/fuzz-$target.log
   echo "fuzz_$target: ${seconds} s from $(ls "$corpus/$target" | wc -l) corpus files"
   status=0

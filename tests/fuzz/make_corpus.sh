@@ -5,7 +5,7 @@
 set -euo pipefail
 
 script_dir=$(cd "$(dirname "$0")" && pwd)
-repo_dir=$(cd "$script_dir/.." && pwd)
+repo_dir=$(cd "$script_dir/../.." && pwd)
 corpus_dir=${1:?usage: make_corpus.sh CORPUS_DIR [DATA_DIR]}
 data_dir=${2:-$repo_dir/../shared/data/comma2k19}
 

@@ -3,9 +3,9 @@
 #   fuzz_manifest     TOML manifest validation ([experiment], [ingest], [align], [label], [attack-inject])
 #   fuzz_route        spoofed-route files (KML, GPX, CSV) and the KML writer round trip
 #   fuzz_hdf5_schema  stage readers given HDF5 files of the wrong schema (see hdf5_schema.hpp)
-# Built from the top level with -DGNSSGUARD_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ (fuzz/run.sh
+# Built from the top level with -DGNSSGUARD_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ (tests/fuzz/run.sh
 # does that in build-fuzz, seeds the corpora and runs each target for FUZZ_SECONDS), or standalone:
-#   CXX=clang++ cmake -S fuzz -B build-fuzz && cmake --build build-fuzz --target fuzz_npy
+#   CXX=clang++ cmake -S tests/fuzz -B build-fuzz && cmake --build build-fuzz --target fuzz_npy
 # The targets compile their own sanitised, coverage-instrumented copy of the few pipeline sources
 # they need, so the pipeline library itself stays uninstrumented and the fuzz build stays small.
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
@@ -27,13 +27,14 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "fuzz targets need clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()
 
-set(gnssguard_pipeline_dir ${CMAKE_CURRENT_SOURCE_DIR}/../pipeline)
+set(gnssguard_repo_dir ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+set(gnssguard_pipeline_dir ${gnssguard_repo_dir}/pipeline)
 set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
 # The parsers and the stage readers with their dependencies, instrumented for coverage and sanitised.
 set(fuzz_pipeline_sources
   core/error.cpp core/manifest.cpp core/progress.cpp core/provenance.cpp core/sha256.cpp core/units.cpp
-  io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp
+  io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp io/partial_output.cpp
   ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
   attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
   experiment/experiment.cpp)
@@ -41,7 +42,7 @@ list(TRANSFORM fuzz_pipeline_sources PREPEND ${gnssguard_pipeline_dir}/)
 add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
 target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(fuzz_pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(fuzz_pipeline PUBLIC ${HDF5_DEFINITIONS} PRIVATE GNSSGUARD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/..")
+target_compile_definitions(fuzz_pipeline PUBLIC ${HDF5_DEFINITIONS} PRIVATE GNSSGUARD_SOURCE_DIR="${gnssguard_repo_dir}")
 set_source_files_properties(${gnssguard_pipeline_dir}/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "GNSSGUARD_VERSION=\"${PROJECT_VERSION}\";GNSSGUARD_GIT_COMMIT=\"${GNSSGUARD_GIT_COMMIT}\"")
 target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g -O1 PRIVATE -fsanitize=fuzzer-no-link)
