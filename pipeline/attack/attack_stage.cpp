@@ -9,6 +9,7 @@
 
 #include "align/align.hpp"
 #include "core/error.hpp"
+#include "core/manifest_paths.hpp"
 #include "geo/haversine.hpp"
 #include "io/hdf5_writer.hpp"
 
@@ -50,17 +51,6 @@ double distance_to_m(const AlignedSegment& segment, const GeoPoint& point, Eigen
 constexpr double kRouteStartToleranceM = 30.0;
 
 }  // namespace
-
-fs::path resolve_manifest_path(const std::string& text, const std::string& manifest_file) {
-  const fs::path route(text);
-  std::error_code error;
-  if (route.is_absolute() || fs::exists(route, error)) return route;
-  const fs::path manifest_dir = fs::path(manifest_file).parent_path();
-  for (const fs::path& base : {manifest_dir, manifest_dir.parent_path()}) {
-    if (fs::exists(base / route, error)) return base / route;
-  }
-  return route;  // the reader names it in its error
-}
 
 std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
   std::vector<ScenarioPlan> plans;

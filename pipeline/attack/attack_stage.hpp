@@ -24,10 +24,6 @@ struct ScenarioPlan {
   std::string parameters_text;       ///< the scenario table, for the record
 };
 
-/// A file named in a manifest: as given when absolute or present from the working directory, else
-/// from the manifest's folder or its parent (experiments/ sit one below the repository root).
-std::filesystem::path resolve_manifest_path(const std::string& text, const std::string& manifest_file);
-
 /// Reads [[attack-inject.scenario]]; relative route paths are taken from the working directory,
 /// else from the manifest's folder and its parent.
 std::vector<ScenarioPlan> read_scenarios(ManifestSection section);

@@ -13,6 +13,7 @@
 #include "attack/attack_stage.hpp"
 #include "attack/scenario.hpp"
 #include "core/error.hpp"
+#include "core/manifest_paths.hpp"
 #include "detect/detector.hpp"
 #include "detect/metrics.hpp"
 #include "detect/motion_detector.hpp"

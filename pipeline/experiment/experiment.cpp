@@ -9,6 +9,7 @@
 
 #include "attack/attack_stage.hpp"
 #include "core/error.hpp"
+#include "core/manifest_paths.hpp"
 
 namespace gnssguard {
 
@@ -153,10 +154,6 @@ std::string fingerprint_input(const std::filesystem::path& path) {
 }
 
 namespace {
-
-// Keys that name a file a stage reads besides its --in inputs: attack-inject's scenario `route`
-// and detect's `[[detect.trace]] file`.
-bool names_a_read_file(std::string_view key) { return key == "route" || key == "file"; }
 
 void collect_referenced_files(const toml::node& node, const std::string& manifest_file,
                               std::vector<std::filesystem::path>& files) {

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/manifest_paths.hpp"
 #include "experiment/experiment.hpp"
 #include "experiment/stage_settings_check.hpp"
 
@@ -247,6 +248,9 @@ std::vector<SweepRun> expand_sweep(const Manifest& manifest, const SweepSpec& sp
       toml_value << toml::toml_formatter{value};
       header_parts.push_back(fmt::format("#   {} = {}\n", axis.key, toml_value.str()));
     }
+    // The run's manifest is written to runs/<exp>/<run-id>/: relative route and trace paths,
+    // found from the sweep manifest's folder, would not be found from there.
+    make_read_file_paths_absolute(root, manifest.source());
     run.id = fmt::format("{}", fmt::join(id_parts, ","));
     readable = readable && run.id.size() <= kMaxReadableIdLength;
     std::ostringstream text;

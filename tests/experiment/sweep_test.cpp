@@ -128,6 +128,30 @@ TEST(SweepExpansion, MalformedSweepTablesAreErrors) {
                 .reason().find("expected 2 strings"), std::string::npos);
 }
 
+// A run's manifest is written to runs/<exp>/<run-id>/, where the sweep manifest's relative route
+// and trace paths would not be found: they are made absolute, and a path naming no file is kept as
+// written so that the stage's error shows it.
+TEST(SweepExpansion, RunManifestsNameRouteAndTraceFilesByAbsolutePath) {
+  testing::ScratchDir dir("sweep paths");
+  fs::create_directories(dir / "study/routes");
+  std::ofstream(dir / "study/routes/exit.kml") << "<kml/>";
+  std::ofstream(dir / "study/trace.csv") << "latitude,longitude\n";
+  const std::string text =
+      "[experiment]\nname = \"s\"\nstages = [\"attack-inject\", \"detect\"]\n\n"
+      "[[attack-inject.scenario]]\nname = \"a\"\ntype = \"route\"\nroute = \"routes/exit.kml\"\n\n"
+      "[[attack-inject.scenario]]\nname = \"b\"\ntype = \"route\"\nroute = \"routes/missing.kml\"\n\n"
+      "[[detect.trace]]\nfile = \"trace.csv\"\nsegment = 0\n\n"
+      "[sweep.axes]\n\"detect.equal_false_alarm_per_hour\" = [[1.0], [10.0]]\n";
+  const Manifest manifest = Manifest::parse(text, (dir / "study/sweep.toml").string());
+  const auto runs = expand_sweep(manifest, *read_sweep(manifest));
+  ASSERT_EQ(runs.size(), 2u);
+  const Manifest run = Manifest::parse(runs[0].manifest_text, (dir / "elsewhere/manifest.toml").string());
+  const toml::array& scenarios = *run.root()["attack-inject"]["scenario"].as_array();
+  EXPECT_EQ(*scenarios[0].as_table()->get_as<std::string>("route"), (dir / "study/routes/exit.kml").string());
+  EXPECT_EQ(*scenarios[1].as_table()->get_as<std::string>("route"), "routes/missing.kml");
+  EXPECT_EQ(**run.root()["detect"]["trace"][0]["file"].as_string(), (dir / "study/trace.csv").string());
+}
+
 /// The stages per_run_stages says vary, for a sweep manifest `text`.
 std::set<std::string> per_run_of(const std::string& text) {
   const Manifest manifest = Manifest::parse(text, "sweep.toml");
