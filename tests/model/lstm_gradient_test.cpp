@@ -19,6 +19,13 @@ struct GradientCase {
   Initialization init;
 };
 
+/// e.g. "layers2_window3_mae_keras": the test's name, and how gtest shows the case.
+std::string case_name(const GradientCase& c) {
+  return "layers" + std::to_string(c.hidden_units.size()) + "_window" + std::to_string(c.window) + "_" + to_string(c.loss) +
+         (c.init == Initialization::kKeras ? "_keras" : "_pytorch");
+}
+void PrintTo(const GradientCase& c, std::ostream* out) { *out << case_name(c); }
+
 Eigen::MatrixXd random_samples(Eigen::Index rows, Eigen::Index cols, std::uint64_t seed) {
   std::mt19937_64 engine(seed);
   Eigen::MatrixXd samples(rows, cols);
@@ -85,12 +92,7 @@ INSTANTIATE_TEST_SUITE_P(
                       GradientCase{{5, 3}, 3, LossKind::kMse, Initialization::kPyTorch},
                       GradientCase{{5, 3}, 3, LossKind::kHuber, Initialization::kKeras},
                       GradientCase{{3, 4, 2}, 2, LossKind::kMse, Initialization::kPyTorch}),
-    [](const ::testing::TestParamInfo<GradientCase>& case_info) {
-      const GradientCase& c = case_info.param;
-      std::string name = "layers" + std::to_string(c.hidden_units.size()) + "_window" + std::to_string(c.window) + "_" +
-                         to_string(c.loss);
-      return name + (c.init == Initialization::kKeras ? "_keras" : "_pytorch");
-    });
+    [](const ::testing::TestParamInfo<GradientCase>& case_info) { return case_name(case_info.param); });
 
 TEST(LstmGradient, HuberUsesBothBranchesCorrectly) {
   // Residuals straddling delta: the quadratic and linear branches each get their own derivative.

@@ -43,6 +43,9 @@ struct BadInputCase {
   std::function<fs::path(const fs::path& folder)> file_of;
 };
 
+/// How gtest (and so ctest's test list) shows a case: its name, not its bytes.
+inline void PrintTo(const BadInputCase& bad, std::ostream* out) { *out << bad.name; }
+
 inline fs::path source_file(const std::string& relative) { return fs::path(GNSSGUARD_SOURCE_DIR) / relative; }
 
 /// A copy of the real segment as a one-segment data root; returns the segment folder.
