@@ -23,7 +23,7 @@ enum ExitCode : int {
   kExitInterrupted = 130,
 };
 
-/// Arguments every stage accepts (DESIGN.md, "Contracts users rely on").
+/// Arguments every stage accepts (docs/design.md, "Contracts").
 struct StageArguments {
   std::string stage;                          ///< e.g. "align"
   std::filesystem::path manifest;             ///< --manifest; empty: all defaults

@@ -138,7 +138,7 @@ TEST(FirstNonIncreasingIndex, FindsRepeatsDropsAndNaN) {
 }
 
 TEST(InterpolateLinearSorted, CanSpeedAtFixesTracksGnssSpeedOnRealSegment) {
-  // DESIGN.md: CAN speed reads about 0.9% below u-blox speed on this segment.
+  // CAN speed reads about 0.9% below u-blox speed on this segment (docs/synthetic-data.md: ratio 0.9915).
   const auto log = std::filesystem::path(GNSSGUARD_SHARED_DATA) /
                    "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40/processed_log";
   const Eigen::VectorXd can_t = npy_column(read_npy(log / "CAN/speed/t"), 0);
