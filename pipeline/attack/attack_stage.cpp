@@ -36,20 +36,6 @@ const std::vector<NumericKey>& numeric_keys() {
   return keys;
 }
 
-double distance_to_m(const AlignedSegment& segment, const GeoPoint& point, Eigen::Index* nearest) {
-  double best = INFINITY;
-  for (Eigen::Index i = 0; i < segment.fix_count(); ++i) {
-    const double d = haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], point.lat_deg, point.lon_deg);
-    if (d < best) {
-      best = d;
-      if (nearest) *nearest = i;
-    }
-  }
-  return best;
-}
-
-constexpr double kRouteStartToleranceM = 30.0;
-
 }  // namespace
 
 std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
@@ -122,7 +108,7 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
     if (plan.segment_rule == "last_passing_route_start") {
       bool found = false;
       for (std::size_t s = segments.size(); s-- > 0;) {
-        if (distance_to_m(segments[s], route.front(), nullptr) < kRouteStartToleranceM) {
+        if (nearest_fix(segments[s], route.front()).distance_m < kRouteStartToleranceM) {
           spec.segment = s;
           found = true;
           break;
@@ -135,10 +121,10 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
     }
     if (plan.onset_at_route_start) {
       const AlignedSegment& segment = segments[spec.segment];
-      Eigen::Index nearest = 0;
-      const double distance_m = distance_to_m(segment, route.front(), &nearest);
-      if (distance_m > kRouteStartToleranceM) {
-        throw DataError(plan.route_file.string(), spec.name, fmt::format("segment {} passes the route's first point at {:.0f} m at best", spec.segment, distance_m));
+      const NearestFix start = nearest_fix(segment, route.front());
+      const Eigen::Index nearest = start.index;
+      if (start.distance_m > kRouteStartToleranceM) {
+        throw DataError(plan.route_file.string(), spec.name, fmt::format("segment {} passes the route's first point at {:.0f} m at best", spec.segment, start.distance_m));
       }
       spec.onset_s = segment.t_boot_s[nearest] - segment.t_boot_s[0];
       // A careful spoofer starts the fake track where the receiver already is (route drawn on a map

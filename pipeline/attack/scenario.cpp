@@ -309,4 +309,13 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
   return spoofed;
 }
 
+NearestFix nearest_fix(const AlignedSegment& segment, const GeoPoint& point) {
+  NearestFix nearest;
+  for (Eigen::Index i = 0; i < segment.fix_count(); ++i) {
+    const double distance_m = haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], point.lat_deg, point.lon_deg);
+    if (distance_m < nearest.distance_m) nearest = {i, distance_m};
+  }
+  return nearest;
+}
+
 }  // namespace gnssguard

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -94,5 +95,17 @@ std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double 
 
 /// The point at arc length `distance_m` along the polyline, clamped to its ends.
 GeoPoint point_along_route(const std::vector<GeoPoint>& route, double distance_m);
+
+/// A route's first vertex lies on a drive when a fix is within this distance of it: where a
+/// "route_start" onset or an external trace without onset_s begins.
+inline constexpr double kRouteStartToleranceM = 30.0;
+
+struct NearestFix {
+  Eigen::Index index = -1;  ///< -1 for a segment without fixes
+  double distance_m = INFINITY;
+};
+
+/// The fix of `segment` nearest `point` (Haversine distance; the first of equally near fixes).
+NearestFix nearest_fix(const AlignedSegment& segment, const GeoPoint& point);
 
 }  // namespace gnssguard

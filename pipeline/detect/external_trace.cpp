@@ -100,19 +100,11 @@ Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vec
     }
     throw DataError(file, "onset_s", fmt::format("onset {} s is past the segment's last fix ({:.1f} s)", *onset_s, segment.t_boot_s[n - 1] - segment.t_boot_s[0]));
   }
-  Eigen::Index nearest = 0;
-  double best_m = INFINITY;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double d = haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], route.front().lat_deg, route.front().lon_deg);
-    if (d < best_m) {
-      best_m = d;
-      nearest = i;
-    }
+  const NearestFix start = nearest_fix(segment, route.front());
+  if (start.distance_m > kRouteStartToleranceM) {
+    throw DataError(file, "onset_s", fmt::format("the segment passes the trace's first point at {:.0f} m at best (> {} m): give the onset (--onset-s)", start.distance_m, kRouteStartToleranceM));
   }
-  if (best_m > kTraceStartToleranceM) {
-    throw DataError(file, "onset_s", fmt::format("the segment passes the trace's first point at {:.0f} m at best (> {} m): give the onset (--onset-s)", best_m, kTraceStartToleranceM));
-  }
-  return nearest;
+  return start.index;
 }
 
 SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<GeoPoint>& route, Eigen::Index onset_fix,

@@ -32,9 +32,6 @@ struct ExternalTrace {
   std::string name;                    ///< "": "trace:<file stem>"
 };
 
-/// Fixes nearer than this to a route's first vertex can be its onset when no onset_s is given.
-inline constexpr double kTraceStartToleranceM = 30.0;
-
 /// Reads every /scenarios/<k> group of an attacks.h5-layout file (attack-inject's output or a
 /// researcher's own). Required per group: attrs `segment`, `onset_fix`; datasets `spoofed_lat_deg`,
 /// `spoofed_lon_deg`, `attacked` with one value per fix of that segment. Optional: attr `name`
@@ -57,7 +54,7 @@ SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<
 
 /// The onset fix of a route trace: the first fix at or after t_boot_s[0] + onset_s, or, without
 /// onset_s, the fix nearest the route's first vertex (DataError naming `file` beyond
-/// kTraceStartToleranceM, or when onset_s is past the last fix).
+/// kRouteStartToleranceM, or when onset_s is past the last fix).
 Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vector<GeoPoint>& route,
                                    const std::optional<double>& onset_s, const std::string& file);
 
