@@ -17,31 +17,14 @@ fs::path resolve_manifest_path(const std::string& text, const std::string& manif
   return path;  // the reader names it in its error
 }
 
-namespace {
-
-void make_absolute_in(toml::node& node, const std::string& manifest_file) {
-  if (toml::table* table = node.as_table()) {
-    for (auto&& [key, value] : *table) {
-      if (names_a_read_file(key.str()) && value.is_string()) {
-        const std::string text = *value.value<std::string>();
-        const fs::path resolved = resolve_manifest_path(text, manifest_file);
-        std::error_code error;
-        if (fs::path(text).is_relative() && fs::exists(resolved, error)) {
-          *value.as_string() = fs::absolute(resolved, error).lexically_normal().string();
-        }
-      } else {
-        make_absolute_in(value, manifest_file);
-      }
-    }
-  } else if (toml::array* array = node.as_array()) {
-    for (toml::node& element : *array) make_absolute_in(element, manifest_file);
-  }
-}
-
-}  // namespace
-
 void make_read_file_paths_absolute(toml::table& root, const std::string& manifest_file) {
-  make_absolute_in(root, manifest_file);
+  for_each_read_file_value(root, [&](toml::value<std::string>& value) {
+    const fs::path resolved = resolve_manifest_path(value.get(), manifest_file);
+    std::error_code error;
+    if (fs::path(value.get()).is_relative() && fs::exists(resolved, error)) {
+      value = fs::absolute(resolved, error).lexically_normal().string();
+    }
+  });
 }
 
 }  // namespace gnssguard

@@ -10,7 +10,6 @@
 #include <limits>
 
 #include "align/align.hpp"
-#include "attack/attack_stage.hpp"
 #include "attack/scenario.hpp"
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"

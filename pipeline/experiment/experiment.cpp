@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "attack/attack_stage.hpp"
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
 
@@ -153,32 +152,16 @@ std::string fingerprint_input(const std::filesystem::path& path) {
   return sha256_file(path);
 }
 
-namespace {
-
-void collect_referenced_files(const toml::node& node, const std::string& manifest_file,
-                              std::vector<std::filesystem::path>& files) {
-  if (const toml::table* table = node.as_table()) {
-    for (const auto& [key, value] : *table) {
-      if (names_a_read_file(key.str()) && value.is_string()) {
-        files.push_back(resolve_manifest_path(*value.value<std::string>(), manifest_file));
-      } else {
-        collect_referenced_files(value, manifest_file, files);
-      }
-    }
-  } else if (const toml::array* array = node.as_array()) {
-    for (const toml::node& element : *array) collect_referenced_files(element, manifest_file, files);
-  }
-}
-
-}  // namespace
-
 std::string stage_settings_text(const Manifest* manifest, const std::string& stage) {
   if (!manifest) return {};
   std::string text = manifest->section(stage).canonical_text();
   // A route or trace file's contents are settings too: editing one must re-run the stage that reads it.
-  std::vector<std::filesystem::path> files;
-  if (const toml::node* table = manifest->root().get(stage)) collect_referenced_files(*table, manifest->source(), files);
-  for (const auto& file : files) text += fmt::format("\n# reads {} sha256 {}", file.string(), fingerprint_input(file));
+  if (const toml::node* table = manifest->root().get(stage)) {
+    for_each_read_file_value(*table, [&](const toml::value<std::string>& value) {
+      const std::filesystem::path file = resolve_manifest_path(value.get(), manifest->source());
+      text += fmt::format("\n# reads {} sha256 {}", file.string(), fingerprint_input(file));
+    });
+  }
   return text;
 }
 
