@@ -3,13 +3,12 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 
 #include "core/error.hpp"
+#include "io/partial_output.hpp"
 #include "experiment/sweep_layout.hpp"
 #include "experiment/sweep_summary.hpp"
 
@@ -25,15 +24,6 @@ struct PreparedRun {
   ExperimentSettings settings;
   std::vector<StagePlan> plans;
 };
-
-void write_text_file(const fs::path& path, const std::string& text) {
-  std::error_code error;
-  fs::create_directories(path.parent_path(), error);
-  const fs::path partial = path.string() + fmt::format(".partial-{}", getpid());
-  std::ofstream(partial) << text;
-  fs::rename(partial, path, error);
-  if (error) throw DataError(path.string(), "", "cannot write the run manifest: " + error.message());
-}
 
 /// The outputs of train, evaluate and detect whose provenance matches the run: the only ones its
 /// table row may be read from.
@@ -87,7 +77,7 @@ std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest
   // Shared stages read only their own tables, equal in every run, so run 1's manifest serves them.
   const PreparedRun& reference = prepared.front();
   const fs::path shared_manifest = sweep_settings.run_dir() / "shared.toml";
-  if (!options.dry_run && !shared_steps.empty()) write_text_file(shared_manifest, reference.run.manifest_text);
+  if (!options.dry_run && !shared_steps.empty()) write_text_file_atomically(shared_manifest, reference.run.manifest_text, "the run manifest");
   for (std::size_t k = 0; k < shared_steps.size(); ++k) {
     const StagePlan& plan = reference.plans[shared_steps[k]];
     const std::string tag = fmt::format("shared [{}/{}] {}", k + 1, shared_steps.size(), plan.stage);
@@ -109,7 +99,7 @@ std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest
       continue;
     }
     std::cout << fmt::format("{} {} -> {}\n", progress, run.run.id, run.manifest_path.parent_path().string()) << std::flush;
-    if (!options.dry_run) write_text_file(run.manifest_path, run.run.manifest_text);
+    if (!options.dry_run) write_text_file_atomically(run.manifest_path, run.run.manifest_text, "the run manifest");
     for (std::size_t k = 0; k < run_steps.size(); ++k) {
       const StagePlan& plan = run.plans[run_steps[k]];
       const std::string tag = fmt::format("{} [{}/{}] {}", progress, k + 1, run_steps.size(), plan.stage);

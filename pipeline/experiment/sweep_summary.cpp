@@ -3,16 +3,15 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/partial_output.hpp"
 
 namespace gnssguard {
 namespace {
@@ -172,13 +171,7 @@ std::string format_sweep_csv(const SweepTable& table) {
 
 void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const std::string& manifest_source,
                          const std::filesystem::path& csv_path, const std::filesystem::path& h5_path) {
-  {
-    const std::filesystem::path partial = csv_path.string() + fmt::format(".partial-{}", getpid());
-    std::ofstream(partial) << format_sweep_csv(table);
-    std::error_code error;
-    std::filesystem::rename(partial, csv_path, error);
-    if (error) throw DataError(csv_path.string(), "", "cannot write the sweep table: " + error.message());
-  }
+  write_text_file_atomically(csv_path, format_sweep_csv(table), "the sweep table");
 
   Hdf5Writer writer(h5_path);
   std::vector<std::string> ids, statuses, failed_stages;

@@ -5,7 +5,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <fstream>
 #include <limits>
+
+#include "core/error.hpp"
 
 namespace gnssguard {
 
@@ -34,6 +37,15 @@ void remove_abandoned_partial_outputs(const std::filesystem::path& output) {
       std::filesystem::remove_all(it->path(), ignored);
     }
   }
+}
+
+void write_text_file_atomically(const std::filesystem::path& path, std::string_view text, std::string_view what) {
+  std::error_code error;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), error);
+  const std::filesystem::path partial = partial_output_path(path);
+  std::ofstream(partial) << text;
+  std::filesystem::rename(partial, path, error);
+  if (error) throw DataError(path.string(), "", fmt::format("cannot write {}: {}", what, error.message()));
 }
 
 }  // namespace gnssguard
