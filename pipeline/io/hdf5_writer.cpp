@@ -232,13 +232,11 @@ void Hdf5Writer::commit() {
   file_.reset();
   std::error_code error;
   std::filesystem::rename(temporary_path_, final_path_, error);
-  if (!error) {
-    unregister_for_interrupt(interrupt_slot_);  // after the rename: an interrupt now keeps the output
-    interrupt_slot_ = -1;
-  }
   if (error) {
     throw DataError(final_path_.string(), "", fmt::format("cannot rename the finished output into place: {}", error.message()));
   }
+  unregister_for_interrupt(interrupt_slot_);  // after the rename: an interrupt now keeps the output
+  interrupt_slot_ = -1;
   committed_ = true;
 }
 
