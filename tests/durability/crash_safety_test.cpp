@@ -16,6 +16,34 @@
 namespace gnssguard::testing {
 namespace {
 
+struct SignalledRun {
+  int exit_code = -1;  ///< 128 + the signal when the run died of it
+  std::string log;     ///< the driver's and stages' output
+};
+
+/// Runs `manifest` in `out` and sends `signal_number` to the run's process group `delay` after the
+/// driver printed `stage_line` ("[6/9] evaluate: running").
+SignalledRun signal_during_stage(const fs::path& manifest, const fs::path& out, const std::string& stage_line,
+                                 std::chrono::milliseconds delay, int signal_number) {
+  fs::create_directories(out);
+  const fs::path log = out / "run.log";
+  ToolProcess driver("gnssguard", run_arguments(manifest, out, 2), log);
+  EXPECT_TRUE(driver.started());
+  const auto start = std::chrono::steady_clock::now();
+  while (read_text(log).find(stage_line) == std::string::npos && seconds_since(start) < 300.0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(delay);
+  driver.signal_group(signal_number);
+  const int exit_code = driver.wait();
+  return {exit_code, read_text(log)};
+}
+
+/// True when `log` shows the stage of `stage_line` still running (no "done in" after it).
+bool stopped_inside_stage(const std::string& log, const std::string& stage_line) {
+  return log.find("done in", log.find(stage_line)) == std::string::npos;
+}
+
 class CrashSafety : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -48,23 +76,6 @@ class CrashSafety : public ::testing::Test {
     return std::chrono::milliseconds(static_cast<long>(seconds * 1000.0));
   }
 
-  /// Starts a run in `out`, kills it `delay` after the driver printed `stage_line`; true when the
-  /// kill landed inside that stage (the stage had not printed "done in").
-  static bool kill_inside_stage(const fs::path& out, const std::string& stage_line, std::chrono::milliseconds delay) {
-    fs::create_directories(out);
-    ToolProcess driver("gnssguard", run_arguments(manifest_, out, 2), out / "killed.log");
-    EXPECT_TRUE(driver.started());
-    const auto start = std::chrono::steady_clock::now();
-    while (read_text(out / "killed.log").find(stage_line) == std::string::npos && seconds_since(start) < 300.0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    std::this_thread::sleep_for(delay);
-    driver.signal_group(SIGKILL);
-    const int exit_code = driver.wait();
-    const std::string log = read_text(out / "killed.log");
-    return exit_code == 128 + SIGKILL && log.find("done in", log.find(stage_line)) == std::string::npos;
-  }
-
   /// Kills the run inside the stage that prints `stage_line`, checks what is left, resumes it. The
   /// kill comes at half the stage's duration in the reference run; when the machine was faster this
   /// time and the stage finished first, it is tried again sooner (a quarter, an eighth, ... and at
@@ -73,13 +84,15 @@ class CrashSafety : public ::testing::Test {
     ASSERT_EQ(reference_.exit_code, 0) << reference_.output;
     std::chrono::milliseconds delay = reference_stage_duration(stage_line) / 2;
     fs::path out;
+    SignalledRun killed;
     bool landed = false;
     for (int attempt = 1; attempt <= 5 && !landed; ++attempt) {
       out = dir_->path() / attempt_folder(stage_line, attempt);
-      landed = kill_inside_stage(out, stage_line, attempt == 5 ? std::chrono::milliseconds(0) : delay);
+      killed = signal_during_stage(manifest_, out, stage_line, attempt == 5 ? std::chrono::milliseconds(0) : delay, SIGKILL);
+      landed = killed.exit_code == 128 + SIGKILL && stopped_inside_stage(killed.log, stage_line);
       delay /= 2;
     }
-    ASSERT_TRUE(landed) << "no kill landed inside the stage: " << read_text(out / "killed.log");
+    ASSERT_TRUE(landed) << "no kill landed inside the stage: " << killed.log;
     for (const StagePlan& plan : up_to_date_stages(out)) {
       // Folder outputs (synth tree, report) are compared file by file below; .h5 outputs here.
       if (plan.output.extension() != ".h5") continue;
@@ -125,20 +138,10 @@ TEST(Interrupt, SigintDuringARunStopsTheStageWithItsMessageAndLeavesNoOutput) {
   std::chrono::milliseconds delay(800);
   for (int attempt = 1; attempt <= 5; ++attempt, delay /= 4) {
     const fs::path out = dir / ("attempt " + std::to_string(attempt));
-    fs::create_directories(out);
-    ToolProcess driver("gnssguard", run_arguments(manifest, out, 2), out / "run.log");
-    ASSERT_TRUE(driver.started());
-    const auto start = std::chrono::steady_clock::now();
-    while (read_text(out / "run.log").find("[6/9] evaluate: running") == std::string::npos && seconds_since(start) < 300.0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    std::this_thread::sleep_for(delay);
-    driver.signal_group(SIGINT);
-    const int exit_code = driver.wait();
-    const std::string output = read_text(out / "run.log");
-    if (output.find("[6/9] evaluate: done") != std::string::npos) continue;  // too late: try sooner
-    EXPECT_EQ(exit_code, 130);  // the driver dies of SIGINT (128 + 2) as the stage exits with 130
-    EXPECT_NE(output.find("interrupted: stopped before writing any output"), std::string::npos) << output;
+    const SignalledRun run = signal_during_stage(manifest, out, "[6/9] evaluate: running", delay, SIGINT);
+    if (run.log.find("[6/9] evaluate: done") != std::string::npos) continue;  // too late: try sooner
+    EXPECT_EQ(run.exit_code, 130);  // the driver dies of SIGINT (128 + 2) as the stage exits with 130
+    EXPECT_NE(run.log.find("interrupted: stopped before writing any output"), std::string::npos) << run.log;
     for (const auto& entry : fs::directory_iterator(out / "runs/paper")) {
       EXPECT_EQ(entry.path().filename().string().rfind("evaluate.h5", 0), std::string::npos) << "left behind: " << entry.path();
     }
