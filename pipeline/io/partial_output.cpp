@@ -43,7 +43,15 @@ void write_text_file_atomically(const std::filesystem::path& path, std::string_v
   std::error_code error;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), error);
   const std::filesystem::path partial = partial_output_path(path);
-  std::ofstream(partial) << text;
+  {
+    std::ofstream out(partial, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {  // a full disk: renaming the cut-off file into place would look like a whole one
+      std::filesystem::remove(partial, error);
+      throw DataError(path.string(), "", fmt::format("cannot write {}: writing {} failed", what, partial.string()));
+    }
+  }
   std::filesystem::rename(partial, path, error);
   if (error) throw DataError(path.string(), "", fmt::format("cannot write {}: {}", what, error.message()));
 }

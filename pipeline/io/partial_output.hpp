@@ -16,8 +16,8 @@ std::filesystem::path partial_output_path(const std::filesystem::path& output);
 void remove_abandoned_partial_outputs(const std::filesystem::path& output);
 
 /// Writes `text` to `path` through its partial name and a rename, so a reader sees the old file or
-/// the whole new one; the folder is created. A failed rename is a DataError naming `path` and
-/// saying "cannot write <what>".
+/// the whole new one; the folder is created. A failed write (nothing is renamed then) or rename is
+/// a DataError naming `path` and saying "cannot write <what>".
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text, std::string_view what);
 
 }  // namespace gnssguard
