@@ -3,8 +3,10 @@
 file(GLOB_RECURSE pipeline_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(pipeline STATIC ${pipeline_sources})
 target_include_directories(pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(pipeline PRIVATE GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# Only provenance.cpp sees the commit, so a new commit rebuilds one file, not the library.
+# Only road.cpp sees the source folder (its default road definitions) and only provenance.cpp the
+# commit, so a new commit rebuilds one file, and a second checkout's compiler cache hits the rest.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/synth/road.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GNSSGUARD_SOURCE_DIR=\"${CMAKE_SOURCE_DIR}\"")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "GNSSGUARD_VERSION=\"${PROJECT_VERSION}\";GNSSGUARD_GIT_COMMIT=\"${GNSSGUARD_GIT_COMMIT}\"")
 target_include_directories(pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
