@@ -5,19 +5,26 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= 2
 MANIFEST   ?= experiments/paper.toml
 
-.PHONY: all deps build demo test test-release test-asan test-fuzz bench fuzz tidy clean
+.PHONY: all deps configure build build-stages demo test test-release test-asan test-fuzz bench fuzz tidy clean
 
 all: build
 
 deps:
 	@bash scripts/install-deps.sh
 
-build: deps
+configure: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+
+# Everything: the library, the stages, the tests and the benchmarks.
+build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
 
+# The stage executables and the driver only: what `make demo` runs.
+build-stages: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target stages
+
 # The paper's reproduction on the synthetic default data, end to end.
-demo: build
+demo: build-stages
 	@$(BUILD)/bin/gnssguard run $(MANIFEST)
 	@echo "report: $$(pwd)/reports/paper/index.html (Markdown: reports/paper/report.md)"
 

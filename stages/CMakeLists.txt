@@ -1,4 +1,6 @@
-# One thin executable per stage (gnssguard-<stage>) and the driver `gnssguard`.
+# One thin executable per stage (gnssguard-<stage>) and the driver `gnssguard`; the target `stages`
+# builds just these (make demo), not the tests and benchmarks.
+add_custom_target(stages)
 file(GLOB stage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(source ${stage_sources})
   get_filename_component(stage ${source} NAME_WE)
@@ -11,4 +13,5 @@ foreach(source ${stage_sources})
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE pipeline CLI11::CLI11)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  add_dependencies(stages ${target})
 endforeach()
