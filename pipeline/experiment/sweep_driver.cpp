@@ -8,7 +8,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "io/partial_output.hpp"
+#include "io/atomic_output.hpp"
 #include "experiment/sweep_layout.hpp"
 #include "experiment/sweep_summary.hpp"
 

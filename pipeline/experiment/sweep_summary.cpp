@@ -11,7 +11,7 @@
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
-#include "io/partial_output.hpp"
+#include "io/atomic_output.hpp"
 
 namespace gnssguard {
 namespace {

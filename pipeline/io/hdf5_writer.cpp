@@ -3,13 +3,8 @@
 #include "io/hdf5_writer.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
-
-#include <atomic>
-#include <cstring>
 
 #include "core/error.hpp"
-#include "io/partial_output.hpp"
 
 namespace gnssguard {
 namespace {
@@ -27,70 +22,25 @@ std::vector<const char*> c_strings(const std::vector<std::string>& values) {
   return pointers;
 }
 
-// The temporary paths of the open writers, for remove_open_temporary_files() in a signal handler:
-// fixed storage, a slot is claimed (kClaimed) before its path is copied and read only when kOpen.
-enum SlotState : int { kFree, kClaimed, kOpen };
-constexpr std::size_t kInterruptSlots = 16;
-constexpr std::size_t kInterruptPathBytes = 4096;
-struct InterruptSlot {
-  std::atomic<int> state{kFree};
-  char path[kInterruptPathBytes] = {};
-};
-InterruptSlot interrupt_slots[kInterruptSlots];
-static_assert(std::atomic<int>::is_always_lock_free, "slots are read from a signal handler");
-
-int register_for_interrupt(const std::filesystem::path& path) {
-  const std::string& text = path.native();
-  if (text.size() >= kInterruptPathBytes) return -1;
-  for (std::size_t i = 0; i < kInterruptSlots; ++i) {
-    int expected = kFree;
-    if (!interrupt_slots[i].state.compare_exchange_strong(expected, kClaimed)) continue;
-    std::memcpy(interrupt_slots[i].path, text.c_str(), text.size() + 1);
-    interrupt_slots[i].state.store(kOpen);
-    return static_cast<int>(i);
-  }
-  return -1;  // more open writers than slots: the extra ones are only cleaned up normally
-}
-
-void unregister_for_interrupt(int slot) {
-  if (slot >= 0) interrupt_slots[slot].state.store(kFree);
-}
-
 }  // namespace
 
-void remove_open_temporary_files() noexcept {
-  for (InterruptSlot& slot : interrupt_slots) {
-    if (slot.state.load() == kOpen) unlink(slot.path);
-  }
-}
-
-Hdf5Writer::Hdf5Writer(std::filesystem::path final_path) : final_path_(std::move(final_path)) {
-  temporary_path_ = partial_output_path(final_path_);
+Hdf5Writer::Hdf5Writer(std::filesystem::path final_path) : partial_(std::move(final_path)) {
   std::error_code error;
-  if (final_path_.has_parent_path()) std::filesystem::create_directories(final_path_.parent_path(), error);
-  remove_abandoned_partial_outputs(final_path_);
-  // Registered before the file exists: an interrupt between creating and registering it would
-  // otherwise leave it behind (unlinking a path not yet created is harmless).
-  interrupt_slot_ = register_for_interrupt(temporary_path_);
+  if (partial_.output().has_parent_path()) std::filesystem::create_directories(partial_.output().parent_path(), error);
   try {
     H5::FileCreatPropList creation;
     H5Pset_obj_track_times(creation.getId(), false);
-    file_ = std::make_unique<H5::H5File>(temporary_path_.string(), H5F_ACC_TRUNC, creation);
+    file_ = std::make_unique<H5::H5File>(partial_.path().string(), H5F_ACC_TRUNC, creation);
   } catch (const H5::Exception& exception) {
-    unregister_for_interrupt(interrupt_slot_);
-    throw DataError(final_path_.string(), "", fmt::format("cannot create output file: {}", exception.getDetailMsg()));
+    throw DataError(partial_.output().string(), "", fmt::format("cannot create output file: {}", exception.getDetailMsg()));
   }
 }
 
 Hdf5Writer::~Hdf5Writer() {
-  unregister_for_interrupt(interrupt_slot_);
-  if (committed_) return;
   try {
-    file_.reset();
+    file_.reset();  // an uncommitted writer's file is open; partial_ removes it after
   } catch (...) {
   }
-  std::error_code error;
-  std::filesystem::remove(temporary_path_, error);
 }
 
 void Hdf5Writer::create_group(const std::string& path) {
@@ -107,7 +57,7 @@ void Hdf5Writer::create_group(const std::string& path) {
       H5Pset_obj_track_times(group_creation, false);
       const hid_t group = H5Gcreate2(file_->getId(), prefix.c_str(), link_creation.getId(), group_creation, H5P_DEFAULT);
       H5Pclose(group_creation);
-      if (group < 0) throw DataError(final_path_.string(), prefix, "cannot create group");
+      if (group < 0) throw DataError(final_path().string(), prefix, "cannot create group");
       H5Gclose(group);
     }
     start = end + 1;
@@ -148,7 +98,7 @@ void Hdf5Writer::write(const std::string& path, const Eigen::VectorXd& values, c
 
 void Hdf5Writer::write(const std::string& path, const Eigen::MatrixXd& values, const DatasetAttributes& attributes) {
   if (!attributes.column_names.empty() && attributes.column_names.size() != static_cast<std::size_t>(values.cols())) {
-    throw DataError(final_path_.string(), path,
+    throw DataError(final_path().string(), path,
                     fmt::format("{} column names for {} columns", attributes.column_names.size(), values.cols()));
   }
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = values;
@@ -182,16 +132,16 @@ void Hdf5Writer::write_attribute(const std::string& object_path, const std::stri
                                  const H5::DataSpace& space, const H5::DataType& memory_type, const void* data) {
   const std::string path = object_path.empty() ? "/" : object_path;
   if (path != "/" && !file_->nameExists(path)) {
-    throw DataError(final_path_.string(), path, "no such object for an attribute");
+    throw DataError(final_path().string(), path, "no such object for an attribute");
   }
   // The C API, closed here: wrapping the id in H5::Attribute adds a reference that is never
   // released, which kept one object per attribute open until the file closed (memory grew).
   const hid_t attribute = H5Acreate_by_name(file_->getId(), path.c_str(), name.c_str(), file_type.getId(), space.getId(),
                                             H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (attribute < 0) throw DataError(final_path_.string(), path, fmt::format("cannot create attribute '{}'", name));
+  if (attribute < 0) throw DataError(final_path().string(), path, fmt::format("cannot create attribute '{}'", name));
   const herr_t written = data ? H5Awrite(attribute, memory_type.getId(), data) : 0;
   H5Aclose(attribute);
-  if (written < 0) throw DataError(final_path_.string(), path, fmt::format("cannot write attribute '{}'", name));
+  if (written < 0) throw DataError(final_path().string(), path, fmt::format("cannot write attribute '{}'", name));
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, const std::string& value) {
@@ -221,23 +171,16 @@ void Hdf5Writer::set_attribute(const std::string& object_path, const std::string
 void Hdf5Writer::release_cached_metadata() {
   try {
     file_->close();
-    file_ = std::make_unique<H5::H5File>(temporary_path_.string(), H5F_ACC_RDWR);
+    file_ = std::make_unique<H5::H5File>(partial_.path().string(), H5F_ACC_RDWR);
   } catch (const H5::Exception& exception) {
-    throw DataError(final_path_.string(), "", fmt::format("cannot reopen the output file: {}", exception.getDetailMsg()));
+    throw DataError(final_path().string(), "", fmt::format("cannot reopen the output file: {}", exception.getDetailMsg()));
   }
 }
 
 void Hdf5Writer::commit() {
   file_->close();
   file_.reset();
-  std::error_code error;
-  std::filesystem::rename(temporary_path_, final_path_, error);
-  if (error) {
-    throw DataError(final_path_.string(), "", fmt::format("cannot rename the finished output into place: {}", error.message()));
-  }
-  unregister_for_interrupt(interrupt_slot_);  // after the rename: an interrupt now keeps the output
-  interrupt_slot_ = -1;
-  committed_ = true;
+  partial_.commit();
 }
 
 }  // namespace gnssguard

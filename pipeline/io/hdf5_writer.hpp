@@ -1,5 +1,6 @@
-// Writing gnssguard's HDF5 outputs: datasets with units and column names, written under a temporary
-// name and renamed into place by commit(), so an interrupted stage never leaves a finished-looking file.
+// Writing gnssguard's HDF5 outputs: datasets with units and column names, written at the output's
+// partial name (io/atomic_output.hpp) and renamed into place by commit(), so an interrupted stage
+// never leaves a finished-looking file.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +11,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "io/atomic_output.hpp"
 
 namespace gnssguard {
 
@@ -22,8 +25,8 @@ struct DatasetAttributes {
 
 class Hdf5Writer {
  public:
-  /// Creates `<final_path>.partial-<pid>`; nothing appears at final_path until commit(). Temporaries
-  /// of the same output left by processes that no longer exist (a killed stage) are removed.
+  /// Creates the partial file of `final_path` (and its folder); nothing appears at final_path until
+  /// commit(). The partial files of killed writers of the same output are removed.
   explicit Hdf5Writer(std::filesystem::path final_path);
   ~Hdf5Writer();  ///< without commit(): removes the temporary file
   Hdf5Writer(const Hdf5Writer&) = delete;
@@ -53,7 +56,7 @@ class Hdf5Writer {
   /// Closes the file and renames it to the final path (atomic on one file system).
   void commit();
 
-  const std::filesystem::path& final_path() const { return final_path_; }
+  const std::filesystem::path& final_path() const { return partial_.output(); }
 
  private:
   H5::DataSet create_dataset(const std::string& path, const H5::DataType& type, const std::vector<hsize_t>& dims);
@@ -61,17 +64,8 @@ class Hdf5Writer {
   void write_attribute(const std::string& object_path, const std::string& name, const H5::DataType& file_type,
                        const H5::DataSpace& space, const H5::DataType& memory_type, const void* data);
 
-  std::filesystem::path final_path_;
-  std::filesystem::path temporary_path_;
+  PartialFile partial_;  ///< declared before file_: the file is closed before the partial is removed
   std::unique_ptr<H5::H5File> file_;
-  bool committed_ = false;
-  int interrupt_slot_ = -1;  ///< where remove_open_temporary_files() finds temporary_path_
 };
-
-/// Removes the temporary file of every Hdf5Writer still open in this process. Async-signal-safe
-/// (fixed storage, atomics and unlink only): the SIGINT/SIGTERM handler of stage_main calls it, so
-/// an interrupted stage leaves no .partial file. A SIGKILL cannot be handled: its .partial-<pid>
-/// file stays, and never looks like a finished output.
-void remove_open_temporary_files() noexcept;
 
 }  // namespace gnssguard
