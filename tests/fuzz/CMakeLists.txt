@@ -34,7 +34,7 @@ set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
 # The parsers and the stage readers with their dependencies, instrumented for coverage and sanitised.
 set(fuzz_pipeline_sources
   core/error.cpp core/manifest.cpp core/manifest_paths.cpp core/progress.cpp core/provenance.cpp core/sha256.cpp core/units.cpp
-  io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp io/atomic_output.cpp
+  io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy_format.cpp io/npy_header.cpp io/npy_read.cpp io/npy_write.cpp io/atomic_output.cpp
   ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
   attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
   experiment/experiment.cpp)

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 
 namespace gnssguard {
 namespace {
@@ -408,7 +409,27 @@ TEST(NpyWrite, WritesIdenticalFilesForIdenticalInput) {
   EXPECT_EQ(slurp(dir / "a"), slurp(dir / "b"));
   EXPECT_EQ(slurp(dir / "a"), serialize_npy(array));
   EXPECT_FALSE(std::filesystem::exists(dir / "a.tmp"));
+  EXPECT_FALSE(std::filesystem::exists(partial_output_path(dir / "a")));
   EXPECT_EQ(read_npy(dir / "a").values, array.values);
+  std::filesystem::remove_all(dir);
+}
+
+// The writer goes through `<path>.partial-<pid>` (the documented contract, not "<path>.tmp"): with
+// that name pointing at /dev/full, the write fails at the flush, names the file and renames nothing.
+TEST(NpyWrite, WritesThroughThePartialNameAndRenamesNothingWhenTheWriteFails) {
+  const auto dir = std::filesystem::temp_directory_path() / ("gnssguard_npy_partial_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "value";
+  std::filesystem::create_symlink("/dev/full", partial_output_path(path));
+  try {
+    write_npy(path, make_npy_float64({1, 2, 3}, {3}));
+    ADD_FAILURE() << "no error for a write to /dev/full";
+  } catch (const DataError& error) {
+    EXPECT_EQ(error.file(), path.string());
+  }
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(path)));
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(partial_output_path(path))));
+  EXPECT_FALSE(std::filesystem::exists(dir / "value.tmp"));
   std::filesystem::remove_all(dir);
 }
 
@@ -443,7 +464,7 @@ TEST(NpyWrite, RejectsValuesTheDtypeCannotHold) {
     write_npy("/nonexistent/dir/value", make_npy_float64({1}, {1}));
     FAIL() << "no error";
   } catch (const DataError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("/nonexistent/dir/value: cannot create file"));
+    EXPECT_THAT(error.what(), HasSubstr("/nonexistent/dir/value: cannot write the .npy file: cannot create"));
   }
 }
 
