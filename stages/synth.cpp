@@ -11,6 +11,7 @@
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
 #include "experiment/stage_context.hpp"
+#include "io/atomic_output.hpp"
 #include "io/hdf5_writer.hpp"
 #include "core/stage_main.hpp"
 #include "synth/calibration.hpp"
@@ -42,9 +43,7 @@ void write_kml(const gnssguard::synth::SynthOptions& options, const std::filesys
   using namespace gnssguard::synth;
   const Road road = load_road(resolve_road_path(options.road, options.roads_dir));
   const std::string text = branch_kml(road, road.branches.empty() ? "exit" : road.branches.front().name);
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw gnssguard::DataError(path.string(), "", "cannot write KML file");
+  gnssguard::write_text_file_atomically(path, text, "the KML file");
   std::cout << fmt::format("synth: wrote {}\n", path.string());
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 
 namespace gnssguard {
 namespace {
@@ -178,7 +179,9 @@ void write_kml_route(const std::filesystem::path& path, const std::vector<GeoPoi
   for (const GeoPoint& p : route) coordinates += fmt::format("{:.17g},{:.17g},0 ", p.lon_deg, p.lat_deg);
   coordinates.pop_back();
   line.append_child("coordinates").text() = coordinates.c_str();
-  if (!document.save_file(path.c_str(), "  ")) throw DataError(path.string(), "", "cannot write file");
+  std::ostringstream text;
+  document.save(text, "  ");
+  write_text_file_atomically(path, text.str(), "the KML route");
 }
 
 }  // namespace gnssguard

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 
 extern char** environ;
 
@@ -194,12 +195,6 @@ std::filesystem::path find_gnuplot(const std::string& requested, const std::stri
 
 namespace {
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw DataError(path.string(), "", "cannot write file");
-}
-
 std::string first_line_of(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::string line;
@@ -241,9 +236,9 @@ void draw_figure(const Figure& figure, const std::filesystem::path& folder, cons
     throw DataError(figure.name, "", "figure has no finite data to plot");
   }
   const std::filesystem::path absolute_folder = std::filesystem::absolute(folder);
-  write_text(absolute_folder / (figure.name + ".dat"), data_file_text(figure));
+  write_text_file_atomically(absolute_folder / (figure.name + ".dat"), data_file_text(figure), "the figure's data");
   const std::filesystem::path script = absolute_folder / (figure.name + ".gp");
-  write_text(script, gnuplot_script_text(figure, with_png));
+  write_text_file_atomically(script, gnuplot_script_text(figure, with_png), "the figure's gnuplot script");
   const std::filesystem::path log = absolute_folder / (figure.name + ".gnuplot.log");
   const int code = run_gnuplot(gnuplot, absolute_folder, script, log);
   std::error_code error;

@@ -32,7 +32,7 @@ struct ReportSummary {
 };
 
 /// Reads `inputs` (any subset, any order; missing files become notes), draws the figures and writes
-/// `output_dir` atomically: built in `<output_dir>.partial-<pid>`, then swapped into place. A
+/// `output_dir` atomically: built at its partial name, then swapped into place (io/atomic_output.hpp). A
 /// missing gnuplot is a ConfigError naming report.gnuplot.
 ReportSummary run_report(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& output_dir,
                          const ReportOptions& options, const Provenance& provenance);

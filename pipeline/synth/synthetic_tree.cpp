@@ -9,6 +9,7 @@
 #include <ctime>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 #include "io/npy.hpp"
 
 namespace gnssguard::synth {
@@ -126,9 +127,8 @@ SynthSummary write_synthetic_tree(const SynthOptions& options) {
   if (std::filesystem::exists(final_dir) && !options.overwrite) {
     throw DataError(final_dir.string(), "", "output folder exists (remove it or set synth.overwrite)");
   }
-  std::filesystem::path partial_dir = final_dir;
-  partial_dir += ".partial";
-  std::filesystem::remove_all(partial_dir);
+  PartialFolder partial(final_dir);  // killed synths' folders go first
+  const std::filesystem::path& partial_dir = partial.path();
   SynthSummary summary;
   const int routes = (options.segments + options.segments_per_route - 1) / options.segments_per_route;
   for (int r = 0; r < routes; ++r) {
@@ -139,8 +139,7 @@ SynthSummary write_synthetic_tree(const SynthOptions& options) {
     summary.distance_driven_m += write_route(options, road, r, first_segment, count, partial_dir / relative, summary,
                                              final_dir / relative);
   }
-  if (std::filesystem::exists(final_dir)) std::filesystem::remove_all(final_dir);
-  std::filesystem::rename(partial_dir, final_dir);
+  partial.commit();
   return summary;
 }
 

@@ -45,8 +45,8 @@ struct SynthSummary {
   double distance_driven_m = 0.0;
 };
 
-/// Generates the whole tree into a temporary sibling "<output_dir>.partial" and renames it into
-/// place at the end, so an interrupted run leaves nothing that looks finished. Same options and seed
+/// Generates the whole tree into the partial folder of output_dir (io/atomic_output.hpp) and puts
+/// it in place at the end, so an interrupted run leaves nothing that looks finished. Same options and seed
 /// give byte-identical files.
 SynthSummary write_synthetic_tree(const SynthOptions& options);
 

@@ -130,6 +130,46 @@ TEST_F(CrashSafety, KilledInSynthTrainEvaluateOrReportLeavesOnlyFinishedOutputsA
   }
 }
 
+/// The partial trees of `<folder>/tree` a synth left: "tree.partial-<pid>".
+std::vector<fs::path> partial_trees(const fs::path& folder) {
+  std::vector<fs::path> found;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    const std::string name = entry.path().filename().string();
+    const std::string prefix = "tree.partial-";
+    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size() &&
+        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
+      found.push_back(entry.path());
+    }
+  }
+  return found;
+}
+
+// A synth killed while it writes leaves its tree at `<out>.partial-<pid>` and nothing at <out>; the
+// next synth of the same folder removes it (its process is gone) and writes the whole tree. 400
+// segments take several seconds; the kill comes as soon as the partial tree appears.
+TEST(CrashSafety, AKilledSynthLeavesItsPartialTreeWhichTheNextSynthRemoves) {
+  ScratchDir dir("killed synth");
+  const fs::path out = dir / "tree";
+  std::vector<fs::path> partials;
+  {
+    ToolProcess synth("gnssguard-synth", {"--out", out.string(), "--segments", "400", "--seed", "1"}, dir / "synth.log");
+    ASSERT_TRUE(synth.started());
+    const auto start = std::chrono::steady_clock::now();
+    while ((partials = partial_trees(dir.path())).empty() && seconds_since(start) < 60.0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    synth.signal_group(SIGKILL);
+    ASSERT_EQ(synth.wait(), 128 + SIGKILL) << "synth finished before the kill: " << read_text(dir / "synth.log");
+  }
+  ASSERT_EQ(partials.size(), 1u) << "no tree.partial-<pid> while synth ran";
+  EXPECT_TRUE(fs::is_directory(partials.front()));
+  EXPECT_FALSE(fs::exists(out));
+  const CommandResult again = run_tool("gnssguard-synth", {"--out", out.string(), "--segments", "2", "--seed", "1"});
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(partial_trees(dir.path()).empty()) << "the killed synth's tree was left";
+  EXPECT_TRUE(fs::exists(out / "synth.h5"));
+}
+
 // A Ctrl-C in the terminal reaches the driver and the stage it runs (one process group). It comes
 // 800 ms into evaluate (about 2.5 s uninterrupted); if evaluate was done by then, sooner.
 TEST(Interrupt, SigintDuringARunStopsTheStageWithItsMessageAndLeavesNoOutput) {

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "io/atomic_output.hpp"
 #include "io/npy.hpp"
 
 namespace gnssguard::synth {
@@ -72,7 +73,7 @@ TEST(SyntheticTree, HasComma2k19LayoutWithRoutesOfConsecutiveSegments) {
   const std::string route = summary.segment_dirs[0].parent_path().filename().string();
   EXPECT_EQ(route.size(), 16u + 1u + 20u) << route;
   EXPECT_EQ(route[16], '|');
-  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(partial_output_path(out)));
   for (const auto& file : kFiles) EXPECT_TRUE(fs::is_regular_file(summary.segment_dirs[0] / file)) << file;
 }
 
