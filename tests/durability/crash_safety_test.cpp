@@ -147,7 +147,7 @@ std::vector<fs::path> partial_trees(const fs::path& folder) {
 // A synth killed while it writes leaves its tree at `<out>.partial-<pid>` and nothing at <out>; the
 // next synth of the same folder removes it (its process is gone) and writes the whole tree. 400
 // segments take several seconds; the kill comes as soon as the partial tree appears.
-TEST(CrashSafety, AKilledSynthLeavesItsPartialTreeWhichTheNextSynthRemoves) {
+TEST(KilledSynth, LeavesItsPartialTreeWhichTheNextSynthRemoves) {
   ScratchDir dir("killed synth");
   const fs::path out = dir / "tree";
   std::vector<fs::path> partials;
