@@ -39,9 +39,9 @@ for count in "$baseline" "$segments"; do
   rm -rf "$dir"
   mkdir -p "$dir"
   measure synth "$count" "$dir/tree" "$bin/gnssguard-synth" --out "$dir/tree" --segments "$count" --seed 1
-  measure ingest "$count" "$dir/ingest.h5" "$bin/gnssguard-ingest" --in "$dir/tree" --out "$dir/ingest.h5"
-  measure align "$count" "$dir/align.h5" "$bin/gnssguard-align" --in "$dir/ingest.h5" --out "$dir/align.h5"
-  measure label "$count" "$dir/label.h5" "$bin/gnssguard-label" --in "$dir/align.h5" --out "$dir/label.h5"
+  measure ingest "$count" "$dir/ingest.h5" "$bin/gnssguard-ingest" --data "$dir/tree" --out "$dir/ingest.h5"
+  measure align "$count" "$dir/align.h5" "$bin/gnssguard-align" --ingest "$dir/ingest.h5" --out "$dir/align.h5"
+  measure label "$count" "$dir/label.h5" "$bin/gnssguard-label" --align "$dir/align.h5" --out "$dir/label.h5"
 done
 
 echo

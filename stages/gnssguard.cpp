@@ -2,13 +2,15 @@
 // manifest has [sweep]; `gnssguard <stage> ...` runs one stage executable (git-style), passing the
 // arguments through.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
 
-#include "core/stage_main.hpp"
+#include "stage/stage_main.hpp"
+#include "stage/stage_registry.hpp"
 #include "experiment/driver.hpp"
 
 namespace {
@@ -44,6 +46,10 @@ int run_command(int argc, char** argv) {
   try {
     run_experiment(options);
     return kExitOk;
+  } catch (const StageFailed& failure) {
+    // The stage printed why; this line says which stage, and the exit code is the stage's own.
+    std::cerr << "gnssguard run: error: " << failure.what() << "\n";
+    return failure.exit_code();
   } catch (...) {
     return report_current_exception("gnssguard run");
   }
@@ -55,7 +61,8 @@ void print_usage() {
                "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] [--force] [--dry-run] [--threads N]\n"
                "                                          an experiment, or every run of a sweep ([sweep] in the manifest)\n"
                "  gnssguard <stage> [stage options]      run one stage; see gnssguard <stage> --help\n\n"
-               "Stages, in order: synth ingest align label train evaluate attack-inject detect report\n";
+               "Stages, in order: "
+            << fmt::format("{}", fmt::join(gnssguard::all_stage_names(), " ")) << "\n";
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "ingest/ingest_file.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "signal/interpolate.hpp"
 
 namespace gnssguard {

@@ -12,6 +12,7 @@
 #include "core/manifest_paths.hpp"
 #include "geo/haversine.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 
 namespace gnssguard {
 namespace {

@@ -1,16 +1,17 @@
-// The provenance attributes every output file carries.
+// The provenance every output file carries, and the fingerprints of the inputs it records.
 #include "core/provenance.hpp"
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <memory>
 
 #include "core/error.hpp"
-#include "io/hdf5_reader.hpp"
-#include "io/hdf5_writer.hpp"
+#include "core/manifest.hpp"
+#include "core/manifest_paths.hpp"
 
 namespace gnssguard {
 namespace {
@@ -50,41 +51,63 @@ Provenance make_provenance(const std::string& stage, const std::string& settings
   return provenance;
 }
 
-void write_provenance(Hdf5Writer& writer, const Provenance& provenance) {
-  writer.set_attribute("/", "gnssguard_version", provenance.tool_version);
-  writer.set_attribute("/", "git_commit", provenance.git_commit);
-  writer.set_attribute("/", "stage", provenance.stage);
-  writer.set_attribute("/", "settings", provenance.settings_text);
-  writer.set_attribute("/", "settings_sha256", provenance.settings_sha256);
-  writer.set_attribute("/", "seed", static_cast<std::int64_t>(provenance.seed));
-  std::vector<std::string> paths;
-  std::vector<std::string> hashes;
-  for (const auto& input : provenance.inputs) {
-    paths.push_back(input.path);
-    hashes.push_back(input.sha256);
+namespace {
+
+// One folder at a time, its entries sorted by name, so memory stays at the largest folder's listing
+// however many segments lie below (a whole listing of comma2k19 is 40 000 files). Paths are hashed
+// relative to the root, built up on the way down (std::filesystem::relative would canonicalise
+// both paths, with system calls, for every file).
+void hash_folder_listing(const std::filesystem::path& folder, const std::filesystem::path& relative_folder, Sha256& hash) {
+  std::error_code error;
+  std::vector<std::filesystem::directory_entry> entries;
+  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
+       it.increment(error)) {
+    entries.push_back(*it);
   }
-  writer.set_attribute("/", "input_paths", paths);
-  writer.set_attribute("/", "input_sha256", hashes);
-  writer.set_attribute("/", "created_utc", provenance.created_utc);
+  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
+  for (const auto& entry : entries) {
+    const std::filesystem::path relative_path = relative_folder / entry.path().filename();
+    if (entry.is_directory(error) && !entry.is_symlink(error)) {  // as before: no loops through links
+      hash_folder_listing(entry.path(), relative_path, hash);
+    } else if (entry.is_regular_file(error)) {
+      const auto modified = std::filesystem::last_write_time(entry.path(), error).time_since_epoch();
+      hash.update(fmt::format("{}\t{}\t{}\n", relative_path.string(), entry.file_size(error),
+                              std::chrono::duration_cast<std::chrono::nanoseconds>(modified).count()));
+    }
+  }
 }
 
-Provenance read_provenance(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
-  Provenance provenance;
-  if (!reader.optional_string_attribute("/", "stage")) {
-    throw DataError(path.string(), "/", "no provenance attributes: not written by gnssguard");
+}  // namespace
+
+std::string fingerprint_input(const std::filesystem::path& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    Sha256 hash;
+    hash_folder_listing(path, {}, hash);
+    return hash.hex();
   }
-  provenance.tool_version = reader.string_attribute("/", "gnssguard_version");
-  provenance.git_commit = reader.string_attribute("/", "git_commit");
-  provenance.stage = reader.string_attribute("/", "stage");
-  provenance.settings_text = reader.string_attribute("/", "settings");
-  provenance.settings_sha256 = reader.string_attribute("/", "settings_sha256");
-  provenance.seed = static_cast<std::uint64_t>(reader.integer_attribute("/", "seed"));
-  const auto paths = reader.strings_attribute("/", "input_paths");
-  const auto hashes = reader.strings_attribute("/", "input_sha256");
-  for (std::size_t i = 0; i < paths.size() && i < hashes.size(); ++i) provenance.inputs.push_back({paths[i], hashes[i]});
-  provenance.created_utc = reader.string_attribute("/", "created_utc");
-  return provenance;
+  if (!std::filesystem::exists(path, error)) return "missing";
+  return sha256_file(path);
+}
+
+std::string stage_settings_text(const Manifest* manifest, const std::string& stage) {
+  if (!manifest) return {};
+  std::string text = manifest->section(stage).canonical_text();
+  // A route or trace file's contents are settings too: editing one must re-run the stage that reads it.
+  if (const toml::node* table = manifest->root().get(stage)) {
+    for_each_read_file_value(*table, [&](const toml::value<std::string>& value) {
+      const std::filesystem::path file = resolve_manifest_path(value.get(), manifest->source());
+      text += fmt::format("\n# reads {} sha256 {}", file.string(), fingerprint_input(file));
+    });
+  }
+  return text;
+}
+
+Provenance expected_provenance(const std::string& stage, const Manifest* manifest, std::uint64_t seed,
+                               const std::vector<std::filesystem::path>& inputs) {
+  std::vector<ProvenanceInput> recorded;
+  for (const auto& input : inputs) recorded.push_back({input.string(), fingerprint_input(input)});
+  return make_provenance(stage, stage_settings_text(manifest, stage), seed, recorded);
 }
 
 }  // namespace gnssguard

@@ -12,8 +12,7 @@
 
 namespace gnssguard {
 
-class Hdf5Writer;
-
+class Manifest;
 
 struct ProvenanceInput {
   std::string path;    ///< as given on the command line
@@ -42,9 +41,19 @@ Provenance make_provenance(const std::string& stage, const std::string& settings
 std::string tool_version();
 std::string tool_git_commit();
 
-/// Writes the provenance as attributes of the root group ("/").
-void write_provenance(Hdf5Writer& writer, const Provenance& provenance);
-/// Reads it back; a file without provenance is a DataError (it was not written by gnssguard).
-Provenance read_provenance(const std::filesystem::path& path);
+/// SHA-256 of a file's bytes; for a folder, of its listing (relative path, size and modification
+/// time of every file below it), so a 100 GB dataset is fingerprinted without reading it; "missing"
+/// for a path that does not exist.
+std::string fingerprint_input(const std::filesystem::path& path);
+
+/// The settings a stage's output depends on: its own manifest table (canonical TOML), plus the
+/// fingerprint of every file that table names.
+std::string stage_settings_text(const Manifest* manifest, const std::string& stage);
+
+/// What the stage would record if run now on these inputs (in the order of its input roles).
+Provenance expected_provenance(const std::string& stage, const Manifest* manifest, std::uint64_t seed,
+                               const std::vector<std::filesystem::path>& inputs);
+
+// Reading and writing it as HDF5 attributes: io/provenance_attributes.hpp.
 
 }  // namespace gnssguard

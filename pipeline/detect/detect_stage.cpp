@@ -18,6 +18,7 @@
 #include "detect/motion_detector.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "label/label.hpp"
 #include "model/lstm_predictor.hpp"
 #include "predictor/predictor_data.hpp"

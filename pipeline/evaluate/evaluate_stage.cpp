@@ -11,6 +11,7 @@
 #include "evaluate/baselines.hpp"
 #include "evaluate/error_metrics.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "label/label.hpp"
 #include "model/lstm_predictor.hpp"
 #include "model/trainer.hpp"

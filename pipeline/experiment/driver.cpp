@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -37,10 +39,19 @@ int run_program(const std::filesystem::path& program, const std::vector<std::str
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
+    // A signal arriving while we wait is the one reason to wait again; anything else (ECHILD when
+    // SIGCHLD is ignored, say) will fail the same way forever.
+    if (errno != EINTR) {
+      throw DataError(program.string(), "", fmt::format("cannot wait for the stage: {}", std::strerror(errno)));
+    }
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
+
+StageFailed::StageFailed(const std::string& manifest, const std::string& stage, int exit_code, double seconds)
+    : Error(manifest, stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds)),
+      exit_code_(exit_code) {}
 
 namespace {
 
@@ -48,17 +59,6 @@ std::size_t stage_position(const std::vector<std::string>& stages, const std::st
   const auto it = std::find(stages.begin(), stages.end(), stage);
   if (it != stages.end()) return static_cast<std::size_t>(it - stages.begin());
   throw ConfigError("", flag, fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
-}
-
-std::vector<std::string> stage_arguments(const StagePlan& plan, const std::filesystem::path& manifest_path, std::uint64_t seed,
-                                         int threads) {
-  std::vector<std::string> arguments = {"--manifest", manifest_path.string(), "--seed", std::to_string(seed),
-                                        "--threads", std::to_string(threads), "--out", plan.output.string()};
-  for (const auto& input : plan.inputs) {
-    arguments.push_back("--in");
-    arguments.push_back(input.string());
-  }
-  return arguments;
 }
 
 }  // namespace
@@ -77,7 +77,7 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const st
     return {plan.stage, "", true, 0.0};
   }
   const std::filesystem::path program = options.bin_dir / ("gnssguard-" + plan.stage);
-  const std::vector<std::string> arguments = stage_arguments(plan, manifest_path, seed, options.threads);
+  const std::vector<std::string> arguments = stage_command_line(plan, manifest_path, seed, options.threads);
   if (options.dry_run) {
     std::cout << fmt::format("{}: would run {} {}\n", tag, program.string(), fmt::join(arguments, " "));
     return {plan.stage, "", false, 0.0};
@@ -87,7 +87,7 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const st
   const int exit_code = run_program(program, arguments);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (exit_code != 0) {
-    throw DataError(manifest_path.string(), plan.stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds));
+    throw StageFailed(manifest_path.string(), plan.stage, exit_code, seconds);
   }
   std::cout << fmt::format("{}: done in {:.1f} s\n", tag, seconds) << std::flush;
   return {plan.stage, "", false, seconds};

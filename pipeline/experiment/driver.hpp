@@ -9,9 +9,21 @@
 #include <utility>
 #include <vector>
 
+#include "core/error.hpp"
 #include "experiment/experiment.hpp"
 
 namespace gnssguard {
+
+/// A stage that exited non-zero. `gnssguard run` exits with the stage's own code (2 configuration,
+/// 3 data, 4 numerics, 130 interrupted, 128 + signal when killed), so a caller can tell them apart.
+class StageFailed : public Error {
+ public:
+  StageFailed(const std::string& manifest, const std::string& stage, int exit_code, double seconds);
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
 
 struct DriverOptions {
   std::filesystem::path manifest;
@@ -31,19 +43,20 @@ struct StageOutcome {
   double seconds = 0.0;
 };
 
-/// Runs the experiment (or, with [sweep], every run of the sweep); a failing stage stops it with a
-/// DataError naming the stage and its exit code (the stage itself has printed the reason).
+/// Runs the experiment (or, with [sweep], every run of the sweep); a failing stage stops it with
+/// StageFailed, naming the stage and carrying its exit code (the stage itself has printed the reason).
 std::vector<StageOutcome> run_experiment(const DriverOptions& options);
 
 /// Positions in `stages` of --from and --until (first and last stage when not given).
 std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options);
 
 /// Runs one stage with `manifest_path` unless it is up to date (or options.force is set), printing
-/// "<tag>: up to date | running | done in s | would run ..."; a failing stage is a DataError naming it.
+/// "<tag>: up to date | running | done in s | would run ..."; a failing stage throws StageFailed.
 StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const std::filesystem::path& manifest_path,
                        std::uint64_t seed, const DriverOptions& options, const std::string& tag);
 
-/// Runs `program` with `arguments`, inheriting stdout/stderr; returns its exit code (128+signal if killed).
+/// Runs `program` with `arguments`, inheriting stdout/stderr; returns its exit code (128+signal if
+/// killed). Waiting is retried after EINTR only; any other waitpid failure is a DataError.
 int run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments);
 
 /// The folder holding the running executable (to find sibling stage executables).

@@ -1,6 +1,5 @@
 // An experiment: the [experiment] table of a manifest and the plan of stages it implies, with the
-// input and output file of each. Shared by the driver (to run and skip stages) and by the stages
-// (to compute the provenance they record).
+// input and output file of each, derived from the stage registry's rows (stage/stage_registry.hpp).
 #pragma once
 
 #include <cstdint>
@@ -12,11 +11,9 @@
 
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "stage/stage_registry.hpp"
 
 namespace gnssguard {
-
-/// Every stage, in pipeline order.
-const std::vector<std::string>& all_stage_names();
 
 struct ExperimentSettings {
   std::string name = "experiment";          ///< [experiment].name; outputs go to <runs_dir>/<name>/
@@ -41,12 +38,19 @@ struct ExperimentOverrides {
 /// Relative data roots in the manifest are taken relative to the working directory.
 ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOverrides& overrides);
 
+/// One input of a planned stage: its role (the --<role> option) and the file.
+struct PlannedInput {
+  std::string role;
+  std::filesystem::path path;
+};
+
 /// One stage's place in an experiment: what it reads and what it writes.
 struct StagePlan {
   std::string stage;
-  std::vector<std::filesystem::path> inputs;
-  std::filesystem::path output;  ///< an .h5 file, or a folder for synth and report
+  std::vector<PlannedInput> inputs;  ///< every role of the stage's row, in row order
+  std::filesystem::path output;      ///< an .h5 file, or a folder for synth and report
   std::filesystem::path provenance_file() const;  ///< where its provenance is stored
+  std::vector<std::filesystem::path> input_paths() const;  ///< in row order, as the provenance lists them
 };
 
 /// Where one run of a sweep puts its outputs. Stages in `per_run_stages` write into
@@ -63,16 +67,11 @@ struct RunLayout {
 /// stage that writes it (a file no listed stage writes is expected in <run_dir>/).
 std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const RunLayout& layout = {});
 
-/// SHA-256 of a file's bytes; for a folder, of its listing (relative path, size and modification
-/// time of every file below it), so a 100 GB dataset is fingerprinted without reading it.
-std::string fingerprint_input(const std::filesystem::path& path);
-
-/// The settings a stage's output depends on: its own manifest table (canonical TOML).
-std::string stage_settings_text(const Manifest* manifest, const std::string& stage);
-
-/// What the stage would record if run now on these inputs.
-Provenance expected_provenance(const std::string& stage, const Manifest* manifest, std::uint64_t seed,
-                               const std::vector<std::filesystem::path>& inputs);
+/// The stage's command line for `plan` (without the program): --manifest, --seed, --threads, --out
+/// and --<role> PATH per input. The driver, the sweep driver and any other executor call stages
+/// with it, so a stage runs the same wherever it runs.
+std::vector<std::string> stage_command_line(const StagePlan& plan, const std::filesystem::path& manifest_path,
+                                            std::uint64_t seed, int threads);
 
 /// True when `plan`'s output exists and its recorded provenance equals the expected one.
 bool stage_up_to_date(const StagePlan& plan, const Manifest& manifest, std::uint64_t seed);

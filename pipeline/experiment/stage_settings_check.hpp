@@ -1,5 +1,5 @@
 // Checking a manifest's stage tables without running the stages: each table is read by the same
-// from_manifest the stage executable uses, so a sweep rejects a bad expanded run before anything runs,
+// from_manifest the stage executable uses (its StageCommand::check_settings), so a sweep rejects a bad expanded run before anything runs,
 // with exactly the stage's own message (unknown key, wrong type, out of range).
 #pragma once
 

@@ -25,6 +25,16 @@ struct PreparedRun {
   std::vector<StagePlan> plans;
 };
 
+/// The sweep's runs with their manifests and plans, and the steps (positions in the stage list,
+/// within --from/--until) that run once, shared, and those that run per run.
+struct SweepPlan {
+  ExperimentSettings settings;  ///< of the sweep's own manifest: its folder and stage list
+  std::vector<PreparedRun> runs;
+  std::set<std::string> per_run;
+  std::vector<std::size_t> shared_steps;
+  std::vector<std::size_t> run_steps;
+};
+
 /// The outputs of train, evaluate and detect whose provenance matches the run: the only ones its
 /// table row may be read from.
 std::vector<fs::path> current_result_outputs(const PreparedRun& prepared) {
@@ -36,101 +46,121 @@ std::vector<fs::path> current_result_outputs(const PreparedRun& prepared) {
   return outputs;
 }
 
-}  // namespace
-
-std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
+SweepPlan plan_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
   const std::vector<SweepRun> runs = expand_sweep(manifest, spec);
   const bool seed_is_axis = std::any_of(spec.axes.begin(), spec.axes.end(), [](const SweepAxis& axis) { return axis.key == "experiment.seed"; });
   if (seed_is_axis && options.overrides.seed) {
     throw ConfigError(manifest.source(), "--seed", "experiment.seed is an axis of this sweep; --seed would override every run's");
   }
-  const ExperimentSettings sweep_settings = read_experiment(manifest, options.overrides);
-
-  std::vector<PreparedRun> prepared;
+  SweepPlan sweep{read_experiment(manifest, options.overrides), {}, {}, {}, {}};
   for (const SweepRun& run : runs) {
-    const fs::path manifest_path = sweep_settings.run_dir() / run.id / "manifest.toml";
+    const fs::path manifest_path = sweep.settings.run_dir() / run.id / "manifest.toml";
     Manifest run_manifest = Manifest::parse(run.manifest_text, manifest_path.string());
     ExperimentSettings settings = read_experiment(run_manifest, options.overrides);
-    prepared.push_back({run, manifest_path, std::move(run_manifest), std::move(settings), {}});
+    sweep.runs.push_back({run, manifest_path, std::move(run_manifest), std::move(settings), {}});
   }
   std::vector<RunStageSettings> stage_settings;
-  for (const PreparedRun& run : prepared) stage_settings.push_back({&run.manifest, run.settings.seed});
-  const std::set<std::string> per_run = per_run_stages(prepared.front().settings, stage_settings);
-  for (PreparedRun& run : prepared) run.plans = plan_experiment(run.settings, {run.run.id, per_run});
-
-  const std::vector<std::string>& stages = sweep_settings.stages;
+  for (const PreparedRun& run : sweep.runs) stage_settings.push_back({&run.manifest, run.settings.seed});
+  sweep.per_run = per_run_stages(sweep.runs.front().settings, stage_settings);
+  for (PreparedRun& run : sweep.runs) run.plans = plan_experiment(run.settings, {run.run.id, sweep.per_run});
+  const std::vector<std::string>& stages = sweep.settings.stages;
   const auto [first, last] = stage_window(stages, options);
-  std::vector<std::size_t> shared_steps, run_steps;
-  for (std::size_t i = first; i <= last; ++i) (per_run.contains(stages[i]) ? run_steps : shared_steps).push_back(i);
+  for (std::size_t i = first; i <= last; ++i) (sweep.per_run.contains(stages[i]) ? sweep.run_steps : sweep.shared_steps).push_back(i);
+  return sweep;
+}
+
+void print_sweep_header(const SweepPlan& sweep, const SweepSpec& spec, const DriverOptions& options) {
   std::vector<std::string> axis_keys, shared_names, run_names;
   for (const SweepAxis& axis : spec.axes) axis_keys.push_back(axis.key);
-  for (const std::string& stage : stages) (per_run.contains(stage) ? run_names : shared_names).push_back(stage);
-
-  std::cout << fmt::format("sweep {}: {} runs ({} over {}): {} -> {}\n", sweep_settings.name, runs.size(),
+  for (const std::string& stage : sweep.settings.stages) (sweep.per_run.contains(stage) ? run_names : shared_names).push_back(stage);
+  std::cout << fmt::format("sweep {}: {} runs ({} over {}): {} -> {}\n", sweep.settings.name, sweep.runs.size(),
                            spec.mode == SweepMode::grid ? "grid" : "zip", fmt::join(axis_keys, " x "), options.manifest.string(),
-                           sweep_settings.run_dir().string());
+                           sweep.settings.run_dir().string());
   std::cout << fmt::format("shared, run once: {}; per run: {}\n", shared_names.empty() ? "none" : fmt::format("{}", fmt::join(shared_names, " ")),
                            run_names.empty() ? "none" : fmt::format("{}", fmt::join(run_names, " ")))
             << std::flush;
+}
 
-  std::vector<StageOutcome> outcomes;
-  // Shared stages read only their own tables, equal in every run, so run 1's manifest serves them.
-  const PreparedRun& reference = prepared.front();
-  const fs::path shared_manifest = sweep_settings.run_dir() / "shared.toml";
-  if (!options.dry_run && !shared_steps.empty()) write_text_file_atomically(shared_manifest, reference.run.manifest_text, "the run manifest");
-  for (std::size_t k = 0; k < shared_steps.size(); ++k) {
-    const StagePlan& plan = reference.plans[shared_steps[k]];
-    const std::string tag = fmt::format("shared [{}/{}] {}", k + 1, shared_steps.size(), plan.stage);
+/// Shared stages read only their own tables, equal in every run, so run 1's manifest serves them.
+/// A failing shared stage stops the sweep (StageFailed): no run could use its output.
+void run_shared_stages(const SweepPlan& sweep, const DriverOptions& options, std::vector<StageOutcome>& outcomes) {
+  const PreparedRun& reference = sweep.runs.front();
+  const fs::path shared_manifest = sweep.settings.run_dir() / "shared.toml";
+  if (!options.dry_run && !sweep.shared_steps.empty()) write_text_file_atomically(shared_manifest, reference.run.manifest_text, "the run manifest");
+  for (std::size_t k = 0; k < sweep.shared_steps.size(); ++k) {
+    const StagePlan& plan = reference.plans[sweep.shared_steps[k]];
+    const std::string tag = fmt::format("shared [{}/{}] {}", k + 1, sweep.shared_steps.size(), plan.stage);
     StageOutcome outcome = run_stage(plan, reference.manifest, shared_manifest, reference.settings.seed, options, tag);
     if (!options.dry_run || outcome.skipped) outcomes.push_back(std::move(outcome));
   }
+}
 
-  SweepTable table;
-  table.axis_keys = axis_keys;
-  bool stopped = false;
-  std::vector<std::string> failed_ids;
-  for (const PreparedRun& run : prepared) {
-    SweepRow row{run.run.id, "ok", "", run.run.value_texts, run.run.value_numbers, {}};
-    const std::string progress = fmt::format("run {}/{}", run.run.index + 1, runs.size());
-    if (stopped) {
-      std::cout << fmt::format("{} {}: not run (an earlier run failed and [sweep].on_failure = \"stop\")\n", progress, run.run.id);
-      row.status = "not_run";
-      table.rows.push_back(std::move(row));
-      continue;
+/// Runs one run's own stages; a failing stage ends the run and is recorded in its row with the
+/// stage's exit code.
+SweepRow run_one(const SweepPlan& sweep, const PreparedRun& run, const DriverOptions& options, std::vector<StageOutcome>& outcomes) {
+  SweepRow row{run.run.id, "ok", "", run.run.value_texts, run.run.value_numbers, {}};
+  const std::string progress = fmt::format("run {}/{}", run.run.index + 1, sweep.runs.size());
+  std::cout << fmt::format("{} {} -> {}\n", progress, run.run.id, run.manifest_path.parent_path().string()) << std::flush;
+  if (!options.dry_run) write_text_file_atomically(run.manifest_path, run.run.manifest_text, "the run manifest");
+  for (std::size_t k = 0; k < sweep.run_steps.size(); ++k) {
+    const StagePlan& plan = run.plans[sweep.run_steps[k]];
+    const std::string tag = fmt::format("{} [{}/{}] {}", progress, k + 1, sweep.run_steps.size(), plan.stage);
+    try {
+      StageOutcome outcome = run_stage(plan, run.manifest, run.manifest_path, run.settings.seed, options, tag);
+      outcome.run_id = run.run.id;
+      if (!options.dry_run || outcome.skipped) outcomes.push_back(std::move(outcome));
+    } catch (const StageFailed& failure) {
+      std::cout << fmt::format("{} {}: failed at {} (exit {}): {}\n", progress, run.run.id, plan.stage, failure.exit_code(),
+                               failure.what()) << std::flush;
+      row.status = "failed";
+      row.failed_stage = plan.stage;
+      break;
     }
-    std::cout << fmt::format("{} {} -> {}\n", progress, run.run.id, run.manifest_path.parent_path().string()) << std::flush;
-    if (!options.dry_run) write_text_file_atomically(run.manifest_path, run.run.manifest_text, "the run manifest");
-    for (std::size_t k = 0; k < run_steps.size(); ++k) {
-      const StagePlan& plan = run.plans[run_steps[k]];
-      const std::string tag = fmt::format("{} [{}/{}] {}", progress, k + 1, run_steps.size(), plan.stage);
-      try {
-        StageOutcome outcome = run_stage(plan, run.manifest, run.manifest_path, run.settings.seed, options, tag);
-        outcome.run_id = run.run.id;
-        if (!options.dry_run || outcome.skipped) outcomes.push_back(std::move(outcome));
-      } catch (const DataError& error) {
-        std::cout << fmt::format("{} {}: failed at {}: {}\n", progress, run.run.id, plan.stage, error.what()) << std::flush;
-        row.status = "failed";
-        row.failed_stage = plan.stage;
-        failed_ids.push_back(run.run.id);
-        stopped = !spec.continue_after_failure;
-        break;
-      }
-    }
-    table.rows.push_back(std::move(row));
   }
-  if (options.dry_run) return outcomes;
+  return row;
+}
 
-  for (std::size_t r = 0; r < prepared.size(); ++r) {
-    if (table.rows[r].status == "ok") table.rows[r].results = read_run_results(prepared[r].plans, current_result_outputs(prepared[r]));
+/// Writes sweep.csv and sweep.h5; when runs failed, then a DataError lists them.
+void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
+  for (std::size_t r = 0; r < sweep.runs.size(); ++r) {
+    if (table.rows[r].status == "ok") table.rows[r].results = read_run_results(sweep.runs[r].plans, current_result_outputs(sweep.runs[r]));
   }
-  const fs::path csv = sweep_settings.run_dir() / "sweep.csv";
-  const fs::path h5 = sweep_settings.run_dir() / "sweep.h5";
+  const fs::path csv = sweep.settings.run_dir() / "sweep.csv";
+  const fs::path h5 = sweep.settings.run_dir() / "sweep.h5";
   write_sweep_summary(table, spec, manifest.source(), csv, h5);
-  std::cout << fmt::format("summary: {} runs, {} failed -> {}, {}\n", runs.size(), failed_ids.size(), csv.string(), h5.string());
+  std::vector<std::string> failed_ids;
+  for (const SweepRow& row : table.rows) {
+    if (row.status == "failed") failed_ids.push_back(row.run_id);
+  }
+  std::cout << fmt::format("summary: {} runs, {} failed -> {}, {}\n", sweep.runs.size(), failed_ids.size(), csv.string(), h5.string());
   if (!failed_ids.empty()) {
     throw DataError(manifest.source(), "sweep", fmt::format("{} of {} runs failed ({}); sweep.csv marks them", failed_ids.size(),
-                                                            runs.size(), fmt::join(failed_ids, " ")));
+                                                            sweep.runs.size(), fmt::join(failed_ids, " ")));
   }
+}
+
+}  // namespace
+
+std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
+  const SweepPlan sweep = plan_sweep(options, manifest, spec);
+  print_sweep_header(sweep, spec, options);
+  std::vector<StageOutcome> outcomes;
+  run_shared_stages(sweep, options, outcomes);
+
+  SweepTable table;
+  for (const SweepAxis& axis : spec.axes) table.axis_keys.push_back(axis.key);
+  bool stopped = false;
+  for (const PreparedRun& run : sweep.runs) {
+    if (stopped) {
+      std::cout << fmt::format("run {}/{} {}: not run (an earlier run failed and [sweep].on_failure = \"stop\")\n",
+                               run.run.index + 1, sweep.runs.size(), run.run.id);
+      table.rows.push_back({run.run.id, "not_run", "", run.run.value_texts, run.run.value_numbers, {}});
+      continue;
+    }
+    table.rows.push_back(run_one(sweep, run, options, outcomes));
+    stopped = table.rows.back().status == "failed" && !spec.continue_after_failure;
+  }
+  if (!options.dry_run) finish_sweep(sweep, spec, manifest, table);
   return outcomes;
 }
 

@@ -9,6 +9,7 @@
 #include "ingest/segment_reader.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 
 namespace gnssguard {
 namespace {

@@ -11,6 +11,7 @@
 #include "core/units.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 
 namespace gnssguard {
 namespace {

@@ -11,6 +11,7 @@
 #include "core/progress.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "model/lstm_predictor.hpp"
 #include "predictor/predictor_data.hpp"
 

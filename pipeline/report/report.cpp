@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/partial_output.hpp"
+#include "io/provenance_attributes.hpp"
 #include "report/gnuplot_figure.hpp"
 
 namespace gnssguard::report {

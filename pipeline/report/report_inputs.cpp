@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/provenance_attributes.hpp"
 #include "report/report_data.hpp"
 
 namespace gnssguard::report {

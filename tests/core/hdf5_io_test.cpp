@@ -10,6 +10,7 @@
 #include "core/provenance.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {

@@ -83,9 +83,9 @@ class DetectStage : public ::testing::Test {
   static testing::CommandResult detect(bool with_attacks, const fs::path& out, const std::vector<std::string>& extra,
                                        const fs::path& manifest = {}) {
     std::vector<std::string> arguments = {"detect", "--manifest", (manifest.empty() ? dir_->path() / "trace.toml" : manifest).string()};
-    for (const char* input : {"model.h5", "evaluate.h5", "attacks.h5", "align.h5", "label.h5"}) {
-      if (!with_attacks && std::string(input) == "attacks.h5") continue;
-      arguments.insert(arguments.end(), {"--in", run_file(input).string()});
+    for (const std::string role : {"model", "evaluate", "attacks", "align", "label"}) {
+      if (!with_attacks && role == "attacks") continue;
+      arguments.insert(arguments.end(), {"--" + role, run_file(role + ".h5").string()});
     }
     arguments.insert(arguments.end(), {"--out", out.string()});
     arguments.insert(arguments.end(), extra.begin(), extra.end());

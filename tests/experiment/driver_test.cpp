@@ -84,7 +84,7 @@ class BadSegmentThroughIngest : public ::testing::Test {
     testing::copy_real_segment(segment_);
   }
   testing::CommandResult ingest(const std::vector<std::string>& extra = {}) {
-    std::vector<std::string> arguments = {"--in", root_.string(), "--out", (dir_ / "ingest.h5").string()};
+    std::vector<std::string> arguments = {"--data", root_.string(), "--out", (dir_ / "ingest.h5").string()};
     arguments.insert(arguments.end(), extra.begin(), extra.end());
     return testing::run_tool("gnssguard-ingest", arguments);
   }

@@ -18,6 +18,7 @@
 #include "hdf5_schema.hpp"
 #include "ingest/ingest_file.hpp"
 #include "io/hdf5_reader.hpp"
+#include "io/provenance_attributes.hpp"
 #include "label/label.hpp"
 #include "scratch_folder.hpp"
 

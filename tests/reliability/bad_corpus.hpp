@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/npy.hpp"
+#include "stage/stage_registry.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard::testing {
@@ -58,12 +59,14 @@ inline fs::path stream_file(const fs::path& segment, const std::string& stream, 
   return segment / "processed_log" / stream / file;
 }
 inline StageRun ingest_run(const fs::path& folder) {
-  return {"gnssguard-ingest", {"--in", (folder / "data root").string(), "--out", (folder / "out/ingest.h5").string()},
+  return {"gnssguard-ingest", {"--data", (folder / "data root").string(), "--out", (folder / "out/ingest.h5").string()},
           folder / "out/ingest.h5"};
 }
 inline StageRun stage_run(const std::string& stage, const fs::path& input, const fs::path& folder,
                           const fs::path& manifest = {}) {
-  StageRun run{"gnssguard-" + stage, {"--in", input.string(), "--out", (folder / "out" / (stage + ".h5")).string()},
+  // The stage's one input role, as its registry row names it (--ingest for align, --align for label).
+  const std::string role_option = input_role_option(stage_row(stage).inputs.front());
+  StageRun run{"gnssguard-" + stage, {role_option, input.string(), "--out", (folder / "out" / (stage + ".h5")).string()},
                folder / "out" / (stage + ".h5")};
   if (!manifest.empty()) run.arguments.insert(run.arguments.end(), {"--manifest", manifest.string()});
   return run;

@@ -18,9 +18,9 @@ class BadInput : public ::testing::TestWithParam<BadInputCase> {
     good_.ingest_h5 = good / "ingest.h5";
     good_.align_h5 = good / "align.h5";
     good_.label_h5 = good / "label.h5";
-    ingest_ = run_tool("gnssguard-ingest", {"--in", real_data_root().string(), "--out", good_.ingest_h5.string()});
-    run_tool("gnssguard-align", {"--in", good_.ingest_h5.string(), "--out", good_.align_h5.string()});
-    run_tool("gnssguard-label", {"--in", good_.align_h5.string(), "--out", good_.label_h5.string()});
+    ingest_ = run_tool("gnssguard-ingest", {"--data", real_data_root().string(), "--out", good_.ingest_h5.string()});
+    run_tool("gnssguard-align", {"--ingest", good_.ingest_h5.string(), "--out", good_.align_h5.string()});
+    run_tool("gnssguard-label", {"--align", good_.align_h5.string(), "--out", good_.label_h5.string()});
   }
   static void TearDownTestSuite() { delete scratch_; }
 
@@ -67,7 +67,7 @@ class OddInput : public ::testing::Test {
  protected:
   OddInput() : dir_("odd input") {}
   CommandResult ingest(const fs::path& root, const fs::path& output) {
-    return run_tool("gnssguard-ingest", {"--in", root.string(), "--out", output.string()});
+    return run_tool("gnssguard-ingest", {"--data", root.string(), "--out", output.string()});
   }
   ScratchDir dir_;
 };
@@ -96,10 +96,10 @@ TEST_F(OddInput, SegmentWithoutOptionalStreamsRunsIngestAlignAndLabel) {
   EXPECT_FALSE(streams.has("/segments/0/imu_gyro"));
   EXPECT_FALSE(streams.has("/segments/0/can_wheel_speed"));
   EXPECT_FALSE(streams.has("/segments/0/global_pose"));
-  const CommandResult aligned = run_tool("gnssguard-align", {"--in", (dir_ / "ingest.h5").string(), "--out", (dir_ / "align.h5").string()});
+  const CommandResult aligned = run_tool("gnssguard-align", {"--ingest", (dir_ / "ingest.h5").string(), "--out", (dir_ / "align.h5").string()});
   ASSERT_EQ(aligned.exit_code, 0) << aligned.output;
   EXPECT_FALSE(Hdf5Reader(dir_ / "align.h5").has("/segments/0/gyro_down_radps"));
-  const CommandResult labelled = run_tool("gnssguard-label", {"--in", (dir_ / "align.h5").string(), "--out", (dir_ / "label.h5").string()});
+  const CommandResult labelled = run_tool("gnssguard-label", {"--align", (dir_ / "align.h5").string(), "--out", (dir_ / "label.h5").string()});
   ASSERT_EQ(labelled.exit_code, 0) << labelled.output;
   EXPECT_EQ(Hdf5Reader(dir_ / "label.h5").integer_attribute("/summary", "samples"), 559);
 }

@@ -22,7 +22,7 @@ TEST(Interrupt, SigintWhileAStageWritesRemovesItsTemporaryFile) {
   }
   const fs::path output = dir / "out/ingest.h5";
   fs::create_directories(output.parent_path());
-  ToolProcess ingest("gnssguard-ingest", {"--in", (dir / "data").string(), "--out", output.string()}, dir / "ingest.log");
+  ToolProcess ingest("gnssguard-ingest", {"--data", (dir / "data").string(), "--out", output.string()}, dir / "ingest.log");
   ASSERT_TRUE(ingest.started());
   const auto start = std::chrono::steady_clock::now();
   bool writing = false;

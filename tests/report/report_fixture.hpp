@@ -14,6 +14,7 @@
 
 #include "core/provenance.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 
 namespace gnssguard::report::testing {
 

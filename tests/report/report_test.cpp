@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "experiment/driver.hpp"
 #include "io/hdf5_reader.hpp"
+#include "io/provenance_attributes.hpp"
 #include "report/report_tables.hpp"
 #include "report_fixture.hpp"
 

@@ -1,0 +1,19 @@
+// attack-inject: align.h5 + scenarios -> attacks.h5 (spoofed GNSS tracks with their onsets).
+#include <fmt/format.h>
+
+#include "attack/attack_stage.hpp"
+#include "stage/stage_commands.hpp"
+#include "stage/stage_context.hpp"
+
+namespace gnssguard {
+
+void check_attack_inject_settings(ManifestSection& section, std::uint64_t) { read_scenarios(section); }
+
+std::string run_attack_inject_stage(const StageArguments& arguments, const CLI::App&) {
+  const StageContext context = make_stage_context(arguments);
+  const std::vector<ScenarioPlan> plans = read_scenarios(context.section());
+  run_attack_inject(context.input("align"), context.output, plans, context.provenance);
+  return fmt::format("attack-inject: {} scenarios -> {}", plans.size(), context.output.string());
+}
+
+}  // namespace gnssguard
