@@ -13,9 +13,9 @@
 namespace gnssguard {
 
 /// Runs the sweep of `manifest` (loaded from options.manifest). A failing run is reported and marked
-/// failed in the table with its stage; the others run unless [sweep].on_failure = "stop". When any
-/// run failed, the table is still written and then a DataError lists the failed runs. A failing
-/// shared stage stops the sweep with the stage's StageFailed (no run could use it).
+/// failed in the table with its stage and exit code; the others run unless [sweep].on_failure =
+/// "stop". When any run failed, the table is still written and then StageFailed carries the first
+/// failed run's exit code. A failing shared stage stops the sweep (no run could use it).
 std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec);
 
 }  // namespace gnssguard

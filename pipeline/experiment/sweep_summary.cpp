@@ -153,12 +153,12 @@ std::vector<std::size_t> SweepTable::numeric_axes() const {
 std::string format_sweep_csv(const SweepTable& table) {
   const std::vector<std::string> results = table.result_names();
   std::vector<std::string> lines;
-  std::vector<std::string> header = {"run", "status", "failed_stage"};
+  std::vector<std::string> header = {"run", "status", "failed_stage", "exit_code"};
   for (const std::string& key : table.axis_keys) header.push_back(csv_field(key));
   for (const std::string& name : results) header.push_back(csv_field(name));
   lines.push_back(fmt::format("{}", fmt::join(header, ",")));
   for (const SweepRow& row : table.rows) {
-    std::vector<std::string> fields = {csv_field(row.run_id), row.status, csv_field(row.failed_stage)};
+    std::vector<std::string> fields = {csv_field(row.run_id), row.status, csv_field(row.failed_stage), std::to_string(row.exit_code)};
     for (const std::string& value : row.value_texts) fields.push_back(csv_field(value));
     for (const std::string& name : results) {
       const std::optional<double> value = result_of(row, name);
@@ -175,14 +175,17 @@ void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const s
 
   Hdf5Writer writer(h5_path);
   std::vector<std::string> ids, statuses, failed_stages;
+  std::vector<std::int64_t> exit_codes;
   for (const SweepRow& row : table.rows) {
     ids.push_back(row.run_id);
     statuses.push_back(row.status);
     failed_stages.push_back(row.failed_stage);
+    exit_codes.push_back(row.exit_code);
   }
   writer.write("/runs/id", ids, {"1", {}, "run folder under runs/<experiment>/"});
   writer.write("/runs/status", statuses, {"1", {}, "ok, failed or not_run"});
   writer.write("/runs/failed_stage", failed_stages, {"1", {}, "the stage that failed, empty otherwise"});
+  writer.write("/runs/exit_code", exit_codes, {"1", {}, "the failed stage's exit code (2 config, 3 data, 4 numerics), 0 otherwise"});
   for (std::size_t a = 0; a < table.axis_keys.size(); ++a) {
     std::vector<std::string> values;
     for (const SweepRow& row : table.rows) values.push_back(row.value_texts[a]);

@@ -29,6 +29,7 @@ struct SweepRow {
   std::string run_id;
   std::string status;        ///< "ok", "failed" or "not_run" (after a failure with on_failure = "stop")
   std::string failed_stage;  ///< for "failed"
+  int exit_code = 0;         ///< for "failed": the stage's exit code (2 configuration, 3 data, 4 numerics, ...)
   std::vector<std::string> value_texts;              ///< per axis
   std::vector<std::optional<double>> value_numbers;  ///< per axis
   std::vector<NamedValue> results;
@@ -44,7 +45,7 @@ struct SweepTable {
   std::vector<std::size_t> numeric_axes() const;
 };
 
-/// CSV: run, status, failed_stage, one column per axis, one per result; a missing result is empty.
+/// CSV: run, status, failed_stage, exit_code, one column per axis, one per result; a missing result is empty.
 std::string format_sweep_csv(const SweepTable& table);
 
 /// Writes sweep.csv and sweep.h5 (docs/hdf5-schema.md), each atomically.

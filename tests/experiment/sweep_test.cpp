@@ -183,12 +183,12 @@ TEST(SweepLayout, OnlyTheSweptStageAndWhatReadsItRunPerRun) {
 TEST(SweepSummary, CsvHasOneRowPerRunAndLeavesMissingResultsEmpty) {
   SweepTable table;
   table.axis_keys = {"train.hidden_units", "label.features"};
-  table.rows.push_back({"a", "ok", "", {"20", "x,y"}, {20.0, std::nullopt}, {{"test_mae_m", 0.25}, {"best_epoch", 7}}});
-  table.rows.push_back({"b", "failed", "train", {"50", "z"}, {50.0, std::nullopt}, {}});
+  table.rows.push_back({"a", "ok", "", 0, {"20", "x,y"}, {20.0, std::nullopt}, {{"test_mae_m", 0.25}, {"best_epoch", 7}}});
+  table.rows.push_back({"b", "failed", "train", 3, {"50", "z"}, {50.0, std::nullopt}, {}});
   EXPECT_EQ(format_sweep_csv(table),
-            "run,status,failed_stage,train.hidden_units,label.features,test_mae_m,best_epoch\n"
-            "a,ok,,20,\"x,y\",0.25,7\n"
-            "b,failed,train,50,z,,\n");
+            "run,status,failed_stage,exit_code,train.hidden_units,label.features,test_mae_m,best_epoch\n"
+            "a,ok,,0,20,\"x,y\",0.25,7\n"
+            "b,failed,train,3,50,z,,\n");
   EXPECT_EQ(table.numeric_axes(), std::vector<std::size_t>{0});
 }
 
@@ -303,12 +303,14 @@ TEST_F(TrainSweep, SummaryHasOneRowPerRunWithThatRunsEvaluateValues) {
   const auto csv = read_csv(run_dir() / "sweep.csv");
   ASSERT_EQ(csv.size(), 5u);
   const auto& header = csv[0];
-  EXPECT_EQ(header[3], "train.hidden_units");
-  EXPECT_EQ(header[4], "train.seed");
+  EXPECT_EQ(header[3], "exit_code");
+  EXPECT_EQ(header[4], "train.hidden_units");
+  EXPECT_EQ(header[5], "train.seed");
   for (std::size_t r = 1; r < csv.size(); ++r) {
     const std::string& id = csv[r][0];
     EXPECT_EQ(csv[r][1], "ok");
-    EXPECT_EQ(id, "train.hidden_units=" + csv[r][3] + ",train.seed=" + csv[r][4]);
+    EXPECT_EQ(csv[r][3], "0");
+    EXPECT_EQ(id, "train.hidden_units=" + csv[r][4] + ",train.seed=" + csv[r][5]);
     const Hdf5Reader evaluation(run_dir() / id / "evaluate.h5");
     const Eigen::MatrixXd test = evaluation.read_matrix("/metrics/test");
     EXPECT_EQ(evaluation.read_strings("/metrics/test_methods")[0], "lstm");
@@ -385,14 +387,17 @@ TEST(SweepRun, AFailingRunIsMarkedFailedAndTheOthersStillFinish) {
                                               "split = \"counts\"\nvalidation_count = 100");
   const fs::path manifest = write_file(dir / "fail.toml", text + "[sweep.axes]\n\"label.train_count\" = [200, 1000000, 300]\n");
   const auto result = run_sweep_tool(manifest, dir / "runs");
-  EXPECT_EQ(result.exit_code, 3) << result.output;
-  EXPECT_NE(result.output.find("run 2/3 label.train_count=1000000: failed at label"), std::string::npos) << result.output;
+  // label rejects the count as a configuration error: the sweep exits with label's own code, 2.
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("run 2/3 label.train_count=1000000: failed at label (exit 2)"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("run 3/3 [3/3] evaluate: done"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("1 of 3 runs failed (label.train_count=1000000)"), std::string::npos) << result.output;
   const auto csv = read_csv(dir / "runs/fail/sweep.csv");
   ASSERT_EQ(csv.size(), 4u);
   EXPECT_EQ(csv[2][1], "failed");
   EXPECT_EQ(csv[2][2], "label");
+  EXPECT_EQ(csv[2][column(csv[0], "exit_code")], "2");
+  EXPECT_EQ(csv[1][column(csv[0], "exit_code")], "0");
   EXPECT_EQ(csv[1][1], "ok");
   EXPECT_EQ(csv[3][1], "ok");
   EXPECT_FALSE(csv[3][column(csv[0], "test_mae_m")].empty());
