@@ -1,18 +1,30 @@
 #!/usr/bin/python3
 """Train the paper's LSTM (Dasgupta et al. 2021: 1 x 50 units, dense 1, Adam 0.01, batch 50,
-100 epochs, MAE) with PyTorch and with gnssguard's trainer (bench_train_label) on the same
-label.h5, then print both training times, their ratio and both test MAE / RMSE / max.
+100 epochs, MAE) with PyTorch and with gnssguard on the same label.h5, in one command, and print
+the times, their ratios and each one's test MAE / RMSE / max.
+
+Four timings, so that like is compared with like:
+  gnssguard loop     bench_train_label: the training loop alone (data already in memory)
+  pytorch loop       the same loop in PyTorch: per epoch, a shuffled pass of batches of 50, each
+                     forward (LSTM over the window, dense layer), L1 loss, backward, Adam step;
+                     then the validation loss, keeping the best epoch's weights (as gnssguard's
+                     keep_best). Data loading and `import torch` are outside the timer.
+  gnssguard process  `gnssguard-train --label L --out M` as a user runs it: process start, reading
+                     label.h5, training, writing model.h5 with its provenance
+  pytorch process    this script run again with --pytorch-only: interpreter start, import torch,
+                     reading label.h5, training, scoring the test split
 
 Run with Debian's python3 (it has torch): /usr/bin/python3 bench/compare_pytorch.py ...
   --label runs/paper/label.h5      an existing label.h5 (docs/hdf5-schema.md layout)
   --synthetic OUT.h5               write a synthetic label.h5 of the paper's size first, use it
-  --exe build/bin/bench_train_label
+  --exe build/bin/bench_train_label  --train-exe build/bin/gnssguard-train
 """
 import argparse
 import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 import h5py
@@ -97,15 +109,34 @@ def train_pytorch(splits, epochs, seed, threads):
             "test_rmse_m": float(np.sqrt((error ** 2).mean())), "test_max_m": error.max()}
 
 
-def find_exe(given):
+def find_exe(given, name):
     if given:
         return given
     here = os.path.dirname(os.path.abspath(__file__))
     for build in ("build", "build-model-bench", "build-release"):
-        candidate = os.path.join(here, "..", build, "bin", "bench_train_label")
+        candidate = os.path.join(here, "..", build, "bin", name)
         if os.path.exists(candidate):
             return candidate
-    sys.exit("bench_train_label not found; build it (GNSSGUARD_BUILD_BENCH=ON) or pass --exe")
+    sys.exit(f"{name} not found; build it (make build, GNSSGUARD_BUILD_BENCH=ON) or pass its path")
+
+
+def timed_process(command, env):
+    """Wall time of a whole child process, and its stdout."""
+    start = time.perf_counter()
+    completed = subprocess.run(command, check=True, capture_output=True, text=True, env=env)
+    return time.perf_counter() - start, completed.stdout
+
+
+def train_stage_process(train_exe, label, epochs, seed, threads, env):
+    """gnssguard's train stage on `label` with the paper's [train] table, timed as a whole process."""
+    with tempfile.TemporaryDirectory(prefix="compare_pytorch_") as folder:
+        manifest = os.path.join(folder, "train.toml")
+        with open(manifest, "w") as f:
+            f.write("[train]\nhidden_units = [50]\nwindow = 1\nbatch_size = 50\nlearning_rate = 0.01\n"
+                    f"loss = \"mae\"\ninit = \"keras\"\nepochs = {epochs}\nseed = {seed}\n")
+        seconds, _ = timed_process([train_exe, "--manifest", manifest, "--label", label,
+                                    "--out", os.path.join(folder, "model.h5"), "--threads", str(threads)], env)
+    return seconds
 
 
 def main():
@@ -114,6 +145,8 @@ def main():
     source.add_argument("--label", help="existing label.h5")
     source.add_argument("--synthetic", metavar="OUT.h5", help="generate a synthetic label.h5 here and use it")
     parser.add_argument("--exe", help="path of bench_train_label")
+    parser.add_argument("--train-exe", help="path of gnssguard-train")
+    parser.add_argument("--pytorch-only", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--epochs", type=int, default=100)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--threads", type=int, default=2, help="torch.set_num_threads and OMP_NUM_THREADS")
@@ -122,18 +155,29 @@ def main():
     if args.synthetic:
         write_synthetic_label(args.synthetic, args.seed)
         label = args.synthetic
+    if args.pytorch_only:
+        train_pytorch(load_label(label), args.epochs, args.seed, args.threads)
+        return
     env = dict(os.environ, OMP_NUM_THREADS=str(args.threads))
-    ours_line = subprocess.run([find_exe(args.exe), label, "--epochs", str(args.epochs), "--seed", str(args.seed)],
-                               check=True, capture_output=True, text=True, env=env).stdout.strip().splitlines()[-1]
-    ours = json.loads(ours_line)
+    _, ours_out = timed_process([find_exe(args.exe, "bench_train_label"), label, "--epochs", str(args.epochs),
+                                 "--seed", str(args.seed)], env)
+    ours = json.loads(ours_out.strip().splitlines()[-1])
     theirs = train_pytorch(load_label(label), args.epochs, args.seed, args.threads)
-    print(f"label: {label}  epochs: {args.epochs}  threads: {args.threads}")
-    print(f"{'':10}{'train s':>10}{'test MAE m':>12}{'RMSE m':>10}{'max m':>10}")
-    for row in (ours, theirs):
-        print(f"{row['tool']:10}{row['train_seconds']:10.3f}{row['test_mae_m']:12.5f}"
+    ours_process_s = train_stage_process(find_exe(args.train_exe, "gnssguard-train"), label, args.epochs, args.seed,
+                                         args.threads, env)
+    theirs_process_s, _ = timed_process([sys.executable, os.path.abspath(__file__), "--label", label, "--pytorch-only",
+                                         "--epochs", str(args.epochs), "--seed", str(args.seed),
+                                         "--threads", str(args.threads)], env)
+    print(f"label: {label}  epochs: {args.epochs}  threads: {args.threads}  torch {torch.__version__}")
+    print(f"{'':10}{'loop s':>10}{'process s':>11}{'test MAE m':>12}{'RMSE m':>10}{'max m':>10}")
+    for row, process_s in ((ours, ours_process_s), (theirs, theirs_process_s)):
+        print(f"{row['tool']:10}{row['train_seconds']:10.3f}{process_s:11.3f}{row['test_mae_m']:12.5f}"
               f"{row['test_rmse_m']:10.5f}{row['test_max_m']:10.5f}")
-    print(f"speed-up (pytorch / gnssguard): {theirs['train_seconds'] / ours['train_seconds']:.1f}x")
-    print(json.dumps({"gnssguard": ours, "pytorch": {k: float(v) if k != "tool" else v for k, v in theirs.items()}}))
+    print(f"speed-up (pytorch / gnssguard): training loop {theirs['train_seconds'] / ours['train_seconds']:.1f}x, "
+          f"whole process {theirs_process_s / ours_process_s:.1f}x")
+    print(json.dumps({"gnssguard": dict(ours, process_seconds=ours_process_s),
+                      "pytorch": dict({k: float(v) if k != "tool" else v for k, v in theirs.items()},
+                                      process_seconds=theirs_process_s)}))
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "report/gnuplot_figure.hpp"
 
 namespace gnssguard::report {
