@@ -62,8 +62,9 @@ void settle_inputs(const StageRow& row, const CLI::App& app, StageArguments& arg
     }
     const bool excused = !role.optional_with.empty() && app.get_option(role.optional_with)->count() > 0;
     if (role.required && !excused && !arguments.inputs.contains(role.role)) {
-      throw ConfigError("", input_role_option(role), fmt::format("missing required input {} (the output of {})",
-                                                                 role.file_name, role.writer_stage));
+      const std::string alternative = role.optional_with.empty() ? "" : ", or give " + role.optional_with;
+      throw ConfigError("", input_role_option(role), fmt::format("missing required input {} (the output of {}){}",
+                                                                 role.file_name, role.writer_stage, alternative));
     }
   }
 }

@@ -141,7 +141,8 @@ TEST(StageCommandLine, DetectWithoutAttacksOrTraceIsExitTwo) {
   for (const std::string role : {"model", "evaluate", "align", "label"}) arguments.insert(arguments.end(), {"--" + role, (dir / role).string()});
   const auto result = testing::run_tool("gnssguard-detect", arguments);
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.output.find("--attacks: missing required input attacks.h5"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("--attacks: missing required input attacks.h5 (the output of attack-inject), or give --trace"),
+            std::string::npos) << result.output;
 }
 
 // ---- Exit codes through the driver ---------------------------------------------------------------
