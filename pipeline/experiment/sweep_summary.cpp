@@ -12,6 +12,7 @@
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/partial_output.hpp"
+#include "schema/named_matrix.hpp"
 
 namespace gnssguard {
 namespace {
@@ -37,44 +38,38 @@ void add_training_results(const Hdf5Reader& model, std::vector<NamedValue>& resu
   results.push_back({"best_validation_loss", best_epoch >= 1 && best_epoch <= validation_loss.size() ? validation_loss[best_epoch - 1] : kNaN});
 }
 
-double column_of(const Eigen::MatrixXd& table, Eigen::Index row, const std::vector<std::string>& names, const std::string& name) {
-  const auto it = std::find(names.begin(), names.end(), name);
-  return it == names.end() ? kNaN : table(row, static_cast<Eigen::Index>(it - names.begin()));
+/// The named column at `row`, NaN when the file has no such column (an older or partial output).
+double value_or_nan(const NamedMatrix& table, Eigen::Index row, const std::string& name) {
+  const auto column = table.find_column(name);
+  return column && row < table.values.rows() ? table.values(row, *column) : kNaN;
 }
 
 void add_evaluation_results(const Hdf5Reader& evaluation, std::vector<NamedValue>& results) {
   for (const std::string split : {"validation", "test"}) {
     const std::string path = "/metrics/" + split;
     if (!evaluation.has(path)) continue;
-    const std::vector<std::string> names = evaluation.strings_attribute(path, "names");
-    const std::vector<std::string> methods = evaluation.read_strings(path + "_methods");
-    const Eigen::MatrixXd table = evaluation.read_matrix(path, static_cast<Eigen::Index>(names.size()));
-    const auto lstm = std::find(methods.begin(), methods.end(), "lstm");
-    if (lstm == methods.end()) continue;
-    const auto row = static_cast<Eigen::Index>(lstm - methods.begin());
+    const NamedMatrix table = read_named_matrix(evaluation, path, path + "_methods");
+    const auto lstm = table.find_row("lstm");
+    if (!lstm) continue;
     for (const char* metric : {"mae_m", "rmse_m", "max_m", "p99_m"}) {
-      results.push_back({split + "_" + metric, column_of(table, row, names, metric)});
+      results.push_back({split + "_" + metric, value_or_nan(table, *lstm, metric)});
     }
   }
   if (evaluation.has("/seeds/summary")) {
-    const std::vector<std::string> names = evaluation.strings_attribute("/seeds/summary", "names");
-    const Eigen::MatrixXd summary = evaluation.read_matrix("/seeds/summary", static_cast<Eigen::Index>(names.size()));
-    results.push_back({"seeds_mae_mean_m", column_of(summary, 0, names, "mae_m")});
-    results.push_back({"seeds_mae_sd_m", column_of(summary, 1, names, "mae_m")});
-    results.push_back({"seeds_max_mean_m", column_of(summary, 0, names, "max_m")});
+    const NamedMatrix summary = read_named_matrix(evaluation, "/seeds/summary");
+    results.push_back({"seeds_mae_mean_m", value_or_nan(summary, 0, "mae_m")});
+    results.push_back({"seeds_mae_sd_m", value_or_nan(summary, 1, "mae_m")});
+    results.push_back({"seeds_max_mean_m", value_or_nan(summary, 0, "max_m")});
   }
 }
 
 void add_detection_results(const Hdf5Reader& detection, std::vector<NamedValue>& results) {
   const std::vector<std::string> detectors = detection.strings_attribute("/detectors", "names");
   const std::vector<std::string> row_detector = detection.read_strings("/results/detector");
-  const Eigen::MatrixXd table = detection.read_matrix("/results/table");
-  const std::vector<std::string> names = detection.strings_attribute("/results/table", "names");
-  const auto detected_column = static_cast<Eigen::Index>(std::find(names.begin(), names.end(), "detected") - names.begin());
-  const auto time_column = static_cast<Eigen::Index>(std::find(names.begin(), names.end(), "time_to_detect_s") - names.begin());
-  if (detected_column >= table.cols() || time_column >= table.cols()) {
-    throw DataError(detection.path().string(), "/results/table", "no detected or time_to_detect_s column (attr names)");
-  }
+  const NamedMatrix results_table = read_named_matrix(detection, "/results/table");
+  const Eigen::MatrixXd& table = results_table.values;
+  const Eigen::Index detected_column = results_table.column_index("detected");
+  const Eigen::Index time_column = results_table.column_index("time_to_detect_s");
   for (const std::string& detector : detectors) {
     results.push_back({detector + "_threshold", detection.number_attribute("/detectors/" + detector, "threshold")});
     double scenarios = 0.0, detected = 0.0, time_sum_s = 0.0;

@@ -25,35 +25,16 @@ std::string optional_string(const Hdf5Reader& reader, const std::string& object,
   return reader.optional_string_attribute(object, name).value_or("");
 }
 
-/// A 2-D dataset with its `names` attribute, and row names from `rows_path` (or numbered rows).
-NamedTable read_named_matrix(const Hdf5Reader& reader, const std::string& path, const std::string& rows_path) {
-  NamedTable table;
-  table.values = reader.read_matrix(path);
-  table.column_names = reader.strings_attribute(path, "names");
-  if (static_cast<Eigen::Index>(table.column_names.size()) != table.values.cols()) {
-    throw DataError(reader.path().string(), path, fmt::format("names attribute has {} entries, dataset has {} columns",
-                                                              table.column_names.size(), table.values.cols()));
-  }
-  if (!rows_path.empty()) {
-    table.row_names = reader.read_strings(rows_path);
-    if (static_cast<Eigen::Index>(table.row_names.size()) != table.values.rows()) {
-      throw DataError(reader.path().string(), rows_path, fmt::format("{} row names for {} rows",
-                                                                     table.row_names.size(), table.values.rows()));
-    }
-  } else {
+/// A named matrix whose rows, without a row-name dataset, are numbered for the tables.
+NamedTable read_named_table(const Hdf5Reader& reader, const std::string& path, const std::string& rows_path) {
+  NamedTable table = gnssguard::read_named_matrix(reader, path, rows_path);
+  if (rows_path.empty()) {
     for (Eigen::Index row = 0; row < table.values.rows(); ++row) table.row_names.push_back(std::to_string(row));
   }
   return table;
 }
 
 }  // namespace
-
-std::optional<double> NamedTable::find(const std::string& row, const std::string& column) const {
-  const auto row_it = std::find(row_names.begin(), row_names.end(), row);
-  const auto col_it = std::find(column_names.begin(), column_names.end(), column);
-  if (row_it == row_names.end() || col_it == column_names.end()) return std::nullopt;
-  return values(row_it - row_names.begin(), col_it - column_names.begin());
-}
 
 const DetectorInfo* DetectData::detector(const std::string& name) const {
   for (const DetectorInfo& info : detectors) {
@@ -132,7 +113,7 @@ void read_evaluate_splits(const Hdf5Reader& reader, EvaluateData& data) {
   if (reader.has("/metrics")) {
     for (const std::string& name : reader.members("/metrics")) {
       if (name.ends_with("_methods")) continue;
-      data.metrics[name] = read_named_matrix(reader, "/metrics/" + name, "/metrics/" + name + "_methods");
+      data.metrics[name] = read_named_table(reader, "/metrics/" + name, "/metrics/" + name + "_methods");
     }
   }
   if (reader.has("/histogram")) {
@@ -167,14 +148,14 @@ EvaluateData read_evaluate_data(const std::filesystem::path& path) {
   EvaluateData data;
   read_evaluate_splits(reader, data);
   if (reader.has("/seeds/metrics")) {
-    data.seed_metrics = read_named_matrix(reader, "/seeds/metrics", "");
+    data.seed_metrics = read_named_table(reader, "/seeds/metrics", "");
     const Eigen::VectorXd seeds = reader.read_vector("/seeds/seed", data.seed_metrics->values.rows());
     for (Eigen::Index row = 0; row < seeds.size(); ++row) {
       data.seed_metrics->row_names[static_cast<std::size_t>(row)] = fmt::format("{}", static_cast<std::int64_t>(seeds(row)));
     }
   }
-  if (reader.has("/seeds/summary")) data.seed_summary = read_named_matrix(reader, "/seeds/summary", "/seeds/summary_rows");
-  if (reader.has("/dt_feature/metrics")) data.dt_feature_metrics = read_named_matrix(reader, "/dt_feature/metrics", "");
+  if (reader.has("/seeds/summary")) data.seed_summary = read_named_table(reader, "/seeds/summary", "/seeds/summary_rows");
+  if (reader.has("/dt_feature/metrics")) data.dt_feature_metrics = read_named_table(reader, "/dt_feature/metrics", "");
   data.primary_split = optional_string(reader, "/", "primary_split");
   data.rmse_formula = optional_string(reader, "/", "rmse_formula");
   data.can_speed_scale = optional_number(reader, "/", "can_speed_scale");
@@ -257,13 +238,13 @@ DetectData read_detect_data(const std::filesystem::path& path) {
   }
   if (reader.has("/equal_far/summary")) {
     EqualFalseAlarmData equal;
-    equal.summary = read_named_matrix(reader, "/equal_far/summary", "/equal_far/summary_detector");
+    equal.summary = read_named_table(reader, "/equal_far/summary", "/equal_far/summary_detector");
     equal.clean_hours = reader.number_attribute("/equal_far", "clean_hours");
     equal.resolution_per_hour = reader.number_attribute("/equal_far", "resolution_per_hour");
     data.equal_false_alarm = std::move(equal);
   }
   if (reader.has("/results/table")) {
-    data.results = read_named_matrix(reader, "/results/table", "");
+    data.results = read_named_table(reader, "/results/table", "");
     data.result_scenarios = reader.read_strings("/results/scenario");
     data.result_detectors = reader.read_strings("/results/detector");
     const auto rows = static_cast<std::size_t>(data.results.values.rows());

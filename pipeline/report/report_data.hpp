@@ -12,18 +12,13 @@
 #include <vector>
 
 #include "core/provenance.hpp"
+#include "schema/named_matrix.hpp"
 
 namespace gnssguard::report {
 
-/// A matrix with named rows and columns (evaluate `/metrics/<split>`, detect `/results/table`).
-struct NamedTable {
-  std::vector<std::string> row_names;
-  std::vector<std::string> column_names;
-  Eigen::MatrixXd values;
-
-  /// The value at (row, column) by name; nullopt when either is absent.
-  std::optional<double> find(const std::string& row, const std::string& column) const;
-};
+/// A matrix with named rows and columns (evaluate `/metrics/<split>`, detect `/results/table`); rows
+/// without a row-name dataset are numbered "0", "1", ….
+using NamedTable = NamedMatrix;
 
 struct AlignData {
   std::vector<std::string> segment_sources;  ///< the `source` attribute of each segment

@@ -269,10 +269,9 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
               {},
               {}};
   auto column = [&](Eigen::Index row, const std::string& name) -> std::optional<double> {
-    const auto& names = equal.summary.column_names;
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) return std::nullopt;
-    return equal.summary.values(row, it - names.begin());
+    const auto index = equal.summary.find_column(name);
+    if (!index) return std::nullopt;
+    return equal.summary.values(row, *index);
   };
   for (Eigen::Index row = 0; row < equal.summary.values.rows(); ++row) {
     const auto detected = column(row, "detected_scenarios");
