@@ -1,21 +1,24 @@
-// Evaluating the LSTM and its baselines.
+// Evaluating the LSTM and its baselines: the evaluation computed as one EvaluateResult, then written once.
 #include "evaluate/evaluate_stage.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include "core/error.hpp"
+#include "core/parallel_for.hpp"
+#include "core/sha256.hpp"
 #include "evaluate/baselines.hpp"
 #include "evaluate/error_metrics.hpp"
-#include "io/hdf5_writer.hpp"
 #include "label/label.hpp"
 #include "model/lstm_predictor.hpp"
 #include "model/trainer.hpp"
 #include "predictor/predictor_data.hpp"
-#include "predictor/train_stage.hpp"
+#include "schema/evaluate_file.hpp"
+#include "schema/model_file.hpp"
 
 namespace gnssguard {
 namespace {
@@ -39,6 +42,7 @@ Eigen::MatrixXd metrics_table(const std::vector<ErrorMetrics>& metrics) {
   return table;
 }
 
+/// One split's LSTM predictions, before its baselines and histogram are added.
 struct SplitEvaluation {
   std::string name;
   std::vector<Eigen::Index> rows;
@@ -47,15 +51,21 @@ struct SplitEvaluation {
   ErrorMetrics lstm;
 };
 
-void write_split(Hdf5Writer& writer, const LabelSet& labels, const BaselineModels& baselines, const SplitEvaluation& split,
-                 int histogram_bins) {
-  const std::string predictions = "/predictions/" + split.name;
-  const Eigen::VectorXd abs_error = (split.predicted - split.target).cwiseAbs();
-  writer.write(predictions + "/sample_index", std::vector<std::int64_t>(split.rows.begin(), split.rows.end()), {"1", {}, "row in label.h5 /samples"});
-  writer.write(predictions + "/target_step_m", split.target, {"m", {}, "Haversine step distance"});
-  writer.write(predictions + "/predicted_step_m", split.predicted, {"m", {}, "LSTM prediction"});
-  writer.write(predictions + "/abs_error_m", abs_error, {"m", {}, "|predicted - target|"});
+NamedMatrix named_metrics(const std::vector<ErrorMetrics>& metrics, std::vector<std::string> row_names) {
+  NamedMatrix table;
+  table.values = metrics_table(metrics);
+  table.column_names = metric_names();
+  table.row_names = std::move(row_names);
+  return table;
+}
 
+SplitEvaluationRecord split_record(const LabelSet& labels, const BaselineModels& baselines, const SplitEvaluation& split, int histogram_bins) {
+  SplitEvaluationRecord record;
+  record.name = split.name;
+  record.sample_index.assign(split.rows.begin(), split.rows.end());
+  record.target_step_m = split.target;
+  record.predicted_step_m = split.predicted;
+  record.abs_error_m = (split.predicted - split.target).cwiseAbs();
   std::vector<ErrorMetrics> rows = {split.lstm};
   std::vector<std::string> methods = {"lstm"};
   const auto baseline = baseline_predictions(labels, baselines, split.rows);
@@ -63,17 +73,62 @@ void write_split(Hdf5Writer& writer, const LabelSet& labels, const BaselineModel
     rows.push_back(compute_error_metrics(baseline[b], split.target));
     methods.push_back(baseline_names()[b]);
   }
-  writer.write("/metrics/" + split.name, metrics_table(rows), {"m", metric_names(), "rows: /metrics/" + split.name + "_methods"});
-  writer.write("/metrics/" + split.name + "_methods", methods, {"1", {}, "row names of /metrics/" + split.name});
+  record.metrics = named_metrics(rows, std::move(methods));
+  const Histogram histogram = make_histogram(record.abs_error_m, histogram_bins);
+  record.histogram_bin_edges_m = histogram.bin_edges;
+  record.histogram_counts = histogram.counts;
+  record.threshold_terms.values.resize(1, 1 + static_cast<Eigen::Index>(reported_percentiles().size()));
+  record.threshold_terms.values(0, 0) = split.lstm.max_m;
+  for (std::size_t p = 0; p < split.lstm.percentiles_m.size(); ++p) record.threshold_terms.values(0, static_cast<Eigen::Index>(p) + 1) = split.lstm.percentiles_m[p];
+  record.threshold_terms.column_names = threshold_term_names();
+  return record;
+}
 
-  const Histogram histogram = make_histogram(abs_error, histogram_bins);
-  writer.write("/histogram/" + split.name + "/bin_edges_m", histogram.bin_edges, {"m", {}, ""});
-  writer.write("/histogram/" + split.name + "/counts", histogram.counts, {"1", {}, "samples per bin"});
+/// Rows mean, sd (n - 1), min, max of every column.
+NamedMatrix seed_summary(const Eigen::MatrixXd& table) {
+  NamedMatrix summary;
+  summary.values.resize(4, table.cols());
+  for (Eigen::Index c = 0; c < table.cols(); ++c) {
+    const Eigen::VectorXd column = table.col(c);
+    const double mean = column.mean();
+    const double variance = column.size() > 1 ? (column.array() - mean).square().sum() / static_cast<double>(column.size() - 1) : 0.0;
+    summary.values(0, c) = mean;
+    summary.values(1, c) = std::sqrt(variance);
+    summary.values(2, c) = column.minCoeff();
+    summary.values(3, c) = column.maxCoeff();
+  }
+  summary.column_names = metric_names();
+  summary.row_names = {"mean", "sd", "min", "max"};
+  return summary;
+}
 
-  Eigen::VectorXd terms(1 + static_cast<Eigen::Index>(reported_percentiles().size()));
-  terms[0] = split.lstm.max_m;
-  for (std::size_t p = 0; p < split.lstm.percentiles_m.size(); ++p) terms[static_cast<Eigen::Index>(p) + 1] = split.lstm.percentiles_m[p];
-  writer.write("/threshold_terms/" + split.name, terms, {"m", {"max", "p50", "p90", "p95", "p99", "p99_9"}, "candidate prediction-error terms"});
+/// The LSTM retrained with each seed (same data, hyperparameters), scored on the primary split.
+/// A seed model.h5 was itself trained with is not trained again when `reuse_model_seed`: train
+/// used the same options and data, so a retrain would give model.h5's network bit for bit.
+SeedSpread seed_spread(const TrainedModel& trained, const LabelSet& labels, const SplitEvaluation& primary,
+                       const std::vector<std::int64_t>& seeds, bool reuse_model_seed) {
+  const int window = trained.model.config.window;
+  const SplitId primary_id = primary.name == "test" ? kSplitTest : kSplitValidation;
+  const SequenceSet train = make_split_sequences(labels, kSplitTrain, window);
+  const SequenceSet validation = make_split_sequences(labels, kSplitValidation, window);
+  const SequenceSet primary_set = make_split_sequences(labels, primary_id, window);
+  std::vector<ErrorMetrics> seed_metrics(seeds.size());
+  parallel_for(seeds.size(), [&](std::size_t s) {
+    TrainOptions training = trained.training;
+    training.seed = static_cast<std::uint64_t>(seeds[s]);
+    if (reuse_model_seed && training.seed == trained.training.seed) {
+      seed_metrics[s] = primary.lstm;  // model.h5's network on the primary split
+      return;
+    }
+    const TrainResult result = train_lstm(train, validation, trained.model.config, training);
+    seed_metrics[s] = compute_error_metrics(lstm_predictions(result.model, primary_set), primary.target);
+  });
+  SeedSpread spread;
+  spread.seeds = seeds;
+  spread.metrics = named_metrics(seed_metrics, {});
+  spread.summary = seed_summary(spread.metrics.values);
+  spread.split = primary.name;
+  return spread;
 }
 
 double median_step_latency_us(const LstmModel& model, const SequenceSet& set, int steps) {
@@ -104,20 +159,31 @@ EvaluateOptions EvaluateOptions::from_manifest(ManifestSection section) {
   return options;
 }
 
-void run_evaluate(const std::filesystem::path& model_file, const std::filesystem::path& label_file,
-                  const std::filesystem::path& output, const EvaluateOptions& options, const Provenance& provenance) {
-  const TrainedModel trained = read_model_file(model_file);
-  LabelSet labels = read_label_file(label_file);
+bool model_trained_on(const std::filesystem::path& model_file, const std::filesystem::path& label_file) {
+  Provenance model_provenance;
+  try {
+    model_provenance = read_provenance(model_file);
+  } catch (const DataError&) {
+    return false;  // a model.h5 not written by train: nothing proves what it was trained on
+  }
+  const std::string label_sha256 = sha256_file(label_file);
+  for (const ProvenanceInput& input : model_provenance.inputs) {
+    if (input.sha256 == label_sha256) return true;
+  }
+  return false;
+}
+
+EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, const EvaluateOptions& options, bool trained_on_labels,
+                                  const std::string& label_file) {
   if (labels.feature_names != trained.feature_names) {
-    throw DataError(label_file.string(), "/samples/features", "features differ from the model's (/model/feature_names)");
+    throw DataError(label_file, "/samples/features", "features differ from the model's (/model/feature_names)");
   }
   // The model owns its scaling: apply model.h5's, whatever label.h5 says.
   labels.normalization_min = trained.normalization_min;
   labels.normalization_max = trained.normalization_max;
   const int window = trained.model.config.window;
   const BaselineModels baselines = fit_baselines(labels);
-
-  Hdf5Writer writer(output);
+  EvaluateResult result;
   std::vector<SplitEvaluation> splits;
   for (const auto& [id, name] : {std::pair{kSplitValidation, "validation"}, std::pair{kSplitTest, "test"}}) {
     SplitEvaluation split;
@@ -127,53 +193,31 @@ void run_evaluate(const std::filesystem::path& model_file, const std::filesystem
     split.predicted = lstm_predictions(trained.model, set);
     split.target = targets_of(labels, split.rows);
     split.lstm = compute_error_metrics(split.predicted, split.target);
-    write_split(writer, labels, baselines, split, options.histogram_bins);
+    result.splits.push_back(split_record(labels, baselines, split, options.histogram_bins));
     splits.push_back(std::move(split));
   }
-  if (splits.empty()) throw DataError(label_file.string(), "/samples/split", "no validation or test sample to evaluate");
+  if (splits.empty()) throw DataError(label_file, "/samples/split", "no validation or test sample to evaluate");
   const SplitEvaluation& primary = splits.back();  // test when there is one
+  if (!options.seeds.empty()) result.seed_spread = seed_spread(trained, labels, primary, options.seeds, trained_on_labels);
+  result.can_speed_scale = baselines.can_speed_scale;
+  result.primary_split = primary.name;
+  result.rmse_formula = "sqrt(mean(e^2)); the paper prints (1/N)*sqrt(sum e^2), a typo";
+  const SequenceSet primary_set = make_split_sequences(labels, primary.name == "test" ? kSplitTest : kSplitValidation, window);
+  result.step_latency_us_median = median_step_latency_us(trained.model, primary_set, options.latency_steps);
+  return result;
+}
 
-  // Seed spread: retrain with each seed (same data, hyperparameters), score the primary split.
-  const SplitId primary_id = primary.name == "test" ? kSplitTest : kSplitValidation;
-  const SequenceSet train = make_split_sequences(labels, kSplitTrain, window);
-  const SequenceSet validation = make_split_sequences(labels, kSplitValidation, window);
-  const SequenceSet primary_set = make_split_sequences(labels, primary_id, window);
-  std::vector<ErrorMetrics> seed_metrics(options.seeds.size());
-  const auto seed_count = static_cast<long>(options.seeds.size());
-#pragma omp parallel for schedule(static, 1)
-  for (long s = 0; s < seed_count; ++s) {
-    TrainOptions training = trained.training;
-    training.seed = static_cast<std::uint64_t>(options.seeds[static_cast<std::size_t>(s)]);
-    const TrainResult result = train_lstm(train, validation, trained.model.config, training);
-    seed_metrics[static_cast<std::size_t>(s)] = compute_error_metrics(lstm_predictions(result.model, primary_set), primary.target);
-  }
-  if (!seed_metrics.empty()) {
-    const Eigen::MatrixXd table = metrics_table(seed_metrics);
-    writer.write("/seeds/seed", std::vector<std::int64_t>(options.seeds.begin(), options.seeds.end()), {"1", {}, "training seed"});
-    writer.write("/seeds/metrics", table, {"m", metric_names(), "LSTM retrained per seed, on the " + primary.name + " split"});
-    Eigen::MatrixXd summary(4, table.cols());
-    for (Eigen::Index c = 0; c < table.cols(); ++c) {
-      const Eigen::VectorXd column = table.col(c);
-      const double mean = column.mean();
-      const double variance = column.size() > 1 ? (column.array() - mean).square().sum() / static_cast<double>(column.size() - 1) : 0.0;
-      summary(0, c) = mean;
-      summary(1, c) = std::sqrt(variance);
-      summary(2, c) = column.minCoeff();
-      summary(3, c) = column.maxCoeff();
-    }
-    writer.write("/seeds/summary", summary, {"m", metric_names(), "rows: /seeds/summary_rows"});
-    writer.write("/seeds/summary_rows", std::vector<std::string>{"mean", "sd", "min", "max"}, {"1", {}, ""});
-  }
-
-  writer.set_attribute("/", "can_speed_scale", baselines.can_speed_scale);
-  writer.set_attribute("/", "primary_split", primary.name);
-  writer.set_attribute("/", "rmse_formula", std::string("sqrt(mean(e^2)); the paper prints (1/N)*sqrt(sum e^2), a typo"));
-  writer.set_attribute("/", "step_latency_us_median", median_step_latency_us(trained.model, primary_set, options.latency_steps));
-  write_provenance(writer, provenance);
-  writer.commit();
+void run_evaluate(const std::filesystem::path& model_file, const std::filesystem::path& label_file,
+                  const std::filesystem::path& output, const EvaluateOptions& options, const Provenance& provenance) {
+  const TrainedModel trained = read_model_file(model_file);
+  const EvaluateResult result =
+      compute_evaluation(trained, read_label_file(label_file), options, model_trained_on(model_file, label_file), label_file.string());
+  write_evaluate_file(output, result, provenance);
+  const SplitEvaluationRecord& primary = result.splits.back();
+  const NamedMatrix& metrics = primary.metrics;
   std::cout << fmt::format("evaluate: {} split: LSTM MAE {:.4f} m, RMSE {:.4f} m, max {:.4f} m; CAN speed x dt (scaled) MAE {:.4f} m\n",
-                           primary.name, primary.lstm.mae_m, primary.lstm.rmse_m, primary.lstm.max_m,
-                           compute_error_metrics(baseline_predictions(labels, baselines, primary.rows)[1], primary.target).mae_m);
+                           primary.name, *metrics.find("lstm", "mae_m"), *metrics.find("lstm", "rmse_m"), *metrics.find("lstm", "max_m"),
+                           *metrics.find(baseline_names()[1], "mae_m"));
 }
 
 }  // namespace gnssguard

@@ -10,6 +10,9 @@
 
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "label/label.hpp"
+#include "schema/evaluate_file.hpp"
+#include "schema/model_file.hpp"
 
 namespace gnssguard {
 
@@ -23,6 +26,17 @@ struct EvaluateOptions {
 
   static EvaluateOptions from_manifest(ManifestSection section);
 };
+
+/// Whether model.h5 was trained on this label file: its provenance records the label file's SHA-256.
+/// False when model.h5 holds no provenance (then nothing is reused).
+bool model_trained_on(const std::filesystem::path& model_file, const std::filesystem::path& label_file);
+
+/// The evaluation as one value. With `trained_on_labels` (model_trained_on), a seed equal to
+/// model.h5's training seed reuses model.h5's network instead of training it again: train used the
+/// same options on the same data, so the retrain would give the same network bit for bit.
+/// `label_file` names the labels in errors.
+EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, const EvaluateOptions& options, bool trained_on_labels,
+                                  const std::string& label_file);
 
 void run_evaluate(const std::filesystem::path& model_file, const std::filesystem::path& label_file,
                   const std::filesystem::path& output, const EvaluateOptions& options, const Provenance& provenance);

@@ -1,4 +1,4 @@
-// Training and hyperparameter search on label.h5, and model.h5 I/O.
+// Training and hyperparameter search on label.h5 (model.h5 is written by schema/model_file).
 #include "predictor/train_stage.hpp"
 
 #include <fmt/format.h>
@@ -9,8 +9,6 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
-#include "io/hdf5_reader.hpp"
-#include "io/hdf5_writer.hpp"
 #include "model/lstm_predictor.hpp"
 #include "predictor/predictor_data.hpp"
 
@@ -91,8 +89,6 @@ TrainedModel train_once(const LabelSet& labels, const TrainStageOptions& options
 
 }  // namespace
 
-std::string hidden_units_text(const std::vector<int>& hidden_units) { return fmt::format("{}", fmt::join(hidden_units, ",")); }
-
 TrainStageOptions TrainStageOptions::from_manifest(ManifestSection section, std::uint64_t seed) {
   TrainStageOptions options;
   const std::vector<double> hidden = section.numbers("hidden_units", {50.0}, 1.0, 4096.0);
@@ -139,100 +135,6 @@ TrainedModel train_model(const LabelSet& labels, const TrainStageOptions& option
   best.search_algorithm = search.search.algorithm;
   best.search_objective = search.objective;
   return best;
-}
-
-void write_model_file(const std::filesystem::path& output, const TrainedModel& trained, const Provenance& provenance) {
-  Hdf5Writer writer(output);
-  const LstmConfig& config = trained.model.config;
-  writer.write("/model/parameters", Eigen::VectorXd(trained.model.parameters.cast<double>()), {"1", {}, "flat LSTM parameters, layout in docs/model.md"});
-  writer.set_attribute("/model", "input_features", static_cast<std::int64_t>(config.input_features));
-  writer.set_attribute("/model", "hidden_units", hidden_units_text(config.hidden_units));
-  writer.set_attribute("/model", "window", static_cast<std::int64_t>(config.window));
-  writer.set_attribute("/model", "init", std::string(config.init == Initialization::kKeras ? "keras" : "pytorch"));
-  writer.set_attribute("/model", "layout", std::string("per layer w_ih(4H x in) w_hh(4H x H) b_ih(4H) b_hh(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"));
-  writer.write("/model/feature_names", trained.feature_names, {"1", {}, "input features in order"});
-  writer.write("/normalization/min", trained.normalization_min, {"1", trained.feature_names, "training split"});
-  writer.write("/normalization/max", trained.normalization_max, {"1", trained.feature_names, "training split"});
-  const std::string loss_units = trained.training.loss.kind == LossKind::kMse ? "m^2" : "m";
-  writer.write("/training/train_loss", Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(trained.train_loss.data(), static_cast<Eigen::Index>(trained.train_loss.size()))), {loss_units, {}, "per epoch"});
-  writer.write("/training/validation_loss", Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(trained.validation_loss.data(), static_cast<Eigen::Index>(trained.validation_loss.size()))), {loss_units, {}, "per epoch"});
-  const TrainOptions& t = trained.training;
-  writer.set_attribute("/training", "epochs_run", static_cast<std::int64_t>(trained.train_loss.size()));
-  writer.set_attribute("/training", "best_epoch", static_cast<std::int64_t>(trained.best_epoch));
-  writer.set_attribute("/training", "stopped_early", static_cast<std::int64_t>(trained.stopped_early));
-  writer.set_attribute("/training", "seconds", trained.seconds);
-  writer.set_attribute("/training", "loss", to_string(t.loss.kind));
-  writer.set_attribute("/training", "huber_delta", t.loss.huber_delta);
-  writer.set_attribute("/training", "learning_rate", t.learning_rate);
-  writer.set_attribute("/training", "batch_size", static_cast<std::int64_t>(t.batch_size));
-  writer.set_attribute("/training", "epochs", static_cast<std::int64_t>(t.epochs));
-  writer.set_attribute("/training", "patience", static_cast<std::int64_t>(t.patience));
-  writer.set_attribute("/training", "keep_best", static_cast<std::int64_t>(t.keep_best));
-  writer.set_attribute("/training", "shuffle", static_cast<std::int64_t>(t.shuffle));
-  writer.set_attribute("/training", "seed", static_cast<std::int64_t>(t.seed));
-  if (trained.search) {
-    const SearchResult& search = *trained.search;
-    const auto trials = static_cast<Eigen::Index>(search.trials.size());
-    const auto parameters = static_cast<Eigen::Index>(trained.search_parameter_names.size());
-    Eigen::MatrixXd values(trials, parameters);
-    Eigen::VectorXd objective(trials), seconds(trials);
-    std::vector<std::uint8_t> from_cache;
-    for (Eigen::Index i = 0; i < trials; ++i) {
-      const Trial& trial = search.trials[static_cast<std::size_t>(i)];
-      for (Eigen::Index p = 0; p < parameters; ++p) values(i, p) = trial.values[static_cast<std::size_t>(p)];
-      objective[i] = trial.objective;
-      seconds[i] = trial.seconds;
-      from_cache.push_back(trial.from_cache ? 1 : 0);
-    }
-    writer.write("/search/values", values, {"1", trained.search_parameter_names, "hyperparameters per trial"});
-    writer.write("/search/objective", objective, {"m", {}, trained.search_objective});
-    writer.write("/search/seconds", seconds, {"s", {}, "wall time per trial"});
-    writer.write("/search/from_cache", from_cache, {"1", {}, "1 when answered from the cache"});
-    writer.set_attribute("/search", "algorithm", trained.search_algorithm);
-    writer.set_attribute("/search", "objective", trained.search_objective);
-    writer.set_attribute("/search", "best_trial", static_cast<std::int64_t>(search.best_trial));
-    writer.set_attribute("/search", "nlopt_result", search.nlopt_result);
-  }
-  write_provenance(writer, provenance);
-  writer.commit();
-}
-
-TrainedModel read_model_file(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
-  TrainedModel trained;
-  LstmConfig& config = trained.model.config;
-  config.input_features = static_cast<int>(reader.integer_attribute("/model", "input_features"));
-  config.hidden_units.clear();
-  const std::string hidden = reader.string_attribute("/model", "hidden_units");
-  for (std::size_t start = 0; start < hidden.size();) {
-    std::size_t end = hidden.find(',', start);
-    if (end == std::string::npos) end = hidden.size();
-    config.hidden_units.push_back(std::stoi(hidden.substr(start, end - start)));
-    start = end + 1;
-  }
-  config.window = static_cast<int>(reader.integer_attribute("/model", "window"));
-  config.init = reader.string_attribute("/model", "init") == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
-  const LstmLayout layout = lstm_layout(config);
-  trained.model.parameters = reader.read_vector("/model/parameters", layout.parameter_count).cast<float>();
-  trained.feature_names = reader.read_strings("/model/feature_names");
-  trained.normalization_min = reader.read_vector("/normalization/min", config.input_features);
-  trained.normalization_max = reader.read_vector("/normalization/max", config.input_features);
-  const Eigen::VectorXd train_loss = reader.read_vector("/training/train_loss");
-  const Eigen::VectorXd validation_loss = reader.read_vector("/training/validation_loss", train_loss.size());
-  trained.train_loss.assign(train_loss.data(), train_loss.data() + train_loss.size());
-  trained.validation_loss.assign(validation_loss.data(), validation_loss.data() + validation_loss.size());
-  trained.best_epoch = static_cast<int>(reader.integer_attribute("/training", "best_epoch"));
-  TrainOptions& t = trained.training;
-  t.loss.kind = loss_kind_from_string(reader.string_attribute("/training", "loss"));
-  t.loss.huber_delta = reader.number_attribute("/training", "huber_delta");
-  t.learning_rate = reader.number_attribute("/training", "learning_rate");
-  t.batch_size = static_cast<int>(reader.integer_attribute("/training", "batch_size"));
-  t.epochs = static_cast<int>(reader.integer_attribute("/training", "epochs"));
-  t.patience = static_cast<int>(reader.integer_attribute("/training", "patience"));
-  t.keep_best = reader.integer_attribute("/training", "keep_best") != 0;
-  t.shuffle = reader.integer_attribute("/training", "shuffle") != 0;
-  t.seed = static_cast<std::uint64_t>(reader.integer_attribute("/training", "seed"));
-  return trained;
 }
 
 }  // namespace gnssguard

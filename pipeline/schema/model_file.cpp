@@ -1,0 +1,122 @@
+// model.h5: writing a trained model and reading it back.
+#include "schema/model_file.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+
+namespace gnssguard {
+
+using namespace model_file;  // this file is the schema: its paths read unqualified
+
+namespace {
+
+void write_training_attributes(Hdf5Writer& writer, const TrainedModel& trained) {
+  const TrainOptions& t = trained.training;
+  writer.set_attribute(kTraining, "epochs_run", static_cast<std::int64_t>(trained.train_loss.size()));
+  writer.set_attribute(kTraining, "best_epoch", static_cast<std::int64_t>(trained.best_epoch));
+  writer.set_attribute(kTraining, "stopped_early", static_cast<std::int64_t>(trained.stopped_early));
+  writer.set_attribute(kTraining, "seconds", trained.seconds);
+  writer.set_attribute(kTraining, "loss", to_string(t.loss.kind));
+  writer.set_attribute(kTraining, "huber_delta", t.loss.huber_delta);
+  writer.set_attribute(kTraining, "learning_rate", t.learning_rate);
+  writer.set_attribute(kTraining, "batch_size", static_cast<std::int64_t>(t.batch_size));
+  writer.set_attribute(kTraining, "epochs", static_cast<std::int64_t>(t.epochs));
+  writer.set_attribute(kTraining, "patience", static_cast<std::int64_t>(t.patience));
+  writer.set_attribute(kTraining, "keep_best", static_cast<std::int64_t>(t.keep_best));
+  writer.set_attribute(kTraining, "shuffle", static_cast<std::int64_t>(t.shuffle));
+  writer.set_attribute(kTraining, "seed", static_cast<std::int64_t>(t.seed));
+}
+
+void write_search(Hdf5Writer& writer, const TrainedModel& trained) {
+  const SearchResult& search = *trained.search;
+  const auto trials = static_cast<Eigen::Index>(search.trials.size());
+  const auto parameters = static_cast<Eigen::Index>(trained.search_parameter_names.size());
+  Eigen::MatrixXd values(trials, parameters);
+  Eigen::VectorXd objective(trials), seconds(trials);
+  std::vector<std::uint8_t> from_cache;
+  for (Eigen::Index i = 0; i < trials; ++i) {
+    const Trial& trial = search.trials[static_cast<std::size_t>(i)];
+    for (Eigen::Index p = 0; p < parameters; ++p) values(i, p) = trial.values[static_cast<std::size_t>(p)];
+    objective[i] = trial.objective;
+    seconds[i] = trial.seconds;
+    from_cache.push_back(trial.from_cache ? 1 : 0);
+  }
+  writer.write(kSearchValues, values, {"1", trained.search_parameter_names, "hyperparameters per trial"});
+  writer.write(kSearchObjective, objective, {"m", {}, trained.search_objective});
+  writer.write(kSearchSeconds, seconds, {"s", {}, "wall time per trial"});
+  writer.write(kSearchFromCache, from_cache, {"1", {}, "1 when answered from the cache"});
+  writer.set_attribute(kSearch, "algorithm", trained.search_algorithm);
+  writer.set_attribute(kSearch, "objective", trained.search_objective);
+  writer.set_attribute(kSearch, "best_trial", static_cast<std::int64_t>(search.best_trial));
+  writer.set_attribute(kSearch, "nlopt_result", search.nlopt_result);
+}
+
+}  // namespace
+
+std::string hidden_units_text(const std::vector<int>& hidden_units) { return fmt::format("{}", fmt::join(hidden_units, ",")); }
+
+void write_model_file(const std::filesystem::path& output, const TrainedModel& trained, const Provenance& provenance) {
+  Hdf5Writer writer(output);
+  const LstmConfig& config = trained.model.config;
+  writer.write(kParameters, Eigen::VectorXd(trained.model.parameters.cast<double>()), {"1", {}, "flat LSTM parameters, layout in docs/model.md"});
+  writer.set_attribute(kModel, "input_features", static_cast<std::int64_t>(config.input_features));
+  writer.set_attribute(kModel, "hidden_units", hidden_units_text(config.hidden_units));
+  writer.set_attribute(kModel, "window", static_cast<std::int64_t>(config.window));
+  writer.set_attribute(kModel, "init", std::string(config.init == Initialization::kKeras ? "keras" : "pytorch"));
+  writer.set_attribute(kModel, "layout", std::string("per layer w_ih(4H x in) w_hh(4H x H) b_ih(4H) b_hh(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"));
+  writer.write(kFeatureNames, trained.feature_names, {"1", {}, "input features in order"});
+  writer.write(kNormalizationMin, trained.normalization_min, {"1", trained.feature_names, "training split"});
+  writer.write(kNormalizationMax, trained.normalization_max, {"1", trained.feature_names, "training split"});
+  const std::string loss_units = trained.training.loss.kind == LossKind::kMse ? "m^2" : "m";
+  writer.write(kTrainLoss, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(trained.train_loss.data(), static_cast<Eigen::Index>(trained.train_loss.size()))), {loss_units, {}, "per epoch"});
+  writer.write(kValidationLoss, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(trained.validation_loss.data(), static_cast<Eigen::Index>(trained.validation_loss.size()))), {loss_units, {}, "per epoch"});
+  write_training_attributes(writer, trained);
+  if (trained.search) write_search(writer, trained);
+  write_provenance(writer, provenance);
+  writer.commit();
+}
+
+TrainedModel read_model_file(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  TrainedModel trained;
+  LstmConfig& config = trained.model.config;
+  config.input_features = static_cast<int>(reader.integer_attribute(kModel, "input_features"));
+  config.hidden_units.clear();
+  const std::string hidden = reader.string_attribute(kModel, "hidden_units");
+  for (std::size_t start = 0; start < hidden.size();) {
+    std::size_t end = hidden.find(',', start);
+    if (end == std::string::npos) end = hidden.size();
+    config.hidden_units.push_back(std::stoi(hidden.substr(start, end - start)));
+    start = end + 1;
+  }
+  config.window = static_cast<int>(reader.integer_attribute(kModel, "window"));
+  config.init = reader.string_attribute(kModel, "init") == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
+  const LstmLayout layout = lstm_layout(config);
+  trained.model.parameters = reader.read_vector(kParameters, layout.parameter_count).cast<float>();
+  trained.feature_names = reader.read_strings(kFeatureNames);
+  trained.normalization_min = reader.read_vector(kNormalizationMin, config.input_features);
+  trained.normalization_max = reader.read_vector(kNormalizationMax, config.input_features);
+  const Eigen::VectorXd train_loss = reader.read_vector(kTrainLoss);
+  const Eigen::VectorXd validation_loss = reader.read_vector(kValidationLoss, train_loss.size());
+  trained.train_loss.assign(train_loss.data(), train_loss.data() + train_loss.size());
+  trained.validation_loss.assign(validation_loss.data(), validation_loss.data() + validation_loss.size());
+  trained.best_epoch = static_cast<int>(reader.integer_attribute(kTraining, "best_epoch"));
+  trained.stopped_early = reader.integer_attribute(kTraining, "stopped_early") != 0;
+  trained.seconds = reader.number_attribute(kTraining, "seconds");
+  TrainOptions& t = trained.training;
+  t.loss.kind = loss_kind_from_string(reader.string_attribute(kTraining, "loss"));
+  t.loss.huber_delta = reader.number_attribute(kTraining, "huber_delta");
+  t.learning_rate = reader.number_attribute(kTraining, "learning_rate");
+  t.batch_size = static_cast<int>(reader.integer_attribute(kTraining, "batch_size"));
+  t.epochs = static_cast<int>(reader.integer_attribute(kTraining, "epochs"));
+  t.patience = static_cast<int>(reader.integer_attribute(kTraining, "patience"));
+  t.keep_best = reader.integer_attribute(kTraining, "keep_best") != 0;
+  t.shuffle = reader.integer_attribute(kTraining, "shuffle") != 0;
+  t.seed = static_cast<std::uint64_t>(reader.integer_attribute(kTraining, "seed"));
+  return trained;
+}
+
+}  // namespace gnssguard
