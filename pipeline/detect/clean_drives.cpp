@@ -1,0 +1,159 @@
+// Predictions on the clean drives, calibration on their validation fixes, runs on their test fixes.
+#include "detect/clean_drives.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+
+#include "detect/detect_stage.hpp"
+#include "model/lstm_predictor.hpp"
+#include "predictor/predictor_data.hpp"
+
+namespace gnssguard {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const AlignedSegment& segment, const std::string& manifest_file) {
+  const Eigen::MatrixXf scaled = normalize_features(feature_matrix(segment, trained.feature_names, manifest_file),
+                                                    trained.normalization_min, trained.normalization_max);
+  const int window = trained.model.config.window;
+  const auto features = static_cast<Eigen::Index>(scaled.cols());
+  Eigen::VectorXd predicted = Eigen::VectorXd::Constant(segment.fix_count(), kNaN);
+  const Eigen::Index samples = segment.fix_count() - window + 1;
+  if (samples <= 0) return predicted;
+  Eigen::MatrixXf inputs(samples, window * features);
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    for (int step = 0; step < window; ++step) inputs.row(k).segment(step * features, features) = scaled.row(k + step);
+  }
+  const Eigen::VectorXf output = predict(trained.model, inputs);
+  for (Eigen::Index k = 0; k < samples; ++k) predicted[k + window - 1] = static_cast<double>(output[k]);
+  return predicted;
+}
+
+/// Fix range of each split in each segment, from label.h5's (segment, fix_index, split).
+std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::size_t segment_count) {
+  std::vector<std::vector<FixRange>> ranges(segment_count, std::vector<FixRange>(3));
+  for (Eigen::Index i = 0; i < labels.size(); ++i) {
+    const auto segment = static_cast<std::size_t>(labels.segment[static_cast<std::size_t>(i)]);
+    const auto split = static_cast<std::size_t>(labels.split[static_cast<std::size_t>(i)]);
+    if (segment >= segment_count || split > 2) continue;
+    FixRange& range = ranges[segment][split];
+    const Eigen::Index fix = labels.fix_index[static_cast<std::size_t>(i)];
+    if (range.begin < 0) range.begin = fix;
+    range.end = fix + 2;  // the step ends at the next fix, where its residual is stored
+  }
+  return ranges;
+}
+
+Eigen::VectorXd scores_in(const Eigen::VectorXd& score, const FixRange& range) {
+  const Eigen::Index end = std::min(range.end, score.size());
+  return range.empty() || end <= range.begin ? Eigen::VectorXd() : Eigen::VectorXd(score.segment(range.begin, end - range.begin));
+}
+
+Eigen::VectorXd concatenate(const std::vector<Eigen::VectorXd>& parts) {
+  Eigen::Index total = 0;
+  for (const auto& part : parts) total += part.size();
+  Eigen::VectorXd all(total);
+  Eigen::Index at = 0;
+  for (const auto& part : parts) {
+    all.segment(at, part.size()) = part;
+    at += part.size();
+  }
+  return all;
+}
+
+/// Motion model constants from the trusted (training) stretch of the first segment that has one.
+MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& options) {
+  MotionOptions motion;
+  motion.window_s = options.window_s;
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    const FixRange& train = drives.ranges[s][kSplitTrain];
+    if (train.empty()) continue;
+    const Eigen::Index last = std::min(train.end, drives.segments[s].fix_count()) - 1;
+    motion.speed_scale = fit_speed_scale(drives.inputs[s], train.begin, last);
+    if (drives.inputs[s].has_gyro()) motion.gyro_bias_radps = estimate_gyro_bias_radps(drives.inputs[s], motion, train.begin, last);
+    break;
+  }
+  return motion;
+}
+
+}  // namespace
+
+double CleanTestRun::hours() const {
+  double total = 0.0;
+  for (const CleanScores& stretch : scores) total += stretch.duration_s / 3600.0;
+  return total;
+}
+
+CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
+                              double gamma_term_m, const DetectOptions& options, const std::string& manifest_file) {
+  CleanDrives drives;
+  drives.segments = std::move(segments);
+  drives.ranges = split_ranges(labels, drives.segments.size());
+  drives.gamma_term_m = gamma_term_m;
+  // Predictions depend on CAN/IMU only, so spoofing does not change them: one per segment serves all.
+  drives.predicted.resize(drives.segments.size());
+  drives.inputs.resize(drives.segments.size());
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    drives.predicted[s] = predict_segment_steps(trained, drives.segments[s], manifest_file);
+    drives.inputs[s] = make_detector_input(drives.segments[s], drives.segments[s].lat_deg, drives.segments[s].lon_deg, drives.predicted[s]);
+  }
+  drives.motion = fit_motion_model(drives, options);
+  return drives;
+}
+
+void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
+  auto validation_scores = [&](const DetectorSpec& spec) {
+    std::vector<Eigen::VectorXd> parts;
+    for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+      if (drives.ranges[s][kSplitValidation].empty()) continue;
+      parts.push_back(scores_in(run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m).score,
+                                drives.ranges[s][kSplitValidation]));
+    }
+    return concatenate(parts);
+  };
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  for (DetectorSpec& spec : specs) {
+    if (spec.kind == DetectorKind::paper) continue;
+    if (spec.kind == DetectorKind::cusum) {
+      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}};
+      spec.cusum.drift_m = calibrate_threshold(validation_scores(step_spec), parse_threshold_rule(options.cusum_drift_rule));
+      spec.threshold = kInfinity;
+      spec.threshold = calibrate_threshold(validation_scores(spec), parse_threshold_rule(options.cusum_threshold_rule));
+      continue;
+    }
+    const std::string rule = spec.kind == DetectorKind::calibrated ? spec.rule_text : options.motion_threshold_rule;
+    spec.threshold = calibrate_threshold(validation_scores(spec), parse_threshold_rule(rule));
+  }
+}
+
+CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
+  CleanTestRun test;
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    const FixRange& range = drives.ranges[s][kSplitTest];
+    if (range.empty()) continue;
+    const DetectorOutput out = run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m);
+    const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
+    test.alarms.emplace_back(out.alarm.begin() + range.begin, out.alarm.begin() + end);
+    test.scores.push_back({scores_in(out.score, range), drives.segments[s].t_boot_s[end - 1] - drives.segments[s].t_boot_s[range.begin]});
+  }
+  return test;
+}
+
+std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
+  std::vector<double> seconds_per_fix;
+  for (const DetectorSpec& spec : specs) {
+    double seconds = 0.0, fixes = 0.0;
+    for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+      const auto start = std::chrono::steady_clock::now();
+      run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      fixes += static_cast<double>(drives.segments[s].fix_count());
+    }
+    seconds_per_fix.push_back(seconds / fixes);
+  }
+  return seconds_per_fix;
+}
+
+}  // namespace gnssguard

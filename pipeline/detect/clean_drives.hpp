@@ -1,0 +1,59 @@
+// The clean drives detect calibrates and counts false alarms on: align.h5's segments with the LSTM's
+// step prediction at every fix, label.h5's split of each segment, and the motion model's constants.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "align/aligned_segment.hpp"
+#include "detect/detector_spec.hpp"
+#include "detect/metrics.hpp"
+#include "label/label.hpp"
+#include "schema/model_file.hpp"
+
+namespace gnssguard {
+
+struct DetectOptions;
+
+/// Fixes [begin, end) of one split in one segment; empty when the split has none there.
+struct FixRange {
+  Eigen::Index begin = -1;
+  Eigen::Index end = -1;  ///< one past the last
+  bool empty() const { return begin < 0 || end <= begin; }
+};
+
+/// Everything the detectors need about the clean drives: predictions, detector inputs, the split
+/// ranges and the motion-model constants, and gamma's prediction-error term.
+struct CleanDrives {
+  std::vector<AlignedSegment> segments;
+  std::vector<std::vector<FixRange>> ranges;  ///< [segment][split]
+  std::vector<Eigen::VectorXd> predicted;     ///< LSTM step per fix of each segment
+  std::vector<DetectorInput> inputs;          ///< the clean fixes with their sensors
+  MotionOptions motion;
+  double gamma_term_m = 0.0;
+};
+
+/// A detector's scores on the clean test fixes of every segment that has some.
+struct CleanTestRun {
+  std::vector<std::vector<std::uint8_t>> alarms;
+  std::vector<CleanScores> scores;  ///< with each stretch's duration
+  double hours() const;
+};
+
+/// The clean drives with predictions from `trained`; `manifest_file` names the feature settings in errors.
+CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
+                              double gamma_term_m, const DetectOptions& options, const std::string& manifest_file);
+
+/// Sets every threshold (and CUSUM's drift k) from the detector's scores on the clean validation fixes.
+void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options);
+
+CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options);
+
+/// Seconds per fix of each detector: its total time over all clean drives / their fixes, measured
+/// serially so the two threads do not disturb each other.
+std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options);
+
+}  // namespace gnssguard

@@ -1,0 +1,40 @@
+// The detectors detect runs, as the manifest names them, and running one on a drive.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "detect/detector.hpp"
+#include "detect/motion_detector.hpp"
+#include "detect/step_detector.hpp"
+
+namespace gnssguard {
+
+struct DetectOptions;
+
+enum class DetectorKind { paper, calibrated, cusum, displacement, heading };
+
+/// One detector: what it is, how its threshold is set, and (after calibration) the threshold.
+struct DetectorSpec {
+  std::string id;
+  DetectorKind kind;
+  std::string rule_text;
+  std::string units;
+  std::string description;
+  double threshold = std::numeric_limits<double>::infinity();
+  CusumOptions cusum;
+
+  /// The step detectors see the LSTM prediction, so their latency includes it.
+  bool uses_lstm() const { return kind == DetectorKind::paper || kind == DetectorKind::calibrated || kind == DetectorKind::cusum; }
+};
+
+/// The detectors of [detect] detectors, one calibrated detector per calibrated rule. The paper's
+/// threshold is gnss_error_m + the prediction-error term; the others are set by calibration.
+std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double gamma_term_m);
+
+/// Runs one detector on one drive.
+DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
+                            const MotionOptions& motion, double gamma_term_m);
+
+}  // namespace gnssguard
