@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <optional>
+
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "core/units.hpp"
@@ -81,6 +83,28 @@ IngestOptions IngestOptions::from_manifest(ManifestSection section) {
   return options;
 }
 
+void ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments, const SegmentReadFunction& read,
+                     const IngestOptions& options, IngestSummary& summary, const std::function<void(const std::string&)>& warn) {
+  Progress progress("ingest", "segments", segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    std::optional<SegmentStreams> streams;
+    try {
+      streams = read(segments[i]);
+    } catch (const DataError& error) {
+      if (options.on_bad_segment == "fail") throw;
+      summary.skipped.push_back(fmt::format("{}: {}", segments[i].string(), error.what()));
+      if (warn) warn(fmt::format("warning: skipped segment {}", error.what()));
+    }
+    if (streams) {  // outside the try: a write error is the output's problem, not the segment's
+      write_segment_streams(writer, fmt::format("/segments/{}", summary.segments_ingested), *streams);
+      writer.release_cached_metadata();
+      ++summary.segments_ingested;
+    }
+    progress.update(i + 1);
+  }
+  progress.finish();
+}
+
 IngestSummary run_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,
                          const IngestOptions& options, const Provenance& provenance,
                          const std::function<void(const std::string&)>& warn) {
@@ -90,21 +114,7 @@ IngestSummary run_ingest(const std::filesystem::path& data_root, const std::file
   if (segments.empty()) throw DataError(data_root.string(), "", "no comma2k19 segment (processed_log/GNSS/live_gnss_ublox) found");
 
   Hdf5Writer writer(output);
-  Progress progress("ingest", "segments", segments.size());
-  for (std::size_t i = 0; i < segments.size(); ++i) {
-    try {
-      const SegmentStreams streams = read_segment(segments[i]);
-      write_segment_streams(writer, fmt::format("/segments/{}", summary.segments_ingested), streams);
-      writer.release_cached_metadata();
-      ++summary.segments_ingested;
-    } catch (const DataError& error) {
-      if (options.on_bad_segment == "fail") throw;
-      summary.skipped.push_back(fmt::format("{}: {}", segments[i].string(), error.what()));
-      if (warn) warn(fmt::format("warning: skipped segment {}", error.what()));
-    }
-    progress.update(i + 1);
-  }
-  progress.finish();
+  ingest_segments(writer, segments, read_segment, options, summary, warn);
   if (summary.segments_ingested == 0) {
     throw DataError(data_root.string(), "", fmt::format("all {} segments were bad; nothing to ingest", segments.size()));
   }

@@ -33,6 +33,15 @@ struct IngestSummary {
   std::vector<std::string> skipped;  ///< "<segment>: <reason>" for each skipped segment
 };
 
+using SegmentReadFunction = std::function<SegmentStreams(const std::filesystem::path&)>;
+
+/// Reads each segment with `read` and writes it to /segments/<k> (k counts the ingested ones).
+/// With on_bad_segment = "skip", a segment whose read or checks fail (a DataError from `read`) is
+/// skipped and listed in `summary`; an error writing the file is never skipped, since it can leave
+/// a half-written /segments/<k>.
+void ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments, const SegmentReadFunction& read,
+                     const IngestOptions& options, IngestSummary& summary, const std::function<void(const std::string&)>& warn);
+
 /// Reads every segment under `data_root` and writes `output` (atomically) with the provenance.
 /// `warn` receives one line per skipped segment.
 IngestSummary run_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,

@@ -1,0 +1,50 @@
+// ingest's on_bad_segment = "skip": a segment that fails its read or checks is skipped, but an
+// error writing ingest.h5 is not (skipping it would leave a half-written /segments/<k>).
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "ingest/ingest_file.hpp"
+#include "ingest/segment_reader.hpp"
+#include "io/hdf5_reader.hpp"
+#include "io/hdf5_writer.hpp"
+#include "support/test_support.hpp"
+
+namespace gnssguard {
+namespace {
+namespace fs = std::filesystem;
+
+IngestOptions skip_options() {
+  IngestOptions options;
+  options.on_bad_segment = "skip";
+  return options;
+}
+
+TEST(IngestSkip, ABadSegmentIsSkippedAndTheNextTakesItsNumber) {
+  const testing::ScratchDir dir("ingest-skip-read");
+  const SegmentStreams good = read_segment(testing::real_segment_dir());
+  auto read = [&](const fs::path& segment) -> SegmentStreams {
+    if (segment == "bad") throw DataError("bad", "", "corrupted");
+    return good;
+  };
+  Hdf5Writer writer(dir / "ingest.h5");
+  IngestSummary summary;
+  ingest_segments(writer, {"bad", "good"}, read, skip_options(), summary, {});
+  writer.commit();
+  EXPECT_EQ(summary.segments_ingested, 1u);
+  ASSERT_EQ(summary.skipped.size(), 1u);
+  EXPECT_NE(summary.skipped[0].find("corrupted"), std::string::npos);
+  EXPECT_EQ(Hdf5Reader(dir / "ingest.h5").members("/segments"), std::vector<std::string>{"0"});
+}
+
+TEST(IngestSkip, AnErrorWritingTheSegmentIsNotSkipped) {
+  const testing::ScratchDir dir("ingest-skip-write");
+  SegmentStreams unwritable = read_segment(testing::real_segment_dir());
+  unwritable.can_speed.columns = {"speed_mps", "extra"};  // one column of values: the writer refuses two names
+  Hdf5Writer writer(dir / "ingest.h5");
+  IngestSummary summary;
+  EXPECT_THROW(ingest_segments(writer, {"segment"}, [&](const fs::path&) { return unwritable; }, skip_options(), summary, {}), DataError);
+  EXPECT_TRUE(summary.skipped.empty());
+}
+
+}  // namespace
+}  // namespace gnssguard
