@@ -57,6 +57,22 @@ Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column, 
   return interpolate_column_sorted(stream.t_boot_s, stream.value, column, queries);
 }
 
+/// dt_s from fix to fix on the UTC clock (NaN for the last fix), and the gap flag where a step is
+/// longer than gap_factor x nominal_step_s (a dropped epoch).
+void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options, AlignedSegmentSummary& summary) {
+  const Eigen::Index count = segment.t_utc_s.size();
+  segment.dt_s = Eigen::VectorXd::Constant(count, kNaN);
+  segment.gap.assign(static_cast<std::size_t>(count), 0);
+  const double gap_threshold_s = options.gap_factor * options.nominal_step_s;
+  for (Eigen::Index k = 0; k + 1 < count; ++k) {
+    segment.dt_s[k] = segment.t_utc_s[k + 1] - segment.t_utc_s[k];
+    if (segment.dt_s[k] > gap_threshold_s) {
+      segment.gap[static_cast<std::size_t>(k)] = 1;
+      ++summary.gaps;
+    }
+  }
+}
+
 }  // namespace
 
 AlignOptions AlignOptions::from_manifest(ManifestSection section) {
@@ -119,17 +135,7 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
     segment.gyro_right_radps = interpolate_at(*streams.gyro, 1, query_s);
     segment.gyro_down_radps = interpolate_at(*streams.gyro, 2, query_s);
   }
-
-  segment.dt_s = Eigen::VectorXd::Constant(count, kNaN);
-  segment.gap.assign(static_cast<std::size_t>(count), 0);
-  const double gap_threshold_s = options.gap_factor * options.nominal_step_s;
-  for (Eigen::Index k = 0; k + 1 < count; ++k) {
-    segment.dt_s[k] = segment.t_utc_s[k + 1] - segment.t_utc_s[k];
-    if (segment.dt_s[k] > gap_threshold_s) {
-      segment.gap[static_cast<std::size_t>(k)] = 1;
-      ++summary.gaps;
-    }
-  }
+  set_steps_and_gaps(segment, options, summary);
   return segment;
 }
 

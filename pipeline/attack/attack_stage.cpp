@@ -11,7 +11,7 @@
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
 #include "geo/haversine.hpp"
-#include "io/hdf5_writer.hpp"
+#include "schema/attacks_file.hpp"
 
 namespace gnssguard {
 namespace {
@@ -34,6 +34,33 @@ const std::vector<NumericKey>& numeric_keys() {
       {"noise_m", &ScenarioSpec::noise_m},
   };
   return keys;
+}
+
+/// One scenario as attacks.h5 holds it: the clean fixes, the spoofed track and the offset between them.
+AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, const ScenarioPlan& plan, const AlignedSegment& clean,
+                                     const SpoofedTrack& track) {
+  AttackScenarioRecord record;
+  record.id = std::move(id);
+  record.name = spec.name;
+  record.type = to_string(spec.type);
+  record.segment = static_cast<std::int64_t>(spec.segment);
+  record.onset_s = spec.onset_s;
+  record.duration_s = spec.duration_s;
+  record.onset_fix = static_cast<std::int64_t>(track.onset_fix);
+  record.parameters = plan.parameters_text;
+  record.seed = static_cast<std::int64_t>(spec.seed);
+  record.t_boot_s = clean.t_boot_s;
+  record.true_lat_deg = clean.lat_deg;
+  record.true_lon_deg = clean.lon_deg;
+  record.spoofed_lat_deg = track.lat_deg;
+  record.spoofed_lon_deg = track.lon_deg;
+  record.spoofed_speed_mps = track.speed_mps;
+  record.attacked = track.attacked;
+  record.offset_m.resize(clean.fix_count());
+  for (Eigen::Index i = 0; i < clean.fix_count(); ++i) {
+    record.offset_m[i] = haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], track.lat_deg[i], track.lon_deg[i]);
+  }
+  return record;
 }
 
 }  // namespace
@@ -157,37 +184,9 @@ void run_attack_inject(const fs::path& align_file, const fs::path& output, const
     const auto i = static_cast<std::size_t>(k);
     tracks[i] = inject_attack(segments[specs[i].segment], specs[i], routes[i].empty() ? nullptr : &routes[i]);
   }
-  Hdf5Writer writer(output);
-  for (std::size_t k = 0; k < specs.size(); ++k) {
-    const ScenarioSpec& spec = specs[k];
-    const AlignedSegment& clean = segments[spec.segment];
-    const SpoofedTrack& track = tracks[k];
-    const std::string group = fmt::format("/scenarios/{}", k);
-    Eigen::VectorXd offset_m(clean.fix_count());
-    for (Eigen::Index i = 0; i < clean.fix_count(); ++i) {
-      offset_m[i] = haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], track.lat_deg[i], track.lon_deg[i]);
-    }
-    writer.write(group + "/t_boot_s", clean.t_boot_s, {"s", {}, ""});
-    writer.write(group + "/true_lat_deg", clean.lat_deg, {"deg", {}, ""});
-    writer.write(group + "/true_lon_deg", clean.lon_deg, {"deg", {}, ""});
-    writer.write(group + "/spoofed_lat_deg", track.lat_deg, {"deg", {}, ""});
-    writer.write(group + "/spoofed_lon_deg", track.lon_deg, {"deg", {}, ""});
-    writer.write(group + "/spoofed_speed_mps", track.speed_mps, {"m/s", {}, "speed the spoofed receiver reports"});
-    writer.write(group + "/attacked", track.attacked, {"1", {}, "1 while the attack is active"});
-    writer.write(group + "/offset_m", offset_m, {"m", {}, "true-to-spoofed distance"});
-    writer.set_attribute(group, "name", spec.name);
-    writer.set_attribute(group, "type", to_string(spec.type));
-    writer.set_attribute(group, "segment", static_cast<std::int64_t>(spec.segment));
-    writer.set_attribute(group, "onset_s", spec.onset_s);
-    writer.set_attribute(group, "duration_s", spec.duration_s);
-    writer.set_attribute(group, "onset_fix", static_cast<std::int64_t>(track.onset_fix));
-    writer.set_attribute(group, "parameters", plans[k].parameters_text);
-    writer.set_attribute(group, "seed", static_cast<std::int64_t>(spec.seed));
-  }
-  writer.create_group("/summary");
-  writer.set_attribute("/summary", "scenarios", static_cast<std::int64_t>(specs.size()));
-  write_provenance(writer, provenance);
-  writer.commit();
+  AttacksContent attacks;
+  for (std::size_t k = 0; k < specs.size(); ++k) attacks.scenarios.push_back(scenario_record(fmt::format("{}", k), specs[k], plans[k], segments[specs[k].segment], tracks[k]));
+  write_attacks_file(output, attacks, provenance);
 }
 
 }  // namespace gnssguard

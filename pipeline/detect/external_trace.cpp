@@ -9,8 +9,12 @@
 #include "core/error.hpp"
 #include "geo/haversine.hpp"
 #include "io/hdf5_reader.hpp"
+#include "schema/attacks_file.hpp"
 
 namespace gnssguard {
+
+using namespace attacks_file;  // the attacks.h5 layout
+
 namespace {
 
 /// Reported speed of each attacked fix: the fake's own next step / dt (the previous one on the last
@@ -40,12 +44,12 @@ void check_coordinates(const SpoofedTrack& track, const std::string& file, const
 std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file, const std::vector<AlignedSegment>& segments,
                                               const std::string& name_prefix) {
   const Hdf5Reader reader(file);
-  if (!reader.has("/scenarios")) throw DataError(file.string(), "/scenarios", "no /scenarios group: not the attacks.h5 layout (docs/hdf5-schema.md)");
+  if (!reader.has(kScenarios)) throw DataError(file.string(), kScenarios, "no /scenarios group: not the attacks.h5 layout (docs/hdf5-schema.md)");
   std::vector<ScenarioTrack> tracks;
-  for (const std::string& id : reader.members("/scenarios")) {
-    const std::string group = "/scenarios/" + id;
-    for (const char* dataset : {"spoofed_lat_deg", "spoofed_lon_deg", "attacked"}) {
-      if (!reader.has(group + "/" + dataset)) throw DataError(file.string(), group, fmt::format("no dataset {} (attacks.h5 layout, docs/hdf5-schema.md)", dataset));
+  for (const std::string& id : reader.members(kScenarios)) {
+    const std::string group = attack_scenario_path(id);
+    for (const char* dataset : {kSpoofedLatDeg, kSpoofedLonDeg, kAttacked}) {
+      if (!reader.has(attack_scenario_path(id, dataset))) throw DataError(file.string(), group, fmt::format("no dataset {} (attacks.h5 layout, docs/hdf5-schema.md)", dataset));
     }
     ScenarioTrack scenario;
     scenario.source = file.string();
@@ -60,32 +64,32 @@ std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file,
     const Eigen::Index fixes = clean.fix_count();
     // read_vector checks the size: a trace shorter or longer than its segment is refused there.
     SpoofedTrack& track = scenario.track;
-    track.lat_deg = reader.read_vector(group + "/spoofed_lat_deg", fixes);
-    track.lon_deg = reader.read_vector(group + "/spoofed_lon_deg", fixes);
-    track.attacked = reader.read_uint8(group + "/attacked", fixes);
+    track.lat_deg = reader.read_vector(attack_scenario_path(id, kSpoofedLatDeg), fixes);
+    track.lon_deg = reader.read_vector(attack_scenario_path(id, kSpoofedLonDeg), fixes);
+    track.attacked = reader.read_uint8(attack_scenario_path(id, kAttacked), fixes);
     track.onset_fix = reader.integer_attribute(group, "onset_fix");
     if (track.onset_fix < 0 || track.onset_fix >= fixes) {
       throw DataError(file.string(), group, fmt::format("onset_fix {} is outside segment {} ({} fixes)", track.onset_fix, segment, fixes));
     }
     if (std::count(track.attacked.begin(), track.attacked.end(), 1) == 0) {
-      throw DataError(file.string(), group + "/attacked", "no fix is flagged as attacked (1): nothing to detect");
+      throw DataError(file.string(), attack_scenario_path(id, kAttacked), "no fix is flagged as attacked (1): nothing to detect");
     }
-    if (reader.has(group + "/t_boot_s")) {
-      const Eigen::VectorXd t_boot_s = reader.read_vector(group + "/t_boot_s", fixes);
+    if (reader.has(attack_scenario_path(id, kTBootS))) {
+      const Eigen::VectorXd t_boot_s = reader.read_vector(attack_scenario_path(id, kTBootS), fixes);
       if ((t_boot_s - clean.t_boot_s).cwiseAbs().maxCoeff() > 1e-6) {
-        throw DataError(file.string(), group + "/t_boot_s", fmt::format("differs from segment {} of align.h5: the track was made for another drive", segment));
+        throw DataError(file.string(), attack_scenario_path(id, kTBootS), fmt::format("differs from segment {} of align.h5: the track was made for another drive", segment));
       }
     }
     check_coordinates(track, file.string(), group);
-    if (reader.has(group + "/spoofed_speed_mps")) {
-      track.speed_mps = reader.read_vector(group + "/spoofed_speed_mps", fixes);
+    if (reader.has(attack_scenario_path(id, kSpoofedSpeedMps))) {
+      track.speed_mps = reader.read_vector(attack_scenario_path(id, kSpoofedSpeedMps), fixes);
     } else {
       track.speed_mps = clean.gnss_speed_mps;
       set_spoofer_speed(clean, track);
     }
     tracks.push_back(std::move(scenario));
   }
-  if (tracks.empty()) throw DataError(file.string(), "/scenarios", "no scenario groups");
+  if (tracks.empty()) throw DataError(file.string(), kScenarios, "no scenario groups");
   return tracks;
 }
 

@@ -7,6 +7,10 @@
 
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
+#include "schema/attacks_file.hpp"
+#include "schema/detect_file.hpp"
+#include "schema/evaluate_file.hpp"
+#include "schema/model_file.hpp"
 
 namespace gnssguard::report {
 namespace {
@@ -81,16 +85,16 @@ LabelData read_label_data(const std::filesystem::path& path) {
 ModelData read_model_data(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   ModelData data;
-  data.train_loss = reader.read_vector("/training/train_loss");
-  data.validation_loss = reader.read_vector("/training/validation_loss");
-  data.loss_name = optional_string(reader, "/training", "loss");
-  data.best_epoch = static_cast<std::int64_t>(optional_number(reader, "/training", "best_epoch").value_or(-1.0));
-  if (reader.has("/search/objective")) {
+  data.train_loss = reader.read_vector(model_file::kTrainLoss);
+  data.validation_loss = reader.read_vector(model_file::kValidationLoss);
+  data.loss_name = optional_string(reader, model_file::kTraining, "loss");
+  data.best_epoch = static_cast<std::int64_t>(optional_number(reader, model_file::kTraining, "best_epoch").value_or(-1.0));
+  if (reader.has(model_file::kSearchObjective)) {
     SearchTrace search;
-    search.objective = reader.read_vector("/search/objective");
-    search.objective_name = optional_string(reader, "/search", "objective");
-    search.algorithm = optional_string(reader, "/search", "algorithm");
-    search.best_trial = static_cast<std::int64_t>(optional_number(reader, "/search", "best_trial").value_or(-1.0));
+    search.objective = reader.read_vector(model_file::kSearchObjective);
+    search.objective_name = optional_string(reader, model_file::kSearch, "objective");
+    search.algorithm = optional_string(reader, model_file::kSearch, "algorithm");
+    search.best_trial = static_cast<std::int64_t>(optional_number(reader, model_file::kSearch, "best_trial").value_or(-1.0));
     data.search = std::move(search);
   }
   return data;
@@ -99,8 +103,8 @@ ModelData read_model_data(const std::filesystem::path& path) {
 namespace {
 
 void read_evaluate_splits(const Hdf5Reader& reader, EvaluateData& data) {
-  if (reader.has("/predictions")) {
-    for (const std::string& split : reader.members("/predictions")) {
+  if (reader.has(evaluate_file::kPredictions)) {
+    for (const std::string& split : reader.members(evaluate_file::kPredictions)) {
       const std::string group = "/predictions/" + split;
       SplitPredictions predictions;
       predictions.target_step_m = reader.read_vector(group + "/target_step_m");
@@ -110,22 +114,22 @@ void read_evaluate_splits(const Hdf5Reader& reader, EvaluateData& data) {
       data.predictions[split] = std::move(predictions);
     }
   }
-  if (reader.has("/metrics")) {
-    for (const std::string& name : reader.members("/metrics")) {
+  if (reader.has(evaluate_file::kMetrics)) {
+    for (const std::string& name : reader.members(evaluate_file::kMetrics)) {
       if (name.ends_with("_methods")) continue;
       data.metrics[name] = read_named_table(reader, "/metrics/" + name, "/metrics/" + name + "_methods");
     }
   }
-  if (reader.has("/histogram")) {
-    for (const std::string& split : reader.members("/histogram")) {
+  if (reader.has(evaluate_file::kHistogram)) {
+    for (const std::string& split : reader.members(evaluate_file::kHistogram)) {
       Histogram histogram;
       histogram.bin_edges_m = reader.read_vector("/histogram/" + split + "/bin_edges_m");
       histogram.counts = reader.read_vector("/histogram/" + split + "/counts", histogram.bin_edges_m.size() - 1);
       data.histograms[split] = std::move(histogram);
     }
   }
-  if (reader.has("/threshold_terms")) {
-    for (const std::string& split : reader.members("/threshold_terms")) {
+  if (reader.has(evaluate_file::kThresholdTerms)) {
+    for (const std::string& split : reader.members(evaluate_file::kThresholdTerms)) {
       const std::string path = "/threshold_terms/" + split;
       NamedTable terms;
       const Eigen::VectorXd values = reader.read_vector(path);
@@ -147,14 +151,14 @@ EvaluateData read_evaluate_data(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   EvaluateData data;
   read_evaluate_splits(reader, data);
-  if (reader.has("/seeds/metrics")) {
-    data.seed_metrics = read_named_table(reader, "/seeds/metrics", "");
-    const Eigen::VectorXd seeds = reader.read_vector("/seeds/seed", data.seed_metrics->values.rows());
+  if (reader.has(evaluate_file::kSeedMetrics)) {
+    data.seed_metrics = read_named_table(reader, evaluate_file::kSeedMetrics, "");
+    const Eigen::VectorXd seeds = reader.read_vector(evaluate_file::kSeedSeed, data.seed_metrics->values.rows());
     for (Eigen::Index row = 0; row < seeds.size(); ++row) {
       data.seed_metrics->row_names[static_cast<std::size_t>(row)] = fmt::format("{}", static_cast<std::int64_t>(seeds(row)));
     }
   }
-  if (reader.has("/seeds/summary")) data.seed_summary = read_named_table(reader, "/seeds/summary", "/seeds/summary_rows");
+  if (reader.has(evaluate_file::kSeedSummary)) data.seed_summary = read_named_table(reader, evaluate_file::kSeedSummary, evaluate_file::kSeedSummaryRows);
   if (reader.has("/dt_feature/metrics")) data.dt_feature_metrics = read_named_table(reader, "/dt_feature/metrics", "");
   data.primary_split = optional_string(reader, "/", "primary_split");
   data.rmse_formula = optional_string(reader, "/", "rmse_formula");
@@ -166,8 +170,8 @@ EvaluateData read_evaluate_data(const std::filesystem::path& path) {
 AttacksData read_attacks_data(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   AttacksData data;
-  for (const std::string& id : reader.members("/scenarios")) {
-    const std::string group = "/scenarios/" + id;
+  for (const std::string& id : reader.members(attacks_file::kScenarios)) {
+    const std::string group = attack_scenario_path(id);
     AttackScenario scenario;
     scenario.name = reader.string_attribute(group, "name");
     scenario.type = optional_string(reader, group, "type");
@@ -175,14 +179,14 @@ AttacksData read_attacks_data(const std::filesystem::path& path) {
     scenario.onset_s = reader.number_attribute(group, "onset_s");
     scenario.duration_s = optional_number(reader, group, "duration_s").value_or(0.0);
     scenario.onset_fix = static_cast<std::int64_t>(reader.number_attribute(group, "onset_fix"));
-    scenario.t_boot_s = reader.read_vector(group + "/t_boot_s");
+    scenario.t_boot_s = reader.read_vector(attack_scenario_path(id, attacks_file::kTBootS));
     const Eigen::Index n = scenario.t_boot_s.size();
-    scenario.true_lat_deg = reader.read_vector(group + "/true_lat_deg", n);
-    scenario.true_lon_deg = reader.read_vector(group + "/true_lon_deg", n);
-    scenario.spoofed_lat_deg = reader.read_vector(group + "/spoofed_lat_deg", n);
-    scenario.spoofed_lon_deg = reader.read_vector(group + "/spoofed_lon_deg", n);
-    scenario.attacked = reader.read_uint8(group + "/attacked", n);
-    scenario.offset_m = reader.read_vector(group + "/offset_m", n);
+    scenario.true_lat_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kTrueLatDeg), n);
+    scenario.true_lon_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kTrueLonDeg), n);
+    scenario.spoofed_lat_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kSpoofedLatDeg), n);
+    scenario.spoofed_lon_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kSpoofedLonDeg), n);
+    scenario.attacked = reader.read_uint8(attack_scenario_path(id, attacks_file::kAttacked), n);
+    scenario.offset_m = reader.read_vector(attack_scenario_path(id, attacks_file::kOffsetM), n);
     data.scenario_ids.push_back(id);
     data.scenarios.push_back(std::move(scenario));
   }
@@ -207,7 +211,7 @@ DetectorInfo read_detector_info(const Hdf5Reader& reader, const std::string& nam
     info.roc_detection_probability = reader.read_vector(roc + "/detection_probability", info.roc_false_alarm_rate.size());
     info.auc = optional_number(reader, roc, "auc");
   }
-  info.step_us_median = optional_number(reader, "/latency", name + "_step_us_median");
+  info.step_us_median = optional_number(reader, detect_file::kLatency, name + "_step_us_median");
   return info;
 }
 
@@ -216,11 +220,11 @@ DetectorInfo read_detector_info(const Hdf5Reader& reader, const std::string& nam
 DetectData read_detect_data(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   DetectData data;
-  for (const std::string& name : reader.strings_attribute("/detectors", "names")) {
+  for (const std::string& name : reader.strings_attribute(detect_file::kDetectors, "names")) {
     data.detectors.push_back(read_detector_info(reader, name));
   }
-  if (reader.has("/scenarios")) {
-    for (const std::string& id : reader.members("/scenarios")) {
+  if (reader.has(detect_file::kScenarios)) {
+    for (const std::string& id : reader.members(detect_file::kScenarios)) {
       for (const DetectorInfo& info : data.detectors) {
         const std::string group = "/scenarios/" + id + "/" + info.name;
         if (!reader.has(group + "/score")) continue;
@@ -236,17 +240,17 @@ DetectData read_detect_data(const std::filesystem::path& path) {
       }
     }
   }
-  if (reader.has("/equal_far/summary")) {
+  if (reader.has(detect_file::kEqualFarSummary)) {
     EqualFalseAlarmData equal;
-    equal.summary = read_named_table(reader, "/equal_far/summary", "/equal_far/summary_detector");
-    equal.clean_hours = reader.number_attribute("/equal_far", "clean_hours");
-    equal.resolution_per_hour = reader.number_attribute("/equal_far", "resolution_per_hour");
+    equal.summary = read_named_table(reader, detect_file::kEqualFarSummary, detect_file::kEqualFarSummaryDetector);
+    equal.clean_hours = reader.number_attribute(detect_file::kEqualFar, "clean_hours");
+    equal.resolution_per_hour = reader.number_attribute(detect_file::kEqualFar, "resolution_per_hour");
     data.equal_false_alarm = std::move(equal);
   }
-  if (reader.has("/results/table")) {
-    data.results = read_named_table(reader, "/results/table", "");
-    data.result_scenarios = reader.read_strings("/results/scenario");
-    data.result_detectors = reader.read_strings("/results/detector");
+  if (reader.has(detect_file::kResultsTable)) {
+    data.results = read_named_table(reader, detect_file::kResultsTable, "");
+    data.result_scenarios = reader.read_strings(detect_file::kResultsScenario);
+    data.result_detectors = reader.read_strings(detect_file::kResultsDetector);
     const auto rows = static_cast<std::size_t>(data.results.values.rows());
     if (data.result_scenarios.size() != rows || data.result_detectors.size() != rows) {
       throw DataError(path.string(), "/results", fmt::format("{} rows but {} scenario and {} detector labels", rows,

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
@@ -238,6 +239,45 @@ TEST(DetectFile, WhatIsWrittenIsReadBack) {
   EXPECT_EQ(read.equal_false_alarm->threshold_source, "clean test fixes");
 }
 
+TEST(AttacksFile, WhatIsWrittenIsReadBack) {
+  const testing::ScratchDir dir("schema-attacks");
+  AttackScenarioRecord scenario;
+  scenario.id = "0";
+  scenario.name = "drift";
+  scenario.type = "drift";
+  scenario.segment = 2;
+  scenario.onset_s = 20.0;
+  scenario.duration_s = 30.0;
+  scenario.onset_fix = 1;
+  scenario.parameters = "rate_mps = 1.0";
+  scenario.seed = 9;
+  scenario.t_boot_s = (Eigen::VectorXd(3) << 0.0, 0.1, 0.2).finished();
+  scenario.true_lat_deg = scenario.spoofed_lat_deg = Eigen::VectorXd::Constant(3, 37.0);
+  scenario.true_lon_deg = scenario.spoofed_lon_deg = Eigen::VectorXd::Constant(3, -122.0);
+  scenario.spoofed_lat_deg[2] = 37.001;
+  scenario.spoofed_speed_mps = Eigen::VectorXd::Constant(3, 12.0);
+  scenario.attacked = {0, 1, 1};
+  scenario.offset_m = (Eigen::VectorXd(3) << 0.0, 0.0, 111.0).finished();
+  write_attacks_file(dir / "attacks.h5", {{scenario}}, Provenance{});
+  const AttacksContent read = read_attacks_file(dir / "attacks.h5");
+  ASSERT_EQ(read.scenarios.size(), 1u);
+  const AttackScenarioRecord& back = read.scenarios[0];
+  EXPECT_EQ(back.id, "0");
+  EXPECT_EQ(back.name, "drift");
+  EXPECT_EQ(back.type, "drift");
+  EXPECT_EQ(back.segment, 2);
+  EXPECT_EQ(back.onset_s, 20.0);
+  EXPECT_EQ(back.duration_s, 30.0);
+  EXPECT_EQ(back.onset_fix, 1);
+  EXPECT_EQ(back.parameters, scenario.parameters);
+  EXPECT_EQ(back.seed, 9);
+  EXPECT_EQ(back.t_boot_s, scenario.t_boot_s);
+  EXPECT_EQ(back.spoofed_lat_deg, scenario.spoofed_lat_deg);
+  EXPECT_EQ(back.spoofed_speed_mps, scenario.spoofed_speed_mps);
+  EXPECT_EQ(back.attacked, scenario.attacked);
+  EXPECT_EQ(back.offset_m, scenario.offset_m);
+}
+
 TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
   std::ifstream file(std::string(GNSSGUARD_SOURCE_DIR) + "/docs/hdf5-schema.md");
   std::stringstream text;
@@ -246,6 +286,11 @@ TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
   using namespace model_file;
   using namespace evaluate_file;
   using namespace detect_file;
+  EXPECT_NE(doc.find("## attacks.h5"), std::string::npos);
+  for (const char* dataset : {attacks_file::kTBootS, attacks_file::kTrueLatDeg, attacks_file::kTrueLonDeg, attacks_file::kSpoofedLatDeg,
+                              attacks_file::kSpoofedLonDeg, attacks_file::kSpoofedSpeedMps, attacks_file::kAttacked, attacks_file::kOffsetM}) {
+    EXPECT_NE(doc.find(std::string("`") + dataset + "`"), std::string::npos) << dataset;
+  }
   for (const char* path : {kParameters, kFeatureNames, kNormalizationMin, kNormalizationMax, kTrainLoss, kValidationLoss, kSearchValues,
                            kSearchObjective, kSearchSeconds, kSearchFromCache, kPredictions, kMetrics, kHistogram, kThresholdTerms,
                            kSeedSeed, kSeedMetrics, kSeedSummary, kSeedSummaryRows, kDetectors, kScenarios, kResultsTable,
