@@ -37,7 +37,7 @@ set(fuzz_pipeline_sources
   io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp io/partial_output.cpp
   ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
   attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
-  experiment/experiment.cpp)
+  experiment/experiment.cpp schema/attacks_file.cpp)
 list(TRANSFORM fuzz_pipeline_sources PREPEND ${gnssguard_pipeline_dir}/)
 add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
 target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
