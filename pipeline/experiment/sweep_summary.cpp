@@ -12,7 +12,11 @@
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/partial_output.hpp"
+#include "schema/detect_file.hpp"
+#include "schema/evaluate_file.hpp"
+#include "schema/model_file.hpp"
 #include "schema/named_matrix.hpp"
+#include "schema/sweep_file.hpp"
 
 namespace gnssguard {
 namespace {
@@ -30,11 +34,11 @@ const StagePlan* plan_of(const std::vector<StagePlan>& plans, const std::string&
 }
 
 void add_training_results(const Hdf5Reader& model, std::vector<NamedValue>& results) {
-  const std::int64_t best_epoch = model.integer_attribute("/training", "best_epoch");
-  results.push_back({"train_seconds", model.number_attribute("/training", "seconds")});
-  results.push_back({"epochs_run", static_cast<double>(model.integer_attribute("/training", "epochs_run"))});
+  const std::int64_t best_epoch = model.integer_attribute(model_file::kTraining, "best_epoch");
+  results.push_back({"train_seconds", model.number_attribute(model_file::kTraining, "seconds")});
+  results.push_back({"epochs_run", static_cast<double>(model.integer_attribute(model_file::kTraining, "epochs_run"))});
   results.push_back({"best_epoch", static_cast<double>(best_epoch)});
-  const Eigen::VectorXd validation_loss = model.read_vector("/training/validation_loss");
+  const Eigen::VectorXd validation_loss = model.read_vector(model_file::kValidationLoss);
   results.push_back({"best_validation_loss", best_epoch >= 1 && best_epoch <= validation_loss.size() ? validation_loss[best_epoch - 1] : kNaN});
 }
 
@@ -46,7 +50,7 @@ double value_or_nan(const NamedMatrix& table, Eigen::Index row, const std::strin
 
 void add_evaluation_results(const Hdf5Reader& evaluation, std::vector<NamedValue>& results) {
   for (const std::string split : {"validation", "test"}) {
-    const std::string path = "/metrics/" + split;
+    const std::string path = std::string(evaluate_file::kMetrics) + "/" + split;
     if (!evaluation.has(path)) continue;
     const NamedMatrix table = read_named_matrix(evaluation, path, path + "_methods");
     const auto lstm = table.find_row("lstm");
@@ -55,8 +59,8 @@ void add_evaluation_results(const Hdf5Reader& evaluation, std::vector<NamedValue
       results.push_back({split + "_" + metric, value_or_nan(table, *lstm, metric)});
     }
   }
-  if (evaluation.has("/seeds/summary")) {
-    const NamedMatrix summary = read_named_matrix(evaluation, "/seeds/summary");
+  if (evaluation.has(evaluate_file::kSeedSummary)) {
+    const NamedMatrix summary = read_named_matrix(evaluation, evaluate_file::kSeedSummary);
     results.push_back({"seeds_mae_mean_m", value_or_nan(summary, 0, "mae_m")});
     results.push_back({"seeds_mae_sd_m", value_or_nan(summary, 1, "mae_m")});
     results.push_back({"seeds_max_mean_m", value_or_nan(summary, 0, "max_m")});
@@ -64,14 +68,14 @@ void add_evaluation_results(const Hdf5Reader& evaluation, std::vector<NamedValue
 }
 
 void add_detection_results(const Hdf5Reader& detection, std::vector<NamedValue>& results) {
-  const std::vector<std::string> detectors = detection.strings_attribute("/detectors", "names");
-  const std::vector<std::string> row_detector = detection.read_strings("/results/detector");
-  const NamedMatrix results_table = read_named_matrix(detection, "/results/table");
+  const std::vector<std::string> detectors = detection.strings_attribute(detect_file::kDetectors, "names");
+  const std::vector<std::string> row_detector = detection.read_strings(detect_file::kResultsDetector);
+  const NamedMatrix results_table = read_named_matrix(detection, detect_file::kResultsTable);
   const Eigen::MatrixXd& table = results_table.values;
   const Eigen::Index detected_column = results_table.column_index("detected");
   const Eigen::Index time_column = results_table.column_index("time_to_detect_s");
   for (const std::string& detector : detectors) {
-    results.push_back({detector + "_threshold", detection.number_attribute("/detectors/" + detector, "threshold")});
+    results.push_back({detector + "_threshold", detection.number_attribute(std::string(detect_file::kDetectors) + "/" + detector, "threshold")});
     double scenarios = 0.0, detected = 0.0, time_sum_s = 0.0;
     for (std::size_t r = 0; r < row_detector.size() && static_cast<Eigen::Index>(r) < table.rows(); ++r) {
       if (row_detector[r] != detector) continue;
@@ -84,7 +88,7 @@ void add_detection_results(const Hdf5Reader& detection, std::vector<NamedValue>&
     }
     results.push_back({detector + "_detection_rate", scenarios > 0.0 ? detected / scenarios : kNaN});
     results.push_back({detector + "_mean_time_to_detect_s", detected > 0.0 ? time_sum_s / detected : kNaN});
-    const std::string clean = "/clean/" + detector;
+    const std::string clean = std::string(detect_file::kClean) + "/" + detector;
     results.push_back({detector + "_false_alarms_per_hour",
                        detection.has(clean) ? detection.number_attribute(clean, "false_alarms_per_hour") : kNaN});
   }
@@ -175,13 +179,13 @@ void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const s
     statuses.push_back(row.status);
     failed_stages.push_back(row.failed_stage);
   }
-  writer.write("/runs/id", ids, {"1", {}, "run folder under runs/<experiment>/"});
-  writer.write("/runs/status", statuses, {"1", {}, "ok, failed or not_run"});
-  writer.write("/runs/failed_stage", failed_stages, {"1", {}, "the stage that failed, empty otherwise"});
+  writer.write(sweep_file::kRunsId, ids, {"1", {}, "run folder under runs/<experiment>/"});
+  writer.write(sweep_file::kRunsStatus, statuses, {"1", {}, "ok, failed or not_run"});
+  writer.write(sweep_file::kRunsFailedStage, failed_stages, {"1", {}, "the stage that failed, empty otherwise"});
   for (std::size_t a = 0; a < table.axis_keys.size(); ++a) {
     std::vector<std::string> values;
     for (const SweepRow& row : table.rows) values.push_back(row.value_texts[a]);
-    writer.write("/axes/" + table.axis_keys[a], values, {"1", {}, "axis value of each run (as in the run id)"});
+    writer.write(std::string(sweep_file::kAxes) + "/" + table.axis_keys[a], values, {"1", {}, "axis value of each run (as in the run id)"});
   }
   std::vector<std::string> columns;
   for (std::size_t a : table.numeric_axes()) columns.push_back(table.axis_keys[a]);
@@ -199,7 +203,7 @@ void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const s
     }
     std::vector<std::string> units;
     for (const std::string& column : columns) units.push_back(column_units(column));
-    writer.write("/table", values, {fmt::format("{}", fmt::join(units, ",")), columns,
+    writer.write(sweep_file::kTable, values, {fmt::format("{}", fmt::join(units, ",")), columns,
                                     "one row per run: numeric axes, then results; NaN where a run has no such result"});
   }
   std::int64_t failed = 0;

@@ -15,6 +15,7 @@
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
 #include "schema/named_matrix.hpp"
+#include "schema/sweep_file.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -295,7 +296,8 @@ TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
                            kSearchObjective, kSearchSeconds, kSearchFromCache, kPredictions, kMetrics, kHistogram, kThresholdTerms,
                            kSeedSeed, kSeedMetrics, kSeedSummary, kSeedSummaryRows, kDetectors, kScenarios, kResultsTable,
                            kResultsScenario, kResultsDetector, kClean, kRoc, kEqualFar, kEqualFarTargets, kEqualFarSummary,
-                           kEqualFarSummaryDetector, kEqualFarTable, kEqualFarScenario, kEqualFarDetector, kLatency}) {
+                           kEqualFarSummaryDetector, kEqualFarTable, kEqualFarScenario, kEqualFarDetector, kLatency,
+                           sweep_file::kRunsId, sweep_file::kRunsStatus, sweep_file::kRunsFailedStage, sweep_file::kAxes, sweep_file::kTable}) {
     EXPECT_NE(doc.find(std::string("`") + path), std::string::npos) << path;
   }
 }
