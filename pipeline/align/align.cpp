@@ -11,6 +11,8 @@
 #include "core/progress.hpp"
 #include "ingest/ingest_file.hpp"
 #include "io/hdf5_reader.hpp"
+#include "schema/align_file.hpp"
+#include "schema/ingest_file.hpp"
 #include "io/hdf5_writer.hpp"
 #include "signal/interpolate.hpp"
 
@@ -168,8 +170,8 @@ AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string&
 
 void for_each_aligned_segment(const std::filesystem::path& path, const std::function<void(const AlignedSegment&)>& visit) {
   Hdf5Reader reader(path);
-  for (const std::string& name : reader.members("/segments")) {
-    visit(read_aligned_segment(reader, "/segments/" + name));
+  for (const std::string& name : reader.members(align_file::kSegments)) {
+    visit(read_aligned_segment(reader, std::string(align_file::kSegments) + "/" + name));
     reader.release_cached_metadata();
   }
 }
@@ -183,12 +185,13 @@ std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path)
 void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output, const AlignOptions& options,
                const Provenance& provenance) {
   Hdf5Reader reader(ingest_file);
-  const std::vector<std::string> names = reader.members("/segments");
+  const std::vector<std::string> names = reader.members(ingest_file::kSegments);
   Hdf5Writer writer(output);
   Progress progress("align", "segments", names.size());
   std::size_t fixes_in = 0, dropped = 0, gaps = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    const std::string group = "/segments/" + names[i];
+    // align.h5 keeps ingest.h5's segment numbering: /segments/<k> in one is /segments/<k> in the other.
+    const std::string group = std::string(align_file::kSegments) + "/" + names[i];
     AlignedSegmentSummary summary;
     const SegmentStreams streams = read_segment_streams(reader, group);
     AlignedSegment segment;
@@ -210,13 +213,13 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
     progress.update(i + 1);
   }
   progress.finish();
-  writer.create_group("/summary");
-  writer.set_attribute("/summary", "segments", static_cast<std::int64_t>(names.size()));
-  writer.set_attribute("/summary", "fixes_in", static_cast<std::int64_t>(fixes_in));
-  writer.set_attribute("/summary", "fixes_dropped_outside_span", static_cast<std::int64_t>(dropped));
-  writer.set_attribute("/summary", "gaps", static_cast<std::int64_t>(gaps));
-  writer.set_attribute("/summary", "latency_s", options.latency_s);
-  writer.set_attribute("/summary", "gap_threshold_s", options.gap_factor * options.nominal_step_s);
+  writer.create_group(align_file::kSummary);
+  writer.set_attribute(align_file::kSummary, "segments", static_cast<std::int64_t>(names.size()));
+  writer.set_attribute(align_file::kSummary, "fixes_in", static_cast<std::int64_t>(fixes_in));
+  writer.set_attribute(align_file::kSummary, "fixes_dropped_outside_span", static_cast<std::int64_t>(dropped));
+  writer.set_attribute(align_file::kSummary, "gaps", static_cast<std::int64_t>(gaps));
+  writer.set_attribute(align_file::kSummary, "latency_s", options.latency_s);
+  writer.set_attribute(align_file::kSummary, "gap_threshold_s", options.gap_factor * options.nominal_step_s);
   write_provenance(writer, provenance);
   writer.commit();
 }

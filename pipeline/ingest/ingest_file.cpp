@@ -11,6 +11,7 @@
 #include "ingest/segment_reader.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "schema/ingest_file.hpp"
 
 namespace gnssguard {
 namespace {
@@ -96,7 +97,7 @@ void ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path
       if (warn) warn(fmt::format("warning: skipped segment {}", error.what()));
     }
     if (streams) {  // outside the try: a write error is the output's problem, not the segment's
-      write_segment_streams(writer, fmt::format("/segments/{}", summary.segments_ingested), *streams);
+      write_segment_streams(writer, fmt::format("{}/{}", ingest_file::kSegments, summary.segments_ingested), *streams);
       writer.release_cached_metadata();
       ++summary.segments_ingested;
     }
@@ -118,11 +119,11 @@ IngestSummary run_ingest(const std::filesystem::path& data_root, const std::file
   if (summary.segments_ingested == 0) {
     throw DataError(data_root.string(), "", fmt::format("all {} segments were bad; nothing to ingest", segments.size()));
   }
-  writer.create_group("/summary");
-  writer.set_attribute("/summary", "segments_found", static_cast<std::int64_t>(summary.segments_found));
-  writer.set_attribute("/summary", "segments_ingested", static_cast<std::int64_t>(summary.segments_ingested));
-  writer.set_attribute("/summary", "segments_skipped", static_cast<std::int64_t>(summary.skipped.size()));
-  writer.write("/summary/skipped_segments", summary.skipped, {"1", {}, "segment: reason, for each skipped segment"});
+  writer.create_group(ingest_file::kSummary);
+  writer.set_attribute(ingest_file::kSummary, "segments_found", static_cast<std::int64_t>(summary.segments_found));
+  writer.set_attribute(ingest_file::kSummary, "segments_ingested", static_cast<std::int64_t>(summary.segments_ingested));
+  writer.set_attribute(ingest_file::kSummary, "segments_skipped", static_cast<std::int64_t>(summary.skipped.size()));
+  writer.write(ingest_file::kSkippedSegments, summary.skipped, {"1", {}, "segment: reason, for each skipped segment"});
   write_provenance(writer, provenance);
   writer.commit();
   return summary;

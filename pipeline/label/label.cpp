@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "io/hdf5_reader.hpp"
+#include "schema/label_file.hpp"
 #include "io/hdf5_writer.hpp"
 
 namespace gnssguard {
@@ -171,26 +172,26 @@ void write_label_file(const std::filesystem::path& output, const LabelSet& label
                       const Provenance& provenance) {
   Hdf5Writer writer(output);
   const std::string units = units_from_names(labels.feature_names);
-  writer.write("/samples/features", labels.features, {units, labels.feature_names, "raw, not normalised"});
-  writer.write("/samples/target_step_m", labels.target_step_m, {"m", {}, "Haversine distance from fix i to fix i+1"});
-  writer.write("/samples/dt_s", labels.dt_s, {"s", {}, "utc_timestamp step from fix i to fix i+1"});
-  writer.write("/samples/can_speed_mps", labels.can_speed_mps, {"m/s", {}, "CAN speed at fix i (for baselines)"});
-  writer.write("/samples/gnss_speed_mps", labels.gnss_speed_mps, {"m/s", {}, "u-blox speed at fix i (for baselines)"});
-  writer.write("/samples/segment", labels.segment, {"1", {}, "segment index in align.h5"});
-  writer.write("/samples/fix_index", labels.fix_index, {"1", {}, "fix index within the segment"});
-  writer.write("/samples/split", labels.split, {"1", {}, "0 train, 1 validation, 2 test"});
-  writer.write("/samples/gap", labels.gap, {"1", {}, "1 where the step is a dropped epoch (gap_policy keep)"});
-  writer.write("/normalization/min", labels.normalization_min, {units, labels.feature_names, "training split"});
-  writer.write("/normalization/max", labels.normalization_max, {units, labels.feature_names, "training split"});
-  writer.create_group("/summary");
-  writer.set_attribute("/summary", "samples", static_cast<std::int64_t>(labels.size()));
-  writer.set_attribute("/summary", "train", static_cast<std::int64_t>(labels.count(kSplitTrain)));
-  writer.set_attribute("/summary", "validation", static_cast<std::int64_t>(labels.count(kSplitValidation)));
-  writer.set_attribute("/summary", "test", static_cast<std::int64_t>(labels.count(kSplitTest)));
-  writer.set_attribute("/summary", "gap_steps_dropped", static_cast<std::int64_t>(labels.gap_steps_dropped));
-  writer.set_attribute("/summary", "gap_policy", options.gap_policy);
-  writer.set_attribute("/summary", "split", options.split);
-  writer.set_attribute("/summary", "earth_radius_m", options.earth_radius_m);
+  writer.write(label_file::kFeatures, labels.features, {units, labels.feature_names, "raw, not normalised"});
+  writer.write(label_file::kTargetStepM, labels.target_step_m, {"m", {}, "Haversine distance from fix i to fix i+1"});
+  writer.write(label_file::kDtS, labels.dt_s, {"s", {}, "utc_timestamp step from fix i to fix i+1"});
+  writer.write(label_file::kCanSpeedMps, labels.can_speed_mps, {"m/s", {}, "CAN speed at fix i (for baselines)"});
+  writer.write(label_file::kGnssSpeedMps, labels.gnss_speed_mps, {"m/s", {}, "u-blox speed at fix i (for baselines)"});
+  writer.write(label_file::kSegment, labels.segment, {"1", {}, "segment index in align.h5"});
+  writer.write(label_file::kFixIndex, labels.fix_index, {"1", {}, "fix index within the segment"});
+  writer.write(label_file::kSplit, labels.split, {"1", {}, "0 train, 1 validation, 2 test"});
+  writer.write(label_file::kGap, labels.gap, {"1", {}, "1 where the step is a dropped epoch (gap_policy keep)"});
+  writer.write(label_file::kNormalizationMin, labels.normalization_min, {units, labels.feature_names, "training split"});
+  writer.write(label_file::kNormalizationMax, labels.normalization_max, {units, labels.feature_names, "training split"});
+  writer.create_group(label_file::kSummary);
+  writer.set_attribute(label_file::kSummary, "samples", static_cast<std::int64_t>(labels.size()));
+  writer.set_attribute(label_file::kSummary, "train", static_cast<std::int64_t>(labels.count(kSplitTrain)));
+  writer.set_attribute(label_file::kSummary, "validation", static_cast<std::int64_t>(labels.count(kSplitValidation)));
+  writer.set_attribute(label_file::kSummary, "test", static_cast<std::int64_t>(labels.count(kSplitTest)));
+  writer.set_attribute(label_file::kSummary, "gap_steps_dropped", static_cast<std::int64_t>(labels.gap_steps_dropped));
+  writer.set_attribute(label_file::kSummary, "gap_policy", options.gap_policy);
+  writer.set_attribute(label_file::kSummary, "split", options.split);
+  writer.set_attribute(label_file::kSummary, "earth_radius_m", options.earth_radius_m);
   write_provenance(writer, provenance);
   writer.commit();
 }
@@ -198,23 +199,23 @@ void write_label_file(const std::filesystem::path& output, const LabelSet& label
 LabelSet read_label_file(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   LabelSet labels;
-  labels.features = reader.read_matrix("/samples/features");
+  labels.features = reader.read_matrix(label_file::kFeatures);
   const Eigen::Index count = labels.features.rows();
-  labels.feature_names = reader.strings_attribute("/samples/features", "names");
+  labels.feature_names = reader.strings_attribute(label_file::kFeatures, "names");
   if (static_cast<Eigen::Index>(labels.feature_names.size()) != labels.features.cols()) {
-    throw DataError(path.string(), "/samples/features", fmt::format("{} names for {} columns", labels.feature_names.size(), labels.features.cols()));
+    throw DataError(path.string(), label_file::kFeatures, fmt::format("{} names for {} columns", labels.feature_names.size(), labels.features.cols()));
   }
-  labels.target_step_m = reader.read_vector("/samples/target_step_m", count);
-  labels.dt_s = reader.read_vector("/samples/dt_s", count);
-  labels.can_speed_mps = reader.read_vector("/samples/can_speed_mps", count);
-  labels.gnss_speed_mps = reader.read_vector("/samples/gnss_speed_mps", count);
-  labels.segment = reader.read_int64("/samples/segment", count);
-  labels.fix_index = reader.read_int64("/samples/fix_index", count);
-  labels.split = reader.read_int64("/samples/split", count);
-  labels.gap = reader.read_uint8("/samples/gap", count);
-  labels.normalization_min = reader.read_vector("/normalization/min", labels.features.cols());
-  labels.normalization_max = reader.read_vector("/normalization/max", labels.features.cols());
-  labels.gap_steps_dropped = static_cast<std::size_t>(reader.integer_attribute("/summary", "gap_steps_dropped"));
+  labels.target_step_m = reader.read_vector(label_file::kTargetStepM, count);
+  labels.dt_s = reader.read_vector(label_file::kDtS, count);
+  labels.can_speed_mps = reader.read_vector(label_file::kCanSpeedMps, count);
+  labels.gnss_speed_mps = reader.read_vector(label_file::kGnssSpeedMps, count);
+  labels.segment = reader.read_int64(label_file::kSegment, count);
+  labels.fix_index = reader.read_int64(label_file::kFixIndex, count);
+  labels.split = reader.read_int64(label_file::kSplit, count);
+  labels.gap = reader.read_uint8(label_file::kGap, count);
+  labels.normalization_min = reader.read_vector(label_file::kNormalizationMin, labels.features.cols());
+  labels.normalization_max = reader.read_vector(label_file::kNormalizationMax, labels.features.cols());
+  labels.gap_steps_dropped = static_cast<std::size_t>(reader.integer_attribute(label_file::kSummary, "gap_steps_dropped"));
   return labels;
 }
 

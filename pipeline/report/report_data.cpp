@@ -7,9 +7,11 @@
 
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
+#include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
+#include "schema/label_file.hpp"
 #include "schema/model_file.hpp"
 
 namespace gnssguard::report {
@@ -64,21 +66,21 @@ const InputFile& ReportData::input(const std::string& role) const {
 AlignData read_align_data(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   AlignData data;
-  for (const std::string& segment : reader.members("/segments")) {
-    const std::string group = "/segments/" + segment;
+  for (const std::string& segment : reader.members(align_file::kSegments)) {
+    const std::string group = std::string(align_file::kSegments) + "/" + segment;
     data.segment_sources.push_back(reader.string_attribute(group, "source"));
-    data.fixes += reader.read_vector(group + "/lat_deg").size();
+    data.fixes += reader.read_vector(group + "/" + align_file::kLatDeg).size();
   }
-  data.gaps = static_cast<std::int64_t>(optional_number(reader, "/summary", "gaps").value_or(0.0));
+  data.gaps = static_cast<std::int64_t>(optional_number(reader, align_file::kSummary, "gaps").value_or(0.0));
   return data;
 }
 
 LabelData read_label_data(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   LabelData data;
-  data.target_step_m = reader.read_vector("/samples/target_step_m");
-  data.split = reader.read_int64("/samples/split", data.target_step_m.size());
-  data.gap_policy = optional_string(reader, "/summary", "gap_policy");
+  data.target_step_m = reader.read_vector(label_file::kTargetStepM);
+  data.split = reader.read_int64(label_file::kSplit, data.target_step_m.size());
+  data.gap_policy = optional_string(reader, label_file::kSummary, "gap_policy");
   return data;
 }
 

@@ -10,9 +10,12 @@
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
+#include "schema/ingest_file.hpp"
+#include "schema/label_file.hpp"
 #include "schema/model_file.hpp"
 #include "schema/named_matrix.hpp"
 #include "schema/sweep_file.hpp"
@@ -297,6 +300,10 @@ TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
                            kSeedSeed, kSeedMetrics, kSeedSummary, kSeedSummaryRows, kDetectors, kScenarios, kResultsTable,
                            kResultsScenario, kResultsDetector, kClean, kRoc, kEqualFar, kEqualFarTargets, kEqualFarSummary,
                            kEqualFarSummaryDetector, kEqualFarTable, kEqualFarScenario, kEqualFarDetector, kLatency,
+                           ingest_file::kSegments, ingest_file::kSummary, ingest_file::kSkippedSegments, align_file::kSegments,
+                           align_file::kSummary, label_file::kFeatures, label_file::kTargetStepM, label_file::kDtS, label_file::kCanSpeedMps,
+                           label_file::kGnssSpeedMps, label_file::kSegment, label_file::kFixIndex, label_file::kSplit, label_file::kGap,
+                           label_file::kNormalizationMin, label_file::kNormalizationMax, label_file::kSummary,
                            sweep_file::kRunsId, sweep_file::kRunsStatus, sweep_file::kRunsFailedStage, sweep_file::kAxes, sweep_file::kTable}) {
     EXPECT_NE(doc.find(std::string("`") + path), std::string::npos) << path;
   }
