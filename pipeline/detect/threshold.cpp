@@ -49,19 +49,6 @@ ThresholdRule parse_threshold_rule(const std::string& text, const std::string& k
   throw ConfigError("", key, fmt::format("unknown threshold rule '{}', expected max or percentile:<p>", text));
 }
 
-double finite_percentile(const Eigen::VectorXd& values, double p) {
-  std::vector<double> finite;
-  for (double v : values) {
-    if (std::isfinite(v)) finite.push_back(v);
-  }
-  if (finite.empty()) return NAN;
-  std::sort(finite.begin(), finite.end());
-  const double position = p / 100.0 * static_cast<double>(finite.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, finite.size() - 1);
-  return finite[below] + (position - static_cast<double>(below)) * (finite[above] - finite[below]);
-}
-
 double calibrate_threshold(const Eigen::VectorXd& clean_scores, const ThresholdRule& rule) {
   const double p = rule.kind == ThresholdRule::Kind::max ? 100.0 : rule.percentile;
   const double value = finite_percentile(clean_scores, p);

@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "stats/percentile.hpp"  // finite_percentile, which the rules apply
+
 namespace gnssguard {
 
 struct ThresholdRule {
@@ -19,11 +21,8 @@ struct ThresholdRule {
 ThresholdRule parse_threshold_rule(const std::string& text, const std::string& key = "threshold");
 
 /// The rule applied to the finite values of `clean_scores` (NaN are skipped); percentiles
-/// interpolate linearly between order statistics (numpy's default). Throws DataError when no
+/// are stats/percentile.hpp's finite_percentile. Throws DataError when no
 /// score is finite.
 double calibrate_threshold(const Eigen::VectorXd& clean_scores, const ThresholdRule& rule);
-
-/// Percentile p in [0, 100] of the finite values (linear interpolation); NaN when there are none.
-double finite_percentile(const Eigen::VectorXd& values, double p);
 
 }  // namespace gnssguard

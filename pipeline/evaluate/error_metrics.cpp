@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "detect/threshold.hpp"
+#include "stats/percentile.hpp"
 
 namespace gnssguard {
 
@@ -22,11 +22,6 @@ std::vector<double> ErrorMetrics::as_row() const {
   std::vector<double> row = {mae_m, rmse_m, max_m, min_m};
   row.insert(row.end(), percentiles_m.begin(), percentiles_m.end());
   return row;
-}
-
-double percentile(std::vector<double> values, double p) {
-  // One percentile definition for the whole tool: the detectors' threshold rules use the same.
-  return finite_percentile(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())), p);
 }
 
 ErrorMetrics compute_error_metrics(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target) {
@@ -49,7 +44,7 @@ ErrorMetrics compute_error_metrics(const Eigen::VectorXd& predicted, const Eigen
   metrics.rmse_m = std::sqrt(sum_square / count);
   metrics.max_m = *std::max_element(absolute.begin(), absolute.end());
   metrics.min_m = *std::min_element(absolute.begin(), absolute.end());
-  for (double p : reported_percentiles()) metrics.percentiles_m.push_back(percentile(absolute, p));
+  for (double p : reported_percentiles()) metrics.percentiles_m.push_back(finite_percentile(absolute, p));
   return metrics;
 }
 

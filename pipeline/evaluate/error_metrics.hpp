@@ -28,10 +28,6 @@ std::vector<std::string> metric_names();
 /// Metrics of predicted - target over finite pairs; an empty or all-NaN input is a NumericError.
 ErrorMetrics compute_error_metrics(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target);
 
-/// The p-th percentile (0..100) of the finite values, linear between order statistics (numpy's
-/// default); NaN when there is none. The same as detect's finite_percentile.
-double percentile(std::vector<double> values, double p);
-
 struct Histogram {
   Eigen::VectorXd bin_edges;
   Eigen::VectorXd counts;

@@ -16,6 +16,8 @@
 #include "model/trainer.hpp"
 #include "predictor/predictor_data.hpp"
 #include "predictor/train_stage.hpp"
+#include "stats/moments.hpp"
+#include "stats/percentile.hpp"
 
 namespace gnssguard {
 namespace {
@@ -89,7 +91,7 @@ double median_step_latency_us(const LstmModel& model, const SequenceSet& set, in
     sink = sink + predictor.predict(window);
     micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
   }
-  return percentile(micros, 50.0);
+  return finite_percentile(micros, 50.0);
 }
 
 }  // namespace
@@ -154,10 +156,9 @@ void run_evaluate(const std::filesystem::path& model_file, const std::filesystem
     Eigen::MatrixXd summary(4, table.cols());
     for (Eigen::Index c = 0; c < table.cols(); ++c) {
       const Eigen::VectorXd column = table.col(c);
-      const double mean = column.mean();
-      const double variance = column.size() > 1 ? (column.array() - mean).square().sum() / static_cast<double>(column.size() - 1) : 0.0;
-      summary(0, c) = mean;
-      summary(1, c) = std::sqrt(variance);
+      const std::span<const double> values(column.data(), static_cast<std::size_t>(column.size()));
+      summary(0, c) = mean(values);
+      summary(1, c) = sample_standard_deviation(values);
       summary(2, c) = column.minCoeff();
       summary(3, c) = column.maxCoeff();
     }

@@ -13,6 +13,8 @@
 #include "geo/haversine.hpp"
 #include "io/npy.hpp"
 #include "signal/interpolate.hpp"
+#include "stats/moments.hpp"
+#include "stats/percentile.hpp"
 #include "synth/gnss_model.hpp"
 
 namespace gnssguard::synth {
@@ -37,23 +39,6 @@ double interpolate(const Vector& t, const Vector& v, double query) {
   return interpolate_linear(t_map, v_map, query);
 }
 
-double percentile(Vector values, double fraction) {
-  std::sort(values.begin(), values.end());
-  const double position = fraction * static_cast<double>(values.size() - 1);
-  const std::size_t below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(values.size() - 1, below + 1);
-  return values[below] + (position - static_cast<double>(below)) * (values[above] - values[below]);
-}
-
-double mean(const Vector& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
-
-double standard_deviation(const Vector& v) {
-  const double m = mean(v);
-  double sum = 0.0;
-  for (double x : v) sum += (x - m) * (x - m);
-  return std::sqrt(sum / static_cast<double>(v.size()));
-}
-
 StreamTiming timing_of(const Vector& t) {
   StreamTiming timing;
   timing.samples = t.size();
@@ -63,15 +48,15 @@ StreamTiming timing_of(const Vector& t) {
   timing.rate_hz = static_cast<double>(t.size() - 1) / (t.back() - t.front());
   timing.dt_min_s = *std::min_element(dt.begin(), dt.end());
   timing.dt_max_s = *std::max_element(dt.begin(), dt.end());
-  timing.dt_median_s = percentile(dt, 0.5);
-  timing.dt_std_s = standard_deviation(dt);
+  timing.dt_median_s = finite_percentile(dt, 50.0);
+  timing.dt_std_s = population_standard_deviation(dt);
   return timing;
 }
 
 ErrorSummary summarise(const Vector& errors) {
   Vector absolute(errors.size());
   std::transform(errors.begin(), errors.end(), absolute.begin(), [](double e) { return std::abs(e); });
-  return {mean(errors), mean(absolute), percentile(absolute, 0.99), *std::max_element(absolute.begin(), absolute.end())};
+  return {mean(errors), mean(absolute), finite_percentile(absolute, 99.0), *std::max_element(absolute.begin(), absolute.end())};
 }
 
 // Std of the signal minus its centred moving mean: the white noise the models add (plus quantisation).
@@ -82,7 +67,7 @@ double high_pass_noise(const Vector& v) {
     for (std::size_t j = i - kMovingMeanHalfWidth; j <= i + kMovingMeanHalfWidth; ++j) sum += v[j];
     residual.push_back(v[i] - sum / (2 * kMovingMeanHalfWidth + 1));
   }
-  return standard_deviation(residual);
+  return population_standard_deviation(residual);
 }
 
 struct Truth {
@@ -134,7 +119,7 @@ void measure_gnss(const std::filesystem::path& dir, const Truth& truth, SegmentS
   Vector lags(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) lags[i] = t[i] - (utc_s[i] - utc_minus_frame);
   s.gnss_log_lag_mean_s = mean(lags);
-  s.gnss_log_lag_std_s = standard_deviation(lags);
+  s.gnss_log_lag_std_s = population_standard_deviation(lags);
   s.step_error_utc_m = summarise(step_errors(fixes, truth, truth.utc_s, utc_s));
   s.step_error_log_time_m = summarise(step_errors(fixes, truth, truth.frame_t_s, t));
   Vector horizontal;
