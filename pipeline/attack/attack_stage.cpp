@@ -93,12 +93,12 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
 }
 
 std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments,
-                                            std::vector<std::vector<GeoPoint>>& routes) {
+                                            std::vector<std::vector<LatLonDeg>>& routes) {
   std::vector<ScenarioSpec> specs;
   routes.clear();
   for (const ScenarioPlan& plan : plans) {
     ScenarioSpec spec = plan.spec;
-    std::vector<GeoPoint> route;
+    std::vector<LatLonDeg> route;
     if (!plan.route_file.empty()) route = read_route(plan.route_file);
     const bool needs_route_start = plan.segment_rule == "last_passing_route_start" || plan.onset_at_route_start;
     if (needs_route_start && route.empty()) {
@@ -132,7 +132,7 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
       if (plan.anchor_route) {
         const double shift_lat = segment.lat_deg[nearest] - route.front().lat_deg;
         const double shift_lon = segment.lon_deg[nearest] - route.front().lon_deg;
-        for (GeoPoint& point : route) {
+        for (LatLonDeg& point : route) {
           point.lat_deg += shift_lat;
           point.lon_deg += shift_lon;
         }
@@ -148,7 +148,7 @@ void run_attack_inject(const fs::path& align_file, const fs::path& output, const
                        const Provenance& provenance) {
   if (plans.empty()) throw ConfigError("", "attack-inject.scenario", "no scenario: add [[attack-inject.scenario]] tables");
   const std::vector<AlignedSegment> segments = read_aligned_file(align_file);
-  std::vector<std::vector<GeoPoint>> routes;
+  std::vector<std::vector<LatLonDeg>> routes;
   const std::vector<ScenarioSpec> specs = resolve_scenarios(plans, segments, routes);
   std::vector<SpoofedTrack> tracks(specs.size());
   const auto count = static_cast<long>(specs.size());

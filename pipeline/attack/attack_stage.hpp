@@ -30,7 +30,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section);
 
 /// Resolves each plan's segment and onset against the aligned data; errors name the scenario.
 std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments,
-                                            std::vector<std::vector<GeoPoint>>& routes);
+                                            std::vector<std::vector<LatLonDeg>>& routes);
 
 void run_attack_inject(const std::filesystem::path& align_file, const std::filesystem::path& output,
                        const std::vector<ScenarioPlan>& plans, const Provenance& provenance);

@@ -68,12 +68,12 @@ std::string trim(const std::string& text) {
 
 }  // namespace
 
-void validate_route(const std::vector<GeoPoint>& route, const std::string& file) {
+void validate_route(const std::vector<LatLonDeg>& route, const std::string& file) {
   if (route.size() < 2) {
     throw DataError(file, "route", fmt::format("expected at least 2 points, got {}", route.size()));
   }
   for (std::size_t i = 0; i < route.size(); ++i) {
-    const GeoPoint& p = route[i];
+    const LatLonDeg& p = route[i];
     if (!(std::abs(p.lat_deg) <= 90.0) || !(std::abs(p.lon_deg) <= 180.0)) {
       throw DataError(file, "route",
                       fmt::format("point {}: lat {} lon {} out of range (|lat| <= 90, |lon| <= 180)", i,
@@ -82,12 +82,12 @@ void validate_route(const std::vector<GeoPoint>& route, const std::string& file)
   }
 }
 
-std::vector<GeoPoint> read_kml_route(const std::filesystem::path& path) {
+std::vector<LatLonDeg> read_kml_route(const std::filesystem::path& path) {
   const pugi::xml_document document = load_xml(path);
   // KML files often carry a namespace prefix-free default namespace; match by local name.
   const pugi::xpath_node node = document.select_node("//*[local-name()='LineString']/*[local-name()='coordinates']");
   if (!node) throw DataError(path.string(), "LineString/coordinates", "no LineString with coordinates");
-  std::vector<GeoPoint> route;
+  std::vector<LatLonDeg> route;
   std::istringstream tuples(node.node().child_value());
   std::string tuple;
   while (tuples >> tuple) {
@@ -103,12 +103,12 @@ std::vector<GeoPoint> read_kml_route(const std::filesystem::path& path) {
   return route;
 }
 
-std::vector<GeoPoint> read_gpx_route(const std::filesystem::path& path) {
+std::vector<LatLonDeg> read_gpx_route(const std::filesystem::path& path) {
   const pugi::xml_document document = load_xml(path);
   pugi::xpath_node_set points = document.select_nodes("//*[local-name()='trkpt']");
   if (points.empty()) points = document.select_nodes("//*[local-name()='rtept']");
   if (points.empty()) throw DataError(path.string(), "trk/rte", "no trkpt or rtept points");
-  std::vector<GeoPoint> route;
+  std::vector<LatLonDeg> route;
   for (const pugi::xpath_node& point : points) {
     const pugi::xml_attribute lat = point.node().attribute("lat");
     const pugi::xml_attribute lon = point.node().attribute("lon");
@@ -120,7 +120,7 @@ std::vector<GeoPoint> read_gpx_route(const std::filesystem::path& path) {
   return route;
 }
 
-std::vector<GeoPoint> read_csv_route(const std::filesystem::path& path) {
+std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path) {
   std::ifstream stream(path);
   if (!stream) throw DataError(path.string(), "", "cannot open file");
   std::string line;
@@ -136,7 +136,7 @@ std::vector<GeoPoint> read_csv_route(const std::filesystem::path& path) {
   if (lat_column < 0 || lon_column < 0) {
     throw DataError(path.string(), "header", fmt::format("expected lat and lon columns, got '{}'", trim(line)));
   }
-  std::vector<GeoPoint> route;
+  std::vector<LatLonDeg> route;
   for (int row = 2; std::getline(stream, line); ++row) {
     if (trim(line).empty()) continue;
     const std::vector<std::string> cells = split(line, ',');
@@ -152,7 +152,7 @@ std::vector<GeoPoint> read_csv_route(const std::filesystem::path& path) {
   return route;
 }
 
-std::vector<GeoPoint> read_route(const std::filesystem::path& path) {
+std::vector<LatLonDeg> read_route(const std::filesystem::path& path) {
   const std::string extension = lower(path.extension().string());
   if (extension == ".kml") return read_kml_route(path);
   if (extension == ".gpx") return read_gpx_route(path);
@@ -161,7 +161,7 @@ std::vector<GeoPoint> read_route(const std::filesystem::path& path) {
                   fmt::format("unknown route extension '{}', expected .kml, .gpx or .csv", extension));
 }
 
-void write_kml_route(const std::filesystem::path& path, const std::vector<GeoPoint>& route,
+void write_kml_route(const std::filesystem::path& path, const std::vector<LatLonDeg>& route,
                      const std::string& name) {
   validate_route(route, path.string());
   pugi::xml_document document;
@@ -175,7 +175,7 @@ void write_kml_route(const std::filesystem::path& path, const std::vector<GeoPoi
   pugi::xml_node line = placemark.append_child("LineString");
   line.append_child("tessellate").text() = "1";
   std::string coordinates;
-  for (const GeoPoint& p : route) coordinates += fmt::format("{:.17g},{:.17g},0 ", p.lon_deg, p.lat_deg);
+  for (const LatLonDeg& p : route) coordinates += fmt::format("{:.17g},{:.17g},0 ", p.lon_deg, p.lat_deg);
   coordinates.pop_back();
   line.append_child("coordinates").text() = coordinates.c_str();
   if (!document.save_file(path.c_str(), "  ")) throw DataError(path.string(), "", "cannot write file");

@@ -6,32 +6,29 @@
 #include <string>
 #include <vector>
 
-#include "geo/haversine.hpp"
+#include "geo/lat_lon.hpp"
 
 namespace gnssguard {
-
-/// A route vertex, degrees: the geo module's great-circle point.
-using GeoPoint = LatLonDeg;
 
 /// Reads the route by extension (case-insensitive): .kml (first LineString/coordinates,
 /// "lon,lat[,alt]" tuples separated by whitespace), .gpx (trkpt, else rtept, lat/lon attributes),
 /// .csv (header naming lat/lon or latitude/longitude columns). Throws DataError naming the file on
 /// broken XML (with pugixml's byte offset), a missing LineString or track, fewer than 2 points,
 /// coordinates out of range or NaN, or an unknown extension.
-std::vector<GeoPoint> read_route(const std::filesystem::path& path);
+std::vector<LatLonDeg> read_route(const std::filesystem::path& path);
 
-std::vector<GeoPoint> read_kml_route(const std::filesystem::path& path);
-std::vector<GeoPoint> read_gpx_route(const std::filesystem::path& path);
-std::vector<GeoPoint> read_csv_route(const std::filesystem::path& path);
+std::vector<LatLonDeg> read_kml_route(const std::filesystem::path& path);
+std::vector<LatLonDeg> read_gpx_route(const std::filesystem::path& path);
+std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path);
 
 /// Writes a KML document with one Placemark named `name` holding the LineString of `route`
 /// (17 significant digits, so read_route gives the same points back). Throws DataError when the
 /// file cannot be written or the route is invalid (as read_route would reject it).
-void write_kml_route(const std::filesystem::path& path, const std::vector<GeoPoint>& route,
+void write_kml_route(const std::filesystem::path& path, const std::vector<LatLonDeg>& route,
                      const std::string& name = "spoofed route");
 
 /// Checks what read_route guarantees: at least 2 points, all finite and in range. `file` names the
 /// source in the DataError.
-void validate_route(const std::vector<GeoPoint>& route, const std::string& file);
+void validate_route(const std::vector<LatLonDeg>& route, const std::string& file);
 
 }  // namespace gnssguard

@@ -66,7 +66,7 @@ double pre_onset_course_deg(const AlignedSegment& clean, Eigen::Index onset) {
   return onset > 0 ? clean_course_deg(clean, onset - 1) : clean_course_deg(clean, onset);
 }
 
-using Track = std::vector<GeoPoint>;
+using Track = std::vector<LatLonDeg>;
 
 Track clean_points(const AlignedSegment& clean) {
   Track track(clean.fix_count());
@@ -161,7 +161,7 @@ void replay_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen:
 }
 
 void route_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset,
-                  const std::vector<GeoPoint>* route, Track& fake) {
+                  const std::vector<LatLonDeg>* route, Track& fake) {
   if (route == nullptr || route->size() < 2) {
     throw DataError(clean.source, spec.name, "route attack needs a route of at least 2 points");
   }
@@ -241,24 +241,24 @@ void ScenarioSpec::validate() const {
   }
 }
 
-std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m) {
+std::vector<LatLonDeg> resample_route(const std::vector<LatLonDeg>& route, double spacing_m) {
   if (route.size() < 2 || !(spacing_m > 0)) return route;
   double length_m = 0.0;
   for (std::size_t k = 0; k + 1 < route.size(); ++k) {
     length_m += haversine_distance_m(route[k].lat_deg, route[k].lon_deg, route[k + 1].lat_deg, route[k + 1].lon_deg);
   }
-  std::vector<GeoPoint> resampled;
+  std::vector<LatLonDeg> resampled;
   const auto count = static_cast<std::size_t>(std::floor(length_m / spacing_m));
   for (std::size_t k = 0; k <= count; ++k) resampled.push_back(point_along_route(route, static_cast<double>(k) * spacing_m));
   if (length_m - static_cast<double>(count) * spacing_m > 1e-9) resampled.push_back(route.back());
   return resampled;
 }
 
-GeoPoint point_along_route(const std::vector<GeoPoint>& route, double distance_m) {
+LatLonDeg point_along_route(const std::vector<LatLonDeg>& route, double distance_m) {
   double remaining_m = std::max(distance_m, 0.0);
   for (std::size_t k = 0; k + 1 < route.size(); ++k) {
-    const GeoPoint& a = route[k];
-    const GeoPoint& b = route[k + 1];
+    const LatLonDeg& a = route[k];
+    const LatLonDeg& b = route[k + 1];
     const double segment_m = haversine_distance_m(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg);
     if (remaining_m <= segment_m) {
       return destination_point(a.lat_deg, a.lon_deg, initial_bearing_deg(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg),
@@ -270,7 +270,7 @@ GeoPoint point_along_route(const std::vector<GeoPoint>& route, double distance_m
 }
 
 SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec,
-                           const std::vector<GeoPoint>* route) {
+                           const std::vector<LatLonDeg>* route) {
   spec.validate();
   const Window window = attack_window(clean, spec);
   const Eigen::Index n = clean.fix_count();
@@ -287,7 +287,7 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
     case AttackType::drift: offset_attack(clean, spec, window.onset, fake); break;
     case AttackType::replay: replay_attack(clean, spec, window.onset, fake); break;
     case AttackType::freeze: {
-      const GeoPoint held = fake[window.onset];
+      const LatLonDeg held = fake[window.onset];
       std::fill(fake.begin() + window.onset, fake.end(), held);
       break;
     }
@@ -309,7 +309,7 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
   return spoofed;
 }
 
-NearestFix nearest_fix(const AlignedSegment& segment, const GeoPoint& point) {
+NearestFix nearest_fix(const AlignedSegment& segment, const LatLonDeg& point) {
   NearestFix nearest;
   for (Eigen::Index i = 0; i < segment.fix_count(); ++i) {
     const double distance_m = haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], point.lat_deg, point.lon_deg);

@@ -88,13 +88,13 @@ struct SpoofedTrack {
 /// so a consistent spoofer never contradicts itself. Throws DataError when the onset is past the
 /// last fix or the segment has fewer than 2 fixes.
 SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec,
-                           const std::vector<GeoPoint>* route);
+                           const std::vector<LatLonDeg>* route);
 
 /// Resamples a polyline at equal arc-length spacing (along great circles), keeping both ends.
-std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m);
+std::vector<LatLonDeg> resample_route(const std::vector<LatLonDeg>& route, double spacing_m);
 
 /// The point at arc length `distance_m` along the polyline, clamped to its ends.
-GeoPoint point_along_route(const std::vector<GeoPoint>& route, double distance_m);
+LatLonDeg point_along_route(const std::vector<LatLonDeg>& route, double distance_m);
 
 /// A route's first vertex lies on a drive when a fix is within this distance of it: where a
 /// "route_start" onset or an external trace without onset_s begins.
@@ -106,6 +106,6 @@ struct NearestFix {
 };
 
 /// The fix of `segment` nearest `point` (Haversine distance; the first of equally near fixes).
-NearestFix nearest_fix(const AlignedSegment& segment, const GeoPoint& point);
+NearestFix nearest_fix(const AlignedSegment& segment, const LatLonDeg& point);
 
 }  // namespace gnssguard

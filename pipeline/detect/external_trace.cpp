@@ -89,7 +89,7 @@ std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file,
   return tracks;
 }
 
-Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vector<GeoPoint>& route,
+Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vector<LatLonDeg>& route,
                                    const std::optional<double>& onset_s, const std::string& file) {
   const Eigen::Index n = segment.fix_count();
   if (n < 2) throw DataError(file, "segment", fmt::format("the segment has {} fixes; a trace needs at least 2", n));
@@ -107,7 +107,7 @@ Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vec
   return start.index;
 }
 
-SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<GeoPoint>& route, Eigen::Index onset_fix,
+SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<LatLonDeg>& route, Eigen::Index onset_fix,
                                const std::string& file) {
   validate_route(route, file);
   const Eigen::Index n = segment.fix_count();
@@ -143,7 +143,7 @@ std::vector<ScenarioTrack> read_external_trace(const ExternalTrace& trace, const
     throw ConfigError(trace.file.string(), "segment", fmt::format("segment {} does not exist (align.h5 has {})", *trace.segment, segments.size()));
   }
   const AlignedSegment& segment = segments[*trace.segment];
-  const std::vector<GeoPoint> route = read_route(trace.file);
+  const std::vector<LatLonDeg> route = read_route(trace.file);
   ScenarioTrack scenario;
   scenario.name = name;
   scenario.source = trace.file.string();

@@ -49,13 +49,13 @@ std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file,
 /// vertices; later fixes are clean again (attacked = 0). Reported speed: the fake's step / dt, as
 /// inject_attack does. Throws DataError naming `file` when the route has fewer than 2 vertices
 /// or does not fit in the segment after the onset fix.
-SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<GeoPoint>& route, Eigen::Index onset_fix,
+SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<LatLonDeg>& route, Eigen::Index onset_fix,
                                const std::string& file);
 
 /// The onset fix of a route trace: the first fix at or after t_boot_s[0] + onset_s, or, without
 /// onset_s, the fix nearest the route's first vertex (DataError naming `file` beyond
 /// kRouteStartToleranceM, or when onset_s is past the last fix).
-Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vector<GeoPoint>& route,
+Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vector<LatLonDeg>& route,
                                    const std::optional<double>& onset_s, const std::string& file);
 
 /// Reads one external trace: .h5/.hdf5 as the attacks.h5 layout (names "<name>/<scenario name>"),

@@ -6,16 +6,18 @@
 
 #include <Eigen/Core>
 
+#include "geo/lat_lon.hpp"
+
 namespace gnssguard {
 
 /// WGS-84 semi-major axis, m, and flattening (NIMA TR8350.2).
 constexpr double kWgs84SemiMajorAxisM = 6378137.0;
 constexpr double kWgs84Flattening = 1.0 / 298.257223563;
 
-/// A geodetic position on the WGS-84 ellipsoid.
-struct Geodetic {
-  double lat_deg = 0.0;   ///< geodetic latitude, degrees north
-  double lon_deg = 0.0;   ///< longitude, degrees east, in (-180, 180]
+/// A geodetic position on the WGS-84 ellipsoid: the shared LatLonDeg (geodetic latitude; longitude
+/// in (-180, 180] from geodetic_from_ecef) plus the height, so a Geodetic passes wherever a
+/// horizontal position is wanted. Brace-initialised as Geodetic{lat_deg, lon_deg, height_m}.
+struct Geodetic : LatLonDeg {
   double height_m = 0.0;  ///< height above the ellipsoid, m
 };
 

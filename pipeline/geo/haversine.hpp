@@ -3,16 +3,12 @@
 // formulas as in Veness, "Calculate distance, bearing and more between latitude/longitude points").
 #pragma once
 
+#include "geo/lat_lon.hpp"
+
 namespace gnssguard {
 
 /// IUGG mean Earth radius R1 = (2a + b) / 3 of WGS-84, m (Moritz 2000, Geodetic Reference System 1980).
 constexpr double kMeanEarthRadiusM = 6371008.8;
-
-/// A point on the sphere, degrees (latitude north, longitude east in [-180, 180)).
-struct LatLonDeg {
-  double lat_deg = 0.0;
-  double lon_deg = 0.0;
-};
 
 /// Great-circle distance between two points, m: d = 2 r asin(sqrt(hav(dlat) + cos lat1 cos lat2 hav(dlon))).
 /// Accurate for short steps (no cancellation, unlike the spherical law of cosines).

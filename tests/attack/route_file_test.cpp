@@ -45,7 +45,7 @@ constexpr const char* kGoogleMapsKml = R"(<?xml version="1.0" encoding="UTF-8"?>
 </coordinates></LineString></Placemark></Document></kml>)";
 
 TEST_F(RouteFile, ReadsKmlLonLatTuplesWithAndWithoutAltitude) {
-  const std::vector<GeoPoint> route = read_route(write("exit.KML", kGoogleMapsKml));
+  const std::vector<LatLonDeg> route = read_route(write("exit.KML", kGoogleMapsKml));
   ASSERT_EQ(route.size(), 3u);
   EXPECT_DOUBLE_EQ(route[0].lat_deg, 37.7210);
   EXPECT_DOUBLE_EQ(route[0].lon_deg, -122.4723);
@@ -71,7 +71,7 @@ TEST_F(RouteFile, ReadsCsvByHeaderNamesInAnyColumnOrder) {
 }
 
 TEST_F(RouteFile, WrittenKmlReadsBackBitIdentical) {
-  const std::vector<GeoPoint> route = {{37.72099771234567, -122.47230512345678}, {37.7215, -122.472}};
+  const std::vector<LatLonDeg> route = {{37.72099771234567, -122.47230512345678}, {37.7215, -122.472}};
   const auto path = dir_ / "out.kml";
   write_kml_route(path, route, "fake exit");
   const auto back = read_route(path);

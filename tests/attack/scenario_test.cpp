@@ -202,9 +202,9 @@ TEST_F(Scenario, FreezeHoldsTheOnsetPositionWithZeroSpeed) {
   EXPECT_EQ(fake.speed_mps[fake.onset_fix + 5], 0.0);
 }
 
-std::vector<GeoPoint> exit_ramp(const AlignedSegment& clean, Eigen::Index from) {
+std::vector<LatLonDeg> exit_ramp(const AlignedSegment& clean, Eigen::Index from) {
   // A 300 m straight due east then 200 m south-east, starting 3 m right of the car.
-  std::vector<GeoPoint> route{destination_point(clean.lat_deg[from], clean.lon_deg[from], 90.0, 3.0)};
+  std::vector<LatLonDeg> route{destination_point(clean.lat_deg[from], clean.lon_deg[from], 90.0, 3.0)};
   route.push_back(destination_point(route[0].lat_deg, route[0].lon_deg, 90.0, 300.0));
   route.push_back(destination_point(route[1].lat_deg, route[1].lon_deg, 135.0, 200.0));
   return route;

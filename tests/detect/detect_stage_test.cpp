@@ -105,7 +105,7 @@ TEST_F(DetectStage, RouteFileEqualToAnInjectedTrackGivesThatScenariosDetections)
   const Eigen::VectorXd lat = attacks.read_vector("/scenarios/0/spoofed_lat_deg");
   const Eigen::VectorXd lon = attacks.read_vector("/scenarios/0/spoofed_lon_deg");
   const std::int64_t onset_fix = attacks.integer_attribute("/scenarios/0", "onset_fix");
-  std::vector<GeoPoint> route;
+  std::vector<LatLonDeg> route;
   for (Eigen::Index i = onset_fix; i < lat.size(); ++i) route.push_back({lat[i], lon[i]});
   write_kml_route(dir_->path() / "rotate.kml", route);
 
@@ -178,7 +178,7 @@ TEST_F(DetectStage, BadTracesAreOneLineErrorsNamingTheFileAndTheProblem) {
   // Not the attacks.h5 layout.
   expect_error({"--trace", run_file("align.h5").string()}, 3, {run_file("align.h5").string(), "attacks.h5 layout"});
   // A route longer than the segment after the onset.
-  std::vector<GeoPoint> long_route;
+  std::vector<LatLonDeg> long_route;
   for (int k = 0; k < 5000; ++k) long_route.push_back({37.4 + 1e-6 * k, -122.1});
   write_kml_route(dir_->path() / "long.kml", long_route);
   expect_error({"--trace", (dir_->path() / "long.kml").string(), "--segment", "0", "--onset-s", "10"}, 3, {"long.kml", "5000 vertices"});

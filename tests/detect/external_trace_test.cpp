@@ -16,8 +16,8 @@ namespace gnssguard {
 namespace {
 namespace fs = std::filesystem;
 
-std::vector<GeoPoint> spoofed_from_onset(const SpoofedTrack& track) {
-  std::vector<GeoPoint> route;
+std::vector<LatLonDeg> spoofed_from_onset(const SpoofedTrack& track) {
+  std::vector<LatLonDeg> route;
   for (Eigen::Index i = track.onset_fix; i < track.lat_deg.size(); ++i) route.push_back({track.lat_deg[i], track.lon_deg[i]});
   return route;
 }
@@ -58,7 +58,7 @@ TEST(ExternalTrace, InjectedTrackWrittenAsKmlComesBackAsTheSameTrack) {
 
 TEST(ExternalTrace, ShortRouteIsOneVertexPerFixThenTheReceiverIsCleanAgain) {
   const AlignedSegment drive = testing::synthetic_drive();
-  const std::vector<GeoPoint> route = {{37.73, -122.46}, {37.7301, -122.46}, {37.7302, -122.46}};
+  const std::vector<LatLonDeg> route = {{37.73, -122.46}, {37.7301, -122.46}, {37.7302, -122.46}};
   const SpoofedTrack track = route_trace_track(drive, route, 100, "three.kml");
   for (Eigen::Index i = 0; i < drive.fix_count(); ++i) {
     const bool on_trace = i >= 100 && i < 103;
@@ -75,7 +75,7 @@ TEST(ExternalTrace, ShortRouteIsOneVertexPerFixThenTheReceiverIsCleanAgain) {
 
 TEST(ExternalTrace, RouteLongerThanTheRestOfTheSegmentIsAnErrorNamingTheFile) {
   const AlignedSegment drive = testing::synthetic_drive();
-  std::vector<GeoPoint> route;
+  std::vector<LatLonDeg> route;
   for (int k = 0; k < 50; ++k) route.push_back({37.73 + 1e-5 * k, -122.46});
   const std::string message = error_text([&] { route_trace_track(drive, route, drive.fix_count() - 20, "long.gpx"); });
   EXPECT_NE(message.find("long.gpx"), std::string::npos) << message;
@@ -86,10 +86,10 @@ TEST(ExternalTrace, RouteLongerThanTheRestOfTheSegmentIsAnErrorNamingTheFile) {
 
 TEST(ExternalTrace, OnsetIsTheFixNearestTheFirstVertexUnlessGivenAndFarStartsAreRefused) {
   const AlignedSegment drive = testing::synthetic_drive();
-  const std::vector<GeoPoint> on_road = {{drive.lat_deg[250], drive.lon_deg[250]}, {drive.lat_deg[251], drive.lon_deg[251]}};
+  const std::vector<LatLonDeg> on_road = {{drive.lat_deg[250], drive.lon_deg[250]}, {drive.lat_deg[251], drive.lon_deg[251]}};
   EXPECT_EQ(route_trace_onset_fix(drive, on_road, std::nullopt, "r.kml"), 250);
   EXPECT_EQ(route_trace_onset_fix(drive, on_road, 0.0, "r.kml"), 0);
-  const std::vector<GeoPoint> elsewhere = {{38.5, -121.0}, {38.5001, -121.0}};
+  const std::vector<LatLonDeg> elsewhere = {{38.5, -121.0}, {38.5001, -121.0}};
   const std::string message = error_text([&] { route_trace_onset_fix(drive, elsewhere, std::nullopt, "far.kml"); });
   EXPECT_NE(message.find("far.kml"), std::string::npos) << message;
   EXPECT_NE(message.find("--onset-s"), std::string::npos) << message;

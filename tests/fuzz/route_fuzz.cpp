@@ -21,14 +21,14 @@ const fs::path& scratch() {
   return folder.path();
 }
 
-void check_route(const std::vector<gnssguard::GeoPoint>& route) {
+void check_route(const std::vector<gnssguard::LatLonDeg>& route) {
   if (route.size() < 2) __builtin_trap();
-  for (const gnssguard::GeoPoint& point : route) {
+  for (const gnssguard::LatLonDeg& point : route) {
     if (!(std::abs(point.lat_deg) <= 90.0) || !(std::abs(point.lon_deg) <= 180.0)) __builtin_trap();
   }
   const fs::path written = scratch() / "round_trip.kml";
   gnssguard::write_kml_route(written, route);
-  const std::vector<gnssguard::GeoPoint> back = gnssguard::read_route(written);
+  const std::vector<gnssguard::LatLonDeg> back = gnssguard::read_route(written);
   if (back.size() != route.size()) __builtin_trap();
   for (std::size_t i = 0; i < route.size(); ++i) {
     // 17 significant digits: the written text parses back to the same doubles (-0 reads as -0 too).
@@ -46,7 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     file.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
-  std::vector<gnssguard::GeoPoint> route;
+  std::vector<gnssguard::LatLonDeg> route;
   try {
     route = gnssguard::read_route(path);
   } catch (const gnssguard::DataError&) {
