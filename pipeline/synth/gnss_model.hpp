@@ -37,7 +37,7 @@ class GnssAndPoseModel {
   SensorParameters parameters_;
   EnuFrame frame_;
   RouteClock clock_;
-  Rng rng_;
+  RandomStream rng_;
   std::uint64_t timing_seed_;
   SmoothGaussMarkov bias_east_m_;
   SmoothGaussMarkov bias_north_m_;

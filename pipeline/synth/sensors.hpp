@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "io/npy.hpp"
-#include "synth/random.hpp"
+#include "synth/gauss_markov.hpp"
 #include "synth/vehicle.hpp"
 
 namespace gnssguard::synth {
@@ -106,7 +106,7 @@ class VehicleSensors {
   void generate_imu(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
 
   SensorParameters parameters_;
-  Rng rng_;
+  RandomStream rng_;
   std::uint64_t timing_seed_;
   StreamClock can_clock_;
   StreamClock imu_clock_;

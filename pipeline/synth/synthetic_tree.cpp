@@ -26,7 +26,7 @@ struct Route {
 };
 
 Route plan_route(std::uint64_t seed, int route_index, const Road& road) {
-  Rng rng(mix_seed(seed, 1000 + static_cast<std::uint64_t>(route_index)), 1);
+  RandomStream rng(mix_seed(seed, 1000 + static_cast<std::uint64_t>(route_index)), 1);
   Route route;
   route.utc_start_s = kFirstRouteUtcS + kRouteSpacingS * route_index + std::floor(rng.uniform(0.0, 3600.0));
   route.boot_start_s = std::round(rng.uniform(300.0, 3000.0) * 1000.0) / 1000.0;
@@ -88,7 +88,7 @@ void check_positive(long long value, const char* key, long long max) {
 
 std::string route_folder_name(std::uint64_t seed, int route_index) {
   const std::uint64_t dongle = mix_seed(seed, 7);
-  Rng rng(mix_seed(seed, 1000 + static_cast<std::uint64_t>(route_index)), 1);
+  RandomStream rng(mix_seed(seed, 1000 + static_cast<std::uint64_t>(route_index)), 1);
   const auto utc_start = static_cast<std::time_t>(kFirstRouteUtcS + kRouteSpacingS * route_index +
                                                   std::floor(rng.uniform(0.0, 3600.0)));
   return fmt::format("{:016x}|{:%Y-%m-%d--%H-%M-%S}", dongle, fmt::gmtime(utc_start));

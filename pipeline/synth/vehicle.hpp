@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "synth/random.hpp"
+#include "synth/gauss_markov.hpp"
 #include "synth/road.hpp"
 
 namespace gnssguard::synth {
@@ -75,7 +75,7 @@ class DriveSimulator {
   const Road* road_;
   VehicleParameters vehicle_;
   DriverParameters driver_;
-  Rng rng_;
+  RandomStream rng_;
   CenterlineCursor cursor_;
   GaussMarkov speed_factor_;
   GaussMarkov lane_offset_;
