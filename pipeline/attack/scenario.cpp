@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "core/error.hpp"
+#include "core/random_numbers.hpp"
 #include "geo/haversine.hpp"
 
 namespace gnssguard {
@@ -17,6 +17,8 @@ namespace {
 
 constexpr const char* kAttackNames[] = {"route", "turn_by_turn", "overshoot", "stop", "start", "wrong_turn",
                                         "jump",  "drift",        "rotate",    "replay", "freeze"};
+
+constexpr std::uint64_t kFakeFixNoiseStream = 1;  // mix_seed stream id of the fake-fix noise
 
 struct Window {
   Eigen::Index onset = 0;
@@ -181,14 +183,13 @@ void route_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::
 }
 
 // White east/north noise on the attacked fixes: Box-Muller in polar form (a Rayleigh radius in a
-// uniform direction) on explicit 53-bit uniforms.
+// uniform direction), drawn from the scenario seed's own stream.
 void add_noise(const ScenarioSpec& spec, const Window& window, Track& fake) {
   if (spec.noise_m <= 0) return;
-  std::mt19937_64 engine(spec.seed);
-  auto uniform = [&] { return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53; };
+  RandomStream stream(spec.seed, kFakeFixNoiseStream);
   for (Eigen::Index i = window.onset; i < window.end; ++i) {
-    const double radius = spec.noise_m * std::sqrt(-2.0 * std::log(uniform()));
-    const double angle_deg = 360.0 * uniform();
+    const double radius = spec.noise_m * std::sqrt(-2.0 * std::log(1.0 - stream.uniform()));  // (0, 1]
+    const double angle_deg = 360.0 * stream.uniform();
     fake[i] = destination_point(fake[i].lat_deg, fake[i].lon_deg, angle_deg, radius);
   }
 }

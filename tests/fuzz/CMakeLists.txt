@@ -33,7 +33,8 @@ set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
 
 # The parsers and the stage readers with their dependencies, instrumented for coverage and sanitised.
 set(fuzz_pipeline_sources
-  core/error.cpp core/manifest.cpp core/manifest_paths.cpp core/progress.cpp core/provenance.cpp core/sha256.cpp core/units.cpp
+  core/error.cpp core/manifest.cpp core/manifest_paths.cpp core/progress.cpp core/provenance.cpp core/random_numbers.cpp
+  core/sha256.cpp core/units.cpp
   io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp io/partial_output.cpp
   ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
   attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
