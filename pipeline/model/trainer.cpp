@@ -32,6 +32,8 @@ void TrainOptions::validate() const {
 
 namespace {
 
+constexpr std::uint64_t kShuffleStream = 1;  // mix_seed stream id of the per-epoch shuffles
+
 void check_matches(const SequenceSet& set, const std::string& name, const LstmConfig& config, bool allow_empty) {
   set.validate(name);
   if (set.features != config.input_features || set.window != config.window) {
@@ -93,14 +95,14 @@ TrainResult train_lstm(const SequenceSet& train, const SequenceSet& validation, 
   const Eigen::MatrixXf validation_columns = validation.inputs.transpose();
   const AdamOptions adam{options.learning_rate, options.adam_beta1, options.adam_beta2, options.adam_epsilon};
   EpochWorkspace work{LstmBatchEvaluator<float>(config), {}, {}, {}, {}, {}};
-  std::mt19937_64 shuffle_engine(options.seed ^ 0x9E3779B97F4A7C15ULL);  // its own stream, apart from init
+  RandomStream shuffle_stream(options.seed, kShuffleStream);  // its own stream, apart from init
   std::vector<Eigen::Index> order(static_cast<std::size_t>(train.size()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
 
   Eigen::VectorXf best_parameters = result.model.parameters;
   double best_loss = std::numeric_limits<double>::infinity();
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
-    if (options.shuffle) shuffle_indices(order, shuffle_engine);
+    if (options.shuffle) shuffle_indices(order, shuffle_stream.engine());
     const double train_loss =
         run_epoch(train_columns, train.targets, order, options, adam, result.model.parameters, work);
     double validation_loss = std::numeric_limits<double>::quiet_NaN();
