@@ -105,7 +105,7 @@ Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptio
   const SteeringModel& model = options.steering;
   Eigen::VectorXd rate(input.fix_count());
   for (Eigen::Index k = 0; k < rate.size(); ++k) {
-    const double road_wheel_rad = (input.steering_deg[k] - model.offset_deg) / model.steer_ratio / kDegPerRad;
+    const double road_wheel_rad = (input.steering_deg[k] - model.offset_deg) / model.steering_ratio / kDegPerRad;
     rate[k] = -model.gain * options.speed_scale * input.can_speed_mps[k] * std::tan(road_wheel_rad) / model.wheelbase_m;
   }
   return rate;

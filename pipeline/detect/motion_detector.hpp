@@ -7,6 +7,7 @@
 // (Rajamani, "Vehicle Dynamics and Control", 2012, section 2.2) when there is no gyro.
 #pragma once
 
+#include "core/vehicle_geometry.hpp"
 #include "detect/detector.hpp"
 
 namespace gnssguard {
@@ -14,8 +15,8 @@ namespace gnssguard {
 /// Bicycle model: heading rate (clockwise) = -gain x v x tan((steer - offset) / ratio) / wheelbase,
 /// steering positive to the left as comma2k19 logs it.
 struct SteeringModel {
-  double steer_ratio = 15.3;  ///< steering wheel angle / road wheel angle
-  double wheelbase_m = 2.7;
+  double steering_ratio = kSteeringRatio;  ///< steering-wheel angle / road-wheel angle
+  double wheelbase_m = kWheelbaseM;
   double offset_deg = 0.0;    ///< steering wheel angle that drives straight
   double gain = 1.0;          ///< fitted correction (tyre slip, understeer); 1 = pure kinematics
 };

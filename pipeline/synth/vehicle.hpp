@@ -7,14 +7,15 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/vehicle_geometry.hpp"
 #include "synth/gauss_markov.hpp"
 #include "synth/road.hpp"
 
 namespace gnssguard::synth {
 
 struct VehicleParameters {
-  double wheelbase_m = 2.7;
-  double steering_ratio = 15.0;          ///< steering-wheel angle / road-wheel angle
+  double wheelbase_m = kWheelbaseM;
+  double steering_ratio = kSteeringRatio;  ///< steering-wheel angle / road-wheel angle
   double steering_lag_s = 0.15;          ///< first-order lag of the steering actuator (the driver's hands)
   double max_accel_mps2 = 1.5;           ///< comfortable acceleration
   double max_brake_mps2 = 3.0;           ///< firmest braking the driver uses

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "align/aligned_segment.hpp"
+#include "core/vehicle_geometry.hpp"
 #include "geo/haversine.hpp"
 
 namespace gnssguard::testing {
@@ -30,7 +31,7 @@ inline double drive_yaw_rate_radps(const DriveOptions& o, double t_s) {
 }
 
 inline AlignedSegment synthetic_drive(const DriveOptions& o = {}) {
-  constexpr double kDt = 0.1, kSub = 0.001, kWheelbaseM = 2.7, kSteerRatio = 15.0;
+  constexpr double kDt = 0.1, kSub = 0.001;
   const double kRadToDeg = 180.0 / M_PI;
   std::mt19937_64 engine(o.seed);
   auto normal = [&] {
@@ -80,7 +81,7 @@ inline AlignedSegment synthetic_drive(const DriveOptions& o = {}) {
     seg.bearing_deg[i] = std::fmod(f.heading * kRadToDeg + 360.0, 360.0);
     seg.gyro_down_radps[i] = yaw + o.gyro_bias_radps;
     // comma2k19 steering is positive to the left, i.e. counter-clockwise.
-    seg.steering_deg[i] = -kSteerRatio * std::atan(yaw * kWheelbaseM / drive_speed_mps(f.t)) * kRadToDeg;
+    seg.steering_deg[i] = -kSteeringRatio * std::atan(yaw * kWheelbaseM / drive_speed_mps(f.t)) * kRadToDeg;
     seg.accel_forward_mps2[i] = 0.4 * std::cos(0.2 * f.t);
   }
   return seg;

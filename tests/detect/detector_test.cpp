@@ -167,7 +167,6 @@ TEST(MotionDetector, SteeringModelReplacesAMissingGyro) {
   AlignedSegment clean = testing::synthetic_drive(noisy(7));
   clean.gyro_down_radps.resize(0);
   MotionOptions options;
-  options.steering.steer_ratio = 15.0;  // the synthetic drive's bicycle model
   const DetectorInput clean_in = clean_input(clean);
   ASSERT_FALSE(clean_in.has_gyro());
   const double threshold = calibrate_threshold(run_heading_detector(clean_input(clean), options, 0).score,
