@@ -161,24 +161,36 @@ std::vector<LatLonDeg> read_route(const std::filesystem::path& path) {
                   fmt::format("unknown route extension '{}', expected .kml, .gpx or .csv", extension));
 }
 
-void write_kml_route(const std::filesystem::path& path, const std::vector<LatLonDeg>& route,
-                     const std::string& name) {
-  validate_route(route, path.string());
+std::string kml_route_text(const std::vector<LatLonDeg>& route, const std::string& name,
+                           const std::string& description) {
   pugi::xml_document document;
   pugi::xml_node declaration = document.append_child(pugi::node_declaration);
   declaration.append_attribute("version") = "1.0";
   declaration.append_attribute("encoding") = "UTF-8";
   pugi::xml_node kml = document.append_child("kml");
   kml.append_attribute("xmlns") = "http://www.opengis.net/kml/2.2";
-  pugi::xml_node placemark = kml.append_child("Document").append_child("Placemark");
+  pugi::xml_node folder = kml.append_child("Document");
+  folder.append_child("name").text() = name.c_str();
+  if (!description.empty()) folder.append_child("description").text() = description.c_str();
+  pugi::xml_node placemark = folder.append_child("Placemark");
   placemark.append_child("name").text() = name.c_str();
   pugi::xml_node line = placemark.append_child("LineString");
   line.append_child("tessellate").text() = "1";
   std::string coordinates;
   for (const LatLonDeg& p : route) coordinates += fmt::format("{:.17g},{:.17g},0 ", p.lon_deg, p.lat_deg);
-  coordinates.pop_back();
+  if (!coordinates.empty()) coordinates.pop_back();
   line.append_child("coordinates").text() = coordinates.c_str();
-  if (!document.save_file(path.c_str(), "  ")) throw DataError(path.string(), "", "cannot write file");
+  std::ostringstream text;
+  document.save(text, "  ");
+  return text.str();
+}
+
+void write_kml_route(const std::filesystem::path& path, const std::vector<LatLonDeg>& route,
+                     const std::string& name, const std::string& description) {
+  validate_route(route, path.string());
+  std::ofstream out(path, std::ios::binary);
+  out << kml_route_text(route, name, description);
+  if (!out.flush()) throw DataError(path.string(), "", "cannot write file");
 }
 
 }  // namespace gnssguard

@@ -21,11 +21,17 @@ std::vector<LatLonDeg> read_kml_route(const std::filesystem::path& path);
 std::vector<LatLonDeg> read_gpx_route(const std::filesystem::path& path);
 std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path);
 
-/// Writes a KML document with one Placemark named `name` holding the LineString of `route`
-/// (17 significant digits, so read_route gives the same points back). Throws DataError when the
-/// file cannot be written or the route is invalid (as read_route would reject it).
+/// The tool's one KML writer (KML 2.2, OGC 07-147r2): a Document named `name` (with `description`
+/// when it is not empty) holding one Placemark named `name` with the LineString of `route` as
+/// "lon,lat,0" tuples at 17 significant digits, so read_route gives the same points back.
+/// Deterministic text.
+std::string kml_route_text(const std::vector<LatLonDeg>& route, const std::string& name,
+                           const std::string& description = "");
+
+/// Writes kml_route_text to `path`. Throws DataError when the file cannot be written or the route
+/// is invalid (as read_route would reject it).
 void write_kml_route(const std::filesystem::path& path, const std::vector<LatLonDeg>& route,
-                     const std::string& name = "spoofed route");
+                     const std::string& name = "spoofed route", const std::string& description = "");
 
 /// Checks what read_route guarantees: at least 2 points, all finite and in range. `file` names the
 /// source in the DataError.

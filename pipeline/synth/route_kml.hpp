@@ -1,6 +1,5 @@
-// KML LineStrings of road branches, such as the freeway exit ramp that the paper's attack spoofs
-// the car onto (data/routes/freeway-exit-spoof.kml). KML 2.2 (OGC 07-147r2): coordinates are
-// "lon,lat,alt" tuples.
+// Road branches as spoofed-route KML, such as the freeway exit ramp that the paper's attack spoofs
+// the car onto (data/routes/freeway-exit-spoof.kml), written by attack/route_file's one KML writer.
 #pragma once
 
 #include <string>
@@ -9,8 +8,8 @@
 
 namespace gnssguard::synth {
 
-/// A KML document with one Placemark holding the branch's centerline every `spacing_m`
-/// (longitude and latitude with 7 decimals, like u-blox fixes). Deterministic text.
+/// The KML document (kml_route_text) named "<road>-<branch>-spoof" of the branch's centerline every
+/// `spacing_m`. Deterministic text; read_route gives the sampled points back exactly.
 std::string branch_kml(const Road& road, const std::string& branch_name, double spacing_m = 10.0);
 
 }  // namespace gnssguard::synth

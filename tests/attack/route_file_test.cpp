@@ -80,6 +80,14 @@ TEST_F(RouteFile, WrittenKmlReadsBackBitIdentical) {
   EXPECT_EQ(back[0].lon_deg, route[0].lon_deg);
 }
 
+TEST_F(RouteFile, KmlTextNamesDocumentAndPlacemarkAndDescribesTheDocument) {
+  const std::string text = kml_route_text({{37.5, -122.25}, {37.5001, -122.25}}, "exit-spoof", "the ramp");
+  EXPECT_NE(text.find("<Document>\n    <name>exit-spoof</name>\n    <description>the ramp</description>"), std::string::npos);
+  EXPECT_NE(text.find("<Placemark>\n      <name>exit-spoof</name>"), std::string::npos);
+  EXPECT_NE(text.find("<coordinates>-122.25,37.5,0 -122.25,37.500100000000003,0</coordinates>"), std::string::npos);
+  EXPECT_EQ(kml_route_text({{1.0, 2.0}, {3.0, 4.0}}, "r").find("<description>"), std::string::npos);
+}
+
 TEST_F(RouteFile, BrokenXmlNamesFileAndOffset) {
   const auto path = write("bad.kml", "<kml><Document><LineString></Document></kml>");
   EXPECT_THAT(message_of(path), HasSubstr(path.string() + ": broken XML at byte offset"));
