@@ -9,6 +9,7 @@
 
 #include "report/paper_reference.hpp"
 #include "report/report_figures.hpp"
+#include "stats/percentile.hpp"
 
 namespace gnssguard::report {
 namespace {
@@ -221,11 +222,7 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
       }
     }
     std::optional<double> median_s;
-    if (!times.empty()) {
-      std::sort(times.begin(), times.end());
-      const std::size_t mid = times.size() / 2;
-      median_s = times.size() % 2 == 1 ? times[mid] : 0.5 * (times[mid - 1] + times[mid]);
-    }
+    if (!times.empty()) median_s = finite_percentile(times, 50.0);
     table.rows.push_back({info.name, info.threshold_rule.empty() ? kAbsent : info.threshold_rule, format_number(info.threshold),
                           info.units.empty() ? kAbsent : info.units, fmt::format("{} of {}", detected, rows),
                           format_number(median_s),
