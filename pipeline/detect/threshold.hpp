@@ -20,9 +20,9 @@ struct ThresholdRule {
 /// "percentile:99.5*1.2". Throws ConfigError naming `key`.
 ThresholdRule parse_threshold_rule(const std::string& text, const std::string& key = "threshold");
 
-/// The rule applied to the finite values of `clean_scores` (NaN are skipped); percentiles
-/// are stats/percentile.hpp's finite_percentile. Throws DataError when no
-/// score is finite.
+/// The rule applied to the finite values of `clean_scores` (NaN are skipped) through
+/// stats/percentile.hpp's finite_percentile (max is its p = 100). Throws DataError when no score
+/// is finite.
 double calibrate_threshold(const Eigen::VectorXd& clean_scores, const ThresholdRule& rule);
 
 }  // namespace gnssguard
