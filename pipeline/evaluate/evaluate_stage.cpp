@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <span>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -21,6 +22,8 @@
 #include "predictor/predictor_data.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
+#include "stats/moments.hpp"
+#include "stats/percentile.hpp"
 
 namespace gnssguard {
 namespace {
@@ -92,10 +95,9 @@ NamedMatrix seed_summary(const Eigen::MatrixXd& table) {
   summary.values.resize(4, table.cols());
   for (Eigen::Index c = 0; c < table.cols(); ++c) {
     const Eigen::VectorXd column = table.col(c);
-    const double mean = column.mean();
-    const double variance = column.size() > 1 ? (column.array() - mean).square().sum() / static_cast<double>(column.size() - 1) : 0.0;
-    summary.values(0, c) = mean;
-    summary.values(1, c) = std::sqrt(variance);
+    const std::span<const double> values(column.data(), static_cast<std::size_t>(column.size()));
+    summary.values(0, c) = mean(values);
+    summary.values(1, c) = sample_standard_deviation(values);
     summary.values(2, c) = column.minCoeff();
     summary.values(3, c) = column.maxCoeff();
   }
@@ -146,7 +148,7 @@ double median_step_latency_us(const LstmModel& model, const SequenceSet& set, in
     sink = sink + predictor.predict(window);
     micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
   }
-  return percentile(micros, 50.0);
+  return finite_percentile(micros, 50.0);
 }
 
 }  // namespace

@@ -7,14 +7,15 @@
 #include <cstdint>
 #include <vector>
 
-#include "synth/random.hpp"
+#include "core/vehicle_geometry.hpp"
+#include "synth/gauss_markov.hpp"
 #include "synth/road.hpp"
 
 namespace gnssguard::synth {
 
 struct VehicleParameters {
-  double wheelbase_m = 2.7;
-  double steering_ratio = 15.0;          ///< steering-wheel angle / road-wheel angle
+  double wheelbase_m = kWheelbaseM;
+  double steering_ratio = kSteeringRatio;  ///< steering-wheel angle / road-wheel angle
   double steering_lag_s = 0.15;          ///< first-order lag of the steering actuator (the driver's hands)
   double max_accel_mps2 = 1.5;           ///< comfortable acceleration
   double max_brake_mps2 = 3.0;           ///< firmest braking the driver uses
@@ -75,7 +76,7 @@ class DriveSimulator {
   const Road* road_;
   VehicleParameters vehicle_;
   DriverParameters driver_;
-  Rng rng_;
+  RandomStream rng_;
   CenterlineCursor cursor_;
   GaussMarkov speed_factor_;
   GaussMarkov lane_offset_;

@@ -45,7 +45,7 @@ constexpr const char* kGoogleMapsKml = R"(<?xml version="1.0" encoding="UTF-8"?>
 </coordinates></LineString></Placemark></Document></kml>)";
 
 TEST_F(RouteFile, ReadsKmlLonLatTuplesWithAndWithoutAltitude) {
-  const std::vector<GeoPoint> route = read_route(write("exit.KML", kGoogleMapsKml));
+  const std::vector<LatLonDeg> route = read_route(write("exit.KML", kGoogleMapsKml));
   ASSERT_EQ(route.size(), 3u);
   EXPECT_DOUBLE_EQ(route[0].lat_deg, 37.7210);
   EXPECT_DOUBLE_EQ(route[0].lon_deg, -122.4723);
@@ -71,13 +71,21 @@ TEST_F(RouteFile, ReadsCsvByHeaderNamesInAnyColumnOrder) {
 }
 
 TEST_F(RouteFile, WrittenKmlReadsBackBitIdentical) {
-  const std::vector<GeoPoint> route = {{37.72099771234567, -122.47230512345678}, {37.7215, -122.472}};
+  const std::vector<LatLonDeg> route = {{37.72099771234567, -122.47230512345678}, {37.7215, -122.472}};
   const auto path = dir_ / "out.kml";
   write_kml_route(path, route, "fake exit");
   const auto back = read_route(path);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].lat_deg, route[0].lat_deg);
   EXPECT_EQ(back[0].lon_deg, route[0].lon_deg);
+}
+
+TEST_F(RouteFile, KmlTextNamesDocumentAndPlacemarkAndDescribesTheDocument) {
+  const std::string text = kml_route_text({{37.5, -122.25}, {37.5001, -122.25}}, "exit-spoof", "the ramp");
+  EXPECT_NE(text.find("<Document>\n    <name>exit-spoof</name>\n    <description>the ramp</description>"), std::string::npos);
+  EXPECT_NE(text.find("<Placemark>\n      <name>exit-spoof</name>"), std::string::npos);
+  EXPECT_NE(text.find("<coordinates>-122.25,37.5,0 -122.25,37.500100000000003,0</coordinates>"), std::string::npos);
+  EXPECT_EQ(kml_route_text({{1.0, 2.0}, {3.0, 4.0}}, "r").find("<description>"), std::string::npos);
 }
 
 TEST_F(RouteFile, BrokenXmlNamesFileAndOffset) {
