@@ -5,34 +5,90 @@
 // are skipped, and it is rethrown on the calling thread after the loop.
 #pragma once
 
+#include <omp.h>
+
 #include <atomic>
 #include <cstddef>
 #include <exception>
 #include <mutex>
+#include <optional>
+#include <type_traits>
 
 namespace gnssguard {
+
+namespace detail {
+
+// The first exception of a parallel loop, and whether one was thrown (read without the lock, so
+// the iterations left can be skipped cheaply).
+class FirstError {
+ public:
+  void keep_current() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = std::current_exception();
+    failed_.store(true, std::memory_order_relaxed);
+  }
+  bool failed() const { return failed_.load(std::memory_order_relaxed); }
+  void rethrow_if_any() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  std::exception_ptr error_;
+  std::mutex mutex_;
+  std::atomic<bool> failed_{false};
+};
+
+}  // namespace detail
 
 /// Runs `body(i)` for i in [0, count), one iteration per thread at a time (schedule(static, 1), so
 /// long iterations such as one training per seed spread over the threads). Rethrows the first
 /// exception thrown by any iteration once every thread has stopped.
 template <typename Body>
 void parallel_for(std::size_t count, Body&& body) {
-  std::exception_ptr first_error;
-  std::mutex error_mutex;
-  std::atomic<bool> failed{false};
+  detail::FirstError first_error;
   const auto signed_count = static_cast<long>(count);
 #pragma omp parallel for schedule(static, 1)
   for (long i = 0; i < signed_count; ++i) {
-    if (failed.load(std::memory_order_relaxed)) continue;
+    if (first_error.failed()) continue;
     try {
       body(static_cast<std::size_t>(i));
     } catch (...) {
-      const std::lock_guard<std::mutex> lock(error_mutex);
-      if (!first_error) first_error = std::current_exception();
-      failed.store(true, std::memory_order_relaxed);
+      first_error.keep_current();
     }
   }
-  if (first_error) std::rethrow_exception(first_error);
+  first_error.rethrow_if_any();
+}
+
+/// Runs `body(state, i)` for i in [0, count) with one `state = make_state()` per thread, made
+/// inside the parallel region (a workspace such as an LSTM evaluator: never shared between
+/// threads). Iterations go to the threads in contiguous blocks (schedule(static)). Inside another
+/// parallel region the loop runs on the calling thread alone, with one state. Rethrows the first
+/// exception thrown by `make_state` or `body` once every thread has stopped.
+template <typename MakeState, typename Body>
+void parallel_for_with_state(std::size_t count, MakeState&& make_state, Body&& body) {
+  using State = std::invoke_result_t<MakeState&>;
+  detail::FirstError first_error;
+  const auto signed_count = static_cast<long>(count);
+#pragma omp parallel if (!omp_in_parallel())
+  {
+    std::optional<State> state;
+    try {
+      state.emplace(make_state());
+    } catch (...) {
+      first_error.keep_current();
+    }
+    // Every thread must reach the worksharing loop, even one whose state failed.
+#pragma omp for schedule(static)
+    for (long i = 0; i < signed_count; ++i) {
+      if (!state || first_error.failed()) continue;
+      try {
+        body(*state, static_cast<std::size_t>(i));
+      } catch (...) {
+        first_error.keep_current();
+      }
+    }
+  }
+  first_error.rethrow_if_any();
 }
 
 }  // namespace gnssguard

@@ -2,9 +2,9 @@
 #include "model/lstm_predictor.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include "core/error.hpp"
+#include "core/parallel_for.hpp"
 #include "model/lstm_network.hpp"
 
 namespace gnssguard {
@@ -31,16 +31,14 @@ VectorX<Scalar> predict_columns(const BasicLstmModel<Scalar>& model, const Matri
     }
     return predictions;
   }
-#pragma omp parallel if (!omp_in_parallel())
-  {
-    LstmBatchEvaluator<Scalar> evaluator(model.config);
-#pragma omp for schedule(static)
-    for (Eigen::Index chunk = 0; chunk < chunks; ++chunk) {
-      const Eigen::Index begin = chunk * kPredictChunk;
-      const Eigen::Index width = std::min(kPredictChunk, count - begin);
-      predictions.segment(begin, width) = evaluator.forward(model.parameters, samples_by_column.middleCols(begin, width));
-    }
-  }
+  // One evaluator (its workspace) per thread; each chunk is written by exactly one thread.
+  parallel_for_with_state(
+      static_cast<std::size_t>(chunks), [&] { return LstmBatchEvaluator<Scalar>(model.config); },
+      [&](LstmBatchEvaluator<Scalar>& evaluator, std::size_t chunk) {
+        const Eigen::Index begin = static_cast<Eigen::Index>(chunk) * kPredictChunk;
+        const Eigen::Index width = std::min(kPredictChunk, count - begin);
+        predictions.segment(begin, width) = evaluator.forward(model.parameters, samples_by_column.middleCols(begin, width));
+      });
   return predictions;
 }
 
