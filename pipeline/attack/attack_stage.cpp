@@ -10,6 +10,7 @@
 #include "align/align.hpp"
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
+#include "core/parallel_for.hpp"
 #include "geo/haversine.hpp"
 #include "io/hdf5_writer.hpp"
 
@@ -44,6 +45,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     ScenarioPlan base;
     ScenarioSpec& spec = base.spec;
     base.parameters_text = table.canonical_text();
+    base.keys = {table.file(), table.key_name("onset_s"), table.key_name("onset"), table.key_name("segment"), table.key_name("route")};
     spec.type = parse_attack_type(table.string("type", "jump"), table.key_name("type"));
     spec.name = table.string("name", to_string(spec.type));
     if (table.has("segment")) {
@@ -84,7 +86,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
       if (plan.spec.type == AttackType::route && plan.route_file.empty()) {
         throw ConfigError(table.file(), table.key_name("route"), "a route attack needs route = \"<file.kml|.gpx|.csv>\"");
       }
-      plan.spec.validate();
+      plan.spec.validate(table.file(), [&](std::string_view key) { return table.key_name(key); });
       plans.push_back(std::move(plan));
     }
   }
@@ -102,7 +104,8 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
     if (!plan.route_file.empty()) route = read_route(plan.route_file);
     const bool needs_route_start = plan.segment_rule == "last_passing_route_start" || plan.onset_at_route_start;
     if (needs_route_start && route.empty()) {
-      throw ConfigError("", spec.name, "segment/onset \"route_start\" rules need a route file");
+      throw ConfigError(plan.keys.manifest, plan.onset_at_route_start ? plan.keys.onset : plan.keys.segment,
+                        "\"route_start\" rules need a route file (route = \"<file>\")");
     }
     if (plan.segment_rule == "last") spec.segment = segments.size() - 1;
     if (plan.segment_rule == "last_passing_route_start") {
@@ -117,7 +120,8 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
       if (!found) throw DataError(plan.route_file.string(), spec.name, fmt::format("no segment passes within {} m of the route's first point", kRouteStartToleranceM));
     }
     if (spec.segment >= segments.size()) {
-      throw ConfigError("", spec.name + ".segment", fmt::format("segment {} does not exist (align.h5 has {})", spec.segment, segments.size()));
+      throw ConfigError(plan.keys.manifest, plan.keys.segment,
+                        fmt::format("segment {} does not exist (align.h5 has {})", spec.segment, segments.size()));
     }
     if (plan.onset_at_route_start) {
       const AlignedSegment& segment = segments[spec.segment];
@@ -138,6 +142,7 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
         }
       }
     }
+    check_scenario_fits_segment(segments[spec.segment], spec.segment, spec, route.empty() ? nullptr : &route, plan.keys);
     specs.push_back(spec);
     routes.push_back(std::move(route));
   }
@@ -151,12 +156,9 @@ void run_attack_inject(const fs::path& align_file, const fs::path& output, const
   std::vector<std::vector<GeoPoint>> routes;
   const std::vector<ScenarioSpec> specs = resolve_scenarios(plans, segments, routes);
   std::vector<SpoofedTrack> tracks(specs.size());
-  const auto count = static_cast<long>(specs.size());
-#pragma omp parallel for schedule(static, 1)
-  for (long k = 0; k < count; ++k) {
-    const auto i = static_cast<std::size_t>(k);
+  parallel_for(specs.size(), [&](std::size_t i) {
     tracks[i] = inject_attack(segments[specs[i].segment], specs[i], routes[i].empty() ? nullptr : &routes[i]);
-  }
+  });
   Hdf5Writer writer(output);
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const ScenarioSpec& spec = specs[k];

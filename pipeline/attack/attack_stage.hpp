@@ -22,13 +22,15 @@ struct ScenarioPlan {
   bool anchor_route = false;         ///< shift the route to start at the onset fix (default for true_speed)
   std::filesystem::path route_file;  ///< for type "route"
   std::string parameters_text;       ///< the scenario table, for the record
+  ScenarioKeys keys;                 ///< where it was configured, for errors about the data
 };
 
 /// Reads [[attack-inject.scenario]]; relative route paths are taken from the working directory,
 /// else from the manifest's folder and its parent.
 std::vector<ScenarioPlan> read_scenarios(ManifestSection section);
 
-/// Resolves each plan's segment and onset against the aligned data; errors name the scenario.
+/// Resolves each plan's segment and onset against the aligned data, and checks that each resolved
+/// scenario fits its segment (check_scenario_fits_segment); errors name the manifest key.
 std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments,
                                             std::vector<std::vector<GeoPoint>>& routes);
 

@@ -218,10 +218,10 @@ DriftDirection parse_drift_direction(const std::string& text, const std::string&
   throw ConfigError("", key, fmt::format("unknown drift direction '{}', expected along, across or bearing", text));
 }
 
-void ScenarioSpec::validate() const {
+void ScenarioSpec::validate(const std::string& file, const std::function<std::string(std::string_view)>& key_name) const {
   auto check = [&](const char* key, double value, bool positive) {
     if (!std::isfinite(value) || value < 0 || (positive && value == 0)) {
-      throw ConfigError("", fmt::format("{}.{}", name, key),
+      throw ConfigError(file, key_name ? key_name(key) : fmt::format("{}.{}", name, key),
                         fmt::format("expected a finite value {} 0, got {}", positive ? ">" : ">=", value));
     }
   };
@@ -241,12 +241,62 @@ void ScenarioSpec::validate() const {
   }
 }
 
-std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m) {
-  if (route.size() < 2 || !(spacing_m > 0)) return route;
+namespace {
+
+double route_length_m(const std::vector<GeoPoint>& route) {
   double length_m = 0.0;
   for (std::size_t k = 0; k + 1 < route.size(); ++k) {
     length_m += haversine_distance_m(route[k].lat_deg, route[k].lon_deg, route[k + 1].lat_deg, route[k + 1].lon_deg);
   }
+  return length_m;
+}
+
+// A route needs the drive to go on until its last vertex is reached (naive: one vertex per fix;
+// true_speed: the distance the car covers at CAN speed, as route_attack integrates it).
+void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
+                      const std::vector<GeoPoint>& route, Eigen::Index onset, const ScenarioKeys& keys) {
+  const Eigen::Index n = clean.fix_count();
+  if (spec.route_mode == RouteMode::naive) {
+    const std::size_t vertices = spec.route_spacing_m > 0 ? resample_route(route, spec.route_spacing_m).size() : route.size();
+    const auto fixes_left = static_cast<std::size_t>(n - onset);
+    if (vertices > fixes_left) {
+      throw ConfigError(keys.manifest, keys.route,
+                        fmt::format("the route has {} vertices (one per fix) but segment {} has only {} fixes from the onset on",
+                                    vertices, segment_index, fixes_left));
+    }
+    return;
+  }
+  double driven_m = 0.0;
+  for (Eigen::Index i = onset; i + 1 < n; ++i) driven_m += clean.can_speed_mps[i] * clean.dt_s[i];
+  const double length_m = route_length_m(route);
+  if (length_m > driven_m) {
+    throw ConfigError(keys.manifest, keys.route,
+                      fmt::format("the route is {:.0f} m long but the car drives only {:.0f} m in segment {} after the onset",
+                                  length_m, driven_m, segment_index));
+  }
+}
+
+}  // namespace
+
+void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
+                                 const std::vector<GeoPoint>* route, const ScenarioKeys& keys) {
+  const Eigen::Index n = clean.fix_count();
+  if (n < 2) return;
+  const double last_fix_s = clean.t_boot_s[n - 1] - clean.t_boot_s[0];
+  // The same comparison attack_window makes, so the two never disagree.
+  if (!(clean.t_boot_s[n - 1] >= clean.t_boot_s[0] + spec.onset_s)) {
+    throw ConfigError(keys.manifest, keys.onset_s,
+                      fmt::format("onset {} s is past the last fix of segment {} at {:.1f} s", spec.onset_s, segment_index,
+                                  last_fix_s));
+  }
+  if (spec.type == AttackType::route && route != nullptr && route->size() >= 2) {
+    check_route_fits(clean, segment_index, spec, *route, attack_window(clean, spec).onset, keys);
+  }
+}
+
+std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m) {
+  if (route.size() < 2 || !(spacing_m > 0)) return route;
+  const double length_m = route_length_m(route);
   std::vector<GeoPoint> resampled;
   const auto count = static_cast<std::size_t>(std::floor(length_m / spacing_m));
   for (std::size_t k = 0; k <= count; ++k) resampled.push_back(point_along_route(route, static_cast<double>(k) * spacing_m));

@@ -8,7 +8,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "align/aligned_segment.hpp"
@@ -70,8 +72,19 @@ struct ScenarioSpec {
   double noise_m = 0.0;          ///< std of white noise on each fake fix (east and north), m
   std::uint64_t seed = 1;        ///< seeds the fake-fix noise
 
-  /// Throws ConfigError naming "<name>.<key>" for a negative or non-finite parameter of `type`.
-  void validate() const;
+  /// Throws ConfigError for a negative or non-finite parameter of `type`, naming `file` and
+  /// key_name(key) (the manifest key; "<name>.<key>" when no key_name is given).
+  void validate(const std::string& file = "",
+                const std::function<std::string(std::string_view key)>& key_name = {}) const;
+};
+
+/// The manifest file and keys of one scenario, for errors about values that do not fit the data.
+struct ScenarioKeys {
+  std::string manifest;
+  std::string onset_s = "onset_s";  ///< e.g. "attack-inject.scenario[0].onset_s (line 12)"
+  std::string onset = "onset";
+  std::string segment = "segment";
+  std::string route = "route";
 };
 
 struct SpoofedTrack {
@@ -89,6 +102,14 @@ struct SpoofedTrack {
 /// last fix or the segment has fewer than 2 fixes.
 SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec,
                            const std::vector<GeoPoint>* route);
+
+/// Checks, before any injection, that `spec` fits `clean` as configured: the onset is not past the
+/// last fix, and a route (naive: one vertex per fix; true_speed: its length at the CAN speed) is not
+/// longer than what is left of the drive after the onset (it would be cut short, never reaching
+/// its end). Throws ConfigError naming `keys`. A segment of fewer than 2 fixes is left to
+/// inject_attack's DataError.
+void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
+                                 const std::vector<GeoPoint>* route, const ScenarioKeys& keys);
 
 /// Resamples a polyline at equal arc-length spacing (along great circles), keeping both ends.
 std::vector<GeoPoint> resample_route(const std::vector<GeoPoint>& route, double spacing_m);

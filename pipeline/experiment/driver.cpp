@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "core/error.hpp"
+#include "core/stage_main.hpp"
 #include "experiment/sweep.hpp"
 #include "experiment/sweep_driver.hpp"
 
@@ -87,7 +88,11 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const st
   const int exit_code = run_program(program, arguments);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (exit_code != 0) {
-    throw DataError(manifest_path.string(), plan.stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds));
+    // The run exits as its stage did: a bad manifest value met by a stage is still exit 2.
+    const std::string reason = fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds);
+    if (exit_code == kExitConfigError) throw ConfigError(manifest_path.string(), plan.stage, reason);
+    if (exit_code == kExitNumericError) throw NumericError(manifest_path.string(), plan.stage, reason);
+    throw DataError(manifest_path.string(), plan.stage, reason);
   }
   std::cout << fmt::format("{}: done in {:.1f} s\n", tag, seconds) << std::flush;
   return {plan.stage, "", false, seconds};
