@@ -46,7 +46,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     ScenarioSpec& spec = base.spec;
     base.parameters_text = table.canonical_text();
     base.keys = {table.file(), table.key_name("onset_s"), table.key_name("onset"), table.key_name("segment"), table.key_name("route")};
-    spec.type = parse_attack_type(table.string("type", "jump"), table.key_name("type"));
+    spec.type = parse_attack_type(table.string("type", "jump"), table.key_name("type"), table.file());
     spec.name = table.string("name", to_string(spec.type));
     if (table.has("segment")) {
       try {
@@ -59,9 +59,9 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     }
     if (table.has("onset") ) base.onset_at_route_start = table.string("onset", "route_start", {"route_start"}) == "route_start";
     if (table.has("route")) base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
-    spec.route_mode = parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"));
+    spec.route_mode = parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"), table.file());
     base.anchor_route = table.boolean("anchor_route", spec.route_mode == RouteMode::true_speed);
-    spec.direction = parse_drift_direction(table.string("direction", "across"), table.key_name("direction"));
+    spec.direction = parse_drift_direction(table.string("direction", "across"), table.key_name("direction"), table.file());
     spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, 0));
 
     // Numeric keys: a scalar sets the value, a list expands into one scenario per value.

@@ -195,27 +195,27 @@ void add_noise(const ScenarioSpec& spec, const Window& window, Track& fake) {
 
 }  // namespace
 
-AttackType parse_attack_type(const std::string& text, const std::string& key) {
+AttackType parse_attack_type(const std::string& text, const std::string& key, const std::string& file) {
   for (std::size_t i = 0; i < std::size(kAttackNames); ++i) {
     if (text == kAttackNames[i]) return static_cast<AttackType>(i);
   }
-  throw ConfigError("", key,
+  throw ConfigError(file, key,
                     fmt::format("unknown attack type '{}', expected one of {}", text, fmt::join(kAttackNames, ", ")));
 }
 
 std::string to_string(AttackType type) { return kAttackNames[static_cast<std::size_t>(type)]; }
 
-RouteMode parse_route_mode(const std::string& text, const std::string& key) {
+RouteMode parse_route_mode(const std::string& text, const std::string& key, const std::string& file) {
   if (text == "naive") return RouteMode::naive;
   if (text == "true_speed") return RouteMode::true_speed;
-  throw ConfigError("", key, fmt::format("unknown route mode '{}', expected naive or true_speed", text));
+  throw ConfigError(file, key, fmt::format("unknown route mode '{}', expected naive or true_speed", text));
 }
 
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key) {
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key, const std::string& file) {
   if (text == "along") return DriftDirection::along;
   if (text == "across") return DriftDirection::across;
   if (text == "bearing") return DriftDirection::bearing;
-  throw ConfigError("", key, fmt::format("unknown drift direction '{}', expected along, across or bearing", text));
+  throw ConfigError(file, key, fmt::format("unknown drift direction '{}', expected along, across or bearing", text));
 }
 
 void ScenarioSpec::validate(const std::string& file, const std::function<std::string(std::string_view)>& key_name) const {

@@ -40,10 +40,11 @@ enum class RouteMode {
 enum class DriftDirection { along, across, bearing };
 
 /// Parses the manifest spelling of each enum ("turn_by_turn", "true_speed", "across" ...).
-/// Throw ConfigError naming `key` with the accepted values.
-AttackType parse_attack_type(const std::string& text, const std::string& key = "type");
-RouteMode parse_route_mode(const std::string& text, const std::string& key = "route_mode");
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key = "direction");
+/// Throw ConfigError naming `file` and `key` with the accepted values.
+AttackType parse_attack_type(const std::string& text, const std::string& key = "type", const std::string& file = "");
+RouteMode parse_route_mode(const std::string& text, const std::string& key = "route_mode", const std::string& file = "");
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key = "direction",
+                                     const std::string& file = "");
 std::string to_string(AttackType type);
 
 /// One attack on one segment. Only the parameters of `type` are used; defaults are typical values.

@@ -99,6 +99,8 @@ TrainStageOptions TrainStageOptions::from_manifest(ManifestSection section, std:
   options.network.hidden_units.clear();
   for (double units : hidden) options.network.hidden_units.push_back(static_cast<int>(units));
   options.network.window = static_cast<int>(section.integer("window", 1, 1, 1000));
+  options.manifest_file = section.file();
+  options.window_key = section.key_name("window");
   options.network.init = section.string("init", "keras", {"keras", "pytorch"}) == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
   options.training.epochs = static_cast<int>(section.integer("epochs", 100, 1, 100000));
   options.training.batch_size = static_cast<int>(section.integer("batch_size", 50, 1, 1000000));
@@ -115,8 +117,27 @@ TrainStageOptions TrainStageOptions::from_manifest(ManifestSection section, std:
   return options;
 }
 
+namespace {
+
+// A window longer than every run of samples of a split in one segment leaves nothing to learn
+// from (or to validate on): say so naming the key, before training starts.
+void check_window_fits(const LabelSet& labels, const TrainStageOptions& options) {
+  for (const auto& [split, name] : {std::pair{kSplitTrain, "training"}, std::pair{kSplitValidation, "validation"}}) {
+    if (make_split_sequences(labels, split, options.network.window).size() == 0) {
+      throw ConfigError(options.manifest_file, options.window_key,
+                        fmt::format("window {} leaves no {} sequence: no {} sample has {} earlier samples in its segment",
+                                    options.network.window, name, name, options.network.window - 1));
+    }
+  }
+}
+
+}  // namespace
+
 TrainedModel train_model(const LabelSet& labels, const TrainStageOptions& options) {
-  if (!options.search) return train_once(labels, options, true);
+  if (!options.search) {
+    check_window_fits(labels, options);
+    return train_once(labels, options, true);
+  }
   const TrainSearchOptions& search = *options.search;
   Progress progress("search", "trials", static_cast<std::size_t>(search.search.max_trials));
   const SearchResult result = minimise(

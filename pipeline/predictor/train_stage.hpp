@@ -28,6 +28,8 @@ struct TrainStageOptions {
   LstmConfig network;   ///< input_features is set from the label file
   TrainOptions training;
   std::optional<TrainSearchOptions> search;
+  std::string manifest_file;               ///< for errors about values that do not fit the label file
+  std::string window_key = "train.window";  ///< "train.window (line N)"
 
   static TrainStageOptions from_manifest(ManifestSection section, std::uint64_t seed);
 };

@@ -1,6 +1,7 @@
 // Tests of attack injection: each attack type does what its definition says, on a synthetic drive.
 #include "attack/scenario.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -252,6 +253,73 @@ TEST_F(Scenario, OnsetPastTheEndIsAnError) {
   spec.onset_s = 100.0;
   EXPECT_THAT([&] { inject_attack(clean_, spec, nullptr); },
               ::testing::ThrowsMessage<DataError>(::testing::HasSubstr("onset 100 s is past the last fix at 60 s")));
+}
+
+ScenarioKeys manifest_keys() {
+  ScenarioKeys keys;
+  keys.manifest = "m.toml";
+  keys.onset_s = "attack-inject.scenario[2].onset_s (line 9)";
+  keys.route = "attack-inject.scenario[2].route (line 8)";
+  return keys;
+}
+
+// A straight route north from the drive's first fix, `vertices` points `spacing_m` apart.
+std::vector<GeoPoint> straight_route(const AlignedSegment& clean, std::size_t vertices, double spacing_m) {
+  std::vector<GeoPoint> route;
+  for (std::size_t k = 0; k < vertices; ++k) {
+    route.push_back(destination_point(clean.lat_deg[0], clean.lon_deg[0], 0.0, spacing_m * static_cast<double>(k)));
+  }
+  return route;
+}
+
+Eigen::Index fixes_from(const AlignedSegment& clean, double onset_s) {
+  Eigen::Index onset = 0;
+  while (clean.t_boot_s[onset] < clean.t_boot_s[0] + onset_s) ++onset;
+  return clean.fix_count() - onset;
+}
+
+TEST_F(Scenario, OnsetPastTheLastFixIsAConfigErrorNamingTheManifestKey) {
+  ScenarioSpec spec = spec_of(AttackType::jump);
+  spec.onset_s = 100.0;
+  EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 4, spec, nullptr, manifest_keys()); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
+                  "m.toml: attack-inject.scenario[2].onset_s (line 9): onset 100 s is past the last fix of segment 4 at 60.0 s")));
+  spec.onset_s = clean_.t_boot_s[clean_.fix_count() - 1] - clean_.t_boot_s[0];  // the last fix itself: one attacked fix
+  EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 4, spec, nullptr, manifest_keys()));
+}
+
+TEST_F(Scenario, NaiveRouteWithMoreVerticesThanFixesLeftIsAConfigErrorNamingTheRouteKey) {
+  ScenarioSpec spec = spec_of(AttackType::route);
+  const auto fixes_left = static_cast<std::size_t>(fixes_from(clean_, spec.onset_s));
+  const std::vector<GeoPoint> fits = straight_route(clean_, fixes_left, 1.0);
+  EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 0, spec, &fits, manifest_keys()));
+  const std::vector<GeoPoint> too_long = straight_route(clean_, fixes_left + 1, 1.0);
+  EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 0, spec, &too_long, manifest_keys()); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(fmt::format(
+                  "m.toml: attack-inject.scenario[2].route (line 8): the route has {} vertices (one per fix) but segment 0 "
+                  "has only {} fixes from the onset on", fixes_left + 1, fixes_left))));
+}
+
+TEST_F(Scenario, TrueSpeedRouteLongerThanTheDistanceDrivenIsAConfigError) {
+  ScenarioSpec spec = spec_of(AttackType::route);
+  spec.route_mode = RouteMode::true_speed;
+  // 50 s at 10-14 m/s after a 10 s onset: 500 to 700 m of driving.
+  const std::vector<GeoPoint> short_route = straight_route(clean_, 41, 10.0);  // 400 m
+  EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 0, spec, &short_route, manifest_keys()));
+  const std::vector<GeoPoint> long_route = straight_route(clean_, 101, 10.0);  // 1000 m
+  EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 0, spec, &long_route, manifest_keys()); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "attack-inject.scenario[2].route (line 8): the route is 1000 m long but the car drives only")));
+}
+
+TEST_F(Scenario, BadParametersNameTheManifestKeyWhenGivenOne) {
+  ScenarioSpec spec = spec_of(AttackType::stop);
+  spec.decel_mps2 = -2.0;
+  EXPECT_THAT([&] { spec.validate("m.toml", [](std::string_view key) { return fmt::format("attack-inject.scenario[0].{} (line 4)", key); }); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
+                  "m.toml: attack-inject.scenario[0].decel_mps2 (line 4): expected a finite value > 0, got -2")));
+  EXPECT_THAT([] { parse_attack_type("teleport", "attack-inject.scenario[0].type (line 2)", "m.toml"); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("m.toml: attack-inject.scenario[0].type (line 2): unknown attack type")));
 }
 
 TEST_F(Scenario, BadParametersAndNamesAreConfigErrors) {
