@@ -31,6 +31,12 @@ fs::path real_segment_dir() {
   return real_data_root() / "Example_1" / "b0c9d2329ad1606b|2018-08-02--08-34-47" / "40";
 }
 
+std::string real_data_missing() {
+  std::error_code error;
+  if (fs::is_directory(real_segment_dir(), error)) return "";
+  return fmt::format("needs ../shared/data/comma2k19 (the real segment); not present at {}", real_segment_dir().string());
+}
+
 void copy_real_segment(const fs::path& destination) {
   fs::create_directories(destination.parent_path());
   fs::copy(real_segment_dir(), destination, fs::copy_options::recursive);

@@ -6,6 +6,15 @@
 #include <string>
 #include <vector>
 
+/// First line of every test (or SetUpTestSuite) that reads ../shared/data: skips it with one clear
+/// message when the real segment is missing, instead of failing on a missing file.
+#define GNSSGUARD_SKIP_WITHOUT_REAL_DATA()                                                      \
+  do {                                                                                          \
+    if (const std::string why = ::gnssguard::testing::real_data_missing(); !why.empty()) {      \
+      GTEST_SKIP() << why;                                                                      \
+    }                                                                                           \
+  } while (false)
+
 namespace gnssguard::testing {
 
 /// A fresh folder under the system temp dir, removed when the object goes away.
@@ -24,6 +33,9 @@ class ScratchDir {
 
 /// ../shared/data/comma2k19 (the data root holding Example_1/).
 std::filesystem::path real_data_root();
+/// Why a test that reads the real segment cannot run ("needs ... not present at <path>"), or ""
+/// when the segment is there. Tests call it through GNSSGUARD_SKIP_WITHOUT_REAL_DATA().
+std::string real_data_missing();
 /// The one real segment folder.
 std::filesystem::path real_segment_dir();
 /// Copies the real segment to `destination` (a segment folder path, created with its parents).
