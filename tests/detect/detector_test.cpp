@@ -107,10 +107,9 @@ TEST(StepDetector, CusumCatchesSlowDriftTheStepThresholdMisses) {
                                          run_cusum_detector(input, cusum).alarm);
   EXPECT_TRUE(d.detected);
   EXPECT_LT(d.time_to_detect_s, 6.0);  // 4 s, 0.8 m off, with k = 1.9 cm and h = 9 cm
-  // The per-step threshold sees the 2 cm/step excess only when noise adds to it, if ever.
-  if (step.detected) {
-    EXPECT_GT(step.time_to_detect_s, 2.0 * d.time_to_detect_s);
-  }
+  // The per-step threshold sees the 2 cm/step excess only when noise adds to it: on this drive,
+  // never.
+  EXPECT_FALSE(step.detected) << "the step threshold alarmed after " << step.time_to_detect_s << " s";
   EXPECT_LT(d.offset_at_detection_m, 1.5);
 }
 
@@ -181,7 +180,23 @@ TEST(MotionDetector, SteeringModelReplacesAMissingGyro) {
   EXPECT_LT(d.time_to_detect_s, 2.0);
 }
 
-TEST(MotionDetector, StopAttackIsCaughtByDisplacementEvenWhenTheFakeStandsStill) {
+TEST(MotionDetector, StopAttackIsCaughtByDisplacementOnceTheFakeHasSlowedAndWhileItStandsStill) {
+  const AlignedSegment clean = testing::synthetic_drive(noisy(8));
+  ScenarioSpec spec = scenario(AttackType::stop, 10.0);  // 3 m/s^2 down to standstill, then held
+  const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
+  MotionOptions options;
+  options.gyro_bias_radps = 5e-4;
+  const MotionThresholds thresholds = calibrate_motion(testing::synthetic_drive(noisy(2)), options);
+  const DetectorOutput out = run_displacement_detector(spoofed_input(clean, fake), options, thresholds.displacement_m);
+  const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake, out.alarm);
+  EXPECT_TRUE(d.detected);
+  EXPECT_LT(d.time_to_detect_s, 1.0);  // 0.5 s: by then the fake is about 0.4 m (3 m/s^2 x 0.5 s^2 / 2) behind
+  // The fake stands still from about 4 s after the onset (12-14 m/s at 3 m/s^2).
+  EXPECT_EQ(fake.speed_mps[fake.onset_fix + 200], 0.0);
+  EXPECT_EQ(out.alarm[fake.onset_fix + 200], 1);
+}
+
+TEST(MotionDetector, FreezeAttackIsCaughtByDisplacementAtOnceAndWhileTheFakeStandsStill) {
   const AlignedSegment clean = testing::synthetic_drive(noisy(8));
   ScenarioSpec spec = scenario(AttackType::freeze, 10.0);
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);

@@ -24,7 +24,11 @@ TEST(Fingerprint, FolderFingerprintFollowsEveryFileBelowIt) {
   const std::string original = fingerprint_input(dir.path());
   EXPECT_EQ(fingerprint_input(dir.path()), original);
 
-  write_file(dir / "route/1/processed_log/a.npy", "abcd");  // a changed size
+  // A changed size alone: the modification time is put back, so only the size can tell.
+  const fs::path resized_file = dir / "route/1/processed_log/a.npy";
+  const fs::file_time_type written = fs::last_write_time(resized_file);
+  write_file(resized_file, "abcd");
+  fs::last_write_time(resized_file, written);
   const std::string resized = fingerprint_input(dir.path());
   EXPECT_NE(resized, original);
 

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <cmath>
+
 #include "align/align.hpp"
 #include "core/error.hpp"
 #include "ingest/segment_reader.hpp"
@@ -17,6 +20,7 @@ std::vector<AlignedSegment> real_aligned() {
 }
 
 TEST(MakeLabels, KeepingGapsGivesEveryStepFromPointEightOneToThreeNinetyNineMetres) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
   options.gap_policy = "keep";
   const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
@@ -27,6 +31,7 @@ TEST(MakeLabels, KeepingGapsGivesEveryStepFromPointEightOneToThreeNinetyNineMetr
 }
 
 TEST(MakeLabels, DroppingGapsRemovesTheNineteenDoubleSteps) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const LabelSet labels = make_labels(real_aligned(), LabelOptions{}, "m.toml");
   EXPECT_EQ(labels.size(), 559);
   EXPECT_EQ(labels.gap_steps_dropped, 19u);
@@ -35,15 +40,27 @@ TEST(MakeLabels, DroppingGapsRemovesTheNineteenDoubleSteps) {
 }
 
 TEST(MakeLabels, TargetIsTheHaversineDistanceToTheNextFix) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const auto segments = real_aligned();
   const LabelSet labels = make_labels(segments, LabelOptions{}, "m.toml");
   const auto i = labels.fix_index[42];
   const AlignedSegment& s = segments[0];
-  EXPECT_DOUBLE_EQ(labels.target_step_m[42], haversine_distance_m(s.lat_deg[i], s.lon_deg[i], s.lat_deg[i + 1], s.lon_deg[i + 1]));
+  // An independent value: the great-circle arc from the straight chord between the two fixes on
+  // a sphere of radius 6371008.8 m (IUGG R1), not the implementation's Haversine.
+  const double radius_m = 6371008.8;
+  const auto on_sphere = [&](Eigen::Index k) -> Eigen::Vector3d {
+    const double lat = s.lat_deg[k] * M_PI / 180.0, lon = s.lon_deg[k] * M_PI / 180.0;
+    return Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)) * radius_m;
+  };
+  const double chord_m = (on_sphere(i + 1) - on_sphere(i)).norm();
+  const double arc_m = 2.0 * radius_m * std::asin(chord_m / (2.0 * radius_m));
+  EXPECT_GT(arc_m, 0.5);  // a real step of a moving car, not two equal fixes
+  EXPECT_NEAR(labels.target_step_m[42], arc_m, 1e-6);
   EXPECT_DOUBLE_EQ(labels.features(42, 0), s.can_speed_mps[i]);
 }
 
 TEST(MakeLabels, CountSplitIsChronologicalAndTheRestIsTest) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
   options.split = "counts";
   options.train_count = 300;
@@ -57,6 +74,7 @@ TEST(MakeLabels, CountSplitIsChronologicalAndTheRestIsTest) {
 }
 
 TEST(MakeLabels, AskingForMoreSamplesThanThereAreNamesTheKey) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
   options.split = "counts";
   try {
@@ -68,6 +86,7 @@ TEST(MakeLabels, AskingForMoreSamplesThanThereAreNamesTheKey) {
 }
 
 TEST(MakeLabels, NormalisationUsesTheTrainingSplitOnly) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
   options.split = "counts";
   options.train_count = 100;
@@ -80,6 +99,7 @@ TEST(MakeLabels, NormalisationUsesTheTrainingSplitOnly) {
 }
 
 TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   auto segments = real_aligned();
   segments.push_back(segments[0]);
   segments.push_back(segments[0]);
@@ -92,6 +112,7 @@ TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
 }
 
 TEST(MakeLabels, DtCanBeAFeature) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
   options.features = {"can_speed_mps", "dt_s"};
   options.gap_policy = "keep";
