@@ -11,6 +11,7 @@ namespace gnssguard {
 namespace {
 
 TEST(AlignSegment, RealSegmentKeepsAllFixesAndMarksNineteenDroppedEpochs) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const SegmentStreams streams = read_segment(testing::real_segment_dir());
   AlignedSegmentSummary summary;
   const AlignedSegment segment = align_segment(streams, AlignOptions{}, summary);
@@ -29,6 +30,7 @@ TEST(AlignSegment, RealSegmentKeepsAllFixesAndMarksNineteenDroppedEpochs) {
 }
 
 TEST(AlignSegment, CanSpeedAtAFixMatchesAHandInterpolation) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const SegmentStreams streams = read_segment(testing::real_segment_dir());
   AlignedSegmentSummary summary;
   const AlignedSegment segment = align_segment(streams, AlignOptions{}, summary);

@@ -72,6 +72,7 @@ std::vector<double> table_row(const Hdf5Reader& detect, const std::string& group
 class DetectStage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
     dir_ = new testing::ScratchDir("detect-stage");
     std::ofstream(dir_->path() / "trace.toml") << kManifest;
     pipeline_ = testing::run_tool("gnssguard", {"run", (dir_->path() / "trace.toml").string(), "--data-root",

@@ -41,6 +41,7 @@ MotionOptions real_motion_options(const DetectorInput& clean) {
 }
 
 TEST(RealSegment, GyroDownAxisIsClockwiseHeadingRateWithSmallBias) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const AlignedSegment& s = real_segment();
   ASSERT_TRUE(s.has_gyro());
   const DetectorInput clean = make_detector_input(s, s.lat_deg, s.lon_deg, speed_times_dt(s));
@@ -65,6 +66,7 @@ TEST(RealSegment, GyroDownAxisIsClockwiseHeadingRateWithSmallBias) {
 }
 
 TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHalfASecond) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const AlignedSegment& s = real_segment();
   const DetectorInput clean = make_detector_input(s, s.lat_deg, s.lon_deg, speed_times_dt(s));
   const MotionOptions options = real_motion_options(clean);

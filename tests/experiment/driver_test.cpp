@@ -25,6 +25,7 @@ testing::CommandResult run(const fs::path& manifest, const fs::path& runs, const
 }
 
 TEST(Driver, RunsIngestAlignLabelOnTheRealSegment) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   testing::ScratchDir dir("driver");
   const auto result = run(write_manifest(dir), dir / "runs", testing::real_data_root());
   ASSERT_EQ(result.exit_code, 0) << result.output;
@@ -37,6 +38,7 @@ TEST(Driver, RunsIngestAlignLabelOnTheRealSegment) {
 }
 
 TEST(Driver, SecondRunSkipsEveryStageAndAChangedSettingRerunsFromThere) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   testing::ScratchDir dir("driver");
   const fs::path manifest = write_manifest(dir);
   ASSERT_EQ(run(manifest, dir / "runs", testing::real_data_root()).exit_code, 0);
@@ -56,6 +58,7 @@ TEST(Driver, SecondRunSkipsEveryStageAndAChangedSettingRerunsFromThere) {
 }
 
 TEST(Driver, TwoFreshRunsGiveBitIdenticalDatasets) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   testing::ScratchDir dir("driver");
   const fs::path manifest = write_manifest(dir);
   ASSERT_EQ(run(manifest, dir / "a", testing::real_data_root()).exit_code, 0);
@@ -69,6 +72,7 @@ TEST(Driver, TwoFreshRunsGiveBitIdenticalDatasets) {
 }
 
 TEST(Driver, UnknownManifestTableIsOneLineAndExitTwo) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   testing::ScratchDir dir("driver");
   const fs::path manifest = write_manifest(dir, "\n[lable]\nsplit = \"counts\"\n");
   const auto result = run(manifest, dir / "runs", testing::real_data_root());
@@ -80,7 +84,9 @@ TEST(Driver, UnknownManifestTableIsOneLineAndExitTwo) {
 
 class BadSegmentThroughIngest : public ::testing::Test {
  protected:
-  BadSegmentThroughIngest() : dir_("ingest-exe"), root_(dir_ / "data"), segment_(root_ / "route/0") {
+  BadSegmentThroughIngest() : dir_("ingest-exe"), root_(dir_ / "data"), segment_(root_ / "route/0") {}
+  void SetUp() override {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
     testing::copy_real_segment(segment_);
   }
   testing::CommandResult ingest(const std::vector<std::string>& extra = {}) {

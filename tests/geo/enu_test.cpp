@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "io/npy.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard {
 namespace {
@@ -41,10 +42,10 @@ TEST(Ecef, RoundTripsToSubMillimetre) {
 }
 
 TEST(Ecef, UbloxFixLiesNearCommaGroundTruth) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   // global_pose/frame_positions is comma's fused ECEF pose; the README puts the u-blox fix about
   // 2 m from it. Compare fix 100 with the frame closest in boot time.
-  const auto segment = std::filesystem::path(GNSSGUARD_SHARED_DATA) /
-                       "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
+  const auto segment = testing::real_segment_dir();
   const auto fixes = read_npy(segment / "processed_log/GNSS/live_gnss_ublox/value");
   const auto fix_t = read_npy(segment / "processed_log/GNSS/live_gnss_ublox/t");
   const auto frame_t = read_npy(segment / "global_pose/frame_times");

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "io/npy.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard {
 namespace {
@@ -53,11 +54,10 @@ TEST(Haversine, ResolvesCentimetreSteps) {
 }
 
 TEST(Haversine, RealSegmentStepsSpanPublishedRange) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   // README of the segment: u-blox steps are 0.81 m to 3.99 m.
   const auto fixes =
-      read_npy(std::filesystem::path(GNSSGUARD_SHARED_DATA) /
-               "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40/processed_log/GNSS/"
-               "live_gnss_ublox/value");
+      read_npy(testing::real_segment_dir() / "processed_log/GNSS/live_gnss_ublox/value");
   double min_step_m = INFINITY, max_step_m = 0.0;
   for (std::size_t i = 0; i + 1 < fixes.rows(); ++i) {
     const double step_m =

@@ -24,6 +24,7 @@ std::string data_error_text(const fs::path& segment) {
 }
 
 TEST(ReadSegment, RealSegmentHasItsKnownShape) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const SegmentStreams streams = read_segment(testing::real_segment_dir());
   EXPECT_EQ(streams.gnss_ublox.size(), 579);
   EXPECT_EQ(streams.gnss_ublox.value.cols(), 6);
@@ -36,6 +37,7 @@ TEST(ReadSegment, RealSegmentHasItsKnownShape) {
 }
 
 TEST(FindSegments, FindsTheSegmentFromRootChunkRouteAndSegment) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const fs::path segment = testing::real_segment_dir();
   for (const fs::path& start : {testing::real_data_root(), testing::real_data_root() / "Example_1", segment.parent_path(), segment}) {
     const auto found = find_segments(start);
@@ -55,6 +57,7 @@ TEST(FindSegments, OrdersSegmentNumbersAsIntegers) {
 }
 
 TEST(ReadSegment, RouteFolderRenamedWithUnderscoreStillReads) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   testing::ScratchDir dir("ingest");
   const fs::path segment = dir / "Chunk_1/b0c9d2329ad1606b_2018-08-02--08-34-47/40";
   testing::copy_real_segment(segment);
@@ -63,6 +66,7 @@ TEST(ReadSegment, RouteFolderRenamedWithUnderscoreStillReads) {
 }
 
 TEST(ReadSegment, MissingOptionalStreamsAreAllowed) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   testing::ScratchDir dir("ingest");
   const fs::path segment = dir / "seg with spaces/0";
   testing::copy_real_segment(segment);
@@ -77,7 +81,11 @@ TEST(ReadSegment, MissingOptionalStreamsAreAllowed) {
 
 class CorruptedSegment : public ::testing::Test {
  protected:
-  CorruptedSegment() : dir_("ingest"), segment_(dir_ / "route/0") { testing::copy_real_segment(segment_); }
+  CorruptedSegment() : dir_("ingest"), segment_(dir_ / "route/0") {}
+  void SetUp() override {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+    testing::copy_real_segment(segment_);
+  }
   fs::path stream(const std::string& name) const { return segment_ / "processed_log" / name; }
   testing::ScratchDir dir_;
   fs::path segment_;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard {
 namespace {
@@ -450,10 +451,10 @@ TEST(NpyWrite, RejectsValuesTheDtypeCannotHold) {
 // ----------------------------------------------------------------------------------------------
 // the real comma2k19 segment
 
-const std::filesystem::path kSegment = std::filesystem::path(GNSSGUARD_SHARED_DATA) /
-                                       "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
+const std::filesystem::path kSegment = testing::real_segment_dir();
 
 TEST(NpyRealSegment, ReadsStreamShapes) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const auto ublox = read_npy(kSegment / "processed_log/GNSS/live_gnss_ublox/value");
   EXPECT_THAT(ublox.shape, ElementsAre(579, 6));
   EXPECT_NEAR(ublox.at(0, 0), 37.7209977, 1e-9);    // latitude, deg
@@ -467,6 +468,7 @@ TEST(NpyRealSegment, ReadsStreamShapes) {
 }
 
 TEST(NpyRealSegment, ReordersFortranOrderAccelerometer) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   // accelerometer/value is stored fortran_order True; in row-major order row 0 is one sample
   // (forward, right, down) and the down column averages about -9.7 m/s^2 (gravity).
   const auto accel = read_npy(kSegment / "processed_log/IMU/accelerometer/value");

@@ -13,6 +13,7 @@ namespace {
 class BadInput : public ::testing::TestWithParam<BadInputCase> {
  protected:
   static void SetUpTestSuite() {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
     scratch_ = new ScratchDir("bad input");
     const fs::path good = scratch_->path() / "good outputs";
     good_.ingest_h5 = good / "ingest.h5";
@@ -73,6 +74,7 @@ class OddInput : public ::testing::Test {
 };
 
 TEST_F(OddInput, RouteFolderRenamedWithUnderscoreForPipeIngestsTheSameStreams) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const fs::path renamed = dir_ / "data/Chunk_1/b0c9d2329ad1606b_2018-08-02--08-34-47/40";
   copy_real_segment(renamed);
   const CommandResult reference = ingest(real_data_root(), dir_ / "reference.h5");
@@ -85,6 +87,7 @@ TEST_F(OddInput, RouteFolderRenamedWithUnderscoreForPipeIngestsTheSameStreams) {
 }
 
 TEST_F(OddInput, SegmentWithoutOptionalStreamsRunsIngestAlignAndLabel) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const fs::path segment = dir_ / "data/route/0";
   copy_real_segment(segment);
   fs::remove_all(segment / "processed_log/IMU/gyro");
@@ -105,6 +108,7 @@ TEST_F(OddInput, SegmentWithoutOptionalStreamsRunsIngestAlignAndLabel) {
 }
 
 TEST_F(OddInput, PathsWithSpacesWorkThroughTheDriver) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const fs::path data = dir_ / "my data/route one";
   copy_real_segment(data / "0");
   const fs::path manifest = dir_ / "my manifests/foundation run.toml";

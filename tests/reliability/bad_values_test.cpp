@@ -40,6 +40,7 @@ std::string replace_all(std::string text, const std::string& from, const std::st
 class BadValue : public ::testing::TestWithParam<BadValueCase> {
  protected:
   static void SetUpTestSuite() {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
     scratch_ = new ScratchDir("bad values");
     const fs::path manifest = scratch_->path() / "good.toml";
     std::ofstream(manifest) << kGoodManifest;

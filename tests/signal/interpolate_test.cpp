@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/npy.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard {
 namespace {
@@ -138,9 +139,9 @@ TEST(FirstNonIncreasingIndex, FindsRepeatsDropsAndNaN) {
 }
 
 TEST(InterpolateLinearSorted, CanSpeedAtFixesTracksGnssSpeedOnRealSegment) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   // CAN speed reads about 0.9% below u-blox speed on this segment (docs/synthetic-data.md: ratio 0.9915).
-  const auto log = std::filesystem::path(GNSSGUARD_SHARED_DATA) /
-                   "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40/processed_log";
+  const auto log = testing::real_segment_dir() / "processed_log";
   const Eigen::VectorXd can_t = npy_column(read_npy(log / "CAN/speed/t"), 0);
   const Eigen::VectorXd can_speed = npy_column(read_npy(log / "CAN/speed/value"), 0);
   const Eigen::VectorXd fix_t = npy_column(read_npy(log / "GNSS/live_gnss_ublox/t"), 0);

@@ -11,14 +11,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kRealSegment =
-    fs::path(GNSSGUARD_SHARED_DATA) / "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
+const fs::path kRealSegment = gnssguard::testing::real_segment_dir();
 
 // One synthetic minute of each road, generated once for the suite. ctest runs every test in its own
 // process, two at a time: each process writes its own scratch folder (a shared one raced).
 class Calibration : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
     scratch_ = new gnssguard::testing::ScratchDir("calibration");
     real_ = new SegmentStatistics(measure_segment_statistics(kRealSegment));
     for (const std::string road : {"freeway", "urban"}) {

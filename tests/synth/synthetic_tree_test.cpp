@@ -10,14 +10,14 @@
 
 #include "core/error.hpp"
 #include "io/npy.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard::synth {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kRealSegment =
-    fs::path(GNSSGUARD_SHARED_DATA) / "comma2k19/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
+const fs::path kRealSegment = gnssguard::testing::real_segment_dir();
 
 const std::vector<std::string> kFiles = {
     "processed_log/GNSS/live_gnss_ublox/t", "processed_log/GNSS/live_gnss_ublox/value",
@@ -77,6 +77,7 @@ TEST(SyntheticTree, HasComma2k19LayoutWithRoutesOfConsecutiveSegments) {
 }
 
 TEST(SyntheticTree, EveryFileHasTheRealSegmentsDtypeAndShapePattern) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const fs::path out = temp_dir("shapes");
   const SynthSummary summary = write_synthetic_tree(small_options(out, 5));
   for (const auto& file : kFiles) {
