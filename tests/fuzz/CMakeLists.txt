@@ -1,6 +1,6 @@
 # libFuzzer targets (clang only), each attacking one parser the stages use on user input:
 #   fuzz_npy          the .npy parser (comma2k19 streams)
-#   fuzz_manifest     TOML manifest validation ([experiment], [ingest], [align], [label], [attack-inject])
+#   fuzz_manifest     TOML manifest validation: [experiment] and the resolved settings of every stage
 #   fuzz_route        spoofed-route files (KML, GPX, CSV) and the KML writer round trip
 #   fuzz_hdf5_schema  stage readers given HDF5 files of the wrong schema (see hdf5_schema.hpp)
 # Built from the top level with -DGNSSGUARD_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ (tests/fuzz/run.sh
@@ -16,6 +16,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(HDF5 REQUIRED COMPONENTS C CXX)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
+  find_package(NLopt REQUIRED)
   find_package(fmt REQUIRED)
   find_package(tomlplusplus REQUIRED)
   find_package(pugixml REQUIRED)
@@ -37,7 +38,15 @@ set(fuzz_pipeline_sources
   io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy.cpp io/partial_output.cpp
   ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
   attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
-  experiment/experiment.cpp)
+  experiment/experiment.cpp experiment/stage_settings_check.cpp
+  synth/gnss_model.cpp synth/random.cpp synth/road.cpp synth/sensors.cpp synth/synthetic_tree.cpp synth/vehicle.cpp
+  model/loss.cpp model/lstm_model.cpp model/lstm_network.cpp model/lstm_predictor.cpp model/sequence_set.cpp model/trainer.cpp
+  predictor/predictor_data.cpp predictor/train_stage.cpp search/hyperparameter_search.cpp
+  evaluate/baselines.cpp evaluate/error_metrics.cpp evaluate/evaluate_stage.cpp
+  detect/detect_stage.cpp detect/detector.cpp detect/external_trace.cpp detect/metrics.cpp detect/motion_detector.cpp
+  detect/step_detector.cpp detect/threshold.cpp
+  report/gnuplot_figure.cpp report/report.cpp report/report_data.cpp report/report_document.cpp report/report_figures.cpp
+  report/report_inputs.cpp report/report_sections.cpp report/report_tables.cpp)
 list(TRANSFORM fuzz_pipeline_sources PREPEND ${gnssguard_pipeline_dir}/)
 add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
 target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
@@ -48,7 +57,7 @@ set_source_files_properties(${gnssguard_pipeline_dir}/core/provenance.cpp PROPER
 target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g -O1 PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers})
 target_link_libraries(fuzz_pipeline PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE pugixml::pugixml OpenSSL::Crypto)
+                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto)
 
 foreach(target npy manifest route hdf5_schema)
   add_executable(fuzz_${target} ${target}_fuzz.cpp)

@@ -1,17 +1,17 @@
 // libFuzzer target for manifest validation: any TOML text must either be rejected with a
-// ConfigError (syntax, unknown key or table, wrong type, out of range) or give option structs for
-// the driver and the ingest, align, label and attack-inject stages. Any other exception escaping,
-// a crash or a sanitizer report is a finding.
+// gnssguard error (syntax, unknown key or table, wrong type, out of range; a route file named by a
+// scenario that cannot be read) or give the driver's settings and the resolved settings of every
+// stage, through the same check_stage_settings the driver runs before any stage. Any other
+// exception escaping, a crash or a sanitizer report is a finding.
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <string_view>
 
-#include "align/align.hpp"
-#include "attack/attack_stage.hpp"
 #include "core/error.hpp"
 #include "core/manifest.hpp"
 #include "experiment/experiment.hpp"
-#include "ingest/ingest_file.hpp"
-#include "label/label.hpp"
+#include "experiment/stage_settings_check.hpp"
 
 namespace {
 
@@ -21,7 +21,7 @@ template <typename ReadSection>
 void validate(ReadSection read_section) {
   try {
     read_section();
-  } catch (const gnssguard::ConfigError&) {
+  } catch (const gnssguard::Error&) {
   }
 }
 
@@ -36,10 +36,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;  // a syntax error named with its line: the expected outcome for most inputs
   }
   validate([&] { gnssguard::read_experiment(*manifest, {}); });
-  validate([&] { gnssguard::IngestOptions::from_manifest(manifest->section("ingest")); });
-  validate([&] { gnssguard::AlignOptions::from_manifest(manifest->section("align")); });
-  validate([&] { gnssguard::LabelOptions::from_manifest(manifest->section("label")); });
-  validate([&] { gnssguard::read_scenarios(manifest->section("attack-inject")); });
+  for (const std::string& stage : gnssguard::all_stage_names()) {
+    validate([&] { gnssguard::check_stage_settings(*manifest, stage, 1); });
+  }
   // Provenance hashes the canonical text of every table; it must exist for whatever parsed.
   for (const auto& [name, node] : manifest->root()) {
     if (node.is_table()) (void)manifest->section(name.str()).canonical_text();
