@@ -107,7 +107,7 @@ std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest
         StageOutcome outcome = run_stage(plan, run.manifest, run.manifest_path, run.settings.seed, options, tag);
         outcome.run_id = run.run.id;
         if (!options.dry_run || outcome.skipped) outcomes.push_back(std::move(outcome));
-      } catch (const DataError& error) {
+      } catch (const Error& error) {  // a stage's failure, whatever its exit code (run_stage keeps it)
         std::cout << fmt::format("{} {}: failed at {}: {}\n", progress, run.run.id, plan.stage, error.what()) << std::flush;
         row.status = "failed";
         row.failed_stage = plan.stage;

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 /// Good outputs of every stage on the real segment (one `gnssguard run`), the inputs of the cases.
 struct GoodRun {
-  fs::path folder;  ///< runs/<name>: ingest.h5, align.h5, label.h5, model.h5, evaluate.h5, attacks.h5, detect.h5
+  fs::path folder;  ///< runs/<name>: ingest.h5, align.h5, label.h5, model.h5, evaluate.h5, attacks.h5
   fs::path file(const std::string& name) const { return folder / name; }
 };
 
@@ -49,7 +49,7 @@ inline BadValueRun bad_value_run(const std::string& stage, const GoodRun& good, 
   if (stage == "evaluate") arguments = in({"model.h5", "label.h5"});
   if (stage == "detect") arguments = in({"model.h5", "evaluate.h5", "attacks.h5", "align.h5", "label.h5"});
   if (stage == "report") {
-    arguments = in({"align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"});
+    arguments = in({"align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5"});
     output_name = "report";
   }
   const fs::path output = out / output_name;

@@ -9,11 +9,12 @@
 namespace gnssguard::testing {
 namespace {
 
-// The smallest run that gives every stage its inputs: two epochs, one evaluation seed.
+// The smallest run that gives every stage its inputs: two epochs, one evaluation seed, and no
+// detect.h5 (report takes a missing input as a note, and each case process makes this run again).
 constexpr const char* kGoodManifest = R"(
 [experiment]
 name = "good"
-stages = ["ingest", "align", "label", "train", "evaluate", "attack-inject", "detect"]
+stages = ["ingest", "align", "label", "train", "evaluate", "attack-inject"]
 
 [label]
 split = "fractions"
