@@ -1,8 +1,9 @@
 // An OpenMP loop that lets an exception out. An exception that leaves an OpenMP structured block
 // terminates the process ("terminate called recursively", exit 134), so a bad input met inside a
 // parallel loop would never reach main's one-line error. Every parallel loop of the pipeline goes
-// through parallel_for: the first exception any iteration throws is kept, the remaining iterations
-// are skipped, and it is rethrown on the calling thread after the loop.
+// through parallel_for (or parallel_for_with_state, for loops that keep a workspace per thread): the
+// first exception any iteration throws is kept, the remaining iterations are skipped, and it is
+// rethrown on the calling thread after the loop.
 #pragma once
 
 #include <omp.h>
