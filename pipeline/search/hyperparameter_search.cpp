@@ -26,14 +26,18 @@ bool is_derivative_free(const std::string& name) {
 bool needs_sub_algorithm(const std::string& name) { return name.find("AUGLAG") != std::string::npos; }
 
 nlopt_algorithm algorithm_from_name(const std::string& name) {
-  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(name.c_str());
   const std::vector<std::string> valid = derivative_free_algorithms();
-  if (static_cast<int>(algorithm) < 0 || std::find(valid.begin(), valid.end(), name) == valid.end()) {
-    const std::string why = static_cast<int>(algorithm) < 0 ? "unknown" : "not a derivative-free";
-    throw ConfigError("", "search.algorithm",
-                      fmt::format("{} algorithm \"{}\"; expected one of {}", why, name, fmt::join(valid, ", ")));
+  // Looked up among NLopt's names rather than with nlopt_algorithm_from_string, which returns -1
+  // for an unknown name: no value of the enum, undefined behaviour once held in one (fuzz_manifest).
+  bool known = false;
+  for (int i = 0; i < NLOPT_NUM_ALGORITHMS; ++i) {
+    if (name != nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(i))) continue;
+    known = true;
+    if (std::find(valid.begin(), valid.end(), name) != valid.end()) return static_cast<nlopt_algorithm>(i);
   }
-  return algorithm;
+  throw ConfigError("", "search.algorithm",
+                    fmt::format("{} algorithm \"{}\"; expected one of {}", known ? "not a derivative-free" : "unknown", name,
+                                fmt::join(valid, ", ")));
 }
 
 double to_value(const SearchParameter& p, double unit) {

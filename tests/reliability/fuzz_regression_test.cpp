@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "experiment/stage_settings_check.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "support/test_support.hpp"
@@ -104,6 +105,20 @@ TEST(FuzzRegression, IntegerBeyondDoublePrecisionIsOutOfRangeNamingTheKey) {
   }
   EXPECT_THROW(label.numbers("values", {}, 0.0, 1.0), ConfigError);
   EXPECT_EQ(label.numbers("values", {}, 0.0, 1e20).back(), 9007199254740992.0);  // the nearest double
+}
+
+// fuzz_manifest, once it resolved every stage's settings: an algorithm name NLopt does not know
+// came back from nlopt_algorithm_from_string as -1, held in an nlopt_algorithm (UBSan: "not a
+// valid value for type"). It must be a ConfigError naming the key, without that value ever made.
+TEST(FuzzRegression, SearchAlgorithmNloptDoesNotKnowIsAConfigErrorNamingTheKey) {
+  const Manifest manifest = Manifest::parse(
+      "[train.search]\nalgorithm = \"MN_SBPLX\"\nlog10_learning_rate = [-3.0, -1.0]\n", "fuzz.toml");
+  try {
+    check_stage_settings(manifest, "train", 1);
+    FAIL() << "MN_SBPLX was taken as an algorithm";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("search.algorithm: unknown algorithm \"MN_SBPLX\""), std::string::npos) << error.what();
+  }
 }
 
 }  // namespace
