@@ -8,7 +8,9 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "align/aligned_segment.hpp"
@@ -38,10 +40,11 @@ enum class RouteMode {
 enum class DriftDirection { along, across, bearing };
 
 /// Parses the manifest spelling of each enum ("turn_by_turn", "true_speed", "across" ...).
-/// Throw ConfigError naming `key` with the accepted values.
-AttackType parse_attack_type(const std::string& text, const std::string& key = "type");
-RouteMode parse_route_mode(const std::string& text, const std::string& key = "route_mode");
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key = "direction");
+/// Throw ConfigError naming `file` and `key` with the accepted values.
+AttackType parse_attack_type(const std::string& text, const std::string& key = "type", const std::string& file = "");
+RouteMode parse_route_mode(const std::string& text, const std::string& key = "route_mode", const std::string& file = "");
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key = "direction",
+                                     const std::string& file = "");
 std::string to_string(AttackType type);
 
 /// One attack on one segment. Only the parameters of `type` are used; defaults are typical values.
@@ -70,8 +73,19 @@ struct ScenarioSpec {
   double noise_m = 0.0;          ///< std of white noise on each fake fix (east and north), m
   std::uint64_t seed = 1;        ///< seeds the fake-fix noise
 
-  /// Throws ConfigError naming "<name>.<key>" for a negative or non-finite parameter of `type`.
-  void validate() const;
+  /// Throws ConfigError for a negative or non-finite parameter of `type`, naming `file` and
+  /// key_name(key) (the manifest key; "<name>.<key>" when no key_name is given).
+  void validate(const std::string& file = "",
+                const std::function<std::string(std::string_view key)>& key_name = {}) const;
+};
+
+/// The manifest file and keys of one scenario, for errors about values that do not fit the data.
+struct ScenarioKeys {
+  std::string manifest;
+  std::string onset_s = "onset_s";  ///< e.g. "attack-inject.scenario[0].onset_s (line 12)"
+  std::string onset = "onset";
+  std::string segment = "segment";
+  std::string route = "route";
 };
 
 struct SpoofedTrack {
@@ -89,6 +103,14 @@ struct SpoofedTrack {
 /// last fix or the segment has fewer than 2 fixes.
 SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec,
                            const std::vector<LatLonDeg>* route);
+
+/// Checks, before any injection, that `spec` fits `clean` as configured: the onset is not past the
+/// last fix, and a route (naive: one vertex per fix; true_speed: its length at the CAN speed) is not
+/// longer than what is left of the drive after the onset (it would be cut short, never reaching
+/// its end). Throws ConfigError naming `keys`. A segment of fewer than 2 fixes is left to
+/// inject_attack's DataError.
+void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
+                                 const std::vector<LatLonDeg>* route, const ScenarioKeys& keys);
 
 /// Resamples a polyline at equal arc-length spacing (along great circles), keeping both ends.
 std::vector<LatLonDeg> resample_route(const std::vector<LatLonDeg>& route, double spacing_m);

@@ -2,7 +2,7 @@
 // inside the parallel scenario loop reaches the caller as the stage's error.
 #include <gtest/gtest.h>
 
-#include "attack/route_file.hpp"  // GeoPoint, which synthetic_drive.hpp uses
+#include "attack/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "detect/detect_stage.hpp"
