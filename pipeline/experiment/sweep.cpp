@@ -159,22 +159,15 @@ std::string sweep_value_text(const toml::node& value) {
   return text.str();
 }
 
-std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
-  if (!manifest.has_section("sweep")) return std::nullopt;
-  ManifestSection section = manifest.section("sweep");
-  SweepSpec spec;
-  spec.mode = section.string("mode", "grid", {"grid", "zip"}) == "zip" ? SweepMode::zip : SweepMode::grid;
-  spec.continue_after_failure = section.string("on_failure", "continue", {"continue", "stop"}) == "continue";
-  section.table("axes");
-  section.table("labels");
-  section.finish();
+namespace {
 
-  const toml::table& sweep = *manifest.root().get("sweep")->as_table();
-  const toml::table* axes = sweep.get_as<toml::table>("axes");
+/// [sweep.axes], in the order the manifest lists them.
+std::vector<SweepAxis> read_sweep_axes(const Manifest& manifest, const toml::table* axes, const std::string& axes_key_name) {
   if (!axes || axes->empty()) {
-    throw ConfigError(manifest.source(), section.key_name("axes"),
+    throw ConfigError(manifest.source(), axes_key_name,
                       "a sweep needs [sweep.axes] with at least one axis, e.g. \"train.hidden_units\" = [[20], [50]]");
   }
+  std::vector<SweepAxis> result;
   for (const auto& [key, node] : *axes) {
     SweepAxis axis;
     axis.key = std::string(key.str());
@@ -189,29 +182,35 @@ std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
       axis.value_texts.push_back(sweep_value_text(value));
     }
     axis.values = *values;
-    spec.axes.push_back(std::move(axis));
+    result.push_back(std::move(axis));
   }
   // toml++ keeps a table's keys sorted; the manifest's order is the one a reader expects.
-  std::sort(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a, const SweepAxis& b) {
+  std::sort(result.begin(), result.end(), [&](const SweepAxis& a, const SweepAxis& b) {
     const auto& pa = axes->get(a.key)->source().begin;
     const auto& pb = axes->get(b.key)->source().begin;
     return pa.line != pb.line ? pa.line < pb.line : pa.column < pb.column;
   });
+  return result;
+}
 
-  if (const toml::table* labels = sweep.get_as<toml::table>("labels")) {
-    for (const auto& [key, node] : *labels) {
-      const std::string label_name = fmt::format("sweep.labels.\"{}\" (line {})", key.str(), node.source().begin.line);
-      const std::string axis_key(key.str());  // clang 14 cannot capture a structured binding
-      const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SweepAxis& a) { return a.key == axis_key; });
-      if (axis == spec.axes.end()) throw ConfigError(manifest.source(), label_name, "labels for an axis that [sweep.axes] does not have");
-      const toml::array* texts = node.as_array();
-      if (!texts || texts->size() != axis->values.size() || !texts->is_homogeneous(toml::node_type::string)) {
-        throw ConfigError(manifest.source(), label_name,
-                          fmt::format("expected {} strings, one per value of the axis", axis->values.size()));
-      }
-      for (std::size_t k = 0; k < texts->size(); ++k) axis->value_texts[k] = (*texts)[k].value<std::string>().value();
+/// [sweep.labels]: the names that stand for an axis's values in run ids and tables.
+void apply_sweep_labels(const Manifest& manifest, const toml::table& labels, std::vector<SweepAxis>& axes) {
+  for (const auto& [key, node] : labels) {
+    const std::string label_name = fmt::format("sweep.labels.\"{}\" (line {})", key.str(), node.source().begin.line);
+    const std::string axis_key(key.str());  // clang 14 cannot capture a structured binding
+    const auto axis = std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == axis_key; });
+    if (axis == axes.end()) throw ConfigError(manifest.source(), label_name, "labels for an axis that [sweep.axes] does not have");
+    const toml::array* texts = node.as_array();
+    if (!texts || texts->size() != axis->values.size() || !texts->is_homogeneous(toml::node_type::string)) {
+      throw ConfigError(manifest.source(), label_name,
+                        fmt::format("expected {} strings, one per value of the axis", axis->values.size()));
     }
+    for (std::size_t k = 0; k < texts->size(); ++k) axis->value_texts[k] = (*texts)[k].value<std::string>().value();
   }
+}
+
+/// Every axis has distinct value texts (they name the runs); zip axes have one length.
+void check_sweep_axes(const Manifest& manifest, const SweepSpec& spec) {
   for (const SweepAxis& axis : spec.axes) {
     const std::set<std::string> distinct(axis.value_texts.begin(), axis.value_texts.end());
     if (distinct.size() != axis.value_texts.size()) {
@@ -223,6 +222,24 @@ std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
                                     spec.axes.front().key, spec.axes.front().values.size()));
     }
   }
+}
+
+}  // namespace
+
+std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
+  if (!manifest.has_section("sweep")) return std::nullopt;
+  ManifestSection section = manifest.section("sweep");
+  SweepSpec spec;
+  spec.mode = section.string("mode", "grid", {"grid", "zip"}) == "zip" ? SweepMode::zip : SweepMode::grid;
+  spec.continue_after_failure = section.string("on_failure", "continue", {"continue", "stop"}) == "continue";
+  section.table("axes");
+  section.table("labels");
+  section.finish();
+
+  const toml::table& sweep = *manifest.root().get("sweep")->as_table();
+  spec.axes = read_sweep_axes(manifest, sweep.get_as<toml::table>("axes"), section.key_name("axes"));
+  if (const toml::table* labels = sweep.get_as<toml::table>("labels")) apply_sweep_labels(manifest, *labels, spec.axes);
+  check_sweep_axes(manifest, spec);
   return spec;
 }
 

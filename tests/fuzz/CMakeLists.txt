@@ -46,7 +46,9 @@ set(fuzz_pipeline_sources
   detect/detect_stage.cpp detect/detector.cpp detect/external_trace.cpp detect/metrics.cpp detect/motion_detector.cpp
   detect/step_detector.cpp detect/threshold.cpp
   report/gnuplot_figure.cpp report/report.cpp report/report_data.cpp report/report_document.cpp report/report_figures.cpp
-  report/report_inputs.cpp report/report_sections.cpp report/report_tables.cpp)
+  report/report_inputs.cpp report/report_sections.cpp report/report_tables.cpp
+  detect/detection.cpp schema/detect_file.cpp schema/evaluate_file.cpp schema/model_file.cpp schema/named_matrix.cpp stage/stage_commands.cpp stage/stage_main.cpp stats/moments.cpp stats/percentile.cpp
+  detect/clean_drives.cpp detect/detector_spec.cpp detect/false_alarm_comparison.cpp detect/scenario_scoring.cpp)
 list(TRANSFORM fuzz_pipeline_sources PREPEND ${gnssguard_pipeline_dir}/)
 add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
 target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
