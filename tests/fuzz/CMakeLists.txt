@@ -6,8 +6,8 @@
 # Built from the top level with -DGNSSGUARD_BUILD_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ (tests/fuzz/run.sh
 # does that in build-fuzz, seeds the corpora and runs each target for FUZZ_SECONDS), or standalone:
 #   CXX=clang++ cmake -S tests/fuzz -B build-fuzz && cmake --build build-fuzz --target fuzz_npy
-# The targets compile their own sanitised, coverage-instrumented copy of the few pipeline sources
-# they need, so the pipeline library itself stays uninstrumented and the fuzz build stays small.
+# The targets compile their own sanitised, coverage-instrumented copy of the pipeline sources, so the
+# pipeline library itself stays uninstrumented.
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.25)
   project(gnssguard_fuzz VERSION 0.1.0 LANGUAGES C CXX)
@@ -32,24 +32,10 @@ set(gnssguard_repo_dir ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(gnssguard_pipeline_dir ${gnssguard_repo_dir}/pipeline)
 set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-# The parsers and the stage readers with their dependencies, instrumented for coverage and sanitised.
-set(fuzz_pipeline_sources
-  core/error.cpp core/manifest.cpp core/manifest_paths.cpp core/progress.cpp core/provenance.cpp core/random_numbers.cpp core/sha256.cpp core/units.cpp
-  io/hdf5_reader.cpp io/hdf5_writer.cpp io/npy_format.cpp io/npy_header.cpp io/npy_read.cpp io/npy_write.cpp io/atomic_output.cpp io/provenance_attributes.cpp
-  ingest/ingest_file.cpp ingest/segment_reader.cpp align/align.cpp label/label.cpp signal/interpolate.cpp
-  attack/route_file.cpp attack/attack_stage.cpp attack/scenario.cpp geo/haversine.cpp geo/enu.cpp
-  experiment/experiment.cpp experiment/stage_settings_check.cpp stage/stage_registry.cpp schema/attacks_file.cpp
-  synth/gnss_model.cpp synth/gauss_markov.cpp synth/road.cpp synth/sensors.cpp synth/synthetic_tree.cpp synth/vehicle.cpp
-  model/loss.cpp model/lstm_model.cpp model/lstm_network.cpp model/lstm_predictor.cpp model/sequence_set.cpp model/trainer.cpp
-  predictor/predictor_data.cpp predictor/train_stage.cpp search/hyperparameter_search.cpp
-  evaluate/baselines.cpp evaluate/error_metrics.cpp evaluate/evaluate_stage.cpp
-  detect/detect_stage.cpp detect/detector.cpp detect/external_trace.cpp detect/metrics.cpp detect/motion_detector.cpp
-  detect/step_detector.cpp detect/threshold.cpp
-  report/gnuplot_figure.cpp report/report.cpp report/report_data.cpp report/report_document.cpp report/report_figures.cpp
-  report/report_inputs.cpp report/report_sections.cpp report/report_tables.cpp
-  detect/detection.cpp schema/detect_file.cpp schema/evaluate_file.cpp schema/model_file.cpp schema/named_matrix.cpp stage/stage_commands.cpp stage/stage_main.cpp stats/moments.cpp stats/percentile.cpp
-  detect/clean_drives.cpp detect/detector_spec.cpp detect/false_alarm_comparison.cpp detect/scenario_scoring.cpp)
-list(TRANSFORM fuzz_pipeline_sources PREPEND ${gnssguard_pipeline_dir}/)
+# Every pipeline source, instrumented for coverage and sanitised: the manifest target resolves every
+# stage's settings through the stage commands, which reach the whole library, and a hand-kept list
+# broke the fuzz link each time a source started calling a new file.
+file(GLOB_RECURSE fuzz_pipeline_sources CONFIGURE_DEPENDS ${gnssguard_pipeline_dir}/*.cpp)
 add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
 target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(fuzz_pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
