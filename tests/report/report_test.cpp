@@ -16,6 +16,7 @@
 #include "io/provenance_attributes.hpp"
 #include "report/report_tables.hpp"
 #include "report_fixture.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard::report {
 namespace {
@@ -235,6 +236,17 @@ TEST_F(ReportStage, UnknownManifestKeyIsAConfigError) {
   const ReportOptions options = ReportOptions::from_manifest(good.section("report"));
   EXPECT_EQ(options.detector, "cusum");
   EXPECT_FALSE(options.png);
+}
+
+TEST_F(ReportStage, AFileGivenForAnotherRoleIsADataErrorNamingTheFileAndBothStages) {
+  const auto inputs = testing::write_experiment(folder_);  // align, label, model, evaluate, attacks, detect
+  const auto result = gnssguard::testing::run_tool("gnssguard-report", {"--model", inputs[5].string(), "--out", output_.string()});
+  EXPECT_EQ(result.exit_code, 3) << result.output;
+  const auto lines = gnssguard::testing::non_empty_lines(result.output);
+  ASSERT_EQ(lines.size(), 1u) << result.output;
+  EXPECT_THAT(lines[0], HasSubstr(inputs[5].string()));
+  EXPECT_THAT(lines[0], HasSubstr("written by stage 'detect', but given as --model (the output of train)"));
+  EXPECT_FALSE(std::filesystem::exists(output_));
 }
 
 }  // namespace
