@@ -12,8 +12,6 @@
 #include "core/manifest_paths.hpp"
 #include "core/parallel_for.hpp"
 #include "geo/haversine.hpp"
-#include "io/hdf5_writer.hpp"
-#include "io/provenance_attributes.hpp"
 #include "schema/attacks_file.hpp"
 
 namespace gnssguard {

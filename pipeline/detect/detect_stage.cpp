@@ -10,8 +10,6 @@
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
 #include "detect/detection.hpp"
-#include "io/hdf5_reader.hpp"
-#include "io/provenance_attributes.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"

@@ -14,7 +14,6 @@
 #include "core/sha256.hpp"
 #include "evaluate/baselines.hpp"
 #include "evaluate/error_metrics.hpp"
-#include "io/hdf5_writer.hpp"
 #include "io/provenance_attributes.hpp"
 #include "label/label.hpp"
 #include "model/lstm_predictor.hpp"

@@ -9,9 +9,6 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
-#include "io/hdf5_reader.hpp"
-#include "io/hdf5_writer.hpp"
-#include "io/provenance_attributes.hpp"
 #include "model/lstm_predictor.hpp"
 #include "predictor/predictor_data.hpp"
 
