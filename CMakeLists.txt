@@ -25,6 +25,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: chi-square, normal and Poisson bounds (stats/distributions)
 
 include(cmake/warnings.cmake)
 

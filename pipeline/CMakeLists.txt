@@ -13,5 +13,5 @@ target_include_directories(pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(pipeline
   PUBLIC Eigen3::Eigen fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES}
          tomlplusplus::tomlplusplus gnssguard_build_flags
-  PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto)
+  PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto Boost::headers)
 target_compile_definitions(pipeline PUBLIC ${HDF5_DEFINITIONS})

@@ -10,7 +10,7 @@ packages=(
   build-essential cmake pkg-config
   libhdf5-dev hdf5-tools libeigen3-dev libnlopt-dev libnlopt-cxx-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
-  libtomlplusplus-dev libcli11-dev libpugixml-dev
+  libtomlplusplus-dev libcli11-dev libpugixml-dev libboost-math-dev
   gnuplot-nox python3 python3-numpy python3-h5py chromium
 )
 clang_packages=(clang libclang-rt-14-dev clang-tidy)

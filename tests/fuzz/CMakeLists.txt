@@ -21,6 +21,7 @@ if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   find_package(tomlplusplus REQUIRED)
   find_package(pugixml REQUIRED)
   find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+  find_package(Boost 1.74 REQUIRED)
   set(GNSSGUARD_GIT_COMMIT "fuzz")
 endif()
 
@@ -45,7 +46,7 @@ set_source_files_properties(${gnssguard_pipeline_dir}/core/provenance.cpp PROPER
 target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g -O1 PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers})
 target_link_libraries(fuzz_pipeline PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto)
+                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto Boost::headers)
 
 foreach(target npy manifest route hdf5_schema)
   add_executable(fuzz_${target} ${target}_fuzz.cpp)
