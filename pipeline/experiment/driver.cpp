@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "experiment/sweep.hpp"
+#include "experiment/slurm_executor.hpp"
 #include "experiment/sweep_driver.hpp"
 
 extern char** environ;
@@ -94,7 +95,18 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const st
 }
 
 std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
+  if (options.executor == "slurm") require_sbatch();  // before anything is read or written
   const Manifest manifest = Manifest::load(options.manifest);
+  if (options.table_only) {
+    const std::optional<SweepSpec> sweep = read_sweep(manifest);
+    if (!sweep) throw ConfigError(options.manifest.string(), "--table-only", "the manifest has no [sweep]");
+    write_sweep_table_from_records(options, manifest, *sweep);
+    return {};
+  }
+  if (options.executor == "slurm") {
+    submit_to_slurm(options, manifest);
+    return {};
+  }
   if (const std::optional<SweepSpec> sweep = read_sweep(manifest)) return run_sweep(options, manifest, *sweep);
   const ExperimentSettings settings = read_experiment(manifest, options.overrides);
   const std::vector<StagePlan> plans = plan_experiment(settings);

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/slurm_settings.hpp"
 
 namespace gnssguard {
 
@@ -34,6 +35,10 @@ struct DriverOptions {
   bool dry_run = false;     ///< print the plan and what would run, run nothing
   int threads = 2;
   std::filesystem::path bin_dir;  ///< where gnssguard-<stage> executables are
+  std::string executor = "local";  ///< "local": child processes; "slurm": batch jobs (experiment/slurm_executor.hpp)
+  SlurmOverrides slurm;            ///< --slurm-* and --max-parallel, over [experiment.slurm]
+  bool wait = false;               ///< slurm: block until the jobs end, print progress, fail on a failed job
+  bool table_only = false;         ///< sweep: only write sweep.csv/.h5 from the runs' outputs (the Slurm table job)
 };
 
 struct StageOutcome {
@@ -45,6 +50,8 @@ struct StageOutcome {
 
 /// Runs the experiment (or, with [sweep], every run of the sweep); a failing stage stops it with
 /// StageFailed, naming the stage and carrying its exit code (the stage itself has printed the reason).
+/// With options.executor "slurm" it submits the same stages as jobs instead (and with options.wait
+/// waits for them); with options.table_only it writes a sweep's table and runs nothing.
 std::vector<StageOutcome> run_experiment(const DriverOptions& options);
 
 /// Positions in `stages` of --from and --until (first and last stage when not given).

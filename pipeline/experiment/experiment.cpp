@@ -41,6 +41,7 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
   }
   settings.data_root = section.string("data_root", "");
   settings.reports_dir = section.string("reports_dir", "reports");
+  settings.slurm = read_slurm_settings(section.table("slurm"));
   section.finish();
 
   if (overrides.seed) settings.seed = *overrides.seed;

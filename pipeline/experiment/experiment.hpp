@@ -11,6 +11,7 @@
 
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "experiment/slurm_settings.hpp"
 #include "stage/stage_registry.hpp"
 
 namespace gnssguard {
@@ -23,6 +24,7 @@ struct ExperimentSettings {
   std::filesystem::path runs_dir = "runs";  ///< --out of the driver
   std::filesystem::path reports_dir = "reports";
   std::filesystem::path manifest_path;
+  SlurmSettings slurm;  ///< [experiment.slurm]: resources of the jobs under --executor slurm
 
   std::filesystem::path run_dir() const { return runs_dir / name; }
 };

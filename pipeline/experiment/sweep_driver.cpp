@@ -9,65 +9,12 @@
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
-#include "experiment/sweep_layout.hpp"
+#include "experiment/sweep_plan.hpp"
 #include "experiment/sweep_summary.hpp"
 
 namespace gnssguard {
 namespace {
 namespace fs = std::filesystem;
-
-/// One run ready to go: its manifest (as the stages will read it from its folder) and its plan.
-struct PreparedRun {
-  SweepRun run;
-  fs::path manifest_path;
-  Manifest manifest;
-  ExperimentSettings settings;
-  std::vector<StagePlan> plans;
-};
-
-/// The sweep's runs with their manifests and plans, and the steps (positions in the stage list,
-/// within --from/--until) that run once, shared, and those that run per run.
-struct SweepPlan {
-  ExperimentSettings settings;  ///< of the sweep's own manifest: its folder and stage list
-  std::vector<PreparedRun> runs;
-  std::set<std::string> per_run;
-  std::vector<std::size_t> shared_steps;
-  std::vector<std::size_t> run_steps;
-};
-
-/// The outputs of train, evaluate and detect whose provenance matches the run: the only ones its
-/// table row may be read from.
-std::vector<fs::path> current_result_outputs(const PreparedRun& prepared) {
-  std::vector<fs::path> outputs;
-  for (const StagePlan& plan : prepared.plans) {
-    if (plan.stage != "train" && plan.stage != "evaluate" && plan.stage != "detect") continue;
-    if (stage_up_to_date(plan, prepared.manifest, prepared.settings.seed)) outputs.push_back(plan.output);
-  }
-  return outputs;
-}
-
-SweepPlan plan_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
-  const std::vector<SweepRun> runs = expand_sweep(manifest, spec);
-  const bool seed_is_axis = std::any_of(spec.axes.begin(), spec.axes.end(), [](const SweepAxis& axis) { return axis.key == "experiment.seed"; });
-  if (seed_is_axis && options.overrides.seed) {
-    throw ConfigError(manifest.source(), "--seed", "experiment.seed is an axis of this sweep; --seed would override every run's");
-  }
-  SweepPlan sweep{read_experiment(manifest, options.overrides), {}, {}, {}, {}};
-  for (const SweepRun& run : runs) {
-    const fs::path manifest_path = sweep.settings.run_dir() / run.id / "manifest.toml";
-    Manifest run_manifest = Manifest::parse(run.manifest_text, manifest_path.string());
-    ExperimentSettings settings = read_experiment(run_manifest, options.overrides);
-    sweep.runs.push_back({run, manifest_path, std::move(run_manifest), std::move(settings), {}});
-  }
-  std::vector<RunStageSettings> stage_settings;
-  for (const PreparedRun& run : sweep.runs) stage_settings.push_back({&run.manifest, run.settings.seed});
-  sweep.per_run = per_run_stages(sweep.runs.front().settings, stage_settings);
-  for (PreparedRun& run : sweep.runs) run.plans = plan_experiment(run.settings, {run.run.id, sweep.per_run});
-  const std::vector<std::string>& stages = sweep.settings.stages;
-  const auto [first, last] = stage_window(stages, options);
-  for (std::size_t i = first; i <= last; ++i) (sweep.per_run.contains(stages[i]) ? sweep.run_steps : sweep.shared_steps).push_back(i);
-  return sweep;
-}
 
 void print_sweep_header(const SweepPlan& sweep, const SweepSpec& spec, const DriverOptions& options) {
   std::vector<std::string> axis_keys, shared_names, run_names;
@@ -85,7 +32,7 @@ void print_sweep_header(const SweepPlan& sweep, const SweepSpec& spec, const Dri
 /// A failing shared stage stops the sweep (StageFailed): no run could use its output.
 void run_shared_stages(const SweepPlan& sweep, const DriverOptions& options, std::vector<StageOutcome>& outcomes) {
   const PreparedRun& reference = sweep.runs.front();
-  const fs::path shared_manifest = sweep.settings.run_dir() / "shared.toml";
+  const fs::path shared_manifest = sweep.shared_manifest();
   if (!options.dry_run && !sweep.shared_steps.empty()) write_text_file_atomically(shared_manifest, reference.run.manifest_text, "the run manifest");
   for (std::size_t k = 0; k < sweep.shared_steps.size(); ++k) {
     const StagePlan& plan = reference.plans[sweep.shared_steps[k]];
@@ -124,6 +71,17 @@ SweepRow run_one(const SweepPlan& sweep, const PreparedRun& run, const DriverOpt
 /// Writes sweep.csv and sweep.h5; when runs failed, then throws StageFailed with the first failed
 /// run's exit code, so `gnssguard run` exits as that stage did.
 void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
+  const std::vector<std::string> failed_ids = write_sweep_table(sweep, spec, manifest, table);
+  if (failed_ids.empty()) return;
+  const auto first_failure = std::find_if(table.rows.begin(), table.rows.end(), [](const SweepRow& row) { return row.status == "failed"; });
+  std::cerr << fmt::format("gnssguard run: {} of {} runs failed ({}); sweep.csv marks them\n", failed_ids.size(),
+                           sweep.runs.size(), fmt::join(failed_ids, " "));
+  throw StageFailed(manifest.source(), first_failure->failed_stage, first_failure->exit_code, 0.0);
+}
+
+}  // namespace
+
+std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
   for (std::size_t r = 0; r < sweep.runs.size(); ++r) {
     if (table.rows[r].status == "ok") table.rows[r].results = read_run_results(sweep.runs[r].plans, current_result_outputs(sweep.runs[r]));
   }
@@ -131,21 +89,12 @@ void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest&
   const fs::path h5 = sweep.settings.run_dir() / "sweep.h5";
   write_sweep_summary(table, spec, manifest.source(), csv, h5);
   std::vector<std::string> failed_ids;
-  const SweepRow* first_failure = nullptr;
   for (const SweepRow& row : table.rows) {
-    if (row.status != "failed") continue;
-    failed_ids.push_back(row.run_id);
-    if (!first_failure) first_failure = &row;
+    if (row.status == "failed") failed_ids.push_back(row.run_id);
   }
   std::cout << fmt::format("summary: {} runs, {} failed -> {}, {}\n", sweep.runs.size(), failed_ids.size(), csv.string(), h5.string());
-  if (first_failure) {
-    std::cerr << fmt::format("gnssguard run: {} of {} runs failed ({}); sweep.csv marks them\n", failed_ids.size(),
-                             sweep.runs.size(), fmt::join(failed_ids, " "));
-    throw StageFailed(manifest.source(), first_failure->failed_stage, first_failure->exit_code, 0.0);
-  }
+  return failed_ids;
 }
-
-}  // namespace
 
 std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
   const SweepPlan sweep = plan_sweep(options, manifest, spec);

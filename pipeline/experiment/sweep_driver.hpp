@@ -9,6 +9,8 @@
 #include "core/manifest.hpp"
 #include "experiment/driver.hpp"
 #include "experiment/sweep.hpp"
+#include "experiment/sweep_plan.hpp"
+#include "experiment/sweep_summary.hpp"
 
 namespace gnssguard {
 
@@ -17,5 +19,9 @@ namespace gnssguard {
 /// "stop". When any run failed, the table is still written and then StageFailed carries the first
 /// failed run's exit code. A failing shared stage stops the sweep (no run could use it).
 std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec);
+
+/// Reads each "ok" row's results from the run's current outputs, writes sweep.csv and sweep.h5,
+/// prints the summary line and returns the ids of the failed runs.
+std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table);
 
 }  // namespace gnssguard
