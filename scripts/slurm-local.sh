@@ -80,6 +80,8 @@ JobCompLoc=$STATE_DIR/log/jobcomp.txt
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 SchedulerType=sched/backfill
+# Start a job as soon as the one it waits for ends (defaults wait up to 3 s): tests chain many short jobs.
+SchedulerParameters=batch_sched_delay=0,sched_min_interval=0
 ReturnToService=2
 MaxArraySize=10001
 $node State=UNKNOWN

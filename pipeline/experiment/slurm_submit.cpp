@@ -216,7 +216,7 @@ void submit_to_slurm(const DriverOptions& options, const Manifest& manifest) {
   }
   if (sweep) write_sweep_manifests(*sweep);
   const std::vector<JobEntry> submitted = submit_jobs(jobs, slurm, settings.name, folder);
-  std::cout << fmt::format("slurm: {} jobs submitted ({} with array tasks); {}; gnssguard status {}\n", jobs.size(),
+  std::cout << fmt::format("slurm: {} jobs submitted ({} counting each array task); {}; gnssguard status {}\n", jobs.size(),
                            submitted.size(), (folder / "jobs.tsv").string(), options.manifest.string())
             << std::flush;
   if (!options.wait) return;
