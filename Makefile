@@ -5,7 +5,7 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= 2
 MANIFEST   ?= experiments/paper.toml
 
-.PHONY: all deps configure build build-stages demo test test-release test-asan test-fuzz bench fuzz tidy clean
+.PHONY: all deps configure build build-stages demo test test-release test-asan test-fuzz test-slurm bench fuzz tidy clean
 
 all: build
 
@@ -29,8 +29,8 @@ demo: build-stages
 	@echo "report: $$(pwd)/reports/paper/index.html (Markdown: reports/paper/report.md)"
 
 # The whole suite in Release, then the parser and end-to-end tests again under ASan+UBSan, then a
-# short bounded fuzzing pass over every parser.
-test: test-release test-asan test-fuzz
+# short bounded fuzzing pass over every parser, then the Slurm executor on a local one-node cluster.
+test: test-release test-asan test-fuzz test-slurm
 
 test-release: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600
@@ -47,6 +47,14 @@ test-asan: deps
 	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target $(ASAN_TARGETS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS) --timeout 900 -L '$(ASAN_LABELS)'
+
+# The tests labelled slurm on a one-node Slurm cluster of this machine (scripts/slurm-local.sh),
+# started first and stopped afterwards whatever the tests gave. Needs root; elsewhere skipped.
+test-slurm: build
+	@if [ "$$(id -u)" != 0 ]; then echo "test-slurm: skipped: a local Slurm cluster needs root (scripts/slurm-local.sh)"; exit 0; fi; \
+	bash scripts/slurm-local.sh start && \
+	GNSSGUARD_REQUIRE_SLURM=1 ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600 -L slurm; \
+	status=$$?; bash scripts/slurm-local.sh stop; exit $$status
 
 bench: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGNSSGUARD_BUILD_BENCH=ON > /dev/null
