@@ -121,7 +121,8 @@ int cancel_experiment(const DriverOptions& options) {
   const std::map<std::string, std::string> queue = entries.empty() ? std::map<std::string, std::string>{} : queued_job_states();
   std::vector<std::string> active;
   for (const JobEntry& entry : entries) {
-    if (queue.contains(entry.job_id)) active.push_back(entry.job_id);
+    // A job already ending (COMPLETING, e.g. just cancelled) needs no second scancel.
+    if (const auto state = queue.find(entry.job_id); state != queue.end() && state->second != "COMPLETING") active.push_back(entry.job_id);
   }
   if (active.empty()) {
     std::cout << fmt::format("gnssguard cancel: no job of {} is queued or running\n", settings.name);
