@@ -1,6 +1,7 @@
 // synth: writes the synthetic comma2k19-shaped dataset (the default data), calibrates its statistics
 // against a real segment, and writes a road branch as KML.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -42,6 +43,10 @@ synth::SynthOptions synth_options(const StageArguments& arguments, const CLI::Ap
   if (!arguments.manifest.empty()) manifest = Manifest::load(arguments.manifest);
   ManifestSection section = manifest ? manifest->section("synth") : ManifestSection::empty("synth", "");
   synth::SynthOptions options = synth::SynthOptions::from_manifest(section);
+  const bool has_drives = !options.drives.empty();
+  if (has_drives && (given_option<std::string>(app, "--road") || given_option<int>(app, "--segments"))) {
+    throw ConfigError(arguments.manifest.string(), "synth.drive", "--road and --segments apply to one drive; the manifest has [[synth.drive]] tables");
+  }
   if (auto road = given_option<std::string>(app, "--road")) options.road = *road;
   if (auto segments = given_option<int>(app, "--segments")) options.segments = *segments;
   if (arguments.seed) options.seed = *arguments.seed;
@@ -78,14 +83,21 @@ std::string run_synth_stage(const StageArguments& arguments, const CLI::App& app
   }
   const synth::SynthSummary summary = synth::write_synthetic_tree(options);
   // Written last: the driver takes the tree as up to date only once this file exists.
+  std::vector<std::string> roads, profiles;
+  for (const synth::SynthDrive& drive : options.resolved_drives()) {
+    roads.push_back(drive.road);
+    profiles.push_back(drive.profile.name);
+  }
+  const std::string road_list = fmt::format("{}", fmt::join(roads, ", "));
   Hdf5Writer writer(provenance_file);
-  writer.set_attribute("/", "road", options.road);
+  writer.set_attribute("/", "road", road_list);
+  writer.set_attribute("/", "profile", fmt::format("{}", fmt::join(profiles, ", ")));
   writer.set_attribute("/", "segments", static_cast<std::int64_t>(summary.segment_dirs.size()));
   writer.set_attribute("/", "distance_driven_m", summary.distance_driven_m);
   write_provenance(writer, context.provenance);
   writer.commit();
   return fmt::format("synth: {} segments, {:.1f} km driven on \"{}\" (seed {}) -> {}", summary.segment_dirs.size(),
-                     summary.distance_driven_m / 1000.0, options.road, options.seed, options.output_dir.string());
+                     summary.distance_driven_m / 1000.0, road_list, options.seed, options.output_dir.string());
 }
 
 }  // namespace gnssguard

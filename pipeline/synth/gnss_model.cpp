@@ -54,6 +54,13 @@ NpyArray matrix_array(std::vector<double> values, std::size_t cols) {
   return make_npy_float64(std::move(values), {rows, cols});
 }
 
+// 10^decimals, exact for the decimals a manifest allows (4..9), so 7 reproduces the u-blox rounding.
+double decimal_scale(int decimals) {
+  double scale = 1.0;
+  for (int k = 0; k < decimals; ++k) scale *= 10.0;
+  return scale;
+}
+
 }  // namespace
 
 GnssAndPoseModel::GnssAndPoseModel(SensorParameters parameters, std::uint64_t seed, const Geodetic& origin,
@@ -100,15 +107,20 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
     const TrueState s = truth.at(fix_boot_s);
     const Eigen::Vector3d noise(p.gnss_noise_horizontal_m * rng_.normal(), p.gnss_noise_horizontal_m * rng_.normal(),
                                 p.gnss_noise_vertical_m * rng_.normal());
-    const Geodetic fix = frame_.geodetic_from_enu(enu_of(s) + bias + noise);
+    // A receiver in static hold (or a logger at 6 decimals) repeats the standing car's fix exactly.
+    const bool hold = s.speed_mps < p.static_hold_speed_mps && held_fix_.has_value();
+    const Geodetic fix = hold ? *held_fix_ : frame_.geodetic_from_enu(enu_of(s) + bias + noise);
+    if (p.static_hold_speed_mps > 0.0) held_fix_ = fix;
     const double speed = std::abs(s.speed_mps * std::cos(s.pitch_rad) + p.gnss_speed_noise_mps * rng_.normal());
     const double bearing_noise = p.gnss_bearing_noise_deg * rng_.normal();
     if (s.speed_mps >= kMinMovingSpeedMps) {
       const double bearing = bearing_deg_of(s) + bearing_noise;
       last_bearing_deg_ = bearing - 360.0 * std::floor(bearing / 360.0);
     }
-    // u-blox units: 1e-7 deg, mm, float32 speed and bearing, integer ms.
-    rows.insert(rows.end(), {std::round(fix.lat_deg * 1e7) / 1e7, std::round(fix.lon_deg * 1e7) / 1e7,
+    // u-blox units: 1e-7 deg (position_decimals), mm, float32 speed and bearing, integer ms.
+    const double position_scale = decimal_scale(p.position_decimals);
+    rows.insert(rows.end(), {std::round(fix.lat_deg * position_scale) / position_scale,
+                             std::round(fix.lon_deg * position_scale) / position_scale,
                              round_to_float32(speed), utc_ms, std::round(fix.height_m * 1000.0) / 1000.0,
                              round_to_float32(last_bearing_deg_)});
     t_log.push_back(t);

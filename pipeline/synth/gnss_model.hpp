@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "geo/enu.hpp"
 #include "synth/sensors.hpp"
@@ -45,6 +46,7 @@ class GnssAndPoseModel {
   double first_fix_utc_ms_;
   std::uint64_t next_fix_ = 0;
   double last_bearing_deg_ = 0.0;
+  std::optional<Geodetic> held_fix_;  ///< the last fix, repeated while the car stands (static hold)
   StreamClock pose_clock_;
 };
 

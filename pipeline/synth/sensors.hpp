@@ -22,6 +22,7 @@ struct SensorParameters {
   double can_period_s = 0.01206;
   double can_jitter_s = 0.005;
   double can_speed_scale = 0.9915;  ///< CAN/GNSS speed ratio (0.9915 real)
+  double can_latency_s = 0.0;       ///< CAN messages report the state this long before their time
   std::array<double, 4> wheel_scale = {1.0011, 1.0011, 0.9991, 0.9987};  ///< FL FR RL RR / mean
   double wheel_speed_noise_mps = 0.058;
   double wheel_speed_quantum_mps = 0.01 / 3.6;  ///< 0.01 km/h; CAN speed is the mean of the four
@@ -41,6 +42,13 @@ struct SensorParameters {
   std::array<double, 3> gyro_bias_radps = {-7.2e-4, 4.5e-4, -4.4e-4};
   std::array<double, 3> gyro_noise_radps = {0.0089, 0.0189, 0.0029};
   double gyro_quantum_radps = 0.0012054443359375;
+  /// 0: the gyro shares the accelerometer's samples (the comma device); else its own clock (a phone).
+  double gyro_rate_hz = 0.0;
+  /// The down-axis gyro reads the yaw rate x (gyro_scale + a Gauss-Markov variation of sd
+  /// gyro_scale_sigma, tau gyro_scale_tau_s): a phone's rotation projected on a moving vertical.
+  double gyro_scale = 1.0;
+  double gyro_scale_sigma = 0.0;
+  double gyro_scale_tau_s = 5.0;
   // u-blox: 10 Hz on the UTC grid, 3.3 % dropped epochs (19 of 578), never two in a row.
   double gnss_period_s = 0.1;
   double gnss_drop_probability = 0.0342;  ///< raw draw; 0.033 after the no-two-in-a-row rule
@@ -52,6 +60,8 @@ struct SensorParameters {
   double gnss_noise_vertical_m = 0.02;
   double gnss_speed_noise_mps = 0.06;
   double gnss_bearing_noise_deg = 0.1;
+  int position_decimals = 7;                  ///< lat/lon written rounded to 10^-decimals deg (u-blox 1e-7)
+  double static_hold_speed_mps = 0.0;         ///< below this true speed the fix repeats the last one; 0 off
   double gnss_log_lag_s = 0.2024;             ///< log time t minus the fix's time (frame clock)
   double gnss_log_jitter_s = 0.009;
   double gnss_log_jitter_min_s = -0.015;
@@ -104,12 +114,18 @@ class VehicleSensors {
  private:
   void generate_can(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
   void generate_imu(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
+  void generate_own_clock_gyro(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
+  double gyro_down_scale(double t_s);
 
   SensorParameters parameters_;
   RandomStream rng_;
   std::uint64_t timing_seed_;
   StreamClock can_clock_;
   StreamClock imu_clock_;
+  StreamClock gyro_clock_;       ///< used when gyro_rate_hz > 0
+  RandomStream gyro_rng_;        ///< own stream, so the other sensors' draws do not depend on the gyro
+  GaussMarkov gyro_scale_variation_;
+  double gyro_scale_time_s_;
 };
 
 /// Rounds to a multiple of `quantum`.

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <ctime>
 
@@ -46,16 +47,16 @@ void write_segment(const SegmentArrays& arrays, const std::filesystem::path& dir
 }
 
 // Drives one route segment by segment, writing each as soon as it is generated.
-double write_route(const SynthOptions& options, const Road& road, int route_index, int first_segment,
+double write_route(const SynthOptions& options, const SynthProfile& profile, const Road& road, int route_index, int first_segment,
                    int segment_count, const std::filesystem::path& route_dir, SynthSummary& summary,
                    const std::filesystem::path& final_route_dir) {
   const Route route = plan_route(options.seed, route_index, road);
   const std::uint64_t route_seed = mix_seed(options.seed, 2000 + static_cast<std::uint64_t>(route_index));
   const Geodetic origin{road.origin_lat_deg, road.origin_lon_deg, road.origin_alt_m};
-  DriveSimulator car(road, options.vehicle, options.driver, route_seed, route.boot_start_s - kTruthTailS,
+  DriveSimulator car(road, profile.vehicle, profile.driver, route_seed, route.boot_start_s - kTruthTailS,
                      route.start_station_m);
-  VehicleSensors vehicle_sensors(options.sensors, route_seed, route.boot_start_s);
-  GnssAndPoseModel gnss(options.sensors, route_seed, origin, RouteClock{route.utc_start_s - route.boot_start_s},
+  VehicleSensors vehicle_sensors(profile.sensors, route_seed, route.boot_start_s);
+  GnssAndPoseModel gnss(profile.sensors, route_seed, origin, RouteClock{route.utc_start_s - route.boot_start_s},
                         route.boot_start_s);
   const double start_station_m = car.station_m();
   std::vector<TrueState> tail{car.state()};
@@ -74,7 +75,7 @@ double write_route(const SynthOptions& options, const Road& road, int route_inde
     const std::string segment_name = std::to_string(k);
     write_segment(arrays, route_dir / segment_name);
     summary.segment_dirs.push_back(final_route_dir / segment_name);
-    if (options.progress) options.progress(first_segment + k + 1, options.segments);
+    if (options.progress) options.progress(first_segment + k + 1, options.total_segments());
   }
   return car.station_m() - start_station_m;
 }
@@ -85,14 +86,45 @@ void check_positive(long long value, const char* key, long long max) {
   }
 }
 
+void check_dongle(const std::string& dongle, const std::string& key) {
+  const bool hex = std::all_of(dongle.begin(), dongle.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
+  if (!dongle.empty() && (dongle.size() != 16 || !hex)) {
+    throw ConfigError("", key, fmt::format("\"{}\" is not 16 hex digits (a comma2k19 dongle id)", dongle));
+  }
+}
+
+SynthDrive read_drive(ManifestSection& table, const SynthOptions& defaults, std::size_t index) {
+  SynthDrive drive;
+  drive.name = table.string("name", fmt::format("drive{}", index));
+  drive.road = table.string("road", defaults.road);
+  if (!table.has("segments")) throw ConfigError(table.file(), table.key_name("segments"), "required in every [[synth.drive]]");
+  drive.segments = static_cast<int>(table.integer("segments", 1, 1, 100000));
+  drive.dongle = table.string("dongle", "");
+  check_dongle(drive.dongle, table.key_name("dongle"));
+  drive.profile = read_profile(table, defaults.profile);
+  table.finish();
+  return drive;
+}
+
 }  // namespace
 
-std::string route_folder_name(std::uint64_t seed, int route_index) {
-  const std::uint64_t dongle = mix_seed(seed, 7);
+std::string route_folder_name(std::uint64_t seed, int route_index, const std::string& dongle) {
   RandomStream rng(mix_seed(seed, 1000 + static_cast<std::uint64_t>(route_index)), 1);
   const auto utc_start = static_cast<std::time_t>(kFirstRouteUtcS + kRouteSpacingS * route_index +
                                                   std::floor(rng.uniform(0.0, 3600.0)));
-  return fmt::format("{:016x}|{:%Y-%m-%d--%H-%M-%S}", dongle, fmt::gmtime(utc_start));
+  const std::string dongle_id = dongle.empty() ? fmt::format("{:016x}", mix_seed(seed, 7)) : dongle;
+  return fmt::format("{}|{:%Y-%m-%d--%H-%M-%S}", dongle_id, fmt::gmtime(utc_start));
+}
+
+std::vector<SynthDrive> SynthOptions::resolved_drives() const {
+  if (!drives.empty()) return drives;
+  return {SynthDrive{"", road, profile, segments, ""}};
+}
+
+int SynthOptions::total_segments() const {
+  int total = 0;
+  for (const SynthDrive& drive : resolved_drives()) total += drive.segments;
+  return total;
 }
 
 SynthOptions SynthOptions::from_manifest(ManifestSection& section) {
@@ -106,6 +138,12 @@ SynthOptions SynthOptions::from_manifest(ManifestSection& section) {
   options.seed = static_cast<std::uint64_t>(section.integer("seed", static_cast<long long>(options.seed), 0));
   options.duration_s = section.number("duration_s", options.duration_s, 5.0, 3600.0);
   options.overwrite = section.boolean("overwrite", options.overwrite);
+  options.profile = read_profile(section, options.profile);
+  std::vector<ManifestSection> drive_tables = section.tables("drive");
+  for (std::size_t d = 0; d < drive_tables.size(); ++d) options.drives.push_back(read_drive(drive_tables[d], options, d));
+  if (!options.drives.empty() && section.has("segments")) {
+    throw ConfigError(section.file(), section.key_name("segments"), "give segments in each [[synth.drive]], not in [synth]");
+  }
   section.finish();
   return options;
 }
@@ -117,12 +155,20 @@ void SynthOptions::validate() const {
   if (!(duration_s >= 5.0 && duration_s <= 3600.0)) {
     throw ConfigError("", "synth.duration_s", fmt::format("{} is outside [5, 3600]", duration_s));
   }
+  std::vector<std::string> dongles;
+  for (const SynthDrive& drive : drives) {
+    check_positive(drive.segments, "drive.segments", 100000);
+    check_dongle(drive.dongle, "synth.drive.dongle");
+    if (!drive.dongle.empty() && std::find(dongles.begin(), dongles.end(), drive.dongle) != dongles.end()) {
+      throw ConfigError("", "synth.drive.dongle", fmt::format("\"{}\" is given to two drives", drive.dongle));
+    }
+    dongles.push_back(drive.dongle);
+  }
   if (output_dir.empty()) throw ConfigError("", "synth.output_dir", "empty (give --out DIR)");
 }
 
 SynthSummary write_synthetic_tree(const SynthOptions& options) {
   options.validate();
-  const Road road = load_road(resolve_road_path(options.road, options.roads_dir));
   const std::filesystem::path final_dir = std::filesystem::absolute(options.output_dir).lexically_normal();
   if (std::filesystem::exists(final_dir) && !options.overwrite) {
     throw DataError(final_dir.string(), "", "output folder exists (remove it or set synth.overwrite)");
@@ -130,14 +176,22 @@ SynthSummary write_synthetic_tree(const SynthOptions& options) {
   PartialFolder partial(final_dir);  // killed synths' folders go first
   const std::filesystem::path& partial_dir = partial.path();
   SynthSummary summary;
-  const int routes = (options.segments + options.segments_per_route - 1) / options.segments_per_route;
-  for (int r = 0; r < routes; ++r) {
-    const int first_segment = r * options.segments_per_route;
-    const int count = std::min(options.segments_per_route, options.segments - first_segment);
-    const std::filesystem::path relative =
-        std::filesystem::path(fmt::format("Chunk_{}", r / options.routes_per_chunk + 1)) / route_folder_name(options.seed, r);
-    summary.distance_driven_m += write_route(options, road, r, first_segment, count, partial_dir / relative, summary,
-                                             final_dir / relative);
+  // Route indices run on across drives, so every route has its own seeds, start time and folder.
+  int route_index = 0;
+  int segments_done = 0;
+  const std::vector<SynthDrive> drives = options.resolved_drives();
+  for (std::size_t d = 0; d < drives.size(); ++d) {
+    const SynthDrive& drive = drives[d];
+    const Road road = load_road(resolve_road_path(drive.road, options.roads_dir));
+    const std::string dongle = !drive.dongle.empty() || d == 0 ? drive.dongle : fmt::format("{:016x}", mix_seed(options.seed, 7 + d));
+    for (int first = 0; first < drive.segments; first += options.segments_per_route, ++route_index) {
+      const int count = std::min(options.segments_per_route, drive.segments - first);
+      const std::filesystem::path relative = std::filesystem::path(fmt::format("Chunk_{}", route_index / options.routes_per_chunk + 1)) /
+                                             route_folder_name(options.seed, route_index, dongle);
+      summary.distance_driven_m += write_route(options, drive.profile, road, route_index, segments_done, count,
+                                               partial_dir / relative, summary, final_dir / relative);
+      segments_done += count;
+    }
   }
   partial.commit();
   return summary;

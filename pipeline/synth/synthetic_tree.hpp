@@ -12,11 +12,23 @@
 
 #include "core/manifest.hpp"
 #include "synth/gnss_model.hpp"
+#include "synth/profile.hpp"
 #include "synth/road.hpp"
 #include "synth/sensors.hpp"
 #include "synth/vehicle.hpp"
 
 namespace gnssguard::synth {
+
+/// One drive of a tree: a car (receiver and vehicle profile, dongle id) on a road. A tree holds
+/// one drive (the [synth] keys) or several ([[synth.drive]]), e.g. a freeway calibration car and an
+/// urban test car for a transfer experiment; their routes follow one another.
+struct SynthDrive {
+  std::string name;
+  std::string road = "freeway";
+  SynthProfile profile;
+  int segments = 6;
+  std::string dongle;  ///< the route folders' 16 hex digits; empty: derived from the seed (drive 0: today's)
+};
 
 struct SynthOptions {
   std::string road = "freeway";   ///< a name under roads_dir ("freeway", "urban") or a .toml path
@@ -28,16 +40,20 @@ struct SynthOptions {
   double duration_s = 60.0;       ///< per segment; comma2k19 segments are one minute
   std::filesystem::path output_dir;
   bool overwrite = false;         ///< replace an existing output_dir (only once the new tree is complete)
-  VehicleParameters vehicle;
-  DriverParameters driver;
-  SensorParameters sensors;
+  SynthProfile profile;            ///< [synth] profile and its overrides ("comma": the real segment's car)
+  std::vector<SynthDrive> drives;  ///< [[synth.drive]]; empty: one drive of road, profile, segments
   std::function<void(int segments_done, int segments_total)> progress;  ///< optional
 
   /// Reads [synth]: road, roads_dir, segments, segments_per_route, routes_per_chunk, seed,
-  /// duration_s, overwrite. Unknown keys are ConfigError.
+  /// duration_s, overwrite, profile and its overrides (synth/profile.hpp), and [[synth.drive]]
+  /// (name, road, segments, dongle, profile and overrides; unset keys from [synth]). Unknown keys
+  /// are ConfigError.
   static SynthOptions from_manifest(ManifestSection& section);
   /// Throws ConfigError naming the synth.* key, the value and the constraint.
   void validate() const;
+  /// The drives to write: `drives`, or the one drive of road, profile and segments.
+  std::vector<SynthDrive> resolved_drives() const;
+  int total_segments() const;
 };
 
 struct SynthSummary {
@@ -50,7 +66,8 @@ struct SynthSummary {
 /// give byte-identical files.
 SynthSummary write_synthetic_tree(const SynthOptions& options);
 
-/// The route folder name "<dongle>|YYYY-MM-DD--HH-MM-SS" of route `route_index` (UTC start time).
-std::string route_folder_name(std::uint64_t seed, int route_index);
+/// The route folder name "<dongle>|YYYY-MM-DD--HH-MM-SS" of route `route_index` (UTC start time),
+/// with the seed's dongle id (that of the first drive) or the given one.
+std::string route_folder_name(std::uint64_t seed, int route_index, const std::string& dongle = "");
 
 }  // namespace gnssguard::synth
