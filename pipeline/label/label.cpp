@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -31,9 +32,54 @@ const Eigen::VectorXd* feature_column(const AlignedSegment& segment, const std::
   return nullptr;
 }
 
-void assign_splits(LabelSet& labels, const LabelOptions& options, const std::string& manifest_file) {
+// The split of each segment whose folder contains one of a split's strings; a segment that matches
+// no split, or two, and a split that no segment matches, are ConfigErrors naming the keys.
+std::vector<std::int64_t> splits_by_source(const std::vector<std::string>& sources, const LabelOptions& options,
+                                           const std::string& manifest_file) {
+  const std::array<const std::vector<std::string>*, 3> lists = {&options.train_sources, &options.validation_sources,
+                                                                &options.test_sources};
+  const std::array<const char*, 3> keys = {"label.train_sources", "label.validation_sources", "label.test_sources"};
+  std::vector<std::int64_t> split_of_segment;
+  std::array<std::size_t, 3> segments_in = {0, 0, 0};
+  for (const std::string& source : sources) {
+    std::int64_t found = -1;
+    for (std::size_t k = 0; k < lists.size(); ++k) {
+      const bool match = std::any_of(lists[k]->begin(), lists[k]->end(), [&](const std::string& s) { return source.find(s) != std::string::npos; });
+      if (!match) continue;
+      if (found >= 0) {
+        throw ConfigError(manifest_file, keys[k], fmt::format("segment {} also matches {}", source, keys[static_cast<std::size_t>(found)]));
+      }
+      found = static_cast<std::int64_t>(k);
+    }
+    if (found < 0) {
+      throw ConfigError(manifest_file, "label.split", fmt::format("segment {} matches none of train_sources, validation_sources, test_sources", source));
+    }
+    ++segments_in[static_cast<std::size_t>(found)];
+    split_of_segment.push_back(found);
+  }
+  for (std::size_t k = 0; k < lists.size(); ++k) {
+    if (segments_in[k] == 0) {
+      throw ConfigError(manifest_file, keys[k], fmt::format("[{}] matches none of the {} segments: the split would be empty",
+                                                            fmt::join(*lists[k], ", "), sources.size()));
+    }
+  }
+  return split_of_segment;
+}
+
+void assign_splits(LabelSet& labels, const LabelOptions& options, const std::vector<std::string>& sources,
+                   const std::string& manifest_file) {
   const auto total = static_cast<std::int64_t>(labels.size());
   labels.split.assign(static_cast<std::size_t>(total), kSplitTest);
+  if (options.split == "sources") {
+    const std::vector<std::int64_t> split_of_segment = splits_by_source(sources, options, manifest_file);
+    for (std::size_t i = 0; i < labels.split.size(); ++i) labels.split[i] = split_of_segment[static_cast<std::size_t>(labels.segment[i])];
+    for (const SplitId id : {kSplitTrain, kSplitValidation, kSplitTest}) {
+      if (labels.count(id) == 0) {
+        throw ConfigError(manifest_file, "label.split", fmt::format("the {} split has segments but no samples", id == kSplitTrain ? "train" : id == kSplitValidation ? "validation" : "test"));
+      }
+    }
+    return;
+  }
   if (options.split == "segments") {
     const std::int64_t segment_count = labels.segment.empty() ? 0 : labels.segment.back() + 1;
     const auto train_segments = static_cast<std::int64_t>(std::llround(options.train_fraction * static_cast<double>(segment_count)));
@@ -78,7 +124,7 @@ LabelOptions LabelOptions::from_manifest(ManifestSection section) {
   options.features = section.strings("features", options.features, available_feature_names());
   if (options.features.empty()) throw ConfigError(section.file(), section.key_name("features"), "needs at least one feature");
   options.earth_radius_m = section.number("earth_radius_m", options.earth_radius_m, 6.0e6, 6.5e6);
-  options.split = section.string("split", options.split, {"counts", "fractions", "segments"});
+  options.split = section.string("split", options.split, {"counts", "fractions", "segments", "sources"});
   options.train_count = section.integer("train_count", options.train_count, 1);
   options.validation_count = section.integer("validation_count", options.validation_count, 1);
   options.train_fraction = section.number("train_fraction", options.train_fraction, 0.0, 1.0);
@@ -88,6 +134,17 @@ LabelOptions LabelOptions::from_manifest(ManifestSection section) {
                       fmt::format("train_fraction + validation_fraction = {} exceeds 1", options.train_fraction + options.validation_fraction));
   }
   options.gap_policy = section.string("gap_policy", options.gap_policy, {"drop", "keep"});
+  options.train_sources = section.strings("train_sources", {});
+  options.validation_sources = section.strings("validation_sources", {});
+  options.test_sources = section.strings("test_sources", {});
+  const bool has_sources = !options.train_sources.empty() || !options.validation_sources.empty() || !options.test_sources.empty();
+  if (options.split == "sources") {
+    for (const char* key : {"train_sources", "validation_sources", "test_sources"}) {
+      if (section.strings(key, {}).empty()) throw ConfigError(section.file(), section.key_name(key), "split = \"sources\" needs a non-empty list");
+    }
+  } else if (has_sources) {
+    throw ConfigError(section.file(), section.key_name("split"), "the *_sources keys need split = \"sources\"");
+  }
   section.finish();
   return options;
 }
@@ -132,6 +189,7 @@ void LabelBuilder::add_segment(const AlignedSegment& segment) {
     labels_.gap.push_back(gap ? 1 : 0);
   }
   ++segments_added_;
+  segment_sources_.push_back(segment.source);
 }
 
 LabelSet LabelBuilder::finish() && {
@@ -151,7 +209,7 @@ LabelSet LabelBuilder::finish() && {
   labels.dt_s = take_column(dt_s_);
   labels.can_speed_mps = take_column(can_speed_mps_);
   labels.gnss_speed_mps = take_column(gnss_speed_mps_);
-  assign_splits(labels, options_, manifest_file_);
+  assign_splits(labels, options_, segment_sources_, manifest_file_);
 
   labels.normalization_min = Eigen::VectorXd::Constant(feature_count, std::numeric_limits<double>::infinity());
   labels.normalization_max = Eigen::VectorXd::Constant(feature_count, -std::numeric_limits<double>::infinity());

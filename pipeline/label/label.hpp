@@ -26,11 +26,14 @@ struct LabelOptions {
   double earth_radius_m = kMeanEarthRadiusM;
   /// "counts": chronological, train_count then validation_count, the rest test (the paper: 4500/1487).
   /// "fractions": chronological by fractions. "segments": whole segments to each split by fractions.
+  /// "sources": whole segments by their folder: a segment goes to the split one of whose
+  /// *_sources strings its folder path contains (e.g. a dongle id: one car), exactly one.
   std::string split = "fractions";
   std::int64_t train_count = 4500;
   std::int64_t validation_count = 1487;
   double train_fraction = 0.6;
   double validation_fraction = 0.2;
+  std::vector<std::string> train_sources, validation_sources, test_sources;
   /// "drop": gap steps (dropped epochs) leave the samples (paper-faithful: its model cannot know dt).
   /// "keep": kept and flagged in /samples/gap.
   std::string gap_policy = "drop";
@@ -81,6 +84,7 @@ class LabelBuilder {
   std::vector<double> feature_values_;  // row-major N x F, copied into labels_.features at the end
   std::vector<double> target_step_m_, dt_s_, can_speed_mps_, gnss_speed_mps_;
   std::int64_t segments_added_ = 0;
+  std::vector<std::string> segment_sources_;  // folder of each segment added, for split = "sources"
 };
 
 /// The whole table from a list of aligned segments (a LabelBuilder over them).

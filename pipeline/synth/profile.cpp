@@ -31,10 +31,12 @@ SynthProfile phone_urban_profile() {
   s.gyro_scale = 0.85;
   s.gyro_scale_sigma = 0.08;
   s.gyro_scale_tau_s = 5.0;
+  s.gyro_wobble_radps = 0.045;
+  s.gyro_wobble_tau_s = 1.0;
   s.can_speed_scale = 0.985;
   s.can_latency_s = 0.06;
-  profile.driver.stop_duration_min_s = 15.0;
-  profile.driver.stop_duration_max_s = 45.0;
+  profile.driver.stop_duration_min_s = 8.0;
+  profile.driver.stop_duration_max_s = 22.0;
   profile.vehicle.max_lateral_accel_mps2 = 3.5;
   profile.vehicle.max_accel_mps2 = 2.0;
   profile.vehicle.max_brake_mps2 = 3.5;
@@ -52,7 +54,7 @@ const std::vector<std::string>& profile_override_keys() {
   static const std::vector<std::string> keys = {
       "position_decimals", "position_noise_m",  "static_hold_speed_mps", "dropped_epoch_probability",
       "gyro_rate_hz",      "gyro_noise_radps",  "gyro_bias_radps",       "gyro_scale",
-      "gyro_scale_sigma",  "gyro_scale_tau_s",  "can_speed_scale",       "can_latency_s",
+      "gyro_scale_sigma",  "gyro_scale_tau_s",  "gyro_wobble_radps", "gyro_wobble_tau_s",  "can_speed_scale",       "can_latency_s",
       "stop_duration_min_s", "stop_duration_max_s", "max_lateral_accel_mps2", "max_accel_mps2",
       "max_brake_mps2"};
   return keys;
@@ -82,6 +84,8 @@ SynthProfile read_profile(ManifestSection& section, const SynthProfile& base) {
   s.gyro_scale = section.number("gyro_scale", s.gyro_scale, 0.5, 1.5);
   s.gyro_scale_sigma = section.number("gyro_scale_sigma", s.gyro_scale_sigma, 0.0, 0.5);
   s.gyro_scale_tau_s = section.number("gyro_scale_tau_s", s.gyro_scale_tau_s, 0.1, 3600.0);
+  s.gyro_wobble_radps = section.number("gyro_wobble_radps", s.gyro_wobble_radps, 0.0, 1.0);
+  s.gyro_wobble_tau_s = section.number("gyro_wobble_tau_s", s.gyro_wobble_tau_s, 0.01, 3600.0);
   s.can_speed_scale = section.number("can_speed_scale", s.can_speed_scale, 0.9, 1.1);
   s.can_latency_s = section.number("can_latency_s", s.can_latency_s, 0.0, 0.5);
   DriverParameters& d = p.driver;

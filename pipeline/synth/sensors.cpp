@@ -51,14 +51,18 @@ VehicleSensors::VehicleSensors(SensorParameters parameters, std::uint64_t seed, 
       gyro_clock_{start_time_s, parameters.gyro_rate_hz > 0.0 ? 1.0 / parameters.gyro_rate_hz : 0.0, 0},
       gyro_rng_(seed, 303),
       gyro_scale_variation_(parameters.gyro_scale_sigma, parameters.gyro_scale_tau_s, gyro_rng_),
-      gyro_scale_time_s_(start_time_s) {}
+      gyro_wobble_(parameters.gyro_wobble_radps, parameters.gyro_wobble_tau_s, gyro_rng_),
+      gyro_error_time_s_(start_time_s) {}
 
-// The down-axis scale at t_s (constant when gyro_scale_sigma is 0: then no random draw is made).
-double VehicleSensors::gyro_down_scale(double t_s) {
-  if (parameters_.gyro_scale_sigma <= 0.0) return parameters_.gyro_scale;
-  const double value = gyro_scale_variation_.step(std::max(0.0, t_s - gyro_scale_time_s_), gyro_rng_);
-  gyro_scale_time_s_ = std::max(gyro_scale_time_s_, t_s);
-  return parameters_.gyro_scale + value;
+// The down-axis reading (before bias, noise and quantum) of a counter-clockwise yaw rate at t_s.
+// Without scale variation and wobble no random draw is made, so the comma gyro is unchanged.
+double VehicleSensors::gyro_down_rate(double yaw_rate_radps, double t_s) {
+  const SensorParameters& p = parameters_;
+  if (p.gyro_scale_sigma <= 0.0 && p.gyro_wobble_radps <= 0.0) return -yaw_rate_radps * p.gyro_scale;
+  const double dt_s = std::max(0.0, t_s - gyro_error_time_s_);
+  gyro_error_time_s_ = std::max(gyro_error_time_s_, t_s);
+  const double scale = p.gyro_scale + gyro_scale_variation_.step(dt_s, gyro_rng_);
+  return -yaw_rate_radps * scale + gyro_wobble_.step(dt_s, gyro_rng_);
 }
 
 void VehicleSensors::generate(const TrajectoryWindow& truth, double /*t_begin_s*/, double t_end_s,
@@ -119,7 +123,7 @@ void VehicleSensors::generate_imu(const TrajectoryWindow& truth, double t_end_s,
     // Specific force in forward-right-down axes: f = a - g; gravity reads -g cos(pitch) on "down".
     const std::array<double, 3> force = {s.accel_forward_mps2 + kGravityMps2 * std::sin(s.pitch_rad),
                                          -s.speed_mps * s.yaw_rate_radps, -kGravityMps2 * std::cos(s.pitch_rad)};
-    const std::array<double, 3> rate = {0.0, 0.0, -s.yaw_rate_radps * (gyro_with_accel ? gyro_down_scale(t) : 1.0)};
+    const std::array<double, 3> rate = {0.0, 0.0, gyro_with_accel ? gyro_down_rate(s.yaw_rate_radps, t) : 0.0};
     for (std::size_t axis = 0; axis < 3; ++axis) {
       accel.push_back(quantize(force[axis] + p.accel_bias_mps2[axis] + p.accel_noise_mps2[axis] * rng_.normal(),
                                p.accel_quantum_mps2));
@@ -143,7 +147,7 @@ void VehicleSensors::generate_own_clock_gyro(const TrajectoryWindow& truth, doub
     const double t = gyro_clock_.first_s + static_cast<double>(n) * gyro_clock_.period_s + jitter;
     if (t >= t_end_s) break;
     const TrueState s = truth.at(t);
-    const std::array<double, 3> rate = {0.0, 0.0, -s.yaw_rate_radps * gyro_down_scale(t)};
+    const std::array<double, 3> rate = {0.0, 0.0, gyro_down_rate(s.yaw_rate_radps, t)};
     for (std::size_t axis = 0; axis < 3; ++axis) {
       gyro.push_back(quantize(rate[axis] + p.gyro_bias_radps[axis] + p.gyro_noise_radps[axis] * gyro_rng_.normal(),
                               p.gyro_quantum_radps));

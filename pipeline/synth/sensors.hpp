@@ -49,6 +49,10 @@ struct SensorParameters {
   double gyro_scale = 1.0;
   double gyro_scale_sigma = 0.0;
   double gyro_scale_tau_s = 5.0;
+  /// Plus a Gauss-Markov rate error (sd, tau): a dashboard mount's pitch and roll leaking into the
+  /// measured vertical, which is what keeps a phone gyro's correlation with the course at 0.8-0.9.
+  double gyro_wobble_radps = 0.0;
+  double gyro_wobble_tau_s = 1.0;
   // u-blox: 10 Hz on the UTC grid, 3.3 % dropped epochs (19 of 578), never two in a row.
   double gnss_period_s = 0.1;
   double gnss_drop_probability = 0.0342;  ///< raw draw; 0.033 after the no-two-in-a-row rule
@@ -115,7 +119,7 @@ class VehicleSensors {
   void generate_can(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
   void generate_imu(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
   void generate_own_clock_gyro(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out);
-  double gyro_down_scale(double t_s);
+  double gyro_down_rate(double yaw_rate_radps, double t_s);
 
   SensorParameters parameters_;
   RandomStream rng_;
@@ -125,7 +129,8 @@ class VehicleSensors {
   StreamClock gyro_clock_;       ///< used when gyro_rate_hz > 0
   RandomStream gyro_rng_;        ///< own stream, so the other sensors' draws do not depend on the gyro
   GaussMarkov gyro_scale_variation_;
-  double gyro_scale_time_s_;
+  GaussMarkov gyro_wobble_;
+  double gyro_error_time_s_;
 };
 
 /// Rounds to a multiple of `quantum`.
