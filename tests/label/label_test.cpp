@@ -111,6 +111,71 @@ TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
   for (Eigen::Index i = 0; i < labels.size(); ++i) EXPECT_EQ(labels.split[i], labels.segment[i]);
 }
 
+// Four copies of the real segment as if from three cars' route folders.
+std::vector<AlignedSegment> segments_of_cars() {
+  const AlignedSegment real = real_aligned()[0];
+  std::vector<AlignedSegment> segments;
+  for (const std::string folder : {"data/Chunk_1/000000000000000c|2019-06-03--16-00-00/0", "data/Chunk_1/000000000000000a|2019-06-03--18-00-00/0",
+                                   "data/Chunk_1/000000000000000b|2019-06-03--20-00-00/0", "data/Chunk_1/000000000000000a|2019-06-03--22-00-00/1"}) {
+    segments.push_back(real);
+    segments.back().source = folder;
+  }
+  return segments;
+}
+
+LabelOptions source_split(std::vector<std::string> train, std::vector<std::string> validation, std::vector<std::string> test) {
+  LabelOptions options;
+  options.split = "sources";
+  options.train_sources = std::move(train);
+  options.validation_sources = std::move(validation);
+  options.test_sources = std::move(test);
+  return options;
+}
+
+std::string config_error_of(const std::vector<AlignedSegment>& segments, const LabelOptions& options) {
+  try {
+    make_labels(segments, options, "m.toml");
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(MakeLabels, SourceSplitPutsEachCarsWholeSegmentsIntoItsSplit) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  const LabelSet labels = make_labels(segments_of_cars(), source_split({"/000000000000000a|"}, {"/000000000000000b|"}, {"/000000000000000c|"}), "m.toml");
+  const std::vector<std::int64_t> split_of_segment = {kSplitTest, kSplitTrain, kSplitValidation, kSplitTrain};
+  for (Eigen::Index i = 0; i < labels.size(); ++i) EXPECT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
+  EXPECT_EQ(labels.count(kSplitTrain), 2 * labels.count(kSplitTest));
+}
+
+TEST(MakeLabels, SourceSplitRefusesASegmentOfNoSplitOrOfTwo) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  const std::string none = config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|"}, {"does-not-occur"}));
+  EXPECT_NE(none.find("000000000000000c"), std::string::npos) << none;
+  EXPECT_NE(none.find("matches none"), std::string::npos) << none;
+  const std::string two = config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|", "Chunk_1"}, {"000c|"}));
+  EXPECT_NE(two.find("label.validation_sources"), std::string::npos) << two;
+}
+
+TEST(MakeLabels, SourceSplitWithAnEmptySplitNamesItsKey) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  auto segments = segments_of_cars();
+  segments.erase(segments.begin());  // no segment of car c is left for the test split
+  const std::string empty = config_error_of(segments, source_split({"000a|"}, {"000b|"}, {"000c|", "000d|"}));
+  EXPECT_NE(empty.find("label.test_sources"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("empty"), std::string::npos) << empty;
+}
+
+TEST(LabelOptions, SourceListsNeedTheSourcesSplitAndTheSplitNeedsEveryList) {
+  Manifest without = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\ntest_sources = [\"c\"]\n", "m.toml");
+  EXPECT_THROW(LabelOptions::from_manifest(without.section("label")), ConfigError);
+  Manifest stray = Manifest::parse("[label]\nsplit = \"fractions\"\ntrain_sources = [\"a\"]\n", "m.toml");
+  EXPECT_THROW(LabelOptions::from_manifest(stray.section("label")), ConfigError);
+  Manifest full = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\nvalidation_sources = [\"b\"]\ntest_sources = [\"c\"]\n", "m.toml");
+  EXPECT_EQ(LabelOptions::from_manifest(full.section("label")).validation_sources, std::vector<std::string>{"b"});
+}
+
 TEST(MakeLabels, DtCanBeAFeature) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
