@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "ingest/segment_reader.hpp"
 #include "support/test_support.hpp"
+#include "synth/synthetic_tree.hpp"
 
 namespace gnssguard {
 namespace {
@@ -174,6 +175,28 @@ TEST(LabelOptions, SourceListsNeedTheSourcesSplitAndTheSplitNeedsEveryList) {
   EXPECT_THROW(LabelOptions::from_manifest(stray.section("label")), ConfigError);
   Manifest full = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\nvalidation_sources = [\"b\"]\ntest_sources = [\"c\"]\n", "m.toml");
   EXPECT_EQ(LabelOptions::from_manifest(full.section("label")).validation_sources, std::vector<std::string>{"b"});
+}
+
+// tests/data/transfer-tiny.toml end to end through synth, ingest, align and label: each car's
+// segments land whole in its split, and the test car's fixes are the quantised phone-urban ones.
+TEST(MakeLabels, TinyTransferManifestPutsEachCarIntoItsSplit) {
+  const Manifest manifest = Manifest::load(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "tests/data/transfer-tiny.toml");
+  ManifestSection synth_section = manifest.section("synth");
+  synth::SynthOptions synth_options = synth::SynthOptions::from_manifest(synth_section);
+  testing::ScratchDir scratch("label_transfer_tiny");
+  synth_options.output_dir = scratch / "tree";
+  synth::write_synthetic_tree(synth_options);
+  std::vector<AlignedSegment> segments;
+  AlignedSegmentSummary summary;
+  for (const auto& dir : find_segments(scratch / "tree")) segments.push_back(align_segment(read_segment(dir), AlignOptions{}, summary));
+  ASSERT_EQ(segments.size(), 6u);
+  const LabelSet labels = make_labels(segments, LabelOptions::from_manifest(manifest.section("label")), "transfer-tiny.toml");
+  const std::vector<std::int64_t> split_of_segment = {kSplitTrain, kSplitTrain, kSplitValidation, kSplitTest, kSplitTest, kSplitTest};
+  for (Eigen::Index i = 0; i < labels.size(); ++i) ASSERT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const double micro = segments[k].lat_deg[5] * 1e6;
+    EXPECT_EQ(std::abs(micro - std::round(micro)) < 1e-6, split_of_segment[k] == kSplitTest) << segments[k].source;
+  }
 }
 
 TEST(MakeLabels, DtCanBeAFeature) {
