@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "ingest/segment_reader.hpp"
 #include "support/test_support.hpp"
+#include "synth/synthetic_tree.hpp"
 
 namespace gnssguard {
 namespace {
@@ -109,6 +110,93 @@ TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
   options.validation_fraction = 0.33;
   const LabelSet labels = make_labels(segments, options, "m.toml");
   for (Eigen::Index i = 0; i < labels.size(); ++i) EXPECT_EQ(labels.split[i], labels.segment[i]);
+}
+
+// Four copies of the real segment as if from three cars' route folders.
+std::vector<AlignedSegment> segments_of_cars() {
+  const AlignedSegment real = real_aligned()[0];
+  std::vector<AlignedSegment> segments;
+  for (const std::string folder : {"data/Chunk_1/000000000000000c|2019-06-03--16-00-00/0", "data/Chunk_1/000000000000000a|2019-06-03--18-00-00/0",
+                                   "data/Chunk_1/000000000000000b|2019-06-03--20-00-00/0", "data/Chunk_1/000000000000000a|2019-06-03--22-00-00/1"}) {
+    segments.push_back(real);
+    segments.back().source = folder;
+  }
+  return segments;
+}
+
+LabelOptions source_split(std::vector<std::string> train, std::vector<std::string> validation, std::vector<std::string> test) {
+  LabelOptions options;
+  options.split = "sources";
+  options.train_sources = std::move(train);
+  options.validation_sources = std::move(validation);
+  options.test_sources = std::move(test);
+  return options;
+}
+
+std::string config_error_of(const std::vector<AlignedSegment>& segments, const LabelOptions& options) {
+  try {
+    make_labels(segments, options, "m.toml");
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(MakeLabels, SourceSplitPutsEachCarsWholeSegmentsIntoItsSplit) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  const LabelSet labels = make_labels(segments_of_cars(), source_split({"/000000000000000a|"}, {"/000000000000000b|"}, {"/000000000000000c|"}), "m.toml");
+  const std::vector<std::int64_t> split_of_segment = {kSplitTest, kSplitTrain, kSplitValidation, kSplitTrain};
+  for (Eigen::Index i = 0; i < labels.size(); ++i) EXPECT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
+  EXPECT_EQ(labels.count(kSplitTrain), 2 * labels.count(kSplitTest));
+}
+
+TEST(MakeLabels, SourceSplitRefusesASegmentOfNoSplitOrOfTwo) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  const std::string none = config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|"}, {"does-not-occur"}));
+  EXPECT_NE(none.find("000000000000000c"), std::string::npos) << none;
+  EXPECT_NE(none.find("matches none"), std::string::npos) << none;
+  const std::string two = config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|", "Chunk_1"}, {"000c|"}));
+  EXPECT_NE(two.find("label.validation_sources"), std::string::npos) << two;
+}
+
+TEST(MakeLabels, SourceSplitWithAnEmptySplitNamesItsKey) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  auto segments = segments_of_cars();
+  segments.erase(segments.begin());  // no segment of car c is left for the test split
+  const std::string empty = config_error_of(segments, source_split({"000a|"}, {"000b|"}, {"000c|", "000d|"}));
+  EXPECT_NE(empty.find("label.test_sources"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("empty"), std::string::npos) << empty;
+}
+
+TEST(LabelOptions, SourceListsNeedTheSourcesSplitAndTheSplitNeedsEveryList) {
+  Manifest without = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\ntest_sources = [\"c\"]\n", "m.toml");
+  EXPECT_THROW(LabelOptions::from_manifest(without.section("label")), ConfigError);
+  Manifest stray = Manifest::parse("[label]\nsplit = \"fractions\"\ntrain_sources = [\"a\"]\n", "m.toml");
+  EXPECT_THROW(LabelOptions::from_manifest(stray.section("label")), ConfigError);
+  Manifest full = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\nvalidation_sources = [\"b\"]\ntest_sources = [\"c\"]\n", "m.toml");
+  EXPECT_EQ(LabelOptions::from_manifest(full.section("label")).validation_sources, std::vector<std::string>{"b"});
+}
+
+// tests/data/transfer-tiny.toml end to end through synth, ingest, align and label: each car's
+// segments land whole in its split, and the test car's fixes are the quantised phone-urban ones.
+TEST(MakeLabels, TinyTransferManifestPutsEachCarIntoItsSplit) {
+  const Manifest manifest = Manifest::load(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "tests/data/transfer-tiny.toml");
+  ManifestSection synth_section = manifest.section("synth");
+  synth::SynthOptions synth_options = synth::SynthOptions::from_manifest(synth_section);
+  testing::ScratchDir scratch("label_transfer_tiny");
+  synth_options.output_dir = scratch / "tree";
+  synth::write_synthetic_tree(synth_options);
+  std::vector<AlignedSegment> segments;
+  AlignedSegmentSummary summary;
+  for (const auto& dir : find_segments(scratch / "tree")) segments.push_back(align_segment(read_segment(dir), AlignOptions{}, summary));
+  ASSERT_EQ(segments.size(), 6u);
+  const LabelSet labels = make_labels(segments, LabelOptions::from_manifest(manifest.section("label")), "transfer-tiny.toml");
+  const std::vector<std::int64_t> split_of_segment = {kSplitTrain, kSplitTrain, kSplitValidation, kSplitTest, kSplitTest, kSplitTest};
+  for (Eigen::Index i = 0; i < labels.size(); ++i) ASSERT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const double micro = segments[k].lat_deg[5] * 1e6;
+    EXPECT_EQ(std::abs(micro - std::round(micro)) < 1e-6, split_of_segment[k] == kSplitTest) << segments[k].source;
+  }
 }
 
 TEST(MakeLabels, DtCanBeAFeature) {
