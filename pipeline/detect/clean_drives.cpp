@@ -1,10 +1,14 @@
 // Predictions on the clean drives, calibration on their validation fixes, runs on their test fixes.
 #include "detect/clean_drives.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <limits>
 
+#include "detect/designed_threshold.hpp"
 #include "detect/detect_stage.hpp"
 #include "model/lstm_predictor.hpp"
 #include "predictor/predictor_data.hpp"
@@ -29,21 +33,6 @@ Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const Aligned
   const Eigen::VectorXf output = predict(trained.model, inputs);
   for (Eigen::Index k = 0; k < samples; ++k) predicted[k + window - 1] = static_cast<double>(output[k]);
   return predicted;
-}
-
-/// Fix range of each split in each segment, from label.h5's (segment, fix_index, split).
-std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::size_t segment_count) {
-  std::vector<std::vector<FixRange>> ranges(segment_count, std::vector<FixRange>(3));
-  for (Eigen::Index i = 0; i < labels.size(); ++i) {
-    const auto segment = static_cast<std::size_t>(labels.segment[static_cast<std::size_t>(i)]);
-    const auto split = static_cast<std::size_t>(labels.split[static_cast<std::size_t>(i)]);
-    if (segment >= segment_count || split > 2) continue;
-    FixRange& range = ranges[segment][split];
-    const Eigen::Index fix = labels.fix_index[static_cast<std::size_t>(i)];
-    if (range.begin < 0) range.begin = fix;
-    range.end = fix + 2;  // the step ends at the next fix, where its residual is stored
-  }
-  return ranges;
 }
 
 Eigen::VectorXd scores_in(const Eigen::VectorXd& score, const FixRange& range) {
@@ -80,6 +69,22 @@ MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& o
 
 }  // namespace
 
+std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::size_t segment_count) {
+  std::vector<std::vector<FixRange>> ranges(segment_count, std::vector<FixRange>(3));
+  for (Eigen::Index i = 0; i < labels.size(); ++i) {
+    const auto segment = static_cast<std::size_t>(labels.segment[static_cast<std::size_t>(i)]);
+    const auto split = static_cast<std::size_t>(labels.split[static_cast<std::size_t>(i)]);
+    if (segment >= segment_count || split > 2) continue;
+    FixRange& range = ranges[segment][split];
+    // Label fix f is the step f -> f+1, whose residual is stored at f+1: the split's residuals are
+    // at first+1 .. last+1. The one at its first fix is the previous split's last step.
+    const Eigen::Index fix = labels.fix_index[static_cast<std::size_t>(i)];
+    if (range.begin < 0) range.begin = fix + 1;
+    range.end = fix + 2;
+  }
+  return ranges;
+}
+
 double CleanTestRun::hours() const {
   double total = 0.0;
   for (const CleanScores& stretch : scores) total += stretch.duration_s / 3600.0;
@@ -103,28 +108,88 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
   return drives;
 }
 
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// A detector's scores on the clean validation fixes, one vector per segment.
+std::vector<Eigen::VectorXd> validation_scores(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
+  std::vector<Eigen::VectorXd> parts;
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    if (drives.ranges[s][kSplitValidation].empty()) continue;
+    parts.push_back(scores_in(run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m).score,
+                              drives.ranges[s][kSplitValidation]));
+  }
+  return parts;
+}
+
+/// The time the steps of `range` cover: from the fix before its first residual to its last.
+double range_seconds(const AlignedSegment& segment, const FixRange& range) {
+  const Eigen::Index end = std::min(range.end, segment.fix_count());
+  return end <= range.begin ? 0.0 : segment.t_boot_s[end - 1] - segment.t_boot_s[std::max<Eigen::Index>(range.begin - 1, 0)];
+}
+
+/// The clean validation driving a design reads: its hours and its fix rate (3600 / median dt).
+DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOptions& options) {
+  DesignInputs design;
+  design.false_alarms_per_hour = *options.false_alarms_per_hour;
+  design.tail_base_percentile = options.tail_base_percentile;
+  std::vector<double> dt_s;
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    const FixRange& range = drives.ranges[s][kSplitValidation];
+    if (range.empty()) continue;
+    design.validation_hours += range_seconds(drives.segments[s], range) / 3600.0;
+    const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
+    for (Eigen::Index i = range.begin; i < end; ++i) dt_s.push_back(drives.segments[s].dt_s[i - 1]);
+  }
+  const double median_dt_s = dt_s.empty() ? NAN : finite_percentile(Eigen::Map<const Eigen::VectorXd>(dt_s.data(), static_cast<Eigen::Index>(dt_s.size())), 50.0);
+  if (std::isfinite(median_dt_s) && median_dt_s > 0.0) design.fixes_per_hour = 3600.0 / median_dt_s;
+  return design;
+}
+
+/// The threshold for the designed rate, and the rule text that says how it was designed.
+void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options, DesignInputs design) {
+  if (spec.design.null_model == NullModel::empirical_tail) {
+    design.validation_scores = validation_scores(spec, drives, options);
+    const TailFit fit = fit_score_tail(design, spec.id);
+    spec.threshold = design_threshold(spec.design, design, spec.id);
+    spec.rule_text = fmt::format("designed {}/h: GPD (PWM) over {} runs above p{} = {:.4g} in {:.3g} validation h, xi {:.3f}, sigma {:.4g}",
+                                 design.false_alarms_per_hour, fit.cluster_count, design.tail_base_percentile, fit.base_level,
+                                 design.validation_hours, fit.shape, fit.scale);
+  } else {
+    spec.threshold = design_threshold(spec.design, design, spec.id);
+    spec.rule_text = fmt::format("designed {}/h: {} at {:.0f} fixes/h", design.false_alarms_per_hour,
+                                 spec.design.null_model == NullModel::chi_square ? fmt::format("chi-square({})", spec.design.degrees_of_freedom)
+                                                                                 : fmt::format("CUSUM ARL, k {}", spec.design.cusum_drift),
+                                 design.fixes_per_hour);
+  }
+  spec.design.designed_false_alarms_per_hour = design.false_alarms_per_hour;
+}
+
+bool has_threshold_rule(DetectorKind kind) {
+  return kind == DetectorKind::calibrated || kind == DetectorKind::cusum || kind == DetectorKind::displacement || kind == DetectorKind::heading;
+}
+
+}  // namespace
+
 void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
-  auto validation_scores = [&](const DetectorSpec& spec) {
-    std::vector<Eigen::VectorXd> parts;
-    for (std::size_t s = 0; s < drives.segments.size(); ++s) {
-      if (drives.ranges[s][kSplitValidation].empty()) continue;
-      parts.push_back(scores_in(run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m).score,
-                                drives.ranges[s][kSplitValidation]));
-    }
-    return concatenate(parts);
-  };
-  constexpr double kInfinity = std::numeric_limits<double>::infinity();
   for (DetectorSpec& spec : specs) {
-    if (spec.kind == DetectorKind::paper) continue;
+    if (spec.kind == DetectorKind::paper) continue;  // gamma is the paper's rule, reproduced as published
     if (spec.kind == DetectorKind::cusum) {
-      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}};
-      spec.cusum.drift_m = calibrate_threshold(validation_scores(step_spec), parse_threshold_rule(options.cusum_drift_rule));
+      // k: the part of |residual| clean steps produce anyway, from its rule in both modes.
+      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}, {}};
+      spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_spec, drives, options)), parse_threshold_rule(options.cusum_drift_rule));
       spec.threshold = kInfinity;
-      spec.threshold = calibrate_threshold(validation_scores(spec), parse_threshold_rule(options.cusum_threshold_rule));
+    }
+    if (options.false_alarms_per_hour) {
+      design_on_validation(spec, drives, options, validation_design_inputs(drives, options));
       continue;
     }
-    const std::string rule = spec.kind == DetectorKind::calibrated ? spec.rule_text : options.motion_threshold_rule;
-    spec.threshold = calibrate_threshold(validation_scores(spec), parse_threshold_rule(rule));
+    if (!has_threshold_rule(spec.kind)) continue;  // a detector without a rule keeps the threshold it was built with
+    const std::string rule = spec.kind == DetectorKind::calibrated ? spec.rule_text
+                             : spec.kind == DetectorKind::cusum    ? options.cusum_threshold_rule
+                                                                   : options.motion_threshold_rule;
+    spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options)), parse_threshold_rule(rule));
   }
 }
 
@@ -136,7 +201,7 @@ CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& driv
     const DetectorOutput out = run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m);
     const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
     test.alarms.emplace_back(out.alarm.begin() + range.begin, out.alarm.begin() + end);
-    test.scores.push_back({scores_in(out.score, range), drives.segments[s].t_boot_s[end - 1] - drives.segments[s].t_boot_s[range.begin]});
+    test.scores.push_back({scores_in(out.score, range), range_seconds(drives.segments[s], range)});
   }
   return test;
 }

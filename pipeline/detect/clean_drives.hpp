@@ -43,6 +43,11 @@ struct CleanTestRun {
   double hours() const;
 };
 
+/// The residual range of each split in each segment ([segment][split]) from label.h5's (segment,
+/// fix_index, split): a step's residual is stored at the fix that ends it, so a split whose labelled
+/// fixes are first..last owns the residuals at first+1..last+1, and none of a neighbouring split's.
+std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::size_t segment_count);
+
 /// The clean drives with predictions from `trained`; `manifest_file` names the feature settings in errors.
 CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
                               double gamma_term_m, const DetectOptions& options, const std::string& manifest_file);

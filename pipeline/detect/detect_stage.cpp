@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
 #include "detect/detection.hpp"
+#include "detect/false_alarm_console.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
@@ -63,6 +64,7 @@ void print_detections(const DetectResult& result) {
       line += result.results.values(row, detected) > 0.5 ? fmt::format(" {}:{:.1f}s", id, result.results.values(row, time_s))
                                                          : fmt::format(" {}:miss", id);
     }
+    if (result.scenarios[k].control) line += "  (no-attack control: its alarms are false alarms)";
     std::cout << line << "\n";
   }
 }
@@ -84,6 +86,16 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   parse_threshold_rule(options.motion_threshold_rule, section.key_name("motion_threshold_rule"));
   options.window_s = section.number("window_s", options.window_s, 0.1, 60.0);
   options.gap_policy = section.string("gap_policy", options.gap_policy, {"skip", "scale_prediction", "as_is"});
+  if (section.has("false_alarms_per_hour")) {
+    options.false_alarms_per_hour = section.number("false_alarms_per_hour", 1.0, 1e-9, 1e9);
+    // A designed rate replaces these rules: both at once would leave the reader guessing which set a threshold.
+    for (const char* rule_key : {"calibrated_rules", "cusum_threshold_rule", "motion_threshold_rule"}) {
+      if (section.has(rule_key)) {
+        throw ConfigError(section.file(), section.key_name(rule_key), "a threshold rule and false_alarms_per_hour exclude each other: remove one");
+      }
+    }
+  }
+  options.tail_base_percentile = section.number("tail_base_percentile", options.tail_base_percentile, 50.0, 99.99);
   options.roc_points = static_cast<int>(section.integer("roc_points", options.roc_points, 2, 10000));
   options.equal_false_alarm_per_hour = section.numbers("equal_false_alarm_per_hour", options.equal_false_alarm_per_hour, 0.0, 1e9);
   for (ManifestSection table : section.tables("trace")) {
@@ -105,6 +117,7 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   const DetectResult result = compute_detection(read_detection_inputs(inputs, options, manifest_file), options);
   write_detect_file(output, result, provenance);
   print_detections(result);
+  std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result);
 }
 
 }  // namespace gnssguard

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,12 @@ struct DetectOptions {
   /// scale_prediction (default): predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
   /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature.
   std::string gap_policy = "scale_prediction";
+  /// A designed false-alarm rate (alarm events per clean hour): every detector but the paper's sets
+  /// its threshold from a model of its null distribution for it (detect/designed_threshold.hpp)
+  /// instead of calibrated_rules, cusum_threshold_rule and motion_threshold_rule. Absent: the rules.
+  std::optional<double> false_alarms_per_hour;
+  /// The base level u of the peaks-over-threshold fit, as a percentile of the clean validation scores.
+  double tail_base_percentile = 97.5;
   int roc_points = 40;
   /// Common false-alarm budgets (alarm events per clean test hour): every detector's threshold is
   /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are

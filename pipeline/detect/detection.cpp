@@ -1,6 +1,8 @@
 // Computing detect.h5's content from the clean drives and the spoofed tracks.
 #include "detect/detection.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "detect/clean_drives.hpp"
 #include "detect/detect_stage.hpp"
@@ -30,7 +32,8 @@ std::vector<DetectorRecord> detector_records(const std::vector<DetectorSpec>& sp
   std::vector<DetectorRecord> records;
   for (const DetectorSpec& spec : specs) {
     records.push_back({spec.id, spec.threshold, spec.rule_text, spec.units, spec.description,
-                       spec.kind == DetectorKind::cusum ? std::optional<double>(spec.cusum.drift_m) : std::nullopt});
+                       spec.kind == DetectorKind::cusum ? std::optional<double>(spec.cusum.drift_m) : std::nullopt,
+                       spec.design.designed_false_alarms_per_hour});
   }
   return records;
 }
@@ -47,6 +50,7 @@ void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& 
     record.name = run.name;
     record.source = run.source;
     record.external = run.external;
+    record.control = run.control;
     record.segment = static_cast<std::int64_t>(run.segment);
     record.onset_fix = static_cast<std::int64_t>(run.track.onset_fix);
     record.spoofed_lat_deg = run.track.lat_deg;
@@ -88,7 +92,7 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
   for (std::size_t d = 0; d < specs.size(); ++d) {
     tests.push_back(run_on_clean_test(specs[d], drives, options));
     result.clean.push_back(clean_false_alarms(tests.back()));
-    const bool has_roc = !tests.back().scores.empty() && !runs.empty();
+    const bool has_roc = !tests.back().scores.empty() && std::any_of(runs.begin(), runs.end(), [](const ScenarioRun& run) { return !run.control; });
     result.roc.push_back(has_roc ? std::optional<RocRecord>(roc_record(tests.back(), runs, d, options.roc_points)) : std::nullopt);
     result.step_us_median.push_back(seconds_per_fix[d] * 1e6 + (specs[d].uses_lstm() ? inputs.lstm_step_us_median : 0.0));
   }

@@ -28,20 +28,22 @@ std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double ga
   for (const std::string& name : options.detectors) {
     if (name == "paper") {
       specs.push_back({"paper", DetectorKind::paper, fmt::format("gnss_error_m {} + validation {}", options.gnss_error_m, options.prediction_error), "m",
-                       "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}});
+                       "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}, {}});
+    } else if (name == "calibrated" && options.false_alarms_per_hour) {  // one designed threshold, not one per rule
+      specs.push_back({"calibrated", DetectorKind::calibrated, "designed", "m", "paper residual, threshold designed for a false-alarm rate", kInfinity, {}, {}});
     } else if (name == "calibrated") {
       for (const auto& rule : options.calibrated_rules) {
-        specs.push_back({"calibrated_" + rule_id(rule), DetectorKind::calibrated, rule, "m", "paper residual, threshold from clean validation residuals", kInfinity, {}});
+        specs.push_back({"calibrated_" + rule_id(rule), DetectorKind::calibrated, rule, "m", "paper residual, threshold from clean validation residuals", kInfinity, {}, {}});
       }
     } else if (name == "cusum") {
       specs.push_back({"cusum", DetectorKind::cusum, options.cusum_drift_rule + " / " + options.cusum_threshold_rule, "m",
-                       "one-sided CUSUM of |step residual| - k (Page 1954)", kInfinity, {}});
+                       "one-sided CUSUM of |step residual| - k (Page 1954)", kInfinity, {}, {}});
     } else if (name == "displacement") {
       specs.push_back({"displacement", DetectorKind::displacement, options.motion_threshold_rule, "m",
-                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s", kInfinity, {}});
+                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s", kInfinity, {}, {}});
     } else if (name == "heading") {
       specs.push_back({"heading", DetectorKind::heading, options.motion_threshold_rule, "deg",
-                       "GNSS course change vs integrated gyro yaw over window_s", kInfinity, {}});
+                       "GNSS course change vs integrated gyro yaw over window_s", kInfinity, {}, {}});
     }
   }
   return specs;

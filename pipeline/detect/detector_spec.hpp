@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "detect/designed_threshold.hpp"
 #include "detect/detector.hpp"
 #include "detect/motion_detector.hpp"
 #include "detect/step_detector.hpp"
@@ -24,6 +25,8 @@ struct DetectorSpec {
   std::string description;
   double threshold = std::numeric_limits<double>::infinity();
   CusumOptions cusum;
+  /// Its null model for [detect] false_alarms_per_hour, and the rate its threshold was designed for.
+  ThresholdDesign design;
 
   /// The step detectors see the LSTM prediction, so their latency includes it.
   bool uses_lstm() const { return kind == DetectorKind::paper || kind == DetectorKind::calibrated || kind == DetectorKind::cusum; }

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "detect/threshold.hpp"
+#include "stats/distributions.hpp"
 
 namespace gnssguard {
 namespace {
@@ -15,11 +16,13 @@ void add_budget_rows(EqualFalseAlarmRecord& equal, Eigen::Index& table_row, cons
                      const CleanTestRun& test, double target_per_hour, const std::vector<ScenarioRun>& runs, const CleanDrives& drives) {
   const FalseAlarmOperatingPoint point = threshold_for_false_alarm_rate(test.scores, target_per_hour);
   std::vector<double> times_s;
+  std::size_t attacks = 0;
   for (const ScenarioRun& run : runs) {
     const AlignedSegment& segment = drives.segments[run.segment];
     const AttackDetection detection = score_attack(segment.t_boot_s, segment.lat_deg, segment.lon_deg, run.track,
                                                    alarms_above(run.outputs[detector_index].score, point.threshold));
-    if (detection.detected) times_s.push_back(detection.time_to_detect_s);
+    if (!run.control) ++attacks;  // a control's "detection" is a false alarm, not a detected attack
+    if (detection.detected && !run.control) times_s.push_back(detection.time_to_detect_s);
     equal.table.values.row(table_row++) << target_per_hour, point.threshold, (detection.detected ? 1.0 : 0.0), detection.time_to_detect_s,
         detection.offset_at_detection_m, detection.max_undetected_offset_m, static_cast<double>(detection.false_alarms_before_onset);
     equal.table_scenario.push_back(run.name);
@@ -29,7 +32,8 @@ void add_budget_rows(EqualFalseAlarmRecord& equal, Eigen::Index& table_row, cons
                                           : finite_percentile(Eigen::Map<const Eigen::VectorXd>(times_s.data(), static_cast<Eigen::Index>(times_s.size())), 50.0);
   const auto summary_row = static_cast<Eigen::Index>(equal.summary.row_names.size());
   equal.summary.values.row(summary_row) << target_per_hour, point.threshold, point.false_alarms_per_hour, static_cast<double>(point.alarm_events),
-      static_cast<double>(times_s.size()) / static_cast<double>(runs.size()), median_s, static_cast<double>(times_s.size());
+      attacks > 0 ? static_cast<double>(times_s.size()) / static_cast<double>(attacks) : kNaN, median_s, static_cast<double>(times_s.size()),
+      poisson_rate_upper_bound(point.alarm_events, point.clean_hours);
   equal.summary.row_names.push_back(spec.id);
 }
 
@@ -39,12 +43,15 @@ CleanFalseAlarms clean_false_alarms(const CleanTestRun& test) {
   const double hours = test.hours();
   std::size_t events = 0;
   for (const auto& alarms : test.alarms) events += alarm_event_count(alarms, 0, alarms.size());
-  return {hours, static_cast<std::int64_t>(events), hours > 0.0 ? static_cast<double>(events) / hours : kNaN};
+  return {hours, static_cast<std::int64_t>(events), hours > 0.0 ? static_cast<double>(events) / hours : kNaN,
+          hours > 0.0 ? poisson_rate_upper_bound(events, hours) : kNaN};
 }
 
 RocRecord roc_record(const CleanTestRun& test, const std::vector<ScenarioRun>& runs, std::size_t detector_index, int roc_points) {
   std::vector<AttackScores> attack_scores;
-  for (const ScenarioRun& run : runs) attack_scores.push_back({run.outputs[detector_index].score, run.track.attacked});
+  for (const ScenarioRun& run : runs) {
+    if (!run.control) attack_scores.push_back({run.outputs[detector_index].score, run.track.attacked});  // a control is no attack
+  }
   const RocCurve roc = roc_curve(test.scores, attack_scores, roc_thresholds(test.scores, attack_scores, static_cast<std::size_t>(roc_points)));
   const auto points = static_cast<Eigen::Index>(roc.points.size());
   RocRecord record;
@@ -69,7 +76,7 @@ std::optional<EqualFalseAlarmRecord> equal_false_alarm(const std::vector<Detecto
   if (targets_per_hour.empty() || runs.empty() || tests.empty() || tests.front().scores.empty()) return std::nullopt;
   const auto target_count = targets_per_hour.size();
   EqualFalseAlarmRecord equal;
-  equal.summary.values.resize(static_cast<Eigen::Index>(specs.size() * target_count), 7);
+  equal.summary.values.resize(static_cast<Eigen::Index>(specs.size() * target_count), 8);
   equal.summary.column_names = equal_false_alarm_summary_columns();
   equal.table.values.resize(static_cast<Eigen::Index>(runs.size() * specs.size() * target_count), 7);
   equal.table.column_names = equal_false_alarm_table_columns();

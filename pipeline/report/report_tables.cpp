@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "core/error.hpp"
 #include "report/paper_reference.hpp"
 #include "report/report_figures.hpp"
 #include "stats/percentile.hpp"
@@ -84,7 +85,9 @@ std::vector<std::string> latency_row(const ReportData& data, const std::string& 
   return metric_row(label, paper::kStepLatencyMs, ours_ms, note);
 }
 
-std::vector<std::string> gamma_row(const ReportData& data, const std::string& detector, std::optional<double> our_max_m) {
+/// gamma = 1.5 m + the validation maximum, as detect sets it; never from the split the table shows
+/// (test), which would tune gamma on the data it is judged on.
+std::vector<std::string> gamma_row(const ReportData& data, const std::string& detector) {
   const std::string label = "gamma, detection threshold (m)";
   const DetectorInfo* info = data.detect ? data.detect->detector(detector) : nullptr;
   if (info) {
@@ -92,10 +95,15 @@ std::vector<std::string> gamma_row(const ReportData& data, const std::string& de
                       fmt::format("detect.h5 detector '{}' threshold ({})", detector,
                                   info->threshold_rule.empty() ? "rule not recorded" : info->threshold_rule));
   }
-  std::optional<double> computed;
-  if (our_max_m) computed = paper::kGnssPositionErrorM + *our_max_m;
-  return metric_row(label, paper::kGammaM, computed,
-                    computed ? "no detect.h5: the paper's 1.5 m GNSS error + our max abs error" : "needs evaluate.h5 or detect.h5");
+  if (!data.evaluate) return metric_row(label, paper::kGammaM, std::nullopt, "needs evaluate.h5 or detect.h5");
+  const auto terms = data.evaluate->threshold_terms.find("validation");
+  const std::optional<double> validation_max_m = terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
+  if (!validation_max_m) {
+    throw DataError(data.input("evaluate").path.string(), "/threshold_terms/validation",
+                    "no validation maximum to compute gamma from (the report never takes it from the test split)");
+  }
+  return metric_row(label, paper::kGammaM, paper::kGnssPositionErrorM + *validation_max_m,
+                    "no detect.h5: the paper's 1.5 m GNSS error + our validation max abs error");
 }
 
 }  // namespace
@@ -142,7 +150,7 @@ Table paper_comparison_table(const ReportData& data, const std::string& detector
   table.rows.push_back(metric_row("MAE (m)", paper::kMaeM, ours("mae_m"), where));
   table.rows.push_back(metric_row("max absolute error (m)", paper::kMaxAbsErrorM, ours("max_m"), where));
   table.rows.push_back(metric_row("min absolute error (m)", paper::kMinAbsErrorM, ours("min_m"), where));
-  table.rows.push_back(gamma_row(data, detector, ours("max_m")));
+  table.rows.push_back(gamma_row(data, detector));
   table.rows.push_back(exit_ramp_row(data, detector));
   table.rows.push_back(latency_row(data, detector));
   const std::string source = data_source_description(data);

@@ -31,6 +31,7 @@ void write_detectors(Hdf5Writer& writer, const DetectResult& result) {
     writer.set_attribute(group, "units", detector.units);
     writer.set_attribute(group, "description", detector.description);
     if (detector.drift_m) writer.set_attribute(group, "drift_m", *detector.drift_m);
+    writer.set_attribute(group, "designed_false_alarms_per_hour", detector.designed_false_alarms_per_hour);
   }
 }
 
@@ -41,6 +42,7 @@ void write_scenario(Hdf5Writer& writer, const ScenarioRecord& scenario, const st
   writer.set_attribute(group, "name", scenario.name);
   writer.set_attribute(group, "source", scenario.source);
   writer.set_attribute(group, "external", static_cast<std::int64_t>(scenario.external ? 1 : 0));
+  writer.set_attribute(group, "control", static_cast<std::int64_t>(scenario.control ? 1 : 0));
   if (scenario.external) {  // attacks.h5 does not hold these tracks, so detect.h5 keeps them
     writer.set_attribute(group, "segment", scenario.segment);
     writer.set_attribute(group, "onset_fix", scenario.onset_fix);
@@ -62,6 +64,7 @@ void write_clean_and_roc(Hdf5Writer& writer, const DetectResult& result) {
     writer.set_attribute(group, "clean_hours", result.clean[d].clean_hours);
     writer.set_attribute(group, "alarm_events", result.clean[d].alarm_events);
     writer.set_attribute(group, "false_alarms_per_hour", result.clean[d].false_alarms_per_hour);
+    writer.set_attribute(group, "false_alarms_per_hour_upper95", result.clean[d].false_alarms_per_hour_upper95);
     if (!result.roc[d]) continue;
     const RocRecord& roc = *result.roc[d];
     const std::string roc_group = std::string(kRoc) + "/" + id;
@@ -80,7 +83,7 @@ void write_equal_false_alarm(Hdf5Writer& writer, const EqualFalseAlarmRecord& eq
   writer.set_attribute(kEqualFar, "threshold_source", equal.threshold_source);
   writer.write(kEqualFarTargets, equal.targets_per_hour, {"1/h", {}, "common false-alarm budgets"});
   writer.write(kEqualFarSummary, equal.summary.values,
-               {"1/h,threshold units,1/h,1,1,s,1", equal_false_alarm_summary_columns(),
+               {"1/h,threshold units,1/h,1,1,s,1,1/h", equal_false_alarm_summary_columns(),
                 "per (detector, target): the operating point and how many scenarios it detects"});
   writer.write(kEqualFarSummaryDetector, equal.summary.row_names, {"1", {}, "row labels of summary"});
   writer.write(kEqualFarTable, equal.table.values,
@@ -93,7 +96,7 @@ std::optional<double> optional_number(const Hdf5Reader& reader, const std::strin
   try {
     return reader.number_attribute(object, name);
   } catch (const DataError&) {
-    return std::nullopt;  // an attribute only some groups have (CUSUM's drift_m)
+    return std::nullopt;  // an attribute only some groups have (CUSUM's drift_m) or older files lack
   }
 }
 
@@ -101,7 +104,8 @@ DetectorRecord read_detector(const Hdf5Reader& reader, const std::string& id) {
   const std::string group = std::string(kDetectors) + "/" + id;
   return {id, reader.number_attribute(group, "threshold"), reader.string_attribute(group, "threshold_rule"),
           reader.string_attribute(group, "units"), reader.string_attribute(group, "description"),
-          optional_number(reader, group, "drift_m")};
+          optional_number(reader, group, "drift_m"),
+          optional_number(reader, group, "designed_false_alarms_per_hour").value_or(std::numeric_limits<double>::quiet_NaN())};
 }
 
 ScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id, const std::vector<DetectorRecord>& detectors) {
@@ -111,6 +115,7 @@ ScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id, co
   scenario.name = reader.string_attribute(group, "name");
   scenario.source = reader.string_attribute(group, "source");
   scenario.external = reader.integer_attribute(group, "external") != 0;
+  scenario.control = optional_number(reader, group, "control").value_or(0.0) != 0.0;
   scenario.predicted_step_m = reader.read_vector(group + "/predicted_step_m");
   const Eigen::Index fixes = scenario.predicted_step_m.size();
   scenario.gnss_step_m = reader.read_vector(group + "/gnss_step_m", fixes);
@@ -165,7 +170,8 @@ const std::vector<std::string>& detect_result_columns() {
 
 const std::vector<std::string>& equal_false_alarm_summary_columns() {
   static const std::vector<std::string> names = {"target_per_hour", "threshold", "false_alarms_per_hour", "alarm_events",
-                                                 "detection_rate", "median_time_to_detect_s", "detected_scenarios"};
+                                                 "detection_rate", "median_time_to_detect_s", "detected_scenarios",
+                                                 "false_alarms_per_hour_upper95"};
   return names;
 }
 
@@ -211,7 +217,8 @@ DetectResult read_detect_file(const std::filesystem::path& path) {
   for (const DetectorRecord& detector : result.detectors) {
     const std::string clean = std::string(kClean) + "/" + detector.id;
     result.clean.push_back({reader.number_attribute(clean, "clean_hours"), reader.integer_attribute(clean, "alarm_events"),
-                            reader.number_attribute(clean, "false_alarms_per_hour")});
+                            reader.number_attribute(clean, "false_alarms_per_hour"),
+                            optional_number(reader, clean, "false_alarms_per_hour_upper95").value_or(std::numeric_limits<double>::quiet_NaN())});
     const std::string roc = std::string(kRoc) + "/" + detector.id;
     result.roc.push_back(reader.has(roc) ? std::optional<RocRecord>(read_roc(reader, roc)) : std::nullopt);
     result.step_us_median.push_back(reader.number_attribute(kLatency, detector.id + "_step_us_median"));

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,8 @@ struct DetectorRecord {
   std::string units;
   std::string description;
   std::optional<double> drift_m;  ///< CUSUM only
+  /// The rate its threshold was designed for ([detect] false_alarms_per_hour); NaN for a rule.
+  double designed_false_alarms_per_hour = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// A detector's statistic and alarms on one scenario's fixes.
@@ -57,6 +60,9 @@ struct ScenarioRecord {
   std::string name;
   std::string source;
   bool external = false;
+  /// A no-attack control: its spoofed fixes are the true ones, so an alarm on it is a false alarm
+  /// and the ROC and detection rates leave it out.
+  bool control = false;
   /// External traces only (attacks.h5 holds the others): where the track is and the track itself.
   std::int64_t segment = 0;
   std::int64_t onset_fix = 0;
@@ -72,6 +78,8 @@ struct CleanFalseAlarms {
   double clean_hours = 0.0;
   std::int64_t alarm_events = 0;
   double false_alarms_per_hour = 0.0;
+  /// Exact 95 % Poisson upper bound on the rate (stats/distributions poisson_rate_upper_bound); NaN without hours.
+  double false_alarms_per_hour_upper95 = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// /roc/<id>.

@@ -112,7 +112,11 @@ EvaluateThresholdTerms read_evaluate_threshold_terms(const std::filesystem::path
   const Hdf5Reader reader(path);
   const std::string validation = std::string(kThresholdTerms) + "/validation";
   EvaluateThresholdTerms terms;
-  terms.terms = read_threshold_terms(reader, reader.has(validation) ? validation : std::string(kThresholdTerms) + "/test");
+  // gamma and every calibrated threshold are judged on the test split: never take them from it.
+  if (!reader.has(validation)) {
+    throw DataError(path.string(), validation, "no validation threshold terms: detect calibrates on the validation split, never on test (give label a validation split)");
+  }
+  terms.terms = read_threshold_terms(reader, validation);
   terms.step_latency_us_median = reader.number_attribute("/", "step_latency_us_median");
   return terms;
 }

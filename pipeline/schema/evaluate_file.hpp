@@ -54,8 +54,9 @@ struct EvaluateResult {
   double step_latency_us_median = 0.0;
 };
 
-/// What detect reads from evaluate.h5: the threshold terms of the validation split (else of the
-/// test split) and the per-step prediction latency.
+/// What detect reads from evaluate.h5: the threshold terms of the validation split (DataError naming
+/// the file and /threshold_terms/validation when absent: no fallback to test) and the per-step
+/// prediction latency.
 struct EvaluateThresholdTerms {
   NamedMatrix terms;  ///< one row; columns threshold_term_names()
   double step_latency_us_median = 0.0;
