@@ -207,6 +207,9 @@ DetectorInfo read_detector_info(const Hdf5Reader& reader, const std::string& nam
   info.description = optional_string(reader, group, "description");
   info.false_alarms_per_hour = optional_number(reader, "/clean/" + name, "false_alarms_per_hour");
   info.clean_hours = optional_number(reader, "/clean/" + name, "clean_hours");
+  info.alarm_events = optional_number(reader, "/clean/" + name, "alarm_events");
+  info.false_alarms_per_hour_upper95 = optional_number(reader, "/clean/" + name, "false_alarms_per_hour_upper95");
+  info.designed_false_alarms_per_hour = optional_number(reader, group, "designed_false_alarms_per_hour");
   const std::string roc = "/roc/" + name;
   if (reader.has(roc + "/false_alarm_rate")) {
     info.roc_false_alarm_rate = reader.read_vector(roc + "/false_alarm_rate");
@@ -236,6 +239,7 @@ DetectData read_detect_data(const std::filesystem::path& path) {
         data.traces[id][info.name] = std::move(trace);
       }
       const std::string group = "/scenarios/" + id;
+      if (optional_number(reader, group, "control").value_or(0.0) != 0.0) data.control_scenarios.push_back(optional_string(reader, group, "name"));
       if (optional_number(reader, group, "external").value_or(0.0) != 0.0) {
         data.external_scenarios.push_back({id, optional_string(reader, group, "name"), optional_string(reader, group, "source"),
                                            reader.integer_attribute(group, "segment"), reader.integer_attribute(group, "onset_fix")});

@@ -99,6 +99,9 @@ struct DetectorInfo {
   std::string description;
   std::optional<double> false_alarms_per_hour;  ///< /clean/<d>
   std::optional<double> clean_hours;
+  std::optional<double> alarm_events;
+  std::optional<double> false_alarms_per_hour_upper95;  ///< exact 95 % Poisson bound
+  std::optional<double> designed_false_alarms_per_hour;  ///< /detectors/<d>; absent or NaN: a rule
   std::optional<double> auc;                    ///< /roc/<d>
   Eigen::VectorXd roc_false_alarm_rate;
   Eigen::VectorXd roc_detection_probability;
@@ -135,6 +138,8 @@ struct DetectData {
   NamedTable results;  ///< rows "scenario / detector"
   std::vector<std::string> result_scenarios;
   std::vector<std::string> result_detectors;
+  /// Names of the no-attack controls (/scenarios/<id> control = 1): their alarms are false alarms.
+  std::vector<std::string> control_scenarios;
 
   const DetectorInfo* detector(const std::string& name) const;
   /// The results row of (scenario name, detector name), or -1.

@@ -2,6 +2,7 @@
 #include "report/report_tables.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -206,10 +207,17 @@ std::optional<Table> seed_table(const EvaluateData& evaluate) {
   return table;
 }
 
+namespace {
+bool is_control(const DetectData& detect, const std::string& scenario) {
+  return std::find(detect.control_scenarios.begin(), detect.control_scenarios.end(), scenario) != detect.control_scenarios.end();
+}
+}  // namespace
+
 Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_count) {
   Table table{"Threshold ablation: detectors and their threshold rules",
               {"detector", "rule", "threshold", "units", "attacks detected", "median time to detect (s)",
-               "largest undetected offset (m)", "clean false alarms / h", "clean hours", "ROC AUC"},
+               "largest undetected offset (m)", "designed false alarms / h", "clean false alarms / h", "upper 95 % / h", "alarm events",
+               "clean hours", "ROC AUC"},
               {},
               {}};
   for (const DetectorInfo& info : detect.detectors) {
@@ -219,6 +227,7 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
     double largest_undetected_m = -INFINITY;
     for (std::size_t row = 0; row < detect.result_detectors.size(); ++row) {
       if (detect.result_detectors[row] != info.name) continue;
+      if (is_control(detect, detect.result_scenarios[row])) continue;  // no attack: its alarms are false alarms
       ++rows;
       const auto r = static_cast<Eigen::Index>(row);
       if (const auto value = result_value(detect, r, "detected"); value && *value != 0.0) {
@@ -235,8 +244,16 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
                           info.units.empty() ? kAbsent : info.units, fmt::format("{} of {}", detected, rows),
                           format_number(median_s),
                           format_number(std::isfinite(largest_undetected_m) ? std::optional<double>(largest_undetected_m) : std::nullopt),
-                          format_number(info.false_alarms_per_hour), format_number(info.clean_hours), format_number(info.auc)});
+                          format_number(info.designed_false_alarms_per_hour), format_number(info.false_alarms_per_hour),
+                          format_number(info.false_alarms_per_hour_upper95), format_number(info.alarm_events), format_number(info.clean_hours),
+                          format_number(info.auc)});
   }
+  if (!detect.control_scenarios.empty()) {
+    table.notes.push_back(fmt::format("The no-attack control ({}) is not counted as an attack: any alarm on it is a false alarm.",
+                                      fmt::join(detect.control_scenarios, ", ")));
+  }
+  table.notes.push_back("A rate is only as good as its hours: the upper 95 % bound is the exact Poisson bound from the alarm events "
+                        "and clean hours (3.0 / hours with none); a designed rate is judged by whether it lies within it.");
   table.notes.push_back(fmt::format("Attack suite of {} scenarios (detect.h5 /results); false alarms on the held-out clean "
                                     "drives (detect.h5 /clean).", scenario_count));
   return table;
@@ -270,7 +287,8 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
   if (!detect.equal_false_alarm) return std::nullopt;
   const EqualFalseAlarmData& equal = *detect.equal_false_alarm;
   Table table{"Detectors at equal false-alarm rates",
-              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h", "attacks detected", "median time to detect (s)"},
+              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h", "upper 95 % / h", "attacks detected",
+               "median time to detect (s)"},
               {},
               {}};
   auto column = [&](Eigen::Index row, const std::string& name) -> std::optional<double> {
@@ -284,7 +302,8 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
     const std::string detected_text = detected && rate && *rate > 0.0 ? fmt::format("{:.0f} of {:.0f}", *detected, *detected / *rate)
                                       : detected ? fmt::format("{:.0f}", *detected) : kAbsent;
     table.rows.push_back({equal.summary.row_names[static_cast<std::size_t>(row)], format_number(column(row, "target_per_hour")),
-                          format_number(column(row, "threshold")), format_number(column(row, "false_alarms_per_hour")), detected_text,
+                          format_number(column(row, "threshold")), format_number(column(row, "false_alarms_per_hour")),
+                          format_number(column(row, "false_alarms_per_hour_upper95")), detected_text,
                           format_number(column(row, "median_time_to_detect_s"))});
   }
   table.notes.push_back(fmt::format("Each threshold is the lowest at which the detector raises at most the target number of alarm "

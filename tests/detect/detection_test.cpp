@@ -1,19 +1,24 @@
 // compute_detection on a synthetic drive: one result row per (scenario, detector), and an error
 // inside the parallel scenario loop reaches the caller as the stage's error.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "attack/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
+#include "core/manifest.hpp"
 #include "detect/detect_stage.hpp"
 #include "detect/detection.hpp"
+#include "stats/distributions.hpp"
 
 namespace gnssguard {
 namespace {
 
-DetectionInputs drive_inputs() {
+DetectionInputs drive_inputs(const testing::DriveOptions& drive_options = {}) {
   DetectionInputs inputs;
-  inputs.segments = {testing::synthetic_drive()};
+  inputs.segments = {testing::synthetic_drive(drive_options)};
   inputs.labels = make_labels(inputs.segments, LabelOptions{}, "detection_test.toml");
   LstmConfig config;
   config.input_features = static_cast<int>(inputs.labels.feature_names.size());
@@ -67,6 +72,51 @@ TEST(ComputeDetection, NothingToScoreIsAConfigError) {
   DetectionInputs inputs = drive_inputs();
   inputs.tracks.clear();
   EXPECT_THROW(compute_detection(inputs, DetectOptions{}), ConfigError);
+}
+
+TEST(ComputeDetection, ADesignedRateSetsAndRecordsEveryThresholdButThePapers) {
+  DetectOptions options;
+  options.false_alarms_per_hour = 1.0;
+  testing::DriveOptions noisy;  // 60 s of validation with receiver noise: dozens of runs above p90
+  noisy.duration_s = 300.0;
+  noisy.position_noise_m = 0.05;
+  options.tail_base_percentile = 90.0;
+  const DetectResult result = compute_detection(drive_inputs(noisy), options);
+  ASSERT_EQ(result.detectors.size(), 5u);  // one designed calibrated detector, not one per rule
+  EXPECT_EQ(result.detectors[1].id, "calibrated");
+  EXPECT_TRUE(std::isnan(result.detectors[0].designed_false_alarms_per_hour));  // the paper's gamma
+  for (std::size_t d = 1; d < result.detectors.size(); ++d) {
+    EXPECT_EQ(result.detectors[d].designed_false_alarms_per_hour, 1.0) << result.detectors[d].id;
+    EXPECT_THAT(result.detectors[d].threshold_rule, ::testing::StartsWith("designed 1/h")) << result.detectors[d].id;
+    EXPECT_TRUE(std::isfinite(result.detectors[d].threshold)) << result.detectors[d].id;
+  }
+  for (const CleanFalseAlarms& clean : result.clean) {
+    EXPECT_NEAR(clean.false_alarms_per_hour_upper95, poisson_rate_upper_bound(static_cast<std::size_t>(clean.alarm_events), clean.clean_hours), 1e-9);
+  }
+}
+
+TEST(ComputeDetection, TooLittleValidationForATailIsAnErrorNamingTheDetector) {
+  DetectOptions options;
+  options.detectors = {"heading"};
+  options.false_alarms_per_hour = 1.0;
+  options.tail_base_percentile = 99.99;  // leaves at most a run or two above the base level
+  try {
+    compute_detection(drive_inputs(), options);
+    FAIL() << "expected a DataError";
+  } catch (const DataError& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("heading"));
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("runs above the base level"));
+  }
+}
+
+TEST(DetectOptions, ADesignedRateAndAThresholdRuleTogetherAreAConfigError) {
+  const Manifest both = Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nmotion_threshold_rule = \"max\"\n", "m.toml");
+  EXPECT_THROW(DetectOptions::from_manifest(both.section("detect")), ConfigError);
+  const Manifest designed = Manifest::parse("[detect]\nfalse_alarms_per_hour = 2.0\ntail_base_percentile = 95.0\n", "m.toml");
+  const DetectOptions options = DetectOptions::from_manifest(designed.section("detect"));
+  EXPECT_EQ(options.false_alarms_per_hour, 2.0);
+  EXPECT_EQ(options.tail_base_percentile, 95.0);
+  EXPECT_FALSE(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect")).false_alarms_per_hour);
 }
 
 }  // namespace
