@@ -153,9 +153,9 @@ void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const D
     design.validation_scores = validation_scores(spec, drives, options);
     const TailFit fit = fit_score_tail(design, spec.id);
     spec.threshold = design_threshold(spec.design, design, spec.id);
-    spec.rule_text = fmt::format("designed {}/h: GPD (PWM) over {} runs above p{} = {:.4g} in {:.3g} validation h, xi {:.3f}, sigma {:.4g}",
+    spec.rule_text = fmt::format("designed {}/h: GPD (PWM) over {} runs above p{} = {:.4g} in {:.3g} validation h, xi {:.3f} (fitted {:.3f}), sigma {:.4g}",
                                  design.false_alarms_per_hour, fit.cluster_count, design.tail_base_percentile, fit.base_level,
-                                 design.validation_hours, fit.shape, fit.scale);
+                                 design.validation_hours, fit.shape, fit.fitted_shape, fit.scale);
   } else {
     spec.threshold = design_threshold(spec.design, design, spec.id);
     spec.rule_text = fmt::format("designed {}/h: {} at {:.0f} fixes/h", design.false_alarms_per_hour,

@@ -79,8 +79,16 @@ TailFit fit_score_tail(const DesignInputs& inputs, const std::string& detector) 
   for (std::size_t c = 0; c < maxima.size(); ++c) excesses[static_cast<Eigen::Index>(c)] = maxima[c] - fit.base_level;
   try {
     const GeneralizedPareto gpd = fit_generalized_pareto_pwm(excesses);
+    fit.fitted_shape = gpd.shape;
     fit.shape = gpd.shape;
     fit.scale = gpd.scale;
+    if (gpd.shape < 0.0) {
+      // A bounded tail from a few dozen maxima ends near (PWM: even below) the largest one, and a
+      // designed rate far beyond the data then lands on the validation maximum: the max rule's
+      // failure again. Use the exponential tail instead (shape 0, scale = mean excess, its ML fit).
+      fit.shape = 0.0;
+      fit.scale = excesses.mean();
+    }
   } catch (const std::invalid_argument& error) {
     throw DataError("", key, fmt::format("GPD fit to {} run maxima failed: {}", fit.cluster_count, error.what()));
   }

@@ -5,7 +5,8 @@
 // - empirical_tail: peaks over threshold on the clean validation scores (Davison and Smith, JRSS B
 //   1990; Coles, "An Introduction to Statistical Modeling of Extreme Values", 2001, 4-5):
 //   exceedances of a base level u are declustered into runs, a generalised Pareto G is fitted to
-//   the run maxima's excesses (stats/generalized_pareto), and x solves
+//   the run maxima's excesses (stats/generalized_pareto; a fitted shape < 0 is replaced by the
+//   exponential tail, shape 0, so a bounded fit does not end the design at the sample maximum), and x solves
 //   cluster_rate_per_hour(u) (1 - G(x - u)) = R;
 // - chi_square: a statistic that is chi-square with k degrees of freedom on clean driving (a
 //   normalised innovation squared): x = upper quantile at R / fixes_per_hour;
@@ -56,7 +57,10 @@ struct TailFit {
   double base_level = 0.0;              ///< u
   std::size_t cluster_count = 0;        ///< runs of consecutive finite scores > u
   double cluster_rate_per_hour = 0.0;   ///< cluster_count / validation_hours
-  double shape = 0.0, scale = 0.0;      ///< of the run maxima's excesses over u
+  double fitted_shape = 0.0;            ///< the PWM estimate of xi
+  /// The tail used: the PWM fit, or for a fitted shape < 0 the exponential (shape 0, scale = mean
+  /// excess): a bounded tail fitted to a few dozen maxima is not extrapolated.
+  double shape = 0.0, scale = 0.0;
   /// The x with cluster_rate_per_hour x P(excess > x - u) = rate_per_hour (>= u).
   double threshold_for_rate(double rate_per_hour) const;
 };
