@@ -60,9 +60,6 @@ struct ScenarioRecord {
   std::string name;
   std::string source;
   bool external = false;
-  /// A no-attack control: its spoofed fixes are the true ones, so an alarm on it is a false alarm
-  /// and the ROC and detection rates leave it out.
-  bool control = false;
   /// External traces only (attacks.h5 holds the others): where the track is and the track itself.
   std::int64_t segment = 0;
   std::int64_t onset_fix = 0;
@@ -71,6 +68,9 @@ struct ScenarioRecord {
   Eigen::VectorXd predicted_step_m;
   Eigen::VectorXd gnss_step_m;
   std::vector<DetectorScores> detectors;  ///< one per DetectResult::detectors
+  /// A no-attack control: its spoofed fixes are the true ones, so an alarm on it is a false alarm
+  /// and the ROC and detection rates leave it out.
+  bool control = false;
 };
 
 /// /clean/<id>: false alarms on the held-out clean drives.

@@ -151,7 +151,7 @@ TEST_F(DetectStage, EqualFalseAlarmThresholdsHoldTheirBudgetOnTheCleanTestDrives
   const Hdf5Reader detect_file(run_file("detect.h5"));
   const double clean_hours = detect_file.number_attribute("/equal_far", "clean_hours");
   EXPECT_NEAR(detect_file.number_attribute("/equal_far", "resolution_per_hour"), 1.0 / clean_hours, 1e-9);
-  const Eigen::MatrixXd summary = detect_file.read_matrix("/equal_far/summary", 7);
+  const Eigen::MatrixXd summary = detect_file.read_matrix("/equal_far/summary", 8);
   const auto names = detect_file.read_strings("/equal_far/summary_detector");
   ASSERT_EQ(names.size(), detector_names().size() * 2);
   for (Eigen::Index r = 0; r < summary.rows(); ++r) {

@@ -12,6 +12,7 @@
 #include "detect/detect_stage.hpp"
 #include "detect/detection.hpp"
 #include "stats/distributions.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard {
 namespace {
@@ -107,6 +108,33 @@ TEST(ComputeDetection, TooLittleValidationForATailIsAnErrorNamingTheDetector) {
     EXPECT_THAT(error.what(), ::testing::HasSubstr("heading"));
     EXPECT_THAT(error.what(), ::testing::HasSubstr("runs above the base level"));
   }
+}
+
+TEST(ComputeDetection, DesignedRateUpperBoundAndControlRoundTripThroughDetectH5) {
+  testing::DriveOptions noisy;  // enough validation runs for a tail
+  noisy.duration_s = 300.0;
+  noisy.position_noise_m = 0.05;
+  DetectionInputs inputs = drive_inputs(noisy);
+  DetectionTrack control = inputs.tracks.front();  // the clean fixes flagged as attacked: no attack at all
+  control.id = "control";
+  control.track.name = "no_attack_control";
+  control.track.track.lat_deg = inputs.segments.front().lat_deg;
+  inputs.tracks.push_back(control);
+  DetectOptions options;
+  options.detectors = {"paper", "heading"};
+  options.false_alarms_per_hour = 5.0;
+  options.tail_base_percentile = 90.0;
+  const DetectResult result = compute_detection(inputs, options);
+  EXPECT_FALSE(result.scenarios[0].control);
+  EXPECT_TRUE(result.scenarios[2].control);
+  const testing::ScratchDir dir("detect-fields");
+  write_detect_file(dir / "detect.h5", result, Provenance{});
+  const DetectResult read = read_detect_file(dir / "detect.h5");
+  EXPECT_TRUE(std::isnan(read.detectors[0].designed_false_alarms_per_hour));
+  EXPECT_EQ(read.detectors[1].designed_false_alarms_per_hour, 5.0);
+  EXPECT_EQ(read.clean[1].false_alarms_per_hour_upper95, result.clean[1].false_alarms_per_hour_upper95);
+  EXPECT_TRUE(std::isfinite(read.clean[1].false_alarms_per_hour_upper95));
+  for (const ScenarioRecord& scenario : read.scenarios) EXPECT_EQ(scenario.control, scenario.id == "control") << scenario.id;  // member order
 }
 
 TEST(DetectOptions, ADesignedRateAndAThresholdRuleTogetherAreAConfigError) {

@@ -192,7 +192,7 @@ DetectResult detect_result() {
   equal.resolution_per_hour = 2.0;
   equal.threshold_source = "clean test fixes";
   equal.targets_per_hour = Eigen::VectorXd::Zero(1);
-  equal.summary = named(Eigen::MatrixXd::Constant(2, 7, 0.5), equal_false_alarm_summary_columns(), {"paper", "cusum"});
+  equal.summary = named(Eigen::MatrixXd::Constant(2, 8, 0.5), equal_false_alarm_summary_columns(), {"paper", "cusum"});
   equal.table = named(Eigen::MatrixXd::Constant(4, 7, kNaN), equal_false_alarm_table_columns(), {"paper", "paper", "cusum", "cusum"});
   equal.table_scenario = {"drift", "trace:route", "drift", "trace:route"};
   result.equal_false_alarm = equal;
