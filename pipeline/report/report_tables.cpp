@@ -2,11 +2,13 @@
 #include "report/report_tables.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "core/error.hpp"
 #include "report/paper_reference.hpp"
 #include "report/report_figures.hpp"
 #include "stats/percentile.hpp"
@@ -84,7 +86,9 @@ std::vector<std::string> latency_row(const ReportData& data, const std::string& 
   return metric_row(label, paper::kStepLatencyMs, ours_ms, note);
 }
 
-std::vector<std::string> gamma_row(const ReportData& data, const std::string& detector, std::optional<double> our_max_m) {
+/// gamma = 1.5 m + the validation maximum, as detect sets it; never from the split the table shows
+/// (test), which would tune gamma on the data it is judged on.
+std::vector<std::string> gamma_row(const ReportData& data, const std::string& detector) {
   const std::string label = "gamma, detection threshold (m)";
   const DetectorInfo* info = data.detect ? data.detect->detector(detector) : nullptr;
   if (info) {
@@ -92,10 +96,15 @@ std::vector<std::string> gamma_row(const ReportData& data, const std::string& de
                       fmt::format("detect.h5 detector '{}' threshold ({})", detector,
                                   info->threshold_rule.empty() ? "rule not recorded" : info->threshold_rule));
   }
-  std::optional<double> computed;
-  if (our_max_m) computed = paper::kGnssPositionErrorM + *our_max_m;
-  return metric_row(label, paper::kGammaM, computed,
-                    computed ? "no detect.h5: the paper's 1.5 m GNSS error + our max abs error" : "needs evaluate.h5 or detect.h5");
+  if (!data.evaluate) return metric_row(label, paper::kGammaM, std::nullopt, "needs evaluate.h5 or detect.h5");
+  const auto terms = data.evaluate->threshold_terms.find("validation");
+  const std::optional<double> validation_max_m = terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
+  if (!validation_max_m) {
+    throw DataError(data.input("evaluate").path.string(), "/threshold_terms/validation",
+                    "no validation maximum to compute gamma from (the report never takes it from the test split)");
+  }
+  return metric_row(label, paper::kGammaM, paper::kGnssPositionErrorM + *validation_max_m,
+                    "no detect.h5: the paper's 1.5 m GNSS error + our validation max abs error");
 }
 
 }  // namespace
@@ -142,7 +151,7 @@ Table paper_comparison_table(const ReportData& data, const std::string& detector
   table.rows.push_back(metric_row("MAE (m)", paper::kMaeM, ours("mae_m"), where));
   table.rows.push_back(metric_row("max absolute error (m)", paper::kMaxAbsErrorM, ours("max_m"), where));
   table.rows.push_back(metric_row("min absolute error (m)", paper::kMinAbsErrorM, ours("min_m"), where));
-  table.rows.push_back(gamma_row(data, detector, ours("max_m")));
+  table.rows.push_back(gamma_row(data, detector));
   table.rows.push_back(exit_ramp_row(data, detector));
   table.rows.push_back(latency_row(data, detector));
   const std::string source = data_source_description(data);
@@ -198,10 +207,17 @@ std::optional<Table> seed_table(const EvaluateData& evaluate) {
   return table;
 }
 
+namespace {
+bool is_control(const DetectData& detect, const std::string& scenario) {
+  return std::find(detect.control_scenarios.begin(), detect.control_scenarios.end(), scenario) != detect.control_scenarios.end();
+}
+}  // namespace
+
 Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_count) {
   Table table{"Threshold ablation: detectors and their threshold rules",
               {"detector", "rule", "threshold", "units", "attacks detected", "median time to detect (s)",
-               "largest undetected offset (m)", "clean false alarms / h", "clean hours", "ROC AUC"},
+               "largest undetected offset (m)", "designed false alarms / h", "clean false alarms / h", "upper 95 % / h", "alarm events",
+               "clean hours", "ROC AUC"},
               {},
               {}};
   for (const DetectorInfo& info : detect.detectors) {
@@ -211,6 +227,7 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
     double largest_undetected_m = -INFINITY;
     for (std::size_t row = 0; row < detect.result_detectors.size(); ++row) {
       if (detect.result_detectors[row] != info.name) continue;
+      if (is_control(detect, detect.result_scenarios[row])) continue;  // no attack: its alarms are false alarms
       ++rows;
       const auto r = static_cast<Eigen::Index>(row);
       if (const auto value = result_value(detect, r, "detected"); value && *value != 0.0) {
@@ -227,8 +244,16 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
                           info.units.empty() ? kAbsent : info.units, fmt::format("{} of {}", detected, rows),
                           format_number(median_s),
                           format_number(std::isfinite(largest_undetected_m) ? std::optional<double>(largest_undetected_m) : std::nullopt),
-                          format_number(info.false_alarms_per_hour), format_number(info.clean_hours), format_number(info.auc)});
+                          format_number(info.designed_false_alarms_per_hour), format_number(info.false_alarms_per_hour),
+                          format_number(info.false_alarms_per_hour_upper95), format_number(info.alarm_events), format_number(info.clean_hours),
+                          format_number(info.auc)});
   }
+  if (!detect.control_scenarios.empty()) {
+    table.notes.push_back(fmt::format("The no-attack control ({}) is not counted as an attack: any alarm on it is a false alarm.",
+                                      fmt::join(detect.control_scenarios, ", ")));
+  }
+  table.notes.push_back("A rate is only as good as its hours: the upper 95 % bound is the exact Poisson bound from the alarm events "
+                        "and clean hours (3.0 / hours with none); a designed rate is judged by whether it lies within it.");
   table.notes.push_back(fmt::format("Attack suite of {} scenarios (detect.h5 /results); false alarms on the held-out clean "
                                     "drives (detect.h5 /clean).", scenario_count));
   return table;
@@ -262,7 +287,8 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
   if (!detect.equal_false_alarm) return std::nullopt;
   const EqualFalseAlarmData& equal = *detect.equal_false_alarm;
   Table table{"Detectors at equal false-alarm rates",
-              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h", "attacks detected", "median time to detect (s)"},
+              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h", "upper 95 % / h", "attacks detected",
+               "median time to detect (s)"},
               {},
               {}};
   auto column = [&](Eigen::Index row, const std::string& name) -> std::optional<double> {
@@ -276,7 +302,8 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
     const std::string detected_text = detected && rate && *rate > 0.0 ? fmt::format("{:.0f} of {:.0f}", *detected, *detected / *rate)
                                       : detected ? fmt::format("{:.0f}", *detected) : kAbsent;
     table.rows.push_back({equal.summary.row_names[static_cast<std::size_t>(row)], format_number(column(row, "target_per_hour")),
-                          format_number(column(row, "threshold")), format_number(column(row, "false_alarms_per_hour")), detected_text,
+                          format_number(column(row, "threshold")), format_number(column(row, "false_alarms_per_hour")),
+                          format_number(column(row, "false_alarms_per_hour_upper95")), detected_text,
                           format_number(column(row, "median_time_to_detect_s"))});
   }
   table.notes.push_back(fmt::format("Each threshold is the lowest at which the detector raises at most the target number of alarm "

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,8 @@ struct DetectorRecord {
   std::string units;
   std::string description;
   std::optional<double> drift_m;  ///< CUSUM only
+  /// The rate its threshold was designed for ([detect] false_alarms_per_hour); NaN for a rule.
+  double designed_false_alarms_per_hour = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// A detector's statistic and alarms on one scenario's fixes.
@@ -65,6 +68,9 @@ struct ScenarioRecord {
   Eigen::VectorXd predicted_step_m;
   Eigen::VectorXd gnss_step_m;
   std::vector<DetectorScores> detectors;  ///< one per DetectResult::detectors
+  /// A no-attack control: its spoofed fixes are the true ones, so an alarm on it is a false alarm
+  /// and the ROC and detection rates leave it out.
+  bool control = false;
 };
 
 /// /clean/<id>: false alarms on the held-out clean drives.
@@ -72,6 +78,8 @@ struct CleanFalseAlarms {
   double clean_hours = 0.0;
   std::int64_t alarm_events = 0;
   double false_alarms_per_hour = 0.0;
+  /// Exact 95 % Poisson upper bound on the rate (stats/distributions poisson_rate_upper_bound); NaN without hours.
+  double false_alarms_per_hour_upper95 = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// /roc/<id>.
