@@ -1,0 +1,47 @@
+// The noise each detector residual carries on a clean drive, as a standard deviation per fix, so a
+// residual divided by it is a unit-variance statistic and one threshold holds across speed, time
+// step, turn rate and drive. Derivations and the values fitted on the real segment: docs/noise-models.md.
+#pragma once
+
+namespace gnssguard {
+
+/// Sensor noise parameters (1 sigma). GNSS position error = white part + a slowly varying part
+/// modelled as a random walk (comma's u-blox: about 2 m of bias that moves by centimetres per second).
+struct NoiseModel {
+  double position_white_m = 0.01;       ///< white part of each fix's error, per axis
+  double position_walk_m2ps = 1e-3;     ///< random-walk density of the slow part, m^2/s per axis
+  double speed_scale_error = 0.003;     ///< relative CAN speed error left after the scale fit
+  double gyro_noise_rad_per_sqrt_s = 1e-3;  ///< angle random walk of the (bias-corrected) heading rate
+  double gyro_bias_error_radps = 1e-3;  ///< bias error left after the fit (or its drift within a drive)
+  double gyro_scale_error = 0.01;       ///< relative error of the heading rate: phone gyros 0.1-0.2
+  double standstill_speed_mps = 0.3;    ///< CAN speed below it: the car stands, no course exists
+};
+
+/// Variance per axis of the difference of two fixes `span_s` apart: 2 white + walk x span.
+double position_difference_variance_m2(const NoiseModel& model, double span_s);
+
+/// Sigma of GNSS step - CAN speed x scale x dt, m, for one step of `dt_s` at `speed_mps`.
+double step_residual_sigma_m(const NoiseModel& model, double speed_mps, double dt_s);
+
+/// Sigma of a GNSS course over `baseline_s` at `speed_mps`, rad: cross-track position noise / (v b).
+double course_sigma_rad(const NoiseModel& model, double speed_mps, double baseline_s);
+
+/// Sigma of the integrated heading rate over `window_s` while the car turns by `turn_rad`, rad:
+/// angle random walk, bias error x T and scale error x turn.
+double yaw_integral_sigma_rad(const NoiseModel& model, double window_s, double turn_rad);
+
+/// Sigma of (GNSS course change - integrated heading rate) over `window_s`, rad, with the two
+/// courses taken at `start_speed_mps` and `end_speed_mps` over `baseline_s`.
+double heading_residual_sigma_rad(const NoiseModel& model, double start_speed_mps, double end_speed_mps,
+                                  double baseline_s, double window_s, double turn_rad);
+
+/// Along- and cross-track sigmas of (GNSS displacement - dead-reckoned displacement) over
+/// `window_s` of `distance_m`, aligned with a GNSS course over `baseline_s`, while turning by `turn_rad`.
+struct DisplacementSigma {
+  double along_m = 0.0;
+  double cross_m = 0.0;
+};
+DisplacementSigma displacement_residual_sigma_m(const NoiseModel& model, double distance_m, double window_s,
+                                                double baseline_s, double turn_rad);
+
+}  // namespace gnssguard

@@ -1,0 +1,161 @@
+// The consistency monitor on simulated drives with known noise: its normalised innovations are
+// N(0, 1), its windowed NIS has the chi-square tail it claims, a 0.1 m/s drift is caught, and the
+// batch run is the streaming run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "monitor/consistency_monitor.hpp"
+#include "monitor/monitor_detector.hpp"
+#include "monitor/monitor_thresholds.hpp"
+#include "stats/cusum_run_length.hpp"
+#include "stats/distributions.hpp"
+#include "monitor/simulated_drive.hpp"
+
+namespace gnssguard {
+namespace {
+
+MonitorOptions matched_options(const testing::SimulatedDriveOptions& drive) {
+  MonitorOptions options;
+  options.noise.position_white_m = drive.position_white_m;
+  options.noise.position_walk_m2ps = drive.position_walk_m2ps;
+  options.noise.speed_scale_error = 0.02;     // the initial scale (1) is 1 % off
+  options.noise.gyro_bias_error_radps = 3e-3; // the initial bias (0) is 2e-3 off
+  options.noise.gyro_noise_rad_per_sqrt_s = 1e-4;
+  options.noise.gyro_scale_error = 0.0;
+  options.thresholds = monitor_thresholds_for_rate(options, 1.0, 10.0);
+  return options;
+}
+
+struct Moments {
+  double mean_nis = 0, along_variance = 0, cross_variance = 0, along_mean = 0;
+  std::size_t count = 0;
+};
+
+Moments innovation_moments(const std::vector<MonitorScore>& scores) {
+  Moments m;
+  for (const MonitorScore& s : scores) {
+    if (!s.evaluated) continue;
+    m.mean_nis += s.nis;
+    m.along_mean += s.whitened.x();
+    m.along_variance += s.whitened.x() * s.whitened.x();
+    m.cross_variance += s.whitened.y() * s.whitened.y();
+    ++m.count;
+  }
+  const double n = static_cast<double>(m.count);
+  m.mean_nis /= n, m.along_mean /= n, m.along_variance /= n, m.cross_variance /= n;
+  return m;
+}
+
+TEST(ConsistencyMonitor, NormalisedInnovationsHaveUnitVarianceOnStraightAndTurningDrives) {
+  for (const bool turning : {false, true}) {
+    testing::SimulatedDriveOptions drive;
+    drive.turning = turning;
+    drive.seed = turning ? 11 : 12;
+    const std::vector<MonitorScore> scores = run_monitor(testing::simulated_drive(drive), matched_options(drive), {});
+    const Moments m = innovation_moments(scores);
+    ASSERT_GT(m.count, 5900u);
+    EXPECT_NEAR(m.along_variance, 1.0, 0.06) << "turning " << turning;
+    EXPECT_NEAR(m.cross_variance, 1.0, 0.06) << "turning " << turning;
+    EXPECT_NEAR(m.mean_nis, 2.0, 0.1) << "turning " << turning;
+    EXPECT_NEAR(m.along_mean, 0.0, 0.05) << "turning " << turning;
+  }
+}
+
+TEST(ConsistencyMonitor, WindowedNisExceedsItsChiSquareQuantileAtTheClaimedRate) {
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 3600.0;
+  drive.seed = 21;
+  MonitorOptions options = matched_options(drive);
+  constexpr double kTail = 0.01;
+  const double quantile = chi_square_upper_quantile(kTail, 2.0 * options.nis_window_fixes);
+  const std::vector<MonitorScore> scores = run_monitor(testing::simulated_drive(drive), options, {});
+  double exceed = 0, evaluated = 0;
+  for (const MonitorScore& s : scores) {
+    if (!s.evaluated) continue;
+    ++evaluated;
+    exceed += s.windowed_nis > quantile;
+  }
+  // 36 000 overlapping windows are about 3 600 independent ones: 1 % +- 0.5 % covers 3 sigma.
+  EXPECT_NEAR(exceed / evaluated, kTail, 0.005);
+}
+
+TEST(ConsistencyMonitor, DesignedThresholdsFollowChiSquareAndSiegmund) {
+  MonitorOptions options;
+  const MonitorThresholds t = monitor_thresholds_for_rate(options, 2.0, 10.0);
+  EXPECT_DOUBLE_EQ(t.windowed_nis, chi_square_upper_quantile(1.0 / 36000.0, 20.0));
+  EXPECT_NEAR(cusum_average_run_length(options.cusum_drift_k, t.cusum), 36000.0 * 4.0, 36000.0 * 4.0 * 1e-6);
+  EXPECT_THROW(monitor_thresholds_for_rate(options, 0.0, 10.0), ConfigError);
+}
+
+TEST(ConsistencyMonitor, CleanDriveAtADesignedRateOfOnePerHourRaisesNoAlarmInTenMinutes) {
+  testing::SimulatedDriveOptions drive;
+  drive.seed = 31;
+  const DetectorOutput out = run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {});
+  EXPECT_EQ(std::count(out.alarm.begin(), out.alarm.end(), 1), 0);
+}
+
+TEST(ConsistencyMonitor, DriftOfTenCentimetresPerSecondIsCaughtBeforeTheFakeIsOneMetreOff) {
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 120.0;
+  drive.seed = 41;
+  drive.drift_mps = 0.1;
+  drive.drift_onset_s = 60.0;
+  const DetectorOutput out = run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {});
+  Eigen::Index first_alarm = -1;
+  for (std::size_t i = 0; i < out.alarm.size() && first_alarm < 0; ++i) {
+    if (out.alarm[i]) first_alarm = static_cast<Eigen::Index>(i);
+  }
+  ASSERT_GE(first_alarm, 0) << "the drift was never caught";
+  const double offset_m = 0.1 * (static_cast<double>(first_alarm) * 0.1 - 60.0);
+  EXPECT_GT(offset_m, 0.0) << "alarm before the onset";
+  EXPECT_LT(offset_m, 1.0);
+  RecordProperty("offset_at_detection_m", std::to_string(offset_m));
+}
+
+TEST(ConsistencyMonitor, BatchScoresAreTheStreamingScores) {
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 60.0;
+  const DetectorInput input = testing::simulated_drive(drive);
+  const MonitorOptions options = matched_options(drive);
+  const std::vector<MonitorScore> batch = run_monitor(input, options, {});
+  const DetectorOutput detector = run_monitor_detector(input, options, {});
+  ConsistencyMonitor streaming(options);
+  double t = 0.0;
+  for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+    if (i > 0) t += input.dt_s[i - 1];
+    streaming.push_heading_rate(t, input.gyro_down_radps[i]);  // the other order than run_monitor's
+    streaming.push_speed(t, input.can_speed_mps[i]);
+    const MonitorScore s = streaming.push_fix(t, input.lat_deg[i], input.lon_deg[i]);
+    const auto k = static_cast<std::size_t>(i);
+    ASSERT_EQ(s.evaluated, batch[k].evaluated) << "fix " << i;
+    EXPECT_EQ(s.nis, batch[k].nis) << "fix " << i;
+    EXPECT_EQ(s.score, batch[k].score) << "fix " << i;
+    if (s.evaluated) EXPECT_EQ(s.score, detector.score[i]) << "fix " << i;
+  }
+}
+
+TEST(ConsistencyMonitor, SamplesBetweenFixesArePropagatedThrough) {
+  // Speed pushed at 100 Hz between 10 Hz fixes reaches the same state as the fix-time samples
+  // when it is the same linear ramp.
+  MonitorOptions options;
+  ConsistencyMonitor sparse(options), dense(options);
+  for (ConsistencyMonitor* m : {&sparse, &dense}) m->push_heading_rate(0.0, 0.0);
+  const EnuFrame frame(Geodetic{{37.4, -122.1}, 0.0});
+  for (int i = 0; i <= 30; ++i) {
+    const double t = 0.1 * i;
+    sparse.push_speed(t, 10.0 + t);
+    for (int k = 9; k >= 0 && i > 0; --k) dense.push_speed(t - 0.01 * k, 10.0 + t - 0.01 * k);
+    if (i == 0) dense.push_speed(t, 10.0);
+    const Geodetic fix = frame.geodetic_from_enu({0.0, 10.0 * t + 0.5 * t * t, 0.0});
+    sparse.push_fix(t, fix.lat_deg, fix.lon_deg);
+    dense.push_fix(t, fix.lat_deg, fix.lon_deg);
+  }
+  ASSERT_TRUE(sparse.initialised());
+  EXPECT_NEAR(dense.state()[1], sparse.state()[1], 1e-6);
+  EXPECT_THROW(dense.push_speed(1.0, 0.0), DataError);
+}
+
+}  // namespace
+}  // namespace gnssguard
