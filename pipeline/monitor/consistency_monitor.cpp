@@ -15,7 +15,7 @@ namespace gnssguard {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-enum StateIndex { kEast = 0, kNorth = 1, kHeading = 2, kScale = 3, kBias = 4 };
+enum StateIndex { kEast = 0, kNorth = 1, kHeading = 2, kScale = 3, kBias = 4, kErrorRateEast = 5, kErrorRateNorth = 6 };
 
 }  // namespace
 
@@ -71,9 +71,12 @@ void ConsistencyMonitor::propagate_step(double h_s, double speed_mps, double rat
   const double mid = x[kHeading] + 0.5 * h_s * turn_rate;
   const double distance = x[kScale] * speed_mps * h_s;
   const double sin_mid = std::sin(mid), cos_mid = std::cos(mid);
-  x[kEast] += distance * sin_mid;
-  x[kNorth] += distance * cos_mid;
+  const double decay = std::exp(-h_s / options_.gnss_error_rate_correlation_s);
+  x[kEast] += distance * sin_mid + h_s * x[kErrorRateEast];
+  x[kNorth] += distance * cos_mid + h_s * x[kErrorRateNorth];
   x[kHeading] += h_s * turn_rate;
+  x[kErrorRateEast] *= decay;
+  x[kErrorRateNorth] *= decay;
 
   Covariance f = Covariance::Identity();
   f(kEast, kHeading) = distance * cos_mid;
@@ -83,6 +86,8 @@ void ConsistencyMonitor::propagate_step(double h_s, double speed_mps, double rat
   f(kEast, kBias) = -0.5 * h_s * distance * cos_mid;
   f(kNorth, kBias) = 0.5 * h_s * distance * sin_mid;
   f(kHeading, kBias) = -h_s;
+  f(kEast, kErrorRateEast) = f(kNorth, kErrorRateNorth) = h_s;
+  f(kErrorRateEast, kErrorRateEast) = f(kErrorRateNorth, kErrorRateNorth) = decay;
   covariance_ = f * covariance_ * f.transpose();
 
   const NoiseModel& noise = options_.noise;
@@ -93,6 +98,9 @@ void ConsistencyMonitor::propagate_step(double h_s, double speed_mps, double rat
                                             rate_scale * rate_scale * options_.gyro_scale_correlation_s);
   covariance_(kScale, kScale) += options_.speed_scale_walk_per_sqrt_s * options_.speed_scale_walk_per_sqrt_s * h_s;
   covariance_(kBias, kBias) += options_.gyro_bias_walk_radps_per_sqrt_s * options_.gyro_bias_walk_radps_per_sqrt_s * h_s;
+  const double rate_var = noise.position_drift_mps * noise.position_drift_mps * (1.0 - decay * decay);  // stationary Gauss-Markov
+  covariance_(kErrorRateEast, kErrorRateEast) += rate_var;
+  covariance_(kErrorRateNorth, kErrorRateNorth) += rate_var;
 }
 
 void ConsistencyMonitor::propagate_to(double t_s) {
@@ -112,11 +120,12 @@ bool ConsistencyMonitor::try_initialise(double t_s, const Eigen::Vector2d& en) {
   const Eigen::Vector2d moved = en - first_en_;
   if (moved.norm() < options_.course_baseline_m) return false;  // standing or barely moving: no course yet
   const NoiseModel& noise = options_.noise;
-  state_ << en.x(), en.y(), std::atan2(moved.x(), moved.y()), options_.initial_speed_scale, options_.initial_gyro_bias_radps;
+  state_ << en.x(), en.y(), std::atan2(moved.x(), moved.y()), options_.initial_speed_scale, options_.initial_gyro_bias_radps, 0.0, 0.0;
   const double position_var = noise.position_white_m * noise.position_white_m;
   covariance_.setZero();
   covariance_.diagonal() << position_var, position_var, options_.initial_heading_sigma_rad * options_.initial_heading_sigma_rad,
-      noise.speed_scale_error * noise.speed_scale_error, noise.gyro_bias_error_radps * noise.gyro_bias_error_radps;
+      noise.speed_scale_error * noise.speed_scale_error, noise.gyro_bias_error_radps * noise.gyro_bias_error_radps,
+      noise.position_drift_mps * noise.position_drift_mps, noise.position_drift_mps * noise.position_drift_mps;
   initialised_ = true;
   time_s_ = t_s;
   return true;

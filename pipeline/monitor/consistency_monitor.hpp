@@ -33,6 +33,7 @@ struct MonitorOptions {
   double speed_scale_walk_per_sqrt_s = 2e-4;     ///< how fast the CAN scale may change (tyres, load)
   double gyro_bias_walk_radps_per_sqrt_s = 2e-5; ///< how fast the gyro bias may change
   double gyro_scale_correlation_s = 1.0;    ///< the turn-proportional heading-rate error, as white noise of this correlation
+  double gnss_error_rate_correlation_s = 20.0;  ///< correlation time of the GNSS error's rate (noise.position_drift_mps its sigma)
   double course_baseline_m = 2.0;           ///< the first course (initial heading) is taken over this distance
   int nis_window_fixes = 10;                ///< fixes summed in the windowed NIS (dof = 2 x this)
   double cusum_drift_k = 0.5;               ///< CUSUM reference value, in sigmas of the whitened innovation
@@ -54,7 +55,10 @@ struct MonitorScore {
 
 class ConsistencyMonitor {
  public:
-  static constexpr int kStates = 5;  ///< east m, north m, heading rad (clockwise from north), CAN scale, heading-rate bias rad/s
+  /// east m, north m (of the fix: the true position plus the GNSS error), heading rad (clockwise
+  /// from north), CAN scale, heading-rate bias rad/s, and the GNSS error's east and north rate m/s
+  /// (first-order Gauss-Markov: comma's u-blox error moves by centimetres per second, steadily).
+  static constexpr int kStates = 7;
   using State = Eigen::Matrix<double, kStates, 1>;
   using Covariance = Eigen::Matrix<double, kStates, kStates>;
 

@@ -13,36 +13,56 @@
 namespace gnssguard {
 namespace {
 
+// Squared residuals with the terms of their variance, in groups (one per lag or window). Each
+// group is weighted by 1 / (its mean square)^2, so the fit matches every lag's variance in
+// relative terms instead of letting the long lags, whose variance is largest, decide alone.
 struct Samples {
   std::vector<double> target;
   std::vector<std::vector<double>> features;
-  void add(double y, std::vector<double> x) {
+  std::vector<std::size_t> group;
+  void add(std::size_t g, double y, std::vector<double> x) {
+    group.push_back(g);
     target.push_back(y);
     features.push_back(std::move(x));
+  }
+  std::vector<double> weights() const {
+    std::vector<double> sum(*std::max_element(group.begin(), group.end()) + 1, 0.0), count(sum.size(), 0.0);
+    for (std::size_t i = 0; i < target.size(); ++i) sum[group[i]] += target[i], ++count[group[i]];
+    std::vector<double> w(target.size());
+    for (std::size_t i = 0; i < target.size(); ++i) {
+      const double mean = sum[group[i]] / count[group[i]];
+      w[i] = mean > 0 ? 1.0 / mean : 0.0;  // sqrt of the weight 1 / mean^2
+    }
+    return w;
   }
   Eigen::VectorXd fit(const std::string& what) const {
     if (target.size() < 20) {
       throw DataError("", "trusted stretch", fmt::format("expected at least 20 {} samples to fit the noise model, got {}", what, target.size()));
     }
+    const std::vector<double> w = weights();
     Eigen::MatrixXd x(static_cast<Eigen::Index>(target.size()), static_cast<Eigen::Index>(features.front().size()));
+    Eigen::VectorXd y(static_cast<Eigen::Index>(target.size()));
     for (std::size_t i = 0; i < target.size(); ++i) {
-      for (std::size_t c = 0; c < features[i].size(); ++c) x(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = features[i][c];
+      const auto row = static_cast<Eigen::Index>(i);
+      for (std::size_t c = 0; c < features[i].size(); ++c) x(row, static_cast<Eigen::Index>(c)) = w[i] * features[i][c];
+      y[row] = w[i] * target[i];
     }
-    return non_negative_least_squares(x, Eigen::Map<const Eigen::VectorXd>(target.data(), static_cast<Eigen::Index>(target.size())));
+    return non_negative_least_squares(x, y);
   }
 };
 
-// Along-track residual^2 = 2 white^2 + walk x lag + (scale error x distance)^2.
+// Along-track residual^2 = 2 white^2 + walk x lag + (drift x lag)^2 + (scale error x distance)^2.
 Samples displacement_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseFitOptions& options) {
   Samples samples;
-  for (const double lag_s : options.displacement_lags_s) {
+  for (std::size_t g = 0; g < options.displacement_lags_s.size(); ++g) {
+    const double lag_s = options.displacement_lags_s[g];
     MotionOptions at_lag = motion;
     at_lag.window_s = lag_s;
     for (const DetectorInput& input : trusted) {
       const DisplacementResiduals r = displacement_residuals(input, at_lag);
       for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
         if (!std::isfinite(r.along_m[i]) || !(r.distance_m[i] >= options.min_distance_m)) continue;
-        samples.add(r.along_m[i] * r.along_m[i], {2.0, lag_s, r.distance_m[i] * r.distance_m[i]});
+        samples.add(g, r.along_m[i] * r.along_m[i], {2.0, lag_s, lag_s * lag_s, r.distance_m[i] * r.distance_m[i]});
       }
     }
   }
@@ -53,7 +73,8 @@ Samples displacement_samples(const std::vector<DetectorInput>& trusted, const Mo
 Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseModel& position,
                         const NoiseFitOptions& options) {
   Samples samples;
-  for (const double window_s : options.heading_windows_s) {
+  for (std::size_t g = 0; g < options.heading_windows_s.size(); ++g) {
+    const double window_s = options.heading_windows_s[g];
     MotionOptions at_window = motion;
     at_window.window_s = window_s;
     for (const DetectorInput& input : trusted) {
@@ -62,7 +83,7 @@ Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionO
         if (!std::isfinite(r.residual_rad[i])) continue;
         const double start = course_sigma_rad(position, r.start_speed_mps[i], motion.course_baseline_s);
         const double end = course_sigma_rad(position, r.end_speed_mps[i], motion.course_baseline_s);
-        samples.add(r.residual_rad[i] * r.residual_rad[i] - start * start - end * end,
+        samples.add(g, r.residual_rad[i] * r.residual_rad[i] - start * start - end * end,
                     {window_s, window_s * window_s, r.turn_rad[i] * r.turn_rad[i]});
       }
     }
@@ -92,7 +113,8 @@ NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const Motion
   const Eigen::VectorXd position = displacement.fit("displacement");
   fit.model.position_white_m = std::sqrt(position[0]);
   fit.model.position_walk_m2ps = position[1];
-  fit.model.speed_scale_error = std::sqrt(position[2]);
+  fit.model.position_drift_mps = std::sqrt(position[2]);
+  fit.model.speed_scale_error = std::sqrt(position[3]);
   fit.displacement_samples = displacement.target.size();
   const Samples heading = heading_samples(trusted, motion, fit.model, options);
   const Eigen::VectorXd gyro = heading.fit("heading");

@@ -7,7 +7,8 @@
 namespace gnssguard {
 
 double position_difference_variance_m2(const NoiseModel& model, double span_s) {
-  return 2.0 * model.position_white_m * model.position_white_m + model.position_walk_m2ps * std::max(span_s, 0.0);
+  const double span = std::max(span_s, 0.0), drift_m = model.position_drift_mps * span;
+  return 2.0 * model.position_white_m * model.position_white_m + model.position_walk_m2ps * span + drift_m * drift_m;
 }
 
 double step_residual_sigma_m(const NoiseModel& model, double speed_mps, double dt_s) {

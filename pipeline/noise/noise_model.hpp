@@ -10,6 +10,7 @@ namespace gnssguard {
 struct NoiseModel {
   double position_white_m = 0.01;       ///< white part of each fix's error, per axis
   double position_walk_m2ps = 1e-3;     ///< random-walk density of the slow part, m^2/s per axis
+  double position_drift_mps = 0.0;      ///< rate of change of the slow part (comma's u-blox: cm/s), per axis
   double speed_scale_error = 0.003;     ///< relative CAN speed error left after the scale fit
   double gyro_noise_rad_per_sqrt_s = 1e-3;  ///< angle random walk of the (bias-corrected) heading rate
   double gyro_bias_error_radps = 1e-3;  ///< bias error left after the fit (or its drift within a drive)
@@ -17,7 +18,8 @@ struct NoiseModel {
   double standstill_speed_mps = 0.3;    ///< CAN speed below it: the car stands, no course exists
 };
 
-/// Variance per axis of the difference of two fixes `span_s` apart: 2 white + walk x span.
+/// Variance per axis of the difference of two fixes `span_s` apart: 2 white^2 + walk x span +
+/// (drift x span)^2 (the slow part moves at a rate that is constant over a few seconds).
 double position_difference_variance_m2(const NoiseModel& model, double span_s);
 
 /// Sigma of GNSS step - CAN speed x scale x dt, m, for one step of `dt_s` at `speed_mps`.
