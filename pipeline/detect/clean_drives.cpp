@@ -7,6 +7,7 @@
 
 #include "detect/detect_stage.hpp"
 #include "model/lstm_predictor.hpp"
+#include "noise/noise_fit.hpp"
 #include "predictor/predictor_data.hpp"
 
 namespace gnssguard {
@@ -75,6 +76,12 @@ MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& o
     if (drives.inputs[s].has_gyro()) motion.gyro_bias_radps = estimate_gyro_bias_radps(drives.inputs[s], motion, train.begin, last);
     break;
   }
+  std::vector<DetectorInput> training;  // the noise model pools every segment's training fixes
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    const FixRange& train = drives.ranges[s][kSplitTrain];
+    if (!train.empty()) training.push_back(fix_stretch(drives.inputs[s], train.begin, train.end - 1));
+  }
+  if (!training.empty()) motion.noise = fit_noise_model(training, motion).model;
   return motion;
 }
 

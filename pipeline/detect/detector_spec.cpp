@@ -31,17 +31,18 @@ std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double ga
                        "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}});
     } else if (name == "calibrated") {
       for (const auto& rule : options.calibrated_rules) {
-        specs.push_back({"calibrated_" + rule_id(rule), DetectorKind::calibrated, rule, "m", "paper residual, threshold from clean validation residuals", kInfinity, {}});
+        specs.push_back({"calibrated_" + rule_id(rule), DetectorKind::calibrated, rule, "sigma",
+                         "paper residual / its noise-model sigma, threshold from clean validation scores", kInfinity, {}});
       }
     } else if (name == "cusum") {
-      specs.push_back({"cusum", DetectorKind::cusum, options.cusum_drift_rule + " / " + options.cusum_threshold_rule, "m",
-                       "one-sided CUSUM of |step residual| - k (Page 1954)", kInfinity, {}});
+      specs.push_back({"cusum", DetectorKind::cusum, options.cusum_drift_rule + " / " + options.cusum_threshold_rule, "sigma",
+                       "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", kInfinity, {}});
     } else if (name == "displacement") {
-      specs.push_back({"displacement", DetectorKind::displacement, options.motion_threshold_rule, "m",
-                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s", kInfinity, {}});
+      specs.push_back({"displacement", DetectorKind::displacement, options.motion_threshold_rule, "sigma",
+                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length", kInfinity, {}});
     } else if (name == "heading") {
-      specs.push_back({"heading", DetectorKind::heading, options.motion_threshold_rule, "deg",
-                       "GNSS course change vs integrated gyro yaw over window_s", kInfinity, {}});
+      specs.push_back({"heading", DetectorKind::heading, options.motion_threshold_rule, "sigma",
+                       "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", kInfinity, {}});
     }
   }
   return specs;
@@ -51,6 +52,7 @@ DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input
                             const MotionOptions& motion, double gamma_term_m) {
   StepResidualOptions steps;
   steps.gap_policy = parse_gap_policy(options.gap_policy, "detect.gap_policy");
+  steps.noise = motion.noise;  // calibrated and CUSUM score in sigmas; the paper detector drops it
   switch (spec.kind) {
     case DetectorKind::paper: {
       PaperDetectorOptions paper;

@@ -59,6 +59,7 @@ struct Course {
   bool valid = false;
   double course_deg = 0.0;
   double mid_time_s = 0.0;  // the course is the mean heading over its baseline: dated at its middle
+  double speed_mps = 0.0;   // over the baseline: sets the course's noise
 };
 
 Course gnss_course(const DetectorInput& input, const Timeline& line, const MotionOptions& options, Eigen::Index k) {
@@ -68,7 +69,7 @@ Course gnss_course(const DetectorInput& input, const Timeline& line, const Motio
   const double distance_m = haversine_distance_m(input.lat_deg[b], input.lon_deg[b], input.lat_deg[k], input.lon_deg[k]);
   if (distance_m < options.min_speed_mps * span_s) return {};
   return {true, initial_bearing_deg(input.lat_deg[b], input.lon_deg[b], input.lat_deg[k], input.lon_deg[k]),
-          0.5 * (line.time_s[b] + line.time_s[k])};
+          0.5 * (line.time_s[b] + line.time_s[k]), distance_m / span_s};
 }
 
 Eigen::Vector2d gnss_displacement_en(const DetectorInput& input, Eigen::Index j, Eigen::Index i) {
@@ -111,40 +112,83 @@ Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptio
   return rate;
 }
 
-DetectorOutput run_displacement_detector(const DetectorInput& input, const MotionOptions& options,
-                                         double threshold_m) {
+DisplacementResiduals displacement_residuals(const DetectorInput& input, const MotionOptions& options) {
   const Timeline line = make_timeline(input, options);
   const Eigen::Index n = input.fix_count();
-  Eigen::VectorXd score = Eigen::VectorXd::Constant(n, NAN);
+  DisplacementResiduals out{Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
+                            Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
+                            std::vector<std::uint8_t>(static_cast<std::size_t>(n), 0)};
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index j = fix_before(line, i, options.window_s);
     if (j < 0) continue;
     const Eigen::Vector2d gnss = gnss_displacement_en(input, j, i);
     const Course start = gnss_course(input, line, options, j);
+    out.turn_rad[i] = line.heading_rad[i] - line.heading_rad[j];
     if (start.valid) {
-      score[i] = (gnss - dead_reckoned_en(input, line, options, j, i, start.course_deg / kDegPerRad, start.mid_time_s)).norm();
+      const double course_rad = start.course_deg / kDegPerRad;
+      const Eigen::Vector2d dead = dead_reckoned_en(input, line, options, j, i, course_rad, start.mid_time_s);
+      const Eigen::Vector2d along(std::sin(course_rad), std::cos(course_rad)), cross(along.y(), -along.x());
+      out.along_m[i] = (gnss - dead).dot(along);
+      out.cross_m[i] = (gnss - dead).dot(cross);
+      out.distance_m[i] = dead.norm();
+      out.aligned[static_cast<std::size_t>(i)] = 1;
     } else {
-      score[i] = std::abs(gnss.norm() - dead_reckoned_en(input, line, options, j, i, 0.0, line.time_s[j]).norm());
+      const Eigen::Vector2d dead = dead_reckoned_en(input, line, options, j, i, 0.0, line.time_s[j]);
+      out.along_m[i] = gnss.norm() - dead.norm();
+      out.cross_m[i] = 0.0;
+      out.distance_m[i] = dead.norm();
     }
   }
-  return finish(score, score, threshold_m);
+  return out;
 }
 
-DetectorOutput run_heading_detector(const DetectorInput& input, const MotionOptions& options,
-                                    double threshold_deg) {
+DetectorOutput run_displacement_detector(const DetectorInput& input, const MotionOptions& options, double threshold) {
+  const DisplacementResiduals r = displacement_residuals(input, options);
+  const NoiseModel& noise = options.noise;
+  Eigen::VectorXd residual = Eigen::VectorXd::Constant(input.fix_count(), NAN), score = residual;
+  for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+    if (!std::isfinite(r.along_m[i])) continue;
+    residual[i] = std::hypot(r.along_m[i], r.cross_m[i]);
+    if (r.distance_m[i] < noise.standstill_speed_mps * options.window_s) {
+      // Standing: the GNSS displacement itself (along = |gnss| - ~0) against the fixes' own noise.
+      score[i] = std::abs(r.along_m[i]) / std::sqrt(position_difference_variance_m2(noise, options.window_s));
+      continue;
+    }
+    const DisplacementSigma sigma =
+        displacement_residual_sigma_m(noise, r.distance_m[i], options.window_s, options.course_baseline_s, r.turn_rad[i]);
+    score[i] = std::hypot(r.along_m[i] / sigma.along_m, r.cross_m[i] / sigma.cross_m);
+  }
+  return finish(residual, score, threshold);
+}
+
+HeadingResiduals heading_residuals(const DetectorInput& input, const MotionOptions& options) {
   const Timeline line = make_timeline(input, options);
   const Eigen::Index n = input.fix_count();
-  Eigen::VectorXd residual = Eigen::VectorXd::Constant(n, NAN);
+  HeadingResiduals out{Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
+                       Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN)};
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index j = fix_before(line, i, options.window_s);
     if (j < 0) continue;
     const Course start = gnss_course(input, line, options, j), end = gnss_course(input, line, options, i);
     if (!start.valid || !end.valid) continue;
-    const double yaw_deg = (line.heading_at(end.mid_time_s) - line.heading_at(start.mid_time_s)) * kDegPerRad;
-    residual[i] = wrap_deg(wrap_deg(end.course_deg - start.course_deg) - yaw_deg);
+    const double yaw_rad = line.heading_at(end.mid_time_s) - line.heading_at(start.mid_time_s);
+    out.residual_rad[i] = wrap_deg(wrap_deg(end.course_deg - start.course_deg) - yaw_rad * kDegPerRad) / kDegPerRad;
+    out.turn_rad[i] = yaw_rad;
+    out.start_speed_mps[i] = start.speed_mps;
+    out.end_speed_mps[i] = end.speed_mps;
   }
-  Eigen::VectorXd score = residual.cwiseAbs();
-  return finish(residual, score, threshold_deg);
+  return out;
+}
+
+DetectorOutput run_heading_detector(const DetectorInput& input, const MotionOptions& options, double threshold) {
+  const HeadingResiduals r = heading_residuals(input, options);
+  Eigen::VectorXd residual = r.residual_rad * kDegPerRad, score = residual;
+  for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+    if (!std::isfinite(r.residual_rad[i])) continue;
+    score[i] = std::abs(r.residual_rad[i]) / heading_residual_sigma_rad(options.noise, r.start_speed_mps[i], r.end_speed_mps[i],
+                                                                        options.course_baseline_s, options.window_s, r.turn_rad[i]);
+  }
+  return finish(residual, score, threshold);
 }
 
 double estimate_gyro_bias_radps(const DetectorInput& input, const MotionOptions& options, Eigen::Index first,

@@ -9,6 +9,7 @@
 
 #include "core/vehicle_geometry.hpp"
 #include "detect/detector.hpp"
+#include "noise/noise_model.hpp"
 
 namespace gnssguard {
 
@@ -29,23 +30,47 @@ struct MotionOptions {
   double speed_scale = 1.0;         ///< CAN speed x scale = true speed (fit_speed_scale)
   bool use_gyro = true;             ///< false, or no gyro in the input: the steering model
   SteeringModel steering;
+  NoiseModel noise;                 ///< divides the residuals (fit_noise_model on the training split)
 };
 
 /// Heading rate clockwise from north, rad/s, per fix, from the gyro (minus bias) or the steering model.
 Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptions& options);
 
-/// Residual = GNSS displacement over the window ending at each fix minus the dead-reckoned one,
-/// aligned with the GNSS course at the window start; score = its length, m. When the GNSS course at
-/// the window start is undefined (the fixes barely move) the score is the difference of the two
-/// displacement lengths, its smallest value over every alignment. NaN for the first window_s.
-/// Dropped epochs need no special case: dead reckoning integrates over their true dt.
-DetectorOutput run_displacement_detector(const DetectorInput& input, const MotionOptions& options,
-                                         double threshold_m);
+/// GNSS displacement over the window ending at each fix minus the dead-reckoned one, split along
+/// and across the GNSS course at the window start (the dead reckoning is aligned with it), with
+/// what its noise depends on. Where that course is undefined (the fixes barely move) along = the
+/// difference of the two displacement lengths (its smallest value over every alignment) and
+/// cross = 0. NaN for the first window_s. Dropped epochs need no special case: dead reckoning
+/// integrates over their true dt.
+struct DisplacementResiduals {
+  Eigen::VectorXd along_m, cross_m;
+  Eigen::VectorXd distance_m;  ///< dead-reckoned distance over the window
+  Eigen::VectorXd turn_rad;    ///< integrated heading rate over the window
+  std::vector<std::uint8_t> aligned;  ///< 1 where the start course existed
+};
+DisplacementResiduals displacement_residuals(const DetectorInput& input, const MotionOptions& options);
 
-/// Residual = GNSS course change over the window minus the integrated heading rate, deg (wrapped to
-/// +-180); score = |residual|. NaN where either course is undefined (slow or standing).
+/// Residual = the displacement residual's length, m; score = its Mahalanobis length under
+/// options.noise (displacement_residual_sigma_m along and across, chi with 2 dof clean). At
+/// standstill (dead-reckoned speed below noise.standstill_speed_mps) the rule is that the fix must
+/// not move beyond its noise: score = GNSS displacement / sqrt(position_difference_variance_m2).
+DetectorOutput run_displacement_detector(const DetectorInput& input, const MotionOptions& options,
+                                         double threshold);
+
+/// GNSS course change over the window minus the integrated heading rate, with what its noise
+/// depends on; NaN where either course is undefined (slow or standing: no course exists).
+struct HeadingResiduals {
+  Eigen::VectorXd residual_rad;
+  Eigen::VectorXd turn_rad;          ///< integrated heading rate between the two courses
+  Eigen::VectorXd start_speed_mps;   ///< GNSS speed over each course's baseline
+  Eigen::VectorXd end_speed_mps;
+};
+HeadingResiduals heading_residuals(const DetectorInput& input, const MotionOptions& options);
+
+/// Residual = the heading residual, deg (wrapped to +-180); score = |residual| /
+/// heading_residual_sigma_rad under options.noise. NaN where no course exists.
 DetectorOutput run_heading_detector(const DetectorInput& input, const MotionOptions& options,
-                                    double threshold_deg);
+                                    double threshold);
 
 /// Gyro bias over a trusted stretch of fixes [first, last]: (integrated gyro - GNSS course change) / time.
 double estimate_gyro_bias_radps(const DetectorInput& input, const MotionOptions& options, Eigen::Index first,

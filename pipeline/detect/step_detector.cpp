@@ -35,18 +35,30 @@ Eigen::VectorXd step_residuals_m(const DetectorInput& input, const StepResidualO
   return residual;
 }
 
+Eigen::VectorXd scored_step_residuals(const DetectorInput& input, const StepResidualOptions& options) {
+  Eigen::VectorXd residual = step_residuals_m(input, options);
+  if (!options.noise) return residual;
+  for (Eigen::Index i = 1; i < residual.size(); ++i) {  // residual i belongs to the step i-1 -> i
+    const double speed_mps = 0.5 * (input.can_speed_mps[i - 1] + input.can_speed_mps[i]);
+    residual[i] /= step_residual_sigma_m(*options.noise, speed_mps, input.dt_s[i - 1]);
+  }
+  return residual;
+}
+
 DetectorOutput run_calibrated_detector(const DetectorInput& input, const StepResidualOptions& options,
                                        double threshold_m) {
   DetectorOutput output;
   output.residual = step_residuals_m(input, options);
-  output.score = output.residual.cwiseAbs();
+  output.score = options.noise ? Eigen::VectorXd(scored_step_residuals(input, options).cwiseAbs()) : Eigen::VectorXd(output.residual.cwiseAbs());
   output.threshold = threshold_m;
   output.alarm = alarms_above(output.score, threshold_m);
   return output;
 }
 
 DetectorOutput run_paper_detector(const DetectorInput& input, const PaperDetectorOptions& options) {
-  return run_calibrated_detector(input, options.steps, options.gamma_m());
+  StepResidualOptions raw = options.steps;
+  raw.noise.reset();  // the paper's residual and gamma, in metres: the reproduction
+  return run_calibrated_detector(input, raw, options.gamma_m());
 }
 
 Eigen::VectorXd cusum_statistic(const Eigen::VectorXd& residual, double drift) {
@@ -62,7 +74,7 @@ Eigen::VectorXd cusum_statistic(const Eigen::VectorXd& residual, double drift) {
 DetectorOutput run_cusum_detector(const DetectorInput& input, const CusumOptions& options) {
   DetectorOutput output;
   output.residual = step_residuals_m(input, options.steps);
-  output.score = cusum_statistic(output.residual, options.drift_m);
+  output.score = cusum_statistic(scored_step_residuals(input, options.steps), options.drift_m);
   output.threshold = options.threshold_m;
   output.alarm = alarms_above(output.score, options.threshold_m);
   return output;
@@ -73,7 +85,7 @@ CusumOptions calibrate_cusum(const std::vector<DetectorInput>& clean, const Step
   std::vector<Eigen::VectorXd> residuals;
   Eigen::Index total = 0;
   for (const DetectorInput& input : clean) {
-    residuals.push_back(step_residuals_m(input, steps).cwiseAbs());
+    residuals.push_back(scored_step_residuals(input, steps).cwiseAbs());
     total += residuals.back().size();
   }
   Eigen::VectorXd pooled(total);

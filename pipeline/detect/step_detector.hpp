@@ -4,10 +4,12 @@
 // CUSUM of it (Page, "Continuous inspection schemes", Biometrika 1954) that accumulates slow drifts.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "detect/detector.hpp"
 #include "detect/threshold.hpp"
+#include "noise/noise_model.hpp"
 
 namespace gnssguard {
 
@@ -24,6 +26,9 @@ GapPolicy parse_gap_policy(const std::string& text, const std::string& key = "ga
 struct StepResidualOptions {
   GapPolicy gap_policy = GapPolicy::skip;
   double nominal_dt_s = 0.1;  ///< u-blox epoch on comma2k19, s
+  /// When set, the calibrated and CUSUM detectors score residual / step_residual_sigma_m (in
+  /// sigmas) instead of metres. The paper's detector never uses it: it is the reproduction.
+  std::optional<NoiseModel> noise;
 };
 
 /// GNSS step - predicted step, m, of the step *ending* at fix i (i-1 -> i): a detector can only
@@ -31,6 +36,10 @@ struct StepResidualOptions {
 /// jump alarms on the first spoofed fix. NaN at fix 0 and after skipped gap steps.
 /// Throws DataError when the input has no predicted_step_m.
 Eigen::VectorXd step_residuals_m(const DetectorInput& input, const StepResidualOptions& options);
+
+/// step_residuals_m divided by step_residual_sigma_m(options.noise, CAN speed, dt) of each step
+/// when options.noise is set (dimensionless), else step_residuals_m itself (m).
+Eigen::VectorXd scored_step_residuals(const DetectorInput& input, const StepResidualOptions& options);
 
 struct PaperDetectorOptions {
   double gnss_error_m = 1.5;          ///< the paper's assumed GNSS positioning error
@@ -42,17 +51,18 @@ struct PaperDetectorOptions {
 /// The paper's detector: alarm where |residual| > gamma.
 DetectorOutput run_paper_detector(const DetectorInput& input, const PaperDetectorOptions& options);
 
-/// The same |residual| with a given threshold (from calibrate_threshold on clean residuals).
+/// |scored_step_residuals| with a given threshold (from calibrate_threshold on clean residuals);
+/// the output's residual is the raw one, m.
 DetectorOutput run_calibrated_detector(const DetectorInput& input, const StepResidualOptions& options,
                                        double threshold_m);
 
 struct CusumOptions {
-  double drift_m = 0.05;      ///< k: the part of |residual| a clean drive produces anyway
-  double threshold_m = 0.5;   ///< h: alarm when the sum exceeds it
+  double drift_m = 0.05;      ///< k: the part of |residual| a clean drive produces anyway (sigmas when steps.noise is set)
+  double threshold_m = 0.5;   ///< h: alarm when the sum exceeds it (likewise)
   StepResidualOptions steps;
 };
 
-/// S_i = max(0, S_{i-1} + |r_i| - k), S_-1 = 0; alarm where S_i > h. S is not reset by an alarm,
+/// S_i = max(0, S_{i-1} + |r_i| - k), S_-1 = 0, r = scored_step_residuals; alarm where S_i > h. S is not reset by an alarm,
 /// so a persistent attack keeps alarming (one alarm event). Skipped steps leave S unchanged.
 DetectorOutput run_cusum_detector(const DetectorInput& input, const CusumOptions& options);
 

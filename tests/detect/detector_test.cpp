@@ -136,8 +136,9 @@ TEST(MotionDetector, CleanDriveWithArcAndGapsRaisesNoAlarm) {
   options.gyro_bias_radps = estimate_gyro_bias_radps(clean_input(testing::synthetic_drive(noisy(2))), options, 0, 190);
   const MotionThresholds thresholds = calibrate_motion(testing::synthetic_drive(noisy(2)), options);
   const DetectorInput input = clean_input(testing::synthetic_drive(noisy(5)));
-  EXPECT_LT(thresholds.displacement_m, 0.3);
-  EXPECT_LT(thresholds.heading_deg, 2.0);
+  // Scores are in sigmas of the noise model: the clean maximum (x 1.5) stays within 4 sigma.
+  EXPECT_LT(thresholds.displacement_m, 1.5 * 4.0);
+  EXPECT_LT(thresholds.heading_deg, 1.5 * 4.0);
   EXPECT_EQ(alarm_count(run_displacement_detector(input, options, thresholds.displacement_m)), 0u);
   EXPECT_EQ(alarm_count(run_heading_detector(input, options, thresholds.heading_deg)), 0u);
 }
@@ -170,7 +171,7 @@ TEST(MotionDetector, SteeringModelReplacesAMissingGyro) {
   ASSERT_FALSE(clean_in.has_gyro());
   const double threshold = calibrate_threshold(run_heading_detector(clean_input(clean), options, 0).score,
                                                parse_threshold_rule("max"));
-  EXPECT_LT(threshold, 2.0);  // the arc's 5.7 deg/s is followed
+  EXPECT_LT(threshold, 4.0);  // sigmas: the arc's 5.7 deg/s is followed
   ScenarioSpec spec = scenario(AttackType::overshoot, 19.5);  // straight on while the car takes the arc
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake,

@@ -11,6 +11,7 @@
 #include "detect/step_detector.hpp"
 #include "detect/threshold.hpp"
 #include "ingest/segment_reader.hpp"
+#include "noise/noise_fit.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -37,6 +38,7 @@ MotionOptions real_motion_options(const DetectorInput& clean) {
   MotionOptions options;
   options.gyro_bias_radps = estimate_gyro_bias_radps(clean, options, 0, clean.fix_count() - 1);
   options.speed_scale = fit_speed_scale(clean, 0, clean.fix_count() - 1);
+  options.noise = fit_noise_model({clean}, options).model;
   return options;
 }
 
@@ -48,12 +50,12 @@ TEST(RealSegment, GyroDownAxisIsClockwiseHeadingRateWithSmallBias) {
   MotionOptions options = real_motion_options(clean);
   EXPECT_LT(std::abs(options.gyro_bias_radps), 1.5e-3);
   EXPECT_NEAR(options.speed_scale, 1.009, 0.005);  // CAN reads about 0.9% low
-  const double with_sign = finite_percentile(run_heading_detector(clean, options, 0).score, 100);
+  const double with_sign = finite_percentile(run_heading_detector(clean, options, 0).residual.cwiseAbs(), 100);
   RecordProperty("gyro_bias_radps", std::to_string(options.gyro_bias_radps));
   RecordProperty("speed_scale", std::to_string(options.speed_scale));
   RecordProperty("max_heading_residual_deg", std::to_string(with_sign));
   RecordProperty("max_displacement_residual_m",
-                 std::to_string(finite_percentile(run_displacement_detector(clean, options, 0).score, 100)));
+                 std::to_string(finite_percentile(run_displacement_detector(clean, options, 0).residual, 100)));
   EXPECT_LT(with_sign, 2.6);  // DESIGN: under about 2.4 deg over 1 s
   // The opposite sign convention fits worse: the sign is checked, not assumed.
   DetectorInput flipped = clean;
@@ -75,7 +77,8 @@ TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHa
   EXPECT_LT(step_threshold, 0.15);  // centimetres, not the paper's 1.565 m
   const DetectorOutput paper = run_paper_detector(clean, {});
   EXPECT_EQ(std::count(paper.alarm.begin(), paper.alarm.end(), 1), 0);
-  const double heading_threshold = 3.0;  // a fixed margin above the ~2.4 deg clean maximum
+  // In sigmas of the noise model fitted on this minute: the clean maximum is about 3.
+  const double heading_threshold = 4.0;
   const DetectorOutput clean_heading = run_heading_detector(clean, options, heading_threshold);
   EXPECT_EQ(std::count(clean_heading.alarm.begin(), clean_heading.alarm.end(), 1), 0);
 
@@ -93,6 +96,7 @@ TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHa
                                                   run_heading_detector(attacked, options, heading_threshold).alarm);
   RecordProperty("step_threshold_m", std::to_string(step_threshold));
   RecordProperty("rotate_heading_time_to_detect_s", std::to_string(by_heading.time_to_detect_s));
+  RecordProperty("clean_heading_max_sigma", std::to_string(finite_percentile(clean_heading.score, 100)));
   EXPECT_TRUE(by_heading.detected);
   EXPECT_LE(by_heading.time_to_detect_s, 0.55);
   EXPECT_EQ(by_heading.false_alarms_before_onset, 0u);
