@@ -45,6 +45,8 @@ MonitorOptions real_monitor_options(const RealFit& r, double false_alarms_per_ho
   std::cout << fmt::format("inflation {:.3f} over {} components, largest {:.2f}\n", fit.inflation, fit.innovations, fit.largest_whitened);
   MonitorOptions options = fit.options;
   options.thresholds = monitor_thresholds_for_rate(options, false_alarms_per_hour, 10.0);
+  std::cout << fmt::format("thresholds at {} per hour: windowed NIS {:.2f}, CUSUM h {:.2f}\n", false_alarms_per_hour,
+                           options.thresholds.windowed_nis, options.thresholds.cusum);
   return options;
 }
 
