@@ -41,15 +41,16 @@ struct MonitorOptions {
   MonitorThresholds thresholds;
 };
 
-/// What the monitor says at one fix. Not evaluated (NaN statistics) until the filter has a heading
-/// and `warmup_fixes` updates, and for a fix at the same time as the previous one.
+/// What the monitor says at one fix. Not evaluated (statistics 0, never an alarm; detect records
+/// NaN) until the filter has a heading, `warmup_fixes` updates and a full window, and for a fix at
+/// the same time as the previous one.
 struct MonitorScore {
   bool evaluated = false;
   double nis = 0.0;                  ///< this fix's normalised innovation squared (chi-square, 2 dof)
   Eigen::Vector2d whitened{0, 0};    ///< along- and cross-track innovation, whitened (N(0, I) clean)
   double windowed_nis = 0.0;         ///< sum of nis over the last nis_window_fixes evaluated fixes
   double cusum = 0.0;                ///< the largest of the four one-sided CUSUMs
-  double score = 0.0;                ///< max(windowed_nis / its threshold, cusum / its threshold); NaN if not evaluated
+  double score = 0.0;                ///< max(windowed_nis / its threshold, cusum / its threshold)
   bool alarm = false;                ///< score > 1
 };
 
