@@ -7,6 +7,8 @@
 
 #include "detect/detect_stage.hpp"
 #include "model/lstm_predictor.hpp"
+#include "monitor/monitor_fit.hpp"
+#include "monitor/monitor_thresholds.hpp"
 #include "noise/noise_fit.hpp"
 #include "predictor/predictor_data.hpp"
 
@@ -64,6 +66,24 @@ Eigen::VectorXd concatenate(const std::vector<Eigen::VectorXd>& parts) {
   return all;
 }
 
+std::vector<DetectorInput> training_stretches(const CleanDrives& drives) {
+  std::vector<DetectorInput> training;
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    const FixRange& train = drives.ranges[s][kSplitTrain];
+    if (!train.empty()) training.push_back(fix_stretch(drives.inputs[s], train.begin, train.end - 1));
+  }
+  return training;
+}
+
+/// The monitor is fitted on the training fixes; its thresholds follow from the designed rate, or
+/// (none given) from a nominal 1 per hour with the score's threshold set by the rule on validation.
+void fit_monitor_spec(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
+  const std::vector<DetectorInput> training = training_stretches(drives);
+  spec.monitor = fit_monitor(training, drives.motion).options;
+  spec.monitor.thresholds = monitor_thresholds_for_rate(spec.monitor, options.false_alarms_per_hour.value_or(1.0), fix_rate_hz(training));
+  spec.threshold = 1.0;
+}
+
 /// Motion model constants from the trusted (training) stretch of the first segment that has one.
 MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& options) {
   MotionOptions motion;
@@ -76,11 +96,7 @@ MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& o
     if (drives.inputs[s].has_gyro()) motion.gyro_bias_radps = estimate_gyro_bias_radps(drives.inputs[s], motion, train.begin, last);
     break;
   }
-  std::vector<DetectorInput> training;  // the noise model pools every segment's training fixes
-  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
-    const FixRange& train = drives.ranges[s][kSplitTrain];
-    if (!train.empty()) training.push_back(fix_stretch(drives.inputs[s], train.begin, train.end - 1));
-  }
+  const std::vector<DetectorInput> training = training_stretches(drives);  // the noise model pools them
   if (!training.empty()) motion.noise = fit_noise_model(training, motion).model;
   return motion;
 }
@@ -123,8 +139,13 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   for (DetectorSpec& spec : specs) {
     if (spec.kind == DetectorKind::paper) continue;
+    if (spec.kind == DetectorKind::monitor) {
+      fit_monitor_spec(spec, drives, options);
+      if (!options.false_alarms_per_hour) spec.threshold = calibrate_threshold(validation_scores(spec), parse_threshold_rule(options.motion_threshold_rule));
+      continue;
+    }
     if (spec.kind == DetectorKind::cusum) {
-      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}};
+      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}, {}};
       spec.cusum.drift_m = calibrate_threshold(validation_scores(step_spec), parse_threshold_rule(options.cusum_drift_rule));
       spec.threshold = kInfinity;
       spec.threshold = calibrate_threshold(validation_scores(spec), parse_threshold_rule(options.cusum_threshold_rule));

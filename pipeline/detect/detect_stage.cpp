@@ -71,7 +71,7 @@ void print_detections(const DetectResult& result) {
 
 DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   DetectOptions options;
-  options.detectors = section.strings("detectors", options.detectors, {"paper", "calibrated", "cusum", "displacement", "heading"});
+  options.detectors = section.strings("detectors", options.detectors, {"paper", "calibrated", "cusum", "displacement", "heading", "monitor"});
   options.gnss_error_m = section.number("gnss_error_m", options.gnss_error_m, 0.0, 1000.0);
   options.prediction_error = section.string("prediction_error", options.prediction_error, {"max", "p50", "p90", "p95", "p99", "p99_9"});
   options.calibrated_rules = section.strings("calibrated_rules", options.calibrated_rules);
@@ -85,6 +85,7 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   options.window_s = section.number("window_s", options.window_s, 0.1, 60.0);
   options.gap_policy = section.string("gap_policy", options.gap_policy, {"skip", "scale_prediction", "as_is"});
   options.roc_points = static_cast<int>(section.integer("roc_points", options.roc_points, 2, 10000));
+  if (section.has("false_alarms_per_hour")) options.false_alarms_per_hour = section.number("false_alarms_per_hour", 1.0, 1e-9, 1e6);
   options.equal_false_alarm_per_hour = section.numbers("equal_false_alarm_per_hour", options.equal_false_alarm_per_hour, 0.0, 1e9);
   for (ManifestSection table : section.tables("trace")) {
     ExternalTrace trace;

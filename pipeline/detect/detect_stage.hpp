@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct DetectOptions {
   /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are
   /// scored again there, so detectors are compared at equal false-alarm rates (/equal_far).
   std::vector<double> equal_false_alarm_per_hour = {0.0};
+  /// Designed false-alarm rate, alarm events per hour: the monitor's thresholds follow from it
+  /// (monitor_thresholds_for_rate); unset, the monitor uses motion_threshold_rule on validation.
+  std::optional<double> false_alarms_per_hour;
   /// [[detect.trace]]: external spoofed tracks, scored next to attacks.h5's scenarios.
   std::vector<ExternalTrace> traces;
 

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "detect/detect_stage.hpp"
+#include "monitor/monitor_detector.hpp"
 
 namespace gnssguard {
 namespace {
@@ -28,21 +29,27 @@ std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double ga
   for (const std::string& name : options.detectors) {
     if (name == "paper") {
       specs.push_back({"paper", DetectorKind::paper, fmt::format("gnss_error_m {} + validation {}", options.gnss_error_m, options.prediction_error), "m",
-                       "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}});
+                       "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}, {}});
     } else if (name == "calibrated") {
       for (const auto& rule : options.calibrated_rules) {
         specs.push_back({"calibrated_" + rule_id(rule), DetectorKind::calibrated, rule, "sigma",
-                         "paper residual / its noise-model sigma, threshold from clean validation scores", kInfinity, {}});
+                         "paper residual / its noise-model sigma, threshold from clean validation scores", kInfinity, {}, {}});
       }
     } else if (name == "cusum") {
       specs.push_back({"cusum", DetectorKind::cusum, options.cusum_drift_rule + " / " + options.cusum_threshold_rule, "sigma",
-                       "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", kInfinity, {}});
+                       "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", kInfinity, {}, {}});
     } else if (name == "displacement") {
       specs.push_back({"displacement", DetectorKind::displacement, options.motion_threshold_rule, "sigma",
-                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length", kInfinity, {}});
+                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length", kInfinity, {}, {}});
+    } else if (name == "monitor") {
+      const std::string rule = options.false_alarms_per_hour ? fmt::format("designed {} per hour", *options.false_alarms_per_hour)
+                                                             : options.motion_threshold_rule;
+      specs.push_back({"monitor", DetectorKind::monitor, rule, "ratio",
+                       "EKF consistency monitor (CAN speed, gyro; Tanil et al. 2018): max(windowed NIS, CUSUM) / its designed threshold",
+                       kInfinity, {}, {}});
     } else if (name == "heading") {
       specs.push_back({"heading", DetectorKind::heading, options.motion_threshold_rule, "sigma",
-                       "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", kInfinity, {}});
+                       "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", kInfinity, {}, {}});
     }
   }
   return specs;
@@ -70,6 +77,7 @@ DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input
     }
     case DetectorKind::displacement: return run_displacement_detector(input, motion, spec.threshold);
     case DetectorKind::heading: return run_heading_detector(input, motion, spec.threshold);
+    case DetectorKind::monitor: return run_monitor_detector(input, spec.monitor, motion, spec.threshold);
   }
   return {};
 }

@@ -8,12 +8,13 @@
 #include "detect/detector.hpp"
 #include "detect/motion_detector.hpp"
 #include "detect/step_detector.hpp"
+#include "monitor/consistency_monitor.hpp"
 
 namespace gnssguard {
 
 struct DetectOptions;
 
-enum class DetectorKind { paper, calibrated, cusum, displacement, heading };
+enum class DetectorKind { paper, calibrated, cusum, displacement, heading, monitor };
 
 /// One detector: what it is, how its threshold is set, and (after calibration) the threshold.
 struct DetectorSpec {
@@ -24,6 +25,7 @@ struct DetectorSpec {
   std::string description;
   double threshold = std::numeric_limits<double>::infinity();
   CusumOptions cusum;
+  MonitorOptions monitor;  ///< the consistency monitor's fit and thresholds (kind monitor)
 
   /// The step detectors see the LSTM prediction, so their latency includes it.
   bool uses_lstm() const { return kind == DetectorKind::paper || kind == DetectorKind::calibrated || kind == DetectorKind::cusum; }

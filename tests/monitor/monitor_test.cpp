@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "detect/detect_stage.hpp"
+#include "detect/detector_spec.hpp"
 #include "monitor/consistency_monitor.hpp"
 #include "monitor/monitor_detector.hpp"
 #include "monitor/monitor_thresholds.hpp"
@@ -155,6 +157,33 @@ TEST(ConsistencyMonitor, SamplesBetweenFixesArePropagatedThrough) {
   ASSERT_TRUE(sparse.initialised());
   EXPECT_NEAR(dense.state()[1], sparse.state()[1], 1e-6);
   EXPECT_THROW(dense.push_speed(1.0, 0.0), DataError);
+}
+
+}  // namespace
+}  // namespace gnssguard
+
+namespace gnssguard {
+namespace {
+
+TEST(MonitorDetectorKind, ManifestNameMonitorBuildsAMonitorSpecThatRunDetectorDispatches) {
+  DetectOptions options;
+  options.detectors = {"monitor"};
+  options.false_alarms_per_hour = 2.0;
+  std::vector<DetectorSpec> specs = detector_specs(options, 0.0);
+  ASSERT_EQ(specs.size(), 1u);
+  EXPECT_EQ(specs[0].kind, DetectorKind::monitor);
+  EXPECT_FALSE(specs[0].uses_lstm());
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 60.0;
+  specs[0].monitor = matched_options(drive);
+  specs[0].threshold = 1.0;
+  const DetectorInput input = testing::simulated_drive(drive);
+  const DetectorOutput dispatched = run_detector(specs[0], input, options, {}, 0.0);
+  const DetectorOutput direct = run_monitor_detector(input, specs[0].monitor, {}, 1.0);
+  ASSERT_EQ(dispatched.score.size(), direct.score.size());
+  for (Eigen::Index i = 0; i < direct.score.size(); ++i) {
+    if (std::isfinite(direct.score[i])) EXPECT_EQ(dispatched.score[i], direct.score[i]);
+  }
 }
 
 }  // namespace
