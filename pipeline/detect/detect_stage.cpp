@@ -73,7 +73,7 @@ void print_detections(const DetectResult& result) {
 
 DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   DetectOptions options;
-  options.detectors = section.strings("detectors", options.detectors, {"paper", "calibrated", "cusum", "displacement", "heading"});
+  options.detectors = section.strings("detectors", options.detectors, {"paper", "calibrated", "cusum", "displacement", "heading", "monitor"});
   options.gnss_error_m = section.number("gnss_error_m", options.gnss_error_m, 0.0, 1000.0);
   options.prediction_error = section.string("prediction_error", options.prediction_error, {"max", "p50", "p90", "p95", "p99", "p99_9"});
   options.calibrated_rules = section.strings("calibrated_rules", options.calibrated_rules);

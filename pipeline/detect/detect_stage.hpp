@@ -31,7 +31,8 @@ struct DetectOptions {
   std::string gap_policy = "scale_prediction";
   /// A designed false-alarm rate (alarm events per clean hour): every detector but the paper's sets
   /// its threshold from a model of its null distribution for it (detect/designed_threshold.hpp)
-  /// instead of calibrated_rules, cusum_threshold_rule and motion_threshold_rule. Absent: the rules.
+  /// instead of calibrated_rules, cusum_threshold_rule and motion_threshold_rule; the monitor's two
+  /// thresholds follow from it in closed form (monitor_thresholds_for_rate). Absent: the rules.
   std::optional<double> false_alarms_per_hour;
   /// The base level u of the peaks-over-threshold fit, as a percentile of the clean validation scores.
   double tail_base_percentile = 97.5;
