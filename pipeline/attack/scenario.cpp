@@ -175,10 +175,15 @@ void route_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::
     }
     return;
   }
+  // A careful spoofer tracks the car and moves at the speed its true track has: each step is the
+  // clean step from fix i to i+1 (its speed x dt). Not raw CAN x dt, which reads ~1 % low, so the
+  // fake would fall 2-3 cm per step behind and hand the detectors a signal no real spoofer gives;
+  // nor CAN x a fitted scale, which is the detector's own model (fitted on training drives), not
+  // something the spoofer knows, and keeps CAN's noise and latency.
   double along_m = 0.0;
   for (Eigen::Index i = onset; i < n; ++i) {
     fake[i] = point_along_route(*route, along_m);
-    if (i + 1 < n) along_m += clean.can_speed_mps[i] * clean.dt_s[i];
+    if (i + 1 < n) along_m += clean_step_m(clean, i);
   }
 }
 
@@ -253,7 +258,7 @@ double route_length_m(const std::vector<LatLonDeg>& route) {
 }
 
 // A route needs the drive to go on until its last vertex is reached (naive: one vertex per fix;
-// true_speed: the distance the car covers at CAN speed, as route_attack integrates it).
+// true_speed: the distance the true track covers, as route_attack integrates it).
 void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
                       const std::vector<LatLonDeg>& route, Eigen::Index onset, const ScenarioKeys& keys) {
   const Eigen::Index n = clean.fix_count();
@@ -268,7 +273,7 @@ void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, co
     return;
   }
   double driven_m = 0.0;
-  for (Eigen::Index i = onset; i + 1 < n; ++i) driven_m += clean.can_speed_mps[i] * clean.dt_s[i];
+  for (Eigen::Index i = onset; i + 1 < n; ++i) driven_m += clean_step_m(clean, i);
   const double length_m = route_length_m(route);
   if (length_m > driven_m) {
     throw ConfigError(keys.manifest, keys.route,

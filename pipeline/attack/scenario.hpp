@@ -34,7 +34,7 @@ enum class AttackType {
 
 enum class RouteMode {
   naive,       ///< one route vertex per fix (the paper's spoofer), then held at the last vertex
-  true_speed,  ///< moves along the route at CAN speed x dt per step, then held at its end
+  true_speed,  ///< moves along the route by the true (clean) step per fix, then held at its end
 };
 
 enum class DriftDirection { along, across, bearing };
@@ -105,7 +105,7 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
                            const std::vector<LatLonDeg>* route);
 
 /// Checks, before any injection, that `spec` fits `clean` as configured: the onset is not past the
-/// last fix, and a route (naive: one vertex per fix; true_speed: its length at the CAN speed) is not
+/// last fix, and a route (naive: one vertex per fix; true_speed: its length at the true speed) is not
 /// longer than what is left of the drive after the onset (it would be cut short, never reaching
 /// its end). Throws ConfigError naming `keys`. A segment of fewer than 2 fixes is left to
 /// inject_attack's DataError.

@@ -226,7 +226,10 @@ TEST_F(Scenario, RouteNaiveVisitsOneRouteVertexPerFix) {
   EXPECT_EQ(fake.lat_deg[fake.onset_fix + 150], route.back().lat_deg);  // held at the end
 }
 
-TEST_F(Scenario, RouteTrueSpeedStepsEqualCanSpeedTimesDt) {
+// CAN reads low (tyre radius): a careful spoofer moves at the speed the true track has, so every
+// fake step equals the true step, not CAN x dt (which would fall 1 % per step behind the truth).
+TEST_F(Scenario, RouteTrueSpeedStepsEqualTheTrueStepsWhenCanReadsLow) {
+  clean_.can_speed_mps *= 0.99;
   ScenarioSpec spec = spec_of(AttackType::route);
   spec.route_mode = RouteMode::true_speed;
   const auto route = exit_ramp(clean_, 100);
@@ -234,10 +237,10 @@ TEST_F(Scenario, RouteTrueSpeedStepsEqualCanSpeedTimesDt) {
   EXPECT_NEAR(fake.lat_deg[fake.onset_fix], route[0].lat_deg, 1e-12);
   double along_m = 0.0;
   for (Eigen::Index i = fake.onset_fix; along_m < 480.0; ++i) {
-    const double expected = clean_.can_speed_mps[i] * clean_.dt_s[i];
+    const double expected = step_m(clean_.lat_deg, clean_.lon_deg, i);
     const bool spans_corner = along_m < 300.0 && along_m + expected > 300.0;
     if (!spans_corner) {
-      ASSERT_NEAR(step_m(fake.lat_deg, fake.lon_deg, i), expected, 1e-3) << i;
+      ASSERT_NEAR(step_m(fake.lat_deg, fake.lon_deg, i), expected, 1e-4) << i;
     }
     along_m += expected;
   }
