@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
 #include "detect/detection.hpp"
+#include "detect/gap_policy_for_model.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
@@ -37,10 +38,11 @@ std::vector<DetectionTrack> read_tracks(const std::filesystem::path& attacks_fil
   return tracks;
 }
 
-DetectionInputs read_detection_inputs(const DetectInputs& inputs, const DetectOptions& options, const std::string& manifest_file) {
+DetectionInputs read_detection_inputs(const DetectInputs& inputs, TrainedModel trained, const DetectOptions& options,
+                                      const std::string& manifest_file) {
   const EvaluateThresholdTerms evaluation = read_evaluate_threshold_terms(inputs.evaluate);
   DetectionInputs data;
-  data.trained = read_model_file(inputs.model);
+  data.trained = std::move(trained);
   data.segments = read_aligned_file(inputs.align);
   data.labels = read_label_file(inputs.label);
   data.prediction_error_term_m = evaluation.term_m(options.prediction_error);
@@ -84,6 +86,7 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   parse_threshold_rule(options.motion_threshold_rule, section.key_name("motion_threshold_rule"));
   options.window_s = section.number("window_s", options.window_s, 0.1, 60.0);
   options.gap_policy = section.string("gap_policy", options.gap_policy, {"skip", "scale_prediction", "as_is"});
+  if (section.has("gap_policy")) options.gap_policy_key = section.key_name("gap_policy");
   options.roc_points = static_cast<int>(section.integer("roc_points", options.roc_points, 2, 10000));
   options.equal_false_alarm_per_hour = section.numbers("equal_false_alarm_per_hour", options.equal_false_alarm_per_hour, 0.0, 1e9);
   for (ManifestSection table : section.tables("trace")) {
@@ -102,7 +105,14 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
 
 void run_detect(const DetectInputs& inputs, const std::filesystem::path& output, const DetectOptions& options,
                 const Provenance& provenance, const std::string& manifest_file) {
-  const DetectResult result = compute_detection(read_detection_inputs(inputs, options, manifest_file), options);
+  // The model first: settings that contradict it are reported before any other input is read.
+  TrainedModel trained = read_model_file(inputs.model);
+  const ModelSettingsSource source{manifest_file, options.gap_policy_key, inputs.model.string()};
+  check_features_spoofer_cannot_control(trained.feature_names, source);
+  DetectOptions resolved = options;
+  resolved.gap_policy = gap_policy_for_model(options.gap_policy, trained.feature_names, source);
+  const DetectResult result =
+      compute_detection(read_detection_inputs(inputs, std::move(trained), resolved, manifest_file), resolved);
   write_detect_file(output, result, provenance);
   print_detections(result);
 }

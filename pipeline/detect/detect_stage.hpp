@@ -25,9 +25,11 @@ struct DetectOptions {
   std::string cusum_threshold_rule = "max*1.2";
   std::string motion_threshold_rule = "max*1.2";  ///< displacement and heading
   double window_s = 1.0;                     ///< displacement/heading window
-  /// scale_prediction (default): predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
-  /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature.
+  /// scale_prediction: predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
+  /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature. Unless the
+  /// manifest sets it, run_detect derives it from the model's features (gap_policy_for_model.hpp).
   std::string gap_policy = "scale_prediction";
+  std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
   int roc_points = 40;
   /// Common false-alarm budgets (alarm events per clean test hour): every detector's threshold is
   /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are
