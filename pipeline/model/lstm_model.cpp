@@ -38,8 +38,11 @@ LstmLayout lstm_layout(const LstmConfig& config) {
     layer.w_ih = offset;
     layer.w_hh = layer.w_ih + gates * input_size;
     layer.b_ih = layer.w_hh + gates * units;
-    layer.b_hh = layer.b_ih + gates;
-    offset = layer.b_hh + gates;
+    offset = layer.b_ih + gates;
+    if (config.init == Initialization::kPyTorch) {
+      layer.b_hh = offset;
+      offset += gates;
+    }
     layout.layers.push_back(layer);
     input_size = units;
   }
@@ -92,8 +95,8 @@ void initialise_keras(const LstmLayout& layout, Eigen::VectorXd& parameters, std
 void initialise_pytorch(const LstmLayout& layout, Eigen::VectorXd& parameters, std::mt19937_64& engine) {
   for (const LstmLayerLayout& layer : layout.layers) {
     const double limit = 1.0 / std::sqrt(static_cast<double>(layer.hidden_units));
-    fill_uniform(parameters, layer.w_ih, layer.b_hh + 4 * static_cast<Eigen::Index>(layer.hidden_units) - layer.w_ih, limit,
-                 engine);
+    const Eigen::Index end = layer.b_hh + 4 * static_cast<Eigen::Index>(layer.hidden_units);  // w_ih .. b_hh, contiguous
+    fill_uniform(parameters, layer.w_ih, end - layer.w_ih, limit, engine);
   }
   const Eigen::Index top = layout.b_out - layout.w_out;
   const double limit = 1.0 / std::sqrt(static_cast<double>(top));

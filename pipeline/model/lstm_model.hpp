@@ -41,17 +41,20 @@ struct LstmConfig {
 
 /// Offsets of one layer's blocks in the flat parameter vector. Gate order is PyTorch's
 /// [i, f, g, o] (input, forget, cell candidate, output) and each weight matrix is stored
-/// row-major, exactly as `torch.nn.LSTM.state_dict()` tensors flattened:
-///   w_ih (4H x in), w_hh (4H x H), b_ih (4H), b_hh (4H).
-/// Keras stores kernel (in x 4H) = w_ih^T and recurrent_kernel (H x 4H) = w_hh^T with the same
-/// gate order [i, f, c, o]; its single bias equals b_ih + b_hh (import: b_ih = bias, b_hh = 0).
+/// row-major, as `torch.nn.LSTM.state_dict()` tensors flattened:
+///   w_ih (4H x in), w_hh (4H x H), b_ih (4H), then for init = pytorch b_hh (4H).
+/// init = keras has Keras's one bias per gate (b_ih only, no b_hh): two copies of one bias get
+/// identical gradients, so Adam would move their sum twice as far per step as Keras moves its bias.
+/// Keras stores kernel (in x 4H) = w_ih^T, recurrent_kernel (H x 4H) = w_hh^T and bias (4H) = b_ih
+/// with the same gate order [i, f, c, o]; a PyTorch model imports with b_ih + b_hh as that bias.
 struct LstmLayerLayout {
   int input_size = 0;
   int hidden_units = 0;
   Eigen::Index w_ih = 0;
   Eigen::Index w_hh = 0;
   Eigen::Index b_ih = 0;
-  Eigen::Index b_hh = 0;
+  Eigen::Index b_hh = -1;  ///< -1: none (the Keras layout)
+  bool has_recurrent_bias() const { return b_hh >= 0; }
 };
 
 /// The whole flat parameter vector: every layer bottom first, then the dense head
@@ -63,8 +66,18 @@ struct LstmLayout {
   Eigen::Index parameter_count = 0;
 };
 
-/// Computes the layout of `config` (validated first).
+/// Computes the layout of `config` (validated first): one bias per gate for init = keras, two
+/// (b_ih, b_hh) for init = pytorch.
 LstmLayout lstm_layout(const LstmConfig& config);
+
+/// The bias each gate sees (b_ih, plus b_hh where the layout has it), 4H values.
+template <typename Scalar>
+VectorX<Scalar> gate_bias(const VectorX<Scalar>& parameters, const LstmLayerLayout& layer) {
+  const Eigen::Index gates = 4 * static_cast<Eigen::Index>(layer.hidden_units);
+  VectorX<Scalar> bias = parameters.segment(layer.b_ih, gates);
+  if (layer.has_recurrent_bias()) bias += parameters.segment(layer.b_hh, gates);
+  return bias;
+}
 
 /// A trained or initialised network: its architecture and flat parameters (see LstmLayout).
 template <typename Scalar>

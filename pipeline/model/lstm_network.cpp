@@ -82,7 +82,7 @@ void LstmBatchEvaluator<Scalar>::forward_layer(const Vector& parameters, std::si
   const Eigen::Index units = layer.hidden_units;
   const auto w_ih = weights(parameters, layer.w_ih, 4 * units, layer.input_size);
   const auto w_hh = weights(parameters, layer.w_hh, 4 * units, units);
-  bias_sum_[l] = parameters.segment(layer.b_ih, 4 * units) + parameters.segment(layer.b_hh, 4 * units);
+  bias_sum_[l] = gate_bias(parameters, layer);
   for (int t = 0; t < window_; ++t) {
     Matrix& z = at(gates_, l, t);
     if (l == 0) {
@@ -178,7 +178,7 @@ void LstmBatchEvaluator<Scalar>::backward_layer(const Vector& parameters, std::s
     }
     gradient.segment(layer.b_ih, 4 * units) += dz.rowwise().sum();
   }
-  gradient.segment(layer.b_hh, 4 * units) = gradient.segment(layer.b_ih, 4 * units);  // same sum
+  if (layer.has_recurrent_bias()) gradient.segment(layer.b_hh, 4 * units) = gradient.segment(layer.b_ih, 4 * units);  // same sum
 }
 
 template <typename Scalar>

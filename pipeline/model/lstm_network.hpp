@@ -16,7 +16,7 @@ namespace gnssguard {
 /// Not thread-safe: use one per thread.
 ///
 /// Cell (Hochreiter & Schmidhuber 1997, with forget gate as in Keras and PyTorch):
-///   z = w_ih x_t + w_hh h_{t-1} + b_ih + b_hh,  [i, f, g, o] = [sig, sig, tanh, sig](z)
+///   z = w_ih x_t + w_hh h_{t-1} + b_ih (+ b_hh, PyTorch layout),  [i, f, g, o] = [sig, sig, tanh, sig](z)
 ///   c_t = f * c_{t-1} + i * g,  h_t = o * tanh(c_t),  h_0 = c_0 = 0,
 ///   prediction = w_out h_T (top layer) + b_out.
 template <typename Scalar>
@@ -57,7 +57,7 @@ class LstmBatchEvaluator {
   std::vector<Matrix> tanh_cell_;   // per (layer, step): tanh(c_t), H x B
   std::vector<Matrix> hidden_;      // per (layer, step): h_t, H x B
   std::vector<Matrix> d_hidden_;    // per (layer, step): dLoss/dh_t arriving from above, H x B
-  std::vector<Vector> bias_sum_;    // per layer: b_ih + b_hh
+  std::vector<Vector> bias_sum_;    // per layer: gate_bias (b_ih, + b_hh where present)
   Matrix d_gates_, d_cell_, d_h_, d_h_next_, d_cell_next_;
   Vector predictions_;
 };

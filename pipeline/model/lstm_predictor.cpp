@@ -60,7 +60,7 @@ LstmStepPredictor::LstmStepPredictor(LstmModel model) : model_(std::move(model))
   }
   for (const LstmLayerLayout& layer : layout_.layers) {
     const Eigen::Index gates = 4 * static_cast<Eigen::Index>(layer.hidden_units);
-    bias_sum_.emplace_back(model_.parameters.segment(layer.b_ih, gates) + model_.parameters.segment(layer.b_hh, gates));
+    bias_sum_.emplace_back(gate_bias(model_.parameters, layer));
     gates_.emplace_back(gates);
     cell_.emplace_back(layer.hidden_units);
     hidden_.emplace_back(layer.hidden_units);

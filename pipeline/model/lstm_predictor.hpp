@@ -38,7 +38,7 @@ class LstmStepPredictor {
  private:
   LstmModel model_;
   LstmLayout layout_;
-  std::vector<Eigen::VectorXf> bias_sum_;  // per layer b_ih + b_hh
+  std::vector<Eigen::VectorXf> bias_sum_;  // per layer gate_bias (b_ih, + b_hh where present)
   std::vector<Eigen::VectorXf> gates_;     // per layer, 4H
   std::vector<Eigen::VectorXf> cell_;      // per layer, H
   std::vector<Eigen::VectorXf> hidden_;    // per layer, H

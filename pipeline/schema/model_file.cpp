@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/provenance_attributes.hpp"
@@ -55,6 +56,43 @@ void write_search(Hdf5Writer& writer, const TrainedModel& trained) {
   writer.set_attribute(kSearch, "nlopt_result", search.nlopt_result);
 }
 
+// Model files written before issue 12 stored two bias vectors per layer for init = keras too
+// (the PyTorch layout); their sum is the one Keras bias, so such a file reads exactly, folded.
+Eigen::VectorXf fold_two_bias_parameters(const Eigen::VectorXd& two_bias, const LstmConfig& config) {
+  LstmConfig two_bias_config = config;
+  two_bias_config.init = Initialization::kPyTorch;
+  const LstmLayout from = lstm_layout(two_bias_config);
+  const LstmLayout to = lstm_layout(config);
+  Eigen::VectorXd folded(to.parameter_count);
+  for (std::size_t l = 0; l < to.layers.size(); ++l) {
+    const LstmLayerLayout& a = from.layers[l];
+    const LstmLayerLayout& b = to.layers[l];
+    folded.segment(b.w_ih, b.b_ih - b.w_ih) = two_bias.segment(a.w_ih, a.b_ih - a.w_ih);  // w_ih, w_hh
+    folded.segment(b.b_ih, 4 * b.hidden_units) = gate_bias(two_bias, a);
+  }
+  folded.tail(to.parameter_count - to.w_out) = two_bias.tail(from.parameter_count - from.w_out);  // w_out, b_out
+  return folded.cast<float>();
+}
+
+Eigen::VectorXf read_parameters(const Hdf5Reader& reader, const std::filesystem::path& path, const LstmConfig& config) {
+  const Eigen::VectorXd stored = reader.read_vector(kParameters);
+  const Eigen::Index expected = lstm_layout(config).parameter_count;
+  if (stored.size() == expected) return stored.cast<float>();
+  LstmConfig two_bias_config = config;
+  two_bias_config.init = Initialization::kPyTorch;
+  const Eigen::Index two_bias = lstm_layout(two_bias_config).parameter_count;
+  if (config.init == Initialization::kKeras && stored.size() == two_bias) return fold_two_bias_parameters(stored, config);
+  const std::string alternative =
+      config.init == Initialization::kKeras
+          ? fmt::format(" or {} (the two-bias layout of model files written before issue 12)", two_bias)
+          : "";
+  throw DataError(path.string(), kParameters,
+                  fmt::format("expected {} parameters ({} layout, {}){}, got {}", expected,
+                              config.init == Initialization::kKeras ? "keras" : "pytorch",
+                              config.init == Initialization::kKeras ? "one bias per gate" : "two biases per gate",
+                              alternative, stored.size()));
+}
+
 }  // namespace
 
 std::string hidden_units_text(const std::vector<int>& hidden_units) { return fmt::format("{}", fmt::join(hidden_units, ",")); }
@@ -67,7 +105,9 @@ void write_model_file(const std::filesystem::path& output, const TrainedModel& t
   writer.set_attribute(kModel, "hidden_units", hidden_units_text(config.hidden_units));
   writer.set_attribute(kModel, "window", static_cast<std::int64_t>(config.window));
   writer.set_attribute(kModel, "init", std::string(config.init == Initialization::kKeras ? "keras" : "pytorch"));
-  writer.set_attribute(kModel, "layout", std::string("per layer w_ih(4H x in) w_hh(4H x H) b_ih(4H) b_hh(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"));
+  writer.set_attribute(kModel, "layout", std::string(config.init == Initialization::kKeras
+                                                         ? "per layer w_ih(4H x in) w_hh(4H x H) b(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"
+                                                         : "per layer w_ih(4H x in) w_hh(4H x H) b_ih(4H) b_hh(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"));
   writer.write(kFeatureNames, trained.feature_names, {"1", {}, "input features in order"});
   writer.write(kNormalizationMin, trained.normalization_min, {"1", trained.feature_names, "training split"});
   writer.write(kNormalizationMax, trained.normalization_max, {"1", trained.feature_names, "training split"});
@@ -95,8 +135,7 @@ TrainedModel read_model_file(const std::filesystem::path& path) {
   }
   config.window = static_cast<int>(reader.integer_attribute(kModel, "window"));
   config.init = reader.string_attribute(kModel, "init") == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
-  const LstmLayout layout = lstm_layout(config);
-  trained.model.parameters = reader.read_vector(kParameters, layout.parameter_count).cast<float>();
+  trained.model.parameters = read_parameters(reader, path, config);
   trained.feature_names = reader.read_strings(kFeatureNames);
   trained.normalization_min = reader.read_vector(kNormalizationMin, config.input_features);
   trained.normalization_max = reader.read_vector(kNormalizationMax, config.input_features);

@@ -37,7 +37,7 @@ LstmConfig paper_config(Initialization init = Initialization::kKeras) {
 }
 
 TEST(LstmLayout, MatchesPyTorchStateDictOrderAndSizes) {
-  LstmConfig config = paper_config();
+  LstmConfig config = paper_config(Initialization::kPyTorch);
   config.hidden_units = {50, 20};
   const LstmLayout layout = lstm_layout(config);
   ASSERT_EQ(layout.layers.size(), 2u);
@@ -50,7 +50,21 @@ TEST(LstmLayout, MatchesPyTorchStateDictOrderAndSizes) {
   EXPECT_EQ(layout.w_out, layout.layers[1].b_hh + 80);
   EXPECT_EQ(layout.parameter_count, layout.w_out + 20 + 1);
   // Paper network: 4*50*(3+50) + 2*200 + 50 + 1 (PyTorch counts both bias vectors).
-  EXPECT_EQ(lstm_layout(paper_config()).parameter_count, 10600 + 400 + 51);
+  EXPECT_EQ(lstm_layout(paper_config(Initialization::kPyTorch)).parameter_count, 10600 + 400 + 51);
+}
+
+// Keras has one bias per gate: two identical copies would get identical gradients, so Adam would
+// move their sum twice as far per step as Keras moves its one bias.
+TEST(LstmLayout, KerasLayoutHasOneBiasPerGate) {
+  LstmConfig config = paper_config(Initialization::kKeras);
+  config.hidden_units = {50, 20};
+  const LstmLayout layout = lstm_layout(config);
+  EXPECT_EQ(layout.layers[0].b_ih, 200 * 3 + 200 * 50);
+  EXPECT_FALSE(layout.layers[0].has_recurrent_bias());
+  EXPECT_EQ(layout.layers[1].w_ih, layout.layers[0].b_ih + 200);
+  EXPECT_EQ(layout.w_out, layout.layers[1].b_ih + 80);
+  // The paper's net as Keras counts it: lstm 4*50*(3+50+1) = 10800, dense 50 + 1.
+  EXPECT_EQ(lstm_layout(paper_config(Initialization::kKeras)).parameter_count, 10851);
 }
 
 TEST(LstmConfig, RejectsBadValuesNamingTheKey) {
@@ -75,7 +89,7 @@ TEST(KerasInit, ForgetBiasIsOneOtherBiasesZeroAndRecurrentKernelOrthogonal) {
   EXPECT_EQ(b_ih.segment(50, 50), Eigen::VectorXd::Ones(50));
   EXPECT_EQ(b_ih.head(50), Eigen::VectorXd::Zero(50));
   EXPECT_EQ(b_ih.tail(100), Eigen::VectorXd::Zero(100));
-  EXPECT_EQ(model.parameters.segment(layer.b_hh, 200), Eigen::VectorXd::Zero(200));
+  EXPECT_FALSE(layer.has_recurrent_bias());
   const Eigen::Map<const RowMajorMatrixX<double>> w_hh(model.parameters.data() + layer.w_hh, 200, 50);
   EXPECT_LT((w_hh.transpose() * w_hh - Eigen::MatrixXd::Identity(50, 50)).cwiseAbs().maxCoeff(), 1e-12);
   // Glorot-uniform input kernel: |w| <= sqrt(6/(3+200)) and variance limit^2/3.
@@ -110,6 +124,7 @@ TEST(LstmForward, MatchesHandComputedCellEquationsOverTwoSteps) {
   config.input_features = 1;
   config.hidden_units = {1};
   config.window = 2;
+  config.init = Initialization::kPyTorch;  // the layout with both bias vectors
   LstmModelDouble model{config, Eigen::VectorXd(lstm_layout(config).parameter_count)};
   // w_ih [i f g o], w_hh [i f g o], b_ih, b_hh, w_out, b_out
   model.parameters << 0.5, -0.3, 0.8, 0.2, 0.1, 0.4, -0.6, 0.3, 0.05, 0.1, -0.2, 0.0, 0.01, 0.02, 0.03, -0.04, 1.5,
@@ -128,6 +143,35 @@ TEST(LstmForward, MatchesHandComputedCellEquationsOverTwoSteps) {
   Eigen::MatrixXd inputs(1, 2);
   inputs << x0, x1;
   EXPECT_NEAR(predict(model, inputs)[0], 1.5 * h + 0.25, 1e-14);
+}
+
+TEST(LstmForward, KerasLayoutMatchesHandComputedCellEquationsWithOneBias) {
+  LstmConfig config;
+  config.input_features = 1;
+  config.hidden_units = {1};
+  config.window = 2;
+  config.init = Initialization::kKeras;
+  LstmModelDouble model{config, Eigen::VectorXd(lstm_layout(config).parameter_count)};
+  // w_ih [i f g o], w_hh [i f g o], bias [i f g o] (Keras: one per gate), w_out, b_out
+  ASSERT_EQ(model.parameters.size(), 14);
+  model.parameters << 0.5, -0.3, 0.8, 0.2, 0.1, 0.4, -0.6, 0.3, 0.06, 0.12, -0.17, -0.04, 1.5, 0.25;
+  const double x0 = 0.7, x1 = -0.4;
+  auto gate = [&](int k, double x, double h) {
+    return model.parameters[k] * x + model.parameters[4 + k] * h + model.parameters[8 + k];
+  };
+  double h = 0.0, c = 0.0;
+  for (double x : {x0, x1}) {
+    const double i = sigmoid(gate(0, x, h)), f = sigmoid(gate(1, x, h));
+    const double g = std::tanh(gate(2, x, h)), o = sigmoid(gate(3, x, h));
+    c = f * c + i * g;
+    h = o * std::tanh(c);
+  }
+  Eigen::MatrixXd inputs(1, 2);
+  inputs << x0, x1;
+  EXPECT_NEAR(predict(model, inputs)[0], 1.5 * h + 0.25, 1e-14);
+  LstmStepPredictor predictor(cast_model<float>(model));
+  const std::vector<float> window = {0.7f, -0.4f};
+  EXPECT_NEAR(predictor.predict(window), 1.5 * h + 0.25, 1e-5);
 }
 
 TEST(LstmStepPredictor, AgreesWithBatchPredictionAndNeverAllocates) {

@@ -1,6 +1,8 @@
 // Each file's writer against its reader: a value written and read back is the same value; a
 // missing named column is a DataError naming the file and dataset; and the dataset paths the
 // schemas use are the ones docs/hdf5-schema.md describes.
+#include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -10,6 +12,7 @@
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "model/lstm_predictor.hpp"
 #include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
@@ -108,6 +111,55 @@ TEST(ModelFile, WhatIsWrittenIsReadBack) {
   EXPECT_EQ(read.best_epoch, 3);
   EXPECT_TRUE(read.stopped_early);
   EXPECT_EQ(read.seconds, 1.5);
+}
+
+// Before issue 12 a Keras model stored PyTorch's two bias vectors per layer (b_ih, b_hh): such a
+// model.h5 still reads, its biases folded into Keras's one (b_ih + b_hh), predicting the same.
+TEST(ModelFile, AnOlderTwoBiasKerasModelReadsWithItsBiasesFoldedIntoOne) {
+  const testing::ScratchDir dir("schema-model-two-bias");
+  LstmConfig two_bias;
+  two_bias.input_features = 2;
+  two_bias.hidden_units = {3, 2};
+  two_bias.window = 2;
+  two_bias.init = Initialization::kPyTorch;  // the two-bias layout older files used for every init
+  const LstmModel old_network = initialise_lstm<float>(two_bias, 8);
+  ASSERT_EQ(old_network.parameters.size(), 143);  // 12*(2+3+2) + 8*(3+2+2) + 3
+  TrainedModel model;
+  model.model = old_network;
+  model.model.config.init = Initialization::kKeras;
+  model.feature_names = {"can_speed_mps", "steering_deg"};
+  model.normalization_min = Eigen::VectorXd::Zero(2);
+  model.normalization_max = Eigen::VectorXd::Ones(2);
+  model.train_loss = {1.0};
+  model.validation_loss = {1.0};
+  write_model_file(dir / "model.h5", model, Provenance{});
+  const TrainedModel read = read_model_file(dir / "model.h5");
+  EXPECT_EQ(read.model.config.init, Initialization::kKeras);
+  ASSERT_EQ(read.model.parameters.size(), 123);  // one bias per gate: 143 - 12 - 8
+  const Eigen::MatrixXf inputs = (Eigen::MatrixXf(3, 4) << 0.1f, 0.9f, 0.4f, 0.2f, 0.7f, 0.3f, 0.5f, 0.5f, 0.0f, 1.0f,
+                                  0.8f, 0.6f).finished();
+  const Eigen::VectorXf expected = predict(old_network, inputs);
+  const Eigen::VectorXf got = predict(read.model, inputs);
+  for (Eigen::Index k = 0; k < expected.size(); ++k) EXPECT_NEAR(got[k], expected[k], 1e-6f) << k;
+}
+
+TEST(ModelFile, AParameterCountOfNeitherLayoutIsADataErrorNamingBoth) {
+  const testing::ScratchDir dir("schema-model-bad-count");
+  TrainedModel model;
+  model.model.config.input_features = 2;
+  model.model.config.hidden_units = {3, 2};
+  model.model.config.window = 2;
+  model.model.parameters = Eigen::VectorXf::Zero(100);
+  model.feature_names = {"can_speed_mps", "steering_deg"};
+  model.normalization_min = Eigen::VectorXd::Zero(2);
+  model.normalization_max = Eigen::VectorXd::Ones(2);
+  model.train_loss = {1.0};
+  model.validation_loss = {1.0};
+  write_model_file(dir / "model.h5", model, Provenance{});
+  EXPECT_THAT([&] { read_model_file(dir / "model.h5"); },
+              ::testing::ThrowsMessage<DataError>(::testing::StrEq(fmt::format(
+                  "{}: /model/parameters: expected 123 parameters (keras layout, one bias per gate) or 143 (the two-bias "
+                  "layout of model files written before issue 12), got 100", (dir / "model.h5").string()))));
 }
 
 SplitEvaluationRecord split_record(const std::string& name, double offset) {
