@@ -1,6 +1,6 @@
 // Detectors on the step-distance residual |GNSS step - predicted step|: the paper's fixed gamma
 // (Dasgupta et al., TRB 2021, Section 3.3: gamma = GNSS error 1.5 m + the model's maximum absolute
-// validation error), the same residual with a threshold calibrated on clean data, and a one-sided
+// error, on its test set; gnssguard takes the validation split's), the same residual with a threshold calibrated on clean data, and a one-sided
 // CUSUM of it (Page, "Continuous inspection schemes", Biometrika 1954) that accumulates slow drifts.
 #pragma once
 
@@ -34,7 +34,7 @@ Eigen::VectorXd step_residuals_m(const DetectorInput& input, const StepResidualO
 
 struct PaperDetectorOptions {
   double gnss_error_m = 1.5;          ///< the paper's assumed GNSS positioning error
-  double prediction_error_m = 0.065;  ///< validation max (or a percentile) of |prediction error|
+  double prediction_error_m = 0.065;  ///< validation max (or a percentile) of |prediction error|; default: the paper's test max
   StepResidualOptions steps;
   double gamma_m() const { return gnss_error_m + prediction_error_m; }
 };
