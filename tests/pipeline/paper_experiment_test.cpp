@@ -24,7 +24,9 @@ fs::path small_paper_manifest(const testing::ScratchDir& dir) {
   manifest = std::regex_replace(manifest, std::regex("train_count = 4500"), "train_count = 2200");
   manifest = std::regex_replace(manifest, std::regex("validation_count = 1487"), "validation_count = 700");
   manifest = std::regex_replace(manifest, std::regex("seeds = \\[1, 2, 3, 4, 5\\]"), "seeds = [1, 2]");
-  manifest = std::regex_replace(manifest, std::regex("epochs = 100"), "epochs = 30");
+  // 50 epochs: with Keras's one bias per gate the net converges a little slower than with two
+  // (whose doubled bias step sped up the first epochs); at 30 gamma came out at 1.72 m.
+  manifest = std::regex_replace(manifest, std::regex("epochs = 100"), "epochs = 50");
   manifest = std::regex_replace(manifest, std::regex("data/routes/"), (fs::path(GNSSGUARD_SOURCE_DIR) / "data/routes/").string());
   const fs::path path = dir / "paper-small.toml";
   std::ofstream(path) << manifest;
