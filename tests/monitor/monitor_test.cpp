@@ -134,7 +134,9 @@ TEST(ConsistencyMonitor, BatchScoresAreTheStreamingScores) {
     ASSERT_EQ(s.evaluated, batch[k].evaluated) << "fix " << i;
     EXPECT_EQ(s.nis, batch[k].nis) << "fix " << i;
     EXPECT_EQ(s.score, batch[k].score) << "fix " << i;
-    if (s.evaluated) EXPECT_EQ(s.score, detector.score[i]) << "fix " << i;
+    if (s.evaluated) {
+      EXPECT_EQ(s.score, detector.score[i]) << "fix " << i;
+    }
   }
 }
 
@@ -182,7 +184,9 @@ TEST(MonitorDetectorKind, ManifestNameMonitorBuildsAMonitorSpecThatRunDetectorDi
   const DetectorOutput direct = run_monitor_detector(input, specs[0].monitor, {}, 1.0);
   ASSERT_EQ(dispatched.score.size(), direct.score.size());
   for (Eigen::Index i = 0; i < direct.score.size(); ++i) {
-    if (std::isfinite(direct.score[i])) EXPECT_EQ(dispatched.score[i], direct.score[i]);
+    if (std::isfinite(direct.score[i])) {
+      EXPECT_EQ(dispatched.score[i], direct.score[i]);
+    }
   }
 }
 
