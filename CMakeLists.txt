@@ -28,6 +28,7 @@ find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: chi-square, normal and Poisson bounds (stats/distributions)
 
 include(cmake/warnings.cmake)
+include(cmake/precompiled_headers.cmake)  # GNSSGUARD_PCH: on for a build without a compiler cache (CI)
 
 execute_process(COMMAND git rev-parse --short=12 HEAD
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -38,6 +39,7 @@ if(NOT GNSSGUARD_GIT_COMMIT)
 endif()
 
 add_subdirectory(pipeline)
+gnssguard_precompile_library_headers(pipeline)
 add_subdirectory(stages)
 
 if(GNSSGUARD_BUILD_TESTS)

@@ -12,8 +12,10 @@ all: build
 deps:
 	@bash scripts/install-deps.sh
 
+# BENCH: whether the build compiles the benchmarks (make build and make bench do; make test does not).
+BENCH ?= ON
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGNSSGUARD_BUILD_BENCH=$(BENCH) > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
 
 # Everything: the library, the stages, the tests and the benchmarks.
 build: configure
@@ -32,6 +34,8 @@ demo: build-stages
 # short bounded fuzzing pass over every parser.
 test: test-release test-asan test-fuzz
 
+# No test runs a benchmark, so the suite's build leaves them out (make bench builds and runs them).
+test-release: BENCH = OFF
 test-release: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600
 

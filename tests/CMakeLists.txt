@@ -8,6 +8,20 @@ target_include_directories(gnssguard_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(gnssguard_test_support PRIVATE
   GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
+# Every test executable has the same flags, so they share one precompiled header (GNSSGUARD_PCH,
+# cmake/precompiled_headers.cmake), built by a target of their flags that has no test of its own.
+set(test_definitions GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+set(test_libraries pipeline gnssguard_test_support GTest::gtest_main GTest::gmock)
+if(GNSSGUARD_PCH)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp "// the precompiled header's own source\n")
+  add_library(gnssguard_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
+  target_link_libraries(gnssguard_test_pch PRIVATE ${test_libraries})
+  target_include_directories(gnssguard_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(gnssguard_test_pch PRIVATE ${test_definitions})
+  target_precompile_headers(gnssguard_test_pch PRIVATE ${gnssguard_pch_test_headers})
+endif()
+
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(NOT IS_DIRECTORY ${dir})
@@ -19,10 +33,11 @@ foreach(dir ${test_dirs})
   endif()
   get_filename_component(module ${dir} NAME)
   add_executable(test_${module} ${test_sources})
-  target_link_libraries(test_${module} PRIVATE pipeline gnssguard_test_support GTest::gtest_main GTest::gmock)
+  target_link_libraries(test_${module} PRIVATE ${test_libraries})
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(test_${module} PRIVATE
-    GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  target_compile_definitions(test_${module} PRIVATE ${test_definitions})
+  if(GNSSGUARD_PCH)
+    target_precompile_headers(test_${module} REUSE_FROM gnssguard_test_pch)
+  endif()
   gtest_discover_tests(test_${module} PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -33,24 +33,41 @@ set(gnssguard_repo_dir ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 set(gnssguard_pipeline_dir ${gnssguard_repo_dir}/pipeline)
 set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-# Every pipeline source, instrumented for coverage and sanitised: the manifest target resolves every
-# stage's settings through the stage commands, which reach the whole library, and a hand-kept list
-# broke the fuzz link each time a source started calling a new file.
+# Every pipeline source, sanitised: the manifest target resolves every stage's settings through the
+# stage commands, which reach the whole library, and a hand-kept list broke the fuzz link each time a
+# source started calling a new file. Coverage instrumentation (what guides libFuzzer) and -O1 go to
+# the sources a fuzz input's parsing runs through: the parser, reader and settings folders, and any
+# other source with an option parser or a parse function (ManifestSection, from_manifest, parse_);
+# the numerical and report code no input reaches compiles sanitised at -O0 with line tables only,
+# which is most of the build's time. A parser that lands outside that rule still links and is
+# still sanitised; libFuzzer only loses its coverage feedback there.
 file(GLOB_RECURSE fuzz_pipeline_sources CONFIGURE_DEPENDS ${gnssguard_pipeline_dir}/*.cpp)
+set(fuzz_parser_folders core io ingest align label attack experiment stage)
+set(fuzz_reached_sources synth/route_kml.cpp)  # the KML writer of fuzz_route's round trip
+foreach(source ${fuzz_pipeline_sources})
+  file(RELATIVE_PATH relative ${gnssguard_pipeline_dir} ${source})
+  string(REGEX REPLACE "/.*" "" folder ${relative})
+  file(STRINGS ${source} parser_lines REGEX "ManifestSection|from_manifest|parse_")
+  if(folder IN_LIST fuzz_parser_folders OR parser_lines OR relative IN_LIST fuzz_reached_sources)
+    set_property(SOURCE ${source} APPEND PROPERTY COMPILE_OPTIONS -O1 -fsanitize=fuzzer-no-link)
+  else()
+    set_property(SOURCE ${source} APPEND PROPERTY COMPILE_OPTIONS -O0 -gline-tables-only)
+  endif()
+endforeach()
 add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
 target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(fuzz_pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(fuzz_pipeline PUBLIC ${HDF5_DEFINITIONS} PRIVATE GNSSGUARD_SOURCE_DIR="${gnssguard_repo_dir}")
 set_source_files_properties(${gnssguard_pipeline_dir}/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "GNSSGUARD_VERSION=\"${PROJECT_VERSION}\";GNSSGUARD_GIT_COMMIT=\"${GNSSGUARD_GIT_COMMIT}\"")
-target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g -O1 PRIVATE -fsanitize=fuzzer-no-link)
+target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g)
 target_link_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers})
 target_link_libraries(fuzz_pipeline PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
                       ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto Boost::headers)
 
 foreach(target npy manifest route hdf5_schema)
   add_executable(fuzz_${target} ${target}_fuzz.cpp)
-  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_compile_options(fuzz_${target} PRIVATE -O1 -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_${target} PRIVATE fuzz_pipeline)
   set_target_properties(fuzz_${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -58,6 +75,7 @@ endforeach()
 
 # Not a fuzzer: writes the schema fuzzer's seeds from ingest/align/label files of the real segment.
 add_executable(fuzz_hdf5_schema_seed hdf5_schema_seed.cpp)
+target_compile_options(fuzz_hdf5_schema_seed PRIVATE -O1)
 target_link_libraries(fuzz_hdf5_schema_seed PRIVATE fuzz_pipeline)
 target_link_options(fuzz_hdf5_schema_seed PRIVATE -fsanitize=fuzzer-no-link)
 set_target_properties(fuzz_hdf5_schema_seed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
