@@ -5,6 +5,7 @@ set(GNSSGUARD_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folde
 add_library(gnssguard_test_support STATIC support/test_support.cpp)
 target_link_libraries(gnssguard_test_support PUBLIC pipeline)
 target_include_directories(gnssguard_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(gnssguard_test_support PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(gnssguard_test_support PRIVATE
   GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
@@ -13,12 +14,17 @@ target_compile_definitions(gnssguard_test_support PRIVATE
 set(test_definitions GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set(test_libraries pipeline gnssguard_test_support GTest::gtest_main GTest::gmock)
+# The code under test (the library, the stages) is built -O3 in Release; the test sources themselves
+# are -O1 there, which compiles GoogleTest's expanded assertions faster and changes no
+# result (no -ffast-math, and x86-64 has no excess precision or FMA contraction to differ).
+set(test_options $<$<CONFIG:Release>:-O1>)
 if(GNSSGUARD_PCH)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp "// the precompiled header's own source\n")
   add_library(gnssguard_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
   target_link_libraries(gnssguard_test_pch PRIVATE ${test_libraries})
   target_include_directories(gnssguard_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(gnssguard_test_pch PRIVATE ${test_definitions})
+  target_compile_options(gnssguard_test_pch PRIVATE ${test_options})
   target_precompile_headers(gnssguard_test_pch PRIVATE ${gnssguard_pch_test_headers})
 endif()
 
@@ -36,6 +42,7 @@ foreach(dir ${test_dirs})
   target_link_libraries(test_${module} PRIVATE ${test_libraries})
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(test_${module} PRIVATE ${test_definitions})
+  target_compile_options(test_${module} PRIVATE ${test_options})
   if(GNSSGUARD_PCH)
     target_precompile_headers(test_${module} REUSE_FROM gnssguard_test_pch)
   endif()

@@ -38,32 +38,52 @@ set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
 # source started calling a new file. Coverage instrumentation (what guides libFuzzer) and -O1 go to
 # the sources a fuzz input's parsing runs through: the parser, reader and settings folders, and any
 # other source with an option parser or a parse function (ManifestSection, from_manifest, parse_);
-# the numerical and report code no input reaches compiles sanitised at -O0 with line tables only,
-# which is most of the build's time. A parser that lands outside that rule still links and is
-# still sanitised; libFuzzer only loses its coverage feedback there.
+# the numerical and report code no input reaches compiles sanitised at -O0, which is most of the
+# build's time. A parser that lands outside that rule still links and is still sanitised; libFuzzer
+# only loses its coverage feedback there. Line tables are all a sanitizer report needs.
 file(GLOB_RECURSE fuzz_pipeline_sources CONFIGURE_DEPENDS ${gnssguard_pipeline_dir}/*.cpp)
 set(fuzz_parser_folders core io ingest align label attack experiment stage)
 set(fuzz_reached_sources synth/route_kml.cpp)  # the KML writer of fuzz_route's round trip
+set(fuzz_parser_sources)
+set(fuzz_unreached_sources)
 foreach(source ${fuzz_pipeline_sources})
   file(RELATIVE_PATH relative ${gnssguard_pipeline_dir} ${source})
   string(REGEX REPLACE "/.*" "" folder ${relative})
   file(STRINGS ${source} parser_lines REGEX "ManifestSection|from_manifest|parse_")
   if(folder IN_LIST fuzz_parser_folders OR parser_lines OR relative IN_LIST fuzz_reached_sources)
-    set_property(SOURCE ${source} APPEND PROPERTY COMPILE_OPTIONS -O1 -fsanitize=fuzzer-no-link)
+    list(APPEND fuzz_parser_sources ${source})
   else()
-    set_property(SOURCE ${source} APPEND PROPERTY COMPILE_OPTIONS -O0 -gline-tables-only)
+    list(APPEND fuzz_unreached_sources ${source})
   endif()
 endforeach()
-add_library(fuzz_pipeline STATIC ${fuzz_pipeline_sources})
-target_include_directories(fuzz_pipeline PUBLIC ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(fuzz_pipeline SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(fuzz_pipeline PUBLIC ${HDF5_DEFINITIONS} PRIVATE GNSSGUARD_SOURCE_DIR="${gnssguard_repo_dir}")
 set_source_files_properties(${gnssguard_pipeline_dir}/core/provenance.cpp PROPERTIES COMPILE_DEFINITIONS
   "GNSSGUARD_VERSION=\"${PROJECT_VERSION}\";GNSSGUARD_GIT_COMMIT=\"${GNSSGUARD_GIT_COMMIT}\"")
-target_compile_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers} -g)
-target_link_options(fuzz_pipeline PUBLIC ${fuzz_sanitizers})
-target_link_libraries(fuzz_pipeline PUBLIC Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
-                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} PRIVATE NLopt::nlopt pugixml::pugixml OpenSSL::Crypto Boost::headers)
+
+if(NOT DEFINED gnssguard_pch_library_headers)
+  include(${gnssguard_repo_dir}/cmake/precompiled_headers.cmake)  # the standalone build
+endif()
+# What every fuzz object and target compiles and links with.
+add_library(fuzz_pipeline_usage INTERFACE)
+target_include_directories(fuzz_pipeline_usage INTERFACE ${gnssguard_pipeline_dir} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fuzz_pipeline_usage SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(fuzz_pipeline_usage INTERFACE ${HDF5_DEFINITIONS})
+target_compile_options(fuzz_pipeline_usage INTERFACE ${fuzz_sanitizers} -gline-tables-only)
+target_link_options(fuzz_pipeline_usage INTERFACE ${fuzz_sanitizers})
+target_link_libraries(fuzz_pipeline_usage INTERFACE Eigen3::Eigen fmt::fmt OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus
+                      ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} NLopt::nlopt pugixml::pugixml OpenSSL::Crypto Boost::headers)
+# The two halves compile with different -O (a precompiled header must match it), so each is an
+# object library with its own precompiled header; fuzz_pipeline archives both.
+add_library(fuzz_parser_objects OBJECT ${fuzz_parser_sources})
+target_compile_options(fuzz_parser_objects PRIVATE -O1 -fsanitize=fuzzer-no-link)
+add_library(fuzz_unreached_objects OBJECT ${fuzz_unreached_sources})
+target_compile_options(fuzz_unreached_objects PRIVATE -O0)
+foreach(objects fuzz_parser_objects fuzz_unreached_objects)
+  target_link_libraries(${objects} PRIVATE fuzz_pipeline_usage)
+  target_compile_definitions(${objects} PRIVATE GNSSGUARD_SOURCE_DIR="${gnssguard_repo_dir}")
+  gnssguard_precompile_library_headers(${objects})
+endforeach()
+add_library(fuzz_pipeline STATIC $<TARGET_OBJECTS:fuzz_parser_objects> $<TARGET_OBJECTS:fuzz_unreached_objects>)
+target_link_libraries(fuzz_pipeline PUBLIC fuzz_pipeline_usage)
 
 foreach(target npy manifest route hdf5_schema)
   add_executable(fuzz_${target} ${target}_fuzz.cpp)
