@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/split_fields.hpp"
 #include "io/atomic_output.hpp"
 
 namespace gnssguard {
@@ -51,15 +52,6 @@ double parse_number(const std::string& token, const std::string& file, const std
   return value;
 }
 
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream stream(text);
-  while (std::getline(stream, part, separator)) parts.push_back(part);
-  if (!text.empty() && text.back() == separator) parts.emplace_back();
-  return parts;
-}
-
 std::string trim(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n\"");
   if (first == std::string::npos) return "";
@@ -92,7 +84,7 @@ std::vector<LatLonDeg> read_kml_route(const std::filesystem::path& path) {
   std::istringstream tuples(node.node().child_value());
   std::string tuple;
   while (tuples >> tuple) {
-    const std::vector<std::string> parts = split(tuple, ',');
+    const std::vector<std::string> parts = split_fields(tuple, ',');
     if (parts.size() < 2 || parts.size() > 3) {
       throw DataError(path.string(), "LineString/coordinates",
                       fmt::format("expected 'lon,lat[,alt]', got '{}'", tuple));
@@ -126,7 +118,7 @@ std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path) {
   if (!stream) throw DataError(path.string(), "", "cannot open file");
   std::string line;
   if (!std::getline(stream, line)) throw DataError(path.string(), "header", "empty file");
-  const std::vector<std::string> header = split(line, ',');
+  const std::vector<std::string> header = split_fields(line, ',');
   std::ptrdiff_t lat_column = -1, lon_column = -1;
   for (std::size_t c = 0; c < header.size(); ++c) {
     const std::string name = lower(trim(header[c]));
@@ -140,7 +132,7 @@ std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path) {
   std::vector<LatLonDeg> route;
   for (int row = 2; std::getline(stream, line); ++row) {
     if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split(line, ',');
+    const std::vector<std::string> cells = split_fields(line, ',');
     const auto needed = static_cast<std::size_t>(std::max(lat_column, lon_column));
     const std::string where = fmt::format("line {}", row);
     if (cells.size() <= needed) {

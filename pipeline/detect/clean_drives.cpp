@@ -8,6 +8,7 @@
 #include <chrono>
 #include <limits>
 
+#include "core/concatenate.hpp"
 #include "detect/designed_threshold.hpp"
 #include "detect/detect_stage.hpp"
 #include "model/lstm_predictor.hpp"
@@ -41,18 +42,6 @@ Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const Aligned
 Eigen::VectorXd scores_in(const Eigen::VectorXd& score, const FixRange& range) {
   const Eigen::Index end = std::min(range.end, score.size());
   return range.empty() || end <= range.begin ? Eigen::VectorXd() : Eigen::VectorXd(score.segment(range.begin, end - range.begin));
-}
-
-Eigen::VectorXd concatenate(const std::vector<Eigen::VectorXd>& parts) {
-  Eigen::Index total = 0;
-  for (const auto& part : parts) total += part.size();
-  Eigen::VectorXd all(total);
-  Eigen::Index at = 0;
-  for (const auto& part : parts) {
-    all.segment(at, part.size()) = part;
-    at += part.size();
-  }
-  return all;
 }
 
 std::vector<DetectorInput> training_stretches(const CleanDrives& drives) {

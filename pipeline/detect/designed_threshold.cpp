@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/concatenate.hpp"
 #include "core/error.hpp"
 #include "stats/cusum_run_length.hpp"
 #include "stats/distributions.hpp"
@@ -15,18 +16,6 @@
 
 namespace gnssguard {
 namespace {
-
-Eigen::VectorXd pooled(const std::vector<Eigen::VectorXd>& parts) {
-  Eigen::Index total = 0;
-  for (const auto& part : parts) total += part.size();
-  Eigen::VectorXd all(total);
-  Eigen::Index at = 0;
-  for (const auto& part : parts) {
-    all.segment(at, part.size()) = part;
-    at += part.size();
-  }
-  return all;
-}
 
 /// The maximum of each run of consecutive scores > level (NaN ends a run: it never alarms), the
 /// way alarm events are counted.
@@ -65,7 +54,7 @@ TailFit fit_score_tail(const DesignInputs& inputs, const std::string& detector) 
   const std::string key = fmt::format("detector '{}' clean validation scores", detector);
   if (!(inputs.validation_hours > 0.0)) throw DataError("", key, "no clean validation driving to fit a tail on (0 h)");
   TailFit fit;
-  fit.base_level = finite_percentile(pooled(inputs.validation_scores), inputs.tail_base_percentile);
+  fit.base_level = finite_percentile(concatenate(inputs.validation_scores), inputs.tail_base_percentile);
   if (std::isnan(fit.base_level)) throw DataError("", key, "no finite score to fit a tail on");
   const std::vector<double> maxima = run_maxima_above(inputs.validation_scores, fit.base_level);
   fit.cluster_count = maxima.size();

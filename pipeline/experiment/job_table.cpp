@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/split_fields.hpp"
 
 namespace gnssguard {
 namespace {
@@ -16,21 +17,12 @@ namespace fs = std::filesystem;
 
 constexpr const char* kHeader = "job_id\tname\trun\tstages\tsubmitted_unix\tscript\tlog\toutcome";
 
-std::vector<std::string> split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream stream(text);
-  while (std::getline(stream, part, separator)) parts.push_back(part);
-  if (!text.empty() && text.back() == separator) parts.emplace_back();
-  return parts;
-}
-
 JobEntry parse_entry(const std::string& line, const fs::path& file, std::size_t line_number) {
-  const std::vector<std::string> fields = split(line, '\t');
+  const std::vector<std::string> fields = split_fields(line, '\t');
   if (fields.size() != 8) {
     throw DataError(file.string(), fmt::format("line {}", line_number), fmt::format("expected 8 tab-separated fields, found {}", fields.size()));
   }
-  JobEntry entry{fields[0], fields[1], fields[2] == "-" ? "" : fields[2], split(fields[3], ','), 0, fields[5], fields[6], fields[7]};
+  JobEntry entry{fields[0], fields[1], fields[2] == "-" ? "" : fields[2], split_fields(fields[3], ','), 0, fields[5], fields[6], fields[7]};
   try {
     entry.submitted_unix = std::stoll(fields[4]);
   } catch (const std::exception&) {
