@@ -18,6 +18,11 @@ set(test_libraries pipeline gnssguard_test_support GTest::gtest_main GTest::gmoc
 # are -O1 there, which compiles GoogleTest's expanded assertions faster and changes no
 # result (no -ffast-math, and x86-64 has no excess precision or FMA contraction to differ).
 set(test_options $<$<CONFIG:Release>:-O1>)
+# GCC 12 at -O1 warns maybe-uninitialized inside Eigen's DenseStorage for vectors brace-initialised
+# in a test (a false positive of its flow analysis at that level; -O3 and -O0 do not warn).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND test_options $<$<CONFIG:Release>:-Wno-maybe-uninitialized>)
+endif()
 if(GNSSGUARD_PCH)
   file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp "// the precompiled header's own source\n")
   add_library(gnssguard_test_pch OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp)
