@@ -33,6 +33,13 @@ if(GNSSGUARD_PCH)
   target_precompile_headers(gnssguard_test_pch PRIVATE ${gnssguard_pch_test_headers})
 endif()
 
+# Suites whose SetUpTestSuite runs a whole experiment once for all their tests. ctest runs each
+# discovered test in its own process, which would repeat that run per test (six paper experiments
+# under ASan, about 5 CPU minutes), so each of these runs as one ctest test, one process; its gtest
+# output still names every test. module:suite (a parameterised suite with its prefix).
+set(gnssguard_one_process_suites pipeline:PaperExperiment experiment:TrainSweep detect:DetectStage
+    reliability:OddInput reliability:Corpus/BadValue synth:Calibration synth:ProfileTree)
+
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   if(NOT IS_DIRECTORY ${dir})
@@ -51,5 +58,21 @@ foreach(dir ${test_dirs})
   if(GNSSGUARD_PCH)
     target_precompile_headers(test_${module} REUSE_FROM gnssguard_test_pch)
   endif()
-  gtest_discover_tests(test_${module} PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
+  set(one_process_filter "")
+  foreach(entry ${gnssguard_one_process_suites})
+    string(REPLACE ":" ";" entry_parts ${entry})
+    list(GET entry_parts 0 entry_module)
+    list(GET entry_parts 1 suite)
+    if(entry_module STREQUAL module)
+      add_test(NAME ${suite}.AllInOneProcess COMMAND test_${module} --gtest_filter=${suite}.*)
+      set_tests_properties(${suite}.AllInOneProcess PROPERTIES LABELS ${module})
+      string(APPEND one_process_filter ":${suite}.*")
+    endif()
+  endforeach()
+  if(one_process_filter)
+    string(SUBSTRING ${one_process_filter} 1 -1 one_process_filter)
+    gtest_discover_tests(test_${module} TEST_FILTER "-${one_process_filter}" PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(test_${module} PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
