@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "geo/enu.hpp"
+#include "report/decimate.hpp"
 
 namespace gnssguard::report {
 namespace {
@@ -17,6 +18,22 @@ Series xy_series(std::string title, std::vector<std::string> names, const Eigen:
   series.columns.col(0) = x;
   series.columns.col(1) = y;
   return series;
+}
+
+/// Adds y(x) to `figure`, min/max-decimated when longer than kMaxDrawnPoints (x in increasing
+/// order: sample index or time), and says so once in the caption with the source in HDF5.
+void add_drawn_series(Figure& figure, std::string title, std::vector<std::string> names, const Eigen::VectorXd& x,
+                      const Eigen::VectorXd& y, SeriesStyle style, const char* source) {
+  const Eigen::VectorX<Eigen::Index> rows = min_max_rows(y);
+  if (rows.size() == y.size()) {
+    figure.series.push_back(xy_series(std::move(title), std::move(names), x, y, style));
+    return;
+  }
+  figure.series.push_back(xy_series(std::move(title), std::move(names), x(rows), y(rows), style));
+  const std::string note = fmt::format(" Series longer than {} samples are drawn as the smallest and largest value of each of "
+                                       "{} runs of consecutive samples, so every peak is shown; every sample is in {}.",
+                                       kMaxDrawnPoints, kMaxDrawnPoints / 2, source);
+  if (figure.caption.find(note) == std::string::npos) figure.caption += note;
 }
 
 Eigen::VectorXd counting_from(double first, Eigen::Index count) {
@@ -70,8 +87,8 @@ Figure step_distance_figure(const LabelData& label) {
       x(k) = static_cast<double>(rows[static_cast<std::size_t>(k)]);
       y(k) = label.target_step_m(rows[static_cast<std::size_t>(k)]);
     }
-    figure.series.push_back(xy_series(fmt::format("{} ({} samples)", split_label(split), rows.size()),
-                                      {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints));
+    add_drawn_series(figure, fmt::format("{} ({} samples)", split_label(split), rows.size()),
+                     {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints, "label.h5 /target_step_m");
   }
   return figure;
 }
@@ -118,10 +135,11 @@ Figure prediction_figure(const EvaluateData& evaluate, const std::string& split)
                 fmt::format("Ground-truth Haversine step distance and the LSTM's prediction for each {} sample.", split),
                 "sample of the split", "step distance (m)", {}, {}, false, false};
   const Eigen::VectorXd index = counting_from(0, predictions.target_step_m.size());
-  figure.series.push_back(xy_series("ground truth", {"sample", "target_step_m"}, index, predictions.target_step_m,
-                                    SeriesStyle::kLines));
-  figure.series.push_back(xy_series("LSTM prediction", {"sample", "predicted_step_m"}, index,
-                                    predictions.predicted_step_m, SeriesStyle::kLines));
+  const char* source = "evaluate.h5 /predictions";
+  add_drawn_series(figure, "ground truth", {"sample", "target_step_m"}, index, predictions.target_step_m,
+                   SeriesStyle::kLines, source);
+  add_drawn_series(figure, "LSTM prediction", {"sample", "predicted_step_m"}, index, predictions.predicted_step_m,
+                   SeriesStyle::kLines, source);
   return figure;
 }
 
@@ -153,8 +171,8 @@ Figure offset_figure(const std::string& scenario_id, const AttackScenario& scena
                 fmt::format("Scenario {} ({}): true-to-spoofed distance (paper Figure 9a)", scenario.name, scenario.type),
                 "Distance between the true and the spoofed position at each fix; the dashed line is the attack onset.",
                 "time since segment start (s)", "true-to-spoofed distance (m)", {}, {}, false, false};
-  figure.series.push_back(xy_series("offset", {"t_s", "offset_m"}, seconds_since_start(scenario), scenario.offset_m,
-                                    SeriesStyle::kLines));
+  add_drawn_series(figure, "offset", {"t_s", "offset_m"}, seconds_since_start(scenario), scenario.offset_m,
+                   SeriesStyle::kLines, "attacks.h5");
   figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
   return figure;
 }
@@ -176,7 +194,7 @@ Figure residual_figure(const std::string& scenario_id, const AttackScenario& sce
                 "time since segment start (s)", "score" + units, {}, {}, false, false};
   const Eigen::VectorXd t_s = seconds_since_start(scenario);
   if (t_s.size() == trace.score.size()) {
-    figure.series.push_back(xy_series(detector.name + " score", {"t_s", "score"}, t_s, trace.score, SeriesStyle::kLines));
+    add_drawn_series(figure, detector.name + " score", {"t_s", "score"}, t_s, trace.score, SeriesStyle::kLines, "detect.h5");
   }
   figure.markers.push_back({Marker::Axis::kHorizontal, detector.threshold, fmt::format("threshold {:.4g}", detector.threshold)});
   figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
