@@ -88,7 +88,7 @@ Figure step_distance_figure(const LabelData& label) {
       y(k) = label.target_step_m(rows[static_cast<std::size_t>(k)]);
     }
     add_drawn_series(figure, fmt::format("{} ({} samples)", split_label(split), rows.size()),
-                     {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints, "label.h5 /target_step_m");
+                     {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints, "label.h5 /samples/target_step_m");
   }
   return figure;
 }
@@ -135,11 +135,11 @@ Figure prediction_figure(const EvaluateData& evaluate, const std::string& split)
                 fmt::format("Ground-truth Haversine step distance and the LSTM's prediction for each {} sample.", split),
                 "sample of the split", "step distance (m)", {}, {}, false, false};
   const Eigen::VectorXd index = counting_from(0, predictions.target_step_m.size());
-  const char* source = "evaluate.h5 /predictions";
+  const std::string source = "evaluate.h5 /predictions/" + split;
   add_drawn_series(figure, "ground truth", {"sample", "target_step_m"}, index, predictions.target_step_m,
-                   SeriesStyle::kLines, source);
+                   SeriesStyle::kLines, source.c_str());
   add_drawn_series(figure, "LSTM prediction", {"sample", "predicted_step_m"}, index, predictions.predicted_step_m,
-                   SeriesStyle::kLines, source);
+                   SeriesStyle::kLines, source.c_str());
   return figure;
 }
 
@@ -172,7 +172,7 @@ Figure offset_figure(const std::string& scenario_id, const AttackScenario& scena
                 "Distance between the true and the spoofed position at each fix; the dashed line is the attack onset.",
                 "time since segment start (s)", "true-to-spoofed distance (m)", {}, {}, false, false};
   add_drawn_series(figure, "offset", {"t_s", "offset_m"}, seconds_since_start(scenario), scenario.offset_m,
-                   SeriesStyle::kLines, "attacks.h5");
+                   SeriesStyle::kLines, "attacks.h5 /scenarios/<k>/offset_m");
   figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
   return figure;
 }
@@ -194,7 +194,7 @@ Figure residual_figure(const std::string& scenario_id, const AttackScenario& sce
                 "time since segment start (s)", "score" + units, {}, {}, false, false};
   const Eigen::VectorXd t_s = seconds_since_start(scenario);
   if (t_s.size() == trace.score.size()) {
-    add_drawn_series(figure, detector.name + " score", {"t_s", "score"}, t_s, trace.score, SeriesStyle::kLines, "detect.h5");
+    add_drawn_series(figure, detector.name + " score", {"t_s", "score"}, t_s, trace.score, SeriesStyle::kLines, "detect.h5 /scenarios/<k>/<d>/score");
   }
   figure.markers.push_back({Marker::Axis::kHorizontal, detector.threshold, fmt::format("threshold {:.4g}", detector.threshold)});
   figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
