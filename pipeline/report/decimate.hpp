@@ -1,4 +1,4 @@
-// Thinning a long series for drawing: a figure 860 pixels wide cannot show 750 000 samples, and
+// Thinning a long series for drawing: a figure 860 pixels wide cannot show 700 000 samples, and
 // gnuplot's cairo terminals slow down far faster than linearly on lines that long (the 21-hour
 // transfer run spent most of its report in one Figure 5).
 #pragma once
