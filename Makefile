@@ -54,6 +54,7 @@ test-asan: deps
 
 # The tests labelled slurm on a one-node Slurm cluster of this machine (scripts/slurm-local.sh),
 # started first and stopped afterwards whatever the tests gave. Needs root; elsewhere skipped.
+test-slurm: BENCH = OFF
 test-slurm: build
 	@if [ "$$(id -u)" != 0 ]; then echo "test-slurm: skipped: a local Slurm cluster needs root (scripts/slurm-local.sh)"; exit 0; fi; \
 	bash scripts/slurm-local.sh start && \
