@@ -10,6 +10,7 @@
 #include "detect/detector_spec.hpp"
 #include "monitor/consistency_monitor.hpp"
 #include "monitor/monitor_detector.hpp"
+#include "monitor/drive_noise.hpp"
 #include "monitor/monitor_thresholds.hpp"
 #include "stats/cusum_run_length.hpp"
 #include "stats/distributions.hpp"
@@ -188,6 +189,55 @@ TEST(MonitorDetectorKind, ManifestNameMonitorBuildsAMonitorSpecThatRunDetectorDi
       EXPECT_EQ(dispatched.score[i], direct.score[i]);
     }
   }
+}
+
+}  // namespace
+}  // namespace gnssguard
+
+namespace gnssguard {
+namespace {
+
+DetectorInput fixes_on(const Eigen::VectorXd& lat_deg, const Eigen::VectorXd& lon_deg) {
+  DetectorInput input;
+  input.lat_deg = lat_deg;
+  input.lon_deg = lon_deg;
+  return input;
+}
+
+TEST(DriveNoise, FixesWrittenWithSixDecimalsAddTheirQuantisationVariance) {
+  Eigen::VectorXd lat(200), lon(200);
+  for (Eigen::Index i = 0; i < lat.size(); ++i) {
+    lat[i] = std::round((37.4 + 1e-5 * static_cast<double>(i)) * 1e6) / 1e6;
+    lon[i] = std::round((-122.1 + 7e-6 * static_cast<double>(i)) * 1e6) / 1e6;
+  }
+  const DriveNoise drive = measure_drive_noise(fixes_on(lat, lon));
+  EXPECT_DOUBLE_EQ(drive.quantisation_step_deg, 1e-6);
+  EXPECT_NEAR(drive.quantisation_sigma_m, 0.11132 / std::sqrt(12.0), 1e-4);
+  MonitorOptions options;
+  options.noise.position_white_m = 0.002;
+  EXPECT_NEAR(options_for_drive(options, drive).noise.position_white_m, std::hypot(0.002, 0.11132 / std::sqrt(12.0)), 1e-6);
+}
+
+TEST(DriveNoise, UnquantisedFixesKeepTheFittedNoise) {
+  Eigen::VectorXd lat(200), lon(200);
+  for (Eigen::Index i = 0; i < lat.size(); ++i) lat[i] = 37.4 + 1.234567e-5 * static_cast<double>(i) + 3.1e-9, lon[i] = -122.1 + 7.654321e-6 * static_cast<double>(i);
+  const DriveNoise drive = measure_drive_noise(fixes_on(lat, lon));
+  EXPECT_EQ(drive.quantisation_step_deg, 0.0);
+  MonitorOptions options;
+  options.noise.position_white_m = 0.002;
+  EXPECT_DOUBLE_EQ(options_for_drive(options, drive).noise.position_white_m, 0.002);
+}
+
+TEST(DriveNoise, ASpooferLeavingOrCoarseningTheGridAfterTheFirstFixesChangesNothing) {
+  Eigen::VectorXd lat(300), lon(300);
+  for (Eigen::Index i = 0; i < lat.size(); ++i) {
+    lat[i] = std::round((37.4 + 1e-5 * static_cast<double>(i)) * 1e6) / 1e6;
+    lon[i] = std::round((-122.1 + 7e-6 * static_cast<double>(i)) * 1e6) / 1e6;
+    if (i >= 150) lat[i] += 1.3e-7;  // the fake, off the grid
+  }
+  EXPECT_DOUBLE_EQ(measure_drive_noise(fixes_on(lat, lon)).quantisation_step_deg, 1e-6);
+  for (Eigen::Index i = 0; i < lat.size(); ++i) lat[i] = std::round(lat[i] * 1e4) / 1e4, lon[i] = std::round(lon[i] * 1e4) / 1e4;
+  EXPECT_DOUBLE_EQ(measure_drive_noise(fixes_on(lat, lon)).quantisation_step_deg, 1e-6);  // coarser grids are capped at 1e-6 deg
 }
 
 }  // namespace
