@@ -1,6 +1,8 @@
 // Cost per GNSS fix of the consistency monitor's streaming API (target: under 2 us): a 10 Hz
 // drive on a weaving road, pushed fix by fix, with one CAN and one gyro sample per fix (detect's
-// batch run) or with the real segment's rates (about 9 CAN and 10 gyro samples per fix).
+// batch run) or with the real segment's rates (about 9 CAN and 10 gyro samples per fix); one
+// filter (ConsistencyMonitor) and the drive's monitor that detect runs (DriveMonitor: a bank of
+// filters for the first 150 moving updates, then one), over a 10-minute drive.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -8,6 +10,7 @@
 
 #include "geo/enu.hpp"
 #include "monitor/consistency_monitor.hpp"
+#include "monitor/drive_monitor.hpp"
 #include "monitor/monitor_thresholds.hpp"
 
 namespace {
@@ -35,6 +38,7 @@ Drive weaving_drive(int fixes) {
 
 double yaw_rate(double t) { return 0.15 * std::sin(2.0 * M_PI * t / 40.0); }
 
+template <class Monitor>
 void BM_MonitorPerFix(benchmark::State& state) {
   const int samples_per_fix = static_cast<int>(state.range(0));
   constexpr int kFixes = 6000;
@@ -43,7 +47,7 @@ void BM_MonitorPerFix(benchmark::State& state) {
   options.thresholds = gnssguard::monitor_thresholds_for_rate(options, 1.0, 10.0);
   double alarms = 0.0;
   for (auto _ : state) {
-    gnssguard::ConsistencyMonitor monitor(options);
+    Monitor monitor(options);
     for (int i = 0; i < kFixes; ++i) {
       const double t = drive.t_s[static_cast<std::size_t>(i)];
       for (int k = samples_per_fix - 1; k >= 0; --k) {
@@ -59,7 +63,8 @@ void BM_MonitorPerFix(benchmark::State& state) {
   // CPU seconds per fix (shown with an SI prefix: 300n = 0.3 us).
   state.counters["s_per_fix"] = benchmark::Counter(kFixes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_MonitorPerFix)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_MonitorPerFix, gnssguard::ConsistencyMonitor)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_MonitorPerFix, gnssguard::DriveMonitor)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

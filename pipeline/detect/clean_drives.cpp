@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/concatenate.hpp"
+#include "core/parallel_for.hpp"
 #include "detect/designed_threshold.hpp"
 #include "detect/detect_stage.hpp"
 #include "model/lstm_predictor.hpp"
@@ -57,7 +58,9 @@ std::vector<DetectorInput> training_stretches(const CleanDrives& drives) {
 /// (none given) from a nominal 1 per hour with the score's threshold set by the rule on validation.
 void fit_monitor_spec(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
   const std::vector<DetectorInput> training = training_stretches(drives);
-  spec.monitor = fit_monitor(training, drives.motion).options;
+  MonitorOptions base;
+  base.cusum_drift_k = options.monitor_cusum_drift_k;
+  spec.monitor = fit_monitor(training, drives.motion, base).options;
   spec.monitor.thresholds = monitor_thresholds_for_rate(spec.monitor, options.false_alarms_per_hour.value_or(1.0), fix_rate_hz(training));
   spec.threshold = 1.0;
 }
@@ -117,28 +120,82 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
     drives.inputs[s] = make_detector_input(drives.segments[s], drives.segments[s].lat_deg, drives.segments[s].lon_deg, drives.predicted[s]);
   }
   drives.motion = fit_motion_model(drives, options);
+  drives.route_calibration_of.assign(drives.segments.size(), -1);
+  if (options.noise_learning == "drive") {
+    // Segments are sorted by route, then number: a segment after others of its own route learns on
+    // the latest drive_learning_segments of them (as they were recorded), which follows a phone
+    // gyro's wobble and bias as they drift over a drive better than the drive's first stretch.
+    std::vector<std::size_t> learns_before;
+    for (std::size_t s = 1; s < drives.segments.size(); ++s) {
+      if (route_of(drives.segments[s].source) != route_of(drives.segments[s - 1].source)) continue;
+      drives.route_calibration_of[s] = static_cast<int>(learns_before.size());
+      learns_before.push_back(s);
+    }
+    drives.route_calibrations.resize(learns_before.size());
+    parallel_for(learns_before.size(), [&](std::size_t k) {
+      const std::size_t s = learns_before[k];
+      const std::string route = route_of(drives.segments[s].source);
+      std::size_t first = s - 1;
+      while (first > 0 && s - first < static_cast<std::size_t>(options.drive_learning_segments) &&
+             route_of(drives.segments[first - 1].source) == route) {
+        --first;
+      }
+      const std::vector<DetectorInput> earlier(drives.inputs.begin() + static_cast<std::ptrdiff_t>(first),
+                                               drives.inputs.begin() + static_cast<std::ptrdiff_t>(s));
+      drives.route_calibrations[k] = calibrate_on_segments(earlier, drives.motion, drive_learning_options(options));
+    });
+  }
   return drives;
+}
+
+const DriveCalibration* CleanDrives::learnt_before(std::size_t s) const {
+  const int k = s < route_calibration_of.size() ? route_calibration_of[s] : -1;
+  return k < 0 ? nullptr : &route_calibrations[static_cast<std::size_t>(k)];
+}
+
+std::string route_of(const std::string& source) {
+  const std::size_t slash = source.find_last_of('/');
+  return slash == std::string::npos ? source : source.substr(0, slash);
 }
 
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-/// A detector's scores on the clean validation fixes, one vector per segment.
-std::vector<Eigen::VectorXd> validation_scores(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
-  std::vector<Eigen::VectorXd> parts;
-  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
-    if (drives.ranges[s][kSplitValidation].empty()) continue;
-    parts.push_back(scores_in(run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m).score,
-                              drives.ranges[s][kSplitValidation]));
-  }
-  return parts;
-}
-
 /// The time the steps of `range` cover: from the fix before its first residual to its last.
 double range_seconds(const AlignedSegment& segment, const FixRange& range) {
   const Eigen::Index end = std::min(range.end, segment.fix_count());
   return end <= range.begin ? 0.0 : segment.t_boot_s[end - 1] - segment.t_boot_s[std::max<Eigen::Index>(range.begin - 1, 0)];
+}
+
+/// The part of `range` a detector scored: none of the drive's learning stretch before `first_scored_fix`.
+FixRange scored_part(const FixRange& range, Eigen::Index first_scored_fix) {
+  return {std::max(range.begin, first_scored_fix), range.end};
+}
+
+/// `visit(segment, range, output)` for every segment with fixes in `split`: the detector run on the
+/// whole segment with what its drive learnt before it.
+template <typename Visit>
+void for_each_run_on_split(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options, std::size_t split, Visit visit) {
+  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
+    const FixRange& range = drives.ranges[s][split];
+    if (range.empty()) continue;
+    visit(s, range, run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m, drives.learnt_before(s)));
+  }
+}
+
+/// A detector's scores on the clean validation fixes, one vector per segment, and the hours it scored.
+struct ValidationScores {
+  std::vector<Eigen::VectorXd> parts;
+  double hours = 0.0;
+};
+ValidationScores validation_scores(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
+  ValidationScores scores;
+  for_each_run_on_split(spec, drives, options, kSplitValidation, [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
+    scores.parts.push_back(scores_in(out.score, range));
+    scores.hours += range_seconds(drives.segments[s], scored_part(range, out.first_scored_fix)) / 3600.0;
+  });
+  return scores;
 }
 
 /// The clean validation driving a design reads: its hours and its fix rate (3600 / median dt).
@@ -162,7 +219,9 @@ DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOpt
 /// The threshold for the designed rate, and the rule text that says how it was designed.
 void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options, DesignInputs design) {
   if (spec.design.null_model == NullModel::empirical_tail) {
-    design.validation_scores = validation_scores(spec, drives, options);
+    ValidationScores validation = validation_scores(spec, drives, options);
+    design.validation_scores = std::move(validation.parts);
+    design.validation_hours = validation.hours;  // a detector learning per drive scores less than all of it
     const TailFit fit = fit_score_tail(design, spec.id);
     spec.threshold = design_threshold(spec.design, design, spec.id);
     spec.rule_text = fmt::format("designed {}/h: GPD (PWM) over {} runs above p{} = {:.4g} in {:.3g} validation h, xi {:.3f} (fitted {:.3f}), sigma {:.4g}",
@@ -172,6 +231,7 @@ void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const D
     spec.threshold = design_threshold(spec.design, design, spec.id);
     spec.rule_text = fmt::format("designed {}/h: {} at {:.0f} fixes/h", design.false_alarms_per_hour,
                                  spec.design.null_model == NullModel::chi_square ? fmt::format("chi-square({})", spec.design.degrees_of_freedom)
+                                 : spec.design.null_model == NullModel::chi      ? fmt::format("chi({}) after the drive's null check", spec.design.degrees_of_freedom)
                                                                                  : fmt::format("CUSUM ARL, k {}", spec.design.cusum_drift),
                                  design.fixes_per_hour);
   }
@@ -194,14 +254,14 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
       if (options.false_alarms_per_hour) {
         spec.design.designed_false_alarms_per_hour = *options.false_alarms_per_hour;
       } else {
-        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options)), parse_threshold_rule(options.motion_threshold_rule));
+        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(options.motion_threshold_rule));
       }
       continue;
     }
     if (spec.kind == DetectorKind::cusum) {
       // k: the part of |residual| clean steps produce anyway, from its rule in both modes.
       DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}, {}, {}};
-      spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_spec, drives, options)), parse_threshold_rule(options.cusum_drift_rule));
+      spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_spec, drives, options).parts), parse_threshold_rule(options.cusum_drift_rule));
       spec.threshold = kInfinity;
     }
     if (options.false_alarms_per_hour) {
@@ -212,20 +272,18 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
     const std::string rule = spec.kind == DetectorKind::calibrated ? spec.rule_text
                              : spec.kind == DetectorKind::cusum    ? options.cusum_threshold_rule
                                                                    : options.motion_threshold_rule;
-    spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options)), parse_threshold_rule(rule));
+    spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(rule));
   }
 }
 
 CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
   CleanTestRun test;
-  for (std::size_t s = 0; s < drives.segments.size(); ++s) {
-    const FixRange& range = drives.ranges[s][kSplitTest];
-    if (range.empty()) continue;
-    const DetectorOutput out = run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m);
+  for_each_run_on_split(spec, drives, options, kSplitTest, [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
     const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
     test.alarms.emplace_back(out.alarm.begin() + range.begin, out.alarm.begin() + end);
-    test.scores.push_back({scores_in(out.score, range), range_seconds(drives.segments[s], range)});
-  }
+    test.scores.push_back({scores_in(out.score, range), range_seconds(drives.segments[s], scored_part(range, out.first_scored_fix))});
+    test.speeds_mps.push_back(scores_in(drives.segments[s].can_speed_mps, range));
+  });
   return test;
 }
 
@@ -235,7 +293,7 @@ std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& sp
     double seconds = 0.0, fixes = 0.0;
     for (std::size_t s = 0; s < drives.segments.size(); ++s) {
       const auto start = std::chrono::steady_clock::now();
-      run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m);
+      run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m, drives.learnt_before(s));
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       fixes += static_cast<double>(drives.segments[s].fix_count());
     }

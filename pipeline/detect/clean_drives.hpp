@@ -12,6 +12,7 @@
 #include "detect/detector_spec.hpp"
 #include "detect/metrics.hpp"
 #include "label/label.hpp"
+#include "noise/drive_calibration.hpp"
 #include "schema/model_file.hpp"
 
 namespace gnssguard {
@@ -34,12 +35,23 @@ struct CleanDrives {
   std::vector<DetectorInput> inputs;          ///< the clean fixes with their sensors
   MotionOptions motion;
   double gamma_term_m = 0.0;
+  /// With [detect] noise_learning = "drive": what each segment learnt on the segment before it in
+  /// its route, and for each segment the index of that entry, or -1 for a route's first segment
+  /// (which learns on its own first fixes, clean or spoofed) and without per-drive learning.
+  std::vector<DriveCalibration> route_calibrations;
+  std::vector<int> route_calibration_of;
+  /// What segment `s`'s drive learnt before it began; nullptr when it learns on its own fixes.
+  const DriveCalibration* learnt_before(std::size_t s) const;
 };
+
+/// The route a segment folder belongs to: its source path without the final "/<segment number>".
+std::string route_of(const std::string& source);
 
 /// A detector's scores on the clean test fixes of every segment that has some.
 struct CleanTestRun {
   std::vector<std::vector<std::uint8_t>> alarms;
   std::vector<CleanScores> scores;  ///< with each stretch's duration
+  std::vector<Eigen::VectorXd> speeds_mps;  ///< CAN speed at each of those fixes
   double hours() const;
 };
 

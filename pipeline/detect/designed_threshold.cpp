@@ -97,10 +97,12 @@ double design_threshold(const ThresholdDesign& design, const DesignInputs& input
       }
       return fit.threshold_for_rate(inputs.false_alarms_per_hour);
     }
-    case NullModel::chi_square: {
+    case NullModel::chi_square:
+    case NullModel::chi: {
       if (!(design.degrees_of_freedom > 0.0)) throw ConfigError("", "detect", fmt::format("detector '{}': a chi-square design needs degrees of freedom > 0", detector));
       // Every alarm event starts with an exceedance: a per-fix tail of R / fixes_per_hour bounds the event rate by R.
-      return chi_square_upper_quantile(inputs.false_alarms_per_hour / inputs.fixes_per_hour, design.degrees_of_freedom);
+      const double square = chi_square_upper_quantile(inputs.false_alarms_per_hour / inputs.fixes_per_hour, design.degrees_of_freedom);
+      return design.null_model == NullModel::chi ? std::sqrt(square) : square;
     }
     case NullModel::cusum_arl: {
       if (!(design.cusum_drift > 0.0)) throw ConfigError("", "detect", fmt::format("detector '{}': a CUSUM design needs a drift k > 0", detector));

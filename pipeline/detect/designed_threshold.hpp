@@ -10,6 +10,7 @@
 //   cluster_rate_per_hour(u) (1 - G(x - u)) = R;
 // - chi_square: a statistic that is chi-square with k degrees of freedom on clean driving (a
 //   normalised innovation squared): x = upper quantile at R / fixes_per_hour;
+// - chi: the length of such a vector (a score in sigmas): x = sqrt of that quantile;
 // - cusum_arl: a CUSUM of unit-variance normalised increments with drift k: h from Siegmund's
 //   average run length (stats/cusum_run_length) = fixes_per_hour / R.
 #pragma once
@@ -26,13 +27,14 @@ namespace gnssguard {
 enum class NullModel {
   empirical_tail,  ///< no closed form: a GPD tail fitted to the clean validation scores
   chi_square,      ///< chi-square with ThresholdDesign::degrees_of_freedom
+  chi,             ///< the length of that many independent N(0, 1): |z| for one, a Mahalanobis length for more
   cusum_arl,       ///< CUSUM of N(0, 1) increments with drift ThresholdDesign::cusum_drift
 };
 
 /// A detector's declaration of its null model, and (after design) the rate its threshold was set for.
 struct ThresholdDesign {
   NullModel null_model = NullModel::empirical_tail;
-  double degrees_of_freedom = std::numeric_limits<double>::quiet_NaN();  ///< chi_square only
+  double degrees_of_freedom = std::numeric_limits<double>::quiet_NaN();  ///< chi_square and chi only
   double cusum_drift = std::numeric_limits<double>::quiet_NaN();         ///< cusum_arl only: k, in sigmas
   /// The rate the threshold was designed for, per hour; NaN when the threshold comes from a rule.
   double designed_false_alarms_per_hour = std::numeric_limits<double>::quiet_NaN();

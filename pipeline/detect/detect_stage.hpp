@@ -37,6 +37,13 @@ struct DetectOptions {
   std::optional<double> false_alarms_per_hour;
   /// The base level u of the peaks-over-threshold fit, as a percentile of the clean validation scores.
   double tail_base_percentile = 97.5;
+  /// Where the calibrated, cusum, displacement and heading detectors take their CAN latency and
+  /// scale, gyro bias and noise model from: "training" (the training split's fit, for every drive) or
+  /// "drive" (the drive's own earlier driving; noise/drive_calibration.hpp, docs/noise-models.md).
+  std::string noise_learning = "training";
+  double drive_learning_moving_s = 30.0;  ///< a route's first segment learns on this much of its own moving driving
+  int drive_learning_segments = 10;       ///< a later segment learns on up to this many segments before it
+  double monitor_cusum_drift_k = 1.0;  ///< the monitor's CUSUM reference value, sigmas (docs/noise-models.md)
   std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
   int roc_points = 40;
   /// Common false-alarm budgets (alarm events per clean test hour): every detector's threshold is

@@ -91,7 +91,7 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
   std::vector<CleanTestRun> tests;
   for (std::size_t d = 0; d < specs.size(); ++d) {
     tests.push_back(run_on_clean_test(specs[d], drives, options));
-    result.clean.push_back(clean_false_alarms(tests.back()));
+    result.clean.push_back(clean_false_alarms(tests.back(), specs[d].threshold));
     const bool has_roc = !tests.back().scores.empty() && std::any_of(runs.begin(), runs.end(), [](const ScenarioRun& run) { return !run.control; });
     result.roc.push_back(has_roc ? std::optional<RocRecord>(roc_record(tests.back(), runs, d, options.roc_points)) : std::nullopt);
     result.step_us_median.push_back(seconds_per_fix[d] * 1e6 + (specs[d].uses_lstm() ? inputs.lstm_step_us_median : 0.0));

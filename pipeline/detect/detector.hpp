@@ -43,6 +43,9 @@ struct DetectorOutput {
   Eigen::VectorXd score;             ///< the statistic compared with the threshold; NaN never alarms
   std::vector<std::uint8_t> alarm;   ///< score > threshold
   double threshold = 0.0;
+  /// Fixes before it were not scored (the drive's learning stretch, noise/drive_calibration.hpp):
+  /// the time they span is no clean driving the detector was judged on.
+  Eigen::Index first_scored_fix = 0;
 };
 
 /// 1 where score > threshold (NaN scores never alarm).

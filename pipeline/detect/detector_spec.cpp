@@ -3,10 +3,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "detect/detect_stage.hpp"
 #include "monitor/monitor_detector.hpp"
+#include "noise/drive_calibration.hpp"
 
 namespace gnssguard {
 namespace {
@@ -55,14 +58,26 @@ std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double ga
                        "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", kInfinity, {}, {}, {}});
     }
   }
+  if (options.noise_learning == "drive" && options.false_alarms_per_hour) {
+    // Learnt per drive and scaled until their null holds there, these scores have closed-form
+    // nulls; a tail fitted to another car's validation would carry that car's tail instead.
+    for (DetectorSpec& spec : specs) {
+      if (spec.kind == DetectorKind::calibrated || spec.kind == DetectorKind::heading) spec.design = {NullModel::chi, 1.0};
+      if (spec.kind == DetectorKind::displacement) spec.design = {NullModel::chi, 2.0};
+    }
+  }
   return specs;
 }
 
-DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
-                            const MotionOptions& motion, double gamma_term_m) {
+namespace {
+
+// The detector with the motion constants and the model's prediction scale it scores under.
+DetectorOutput run_with(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
+                        const MotionOptions& motion, double prediction_scale, double gamma_term_m) {
   StepResidualOptions steps;
   steps.gap_policy = parse_gap_policy(options.gap_policy, "detect.gap_policy");
   steps.noise = motion.noise;  // calibrated and CUSUM score in sigmas; the paper detector drops it
+  steps.prediction_scale = prediction_scale;
   switch (spec.kind) {
     case DetectorKind::paper: {
       PaperDetectorOptions paper;
@@ -83,6 +98,49 @@ DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input
     case DetectorKind::monitor: return run_monitor_detector(input, spec.monitor, motion, spec.threshold);
   }
   return {};
+}
+
+// The drive's motion constants with the sigmas of `kind` scaled for its null check.
+MotionOptions for_detector(const DriveCalibration& drive, DetectorKind kind) {
+  MotionOptions motion = drive.motion;
+  const double factor = kind == DetectorKind::displacement ? drive.sigma_scale.displacement
+                        : kind == DetectorKind::heading    ? drive.sigma_scale.heading
+                                                           : drive.sigma_scale.step;
+  motion.noise = scaled_noise(motion.noise, factor);
+  return motion;
+}
+
+}  // namespace
+
+bool learns_noise_per_drive(const DetectorSpec& spec, const DetectOptions& options) {
+  // The paper's detector is the reproduction (metres and gamma); the monitor learns per drive itself.
+  const bool scores_in_sigmas = spec.kind == DetectorKind::calibrated || spec.kind == DetectorKind::cusum ||
+                                spec.kind == DetectorKind::displacement || spec.kind == DetectorKind::heading;
+  return scores_in_sigmas && options.noise_learning == "drive";
+}
+
+DriveLearningOptions drive_learning_options(const DetectOptions& options) {
+  DriveLearningOptions learning;
+  learning.learning_moving_s = options.drive_learning_moving_s;
+  learning.steps.gap_policy = parse_gap_policy(options.gap_policy, "detect.gap_policy");
+  return learning;
+}
+
+DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
+                            const MotionOptions& motion, double gamma_term_m, const DriveCalibration* learnt_before) {
+  if (!learns_noise_per_drive(spec, options)) return run_with(spec, input, options, motion, 1.0, gamma_term_m);
+  if (learnt_before) {
+    return run_with(spec, with_can_latency_removed(input, learnt_before->can_latency_s), options, for_detector(*learnt_before, spec.kind),
+                    learnt_before->prediction_scale, gamma_term_m);
+  }
+  const DriveCalibration drive = calibrate_on_drive(input, motion, drive_learning_options(options));
+  DetectorOutput output = run_with(spec, drive.input, options, for_detector(drive, spec.kind), drive.prediction_scale, gamma_term_m);
+  output.first_scored_fix = drive.first_scored_fix;
+  for (Eigen::Index i = 0; i < std::min(drive.first_scored_fix, output.score.size()); ++i) {
+    output.score[i] = NAN;
+    output.alarm[static_cast<std::size_t>(i)] = 0;
+  }
+  return output;
 }
 
 }  // namespace gnssguard

@@ -10,6 +10,7 @@
 #include "detect/motion_detector.hpp"
 #include "detect/step_detector.hpp"
 #include "monitor/consistency_monitor.hpp"
+#include "noise/drive_calibration.hpp"
 
 namespace gnssguard {
 
@@ -38,8 +39,17 @@ struct DetectorSpec {
 /// threshold is gnss_error_m + the prediction-error term; the others are set by calibration.
 std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double gamma_term_m);
 
-/// Runs one detector on one drive.
+/// Whether `spec` learns its speed scale, gyro bias and noise on each drive ([detect] noise_learning = "drive").
+bool learns_noise_per_drive(const DetectorSpec& spec, const DetectOptions& options);
+
+/// The drive learning options of [detect].
+DriveLearningOptions drive_learning_options(const DetectOptions& options);
+
+/// Runs one detector on one drive. A detector that learns per drive scores no fix of its learning
+/// stretch (NaN, no alarm) and says where scoring starts (DetectorOutput::first_scored_fix), unless
+/// its drive learnt before this segment (`learnt_before`): then it scores every fix with those
+/// constants.
 DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
-                            const MotionOptions& motion, double gamma_term_m);
+                            const MotionOptions& motion, double gamma_term_m, const DriveCalibration* learnt_before = nullptr);
 
 }  // namespace gnssguard

@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "detect/score_by_speed.hpp"
 #include "detect/threshold.hpp"
 #include "stats/distributions.hpp"
 
@@ -39,12 +40,12 @@ void add_budget_rows(EqualFalseAlarmRecord& equal, Eigen::Index& table_row, cons
 
 }  // namespace
 
-CleanFalseAlarms clean_false_alarms(const CleanTestRun& test) {
+CleanFalseAlarms clean_false_alarms(const CleanTestRun& test, double threshold) {
   const double hours = test.hours();
   std::size_t events = 0;
   for (const auto& alarms : test.alarms) events += alarm_event_count(alarms, 0, alarms.size());
   return {hours, static_cast<std::int64_t>(events), hours > 0.0 ? static_cast<double>(events) / hours : kNaN,
-          hours > 0.0 ? poisson_rate_upper_bound(events, hours) : kNaN};
+          hours > 0.0 ? poisson_rate_upper_bound(events, hours) : kNaN, score_by_speed(test.scores, test.speeds_mps, threshold)};
 }
 
 RocRecord roc_record(const CleanTestRun& test, const std::vector<ScenarioRun>& runs, std::size_t detector_index, int roc_points) {

@@ -11,7 +11,9 @@
 
 namespace gnssguard {
 
-CleanFalseAlarms clean_false_alarms(const CleanTestRun& test);
+/// /clean/<d> of a detector with this threshold: its alarm events, hours, rate with its bound, and
+/// its scores by speed (detect/score_by_speed.hpp).
+CleanFalseAlarms clean_false_alarms(const CleanTestRun& test, double threshold);
 
 /// The ROC of detector `detector_index` over roc_points thresholds: clean test fixes against the attacks.
 RocRecord roc_record(const CleanTestRun& test, const std::vector<ScenarioRun>& runs, std::size_t detector_index, int roc_points);

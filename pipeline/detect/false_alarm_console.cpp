@@ -28,7 +28,7 @@ std::string equal_false_alarm_lines(const DetectResult& result) {
   if (!result.equal_false_alarm) return {};
   const NamedMatrix& summary = result.equal_false_alarm->summary;
   const auto column = [&](const char* name) { return summary.column_index(name); };
-  std::string text = fmt::format("detect: equal false-alarm rate {:<18} {:>8} {:>10} {:>6} {:>9} {:>9} {:>9} (over {:.4g} clean test h)\n", "detector",
+  std::string text = fmt::format("detect: equal false-alarm rate {:<18} {:>8} {:>10} {:>6} {:>9} {:>9} {:>9} (over {:.4g} clean test h; a detector learning per drive: its own, as above)\n", "detector",
                                  "target/h", "threshold", "events", "rate/h", "upper95/h", "detected", result.equal_false_alarm->clean_hours);
   for (Eigen::Index row = 0; row < summary.values.rows(); ++row) {
     const auto value = [&](const char* name) { return summary.values(row, column(name)); };

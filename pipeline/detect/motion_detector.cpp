@@ -117,13 +117,14 @@ DisplacementResiduals displacement_residuals(const DetectorInput& input, const M
   const Eigen::Index n = input.fix_count();
   DisplacementResiduals out{Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
                             Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
-                            std::vector<std::uint8_t>(static_cast<std::size_t>(n), 0)};
+                            Eigen::VectorXd::Constant(n, NAN), std::vector<std::uint8_t>(static_cast<std::size_t>(n), 0)};
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index j = fix_before(line, i, options.window_s);
     if (j < 0) continue;
     const Eigen::Vector2d gnss = gnss_displacement_en(input, j, i);
     const Course start = gnss_course(input, line, options, j);
     out.turn_rad[i] = line.heading_rad[i] - line.heading_rad[j];
+    out.speed_change_mps[i] = input.can_speed_mps[i] - input.can_speed_mps[j];
     if (start.valid) {
       const double course_rad = start.course_deg / kDegPerRad;
       const Eigen::Vector2d dead = dead_reckoned_en(input, line, options, j, i, course_rad, start.mid_time_s);
@@ -149,14 +150,18 @@ DetectorOutput run_displacement_detector(const DetectorInput& input, const Motio
   for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
     if (!std::isfinite(r.along_m[i])) continue;
     residual[i] = std::hypot(r.along_m[i], r.cross_m[i]);
+    // A window that starts standing may hold the receiver's release jump.
+    const bool starts_standing = input.can_speed_mps[i] - r.speed_change_mps[i] < noise.standstill_speed_mps;
+    const double release_m2 = starts_standing ? noise.hold_release_m * noise.hold_release_m : 0.0;
     if (r.distance_m[i] < noise.standstill_speed_mps * options.window_s) {
       // Standing: the GNSS displacement itself (along = |gnss| - ~0) against the fixes' own noise.
-      score[i] = std::abs(r.along_m[i]) / std::sqrt(position_difference_variance_m2(noise, options.window_s));
+      score[i] = std::abs(r.along_m[i]) / std::sqrt(position_difference_variance_m2(noise, options.window_s) + release_m2);
       continue;
     }
     const DisplacementSigma sigma =
-        displacement_residual_sigma_m(noise, r.distance_m[i], options.window_s, options.course_baseline_s, r.turn_rad[i]);
-    score[i] = std::hypot(r.along_m[i] / sigma.along_m, r.cross_m[i] / sigma.cross_m);
+        displacement_residual_sigma_m(noise, r.distance_m[i], options.window_s, options.course_baseline_s, r.turn_rad[i],
+                                      r.speed_change_mps[i]);
+    score[i] = std::hypot(r.along_m[i] / std::sqrt(sigma.along_m * sigma.along_m + release_m2), r.cross_m[i] / sigma.cross_m);
   }
   return finish(residual, score, threshold);
 }

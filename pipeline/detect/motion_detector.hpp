@@ -46,6 +46,7 @@ struct DisplacementResiduals {
   Eigen::VectorXd along_m, cross_m;
   Eigen::VectorXd distance_m;  ///< dead-reckoned distance over the window
   Eigen::VectorXd turn_rad;    ///< integrated heading rate over the window
+  Eigen::VectorXd speed_change_mps;  ///< CAN speed at the window's end minus at its start
   std::vector<std::uint8_t> aligned;  ///< 1 where the start course existed
 };
 DisplacementResiduals displacement_residuals(const DetectorInput& input, const MotionOptions& options);

@@ -25,7 +25,7 @@ Eigen::VectorXd step_residuals_m(const DetectorInput& input, const StepResidualO
   }
   Eigen::VectorXd residual = Eigen::VectorXd::Constant(n, NAN);
   for (Eigen::Index i = 0; i + 1 < n; ++i) {
-    double predicted = input.predicted_step_m[i];
+    double predicted = options.prediction_scale * input.predicted_step_m[i];
     if (input.gap[i]) {
       if (options.gap_policy == GapPolicy::skip) continue;
       if (options.gap_policy == GapPolicy::scale_prediction) predicted *= input.dt_s[i] / options.nominal_dt_s;

@@ -29,6 +29,9 @@ struct StepResidualOptions {
   /// When set, the calibrated and CUSUM detectors score residual / step_residual_sigma_m (in
   /// sigmas) instead of metres. The paper's detector never uses it: it is the reproduction.
   std::optional<NoiseModel> noise;
+  /// Multiplies the model's predicted step: the drive's own scale of it (DriveCalibration), 1 for
+  /// the training car's.
+  double prediction_scale = 1.0;
 };
 
 /// GNSS step - predicted step, m, of the step *ending* at fix i (i-1 -> i): a detector can only

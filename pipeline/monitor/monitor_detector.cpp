@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "monitor/drive_monitor.hpp"
 #include "monitor/drive_noise.hpp"
 
 namespace gnssguard {
@@ -15,7 +16,7 @@ std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorO
   MotionOptions raw = motion;
   raw.gyro_bias_radps = 0.0;  // the filter's bias state starts at options.initial_gyro_bias_radps
   const Eigen::VectorXd rate = heading_rate_radps(input, raw);
-  ConsistencyMonitor monitor(options_for_drive(options, measure_drive_noise(input)));  // the receiver's grid, per drive
+  DriveMonitor monitor(options_for_drive(options, measure_drive_noise(input)));  // the receiver's grid, per drive
   std::vector<MonitorScore> scores;
   scores.reserve(static_cast<std::size_t>(input.fix_count()));
   double t_s = 0.0;

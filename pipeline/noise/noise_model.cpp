@@ -6,6 +6,15 @@
 
 namespace gnssguard {
 
+NoiseModel scaled_noise(NoiseModel model, double factor) {
+  for (double* sigma : {&model.position_white_m, &model.position_drift_mps, &model.speed_scale_error, &model.gyro_noise_rad_per_sqrt_s,
+                        &model.gyro_bias_error_radps, &model.gyro_scale_error, &model.timing_error_s, &model.hold_release_m}) {
+    *sigma *= factor;
+  }
+  model.position_walk_m2ps *= factor * factor;
+  return model;
+}
+
 double position_difference_variance_m2(const NoiseModel& model, double span_s) {
   const double span = std::max(span_s, 0.0), drift_m = model.position_drift_mps * span;
   return 2.0 * model.position_white_m * model.position_white_m + model.position_walk_m2ps * span + drift_m * drift_m;
@@ -38,9 +47,10 @@ double heading_residual_sigma_rad(const NoiseModel& model, double start_speed_mp
 }
 
 DisplacementSigma displacement_residual_sigma_m(const NoiseModel& model, double distance_m, double window_s,
-                                                double baseline_s, double turn_rad) {
+                                                double baseline_s, double turn_rad, double speed_change_mps) {
   const double position = position_difference_variance_m2(model, window_s);
   const double scale_m = model.speed_scale_error * distance_m;
+  const double timing_m = model.timing_error_s * speed_change_mps;
   // The dead-reckoned path leaves the start course with a heading error that grows over the
   // window; its mean over the window is what displaces the end point: half the integral's sigma
   // for bias and scale (linear growth), 1/sqrt(3) for the random walk.
@@ -49,7 +59,7 @@ DisplacementSigma displacement_residual_sigma_m(const NoiseModel& model, double 
   const double bias = 0.5 * model.gyro_bias_error_radps * window_s;
   const double scale = 0.5 * model.gyro_scale_error * turn_rad;
   const double heading_var = course * course + walk + bias * bias + scale * scale;
-  return {std::sqrt(position + scale_m * scale_m), std::sqrt(position + distance_m * distance_m * heading_var)};
+  return {std::sqrt(position + scale_m * scale_m + timing_m * timing_m), std::sqrt(position + distance_m * distance_m * heading_var)};
 }
 
 }  // namespace gnssguard

@@ -15,8 +15,18 @@ struct NoiseModel {
   double gyro_noise_rad_per_sqrt_s = 1e-3;  ///< angle random walk of the (bias-corrected) heading rate
   double gyro_bias_error_radps = 1e-3;  ///< bias error left after the fit (or its drift within a drive)
   double gyro_scale_error = 0.01;       ///< relative error of the heading rate: phone gyros 0.1-0.2
+  /// CAN-to-fix timing error left after a drive's latency fit (noise/drive_calibration.hpp), s:
+  /// a displacement over a window is then off along track by it x the speed change. 0: training's model.
+  double timing_error_s = 0.0;
+  /// Sigma of the jump a receiver's static hold releases when the car pulls away (held fixes repeat
+  /// exactly at standstill, then catch up), m; 0: the training receiver has none.
+  double hold_release_m = 0.0;
   double standstill_speed_mps = 0.3;    ///< CAN speed below it: the car stands, no course exists
 };
+
+/// `model` with every sigma multiplied by `factor` (the walk's density by factor^2), so every
+/// residual sigma below scales by it.
+NoiseModel scaled_noise(NoiseModel model, double factor);
 
 /// Variance per axis of the difference of two fixes `span_s` apart: 2 white^2 + walk x span +
 /// (drift x span)^2 (the slow part moves at a rate that is constant over a few seconds).
@@ -38,12 +48,13 @@ double heading_residual_sigma_rad(const NoiseModel& model, double start_speed_mp
                                   double baseline_s, double window_s, double turn_rad);
 
 /// Along- and cross-track sigmas of (GNSS displacement - dead-reckoned displacement) over
-/// `window_s` of `distance_m`, aligned with a GNSS course over `baseline_s`, while turning by `turn_rad`.
+/// `window_s` of `distance_m`, aligned with a GNSS course over `baseline_s`, while turning by `turn_rad`
+/// and changing speed by `speed_change_mps`.
 struct DisplacementSigma {
   double along_m = 0.0;
   double cross_m = 0.0;
 };
 DisplacementSigma displacement_residual_sigma_m(const NoiseModel& model, double distance_m, double window_s,
-                                                double baseline_s, double turn_rad);
+                                                double baseline_s, double turn_rad, double speed_change_mps = 0.0);
 
 }  // namespace gnssguard

@@ -217,6 +217,22 @@ DetectorInfo read_detector_info(const Hdf5Reader& reader, const std::string& nam
     info.auc = optional_number(reader, roc, "auc");
   }
   info.step_us_median = optional_number(reader, detect_file::kLatency, name + "_step_us_median");
+  if (reader.has("/clean/" + name + "/by_speed")) {
+    const NamedMatrix by_speed = read_named_matrix(reader, "/clean/" + name + "/by_speed");
+    const Eigen::VectorXd fixes = by_speed.column("fixes"), low = by_speed.column("speed_low_mps"),
+                          high = by_speed.column("speed_high_mps"), bin_p99 = by_speed.column("p99_score_ratio"),
+                          bin_max = by_speed.column("max_score_ratio");
+    std::vector<double> mid, p99, max;
+    for (Eigen::Index b = 0; b < fixes.size(); ++b) {
+      if (!(fixes[b] > 0)) continue;
+      mid.push_back(0.5 * (low[b] + high[b]));
+      p99.push_back(bin_p99[b]);
+      max.push_back(bin_max[b]);
+    }
+    info.by_speed_mps = Eigen::Map<const Eigen::VectorXd>(mid.data(), static_cast<Eigen::Index>(mid.size()));
+    info.by_speed_p99_ratio = Eigen::Map<const Eigen::VectorXd>(p99.data(), static_cast<Eigen::Index>(p99.size()));
+    info.by_speed_max_ratio = Eigen::Map<const Eigen::VectorXd>(max.data(), static_cast<Eigen::Index>(max.size()));
+  }
   return info;
 }
 

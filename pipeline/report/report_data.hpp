@@ -106,6 +106,9 @@ struct DetectorInfo {
   Eigen::VectorXd roc_false_alarm_rate;
   Eigen::VectorXd roc_detection_probability;
   std::optional<double> step_us_median;         ///< /latency
+  /// /clean/<d>/by_speed: each speed bin's middle (m/s) and the clean test scores' 99th percentile
+  /// and maximum there as multiples of the threshold; empty when absent or the bin has no score.
+  Eigen::VectorXd by_speed_mps, by_speed_p99_ratio, by_speed_max_ratio;
 };
 
 struct DetectorTrace {

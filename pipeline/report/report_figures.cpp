@@ -239,4 +239,18 @@ std::optional<Figure> roc_figure(const DetectData& detect) {
   return figure;
 }
 
+std::optional<Figure> score_by_speed_figure(const DetectData& detect) {
+  Figure figure{"clean_score_by_speed", "Clean test scores against speed",
+                "99th percentile of each detector's score on the clean test fixes per CAN speed bin, as a multiple of its "
+                "threshold (1: alarm; points at the bins' middles, log scale). A noise model that holds keeps its line flat and under 1.",
+                "CAN speed (m/s)", "score / threshold, 99th percentile", {}, {{Marker::Axis::kHorizontal, 1.0, "threshold"}}, false, true};
+  for (const DetectorInfo& info : detect.detectors) {
+    if (info.by_speed_mps.size() == 0) continue;
+    figure.series.push_back(xy_series(info.name, {"speed_mps", "p99_score_ratio"}, info.by_speed_mps, info.by_speed_p99_ratio,
+                                      SeriesStyle::kLinesPoints));
+  }
+  if (figure.series.empty()) return std::nullopt;
+  return figure;
+}
+
 }  // namespace gnssguard::report

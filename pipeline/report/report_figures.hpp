@@ -38,6 +38,9 @@ Figure track_figure(const std::string& scenario_id, const AttackScenario& scenar
 
 /// ROC of every detector that has one: detection probability against clean false-alarm rate.
 std::optional<Figure> roc_figure(const DetectData& detect);
+/// The clean test scores' 99th percentile per CAN speed bin, as multiples of each detector's
+/// threshold (1 = alarm), log scale: a normalisation that holds is flat and below 1.
+std::optional<Figure> score_by_speed_figure(const DetectData& detect);
 
 /// Index of the first alarm at or after `onset_fix`, or -1.
 Eigen::Index first_alarm_at_or_after(const std::vector<std::uint8_t>& alarm, std::int64_t onset_fix);

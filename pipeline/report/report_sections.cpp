@@ -138,6 +138,7 @@ Section attack_section(const ReportData& data, const ReportOptions& options) {
     if (auto equal = equal_false_alarm_table(*data.detect)) section.tables.push_back(std::move(*equal));
     if (auto external = external_trace_table(*data.detect)) section.tables.push_back(std::move(*external));
     if (auto roc = roc_figure(*data.detect)) section.figures.push_back(std::move(*roc));
+    if (auto by_speed = score_by_speed_figure(*data.detect)) section.figures.push_back(std::move(*by_speed));
   }
   if (data.attacks) add_scenario_figures(section, data, options);
   return section;

@@ -65,6 +65,11 @@ void write_clean_and_roc(Hdf5Writer& writer, const DetectResult& result) {
     writer.set_attribute(group, "alarm_events", result.clean[d].alarm_events);
     writer.set_attribute(group, "false_alarms_per_hour", result.clean[d].false_alarms_per_hour);
     writer.set_attribute(group, "false_alarms_per_hour_upper95", result.clean[d].false_alarms_per_hour_upper95);
+    const NamedMatrix& by_speed = result.clean[d].by_speed;
+    if (by_speed.values.rows() > 0) {
+      writer.write(group + "/by_speed", by_speed.values,
+                   {"m/s,m/s,1,1,1,1", by_speed.column_names, "clean test scores by CAN speed, as multiples of the threshold"});
+    }
     if (!result.roc[d]) continue;
     const RocRecord& roc = *result.roc[d];
     const std::string roc_group = std::string(kRoc) + "/" + id;
@@ -218,7 +223,8 @@ DetectResult read_detect_file(const std::filesystem::path& path) {
     const std::string clean = std::string(kClean) + "/" + detector.id;
     result.clean.push_back({reader.number_attribute(clean, "clean_hours"), reader.integer_attribute(clean, "alarm_events"),
                             reader.number_attribute(clean, "false_alarms_per_hour"),
-                            optional_number(reader, clean, "false_alarms_per_hour_upper95").value_or(std::numeric_limits<double>::quiet_NaN())});
+                            optional_number(reader, clean, "false_alarms_per_hour_upper95").value_or(std::numeric_limits<double>::quiet_NaN()),
+                            reader.has(clean + "/by_speed") ? read_named_matrix(reader, clean + "/by_speed") : NamedMatrix{}});
     const std::string roc = std::string(kRoc) + "/" + detector.id;
     result.roc.push_back(reader.has(roc) ? std::optional<RocRecord>(read_roc(reader, roc)) : std::nullopt);
     result.step_us_median.push_back(reader.number_attribute(kLatency, detector.id + "_step_us_median"));

@@ -80,6 +80,8 @@ struct CleanFalseAlarms {
   double false_alarms_per_hour = 0.0;
   /// Exact 95 % Poisson upper bound on the rate (stats/distributions poisson_rate_upper_bound); NaN without hours.
   double false_alarms_per_hour_upper95 = std::numeric_limits<double>::quiet_NaN();
+  /// /clean/<id>/by_speed: the scores by CAN speed (detect/score_by_speed.hpp); no rows when absent.
+  NamedMatrix by_speed;
 };
 
 /// /roc/<id>.

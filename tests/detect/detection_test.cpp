@@ -147,5 +147,13 @@ TEST(DetectOptions, ADesignedRateAndAThresholdRuleTogetherAreAConfigError) {
   EXPECT_FALSE(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect")).false_alarms_per_hour);
 }
 
+TEST(DetectOptions, TheMonitorsCusumReferenceValueIsReadAndItsRangeChecked) {
+  EXPECT_EQ(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect")).monitor_cusum_drift_k, 1.0);
+  const Manifest half = Manifest::parse("[detect]\nmonitor_cusum_drift_k = 0.5\n", "m.toml");
+  EXPECT_EQ(DetectOptions::from_manifest(half.section("detect")).monitor_cusum_drift_k, 0.5);
+  const Manifest zero = Manifest::parse("[detect]\nmonitor_cusum_drift_k = 0.0\n", "m.toml");
+  EXPECT_THROW(DetectOptions::from_manifest(zero.section("detect")), ConfigError);
+}
+
 }  // namespace
 }  // namespace gnssguard

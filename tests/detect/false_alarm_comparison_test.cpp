@@ -31,6 +31,7 @@ CleanTestRun clean_test() {
   CleanTestRun test;
   test.scores.push_back({Eigen::VectorXd::LinSpaced(50, 0.0, 1.0), 3600.0});
   test.alarms.push_back(std::vector<std::uint8_t>(50, 0));
+  test.speeds_mps.push_back(Eigen::VectorXd::Constant(50, 10.0));
   return test;
 }
 
@@ -47,11 +48,16 @@ TEST(RocRecord, TheNoAttackControlIsNotCountedAsAnAttack) {
 TEST(CleanFalseAlarms, RateComesWithItsExactPoissonUpperBound) {
   CleanTestRun test = clean_test();
   test.alarms.front()[3] = test.alarms.front()[4] = test.alarms.front()[10] = 1;  // 2 events in 1 h
-  const CleanFalseAlarms clean = clean_false_alarms(test);
+  const CleanFalseAlarms clean = clean_false_alarms(test, 0.5);
   EXPECT_EQ(clean.alarm_events, 2);
   EXPECT_DOUBLE_EQ(clean.false_alarms_per_hour, 2.0);
   EXPECT_DOUBLE_EQ(clean.false_alarms_per_hour_upper95, poisson_rate_upper_bound(2, 1.0));
   EXPECT_NEAR(clean.false_alarms_per_hour_upper95, 6.296, 1e-3);  // chi2(0.95; 6) / 2
+  // Its scores by speed: all 50 at 10 m/s, the largest (1) twice the threshold.
+  const Eigen::Index town = 4;
+  ASSERT_EQ(clean.by_speed.values(town, clean.by_speed.column_index("speed_low_mps")), 8.0);
+  EXPECT_EQ(clean.by_speed.values(town, clean.by_speed.column_index("fixes")), 50.0);
+  EXPECT_EQ(clean.by_speed.values(town, clean.by_speed.column_index("max_score_ratio")), 2.0);
 }
 
 TEST(NoAttackControl, AZeroOffsetTrackIsAControlAndAHalfMetreJumpIsNot) {

@@ -72,7 +72,7 @@ TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHa
   const AlignedSegment& s = real_segment();
   const DetectorInput clean = make_detector_input(s, s.lat_deg, s.lon_deg, speed_times_dt(s));
   const MotionOptions options = real_motion_options(clean);
-  const StepResidualOptions steps{GapPolicy::as_is, 0.1, {}};  // speed x dt already knows dt
+  const StepResidualOptions steps{GapPolicy::as_is, 0.1, {}, 1.0};  // speed x dt already knows dt
   const double step_threshold = calibrate_threshold(step_residuals_m(clean, steps).cwiseAbs(), parse_threshold_rule("max*1.2"));
   EXPECT_LT(step_threshold, 0.15);  // centimetres, not the paper's 1.565 m
   const DetectorOutput paper = run_paper_detector(clean, {});

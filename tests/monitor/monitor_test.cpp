@@ -10,6 +10,7 @@
 #include "detect/detector_spec.hpp"
 #include "monitor/consistency_monitor.hpp"
 #include "monitor/monitor_detector.hpp"
+#include "monitor/drive_monitor.hpp"
 #include "monitor/drive_noise.hpp"
 #include "monitor/monitor_thresholds.hpp"
 #include "stats/cusum_run_length.hpp"
@@ -51,14 +52,29 @@ Moments innovation_moments(const std::vector<MonitorScore>& scores) {
   return m;
 }
 
+/// Streams a drive into a monitor as run_monitor does: each fix's CAN speed and gyro at its time, then the fix.
+template <class Monitor>
+void push_drive(Monitor& monitor, const DetectorInput& input) {
+  double t = 0.0;
+  for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+    if (i > 0) t += input.dt_s[i - 1];
+    monitor.push_speed(t, input.can_speed_mps[i]);
+    monitor.push_heading_rate(t, input.gyro_down_radps[i]);
+    monitor.push_fix(t, input.lat_deg[i], input.lon_deg[i]);
+  }
+}
+
 TEST(ConsistencyMonitor, NormalisedInnovationsHaveUnitVarianceOnStraightAndTurningDrives) {
   for (const bool turning : {false, true}) {
     testing::SimulatedDriveOptions drive;
     drive.turning = turning;
     drive.seed = turning ? 11 : 12;
-    const std::vector<MonitorScore> scores = run_monitor(testing::simulated_drive(drive), matched_options(drive), {});
+    MonitorOptions options = matched_options(drive);
+    options.gyro_wobble_candidates_radps.clear();  // the matched noise, not a bank's overbound
+    options.gyro_scale_error_candidates.clear();
+    const std::vector<MonitorScore> scores = run_monitor(testing::simulated_drive(drive), options, {});
     const Moments m = innovation_moments(scores);
-    ASSERT_GT(m.count, 5900u);
+    ASSERT_GT(m.count, 5800u);  // all but the first 18 s: initial course, noise choice (150 fixes), warm-up, window
     EXPECT_NEAR(m.along_variance, 1.0, 0.06) << "turning " << turning;
     EXPECT_NEAR(m.cross_variance, 1.0, 0.06) << "turning " << turning;
     EXPECT_NEAR(m.mean_nis, 2.0, 0.1) << "turning " << turning;
@@ -92,11 +108,22 @@ TEST(ConsistencyMonitor, DesignedThresholdsFollowChiSquareAndSiegmund) {
   EXPECT_THROW(monitor_thresholds_for_rate(options, 0.0, 10.0), ConfigError);
 }
 
-TEST(ConsistencyMonitor, CleanDriveAtADesignedRateOfOnePerHourRaisesNoAlarmInTenMinutes) {
-  testing::SimulatedDriveOptions drive;
-  drive.seed = 31;
-  const DetectorOutput out = run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {});
-  EXPECT_EQ(std::count(out.alarm.begin(), out.alarm.end(), 1), 0);
+int alarm_events(const std::vector<std::uint8_t>& alarm) {
+  int events = 0;
+  for (std::size_t i = 0; i < alarm.size(); ++i) events += alarm[i] && (i == 0 || !alarm[i - 1]) ? 1 : 0;
+  return events;
+}
+
+TEST(ConsistencyMonitor, CleanDrivesAtADesignedRateOfOnePerHourRaiseAtMostFourAlarmsInAnHour) {
+  // Six 10-minute drives: 1 event expected; more than 4 has probability 0.004 at the design.
+  int events = 0;
+  for (std::uint64_t seed = 31; seed < 37; ++seed) {
+    testing::SimulatedDriveOptions drive;
+    drive.seed = seed;
+    events += alarm_events(run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {}).alarm);
+  }
+  EXPECT_LE(events, 4);
+  RecordProperty("alarm_events_per_hour", events);
 }
 
 TEST(ConsistencyMonitor, DriftOfTenCentimetresPerSecondIsCaughtBeforeTheFakeIsOneMetreOff) {
@@ -124,7 +151,7 @@ TEST(ConsistencyMonitor, BatchScoresAreTheStreamingScores) {
   const MonitorOptions options = matched_options(drive);
   const std::vector<MonitorScore> batch = run_monitor(input, options, {});
   const DetectorOutput detector = run_monitor_detector(input, options, {});
-  ConsistencyMonitor streaming(options);
+  DriveMonitor streaming(options);
   double t = 0.0;
   for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
     if (i > 0) t += input.dt_s[i - 1];
@@ -139,6 +166,85 @@ TEST(ConsistencyMonitor, BatchScoresAreTheStreamingScores) {
       EXPECT_EQ(s.score, detector.score[i]) << "fix " << i;
     }
   }
+}
+
+TEST(DriveMonitor, AWobblingPhoneGyroIsGivenItsOwnWobbleAndRaisesAtMostOneAlarmInTenMinutes) {
+  // The transfer test car's gyro (docs/synthetic-data.md): 15 % low, 0.02 rad/s white per sample and
+  // a 0.045 rad/s wobble of 1 s correlation, against options fitted on a car whose gyro has neither.
+  testing::SimulatedDriveOptions drive;
+  drive.seed = 51;
+  drive.gyro_scale = 0.85;
+  drive.gyro_noise_radps = 0.02;
+  drive.gyro_wobble_radps = 0.045;
+  const DetectorInput input = testing::simulated_drive(drive);
+  const MonitorOptions options = matched_options(drive);
+  DriveMonitor monitor(options);
+  push_drive(monitor, input);
+  ASSERT_EQ(monitor.candidate_count(), 1u);
+  EXPECT_GE(monitor.chosen_options().gyro_wobble_radps, 0.02);
+  EXPECT_LE(alarm_events(run_monitor_detector(input, options, {}).alarm), 1);
+  MonitorOptions fitted_only = options;  // the training car's noise, no choice per drive
+  fitted_only.gyro_wobble_candidates_radps.clear();
+  fitted_only.gyro_scale_error_candidates.clear();
+  const Moments chosen = innovation_moments(run_monitor(input, options, {}));
+  const Moments fitted = innovation_moments(run_monitor(input, fitted_only, {}));
+  EXPECT_NEAR(chosen.mean_nis, 2.0, 0.5) << "its innovations are as large as its own covariance says";
+  EXPECT_GT(fitted.mean_nis, 20.0) << "with the training car's noise the filter is far off (in alarm throughout)";
+}
+
+TEST(ConsistencyMonitor, ACarStandingStillDoesNotTurnWhateverTheGyroSays) {
+  MonitorOptions options;
+  ConsistencyMonitor monitor(options);
+  const EnuFrame frame(Geodetic{{37.4, -122.1}, 0.0});
+  double north = 0.0;
+  for (int i = 0; i <= 30; ++i) {  // 3 s north at 10 m/s: the filter takes its course
+    const double t = 0.1 * i;
+    monitor.push_speed(t, 10.0);
+    monitor.push_heading_rate(t, 0.0);
+    north = 10.0 * t;
+    const Geodetic fix = frame.geodetic_from_enu({0.0, north, 0.0});
+    monitor.push_fix(t, fix.lat_deg, fix.lon_deg);
+  }
+  ASSERT_TRUE(monitor.initialised());
+  const double heading_before = monitor.state()[2];
+  for (int i = 31; i <= 230; ++i) {  // 20 s standing, the gyro wobbling by 0.1 rad/s
+    const double t = 0.1 * i;
+    monitor.push_speed(t, 0.0);
+    monitor.push_heading_rate(t, 0.1);
+    const Geodetic fix = frame.geodetic_from_enu({0.0, north, 0.0});
+    monitor.push_fix(t, fix.lat_deg, fix.lon_deg);
+  }
+  EXPECT_NEAR(monitor.state()[2], heading_before, 0.006);  // 0.005 in the step the car stops in; 2 rad without the rule
+}
+
+TEST(ConsistencyMonitor, AFixThatStandsWhileTheWheelsDriveThreeMetresIsAnAlarmBeforeAnyCourse) {
+  MonitorOptions options;
+  ConsistencyMonitor monitor(options);
+  const EnuFrame frame(Geodetic{{37.4, -122.1}, 0.0});
+  const Geodetic fix = frame.geodetic_from_enu({0.0, 0.0, 0.0});
+  double first_alarm_s = -1.0;
+  for (int i = 0; i <= 40; ++i) {  // 4 s: standing for 1 s, then 2 m/s with the fix frozen
+    const double t = 0.1 * i;
+    monitor.push_speed(t, t < 1.0 ? 0.0 : 2.0);
+    monitor.push_heading_rate(t, 0.0);
+    const MonitorScore score = monitor.push_fix(t, fix.lat_deg, fix.lon_deg);
+    if (t < 1.0) {
+      EXPECT_FALSE(score.alarm) << "a standing car's unmoved fix is no alarm, t = " << t;
+    }
+    if (score.alarm && first_alarm_s < 0) first_alarm_s = t;
+  }
+  EXPECT_FALSE(monitor.initialised());
+  EXPECT_NEAR(first_alarm_s, 1.0 + 3.0 / 2.0, 0.15) << "at 3 m of CAN distance";
+}
+
+TEST(ConsistencyMonitor, CanSpeedLatencyIsLearntAsAState) {
+  testing::SimulatedDriveOptions drive;
+  drive.seed = 61;
+  drive.can_latency_s = 0.15;
+  const DetectorInput input = testing::simulated_drive(drive);
+  ConsistencyMonitor monitor(matched_options(drive));
+  push_drive(monitor, input);
+  EXPECT_NEAR(monitor.state()[8], 0.15, 0.05);
 }
 
 TEST(ConsistencyMonitor, SamplesBetweenFixesArePropagatedThrough) {

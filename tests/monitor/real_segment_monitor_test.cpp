@@ -75,7 +75,7 @@ TEST(RealSegmentMonitor, CleanMinuteAtOneAlarmPerHourDesignRaisesNoAlarmAfterTra
     if (static_cast<Eigen::Index>(i) >= r.train_end) max_held_out = std::max(max_held_out, scores[i].score);
   }
   std::cout << fmt::format("mean nis {:.3f} over {} fixes, largest held-out score {:.3f}\n", nis / count, count, max_held_out);
-  EXPECT_GT(count, 500);
+  EXPECT_GT(count, 350);  // all but the first 22 s: initial course, noise choice (150 moving fixes), warm-up, window
   EXPECT_LT(max_held_out, 1.0);  // no alarm on the 40 % the fit has not seen
 }
 

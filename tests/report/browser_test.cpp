@@ -58,7 +58,7 @@ TEST(ReportBrowser, EveryImageLoadsInHeadlessChromium) {
   const std::string dom = command_output(command);
   std::smatch match;
   ASSERT_TRUE(std::regex_search(dom, match, std::regex("loaded ([0-9]+) of ([0-9]+)"))) << dom.substr(0, 2000);
-  EXPECT_EQ(match[2].str(), "12");
+  EXPECT_EQ(match[2].str(), "13");
   EXPECT_EQ(match[1].str(), match[2].str()) << "some images did not load";
   // GNSSGUARD_KEEP_TEST_REPORT=1 keeps the report to look at.
   if (!std::getenv("GNSSGUARD_KEEP_TEST_REPORT")) std::filesystem::remove_all(folder);

@@ -273,6 +273,10 @@ inline void write_detect(const std::filesystem::path& path, const FixtureValues&
     writer.set_attribute("/clean/" + detectors[static_cast<std::size_t>(d)], "false_alarms_per_hour", d == 0 ? 0.0 : 2.5);
     writer.set_attribute("/clean/" + detectors[static_cast<std::size_t>(d)], "clean_hours", 0.4);
     writer.set_attribute("/clean/" + detectors[static_cast<std::size_t>(d)], "alarm_events", std::int64_t{d});
+    Eigen::MatrixXd by_speed(3, 6);  // three speed bins, the middle one empty
+    by_speed << 0.0, 0.3, 50.0, 0.1, 0.4, 0.5, 0.3, 2.0, 0.0, NAN, NAN, NAN, 2.0, 5.0, 80.0, 0.2, 0.6 + 0.1 * d, 0.9;
+    writer.write("/clean/" + detectors[static_cast<std::size_t>(d)] + "/by_speed", by_speed,
+                 {"m/s,m/s,1,1,1,1", {"speed_low_mps", "speed_high_mps", "fixes", "median_score_ratio", "p99_score_ratio", "max_score_ratio"}, ""});
     const std::string roc = "/roc/" + detectors[static_cast<std::size_t>(d)];
     writer.write(roc + "/threshold", ramp(5, 2.0, -0.5), units("m"));
     writer.write(roc + "/false_alarm_rate", (Eigen::VectorXd(5) << 0, 0, 0.01, 0.2, 1).finished(), units("1"));

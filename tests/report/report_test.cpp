@@ -56,8 +56,8 @@ TEST_F(ReportStage, WritesTheWholeFolderForASmallExperiment) {
   const auto inputs = testing::write_experiment(folder_);
   const ReportSummary summary = run_report(inputs, output_, ReportOptions{}, report_provenance());
   EXPECT_TRUE(summary.missing_inputs.empty());
-  // Figures 3, 4, search, 5, 8, ROC, and per scenario 9a, 9b, track.
-  EXPECT_EQ(summary.figures, 6u + 2u * 3u);
+  // Figures 3, 4, search, 5, 8, ROC, scores by speed, and per scenario 9a, 9b, track.
+  EXPECT_EQ(summary.figures, 7u + 2u * 3u);
   for (const char* file : {"index.html", "report.md", "report.h5"}) EXPECT_TRUE(std::filesystem::exists(output_ / file)) << file;
   for (const auto& entry : std::filesystem::directory_iterator(output_)) {
     if (entry.path().extension() != ".svg") continue;
@@ -69,7 +69,7 @@ TEST_F(ReportStage, WritesTheWholeFolderForASmallExperiment) {
   EXPECT_FALSE(std::filesystem::exists(output_.string() + fmt::format(".partial-{}", getpid())));
   EXPECT_EQ(read_provenance(output_ / "report.h5").stage, "report");
   const Hdf5Reader reader(output_ / "report.h5");
-  EXPECT_EQ(reader.integer_attribute("/summary", "figures"), 12);
+  EXPECT_EQ(reader.integer_attribute("/summary", "figures"), 13);
 }
 
 // A report killed half-way leaves its partial folder; the next report of the same target removes it
@@ -107,7 +107,7 @@ TEST_F(ReportStage, EverySvgIsWellFormedAndHoldsItsSeries) {
     EXPECT_EQ(groups, static_cast<std::size_t>(blocks)) << entry.path();
     ++checked;
   }
-  EXPECT_EQ(checked, 12u);
+  EXPECT_EQ(checked, 13u);
   // Figure 3 plots one point per label sample (119 over the three splits), plus one key sample per split.
   pugi::xml_document fig3;
   ASSERT_TRUE(fig3.load_file((output_ / "fig3_step_distance.svg").c_str()));

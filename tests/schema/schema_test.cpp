@@ -13,6 +13,7 @@
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "model/lstm_predictor.hpp"
+#include "detect/score_by_speed.hpp"
 #include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
@@ -236,7 +237,8 @@ DetectResult detect_result() {
   result.results = named(Eigen::MatrixXd::Constant(4, 5, 1.0), detect_result_columns());
   result.result_scenario = {"drift", "drift", "trace:route", "trace:route"};
   result.result_detector = {"paper", "cusum", "paper", "cusum"};
-  result.clean = {{0.5, 1, 2.0}, {0.5, 0, 0.0}};
+  result.clean = {{0.5, 1, 2.0, kNaN, {}}, {0.5, 0, 0.0, kNaN, {}}};
+  result.clean[0].by_speed = named(Eigen::MatrixXd::Constant(10, 6, 0.25), score_by_speed_columns());
   RocRecord roc{Eigen::VectorXd::LinSpaced(3, 0.0, 1.0), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3), 0.9};
   result.roc = {roc, std::nullopt};
   EqualFalseAlarmRecord equal;
@@ -264,6 +266,7 @@ TEST(DetectFile, WhatIsWrittenIsReadBack) {
     EXPECT_EQ(read.detectors[d].threshold_rule, result.detectors[d].threshold_rule);
     EXPECT_EQ(read.detectors[d].drift_m, result.detectors[d].drift_m);
     EXPECT_EQ(read.clean[d].alarm_events, result.clean[d].alarm_events);
+    EXPECT_EQ(read.clean[d].by_speed.values, result.clean[d].by_speed.values) << "by_speed, detector " << d;
     EXPECT_EQ(read.roc[d].has_value(), result.roc[d].has_value());
     EXPECT_EQ(read.step_us_median[d], result.step_us_median[d]);
   }
