@@ -180,7 +180,7 @@ void for_each_run_on_split(const DetectorSpec& spec, const CleanDrives& drives, 
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     const FixRange& range = drives.ranges[s][split];
     if (range.empty()) continue;
-    visit(s, range, run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m, drives.learnt_before(s)));
+    visit(s, range, run_on_segment(spec, drives, s, drives.inputs[s], options));
   }
 }
 
@@ -198,7 +198,8 @@ ValidationScores validation_scores(const DetectorSpec& spec, const CleanDrives& 
   return scores;
 }
 
-/// The clean validation driving a design reads: its hours and its fix rate (3600 / median dt).
+}  // namespace
+
 DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOptions& options) {
   DesignInputs design;
   design.false_alarms_per_hour = *options.false_alarms_per_hour;
@@ -215,6 +216,8 @@ DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOpt
   if (std::isfinite(median_dt_s) && median_dt_s > 0.0) design.fixes_per_hour = 3600.0 / median_dt_s;
   return design;
 }
+
+namespace {
 
 /// The threshold for the designed rate, and the rule text that says how it was designed.
 void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options, DesignInputs design) {
@@ -260,7 +263,7 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
     }
     if (spec.kind == DetectorKind::cusum) {
       // k: the part of |residual| clean steps produce anyway, from its rule in both modes.
-      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}, {}, {}};
+      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}, {}, {}, {}};
       spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_spec, drives, options).parts), parse_threshold_rule(options.cusum_drift_rule));
       spec.threshold = kInfinity;
     }
@@ -274,6 +277,16 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
                                                                    : options.motion_threshold_rule;
     spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(rule));
   }
+}
+
+DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment, const DetectorInput& input,
+                              const DetectOptions& options) {
+  DetectorOutput output = run_detector(spec, input, options, drives.motion, drives.gamma_term_m, drives.learnt_before(segment));
+  if (segment < spec.score_scale_of_segment.size() && spec.score_scale_of_segment[segment] != 1.0) {
+    output.score /= spec.score_scale_of_segment[segment];
+    output.alarm = alarms_above(output.score, spec.threshold);
+  }
+  return output;
 }
 
 CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
@@ -293,7 +306,7 @@ std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& sp
     double seconds = 0.0, fixes = 0.0;
     for (std::size_t s = 0; s < drives.segments.size(); ++s) {
       const auto start = std::chrono::steady_clock::now();
-      run_detector(spec, drives.inputs[s], options, drives.motion, drives.gamma_term_m, drives.learnt_before(s));
+      run_on_segment(spec, drives, s, drives.inputs[s], options);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       fixes += static_cast<double>(drives.segments[s].fix_count());
     }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "align/aligned_segment.hpp"
+#include "detect/designed_threshold.hpp"
 #include "detect/detector_spec.hpp"
 #include "detect/metrics.hpp"
 #include "label/label.hpp"
@@ -64,8 +65,17 @@ std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::siz
 CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
                               double gamma_term_m, const DetectOptions& options, const std::string& manifest_file);
 
+/// The clean validation driving a design reads: the designed rate, the tail's base percentile, its
+/// hours and its fix rate (3600 / median dt); no scores.
+DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOptions& options);
+
 /// Sets every threshold (and CUSUM's drift k) from the detector's scores on the clean validation fixes.
 void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options);
+
+/// Runs one detector on clean drive segment `segment` with `input` (its clean or spoofed fixes): with
+/// what its drive learnt before it, and its scores divided by DetectorSpec::score_scale_of_segment.
+DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment, const DetectorInput& input,
+                              const DetectOptions& options);
 
 CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options);
 

@@ -101,6 +101,10 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   options.noise_learning = section.string("noise_learning", options.noise_learning, {"training", "drive"});
   options.drive_learning_moving_s = section.number("drive_learning_moving_s", options.drive_learning_moving_s, 1.0, 3600.0);
   options.drive_learning_segments = static_cast<int>(section.integer("drive_learning_segments", options.drive_learning_segments, 1, 1000));
+  options.threshold_learning = section.string("threshold_learning", options.threshold_learning, {"none", "car"});
+  if (options.threshold_learning == "car" && !options.false_alarms_per_hour) {
+    throw ConfigError(section.file(), section.key_name("threshold_learning"), "\"car\" learns each car's tail at the designed rate: set false_alarms_per_hour");
+  }
   options.monitor_cusum_drift_k = section.number("monitor_cusum_drift_k", options.monitor_cusum_drift_k, 0.05, 5.0);
   if (section.has("gap_policy")) options.gap_policy_key = section.key_name("gap_policy");
   options.roc_points = static_cast<int>(section.integer("roc_points", options.roc_points, 2, 10000));

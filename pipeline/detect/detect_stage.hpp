@@ -43,6 +43,9 @@ struct DetectOptions {
   std::string noise_learning = "training";
   double drive_learning_moving_s = 30.0;  ///< a route's first segment learns on this much of its own moving driving
   int drive_learning_segments = 10;       ///< a later segment learns on up to this many segments before it
+  /// "none", or "car": each route's scores are divided by how far its car's earlier routes' tail
+  /// exceeds the designed threshold (detect/car_tail.hpp); needs false_alarms_per_hour.
+  std::string threshold_learning = "none";
   double monitor_cusum_drift_k = 1.0;  ///< the monitor's CUSUM reference value, sigmas (docs/noise-models.md)
   std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
   int roc_points = 40;

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "detect/car_tail.hpp"
 #include "detect/clean_drives.hpp"
 #include "detect/detect_stage.hpp"
 #include "detect/false_alarm_comparison.hpp"
@@ -78,6 +79,7 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
                                                options, inputs.manifest_file);
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
+  if (options.threshold_learning == "car") learn_car_tails(specs, drives, options);
   std::vector<ScenarioRun> runs = scenario_runs(inputs.tracks);
   score_scenarios(runs, specs, drives, options);
   const std::vector<double> seconds_per_fix = detector_seconds_per_fix(specs, drives, options);

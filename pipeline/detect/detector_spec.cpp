@@ -32,30 +32,30 @@ std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double ga
   for (const std::string& name : options.detectors) {
     if (name == "paper") {
       specs.push_back({"paper", DetectorKind::paper, fmt::format("gnss_error_m {} + validation {}", options.gnss_error_m, options.prediction_error), "m",
-                       "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}, {}, {}});
+                       "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", options.gnss_error_m + gamma_term_m, {}, {}, {}, {}});
     } else if (name == "calibrated" && options.false_alarms_per_hour) {  // one designed threshold, not one per rule
       specs.push_back({"calibrated", DetectorKind::calibrated, "designed", "sigma",
-                       "paper residual / its noise-model sigma, threshold designed for a false-alarm rate", kInfinity, {}, {}, {}});
+                       "paper residual / its noise-model sigma, threshold designed for a false-alarm rate", kInfinity, {}, {}, {}, {}});
     } else if (name == "calibrated") {
       for (const auto& rule : options.calibrated_rules) {
         specs.push_back({"calibrated_" + rule_id(rule), DetectorKind::calibrated, rule, "sigma",
-                         "paper residual / its noise-model sigma, threshold from clean validation scores", kInfinity, {}, {}, {}});
+                         "paper residual / its noise-model sigma, threshold from clean validation scores", kInfinity, {}, {}, {}, {}});
       }
     } else if (name == "cusum") {
       specs.push_back({"cusum", DetectorKind::cusum, options.cusum_drift_rule + " / " + options.cusum_threshold_rule, "sigma",
-                       "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", kInfinity, {}, {}, {}});
+                       "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", kInfinity, {}, {}, {}, {}});
     } else if (name == "displacement") {
       specs.push_back({"displacement", DetectorKind::displacement, options.motion_threshold_rule, "sigma",
-                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length", kInfinity, {}, {}, {}});
+                       "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length", kInfinity, {}, {}, {}, {}});
     } else if (name == "monitor") {
       const std::string rule = options.false_alarms_per_hour ? fmt::format("designed {} per hour: chi-square window NIS and Siegmund CUSUMs", *options.false_alarms_per_hour)
                                                              : options.motion_threshold_rule;
       specs.push_back({"monitor", DetectorKind::monitor, rule, "ratio",
                        "EKF consistency monitor (CAN speed, gyro; Tanil et al. 2018): max(windowed NIS, CUSUM) / its designed threshold",
-                       kInfinity, {}, {}, {}});
+                       kInfinity, {}, {}, {}, {}});
     } else if (name == "heading") {
       specs.push_back({"heading", DetectorKind::heading, options.motion_threshold_rule, "sigma",
-                       "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", kInfinity, {}, {}, {}});
+                       "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", kInfinity, {}, {}, {}, {}});
     }
   }
   if (options.noise_learning == "drive" && options.false_alarms_per_hour) {

@@ -30,6 +30,9 @@ struct DetectorSpec {
   /// Its null model for [detect] false_alarms_per_hour, and the rate its threshold was designed for.
   ThresholdDesign design;
   MonitorOptions monitor;  ///< the consistency monitor's fit and thresholds (kind monitor)
+  /// With [detect] threshold_learning = "car": per clean drive segment, what its scores are divided
+  /// by so that its car's earlier routes' tail meets the designed rate (detect/car_tail.hpp); empty: 1.
+  std::vector<double> score_scale_of_segment;
 
   /// The step detectors see the LSTM prediction, so their latency includes it.
   bool uses_lstm() const { return kind == DetectorKind::paper || kind == DetectorKind::calibrated || kind == DetectorKind::cusum; }

@@ -1,0 +1,110 @@
+// Each route scored against the tail of its car's earlier routes.
+#include "detect/car_tail.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "core/error.hpp"
+#include "core/parallel_for.hpp"
+#include "detect/clean_drives.hpp"
+#include "detect/detect_stage.hpp"
+#include "detect/detector_spec.hpp"
+#include "detect/metrics.hpp"
+
+namespace gnssguard {
+
+std::string car_of(const std::string& source) {
+  const std::string route = route_of(source);
+  const std::size_t slash = route.find_last_of('/');
+  const std::string name = slash == std::string::npos ? route : route.substr(slash + 1);
+  const std::size_t bar = name.find('|');
+  return bar == std::string::npos ? route : route.substr(0, route.size() - name.size() + bar);
+}
+
+std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold, const DesignInputs& design,
+                                          const std::string& detector) {
+  std::vector<CarTailScale> scales(segments.size());
+  std::map<std::pair<std::size_t, int>, CarTailScale> learnt;  // by (the route's first segment, kind)
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    // Only routes before this one: the factor is learnt before the route begins.
+    const std::string route = route_of(segments[s].source);
+    std::size_t route_begin = s;
+    while (route_begin > 0 && route_of(segments[route_begin - 1].source) == route) --route_begin;
+    const auto key = std::make_pair(route_begin, segments[s].kind);
+    if (const auto found = learnt.find(key); found != learnt.end()) {
+      scales[s] = found->second;
+      continue;
+    }
+    const std::string car = car_of(segments[s].source);
+    DesignInputs history = design;
+    history.validation_scores.clear();
+    history.validation_hours = 0.0;
+    std::vector<double> history_seconds;
+    for (std::size_t e = 0; e < route_begin; ++e) {
+      if (car_of(segments[e].source) != car || segments[e].kind != segments[s].kind) continue;
+      history.validation_scores.push_back(segments[e].score);
+      history.validation_hours += segments[e].hours;
+      history_seconds.push_back(segments[e].hours * 3600.0);
+    }
+    scales[s].history_hours = history.validation_hours;
+    if (history.validation_hours > 0.0) {
+      // The history's own alarm events bound the threshold from below: with little history that is
+      // its largest score, and a GPD of run maxima counts one event per run above the base level,
+      // while a smooth statistic (a CUSUM, a windowed NIS) can rise above a high threshold more
+      // than once within one such run.
+      std::vector<CleanScores> clean;
+      for (std::size_t e = 0; e < history.validation_scores.size(); ++e) clean.push_back({history.validation_scores[e], history_seconds[e]});
+      double learnt_threshold = threshold_for_false_alarm_rate(clean, design.false_alarms_per_hour).threshold;
+      try {
+        learnt_threshold = std::max(learnt_threshold, fit_score_tail(history, detector).threshold_for_rate(design.false_alarms_per_hour));
+        scales[s].fitted = true;
+      } catch (const DataError&) {
+        // Fewer than kMinTailClusters runs above the base level: too little history for a tail yet.
+      }
+      if (std::isfinite(learnt_threshold)) scales[s].scale = std::max(1.0, learnt_threshold / threshold);
+    }
+    learnt[key] = scales[s];
+  }
+  return scales;
+}
+
+void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
+  const DesignInputs design = validation_design_inputs(drives, options);
+  for (DetectorSpec& spec : specs) {
+    if (spec.kind == DetectorKind::paper || std::isnan(spec.design.designed_false_alarms_per_hour)) continue;
+    spec.score_scale_of_segment.clear();
+    std::vector<ScoredSegment> segments(drives.segments.size());
+    parallel_for(drives.segments.size(), [&](std::size_t s) {
+      const DetectorOutput output = run_on_segment(spec, drives, s, drives.inputs[s], options);
+      const AlignedSegment& segment = drives.segments[s];
+      const Eigen::Index first = std::min<Eigen::Index>(output.first_scored_fix, segment.fix_count() - 1);
+      // A route's first segment learns its noise on its own first 30 s, a later one on the segments
+      // before it: on the transfer car the first kind's calibrated scores run 4.5 times heavier.
+      const int kind = drives.learnt_before(s) ? 1 : 0;
+      segments[s] = {segment.source, kind, output.score,
+                     segment.fix_count() > 1 ? (segment.t_boot_s[segment.fix_count() - 1] - segment.t_boot_s[std::max<Eigen::Index>(first - 1, 0)]) / 3600.0 : 0.0};
+    });
+    const std::vector<CarTailScale> scales = car_tail_scales(segments, spec.threshold, design, spec.id);
+    std::vector<double> factors;
+    std::size_t unfitted = 0;
+    std::map<std::pair<std::string, int>, bool> seen;  // one factor per route and kind
+    for (std::size_t s = 0; s < scales.size(); ++s) {
+      spec.score_scale_of_segment.push_back(scales[s].scale);
+      if (!seen.emplace(std::make_pair(route_of(segments[s].source), segments[s].kind), true).second) continue;
+      factors.push_back(scales[s].scale);
+      if (!scales[s].fitted) ++unfitted;
+    }
+    std::sort(factors.begin(), factors.end());
+    if (!factors.empty()) {
+      spec.rule_text += fmt::format("; each route's scores / its car's earlier routes' tail over it (per kind of learning): median {:.3g}, "
+                                    "max {:.3g}; {} of {} with too little history for a GPD (their history's own events only)",
+                                    factors[factors.size() / 2], factors.back(), unfitted, factors.size());
+    }
+  }
+}
+
+}  // namespace gnssguard

@@ -1,0 +1,139 @@
+// Thresholds that learn the car's tail: each route's factor comes from its own car's earlier routes
+// of the same kind, never lowers the design, and brings a car whose scores are heavier than the
+// design back to about the designed rate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/error.hpp"
+#include "core/manifest.hpp"
+#include "detect/car_tail.hpp"
+#include "detect/designed_threshold.hpp"
+#include "detect/detector.hpp"
+#include "detect/detect_stage.hpp"
+#include "detect/metrics.hpp"
+
+namespace gnssguard {
+namespace {
+
+constexpr double kFixesPerHour = 36000.0;  // 10 Hz
+constexpr Eigen::Index kFixesPerSegment = 600;
+
+DesignInputs one_per_hour() {
+  DesignInputs design;
+  design.false_alarms_per_hour = 1.0;
+  design.fixes_per_hour = kFixesPerHour;
+  return design;
+}
+
+/// |N(0, 1)| x sigma at every fix: a score in sigmas whose null is `sigma` times too wide.
+ScoredSegment segment_of(const std::string& car, int route, int number, double sigma, std::mt19937& random, int kind = 0) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  ScoredSegment segment;
+  segment.source = "/data/Chunk_1/" + car + "|2019-06-03--" + std::to_string(10 + route) + "-00-00/" + std::to_string(number);
+  segment.kind = kind;
+  segment.score.resize(kFixesPerSegment);
+  for (Eigen::Index i = 0; i < kFixesPerSegment; ++i) segment.score[i] = std::abs(normal(random)) * sigma;
+  segment.hours = static_cast<double>(kFixesPerSegment) / kFixesPerHour;
+  return segment;
+}
+
+std::vector<ScoredSegment> car_routes(const std::string& car, int routes, double sigma, std::mt19937& random) {
+  std::vector<ScoredSegment> segments;
+  for (int route = 0; route < routes; ++route) {
+    for (int number = 0; number < 10; ++number) segments.push_back(segment_of(car, route, number, sigma, random));
+  }
+  return segments;
+}
+
+std::size_t alarm_events(const std::vector<CleanScores>& clean, double threshold) {
+  std::size_t events = 0;
+  for (const CleanScores& stretch : clean) {
+    const std::vector<std::uint8_t> alarm = alarms_above(stretch.score, threshold);
+    events += alarm_event_count(alarm, 0, alarm.size());
+  }
+  return events;
+}
+
+double chi1_threshold() {
+  ThresholdDesign chi;
+  chi.null_model = NullModel::chi;
+  chi.degrees_of_freedom = 1.0;
+  return design_threshold(chi, one_per_hour(), "test");
+}
+
+TEST(CarTail, TheCarIsTheDongleOfTheRouteFolder) {
+  EXPECT_EQ(car_of("/data/Chunk_1/0000000000000003|2019-06-03--20-10-18/5"), "/data/Chunk_1/0000000000000003");
+  EXPECT_EQ(car_of("/data/Chunk_1/0000000000000003|2019-06-04--00-22-45/0"), car_of("/data/Chunk_1/0000000000000003|2019-06-03--20-10-18/5"));
+  EXPECT_EQ(car_of("/data/drive/7"), "/data/drive");  // no dongle id: the route is the car
+}
+
+TEST(CarTail, ACarThreeTimesNoisierThanTheDesignIsBroughtBackToAboutTheDesignedRate) {
+  std::mt19937 random(7);
+  const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 24, 3.0, random);
+  const double threshold = chi1_threshold();
+  const std::vector<CarTailScale> scales = car_tail_scales(segments, threshold, one_per_hour(), "test");
+  ASSERT_EQ(scales.size(), segments.size());
+  EXPECT_EQ(scales.front().scale, 1.0);  // the first route has no history
+  EXPECT_FALSE(scales.front().fitted);
+  std::vector<CleanScores> unscaled, scaled;
+  for (std::size_t s = 10; s < segments.size(); ++s) {  // from the second route on
+    unscaled.push_back({segments[s].score, segments[s].hours * 3600.0});
+    scaled.push_back({segments[s].score / scales[s].scale, segments[s].hours * 3600.0});
+    if (s >= 60) {
+      EXPECT_NEAR(scales[s].scale, 3.0, 0.6) << s;
+    }
+  }
+  const double hours = 23.0 / 6.0;
+  const double events_unscaled = static_cast<double>(alarm_events(unscaled, threshold));
+  const double events_scaled = static_cast<double>(alarm_events(scaled, threshold));
+  EXPECT_GT(events_unscaled / hours, 1000.0);
+  EXPECT_LE(events_scaled / hours, 3.0);
+}
+
+TEST(CarTail, NeverLowersTheDesignForACarQuieterThanIt) {
+  std::mt19937 random(8);
+  const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 12, 0.5, random);
+  for (const CarTailScale& scale : car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test")) EXPECT_EQ(scale.scale, 1.0);
+}
+
+TEST(CarTail, AnotherCarsHistoryIsNotUsed) {
+  std::mt19937 random(9);
+  std::vector<ScoredSegment> segments = car_routes("0000000000000001", 12, 3.0, random);
+  const std::size_t second_car = segments.size();
+  for (const ScoredSegment& segment : car_routes("0000000000000002", 2, 1.0, random)) segments.push_back(segment);
+  const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+  EXPECT_GT(scales[second_car - 1].scale, 2.0);
+  EXPECT_EQ(scales[second_car].scale, 1.0);  // its own first route: no history of its own
+  EXPECT_EQ(scales[second_car].history_hours, 0.0);
+  EXPECT_LT(scales.back().scale, 1.5);  // its second route learns on its own first, not on the noisy car
+}
+
+TEST(CarTail, EachKindOfLearningHasItsOwnHistory) {
+  std::mt19937 random(10);
+  std::vector<ScoredSegment> segments;
+  for (int route = 0; route < 24; ++route) {
+    segments.push_back(segment_of("0000000000000003", route, 0, 3.0, random, 0));  // learnt on its own first stretch
+    for (int number = 1; number < 10; ++number) segments.push_back(segment_of("0000000000000003", route, number, 1.0, random, 1));
+  }
+  const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+  EXPECT_NEAR(scales[230].scale, 3.0, 0.9);  // route 23's first segment
+  EXPECT_LT(scales[231].scale, 1.3);         // and the rest of it
+  EXPECT_EQ(scales[231].scale, scales[239].scale);  // one factor per route and kind
+}
+
+TEST(CarTail, TheManifestKeyNeedsADesignedRate) {
+  const DetectOptions defaults = DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
+  EXPECT_EQ(defaults.threshold_learning, "none");
+  const DetectOptions car = DetectOptions::from_manifest(
+      Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"car\"\n", "m.toml").section("detect"));
+  EXPECT_EQ(car.threshold_learning, "car");
+  EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\nthreshold_learning = \"car\"\n", "m.toml").section("detect")), ConfigError);
+  EXPECT_THROW(DetectOptions::from_manifest(
+                   Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"drive\"\n", "m.toml").section("detect")),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace gnssguard
