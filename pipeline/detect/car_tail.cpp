@@ -14,6 +14,7 @@
 #include "detect/detect_stage.hpp"
 #include "detect/detector_spec.hpp"
 #include "detect/metrics.hpp"
+#include "stats/distributions.hpp"
 
 namespace gnssguard {
 
@@ -25,27 +26,42 @@ std::string car_of(const std::string& source) {
   return bar == std::string::npos ? route : route.substr(0, route.size() - name.size() + bar);
 }
 
+namespace {
+constexpr double kShortHistoryHours = 2.0;
+}  // namespace
+
+std::size_t events_bounded_by(double rate_per_hour, double hours) {
+  std::size_t events = 0;
+  while (poisson_rate_upper_bound(events + 1, hours) <= rate_per_hour) ++events;
+  return events;
+}
+
 std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold, const DesignInputs& design,
                                           const std::string& detector) {
   std::vector<CarTailScale> scales(segments.size());
-  std::map<std::pair<std::size_t, int>, CarTailScale> learnt;  // by (the route's first segment, kind)
+  std::map<std::pair<std::size_t, int>, CarTailScale> learnt;  // by (where its history ends, kind)
   for (std::size_t s = 0; s < segments.size(); ++s) {
-    // Only routes before this one: the factor is learnt before the route begins.
+    // Learnt on the car's driving before this route, one factor per route and kind; while that is
+    // under kShortHistoryHours, on every earlier segment, so a new car's first routes learn too.
     const std::string route = route_of(segments[s].source);
+    const std::string car = car_of(segments[s].source);
     std::size_t route_begin = s;
     while (route_begin > 0 && route_of(segments[route_begin - 1].source) == route) --route_begin;
-    const auto key = std::make_pair(route_begin, segments[s].kind);
+    const auto same_kind = [&](std::size_t e) { return car_of(segments[e].source) == car && segments[e].kind == segments[s].kind; };
+    double hours_before_route = 0.0;
+    for (std::size_t e = 0; e < route_begin; ++e) hours_before_route += same_kind(e) ? segments[e].hours : 0.0;
+    const std::size_t history_end = hours_before_route < kShortHistoryHours ? s : route_begin;
+    const auto key = std::make_pair(history_end, segments[s].kind);
     if (const auto found = learnt.find(key); found != learnt.end()) {
       scales[s] = found->second;
       continue;
     }
-    const std::string car = car_of(segments[s].source);
     DesignInputs history = design;
     history.validation_scores.clear();
     history.validation_hours = 0.0;
     std::vector<double> history_seconds;
-    for (std::size_t e = 0; e < route_begin; ++e) {
-      if (car_of(segments[e].source) != car || segments[e].kind != segments[s].kind) continue;
+    for (std::size_t e = 0; e < history_end; ++e) {
+      if (!same_kind(e)) continue;
       history.validation_scores.push_back(segments[e].score);
       history.validation_hours += segments[e].hours;
       history_seconds.push_back(segments[e].hours * 3600.0);
@@ -58,7 +74,8 @@ std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segm
       // than once within one such run.
       std::vector<CleanScores> clean;
       for (std::size_t e = 0; e < history.validation_scores.size(); ++e) clean.push_back({history.validation_scores[e], history_seconds[e]});
-      double learnt_threshold = threshold_for_false_alarm_rate(clean, design.false_alarms_per_hour).threshold;
+      const double bounded_rate = static_cast<double>(events_bounded_by(design.false_alarms_per_hour, history.validation_hours)) / history.validation_hours;
+      double learnt_threshold = threshold_for_false_alarm_rate(clean, bounded_rate).threshold;
       try {
         learnt_threshold = std::max(learnt_threshold, fit_score_tail(history, detector).threshold_for_rate(design.false_alarms_per_hour));
         scales[s].fitted = true;
@@ -82,9 +99,12 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
       const DetectorOutput output = run_on_segment(spec, drives, s, drives.inputs[s], options);
       const AlignedSegment& segment = drives.segments[s];
       const Eigen::Index first = std::min<Eigen::Index>(output.first_scored_fix, segment.fix_count() - 1);
-      // A route's first segment learns its noise on its own first 30 s, a later one on the segments
-      // before it: on the transfer car the first kind's calibrated scores run 4.5 times heavier.
-      const int kind = drives.learnt_before(s) ? 1 : 0;
+      // A route's first segment learns its noise on its own first 30 s, its second on one segment,
+      // the others on two or more: on the transfer car the first two kinds' calibrated scores run
+      // 2 to 7 times heavier than the rest's.
+      std::size_t position = 0;
+      while (position < s && route_of(drives.segments[s - position - 1].source) == route_of(segment.source)) ++position;
+      const int kind = static_cast<int>(std::min<std::size_t>(position, 2));
       segments[s] = {segment.source, kind, output.score,
                      segment.fix_count() > 1 ? (segment.t_boot_s[segment.fix_count() - 1] - segment.t_boot_s[std::max<Eigen::Index>(first - 1, 0)]) / 3600.0 : 0.0};
     });

@@ -2,10 +2,12 @@
 // in closed form after a minute of per-drive noise learning) holds only as far as that null is this
 // car's, and on the transfer car the tails of every sigma-scored detector are heavier than their
 // null (docs/detection.md, "Transfer"). With [detect] threshold_learning = "car", each route of a
-// car is scored against the tail of that car's earlier routes: its scores are divided by the factor
-// (never below 1) by which the threshold a GPD fitted to the car's earlier clean scores gives for
-// the designed rate exceeds the designed threshold. Every threshold stays set on driving before the
-// one it judges; the car's first route, which has no history, keeps the design.
+// car is scored against the tail of that car's earlier driving of the same kind: its scores are
+// divided by the factor (never below 1) by which the threshold learnt there exceeds the designed
+// one. That threshold is the higher of a GPD's for the designed rate and the lowest one at which the
+// history holds no more alarm events than leave the designed rate at or above their upper 95 %
+// Poisson bound (with under ~3 h of history: its largest score). Every threshold stays set on
+// driving before the one it judges; a car's first segment, which has no history, keeps the design.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,12 +27,16 @@ struct DetectorSpec;
 /// ("<chunk>/<dongle>|<time>/<segment>"); the route itself where there is no '|'.
 std::string car_of(const std::string& source);
 
+/// The most alarm events `hours` of clean history may hold for `rate_per_hour` to be at or above
+/// their exact upper 95 % Poisson bound (0 when even none would not bound it).
+std::size_t events_bounded_by(double rate_per_hour, double hours);
+
 /// One segment's clean scores for the car's tail: its scores (NaN where not scored) and the hours scored.
 struct ScoredSegment {
   std::string source;
   /// How its drive's noise was learnt: segments of different kinds (a route's first segment on its
-  /// own first stretch, a later one on the segments before it) have different tails, so each is
-  /// scored against its own kind's history.
+  /// own first stretch, its second on one segment, the rest on two or more) have different tails,
+  /// so each is scored against its own kind's history.
   int kind = 0;
   Eigen::VectorXd score;
   double hours = 0.0;
@@ -43,8 +49,9 @@ struct CarTailScale {
   bool fitted = false;            ///< false: too little history for a tail (scale 1)
 };
 
-/// Per segment, in drive order (segments sorted by route, routes of a car in time order): the
-/// factor of its route, from the car's segments in earlier routes. `design` gives the rate, the
+/// Per segment, in drive order (segments sorted by route, routes of a car in time order): its
+/// factor, from the car's segments of its kind in earlier routes (one factor per route and kind),
+/// or while those hold under 2 h, from all its car's segments of its kind before it. `design` gives the rate, the
 /// fix rate and the tail's base percentile; `threshold` is the detector's designed threshold.
 std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold, const DesignInputs& design,
                                           const std::string& detector);

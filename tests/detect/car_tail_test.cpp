@@ -113,14 +113,32 @@ TEST(CarTail, AnotherCarsHistoryIsNotUsed) {
 TEST(CarTail, EachKindOfLearningHasItsOwnHistory) {
   std::mt19937 random(10);
   std::vector<ScoredSegment> segments;
-  for (int route = 0; route < 24; ++route) {
+  for (int route = 0; route < 40; ++route) {
     segments.push_back(segment_of("0000000000000003", route, 0, 3.0, random, 0));  // learnt on its own first stretch
-    for (int number = 1; number < 10; ++number) segments.push_back(segment_of("0000000000000003", route, number, 1.0, random, 1));
+    for (int number = 1; number < 10; ++number) segments.push_back(segment_of("0000000000000003", route, number, 1.0, random, 2));
   }
   const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
-  EXPECT_NEAR(scales[230].scale, 3.0, 0.9);  // route 23's first segment
-  EXPECT_LT(scales[231].scale, 1.3);         // and the rest of it
-  EXPECT_EQ(scales[231].scale, scales[239].scale);  // one factor per route and kind
+  EXPECT_NEAR(scales[390].scale, 3.0, 0.9);  // route 39's first segment
+  EXPECT_LT(scales[391].scale, 1.3);         // and the rest of it
+  EXPECT_EQ(scales[391].scale, scales[399].scale);  // with over 2 h of history: one factor per route and kind
+}
+
+TEST(CarTail, AShortHistoryLearnsOnEverySegmentBeforeThisOne) {
+  std::mt19937 random(11);
+  const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 2, 3.0, random);
+  const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+  EXPECT_EQ(scales[0].history_hours, 0.0);
+  EXPECT_NEAR(scales[5].history_hours, 5.0 / 60.0, 1e-9);  // the first route's first five minutes
+  EXPECT_GT(scales[5].scale, 2.0);  // its largest score is already above the design
+}
+
+TEST(CarTail, TheDesignedRateBoundsTheHistorysEventsAtNinetyFivePercent) {
+  EXPECT_EQ(events_bounded_by(1.0, 2.0), 0u);   // no event at all: 3.0 / 2 h is still above 1 per hour
+  EXPECT_EQ(events_bounded_by(1.0, 3.1), 0u);   // 4.74 / 3.1 h for one
+  EXPECT_EQ(events_bounded_by(1.0, 4.8), 1u);
+  const std::size_t twenty_hours = events_bounded_by(1.0, 20.0);
+  EXPECT_GE(twenty_hours, 11u);
+  EXPECT_LE(twenty_hours, 13u);
 }
 
 TEST(CarTail, TheManifestKeyNeedsADesignedRate) {
