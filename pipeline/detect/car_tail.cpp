@@ -39,15 +39,15 @@ std::size_t events_bounded_by(double rate_per_hour, double hours) {
 std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold, const DesignInputs& design,
                                           const std::string& detector) {
   std::vector<CarTailScale> scales(segments.size());
+  std::vector<std::string> cars, routes;
+  for (const ScoredSegment& segment : segments) cars.push_back(car_of(segment.source)), routes.push_back(route_of(segment.source));
   std::map<std::pair<std::size_t, int>, CarTailScale> learnt;  // by (where its history ends, kind)
+  std::size_t route_begin = 0;
   for (std::size_t s = 0; s < segments.size(); ++s) {
     // Learnt on the car's driving before this route, one factor per route and kind; while that is
     // under kShortHistoryHours, on every earlier segment, so a new car's first routes learn too.
-    const std::string route = route_of(segments[s].source);
-    const std::string car = car_of(segments[s].source);
-    std::size_t route_begin = s;
-    while (route_begin > 0 && route_of(segments[route_begin - 1].source) == route) --route_begin;
-    const auto same_kind = [&](std::size_t e) { return car_of(segments[e].source) == car && segments[e].kind == segments[s].kind; };
+    if (s > 0 && routes[s] != routes[s - 1]) route_begin = s;
+    const auto same_kind = [&](std::size_t e) { return cars[e] == cars[s] && segments[e].kind == segments[s].kind; };
     double hours_before_route = 0.0;
     for (std::size_t e = 0; e < route_begin; ++e) hours_before_route += same_kind(e) ? segments[e].hours : 0.0;
     const std::size_t history_end = hours_before_route < kShortHistoryHours ? s : route_begin;

@@ -42,17 +42,17 @@ struct ScoredSegment {
   double hours = 0.0;
 };
 
-/// What a route's factor was learnt from.
+/// A segment's factor and what it was learnt from.
 struct CarTailScale {
-  double scale = 1.0;             ///< what the route's scores are divided by (>= 1)
-  double history_hours = 0.0;     ///< the car's earlier routes' scored hours
-  bool fitted = false;            ///< false: too little history for a tail (scale 1)
+  double scale = 1.0;          ///< what the segment's scores are divided by (>= 1)
+  double history_hours = 0.0;  ///< the scored hours of the car's history it was learnt on
+  bool fitted = false;         ///< whether the history had the runs for a GPD (else its own events alone)
 };
 
 /// Per segment, in drive order (segments sorted by route, routes of a car in time order): its
 /// factor, from the car's segments of its kind in earlier routes (one factor per route and kind),
-/// or while those hold under 2 h, from all its car's segments of its kind before it. `design` gives the rate, the
-/// fix rate and the tail's base percentile; `threshold` is the detector's designed threshold.
+/// or while those hold under 2 h, from all its car's segments of its kind before it. `design`
+/// gives the rate, the fix rate and the tail's base percentile; `threshold` is the designed one.
 std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold, const DesignInputs& design,
                                           const std::string& detector);
 
