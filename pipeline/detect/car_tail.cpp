@@ -100,8 +100,8 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
       const AlignedSegment& segment = drives.segments[s];
       const Eigen::Index first = std::min<Eigen::Index>(output.first_scored_fix, segment.fix_count() - 1);
       // A route's first segment learns its noise on its own first 30 s, its second on one segment,
-      // the others on two or more: on the transfer car the first two kinds' calibrated scores run
-      // 2 to 7 times heavier than the rest's.
+      // the others on two or more, and their tails differ (docs/detection.md, "Thresholds that
+      // learn the car's tail").
       std::size_t position = 0;
       while (position < s && route_of(drives.segments[s - position - 1].source) == route_of(segment.source)) ++position;
       const int kind = static_cast<int>(std::min<std::size_t>(position, 2));
