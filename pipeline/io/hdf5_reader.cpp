@@ -21,6 +21,17 @@ std::string shape_text(const std::vector<hsize_t>& dims) {
   return fmt::format("({})", fmt::join(dims, ", "));
 }
 
+/// Runs one HDF5 read: the library's own errors (a type it cannot convert, a corrupt chunk or
+/// heap) become one DataError naming the file and the object, like every other bad input.
+template <typename Read>
+void read_or_throw(const std::filesystem::path& file, const std::string& object, Read&& read) {
+  try {
+    read();
+  } catch (const H5::Exception& exception) {
+    throw DataError(file.string(), object, fmt::format("unreadable: {}", exception.getDetailMsg()));
+  }
+}
+
 }  // namespace
 
 Hdf5Reader::Hdf5Reader(std::filesystem::path path) : path_(std::move(path)) {
@@ -107,19 +118,22 @@ Eigen::VectorXd Hdf5Reader::read_vector(const std::string& path, std::optional<E
   if (expected_size && values.size() != *expected_size) {
     throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
   }
-  if (values.size() > 0) dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE);
+  if (values.size() > 0) read_or_throw(path_, path, [&] { dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE); });
   return values;
 }
 
 Eigen::MatrixXd Hdf5Reader::read_matrix(const std::string& path, std::optional<Eigen::Index> expected_cols) const {
   H5::DataSet dataset = open_dataset(path, 2);
+  if (dataset.getTypeClass() != H5T_FLOAT && dataset.getTypeClass() != H5T_INTEGER) {
+    throw DataError(path_.string(), path, "expected numbers");
+  }
   const std::vector<hsize_t> shape = dims(dataset);
   if (expected_cols && static_cast<Eigen::Index>(shape[1]) != *expected_cols) {
     throw DataError(path_.string(), path, fmt::format("expected {} columns, found shape {}", *expected_cols, shape_text(shape)));
   }
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values(static_cast<Eigen::Index>(shape[0]),
                                                                                static_cast<Eigen::Index>(shape[1]));
-  if (values.size() > 0) dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE);
+  if (values.size() > 0) read_or_throw(path_, path, [&] { dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE); });
   return values;
 }
 
@@ -132,7 +146,7 @@ std::vector<Integer> Hdf5Reader::read_integers(const std::string& path, const H5
   if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
     throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
   }
-  if (!values.empty()) dataset.read(values.data(), memory_type);
+  if (!values.empty()) read_or_throw(path_, path, [&] { dataset.read(values.data(), memory_type); });
   return values;
 }
 
@@ -150,7 +164,7 @@ std::vector<std::string> Hdf5Reader::read_strings(const std::string& path) const
   std::vector<char*> pointers(dims(dataset)[0]);
   const H5::StrType type = dataset.getStrType();
   if (!type.isVariableStr()) throw DataError(path_.string(), path, "expected variable-length strings");
-  if (!pointers.empty()) dataset.read(pointers.data(), type);
+  if (!pointers.empty()) read_or_throw(path_, path, [&] { dataset.read(pointers.data(), type); });
   std::vector<std::string> values(pointers.begin(), pointers.end());
   H5Dvlen_reclaim(type.getId(), dataset.getSpace().getId(), H5P_DEFAULT, pointers.data());
   return values;
@@ -186,7 +200,7 @@ std::string Hdf5Reader::string_attribute(const std::string& object_path, const s
     throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a string", name));
   }
   std::string value;
-  attribute.read(attribute.getStrType(), value);
+  read_or_throw(path_, object_path, [&] { attribute.read(attribute.getStrType(), value); });
   return value;
 }
 
@@ -207,7 +221,7 @@ std::vector<std::string> Hdf5Reader::strings_attribute(const std::string& object
   std::vector<char*> pointers(static_cast<std::size_t>(count));
   const H5::StrType type = attribute.getStrType();
   if (!type.isVariableStr()) throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a list of variable-length strings", name));
-  if (count > 0) attribute.read(type, pointers.data());
+  if (count > 0) read_or_throw(path_, object_path, [&] { attribute.read(type, pointers.data()); });
   std::vector<std::string> values(pointers.begin(), pointers.end());
   if (count > 0) H5Dvlen_reclaim(type.getId(), space.getId(), H5P_DEFAULT, pointers.data());
   return values;
@@ -220,7 +234,7 @@ double Hdf5Reader::number_attribute(const std::string& object_path, const std::s
     throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a number", name));
   }
   double value = 0;
-  attribute.read(H5::PredType::NATIVE_DOUBLE, &value);
+  read_or_throw(path_, object_path, [&] { attribute.read(H5::PredType::NATIVE_DOUBLE, &value); });
   return value;
 }
 
@@ -231,7 +245,7 @@ std::int64_t Hdf5Reader::integer_attribute(const std::string& object_path, const
     throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not an integer", name));
   }
   std::int64_t value = 0;
-  attribute.read(H5::PredType::NATIVE_INT64, &value);
+  read_or_throw(path_, object_path, [&] { attribute.read(H5::PredType::NATIVE_INT64, &value); });
   return value;
 }
 

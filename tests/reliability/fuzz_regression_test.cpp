@@ -90,6 +90,36 @@ TEST(FuzzRegression, AttributeListWhereOneValueBelongsIsADataError) {
   EXPECT_THROW(reader.integer_attribute("/summary", "samples"), DataError);
 }
 
+// fuzz_hdf5_schema, the CI pass of 18 December 2026: an ingest.h5 whose stream "value" is a 2-D
+// dataset of another type class. read_matrix, unlike read_vector, did not check the class, and the
+// library's H5::DataSetIException from the read escaped (std::terminate in the fuzzer). Now the
+// class is checked, and any error of the library's on a read is a DataError naming file and dataset.
+TEST(FuzzRegression, TwoDimensionalStringsReadAsAMatrixAreADataErrorNamingFileAndDataset) {
+  ScratchDir dir("fuzz regression");
+  const std::string path = (dir / "strings.h5").string();
+  {
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t shape[2] = {2, 3};
+    const hid_t space = H5Screate_simple(2, shape, nullptr);
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 4);
+    const hid_t dataset = H5Dcreate2(file, "/value", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const char text[6][4] = {"1.5", "2.5", "3.5", "4.5", "5.5", "6.5"};
+    H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, text);
+    H5Dclose(dataset);
+    H5Tclose(type);
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  const Hdf5Reader reader(dir / "strings.h5");
+  try {
+    reader.read_matrix("/value");
+    ADD_FAILURE() << "no error";
+  } catch (const DataError& error) {
+    EXPECT_EQ(std::string(error.what()), path + ": /value: expected numbers");
+  }
+}
+
 // fuzz_manifest, the CI pass: `rate_degps = 9223372036854775807` in an attack scenario. toml++ gives
 // no double for an integer a double cannot hold exactly, and ManifestSection::number took .value()
 // of the empty optional: std::bad_optional_access, exit 1, no key named. Now the range check names it.
