@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <utility>
 
 #include "core/error.hpp"
@@ -98,23 +99,21 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
     parallel_for(drives.segments.size(), [&](std::size_t s) {
       const DetectorOutput output = run_on_segment(spec, drives, s, drives.inputs[s], options);
       const AlignedSegment& segment = drives.segments[s];
-      const Eigen::Index first = std::min<Eigen::Index>(output.first_scored_fix, segment.fix_count() - 1);
       // A route's first segment learns its noise on its own first 30 s, its second on one segment,
       // the others on two or more, and their tails differ (docs/detection.md, "Thresholds that
       // learn the car's tail").
       std::size_t position = 0;
       while (position < s && route_of(drives.segments[s - position - 1].source) == route_of(segment.source)) ++position;
       const int kind = static_cast<int>(std::min<std::size_t>(position, 2));
-      segments[s] = {segment.source, kind, output.score,
-                     segment.fix_count() > 1 ? (segment.t_boot_s[segment.fix_count() - 1] - segment.t_boot_s[std::max<Eigen::Index>(first - 1, 0)]) / 3600.0 : 0.0};
+      segments[s] = {segment.source, kind, output.score, scored_seconds(segment, {0, segment.fix_count()}, output.first_scored_fix) / 3600.0};
     });
     const std::vector<CarTailScale> scales = car_tail_scales(segments, spec.threshold, design, spec.id);
     std::vector<double> factors;
     std::size_t unfitted = 0;
-    std::map<std::pair<std::string, int>, bool> seen;  // one factor per route and kind
+    std::set<std::pair<std::string, int>> seen;  // one factor per route and kind
     for (std::size_t s = 0; s < scales.size(); ++s) {
       spec.score_scale_of_segment.push_back(scales[s].scale);
-      if (!seen.emplace(std::make_pair(route_of(segments[s].source), segments[s].kind), true).second) continue;
+      if (!seen.emplace(route_of(segments[s].source), segments[s].kind).second) continue;
       factors.push_back(scales[s].scale);
       if (!scales[s].fitted) ++unfitted;
     }

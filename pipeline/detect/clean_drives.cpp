@@ -173,6 +173,14 @@ FixRange scored_part(const FixRange& range, Eigen::Index first_scored_fix) {
   return {std::max(range.begin, first_scored_fix), range.end};
 }
 
+}  // namespace
+
+double scored_seconds(const AlignedSegment& segment, const FixRange& range, Eigen::Index first_scored_fix) {
+  return range_seconds(segment, scored_part(range, first_scored_fix));
+}
+
+namespace {
+
 /// `visit(segment, range, output)` for every segment with fixes in `split`: the detector run on the
 /// whole segment with what its drive learnt before it.
 template <typename Visit>
@@ -193,7 +201,7 @@ ValidationScores validation_scores(const DetectorSpec& spec, const CleanDrives& 
   ValidationScores scores;
   for_each_run_on_split(spec, drives, options, kSplitValidation, [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
     scores.parts.push_back(scores_in(out.score, range));
-    scores.hours += range_seconds(drives.segments[s], scored_part(range, out.first_scored_fix)) / 3600.0;
+    scores.hours += scored_seconds(drives.segments[s], range, out.first_scored_fix) / 3600.0;
   });
   return scores;
 }
@@ -294,7 +302,7 @@ CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& driv
   for_each_run_on_split(spec, drives, options, kSplitTest, [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
     const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
     test.alarms.emplace_back(out.alarm.begin() + range.begin, out.alarm.begin() + end);
-    test.scores.push_back({scores_in(out.score, range), range_seconds(drives.segments[s], scored_part(range, out.first_scored_fix))});
+    test.scores.push_back({scores_in(out.score, range), scored_seconds(drives.segments[s], range, out.first_scored_fix)});
     test.speeds_mps.push_back(scores_in(drives.segments[s].can_speed_mps, range));
   });
   return test;

@@ -65,6 +65,10 @@ std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::siz
 CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
                               double gamma_term_m, const DetectOptions& options, const std::string& manifest_file);
 
+/// The seconds of `range` of `segment` a detector scored: from the fix before its first scored
+/// residual to its last, none of the learning stretch before `first_scored_fix`.
+double scored_seconds(const AlignedSegment& segment, const FixRange& range, Eigen::Index first_scored_fix);
+
 /// The clean validation driving a design reads: the designed rate, the tail's base percentile, its
 /// hours and its fix rate (3600 / median dt); no scores.
 DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOptions& options);
