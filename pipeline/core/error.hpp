@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace gnssguard {
 
@@ -41,5 +42,24 @@ class NumericError : public Error {
  public:
   using Error::Error;
 };
+
+/// Runs `work` on data read from `file`. An Error it throws that names no file (a computation that
+/// does not know where its data came from) is thrown again, of the same type, naming `file`, so that
+/// the one line a user sees always says which file to look at.
+template <typename Work>
+decltype(auto) naming_file(const std::string& file, Work&& work) {
+  try {
+    return std::forward<Work>(work)();
+  } catch (const ConfigError& error) {
+    if (!error.file().empty()) throw;
+    throw ConfigError(file, error.dataset(), error.reason());
+  } catch (const DataError& error) {
+    if (!error.file().empty()) throw;
+    throw DataError(file, error.dataset(), error.reason());
+  } catch (const NumericError& error) {
+    if (!error.file().empty()) throw;
+    throw NumericError(file, error.dataset(), error.reason());
+  }
+}
 
 }  // namespace gnssguard
