@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "geo/enu.hpp"
-#include "monitor/consistency_monitor.hpp"
-#include "monitor/drive_monitor.hpp"
-#include "monitor/monitor_thresholds.hpp"
+#include "detection/detectors/monitor/consistency_monitor.hpp"
+#include "detection/detectors/monitor/drive_monitor.hpp"
+#include "detection/thresholds/monitor_thresholds.hpp"
 
 namespace {
 

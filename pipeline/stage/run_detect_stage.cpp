@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
-#include "detect/detect_stage.hpp"
+#include "detection/evaluation/detect_stage.hpp"
 #include "stage/stage_commands.hpp"
 #include "stage/stage_context.hpp"
 

@@ -8,11 +8,11 @@
 
 #include "core/error.hpp"
 #include "core/manifest.hpp"
-#include "detect/car_tail.hpp"
-#include "detect/designed_threshold.hpp"
-#include "detect/detector.hpp"
-#include "detect/detect_stage.hpp"
-#include "detect/metrics.hpp"
+#include "detection/thresholds/car_tail.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
+#include "detection/signals/detector_io.hpp"
+#include "detection/evaluation/detect_stage.hpp"
+#include "detection/evaluation/metrics.hpp"
 
 namespace gnssguard {
 namespace {

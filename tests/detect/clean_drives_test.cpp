@@ -1,6 +1,6 @@
 // Which residuals belong to which split: a step's residual is stored at the fix that ends it, so
 // the residual at a split's first fix is the previous split's last step and must stay out of it.
-#include "detect/clean_drives.hpp"
+#include "detection/evaluation/clean_drives.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Thresholds designed for a false-alarm rate: the peaks-over-threshold design on scores whose tail
 // is known, checked on scores it was not set on; the closed forms; and no silent fallback when
 // validation is too short to fit a tail.
-#include "detect/designed_threshold.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "detect/metrics.hpp"
+#include "detection/evaluation/metrics.hpp"
 #include "stats/cusum_run_length.hpp"
 #include "stats/distributions.hpp"
 

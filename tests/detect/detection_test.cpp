@@ -9,8 +9,8 @@
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "core/manifest.hpp"
-#include "detect/detect_stage.hpp"
-#include "detect/detection.hpp"
+#include "detection/evaluation/detect_stage.hpp"
+#include "detection/evaluation/detection.hpp"
 #include "stats/distributions.hpp"
 #include "support/test_support.hpp"
 

@@ -6,10 +6,10 @@
 
 #include "attack/scenario.hpp"
 #include "attack/synthetic_drive.hpp"
-#include "detect/metrics.hpp"
-#include "detect/motion_detector.hpp"
-#include "detect/step_detector.hpp"
-#include "detect/threshold.hpp"
+#include "detection/evaluation/metrics.hpp"
+#include "detection/detectors/motion/motion_detectors.hpp"
+#include "detection/detectors/step_distance/step_detectors.hpp"
+#include "detection/thresholds/threshold_rule.hpp"
 
 namespace gnssguard {
 namespace {

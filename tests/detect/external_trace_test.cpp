@@ -1,7 +1,7 @@
 // External spoofed traces: a route file maps to one vertex per fix from the onset, an injected
 // track written out as a route comes back as the same track, and bad traces are errors naming the
 // file and what is wrong.
-#include "detect/external_trace.hpp"
+#include "detection/tracks/external_trace.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The no-attack control is clean driving: the ROC and the equal-false-alarm detection rates must
 // not count it as an attack, and a zero-offset track is recognised as one.
-#include "detect/false_alarm_comparison.hpp"
+#include "detection/evaluation/false_alarm_comparison.hpp"
 
 #include <gtest/gtest.h>
 

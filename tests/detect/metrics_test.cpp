@@ -1,5 +1,5 @@
 // Tests of detection metrics on small hand-computed cases.
-#include "detect/metrics.hpp"
+#include "detection/evaluation/metrics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "detect/detector.hpp"
+#include "detection/signals/detector_io.hpp"
 #include "geo/haversine.hpp"
 
 namespace gnssguard {

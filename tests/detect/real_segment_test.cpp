@@ -6,12 +6,12 @@
 
 #include "align/align.hpp"
 #include "attack/scenario.hpp"
-#include "detect/metrics.hpp"
-#include "detect/motion_detector.hpp"
-#include "detect/step_detector.hpp"
-#include "detect/threshold.hpp"
+#include "detection/evaluation/metrics.hpp"
+#include "detection/detectors/motion/motion_detectors.hpp"
+#include "detection/detectors/step_distance/step_detectors.hpp"
+#include "detection/thresholds/threshold_rule.hpp"
 #include "ingest/segment_reader.hpp"
-#include "noise/noise_fit.hpp"
+#include "detection/noise/noise_fit.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {

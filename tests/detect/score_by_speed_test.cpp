@@ -1,5 +1,5 @@
-// Clean test scores by CAN speed (detect/score_by_speed.hpp), on hand-made stretches.
-#include "detect/score_by_speed.hpp"
+// Clean test scores by CAN speed (evaluation/score_by_speed.hpp), on hand-made stretches.
+#include "detection/evaluation/score_by_speed.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Tests of threshold rules and their calibration on clean scores.
-#include "detect/threshold.hpp"
+#include "detection/thresholds/threshold_rule.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

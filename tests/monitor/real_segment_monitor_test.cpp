@@ -8,10 +8,10 @@
 
 #include "align/align.hpp"
 #include "ingest/segment_reader.hpp"
-#include "monitor/monitor_detector.hpp"
-#include "monitor/monitor_fit.hpp"
-#include "monitor/monitor_thresholds.hpp"
-#include "noise/noise_fit.hpp"
+#include "detection/detectors/monitor/monitor_detector.hpp"
+#include "detection/detectors/monitor/monitor_fit.hpp"
+#include "detection/thresholds/monitor_thresholds.hpp"
+#include "detection/noise/noise_fit.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {

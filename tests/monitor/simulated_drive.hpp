@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "detect/detector.hpp"
+#include "detection/signals/detector_io.hpp"
 #include "geo/enu.hpp"
 
 namespace gnssguard::testing {

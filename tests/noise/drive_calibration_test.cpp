@@ -7,13 +7,13 @@
 
 #include "core/error.hpp"
 #include "core/manifest.hpp"
-#include "detect/clean_drives.hpp"
-#include "detect/designed_threshold.hpp"
-#include "detect/detect_stage.hpp"
-#include "detect/detector_spec.hpp"
+#include "detection/evaluation/clean_drives.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
+#include "detection/evaluation/detect_stage.hpp"
+#include "detection/registry/detector_spec.hpp"
 #include "monitor/simulated_drive.hpp"
-#include "noise/drive_calibration.hpp"
-#include "noise/noise_fit.hpp"
+#include "detection/noise/drive_calibration.hpp"
+#include "detection/noise/noise_fit.hpp"
 
 namespace gnssguard {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "detect/step_detector.hpp"
+#include "detection/detectors/step_distance/step_detectors.hpp"
 #include "monitor/simulated_drive.hpp"
-#include "noise/noise_fit.hpp"
-#include "noise/noise_model.hpp"
+#include "detection/noise/noise_fit.hpp"
+#include "detection/signals/noise_model.hpp"
 
 namespace gnssguard {
 namespace {

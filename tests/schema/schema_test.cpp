@@ -13,7 +13,7 @@
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "model/lstm_predictor.hpp"
-#include "detect/score_by_speed.hpp"
+#include "detection/evaluation/score_by_speed.hpp"
 #include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"

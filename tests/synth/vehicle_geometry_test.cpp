@@ -1,7 +1,7 @@
 // The synthetic car writes steering angles with the geometry the detectors' bicycle model reads.
 #include <gtest/gtest.h>
 
-#include "detect/motion_detector.hpp"
+#include "detection/detectors/motion/motion_detectors.hpp"
 #include "synth/vehicle.hpp"
 
 namespace gnssguard {

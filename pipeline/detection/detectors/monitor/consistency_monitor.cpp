@@ -1,0 +1,244 @@
+// The consistency monitor's filter: propagation on CAN speed and heading rate, update on each fix.
+#include "detection/detectors/monitor/consistency_monitor.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace gnssguard {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+enum StateIndex { kEast = 0, kNorth = 1, kHeading = 2, kScale = 3, kBias = 4, kErrorRateEast = 5, kErrorRateNorth = 6, kGyroScale = 7, kLatency = 8, kWobble = 9 };
+constexpr double kLogTwoPi = 1.8378770664093453;
+
+}  // namespace
+
+void ConsistencyMonitor::Signal::push(double t_s, double value, double now_s) {
+  if (!samples.empty() && t_s < samples.back().t_s) {
+    throw DataError("", "monitor samples", fmt::format("expected samples in time order, got t = {} s after {} s", t_s, samples.back().t_s));
+  }
+  if (!samples.empty() && t_s == samples.back().t_s) {
+    samples.back().value = value;
+  } else {
+    samples.push_back({t_s, value});
+  }
+  drop_before(now_s);
+}
+
+double ConsistencyMonitor::Signal::at(double t_s) const {
+  if (samples.empty()) return 0.0;  // nothing measured yet: the car is taken to stand and not turn
+  const auto after = std::lower_bound(samples.begin(), samples.end(), t_s, [](const Sample& s, double t) { return s.t_s < t; });
+  if (after == samples.begin()) return samples.front().value;
+  if (after == samples.end()) return samples.back().value;  // held until the next sample
+  const Sample& before = *(after - 1);
+  const double w = (t_s - before.t_s) / (after->t_s - before.t_s);
+  return before.value + w * (after->value - before.value);
+}
+
+double ConsistencyMonitor::Signal::next_time_after(double t_s) const {
+  for (const Sample& s : samples) {
+    if (s.t_s > t_s) return s.t_s;
+  }
+  return kInfinity;
+}
+
+void ConsistencyMonitor::Signal::drop_before(double t_s) {
+  while (samples.size() >= 2 && samples[1].t_s <= t_s) samples.pop_front();  // keep one anchor at or before t
+}
+
+ConsistencyMonitor::ConsistencyMonitor(MonitorOptions options) : options_(std::move(options)) {
+  if (options_.nis_window_fixes < 1) {
+    throw ConfigError("", "monitor.nis_window_fixes", fmt::format("expected at least 1, got {}", options_.nis_window_fixes));
+  }
+  nis_ring_.assign(static_cast<std::size_t>(options_.nis_window_fixes), 0.0);
+}
+
+void ConsistencyMonitor::push_speed(double t_s, double can_speed_mps) { speed_.push(t_s, can_speed_mps, time_s_); }
+
+void ConsistencyMonitor::push_heading_rate(double t_s, double heading_rate_radps) {
+  rate_.push(t_s, heading_rate_radps, time_s_);
+}
+
+void ConsistencyMonitor::propagate_step(double h_s, double speed_mps, double accel_mps2, double rate_radps) {
+  State& x = state_;
+  const bool standing = speed_mps < options_.noise.standstill_speed_mps;
+  const double turn_rate = standing ? 0.0 : rate_radps * (1.0 + x[kGyroScale]) - x[kBias] - x[kWobble];
+  const double mid = x[kHeading] + 0.5 * h_s * turn_rate;
+  const double distance = x[kScale] * (speed_mps + x[kLatency] * accel_mps2) * h_s;
+  const double sin_mid = std::sin(mid), cos_mid = std::cos(mid);
+  const double decay = std::exp(-h_s / options_.gnss_error_rate_correlation_s);
+  x[kEast] += distance * sin_mid + h_s * x[kErrorRateEast];
+  x[kNorth] += distance * cos_mid + h_s * x[kErrorRateNorth];
+  x[kHeading] += h_s * turn_rate;
+  x[kErrorRateEast] *= decay;
+  x[kErrorRateNorth] *= decay;
+  const double wobble_decay = std::exp(-h_s / options_.gyro_wobble_correlation_s);
+  x[kWobble] *= wobble_decay;
+
+  // F = I but for the rows of east, north and heading, which mix in other states, and the decays
+  // of the Gauss-Markov states. P <- F P F' applied row- then column-wise on those alone takes a
+  // fifth of the dense product's multiply-adds (half the monitor's time per fix, bench_monitor).
+  struct Term {
+    int row, col;
+    double value;
+  };
+  const double speed_term = (speed_mps + x[kLatency] * accel_mps2) * h_s;
+  const double latency_term = x[kScale] * accel_mps2 * h_s;
+  const double bias_east = standing ? 0.0 : -0.5 * h_s * distance * cos_mid;
+  const double bias_north = standing ? 0.0 : 0.5 * h_s * distance * sin_mid;
+  const double turn_h = standing ? 0.0 : h_s;
+  const std::array<Term, 20> terms{{{kEast, kHeading, distance * cos_mid},
+                                    {kEast, kScale, speed_term * sin_mid},
+                                    {kEast, kLatency, latency_term * sin_mid},
+                                    {kEast, kBias, bias_east},
+                                    {kEast, kGyroScale, -bias_east * rate_radps},
+                                    {kEast, kWobble, bias_east},
+                                    {kEast, kErrorRateEast, h_s},
+                                    {kNorth, kHeading, -distance * sin_mid},
+                                    {kNorth, kScale, speed_term * cos_mid},
+                                    {kNorth, kLatency, latency_term * cos_mid},
+                                    {kNorth, kBias, bias_north},
+                                    {kNorth, kGyroScale, -bias_north * rate_radps},
+                                    {kNorth, kWobble, bias_north},
+                                    {kNorth, kErrorRateNorth, h_s},
+                                    {kHeading, kBias, -turn_h},
+                                    {kHeading, kGyroScale, turn_h * rate_radps},
+                                    {kHeading, kWobble, -turn_h},
+                                    {kErrorRateEast, kErrorRateEast, decay - 1.0},
+                                    {kErrorRateNorth, kErrorRateNorth, decay - 1.0},
+                                    {kWobble, kWobble, wobble_decay - 1.0}}};
+  const Covariance before_rows = covariance_;
+  for (const Term& t : terms) covariance_.row(t.row) += t.value * before_rows.row(t.col);
+  const Covariance before_cols = covariance_;
+  for (const Term& t : terms) covariance_.col(t.row) += t.value * before_cols.col(t.col);
+
+  const NoiseModel& noise = options_.noise;
+  const double rate_scale = noise.gyro_scale_error * rate_radps;
+  covariance_(kEast, kEast) += noise.position_walk_m2ps * h_s;
+  covariance_(kNorth, kNorth) += noise.position_walk_m2ps * h_s;
+  if (!standing) covariance_(kHeading, kHeading) += h_s * (noise.gyro_noise_rad_per_sqrt_s * noise.gyro_noise_rad_per_sqrt_s +
+                                            rate_scale * rate_scale * options_.gyro_scale_correlation_s);
+  covariance_(kScale, kScale) += options_.speed_scale_walk_per_sqrt_s * options_.speed_scale_walk_per_sqrt_s * h_s;
+  covariance_(kBias, kBias) += options_.gyro_bias_walk_radps_per_sqrt_s * options_.gyro_bias_walk_radps_per_sqrt_s * h_s;
+  covariance_(kGyroScale, kGyroScale) += options_.gyro_scale_walk_per_sqrt_s * options_.gyro_scale_walk_per_sqrt_s * h_s;
+  covariance_(kWobble, kWobble) += options_.gyro_wobble_radps * options_.gyro_wobble_radps * (1.0 - wobble_decay * wobble_decay);
+  const double rate_var = noise.position_drift_mps * noise.position_drift_mps * (1.0 - decay * decay);  // stationary Gauss-Markov
+  covariance_(kErrorRateEast, kErrorRateEast) += rate_var;
+  covariance_(kErrorRateNorth, kErrorRateNorth) += rate_var;
+}
+
+void ConsistencyMonitor::propagate_to(double t_s) {
+  while (initialised_ && time_s_ < t_s) {
+    const double next = std::min({t_s, speed_.next_time_after(time_s_), rate_.next_time_after(time_s_)});
+    const double speed_before = speed_.at(time_s_), speed_after = speed_.at(next);
+    const double speed = 0.5 * (speed_before + speed_after);  // trapezoid over the sub-step
+    const double rate = 0.5 * (rate_.at(time_s_) + rate_.at(next));
+    propagate_step(next - time_s_, speed, (speed_after - speed_before) / (next - time_s_), rate);
+    time_s_ = next;
+  }
+  time_s_ = std::max(time_s_, t_s);
+  speed_.drop_before(time_s_);
+  rate_.drop_before(time_s_);
+}
+
+bool ConsistencyMonitor::try_initialise(double t_s, const Eigen::Vector2d& en) {
+  const Eigen::Vector2d moved = en - first_en_;
+  if (moved.norm() < options_.course_baseline_m) return false;  // standing or barely moving: no course yet
+  const NoiseModel& noise = options_.noise;
+  state_ << en.x(), en.y(), std::atan2(moved.x(), moved.y()), options_.initial_speed_scale, options_.initial_gyro_bias_radps, 0.0, 0.0, 0.0, 0.0, 0.0;
+  const double position_var = noise.position_white_m * noise.position_white_m;
+  covariance_.setZero();
+  covariance_.diagonal() << position_var, position_var, options_.initial_heading_sigma_rad * options_.initial_heading_sigma_rad,
+      options_.speed_scale_prior_sigma * options_.speed_scale_prior_sigma,
+      options_.gyro_bias_prior_sigma_radps * options_.gyro_bias_prior_sigma_radps, noise.position_drift_mps * noise.position_drift_mps,
+      noise.position_drift_mps * noise.position_drift_mps, options_.gyro_scale_prior_sigma * options_.gyro_scale_prior_sigma,
+      options_.can_latency_prior_sigma_s * options_.can_latency_prior_sigma_s, options_.gyro_wobble_radps * options_.gyro_wobble_radps;
+  initialised_ = true;
+  time_s_ = t_s;
+  return true;
+}
+
+MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
+  // Standing, the fix is held or wanders with the receiver's error, and tells nothing the model can
+  // use: it is only checked (against the hold's noise too), and the filter coasts. Pulling away, the
+  // receiver releases its held fix as a jump: the position uncertainty takes the hold's noise once.
+  const bool standing = speed_.at(time_s_) < options_.noise.standstill_speed_mps;
+  const double hold_var = options_.standstill_position_sigma_m * options_.standstill_position_sigma_m;
+  if (was_standing_ && !standing) covariance_.topLeftCorner<2, 2>() += hold_var * Eigen::Matrix2d::Identity();
+  was_standing_ = standing;
+  const double r = options_.noise.position_white_m * options_.noise.position_white_m + (standing ? hold_var : 0.0);
+  const Eigen::Vector2d innovation = en - state_.head<2>();
+  const Eigen::Matrix2d s = covariance_.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
+  const Eigen::Matrix<double, kStates, 2> gain = covariance_.leftCols<2>() * s.inverse();
+  // Along/cross-track frame of the predicted heading, whitened by the Cholesky factor of S there.
+  const double sin_h = std::sin(state_[kHeading]), cos_h = std::cos(state_[kHeading]);
+  Eigen::Matrix2d rotation;
+  rotation << sin_h, cos_h, cos_h, -sin_h;
+  const Eigen::Vector2d v = rotation * innovation;
+  const Eigen::Matrix2d sr = rotation * s * rotation.transpose();
+  const double l00 = std::sqrt(sr(0, 0)), l10 = sr(1, 0) / l00, l11 = std::sqrt(sr(1, 1) - l10 * l10);
+  MonitorScore score;
+  score.whitened = {v.x() / l00, (v.y() - l10 * v.x() / l00) / l11};
+  score.nis = score.whitened.squaredNorm();
+  score.log_likelihood = -0.5 * (score.nis + std::log(s.determinant()) + 2.0 * kLogTwoPi);
+
+  if (!standing) {
+    state_ += gain * innovation;
+    covariance_ -= gain * covariance_.topRows<2>();
+    covariance_ = 0.5 * (covariance_ + covariance_.transpose());
+  }
+
+  if (++updates_ <= options_.warmup_fixes) return score;
+  nis_ring_[static_cast<std::size_t>(ring_at_)] = score.nis;
+  ring_at_ = (ring_at_ + 1) % options_.nis_window_fixes;
+  ring_count_ = std::min(ring_count_ + 1, options_.nis_window_fixes);
+  const double k = options_.cusum_drift_k;
+  const std::array<double, 4> signed_components{score.whitened.x(), -score.whitened.x(), score.whitened.y(), -score.whitened.y()};
+  if (!standing) {  // a standing car's innovations are checked by the window, not accumulated
+    for (std::size_t c = 0; c < cusum_.size(); ++c) cusum_[c] = std::max(0.0, cusum_[c] + signed_components[c] - k);
+  }
+  if (ring_count_ < options_.nis_window_fixes) return score;
+  score.evaluated = true;
+  score.windowed_nis = 0.0;
+  for (double value : nis_ring_) score.windowed_nis += value;  // summed afresh: no drift from running sums
+  score.cusum = *std::max_element(cusum_.begin(), cusum_.end());
+  score.score = std::max(score.windowed_nis / options_.thresholds.windowed_nis, score.cusum / options_.thresholds.cusum);
+  score.alarm = score.score > 1.0;
+  return score;
+}
+
+MonitorScore ConsistencyMonitor::push_fix(double t_s, double lat_deg, double lon_deg) {
+  if (!frame_) {
+    frame_.emplace(Geodetic{{lat_deg, lon_deg}, 0.0});
+    time_s_ = t_s;
+    return {};
+  }
+  const Eigen::Vector3d enu = frame_->enu_from_geodetic(Geodetic{{lat_deg, lon_deg}, 0.0});
+  const Eigen::Vector2d en = enu.head<2>();
+  if (!initialised_) {
+    if (t_s > time_s_) uninitialised_distance_m_ += 0.5 * (speed_.at(time_s_) + speed_.at(t_s)) * (t_s - time_s_);
+    time_s_ = std::max(time_s_, t_s);
+    speed_.drop_before(time_s_);
+    rate_.drop_before(time_s_);
+    if (try_initialise(t_s, en)) return {};
+    // No course yet because the fix has not moved its 2 m: fine while the car stands, an alarm once
+    // its wheels say it has driven that far and more (a frozen or stopped fake from the first metre).
+    MonitorScore score;
+    score.score = uninitialised_distance_m_ / (options_.course_baseline_m + options_.unmoved_fix_slack_m);
+    score.evaluated = score.alarm = score.score > 1.0;
+    return score;
+  }
+  if (t_s <= time_s_) return {};  // a repeated epoch carries no new information
+  propagate_to(t_s);
+  return update(en);
+}
+
+}  // namespace gnssguard

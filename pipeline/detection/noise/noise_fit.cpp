@@ -1,0 +1,151 @@
+// Fitting the noise model on clean training driving.
+#include "detection/noise/noise_fit.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace gnssguard {
+namespace {
+
+// Squared residuals with the terms of their variance, in groups (one per lag or window). Each
+// group is weighted by 1 / (its mean square)^2, so the fit matches every lag's variance in
+// relative terms instead of letting the long lags, whose variance is largest, decide alone.
+struct Samples {
+  std::vector<double> target;
+  std::vector<std::vector<double>> features;
+  std::vector<std::size_t> group;
+  void add(std::size_t g, double y, std::vector<double> x) {
+    group.push_back(g);
+    target.push_back(y);
+    features.push_back(std::move(x));
+  }
+  std::vector<double> weights() const {
+    std::vector<double> sum(*std::max_element(group.begin(), group.end()) + 1, 0.0), count(sum.size(), 0.0);
+    for (std::size_t i = 0; i < target.size(); ++i) sum[group[i]] += target[i], ++count[group[i]];
+    std::vector<double> w(target.size());
+    for (std::size_t i = 0; i < target.size(); ++i) {
+      const double mean = sum[group[i]] / count[group[i]];
+      w[i] = mean > 0 ? 1.0 / mean : 0.0;  // sqrt of the weight 1 / mean^2
+    }
+    return w;
+  }
+  Eigen::VectorXd fit(const std::string& what) const {
+    if (target.size() < 20) {
+      throw DataError("", "trusted stretch", fmt::format("expected at least 20 {} samples to fit the noise model, got {}", what, target.size()));
+    }
+    const std::vector<double> w = weights();
+    Eigen::MatrixXd x(static_cast<Eigen::Index>(target.size()), static_cast<Eigen::Index>(features.front().size()));
+    Eigen::VectorXd y(static_cast<Eigen::Index>(target.size()));
+    for (std::size_t i = 0; i < target.size(); ++i) {
+      const auto row = static_cast<Eigen::Index>(i);
+      for (std::size_t c = 0; c < features[i].size(); ++c) x(row, static_cast<Eigen::Index>(c)) = w[i] * features[i][c];
+      y[row] = w[i] * target[i];
+    }
+    return non_negative_least_squares(x, y);
+  }
+};
+
+// Along-track residual^2 = 2 white^2 + walk x lag + (drift x lag)^2 + (scale error x distance)^2.
+Samples displacement_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseFitOptions& options) {
+  Samples samples;
+  for (std::size_t g = 0; g < options.displacement_lags_s.size(); ++g) {
+    const double lag_s = options.displacement_lags_s[g];
+    MotionOptions at_lag = motion;
+    at_lag.window_s = lag_s;
+    for (const DetectorInput& input : trusted) {
+      const DisplacementResiduals r = displacement_residuals(input, at_lag);
+      for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+        if (!std::isfinite(r.along_m[i]) || !(r.distance_m[i] >= options.min_distance_m)) continue;
+        samples.add(g, r.along_m[i] * r.along_m[i], {2.0, lag_s, lag_s * lag_s, r.distance_m[i] * r.distance_m[i]});
+      }
+    }
+  }
+  return samples;
+}
+
+// Heading residual^2 - both courses' variance = gyro walk^2 x T + (bias error x T)^2 + (scale error x turn)^2.
+Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseModel& position,
+                        const NoiseFitOptions& options) {
+  Samples samples;
+  for (std::size_t g = 0; g < options.heading_windows_s.size(); ++g) {
+    const double window_s = options.heading_windows_s[g];
+    MotionOptions at_window = motion;
+    at_window.window_s = window_s;
+    for (const DetectorInput& input : trusted) {
+      const HeadingResiduals r = heading_residuals(input, at_window);
+      for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+        if (!std::isfinite(r.residual_rad[i])) continue;
+        const double start = course_sigma_rad(position, r.start_speed_mps[i], motion.course_baseline_s);
+        const double end = course_sigma_rad(position, r.end_speed_mps[i], motion.course_baseline_s);
+        samples.add(g, r.residual_rad[i] * r.residual_rad[i] - start * start - end * end,
+                    {window_s, window_s * window_s, r.turn_rad[i] * r.turn_rad[i]});
+      }
+    }
+  }
+  return samples;
+}
+
+}  // namespace
+
+DetectorInput fix_stretch(const DetectorInput& input, Eigen::Index first, Eigen::Index last) {
+  first = std::max<Eigen::Index>(first, 0);
+  last = std::min(last, input.fix_count() - 1);
+  const Eigen::Index n = std::max<Eigen::Index>(last - first + 1, 0);
+  auto part = [&](const Eigen::VectorXd& v) { return v.size() == 0 ? Eigen::VectorXd() : Eigen::VectorXd(v.segment(first, n)); };
+  DetectorInput out{part(input.t_boot_s), part(input.dt_s), part(input.lat_deg), part(input.lon_deg), part(input.gnss_step_m),
+                    part(input.predicted_step_m), part(input.can_speed_mps), part(input.gyro_down_radps), part(input.steering_deg),
+                    std::vector<std::uint8_t>(input.gap.begin() + first, input.gap.begin() + first + n)};
+  if (n > 0) out.dt_s[n - 1] = out.gnss_step_m[n - 1] = NAN;  // the stretch's last fix has no step in it
+  return out;
+}
+
+NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseFitOptions& options,
+                         const NoiseModel& prior) {
+  NoiseFit fit;
+  fit.model = prior;
+  const Samples displacement = displacement_samples(trusted, motion, options);
+  const Eigen::VectorXd position = displacement.fit("displacement");
+  fit.model.position_white_m = std::sqrt(position[0]);
+  fit.model.position_walk_m2ps = position[1];
+  fit.model.position_drift_mps = std::sqrt(position[2]);
+  fit.model.speed_scale_error = std::sqrt(position[3]);
+  fit.displacement_samples = displacement.target.size();
+  const Samples heading = heading_samples(trusted, motion, fit.model, options);
+  const Eigen::VectorXd gyro = heading.fit("heading");
+  fit.model.gyro_noise_rad_per_sqrt_s = std::sqrt(gyro[0]);
+  fit.model.gyro_bias_error_radps = std::sqrt(gyro[1]);
+  fit.model.gyro_scale_error = std::sqrt(gyro[2]);
+  fit.heading_samples = heading.target.size();
+  return fit;
+}
+
+Eigen::VectorXd non_negative_least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
+  const Eigen::Index columns = x.cols();
+  Eigen::VectorXd best = Eigen::VectorXd::Zero(columns);
+  double best_cost = y.squaredNorm();
+  for (unsigned mask = 1; mask < (1u << columns); ++mask) {
+    std::vector<Eigen::Index> active;
+    for (Eigen::Index c = 0; c < columns; ++c) {
+      if (mask & (1u << c)) active.push_back(c);
+    }
+    Eigen::MatrixXd sub(x.rows(), static_cast<Eigen::Index>(active.size()));
+    for (std::size_t a = 0; a < active.size(); ++a) sub.col(static_cast<Eigen::Index>(a)) = x.col(active[a]);
+    const Eigen::VectorXd b = sub.colPivHouseholderQr().solve(y);
+    if ((b.array() < 0).any() || !b.allFinite()) continue;
+    const double cost = (sub * b - y).squaredNorm();
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.setZero();
+      for (std::size_t a = 0; a < active.size(); ++a) best[active[a]] = b[static_cast<Eigen::Index>(a)];
+    }
+  }
+  return best;
+}
+
+}  // namespace gnssguard

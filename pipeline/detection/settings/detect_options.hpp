@@ -1,0 +1,56 @@
+// [detect]: the settings of the detect stage, read and checked once at the manifest.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/manifest.hpp"
+#include "detection/tracks/external_trace.hpp"
+
+namespace gnssguard {
+
+/// [detect].
+struct DetectOptions {
+  std::vector<std::string> detectors = {"paper", "calibrated", "cusum", "displacement", "heading"};
+  double gnss_error_m = 1.5;                 ///< paper: u-blox M8 2.5 m, 40% better with Laika
+  std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
+  std::vector<std::string> calibrated_rules = {"max", "percentile:99"};  ///< one calibrated detector each
+  std::string cusum_drift_rule = "percentile:95";
+  std::string cusum_threshold_rule = "max*1.2";
+  std::string motion_threshold_rule = "max*1.2";  ///< displacement and heading
+  double window_s = 1.0;                     ///< displacement/heading window
+  /// scale_prediction: predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
+  /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature. Unless the
+  /// manifest sets it, run_detect derives it from the model's features (gap_policy_for_model.hpp).
+  std::string gap_policy = "scale_prediction";
+  /// A designed false-alarm rate (alarm events per clean hour): every detector but the paper's sets
+  /// its threshold from a model of its null distribution for it (thresholds/designed_threshold.hpp)
+  /// instead of calibrated_rules, cusum_threshold_rule and motion_threshold_rule; the monitor's two
+  /// thresholds follow from it in closed form (monitor_thresholds_for_rate). Absent: the rules.
+  std::optional<double> false_alarms_per_hour;
+  /// The base level u of the peaks-over-threshold fit, as a percentile of the clean validation scores.
+  double tail_base_percentile = 97.5;
+  /// Where the calibrated, cusum, displacement and heading detectors take their CAN latency and
+  /// scale, gyro bias and noise model from: "training" (the training split's fit, for every drive) or
+  /// "drive" (the drive's own earlier driving; noise/drive_calibration.hpp, docs/noise-models.md).
+  std::string noise_learning = "training";
+  double drive_learning_moving_s = 30.0;  ///< a route's first segment learns on this much of its own moving driving
+  int drive_learning_segments = 10;       ///< a later segment learns on up to this many segments before it
+  /// "none", or "car": each route's scores are divided by how far its car's earlier routes' tail
+  /// exceeds the designed threshold (thresholds/car_tail.hpp); needs false_alarms_per_hour.
+  std::string threshold_learning = "none";
+  double monitor_cusum_drift_k = 1.0;  ///< the monitor's CUSUM reference value, sigmas (docs/noise-models.md)
+  std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
+  int roc_points = 40;
+  /// Common false-alarm budgets (alarm events per clean test hour): every detector's threshold is
+  /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are
+  /// scored again there, so detectors are compared at equal false-alarm rates (/equal_far).
+  std::vector<double> equal_false_alarm_per_hour = {0.0};
+  /// [[detect.trace]]: external spoofed tracks, scored next to attacks.h5's scenarios.
+  std::vector<ExternalTrace> traces;
+
+  static DetectOptions from_manifest(ManifestSection section);
+};
+
+}  // namespace gnssguard
