@@ -2,7 +2,7 @@
 // follows from whether dt_s is a feature, a contradictory manifest setting is refused naming the
 // key, and a model that reads GNSS speed (what the spoofer controls) is refused naming the feature
 // and the model file, before any other input is read.
-#include "detection/settings/gap_policy_for_model.hpp"
+#include "detection/evaluation/gap_policy_for_model.hpp"
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>

@@ -274,13 +274,13 @@ TEST(ConsistencyMonitor, SamplesBetweenFixesArePropagatedThrough) {
 namespace gnssguard {
 namespace {
 
-TEST(MonitorDetectorKind, ManifestNameMonitorBuildsAMonitorSpecThatRunDetectorDispatches) {
+TEST(MonitorDetectorRow, ManifestNameMonitorBuildsAMonitorSpecThatRunDetectorDispatches) {
   DetectOptions options;
   options.detectors = {"monitor"};
   options.false_alarms_per_hour = 2.0;
   std::vector<DetectorSpec> specs = detector_specs(options, 0.0);
   ASSERT_EQ(specs.size(), 1u);
-  EXPECT_EQ(specs[0].kind, DetectorKind::monitor);
+  EXPECT_EQ(specs[0].row, &detector_row("monitor"));
   EXPECT_FALSE(specs[0].uses_lstm());
   testing::SimulatedDriveOptions drive;
   drive.duration_s = 60.0;

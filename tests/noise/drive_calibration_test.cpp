@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/manifest.hpp"
+#include "detection/detectors/motion/motion_detectors.hpp"
 #include "detection/evaluation/clean_drives.hpp"
 #include "detection/thresholds/designed_threshold.hpp"
 #include "detection/evaluation/detect_stage.hpp"
@@ -71,7 +72,7 @@ TEST(DriveCalibration, ARoutesFirstSegmentScoresNothingOfItsLearningStretch) {
   SimulatedDriveOptions car;
   car.duration_s = 60.0;
   const DetectorInput input = simulated_drive(car);
-  DetectorSpec spec{"displacement", DetectorKind::displacement, "", "sigma", "", 5.0, {}, {}, {}, {}};
+  DetectorSpec spec{"displacement", &detector_row("displacement"), "", "sigma", "", 5.0, {}, {}, {}, {}};
   const DetectorOutput first = run_detector(spec, input, options, MotionOptions{}, 0.0);
   ASSERT_GT(first.first_scored_fix, 290);  // 30 s of moving driving at 10 Hz
   ASSERT_LT(first.first_scored_fix, input.fix_count());

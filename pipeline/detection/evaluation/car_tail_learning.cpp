@@ -20,7 +20,7 @@ namespace gnssguard {
 void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
   const DesignInputs design = validation_design_inputs(drives, options);
   for (DetectorSpec& spec : specs) {
-    if (spec.kind == DetectorKind::paper || std::isnan(spec.design.designed_false_alarms_per_hour)) continue;
+    if (spec.row->threshold_setting == ThresholdSetting::published || std::isnan(spec.design.designed_false_alarms_per_hour)) continue;
     spec.score_scale_of_segment.clear();
     std::vector<ScoredSegment> segments(drives.segments.size());
     parallel_for(drives.segments.size(), [&](std::size_t s) {

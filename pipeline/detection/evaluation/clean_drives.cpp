@@ -12,7 +12,7 @@
 #include "core/parallel_for.hpp"
 #include "detection/thresholds/car_tail.hpp"
 #include "detection/thresholds/designed_threshold.hpp"
-#include "detection/settings/detect_options.hpp"
+#include "detection/registry/detect_options.hpp"
 #include "model/lstm_predictor.hpp"
 #include "detection/detectors/monitor/monitor_fit.hpp"
 #include "detection/thresholds/monitor_thresholds.hpp"
@@ -245,41 +245,35 @@ void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const D
   spec.design.designed_false_alarms_per_hour = design.false_alarms_per_hour;
 }
 
-bool has_threshold_rule(DetectorKind kind) {
-  return kind == DetectorKind::calibrated || kind == DetectorKind::cusum || kind == DetectorKind::displacement || kind == DetectorKind::heading;
-}
-
 }  // namespace
 
 void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
   for (DetectorSpec& spec : specs) {
-    if (spec.kind == DetectorKind::paper) continue;  // gamma is the paper's rule, reproduced as published
-    if (spec.kind == DetectorKind::monitor) {
+    if (spec.row->threshold_setting == ThresholdSetting::published) continue;  // the paper's gamma, as published
+    if (spec.row->threshold_setting == ThresholdSetting::closed_form_fit) {
       // Its two statistics have closed-form nulls (chi-square window, Siegmund CUSUM): the fit sets
       // both thresholds for the rate and scores their ratio, so the alarm threshold is 1.
       fit_monitor_spec(spec, drives, options);
       if (options.false_alarms_per_hour) {
         spec.design.designed_false_alarms_per_hour = *options.false_alarms_per_hour;
       } else {
-        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(options.motion_threshold_rule));
+        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(spec.threshold_rule));
       }
       continue;
     }
-    if (spec.kind == DetectorKind::cusum) {
+    if (!spec.drift_rule.empty()) {
       // k: the part of |residual| clean steps produce anyway, from its rule in both modes.
-      DetectorSpec step_spec{"", DetectorKind::calibrated, "", "", "", kInfinity, {}, {}, {}, {}};
-      spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_spec, drives, options).parts), parse_threshold_rule(options.cusum_drift_rule));
+      spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_residual_spec(), drives, options).parts),
+                                               parse_threshold_rule(spec.drift_rule));
       spec.threshold = kInfinity;
     }
     if (options.false_alarms_per_hour) {
       design_on_validation(spec, drives, options, validation_design_inputs(drives, options));
       continue;
     }
-    if (!has_threshold_rule(spec.kind)) continue;  // a detector without a rule keeps the threshold it was built with
-    const std::string rule = spec.kind == DetectorKind::calibrated ? spec.rule_text
-                             : spec.kind == DetectorKind::cusum    ? options.cusum_threshold_rule
-                                                                   : options.motion_threshold_rule;
-    spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(rule));
+    if (spec.threshold_rule.empty()) continue;  // a detector without a rule keeps the threshold it was built with
+    spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts),
+                                         parse_threshold_rule(spec.threshold_rule));
   }
 }
 

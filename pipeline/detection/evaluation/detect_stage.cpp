@@ -11,7 +11,7 @@
 #include "core/manifest_paths.hpp"
 #include "detection/evaluation/detection.hpp"
 #include "detection/evaluation/false_alarm_console.hpp"
-#include "detection/settings/gap_policy_for_model.hpp"
+#include "detection/evaluation/gap_policy_for_model.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"

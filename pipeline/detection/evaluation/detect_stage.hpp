@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/provenance.hpp"
-#include "detection/settings/detect_options.hpp"
+#include "detection/registry/detect_options.hpp"
 
 namespace gnssguard {
 

@@ -33,7 +33,7 @@ std::vector<DetectorRecord> detector_records(const std::vector<DetectorSpec>& sp
   std::vector<DetectorRecord> records;
   for (const DetectorSpec& spec : specs) {
     records.push_back({spec.id, spec.threshold, spec.rule_text, spec.units, spec.description,
-                       spec.kind == DetectorKind::cusum ? std::optional<double>(spec.cusum.drift_m) : std::nullopt,
+                       !spec.drift_rule.empty() ? std::optional<double>(spec.cusum.drift_m) : std::nullopt,
                        spec.design.designed_false_alarms_per_hour});
   }
   return records;

@@ -5,23 +5,22 @@
 #include <string>
 #include <vector>
 
-#include "detection/thresholds/designed_threshold.hpp"
-#include "detection/signals/detector_io.hpp"
-#include "detection/detectors/motion/motion_detectors.hpp"
-#include "detection/detectors/step_distance/step_detectors.hpp"
 #include "detection/detectors/monitor/consistency_monitor.hpp"
+#include "detection/detectors/step_distance/step_detectors.hpp"
 #include "detection/noise/drive_calibration.hpp"
+#include "detection/registry/detector_registry.hpp"
+#include "detection/signals/detector_io.hpp"
+#include "detection/signals/motion_residuals.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
 
 namespace gnssguard {
 
 struct DetectOptions;
 
-enum class DetectorKind { paper, calibrated, cusum, displacement, heading, monitor };
-
-/// One detector: what it is, how its threshold is set, and (after calibration) the threshold.
+/// One detector: its row, how its threshold is set, and (after calibration) the threshold.
 struct DetectorSpec {
   std::string id;
-  DetectorKind kind;
+  const DetectorRow* row = nullptr;
   std::string rule_text;
   std::string units;
   std::string description;
@@ -29,13 +28,17 @@ struct DetectorSpec {
   CusumOptions cusum;
   /// Its null model for [detect] false_alarms_per_hour, and the rate its threshold was designed for.
   ThresholdDesign design;
-  MonitorOptions monitor;  ///< the consistency monitor's fit and thresholds (kind monitor)
+  MonitorOptions monitor;  ///< the consistency monitor's fit and thresholds (the monitor's row)
   /// With [detect] threshold_learning = "car": per clean drive segment, what its scores are divided
   /// by so that its car's earlier routes' tail meets the designed rate (thresholds/car_tail.hpp); empty: 1.
   std::vector<double> score_scale_of_segment;
+  /// The rule its threshold is calibrated with on the clean validation scores; empty: none.
+  std::string threshold_rule;
+  /// The rule its CUSUM drift k is calibrated with; empty: it has no drift.
+  std::string drift_rule;
 
   /// The step detectors see the LSTM prediction, so their latency includes it.
-  bool uses_lstm() const { return kind == DetectorKind::paper || kind == DetectorKind::calibrated || kind == DetectorKind::cusum; }
+  bool uses_lstm() const { return row->needs_lstm; }
 };
 
 /// The detectors of [detect] detectors, one calibrated detector per calibrated rule. The paper's

@@ -1,5 +1,5 @@
 // Reading [detect] from the manifest.
-#include "detection/settings/detect_options.hpp"
+#include "detection/registry/detect_options.hpp"
 
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
@@ -9,7 +9,7 @@ namespace gnssguard {
 
 DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   DetectOptions options;
-  options.detectors = section.strings("detectors", options.detectors, {"paper", "calibrated", "cusum", "displacement", "heading", "monitor"});
+  options.detectors = section.strings("detectors", options.detectors, detector_names());
   options.gnss_error_m = section.number("gnss_error_m", options.gnss_error_m, 0.0, 1000.0);
   options.prediction_error = section.string("prediction_error", options.prediction_error, {"max", "p50", "p90", "p95", "p99", "p99_9"});
   options.calibrated_rules = section.strings("calibrated_rules", options.calibrated_rules);

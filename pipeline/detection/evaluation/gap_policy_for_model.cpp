@@ -1,5 +1,5 @@
 // Resolving detect's gap policy and feature set against the model's features.
-#include "detection/settings/gap_policy_for_model.hpp"
+#include "detection/evaluation/gap_policy_for_model.hpp"
 
 #include <fmt/format.h>
 

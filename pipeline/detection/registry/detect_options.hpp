@@ -1,4 +1,5 @@
-// [detect]: the settings of the detect stage, read and checked once at the manifest.
+// [detect]: the settings of the detect stage, read and checked once at the manifest; which
+// detectors it runs are rows of the registry (detector_registry.hpp).
 #pragma once
 
 #include <optional>
@@ -6,13 +7,14 @@
 #include <vector>
 
 #include "core/manifest.hpp"
+#include "detection/registry/detector_registry.hpp"
 #include "detection/tracks/external_trace.hpp"
 
 namespace gnssguard {
 
 /// [detect].
 struct DetectOptions {
-  std::vector<std::string> detectors = {"paper", "calibrated", "cusum", "displacement", "heading"};
+  std::vector<std::string> detectors = default_detector_names();  ///< rows of registry/detector_registry.cpp
   double gnss_error_m = 1.5;                 ///< paper: u-blox M8 2.5 m, 40% better with Laika
   std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
   std::vector<std::string> calibrated_rules = {"max", "percentile:99"};  ///< one calibrated detector each
