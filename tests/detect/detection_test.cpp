@@ -61,12 +61,13 @@ TEST(ComputeDetection, GivesOneResultRowPerScenarioAndDetector) {
 }
 
 // The paper detector is not calibrated, so its first run is inside the parallel scenario loop:
-// without parallel_for the bad option would terminate the process there.
+// without parallel_for the error would terminate the process there.
 TEST(ComputeDetection, AnErrorInsideTheParallelScenarioLoopReachesTheCaller) {
   DetectOptions options;
   options.detectors = {"paper"};
-  options.gap_policy = "not_a_policy";
-  EXPECT_THROW(compute_detection(drive_inputs(), options), ConfigError);
+  DetectionInputs inputs = drive_inputs();
+  inputs.tracks.back().track.track.attacked.pop_back();  // scoring its alarms is a DataError
+  EXPECT_THROW(compute_detection(inputs, options), DataError);
 }
 
 TEST(ComputeDetection, NothingToScoreIsAConfigError) {

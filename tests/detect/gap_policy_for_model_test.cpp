@@ -26,22 +26,22 @@ const std::vector<std::string> kWithDt = {"can_speed_mps", "steering_deg", "acce
 ModelSettingsSource source(const std::string& key) { return {"m.toml", key, "runs/x/model.h5"}; }
 
 TEST(GapPolicyForModel, UnsetIsDerivedFromTheModelsFeatures) {
-  EXPECT_EQ(gap_policy_for_model("scale_prediction", kWithDt, source("")), "as_is");
-  EXPECT_EQ(gap_policy_for_model("scale_prediction", kPaperFeatures, source("")), "scale_prediction");
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kWithDt, source("")), GapPolicy::as_is);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kPaperFeatures, source("")), GapPolicy::scale_prediction);
 }
 
 TEST(GapPolicyForModel, ASettingThatFitsTheModelIsKept) {
-  EXPECT_EQ(gap_policy_for_model("as_is", kWithDt, source("detect.gap_policy (line 2)")), "as_is");
-  EXPECT_EQ(gap_policy_for_model("skip", kWithDt, source("detect.gap_policy (line 2)")), "skip");
-  EXPECT_EQ(gap_policy_for_model("scale_prediction", kPaperFeatures, source("detect.gap_policy (line 2)")), "scale_prediction");
-  EXPECT_EQ(gap_policy_for_model("skip", kPaperFeatures, source("detect.gap_policy (line 2)")), "skip");
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::as_is, kWithDt, source("detect.gap_policy (line 2)")), GapPolicy::as_is);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::skip, kWithDt, source("detect.gap_policy (line 2)")), GapPolicy::skip);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kPaperFeatures, source("detect.gap_policy (line 2)")), GapPolicy::scale_prediction);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::skip, kPaperFeatures, source("detect.gap_policy (line 2)")), GapPolicy::skip);
 }
 
 TEST(GapPolicyForModel, AContradictorySettingIsAConfigErrorNamingTheKeyAndModel) {
-  EXPECT_THAT([] { gap_policy_for_model("scale_prediction", kWithDt, source("detect.gap_policy (line 2)")); },
+  EXPECT_THAT([] { gap_policy_for_model(GapPolicy::scale_prediction, kWithDt, source("detect.gap_policy (line 2)")); },
               ThrowsMessage<ConfigError>(HasSubstr("m.toml: detect.gap_policy (line 2): \"scale_prediction\" contradicts "
                                                    "model runs/x/model.h5, which has dt_s among its features")));
-  EXPECT_THAT([] { gap_policy_for_model("as_is", kPaperFeatures, source("detect.gap_policy (line 2)")); },
+  EXPECT_THAT([] { gap_policy_for_model(GapPolicy::as_is, kPaperFeatures, source("detect.gap_policy (line 2)")); },
               ThrowsMessage<ConfigError>(HasSubstr("m.toml: detect.gap_policy (line 2): \"as_is\" contradicts model "
                                                    "runs/x/model.h5, which has no dt_s feature")));
 }

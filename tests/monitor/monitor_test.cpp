@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "core/error.hpp"
 #include "detection/evaluation/detect_stage.hpp"
@@ -98,6 +100,28 @@ TEST(ConsistencyMonitor, WindowedNisExceedsItsChiSquareQuantileAtTheClaimedRate)
   }
   // 36 000 overlapping windows are about 3 600 independent ones: 1 % +- 0.5 % covers 3 sigma.
   EXPECT_NEAR(exceed / evaluated, kTail, 0.005);
+}
+
+TEST(MonitorOptions, ValidateNamesTheFieldAndTheManifestKeyWhereItHasOne) {
+  const auto message = [](const MonitorOptions& options) {
+    try {
+      options.validate();
+    } catch (const std::logic_error& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  MonitorOptions window;
+  window.nis_window_fixes = 0;
+  EXPECT_EQ(message(window), "MonitorOptions::nis_window_fixes: expected >= 1, got 0");
+  MonitorOptions drift;
+  drift.cusum_drift_k = 0.0;
+  EXPECT_EQ(message(drift), "MonitorOptions::cusum_drift_k (detect.monitor_cusum_drift_k): expected > 0, got 0");
+  MonitorOptions candidates;
+  candidates.gyro_wobble_correlation_candidates_s = {0.5, -1.0};
+  EXPECT_EQ(message(candidates), "MonitorOptions::gyro_wobble_correlation_candidates_s: expected > 0, got -1");
+  EXPECT_EQ(message(MonitorOptions{}), "no error");
+  EXPECT_THROW(ConsistencyMonitor{window}, std::logic_error);
 }
 
 TEST(ConsistencyMonitor, DesignedThresholdsFollowChiSquareAndSiegmund) {

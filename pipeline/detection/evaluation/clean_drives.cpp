@@ -122,7 +122,7 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
   }
   drives.motion = fit_motion_model(drives, options);
   drives.route_calibration_of.assign(drives.segments.size(), -1);
-  if (options.noise_learning == "drive") {
+  if (options.noise_learning == NoiseLearning::drive) {
     // Segments are sorted by route, then number: a segment after others of its own route learns on
     // the latest drive_learning_segments of them (as they were recorded), which follows a phone
     // gyro's wobble and bias as they drift over a drive better than the drive's first stretch.
@@ -257,23 +257,23 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
       if (options.false_alarms_per_hour) {
         spec.design.designed_false_alarms_per_hour = *options.false_alarms_per_hour;
       } else {
-        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), parse_threshold_rule(spec.threshold_rule));
+        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), *spec.threshold_rule);
       }
       continue;
     }
-    if (!spec.drift_rule.empty()) {
+    if (spec.drift_rule) {
       // k: the part of |residual| clean steps produce anyway, from its rule in both modes.
       spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_residual_spec(), drives, options).parts),
-                                               parse_threshold_rule(spec.drift_rule));
+                                               *spec.drift_rule);
       spec.threshold = kInfinity;
     }
     if (options.false_alarms_per_hour) {
       design_on_validation(spec, drives, options, validation_design_inputs(drives, options));
       continue;
     }
-    if (spec.threshold_rule.empty()) continue;  // a detector without a rule keeps the threshold it was built with
+    if (!spec.threshold_rule) continue;  // a detector without a rule keeps the threshold it was built with
     spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts),
-                                         parse_threshold_rule(spec.threshold_rule));
+                                         *spec.threshold_rule);
   }
 }
 

@@ -33,7 +33,7 @@ std::vector<DetectorRecord> detector_records(const std::vector<DetectorSpec>& sp
   std::vector<DetectorRecord> records;
   for (const DetectorSpec& spec : specs) {
     records.push_back({spec.id, spec.threshold, spec.rule_text, spec.units, spec.description,
-                       !spec.drift_rule.empty() ? std::optional<double>(spec.cusum.drift_m) : std::nullopt,
+                       spec.drift_rule ? std::optional<double>(spec.cusum.drift_m) : std::nullopt,
                        spec.design.designed_false_alarms_per_hour});
   }
   return records;
@@ -79,7 +79,7 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
                                                options, inputs.manifest_file);
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
-  if (options.threshold_learning == "car") learn_car_tails(specs, drives, options);
+  if (options.threshold_learning == ThresholdLearning::car) learn_car_tails(specs, drives, options);
   std::vector<ScenarioRun> runs = scenario_runs(inputs.tracks);
   score_scenarios(runs, specs, drives, options);
   const std::vector<double> seconds_per_fix = detector_seconds_per_fix(specs, drives, options);

@@ -16,19 +16,19 @@ bool has_feature(const std::vector<std::string>& feature_names, const std::strin
 
 }  // namespace
 
-std::string gap_policy_for_model(const std::string& manifest_gap_policy, const std::vector<std::string>& feature_names,
-                                 const ModelSettingsSource& source) {
+GapPolicy gap_policy_for_model(GapPolicy manifest_gap_policy, const std::vector<std::string>& feature_names,
+                               const ModelSettingsSource& source) {
   const bool dt_feature = has_feature(feature_names, "dt_s");
-  const std::string fitting = dt_feature ? "as_is" : "scale_prediction";
+  const GapPolicy fitting = dt_feature ? GapPolicy::as_is : GapPolicy::scale_prediction;
   if (source.gap_policy_key.empty()) return fitting;
-  if (manifest_gap_policy == "skip" || manifest_gap_policy == fitting) return manifest_gap_policy;
+  if (manifest_gap_policy == GapPolicy::skip || manifest_gap_policy == fitting) return manifest_gap_policy;
   const std::string reason =
       dt_feature ? fmt::format("\"{}\" contradicts model {}, which has dt_s among its features (the prediction already "
                                "spans the step); use \"as_is\" or \"skip\", or leave the key out",
-                               manifest_gap_policy, source.model_file)
+                               gap_policy_name(manifest_gap_policy), source.model_file)
                  : fmt::format("\"{}\" contradicts model {}, which has no dt_s feature (it predicts a nominal step); use "
                                "\"scale_prediction\" or \"skip\", or leave the key out",
-                               manifest_gap_policy, source.model_file);
+                               gap_policy_name(manifest_gap_policy), source.model_file);
   throw ConfigError(source.manifest_file, source.gap_policy_key, reason);
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "detection/signals/step_residuals.hpp"
+
 namespace gnssguard {
 
 /// Where the settings and the model came from, for the one-line errors.
@@ -19,8 +21,8 @@ struct ModelSettingsSource {
 /// stretches it by dt / nominal dt). Unset (empty gap_policy_key): derived so. Set: "skip" fits
 /// either model; scale_prediction on a dt model (dt counted twice) or as_is on a model without dt
 /// (a nominal step compared with a dropped epoch's double step) is a ConfigError naming the key.
-std::string gap_policy_for_model(const std::string& manifest_gap_policy, const std::vector<std::string>& feature_names,
-                                 const ModelSettingsSource& source);
+GapPolicy gap_policy_for_model(GapPolicy manifest_gap_policy, const std::vector<std::string>& feature_names,
+                               const ModelSettingsSource& source);
 
 /// detect computes a model's features from the clean aligned drive; GNSS speed is what the spoofer
 /// controls, so a model with gnss_speed_mps would see the truth the receiver no longer reports

@@ -2,30 +2,46 @@
 // detectors it runs are rows of the registry (detector_registry.hpp).
 #pragma once
 
+#include <array>
 #include <optional>
+#include <string_view>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "core/manifest.hpp"
 #include "detection/registry/detector_registry.hpp"
+#include "detection/signals/step_residuals.hpp"
+#include "detection/thresholds/threshold_rule.hpp"
 #include "detection/tracks/external_trace.hpp"
 
 namespace gnssguard {
+
+/// [detect] noise_learning: where the sigma-scored detectors take their noise model from.
+enum class NoiseLearning { training, drive };
+inline constexpr std::array<std::pair<std::string_view, NoiseLearning>, 2> kNoiseLearningNames{
+    {{"training", NoiseLearning::training}, {"drive", NoiseLearning::drive}}};
+
+/// [detect] threshold_learning: whether each car's tail rescales its scores.
+enum class ThresholdLearning { none, car };
+inline constexpr std::array<std::pair<std::string_view, ThresholdLearning>, 2> kThresholdLearningNames{
+    {{"none", ThresholdLearning::none}, {"car", ThresholdLearning::car}}};
 
 /// [detect].
 struct DetectOptions {
   std::vector<std::string> detectors = default_detector_names();  ///< rows of registry/detector_registry.cpp
   double gnss_error_m = 1.5;                 ///< paper: u-blox M8 2.5 m, 40% better with Laika
   std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
-  std::vector<std::string> calibrated_rules = {"max", "percentile:99"};  ///< one calibrated detector each
-  std::string cusum_drift_rule = "percentile:95";
-  std::string cusum_threshold_rule = "max*1.2";
-  std::string motion_threshold_rule = "max*1.2";  ///< displacement and heading
+  /// One calibrated detector each.
+  std::vector<ThresholdRule> calibrated_rules = {parse_threshold_rule("max"), parse_threshold_rule("percentile:99")};
+  ThresholdRule cusum_drift_rule = parse_threshold_rule("percentile:95");
+  ThresholdRule cusum_threshold_rule = parse_threshold_rule("max*1.2");
+  ThresholdRule motion_threshold_rule = parse_threshold_rule("max*1.2");  ///< displacement, heading, monitor
   double window_s = 1.0;                     ///< displacement/heading window
   /// scale_prediction: predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
   /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature. Unless the
   /// manifest sets it, run_detect derives it from the model's features (gap_policy_for_model.hpp).
-  std::string gap_policy = "scale_prediction";
+  GapPolicy gap_policy = GapPolicy::scale_prediction;
   /// A designed false-alarm rate (alarm events per clean hour): every detector but the paper's sets
   /// its threshold from a model of its null distribution for it (thresholds/designed_threshold.hpp)
   /// instead of calibrated_rules, cusum_threshold_rule and motion_threshold_rule; the monitor's two
@@ -36,12 +52,12 @@ struct DetectOptions {
   /// Where the calibrated, cusum, displacement and heading detectors take their CAN latency and
   /// scale, gyro bias and noise model from: "training" (the training split's fit, for every drive) or
   /// "drive" (the drive's own earlier driving; noise/drive_calibration.hpp, docs/noise-models.md).
-  std::string noise_learning = "training";
+  NoiseLearning noise_learning = NoiseLearning::training;
   double drive_learning_moving_s = 30.0;  ///< a route's first segment learns on this much of its own moving driving
   int drive_learning_segments = 10;       ///< a later segment learns on up to this many segments before it
   /// "none", or "car": each route's scores are divided by how far its car's earlier routes' tail
   /// exceeds the designed threshold (thresholds/car_tail.hpp); needs false_alarms_per_hour.
-  std::string threshold_learning = "none";
+  ThresholdLearning threshold_learning = ThresholdLearning::none;
   double monitor_cusum_drift_k = 1.0;  ///< the monitor's CUSUM reference value, sigmas (docs/noise-models.md)
   std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
   int roc_points = 40;

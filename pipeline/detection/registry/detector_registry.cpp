@@ -51,8 +51,8 @@ std::vector<DetectorSpec> calibrated_specs(const DetectorRow& row, const DetectO
     return {spec_of(row, std::string(row.name), "designed", fmt::format("{}, threshold designed for a false-alarm rate", row.description))};
   }
   std::vector<DetectorSpec> specs;
-  for (const std::string& rule : options.calibrated_rules) {
-    specs.push_back(spec_of(row, fmt::format("{}_{}", row.name, rule_id(rule)), rule,
+  for (const ThresholdRule& rule : options.calibrated_rules) {
+    specs.push_back(spec_of(row, fmt::format("{}_{}", row.name, rule_id(rule.text)), rule.text,
                             fmt::format("{}, threshold from clean validation scores", row.description)));
     specs.back().threshold_rule = rule;
   }
@@ -60,7 +60,7 @@ std::vector<DetectorSpec> calibrated_specs(const DetectorRow& row, const DetectO
 }
 
 std::vector<DetectorSpec> cusum_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  DetectorSpec spec = spec_of(row, std::string(row.name), options.cusum_drift_rule + " / " + options.cusum_threshold_rule,
+  DetectorSpec spec = spec_of(row, std::string(row.name), options.cusum_drift_rule.text + " / " + options.cusum_threshold_rule.text,
                               std::string(row.description));
   spec.threshold_rule = options.cusum_threshold_rule;
   spec.drift_rule = options.cusum_drift_rule;
@@ -68,7 +68,7 @@ std::vector<DetectorSpec> cusum_specs(const DetectorRow& row, const DetectOption
 }
 
 std::vector<DetectorSpec> motion_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  DetectorSpec spec = spec_of(row, std::string(row.name), options.motion_threshold_rule, std::string(row.description));
+  DetectorSpec spec = spec_of(row, std::string(row.name), options.motion_threshold_rule.text, std::string(row.description));
   spec.threshold_rule = options.motion_threshold_rule;
   return {spec};
 }
@@ -76,7 +76,7 @@ std::vector<DetectorSpec> motion_specs(const DetectorRow& row, const DetectOptio
 std::vector<DetectorSpec> monitor_specs(const DetectorRow& row, const DetectOptions& options, double) {
   const std::string rule = options.false_alarms_per_hour
                                ? fmt::format("designed {} per hour: chi-square window NIS and Siegmund CUSUMs", *options.false_alarms_per_hour)
-                               : options.motion_threshold_rule;
+                               : options.motion_threshold_rule.text;
   DetectorSpec spec = spec_of(row, std::string(row.name), rule, std::string(row.description));
   spec.threshold_rule = options.motion_threshold_rule;
   return {spec};

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "detection/signals/detector_io.hpp"
 #include "detection/signals/motion_residuals.hpp"
 #include "detection/thresholds/designed_threshold.hpp"
+#include "detection/thresholds/threshold_rule.hpp"
 
 namespace gnssguard {
 
@@ -32,10 +34,10 @@ struct DetectorSpec {
   /// With [detect] threshold_learning = "car": per clean drive segment, what its scores are divided
   /// by so that its car's earlier routes' tail meets the designed rate (thresholds/car_tail.hpp); empty: 1.
   std::vector<double> score_scale_of_segment;
-  /// The rule its threshold is calibrated with on the clean validation scores; empty: none.
-  std::string threshold_rule;
-  /// The rule its CUSUM drift k is calibrated with; empty: it has no drift.
-  std::string drift_rule;
+  /// The rule its threshold is calibrated with on the clean validation scores; absent: none.
+  std::optional<ThresholdRule> threshold_rule;
+  /// The rule its CUSUM drift k is calibrated with; absent: it has no drift.
+  std::optional<ThresholdRule> drift_rule;
 
   /// The step detectors see the LSTM prediction, so their latency includes it.
   bool uses_lstm() const { return row->needs_lstm; }

@@ -10,11 +10,11 @@
 
 namespace gnssguard {
 
-GapPolicy parse_gap_policy(const std::string& text, const std::string& key) {
-  if (text == "skip") return GapPolicy::skip;
-  if (text == "scale_prediction") return GapPolicy::scale_prediction;
-  if (text == "as_is") return GapPolicy::as_is;
-  throw ConfigError("", key, fmt::format("unknown gap policy '{}', expected skip, scale_prediction or as_is", text));
+std::string_view gap_policy_name(GapPolicy policy) {
+  for (const auto& [name, value] : kGapPolicyNames) {
+    if (value == policy) return name;
+  }
+  return "unknown";
 }
 
 Eigen::VectorXd step_residuals_m(const DetectorInput& input, const StepResidualOptions& options) {

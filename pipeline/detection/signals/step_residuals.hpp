@@ -2,8 +2,10 @@
 // (detectors/step_distance/), and what a dropped epoch does to it.
 #pragma once
 
+#include <array>
 #include <optional>
-#include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "detection/signals/detector_io.hpp"
@@ -19,7 +21,12 @@ enum class GapPolicy {
   as_is,             ///< the prediction already accounts for dt (a model with dt as a feature)
 };
 
-GapPolicy parse_gap_policy(const std::string& text, const std::string& key = "gap_policy");
+/// The manifest names of the gap policies ([detect] gap_policy).
+inline constexpr std::array<std::pair<std::string_view, GapPolicy>, 3> kGapPolicyNames{
+    {{"skip", GapPolicy::skip}, {"scale_prediction", GapPolicy::scale_prediction}, {"as_is", GapPolicy::as_is}}};
+
+/// Its manifest name.
+std::string_view gap_policy_name(GapPolicy policy);
 
 struct StepResidualOptions {
   GapPolicy gap_policy = GapPolicy::skip;

@@ -10,7 +10,7 @@
 namespace gnssguard {
 namespace {
 
-double parse_positive(const std::string& text, const std::string& key, const std::string& what) {
+double parse_positive(const std::string& text, const std::string& file, const std::string& key, const std::string& what) {
   std::size_t used = 0;
   double value = NAN;
   try {
@@ -19,32 +19,33 @@ double parse_positive(const std::string& text, const std::string& key, const std
     used = 0;
   }
   if (used == 0 || used != text.size() || !std::isfinite(value)) {
-    throw ConfigError("", key, fmt::format("expected a number for the {}, got '{}'", what, text));
+    throw ConfigError(file, key, fmt::format("expected a number for the {}, got '{}'", what, text));
   }
   return value;
 }
 
 }  // namespace
 
-ThresholdRule parse_threshold_rule(const std::string& text, const std::string& key) {
+ThresholdRule parse_threshold_rule(const std::string& text, const std::string& key, const std::string& file) {
   ThresholdRule rule;
+  rule.text = text;
   std::string head = text;
   if (const auto star = text.find('*'); star != std::string::npos) {
     head = text.substr(0, star);
-    rule.margin = parse_positive(text.substr(star + 1), key, "margin");
-    if (!(rule.margin > 0)) throw ConfigError("", key, fmt::format("expected a margin > 0, got {}", rule.margin));
+    rule.margin = parse_positive(text.substr(star + 1), file, key, "margin");
+    if (!(rule.margin > 0)) throw ConfigError(file, key, fmt::format("expected a margin > 0, got {}", rule.margin));
   }
   if (head == "max") return rule;
   const std::string prefix = "percentile:";
   if (head.rfind(prefix, 0) == 0) {
     rule.kind = ThresholdRule::Kind::percentile;
-    rule.percentile = parse_positive(head.substr(prefix.size()), key, "percentile");
+    rule.percentile = parse_positive(head.substr(prefix.size()), file, key, "percentile");
     if (rule.percentile < 0 || rule.percentile > 100) {
-      throw ConfigError("", key, fmt::format("expected a percentile in [0, 100], got {}", rule.percentile));
+      throw ConfigError(file, key, fmt::format("expected a percentile in [0, 100], got {}", rule.percentile));
     }
     return rule;
   }
-  throw ConfigError("", key, fmt::format("unknown threshold rule '{}', expected max or percentile:<p>", text));
+  throw ConfigError(file, key, fmt::format("unknown threshold rule '{}', expected max or percentile:<p>", text));
 }
 
 double calibrate_threshold(const Eigen::VectorXd& clean_scores, const ThresholdRule& rule) {

@@ -31,8 +31,7 @@ struct MonitorOptions {
   double initial_gyro_bias_radps = 0.0;     ///< training fit; the state tracks it per drive
   double initial_heading_sigma_rad = 0.05;
   // Priors of the car's own constants: how much cars differ, not how well the training car was
-  // fitted (../shared/notes/detection.md: CAN 1-2 % low by tyre, phone gyros 10-20 % off in scale
-  // and 0.1 deg/s in bias). The filter learns this car's values in its first seconds.
+  // fitted (CAN 1-2 % low by tyre, phone gyros 10-20 % off in scale and 0.1 deg/s in bias). The filter learns this car's values in its first seconds.
   double speed_scale_prior_sigma = 0.03;
   double gyro_bias_prior_sigma_radps = 0.01;
   /// Small on purpose: a scale state learns a wobbling gyro's dilution as scale (docs/noise-models.md);
@@ -70,6 +69,11 @@ struct MonitorOptions {
   std::vector<double> gyro_scale_error_candidates = {0.1};
   int noise_selection_fixes = 150;
   MonitorThresholds thresholds;
+
+  /// Checks every field: "<field>: expected <range>, got <value>", the field with its manifest key
+  /// where it has one (cusum_drift_k: detect.monitor_cusum_drift_k, which the manifest range-checks
+  /// first). The fit sets the others, so a bad one is its caller's bug: std::logic_error.
+  void validate() const;
 };
 
 /// What the monitor says at one fix. Not evaluated (statistics 0, never an alarm; detect records
