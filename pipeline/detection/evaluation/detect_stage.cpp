@@ -21,7 +21,7 @@ namespace {
 
 /// attacks.h5's scenarios (keeping their group names), then every external trace ("trace_<n>").
 std::vector<DetectionTrack> read_tracks(const std::filesystem::path& attacks_file, const std::vector<ExternalTrace>& traces,
-                                        const std::vector<AlignedSegment>& segments) {
+                                        const std::vector<AlignedSegment>& segments, const std::string& manifest_file) {
   std::vector<DetectionTrack> tracks;
   if (!attacks_file.empty()) {
     for (ScenarioTrack& scenario : read_attack_tracks(attacks_file, segments)) {
@@ -35,7 +35,9 @@ std::vector<DetectionTrack> read_tracks(const std::filesystem::path& attacks_fil
       tracks.push_back({fmt::format("trace_{}", external++), true, std::move(scenario)});
     }
   }
-  if (tracks.empty()) throw ConfigError("", "detect --in attacks.h5 / --trace", "nothing to score: give attacks.h5 or an external trace");
+  if (tracks.empty()) {
+    throw ConfigError(manifest_file, "detect --in attacks.h5 / --trace", "nothing to score: give attacks.h5 or an external trace");
+  }
   return tracks;
 }
 
@@ -48,7 +50,7 @@ DetectionInputs read_detection_inputs(const DetectInputs& inputs, TrainedModel t
   data.labels = read_label_file(inputs.label);
   data.prediction_error_term_m = evaluation.term_m(options.prediction_error);
   data.lstm_step_us_median = evaluation.step_latency_us_median;
-  data.tracks = read_tracks(inputs.attacks, options.traces, data.segments);
+  data.tracks = read_tracks(inputs.attacks, options.traces, data.segments, manifest_file);
   data.manifest_file = manifest_file;
   return data;
 }
@@ -81,8 +83,17 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   check_features_spoofer_cannot_control(trained.feature_names, source);
   DetectOptions resolved = options;
   resolved.gap_policy = gap_policy_for_model(options.gap_policy, trained.feature_names, source);
-  const DetectResult result =
-      compute_detection(read_detection_inputs(inputs, std::move(trained), resolved, manifest_file), resolved);
+  DetectionInputs detection_inputs = read_detection_inputs(inputs, std::move(trained), resolved, manifest_file);
+  // The computation knows no file: a setting it rejects is the manifest's, anything else is about
+  // the clean drives of align.h5 it calibrates and scores on.
+  const DetectResult result = naming_file(inputs.align.string(), [&] {
+    try {
+      return compute_detection(detection_inputs, resolved);
+    } catch (const ConfigError& error) {
+      if (!error.file().empty()) throw;
+      throw ConfigError(manifest_file, error.dataset(), error.reason());
+    }
+  });
   write_detect_file(output, result, provenance);
   print_detections(result);
   std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result);

@@ -13,7 +13,7 @@
 namespace gnssguard {
 namespace {
 
-std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks) {
+std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks, const std::string& manifest_file) {
   std::vector<ScenarioRun> runs;
   for (const DetectionTrack& track : tracks) {
     ScenarioRun run;
@@ -25,7 +25,9 @@ std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks
     run.track = track.track.track;
     runs.push_back(std::move(run));
   }
-  if (runs.empty()) throw ConfigError("", "detect --in attacks.h5 / --trace", "nothing to score: give attacks.h5 or an external trace");
+  if (runs.empty()) {
+    throw ConfigError(manifest_file, "detect --in attacks.h5 / --trace", "nothing to score: give attacks.h5 or an external trace");
+  }
   return runs;
 }
 
@@ -80,7 +82,7 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
   if (options.threshold_learning == ThresholdLearning::car) learn_car_tails(specs, drives, options);
-  std::vector<ScenarioRun> runs = scenario_runs(inputs.tracks);
+  std::vector<ScenarioRun> runs = scenario_runs(inputs.tracks, inputs.manifest_file);
   score_scenarios(runs, specs, drives, options);
   const std::vector<double> seconds_per_fix = detector_seconds_per_fix(specs, drives, options);
 
