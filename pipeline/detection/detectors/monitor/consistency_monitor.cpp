@@ -21,6 +21,112 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 enum StateIndex { kEast = 0, kNorth = 1, kHeading = 2, kScale = 3, kBias = 4, kErrorRateEast = 5, kErrorRateNorth = 6, kGyroScale = 7, kLatency = 8, kWobble = 9 };
 constexpr double kLogTwoPi = 1.8378770664093453;
 
+/// What one propagation step moves by: the turn over it, the distance driven along its mid
+/// heading, and the decays of the Gauss-Markov states over it.
+struct StepMotion {
+  bool standing = false;  ///< below the standstill speed the car cannot turn: the gyro is ignored
+  double turn_rate = 0.0, distance = 0.0;
+  double sin_mid = 0.0, cos_mid = 0.0;  ///< of the heading at the step's middle
+  double decay = 1.0;                   ///< of the GNSS error's rate
+  double wobble_decay = 1.0;            ///< of the heading rate's wobble
+};
+
+StepMotion step_motion(const ConsistencyMonitor::State& x, const MonitorOptions& options, double h_s,
+                       double speed_mps, double accel_mps2, double rate_radps) {
+  StepMotion motion;
+  motion.standing = speed_mps < options.noise.standstill_speed_mps;
+  motion.turn_rate = motion.standing ? 0.0 : rate_radps * (1.0 + x[kGyroScale]) - x[kBias] - x[kWobble];
+  const double mid = x[kHeading] + 0.5 * h_s * motion.turn_rate;
+  motion.distance = x[kScale] * (speed_mps + x[kLatency] * accel_mps2) * h_s;
+  motion.sin_mid = std::sin(mid);
+  motion.cos_mid = std::cos(mid);
+  motion.decay = std::exp(-h_s / options.gnss_error_rate_correlation_s);
+  motion.wobble_decay = std::exp(-h_s / options.gyro_wobble_correlation_s);
+  return motion;
+}
+
+/// The state moved by one step: position along the mid heading plus the GNSS error's drift, the
+/// heading by the turn, the Gauss-Markov states decayed.
+void propagate_state(ConsistencyMonitor::State& x, const StepMotion& motion, double h_s) {
+  x[kEast] += motion.distance * motion.sin_mid + h_s * x[kErrorRateEast];
+  x[kNorth] += motion.distance * motion.cos_mid + h_s * x[kErrorRateNorth];
+  x[kHeading] += h_s * motion.turn_rate;
+  x[kErrorRateEast] *= motion.decay;
+  x[kErrorRateNorth] *= motion.decay;
+  x[kWobble] *= motion.wobble_decay;
+}
+
+/// P <- F P F' with the step's Jacobian F. F = I but for the rows of east, north and heading,
+/// which mix in other states, and the decays of the Gauss-Markov states; applied row- then
+/// column-wise on those alone it takes a fifth of the dense product's multiply-adds (half the
+/// monitor's time per fix, bench_monitor). `x` is the propagated state (its scale and latency,
+/// which the step leaves unchanged, enter F).
+void propagate_covariance(ConsistencyMonitor::Covariance& covariance, const ConsistencyMonitor::State& x,
+                          const StepMotion& motion, double h_s, double speed_mps, double accel_mps2,
+                          double rate_radps) {
+  struct Term {
+    int row, col;
+    double value;
+  };
+  const double distance = motion.distance, sin_mid = motion.sin_mid, cos_mid = motion.cos_mid;
+  const double speed_term = (speed_mps + x[kLatency] * accel_mps2) * h_s;
+  const double latency_term = x[kScale] * accel_mps2 * h_s;
+  const double bias_east = motion.standing ? 0.0 : -0.5 * h_s * distance * cos_mid;
+  const double bias_north = motion.standing ? 0.0 : 0.5 * h_s * distance * sin_mid;
+  const double turn_h = motion.standing ? 0.0 : h_s;
+  const std::array<Term, 20> terms{{{kEast, kHeading, distance * cos_mid},
+                                    {kEast, kScale, speed_term * sin_mid},
+                                    {kEast, kLatency, latency_term * sin_mid},
+                                    {kEast, kBias, bias_east},
+                                    {kEast, kGyroScale, -bias_east * rate_radps},
+                                    {kEast, kWobble, bias_east},
+                                    {kEast, kErrorRateEast, h_s},
+                                    {kNorth, kHeading, -distance * sin_mid},
+                                    {kNorth, kScale, speed_term * cos_mid},
+                                    {kNorth, kLatency, latency_term * cos_mid},
+                                    {kNorth, kBias, bias_north},
+                                    {kNorth, kGyroScale, -bias_north * rate_radps},
+                                    {kNorth, kWobble, bias_north},
+                                    {kNorth, kErrorRateNorth, h_s},
+                                    {kHeading, kBias, -turn_h},
+                                    {kHeading, kGyroScale, turn_h * rate_radps},
+                                    {kHeading, kWobble, -turn_h},
+                                    {kErrorRateEast, kErrorRateEast, motion.decay - 1.0},
+                                    {kErrorRateNorth, kErrorRateNorth, motion.decay - 1.0},
+                                    {kWobble, kWobble, motion.wobble_decay - 1.0}}};
+  const ConsistencyMonitor::Covariance before_rows = covariance;
+  for (const Term& t : terms) covariance.row(t.row) += t.value * before_rows.row(t.col);
+  const ConsistencyMonitor::Covariance before_cols = covariance;
+  for (const Term& t : terms) covariance.col(t.row) += t.value * before_cols.col(t.col);
+}
+
+/// P <- P + Q for one step: the position walk, the heading rate's noise (none standing), the
+/// random walks of the car's constants and the stationary Gauss-Markov states' inflow.
+void add_process_noise(ConsistencyMonitor::Covariance& covariance, const MonitorOptions& options,
+                       const StepMotion& motion, double h_s, double rate_radps) {
+  const NoiseModel& noise = options.noise;
+  const double rate_scale = noise.gyro_scale_error * rate_radps;
+  covariance(kEast, kEast) += noise.position_walk_m2ps * h_s;
+  covariance(kNorth, kNorth) += noise.position_walk_m2ps * h_s;
+  if (!motion.standing) {
+    const double gyro_noise = noise.gyro_noise_rad_per_sqrt_s;
+    covariance(kHeading, kHeading) +=
+        h_s * (gyro_noise * gyro_noise + rate_scale * rate_scale * options.gyro_scale_correlation_s);
+  }
+  const double scale_walk = options.speed_scale_walk_per_sqrt_s;
+  const double bias_walk = options.gyro_bias_walk_radps_per_sqrt_s;
+  const double gyro_scale_walk = options.gyro_scale_walk_per_sqrt_s, wobble = options.gyro_wobble_radps;
+  covariance(kScale, kScale) += scale_walk * scale_walk * h_s;
+  covariance(kBias, kBias) += bias_walk * bias_walk * h_s;
+  covariance(kGyroScale, kGyroScale) += gyro_scale_walk * gyro_scale_walk * h_s;
+  covariance(kWobble, kWobble) += wobble * wobble * (1.0 - motion.wobble_decay * motion.wobble_decay);
+  // Stationary Gauss-Markov: what the decay takes out of the GNSS error's rate flows back in.
+  const double drift = noise.position_drift_mps;
+  const double rate_var = drift * drift * (1.0 - motion.decay * motion.decay);
+  covariance(kErrorRateEast, kErrorRateEast) += rate_var;
+  covariance(kErrorRateNorth, kErrorRateNorth) += rate_var;
+}
+
 }  // namespace
 
 void ConsistencyMonitor::Signal::push(double t_s, double value, double now_s) {
@@ -103,71 +209,10 @@ void ConsistencyMonitor::push_heading_rate(double t_s, double heading_rate_radps
 }
 
 void ConsistencyMonitor::propagate_step(double h_s, double speed_mps, double accel_mps2, double rate_radps) {
-  State& x = state_;
-  const bool standing = speed_mps < options_.noise.standstill_speed_mps;
-  const double turn_rate = standing ? 0.0 : rate_radps * (1.0 + x[kGyroScale]) - x[kBias] - x[kWobble];
-  const double mid = x[kHeading] + 0.5 * h_s * turn_rate;
-  const double distance = x[kScale] * (speed_mps + x[kLatency] * accel_mps2) * h_s;
-  const double sin_mid = std::sin(mid), cos_mid = std::cos(mid);
-  const double decay = std::exp(-h_s / options_.gnss_error_rate_correlation_s);
-  x[kEast] += distance * sin_mid + h_s * x[kErrorRateEast];
-  x[kNorth] += distance * cos_mid + h_s * x[kErrorRateNorth];
-  x[kHeading] += h_s * turn_rate;
-  x[kErrorRateEast] *= decay;
-  x[kErrorRateNorth] *= decay;
-  const double wobble_decay = std::exp(-h_s / options_.gyro_wobble_correlation_s);
-  x[kWobble] *= wobble_decay;
-
-  // F = I but for the rows of east, north and heading, which mix in other states, and the decays
-  // of the Gauss-Markov states. P <- F P F' applied row- then column-wise on those alone takes a
-  // fifth of the dense product's multiply-adds (half the monitor's time per fix, bench_monitor).
-  struct Term {
-    int row, col;
-    double value;
-  };
-  const double speed_term = (speed_mps + x[kLatency] * accel_mps2) * h_s;
-  const double latency_term = x[kScale] * accel_mps2 * h_s;
-  const double bias_east = standing ? 0.0 : -0.5 * h_s * distance * cos_mid;
-  const double bias_north = standing ? 0.0 : 0.5 * h_s * distance * sin_mid;
-  const double turn_h = standing ? 0.0 : h_s;
-  const std::array<Term, 20> terms{{{kEast, kHeading, distance * cos_mid},
-                                    {kEast, kScale, speed_term * sin_mid},
-                                    {kEast, kLatency, latency_term * sin_mid},
-                                    {kEast, kBias, bias_east},
-                                    {kEast, kGyroScale, -bias_east * rate_radps},
-                                    {kEast, kWobble, bias_east},
-                                    {kEast, kErrorRateEast, h_s},
-                                    {kNorth, kHeading, -distance * sin_mid},
-                                    {kNorth, kScale, speed_term * cos_mid},
-                                    {kNorth, kLatency, latency_term * cos_mid},
-                                    {kNorth, kBias, bias_north},
-                                    {kNorth, kGyroScale, -bias_north * rate_radps},
-                                    {kNorth, kWobble, bias_north},
-                                    {kNorth, kErrorRateNorth, h_s},
-                                    {kHeading, kBias, -turn_h},
-                                    {kHeading, kGyroScale, turn_h * rate_radps},
-                                    {kHeading, kWobble, -turn_h},
-                                    {kErrorRateEast, kErrorRateEast, decay - 1.0},
-                                    {kErrorRateNorth, kErrorRateNorth, decay - 1.0},
-                                    {kWobble, kWobble, wobble_decay - 1.0}}};
-  const Covariance before_rows = covariance_;
-  for (const Term& t : terms) covariance_.row(t.row) += t.value * before_rows.row(t.col);
-  const Covariance before_cols = covariance_;
-  for (const Term& t : terms) covariance_.col(t.row) += t.value * before_cols.col(t.col);
-
-  const NoiseModel& noise = options_.noise;
-  const double rate_scale = noise.gyro_scale_error * rate_radps;
-  covariance_(kEast, kEast) += noise.position_walk_m2ps * h_s;
-  covariance_(kNorth, kNorth) += noise.position_walk_m2ps * h_s;
-  if (!standing) covariance_(kHeading, kHeading) += h_s * (noise.gyro_noise_rad_per_sqrt_s * noise.gyro_noise_rad_per_sqrt_s +
-                                            rate_scale * rate_scale * options_.gyro_scale_correlation_s);
-  covariance_(kScale, kScale) += options_.speed_scale_walk_per_sqrt_s * options_.speed_scale_walk_per_sqrt_s * h_s;
-  covariance_(kBias, kBias) += options_.gyro_bias_walk_radps_per_sqrt_s * options_.gyro_bias_walk_radps_per_sqrt_s * h_s;
-  covariance_(kGyroScale, kGyroScale) += options_.gyro_scale_walk_per_sqrt_s * options_.gyro_scale_walk_per_sqrt_s * h_s;
-  covariance_(kWobble, kWobble) += options_.gyro_wobble_radps * options_.gyro_wobble_radps * (1.0 - wobble_decay * wobble_decay);
-  const double rate_var = noise.position_drift_mps * noise.position_drift_mps * (1.0 - decay * decay);  // stationary Gauss-Markov
-  covariance_(kErrorRateEast, kErrorRateEast) += rate_var;
-  covariance_(kErrorRateNorth, kErrorRateNorth) += rate_var;
+  const StepMotion motion = step_motion(state_, options_, h_s, speed_mps, accel_mps2, rate_radps);
+  propagate_state(state_, motion, h_s);
+  propagate_covariance(covariance_, state_, motion, h_s, speed_mps, accel_mps2, rate_radps);
+  add_process_noise(covariance_, options_, motion, h_s, rate_radps);
 }
 
 void ConsistencyMonitor::propagate_to(double t_s) {
