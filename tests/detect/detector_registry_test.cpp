@@ -1,5 +1,7 @@
 // The detector rows: the manifest accepts every row's name and no other, the defaults are the rows
 // on by default, and every spec a row builds points back at it and carries its rules.
+#include "detection/registry/detector_registry.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,14 +10,14 @@
 #include "core/error.hpp"
 #include "core/manifest.hpp"
 #include "detection/registry/detect_options.hpp"
-#include "detection/registry/detector_registry.hpp"
 #include "detection/registry/detector_spec.hpp"
 
 namespace gnssguard {
 namespace {
 
 DetectOptions parsed(const std::string& detect_table) {
-  return DetectOptions::from_manifest(Manifest::parse("[detect]\n" + detect_table, "m.toml").section("detect"));
+  return DetectOptions::from_manifest(
+      Manifest::parse("[detect]\n" + detect_table, "m.toml").section("detect"));
 }
 
 TEST(DetectorRegistry, EveryRowsNameIsAcceptedAndBuildsSpecsOfThatRow) {
@@ -40,7 +42,8 @@ TEST(DetectorRegistry, ANameNoRowHasIsAConfigErrorListingTheRows) {
   } catch (const ConfigError& error) {
     const std::string message = error.what();
     EXPECT_NE(message.find("m.toml"), std::string::npos) << message;
-    for (const std::string& name : detector_names()) EXPECT_NE(message.find(name), std::string::npos) << message;
+    for (const std::string& name : detector_names())
+      EXPECT_NE(message.find(name), std::string::npos) << message;
   }
 }
 
@@ -54,7 +57,8 @@ TEST(DetectorRegistry, TheDefaultDetectorsAreTheRowsOnByDefault) {
 }
 
 TEST(DetectOptions, ThresholdRulesAreParsedOnceWithTheirText) {
-  const DetectOptions options = parsed("calibrated_rules = [\"percentile:99.5*1.1\"]\nmotion_threshold_rule = \"max*2\"\n");
+  const DetectOptions options =
+      parsed("calibrated_rules = [\"percentile:99.5*1.1\"]\nmotion_threshold_rule = \"max*2\"\n");
   ASSERT_EQ(options.calibrated_rules.size(), 1u);
   EXPECT_EQ(options.calibrated_rules[0].kind, ThresholdRule::Kind::percentile);
   EXPECT_DOUBLE_EQ(options.calibrated_rules[0].percentile, 99.5);
@@ -83,7 +87,8 @@ TEST(DetectOptions, ABadRuleOrModeNamesTheManifestTheKeyAndTheAllowedNames) {
   EXPECT_NE(mode.find("\"training\""), std::string::npos) << mode;
   EXPECT_NE(mode.find("\"drive\""), std::string::npos) << mode;
   const std::string gap = message("gap_policy = \"drop\"\n");
-  for (const char* name : {"skip", "scale_prediction", "as_is"}) EXPECT_NE(gap.find(name), std::string::npos) << gap;
+  for (const char* name : {"skip", "scale_prediction", "as_is"})
+    EXPECT_NE(gap.find(name), std::string::npos) << gap;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@ struct DetectorSpec;
 
 /// Sets DetectorSpec::score_scale_of_segment of every detector with a designed rate but the
 /// paper's, from its scores on every clean drive, and says so in its rule text.
-void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options);
+void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives,
+                     const DetectOptions& options);
 
 }  // namespace gnssguard

@@ -22,7 +22,8 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 std::string rule_id(const std::string& rule) {
   std::string id = rule;
   for (const auto& [from, to] : {std::pair{"percentile:", "p"}, std::pair{"*", "x"}, std::pair{".", "_"}}) {
-    for (std::size_t at = id.find(from); at != std::string::npos; at = id.find(from)) id.replace(at, std::string(from).size(), to);
+    for (std::size_t at = id.find(from); at != std::string::npos; at = id.find(from))
+      id.replace(at, std::string(from).size(), to);
   }
   return id;
 }
@@ -39,16 +40,20 @@ DetectorSpec spec_of(const DetectorRow& row, std::string id, std::string rule_te
   return spec;
 }
 
-std::vector<DetectorSpec> paper_specs(const DetectorRow& row, const DetectOptions& options, double gamma_term_m) {
-  DetectorSpec spec = spec_of(row, std::string(row.name), fmt::format("gnss_error_m {} + validation {}", options.gnss_error_m,
-                                                                      options.prediction_error), std::string(row.description));
+std::vector<DetectorSpec> paper_specs(const DetectorRow& row, const DetectOptions& options,
+                                      double gamma_term_m) {
+  DetectorSpec spec =
+      spec_of(row, std::string(row.name),
+              fmt::format("gnss_error_m {} + validation {}", options.gnss_error_m, options.prediction_error),
+              std::string(row.description));
   spec.threshold = options.gnss_error_m + gamma_term_m;
   return {spec};
 }
 
 std::vector<DetectorSpec> calibrated_specs(const DetectorRow& row, const DetectOptions& options, double) {
   if (options.false_alarms_per_hour) {  // one designed threshold, not one per rule
-    return {spec_of(row, std::string(row.name), "designed", fmt::format("{}, threshold designed for a false-alarm rate", row.description))};
+    return {spec_of(row, std::string(row.name), "designed",
+                    fmt::format("{}, threshold designed for a false-alarm rate", row.description))};
   }
   std::vector<DetectorSpec> specs;
   for (const ThresholdRule& rule : options.calibrated_rules) {
@@ -60,7 +65,8 @@ std::vector<DetectorSpec> calibrated_specs(const DetectorRow& row, const DetectO
 }
 
 std::vector<DetectorSpec> cusum_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  DetectorSpec spec = spec_of(row, std::string(row.name), options.cusum_drift_rule.text + " / " + options.cusum_threshold_rule.text,
+  DetectorSpec spec = spec_of(row, std::string(row.name),
+                              options.cusum_drift_rule.text + " / " + options.cusum_threshold_rule.text,
                               std::string(row.description));
   spec.threshold_rule = options.cusum_threshold_rule;
   spec.drift_rule = options.cusum_drift_rule;
@@ -68,15 +74,18 @@ std::vector<DetectorSpec> cusum_specs(const DetectorRow& row, const DetectOption
 }
 
 std::vector<DetectorSpec> motion_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  DetectorSpec spec = spec_of(row, std::string(row.name), options.motion_threshold_rule.text, std::string(row.description));
+  DetectorSpec spec =
+      spec_of(row, std::string(row.name), options.motion_threshold_rule.text, std::string(row.description));
   spec.threshold_rule = options.motion_threshold_rule;
   return {spec};
 }
 
 std::vector<DetectorSpec> monitor_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  const std::string rule = options.false_alarms_per_hour
-                               ? fmt::format("designed {} per hour: chi-square window NIS and Siegmund CUSUMs", *options.false_alarms_per_hour)
-                               : options.motion_threshold_rule.text;
+  const std::string rule =
+      options.false_alarms_per_hour
+          ? fmt::format("designed {} per hour: chi-square window NIS and Siegmund CUSUMs",
+                        *options.false_alarms_per_hour)
+          : options.motion_threshold_rule.text;
   DetectorSpec spec = spec_of(row, std::string(row.name), rule, std::string(row.description));
   spec.threshold_rule = options.motion_threshold_rule;
   return {spec};
@@ -90,7 +99,9 @@ DetectorOutput run_paper(const DetectorRun& run) {
   return run_paper_detector(run.input, paper);
 }
 
-DetectorOutput run_calibrated(const DetectorRun& run) { return run_calibrated_detector(run.input, run.steps, run.spec.threshold); }
+DetectorOutput run_calibrated(const DetectorRun& run) {
+  return run_calibrated_detector(run.input, run.steps, run.spec.threshold);
+}
 
 DetectorOutput run_cusum(const DetectorRun& run) {
   CusumOptions cusum = run.spec.cusum;
@@ -103,7 +114,9 @@ DetectorOutput run_displacement(const DetectorRun& run) {
   return run_displacement_detector(run.input, run.motion, run.spec.threshold);
 }
 
-DetectorOutput run_heading(const DetectorRun& run) { return run_heading_detector(run.input, run.motion, run.spec.threshold); }
+DetectorOutput run_heading(const DetectorRun& run) {
+  return run_heading_detector(run.input, run.motion, run.spec.threshold);
+}
 
 DetectorOutput run_monitor(const DetectorRun& run) {
   return run_monitor_detector(run.input, run.spec.monitor, run.motion, run.spec.threshold);
@@ -113,23 +126,28 @@ using enum ThresholdSetting;
 
 // The paper's detector is the reproduction (metres and gamma); the monitor learns per drive itself.
 const std::array kRows = {
-    DetectorRow{"paper", "m", "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", true, "", published,
-                std::nullopt, true, false, &SigmaScales::step, paper_specs, run_paper},
-    DetectorRow{"calibrated", "sigma", "paper residual / its noise-model sigma", true, "calibrated_rules", validation,
-                ThresholdDesign{NullModel::chi, 1.0}, true, true, &SigmaScales::step, calibrated_specs, run_calibrated},
-    DetectorRow{"cusum", "sigma", "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", true, "cusum_threshold_rule",
-                validation, std::nullopt, true, true, &SigmaScales::step, cusum_specs, run_cusum},
-    DetectorRow{"displacement", "sigma",
-                "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length", true,
-                "motion_threshold_rule", validation, ThresholdDesign{NullModel::chi, 2.0}, false, true,
-                &SigmaScales::displacement, motion_specs, run_displacement},
-    DetectorRow{"heading", "sigma", "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", true,
-                "motion_threshold_rule", validation, ThresholdDesign{NullModel::chi, 1.0}, false, true, &SigmaScales::heading,
-                motion_specs, run_heading},
+    DetectorRow{"paper", "m", "|GNSS step - predicted step| > gamma (Dasgupta et al. 2021)", true, "",
+                published, std::nullopt, true, false, &SigmaScales::step, paper_specs, run_paper},
+    DetectorRow{"calibrated", "sigma", "paper residual / its noise-model sigma", true, "calibrated_rules",
+                validation, ThresholdDesign{NullModel::chi, 1.0}, true, true, &SigmaScales::step,
+                calibrated_specs, run_calibrated},
+    DetectorRow{"cusum", "sigma", "one-sided CUSUM of |step residual| / sigma - k (Page 1954)", true,
+                "cusum_threshold_rule", validation, std::nullopt, true, true, &SigmaScales::step, cusum_specs,
+                run_cusum},
+    DetectorRow{
+        "displacement", "sigma",
+        "GNSS displacement vector vs dead reckoning (CAN speed, gyro yaw) over window_s, Mahalanobis length",
+        true, "motion_threshold_rule", validation, ThresholdDesign{NullModel::chi, 2.0}, false, true,
+        &SigmaScales::displacement, motion_specs, run_displacement},
+    DetectorRow{"heading", "sigma",
+                "GNSS course change vs integrated gyro yaw over window_s, / its noise-model sigma", true,
+                "motion_threshold_rule", validation, ThresholdDesign{NullModel::chi, 1.0}, false, true,
+                &SigmaScales::heading, motion_specs, run_heading},
     DetectorRow{"monitor", "ratio",
-                "EKF consistency monitor (CAN speed, gyro; Tanil et al. 2018): max(windowed NIS, CUSUM) / its designed threshold",
-                false, "motion_threshold_rule", closed_form_fit, std::nullopt, false, false, &SigmaScales::step, monitor_specs,
-                run_monitor},
+                "EKF consistency monitor (CAN speed, gyro; Tanil et al. 2018): max(windowed NIS, CUSUM) / "
+                "its designed threshold",
+                false, "motion_threshold_rule", closed_form_fit, std::nullopt, false, false,
+                &SigmaScales::step, monitor_specs, run_monitor},
 };
 
 }  // namespace

@@ -54,7 +54,8 @@ struct DetectorRow {
   bool learns_per_drive;  ///< with noise_learning = "drive", scores under the drive's own constants
   double SigmaScales::*sigma_scale;  ///< the drive's null-check factor its sigmas take
   /// Its detectors for `options`: one, or (calibrated) one per threshold rule.
-  std::vector<DetectorSpec> (*specs)(const DetectorRow& row, const DetectOptions& options, double gamma_term_m);
+  std::vector<DetectorSpec> (*specs)(const DetectorRow& row, const DetectOptions& options,
+                                     double gamma_term_m);
   DetectorOutput (*run)(const DetectorRun& run);
 };
 

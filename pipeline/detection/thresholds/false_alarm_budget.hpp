@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +35,7 @@ struct FalseAlarmOperatingPoint {
 /// the clean scores themselves (where the count changes) and one below the smallest. The achieved
 /// rate moves in steps of 1 / clean hours, so the target is met from below, not exactly.
 /// Throws DataError on a negative or NaN target, or no clean driving time.
-FalseAlarmOperatingPoint threshold_for_false_alarm_rate(const std::vector<CleanScores>& clean, double target_per_hour);
+FalseAlarmOperatingPoint threshold_for_false_alarm_rate(const std::vector<CleanScores>& clean,
+                                                        double target_per_hour);
 
 }  // namespace gnssguard

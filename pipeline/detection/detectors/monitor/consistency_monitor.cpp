@@ -164,30 +164,38 @@ void ConsistencyMonitor::Signal::drop_before(double t_s) {
 
 void MonitorOptions::validate() const {
   const auto check = [](bool holds, std::string_view field, std::string_view expected, double got) {
-    if (!holds) throw std::logic_error(fmt::format("MonitorOptions::{}: expected {}, got {}", field, expected, got));
+    if (!holds)
+      throw std::logic_error(fmt::format("MonitorOptions::{}: expected {}, got {}", field, expected, got));
   };
   const auto each = [&](const std::vector<double>& values, std::string_view field, bool positive) {
-    for (double value : values) check(positive ? value > 0.0 : value >= 0.0, field, positive ? "> 0" : ">= 0", value);
+    for (double value : values)
+      check(positive ? value > 0.0 : value >= 0.0, field, positive ? "> 0" : ">= 0", value);
   };
   check(initial_speed_scale > 0.0, "initial_speed_scale", "> 0", initial_speed_scale);
-  check(std::isfinite(initial_gyro_bias_radps), "initial_gyro_bias_radps", "a finite rate", initial_gyro_bias_radps);
+  check(std::isfinite(initial_gyro_bias_radps), "initial_gyro_bias_radps", "a finite rate",
+        initial_gyro_bias_radps);
   check(initial_heading_sigma_rad >= 0.0, "initial_heading_sigma_rad", ">= 0", initial_heading_sigma_rad);
   check(speed_scale_prior_sigma >= 0.0, "speed_scale_prior_sigma", ">= 0", speed_scale_prior_sigma);
-  check(gyro_bias_prior_sigma_radps >= 0.0, "gyro_bias_prior_sigma_radps", ">= 0", gyro_bias_prior_sigma_radps);
+  check(gyro_bias_prior_sigma_radps >= 0.0, "gyro_bias_prior_sigma_radps", ">= 0",
+        gyro_bias_prior_sigma_radps);
   check(gyro_scale_prior_sigma >= 0.0, "gyro_scale_prior_sigma", ">= 0", gyro_scale_prior_sigma);
   check(can_latency_prior_sigma_s >= 0.0, "can_latency_prior_sigma_s", ">= 0", can_latency_prior_sigma_s);
-  check(speed_scale_walk_per_sqrt_s >= 0.0, "speed_scale_walk_per_sqrt_s", ">= 0", speed_scale_walk_per_sqrt_s);
-  check(gyro_bias_walk_radps_per_sqrt_s >= 0.0, "gyro_bias_walk_radps_per_sqrt_s", ">= 0", gyro_bias_walk_radps_per_sqrt_s);
+  check(speed_scale_walk_per_sqrt_s >= 0.0, "speed_scale_walk_per_sqrt_s", ">= 0",
+        speed_scale_walk_per_sqrt_s);
+  check(gyro_bias_walk_radps_per_sqrt_s >= 0.0, "gyro_bias_walk_radps_per_sqrt_s", ">= 0",
+        gyro_bias_walk_radps_per_sqrt_s);
   check(gyro_scale_walk_per_sqrt_s >= 0.0, "gyro_scale_walk_per_sqrt_s", ">= 0", gyro_scale_walk_per_sqrt_s);
   check(gyro_wobble_radps >= 0.0, "gyro_wobble_radps", ">= 0", gyro_wobble_radps);
   check(gyro_wobble_correlation_s > 0.0, "gyro_wobble_correlation_s", "> 0", gyro_wobble_correlation_s);
   check(gyro_scale_correlation_s > 0.0, "gyro_scale_correlation_s", "> 0", gyro_scale_correlation_s);
-  check(gnss_error_rate_correlation_s > 0.0, "gnss_error_rate_correlation_s", "> 0", gnss_error_rate_correlation_s);
+  check(gnss_error_rate_correlation_s > 0.0, "gnss_error_rate_correlation_s", "> 0",
+        gnss_error_rate_correlation_s);
   check(course_baseline_m > 0.0, "course_baseline_m", "> 0", course_baseline_m);
   check(unmoved_fix_slack_m >= 0.0, "unmoved_fix_slack_m", ">= 0", unmoved_fix_slack_m);
   check(nis_window_fixes >= 1, "nis_window_fixes", ">= 1", nis_window_fixes);
   check(cusum_drift_k > 0.0, "cusum_drift_k (detect.monitor_cusum_drift_k)", "> 0", cusum_drift_k);
-  check(standstill_position_sigma_m >= 0.0, "standstill_position_sigma_m", ">= 0", standstill_position_sigma_m);
+  check(standstill_position_sigma_m >= 0.0, "standstill_position_sigma_m", ">= 0",
+        standstill_position_sigma_m);
   check(warmup_fixes >= 0, "warmup_fixes", ">= 0", warmup_fixes);
   each(gyro_wobble_candidates_radps, "gyro_wobble_candidates_radps", false);
   each(gyro_wobble_correlation_candidates_s, "gyro_wobble_correlation_candidates_s", true);

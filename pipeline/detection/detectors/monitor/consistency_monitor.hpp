@@ -31,7 +31,8 @@ struct MonitorOptions {
   double initial_gyro_bias_radps = 0.0;     ///< training fit; the state tracks it per drive
   double initial_heading_sigma_rad = 0.05;
   // Priors of the car's own constants: how much cars differ, not how well the training car was
-  // fitted (CAN 1-2 % low by tyre, phone gyros 10-20 % off in scale and 0.1 deg/s in bias). The filter learns this car's values in its first seconds.
+  // fitted (CAN 1-2 % low by tyre, phone gyros 10-20 % off in scale and 0.1 deg/s in bias). The
+  // filter learns this car's values in its first seconds.
   double speed_scale_prior_sigma = 0.03;
   double gyro_bias_prior_sigma_radps = 0.01;
   /// Small on purpose: a scale state learns a wobbling gyro's dilution as scale (docs/noise-models.md);
