@@ -3,9 +3,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <stdexcept>
+#include <variant>
 
 #include "align/align.hpp"
 #include "core/error.hpp"
@@ -18,23 +21,44 @@ namespace gnssguard {
 namespace {
 namespace fs = std::filesystem;
 
-struct NumericKey {
-  const char* key;
-  double ScenarioSpec::*member;
-};
+// The numeric keys every type takes, before and after the type's own in the order scenarios expand.
+constexpr std::string_view kCommonNumbersBefore[] = {"onset_s", "duration_s"};
+constexpr std::string_view kCommonNumbersAfter[] = {"noise_m"};
+// The other keys every type takes.
+constexpr std::string_view kCommonKeys[] = {"type", "name", "segment", "onset", "seed"};
 
-const std::vector<NumericKey>& numeric_keys() {
-  static const std::vector<NumericKey> keys = {
-      {"onset_s", &ScenarioSpec::onset_s}, {"duration_s", &ScenarioSpec::duration_s},
-      {"route_spacing_m", &ScenarioSpec::route_spacing_m}, {"offset_m", &ScenarioSpec::offset_m},
-      {"bearing_deg", &ScenarioSpec::bearing_deg}, {"rate_mps", &ScenarioSpec::rate_mps},
-      {"accel_mps2", &ScenarioSpec::accel_mps2}, {"rate_degps", &ScenarioSpec::rate_degps},
-      {"max_angle_deg", &ScenarioSpec::max_angle_deg}, {"angle_deg", &ScenarioSpec::angle_deg},
-      {"turn_s", &ScenarioSpec::turn_s}, {"decel_mps2", &ScenarioSpec::decel_mps2},
-      {"speed_mps", &ScenarioSpec::speed_mps}, {"delay_s", &ScenarioSpec::delay_s},
-      {"noise_m", &ScenarioSpec::noise_m},
-  };
+bool contains(const std::vector<std::string_view>& keys, std::string_view key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+/// Every key a scenario of `type` takes.
+std::vector<std::string_view> scenario_keys(AttackType type) {
+  std::vector<std::string_view> keys(std::begin(kCommonKeys), std::end(kCommonKeys));
+  keys.insert(keys.end(), std::begin(kCommonNumbersBefore), std::end(kCommonNumbersBefore));
+  keys.insert(keys.end(), std::begin(kCommonNumbersAfter), std::end(kCommonNumbersAfter));
+  for (std::string_view key : attack_number_keys(type)) keys.push_back(key);
+  for (std::string_view key : attack_choice_keys(type)) keys.push_back(key);
   return keys;
+}
+
+/// A key of another attack type on this scenario is an error, as an unknown key is.
+void reject_foreign_keys(const ManifestSection& table, AttackType type) {
+  const std::vector<std::string_view> own = scenario_keys(type);
+  for (std::string_view key : all_attack_keys()) {
+    if (table.has(key) && !contains(own, key)) {
+      throw ConfigError(table.file(), table.key_name(key),
+                        fmt::format("not a parameter of a {} scenario (it takes {})", to_string(type),
+                                    fmt::join(own, ", ")));
+    }
+  }
+}
+
+/// Sets the numeric key `key` of a scenario: a common one or one of its type's parameters.
+void set_number(ScenarioSpec& spec, std::string_view key, double value) {
+  if (key == "onset_s") spec.onset_s = value;
+  else if (key == "duration_s") spec.duration_s = value;
+  else if (key == "noise_m") spec.noise_m = value;
+  else if (!set_attack_number(spec.parameters, key, value)) throw std::logic_error("not a key of its type");
 }
 
 /// One scenario as attacks.h5 holds it: the clean fixes, the spoofed track and the offset between them.
@@ -43,7 +67,7 @@ AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, c
   AttackScenarioRecord record;
   record.id = std::move(id);
   record.name = spec.name;
-  record.type = to_string(spec.type);
+  record.type = to_string(spec.type());
   record.segment = static_cast<std::int64_t>(spec.segment);
   record.onset_s = spec.onset_s;
   record.duration_s = spec.duration_s;
@@ -73,8 +97,10 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     ScenarioSpec& spec = base.spec;
     base.parameters_text = table.canonical_text();
     base.keys = {table.file(), table.key_name("onset_s"), table.key_name("onset"), table.key_name("segment"), table.key_name("route")};
-    spec.type = parse_attack_type(table.string("type", "jump"), table.key_name("type"), table.file());
-    spec.name = table.string("name", to_string(spec.type));
+    const AttackType type = parse_attack_type(table.string("type", "jump"), table.key_name("type"), table.file());
+    reject_foreign_keys(table, type);
+    spec.parameters = default_parameters(type);
+    spec.name = table.string("name", to_string(type));
     if (table.has("segment")) {
       try {
         spec.segment = static_cast<std::size_t>(table.integer("segment", 0, 0));
@@ -85,24 +111,35 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
       base.segment_rule = "last";
     }
     if (table.has("onset") ) base.onset_at_route_start = table.string("onset", "route_start", {"route_start"}) == "route_start";
-    if (table.has("route")) base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
-    spec.route_mode = parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"), table.file());
-    base.anchor_route = table.boolean("anchor_route", spec.route_mode == RouteMode::true_speed);
-    spec.direction = parse_drift_direction(table.string("direction", "across"), table.key_name("direction"), table.file());
+    if (auto* route = std::get_if<RouteParameters>(&spec.parameters)) {
+      if (table.has("route")) base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
+      route->route_mode = parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"), table.file());
+      base.anchor_route = table.boolean("anchor_route", route->route_mode == RouteMode::true_speed);
+    }
+    if (auto* drift = std::get_if<DriftParameters>(&spec.parameters)) {
+      drift->direction = parse_drift_direction(table.string("direction", "across"), table.key_name("direction"), table.file());
+    }
     spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, 0));
+    if ((base.segment_rule == "last_passing_route_start" || base.onset_at_route_start) && base.route_file.empty()) {
+      throw ConfigError(table.file(), base.onset_at_route_start ? base.keys.onset : base.keys.segment,
+                        "\"route_start\" rules need a route file (route = \"<file>\")");
+    }
 
     // Numeric keys: a scalar sets the value, a list expands into one scenario per value.
     std::vector<ScenarioPlan> expanded = {base};
-    for (const NumericKey& key : numeric_keys()) {
-      if (!table.has(key.key)) continue;
-      const std::vector<double> values = table.is_array(key.key) ? table.numbers(key.key, {}) : std::vector<double>{table.number(key.key, 0.0)};
-      if (values.empty()) throw ConfigError(table.file(), table.key_name(key.key), "empty list");
+    std::vector<std::string_view> number_keys(std::begin(kCommonNumbersBefore), std::end(kCommonNumbersBefore));
+    for (std::string_view key : attack_number_keys(type)) number_keys.push_back(key);
+    number_keys.insert(number_keys.end(), std::begin(kCommonNumbersAfter), std::end(kCommonNumbersAfter));
+    for (std::string_view key : number_keys) {
+      if (!table.has(key)) continue;
+      const std::vector<double> values = table.is_array(key) ? table.numbers(key, {}) : std::vector<double>{table.number(key, 0.0)};
+      if (values.empty()) throw ConfigError(table.file(), table.key_name(key), "empty list");
       std::vector<ScenarioPlan> next;
       for (const ScenarioPlan& plan : expanded) {
         for (double value : values) {
           ScenarioPlan copy = plan;
-          copy.spec.*key.member = value;
-          if (values.size() > 1) copy.spec.name += fmt::format("@{}={:g}", key.key, value);
+          set_number(copy.spec, key, value);
+          if (values.size() > 1) copy.spec.name += fmt::format("@{}={:g}", key, value);
           next.push_back(copy);
         }
       }
@@ -110,7 +147,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     }
     table.finish();
     for (ScenarioPlan& plan : expanded) {
-      if (plan.spec.type == AttackType::route && plan.route_file.empty()) {
+      if (plan.spec.type() == AttackType::route && plan.route_file.empty()) {
         throw ConfigError(table.file(), table.key_name("route"), "a route attack needs route = \"<file.kml|.gpx|.csv>\"");
       }
       plan.spec.validate(table.file(), [&](std::string_view key) { return table.key_name(key); });

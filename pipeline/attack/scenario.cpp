@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <variant>
 
 #include "core/error.hpp"
 #include "core/random_numbers.hpp"
@@ -14,9 +16,6 @@
 
 namespace gnssguard {
 namespace {
-
-constexpr const char* kAttackNames[] = {"route", "turn_by_turn", "overshoot", "stop", "start", "wrong_turn",
-                                        "jump",  "drift",        "rotate",    "replay", "freeze"};
 
 constexpr std::uint64_t kFakeFixNoiseStream = 1;  // mix_seed stream id of the fake-fix noise
 
@@ -85,72 +84,111 @@ void integrate_steps(const AlignedSegment& clean, Eigen::Index onset, Track& fak
   }
 }
 
-// Heading offset from the true course, deg, at tau seconds after onset.
-double heading_offset_deg(const ScenarioSpec& spec, double tau_s) {
-  switch (spec.type) {
-    case AttackType::rotate:
-      return spec.rate_degps * tau_s;
-    case AttackType::turn_by_turn:
-      return std::copysign(std::min(std::abs(spec.rate_degps) * tau_s, spec.max_angle_deg), spec.rate_degps);
-    case AttackType::wrong_turn:
-      return spec.angle_deg * std::min(tau_s / spec.turn_s, 1.0);
-    default:
-      return 0.0;
-  }
-}
-
-void bent_heading(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+// Dead-reckons the fake at the true step lengths, its heading the true course plus
+// offset_deg(tau), tau seconds after onset.
+template <typename OffsetFn>
+void bent_heading(const AlignedSegment& clean, Eigen::Index onset, Track& fake, OffsetFn offset_deg) {
   const double t0 = clean.t_boot_s[onset];
-  const double held_course_deg = pre_onset_course_deg(clean, onset);
   integrate_steps(
       clean, onset, fake, [&](Eigen::Index i) { return clean_step_m(clean, i); },
-      [&](Eigen::Index i) {
-        if (spec.type == AttackType::overshoot) return held_course_deg;
-        return clean_course_deg(clean, i) + heading_offset_deg(spec, clean.t_boot_s[i] - t0);
-      });
+      [&](Eigen::Index i) { return clean_course_deg(clean, i) + offset_deg(clean.t_boot_s[i] - t0); });
 }
 
 // Fake speed profile for stop/start: a linear ramp clamped at 0 (stop) or at the top speed (start),
 // with its distance in closed form so a stopped fake stands exactly still.
-void speed_ramp(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+template <typename DistanceFn, typename BearingFn>
+void speed_ramp(const AlignedSegment& clean, Eigen::Index onset, Track& fake, DistanceFn distance,
+                BearingFn bearing_deg) {
   const double t0 = clean.t_boot_s[onset];
-  const bool stop = spec.type == AttackType::stop;
-  const double v0 = clean.gnss_speed_mps[onset];
-  auto distance = [&](double tau_s) {
-    if (stop) {
-      const double moving_s = std::min(tau_s, v0 / spec.decel_mps2);
-      return v0 * moving_s - 0.5 * spec.decel_mps2 * moving_s * moving_s;
-    }
-    const double ramp_s = spec.accel_mps2 > 0 ? std::min(tau_s, spec.speed_mps / spec.accel_mps2) : 0.0;
-    return 0.5 * spec.accel_mps2 * ramp_s * ramp_s + spec.speed_mps * (tau_s - ramp_s);
-  };
-  const double held_course_deg = pre_onset_course_deg(clean, onset);
   integrate_steps(
       clean, onset, fake,
       [&](Eigen::Index i) { return distance(clean.t_boot_s[i + 1] - t0) - distance(clean.t_boot_s[i] - t0); },
-      [&](Eigen::Index i) { return stop ? clean_course_deg(clean, i) : held_course_deg; });
+      bearing_deg);
 }
 
-void offset_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+// The fake is the clean fix moved by offset_m(tau) towards bearing_deg(i), tau seconds after onset.
+template <typename OffsetFn, typename BearingFn>
+void offset_attack(const AlignedSegment& clean, Eigen::Index onset, Track& fake, OffsetFn offset_m,
+                   BearingFn bearing_deg) {
   const double t0 = clean.t_boot_s[onset];
   for (Eigen::Index i = onset; i < clean.fix_count(); ++i) {
     const double tau_s = clean.t_boot_s[i] - t0;
-    double offset_m = spec.offset_m, bearing_deg = spec.bearing_deg;
-    if (spec.type == AttackType::drift) {
-      offset_m = spec.rate_mps * tau_s + 0.5 * spec.accel_mps2 * tau_s * tau_s;
-      // The receiver's own course over ground: smooth, unlike the bearing between two noisy fixes.
-      if (spec.direction == DriftDirection::along) bearing_deg = clean.bearing_deg[i];
-      if (spec.direction == DriftDirection::across) bearing_deg = clean.bearing_deg[i] + 90.0;
-    }
-    fake[i] = destination_point(clean.lat_deg[i], clean.lon_deg[i], bearing_deg, offset_m);
+    fake[i] = destination_point(clean.lat_deg[i], clean.lon_deg[i], bearing_deg(i), offset_m(tau_s));
   }
 }
 
-void replay_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset, Track& fake) {
+// One fake track per attack type, written into `fake` from the onset fix on.
+struct FakeTrackBuilder {
+  const AlignedSegment& clean;
+  const ScenarioSpec& spec;
+  Eigen::Index onset;
+  const std::vector<LatLonDeg>* route;
+  Track& fake;
+
+  void operator()(const RouteParameters& p) const;
+  void operator()(const TurnByTurnParameters& p) const {
+    bent_heading(clean, onset, fake, [&](double tau_s) {
+      return std::copysign(std::min(std::abs(p.rate_degps) * tau_s, p.max_angle_deg), p.rate_degps);
+    });
+  }
+  void operator()(const OvershootParameters&) const {
+    const double held_course_deg = pre_onset_course_deg(clean, onset);
+    integrate_steps(
+        clean, onset, fake, [&](Eigen::Index i) { return clean_step_m(clean, i); },
+        [&](Eigen::Index) { return held_course_deg; });
+  }
+  void operator()(const StopParameters& p) const {
+    const double v0 = clean.gnss_speed_mps[onset];
+    speed_ramp(
+        clean, onset, fake,
+        [&](double tau_s) {
+          const double moving_s = std::min(tau_s, v0 / p.decel_mps2);
+          return v0 * moving_s - 0.5 * p.decel_mps2 * moving_s * moving_s;
+        },
+        [&](Eigen::Index i) { return clean_course_deg(clean, i); });
+  }
+  void operator()(const StartParameters& p) const {
+    const double held_course_deg = pre_onset_course_deg(clean, onset);
+    speed_ramp(
+        clean, onset, fake,
+        [&](double tau_s) {
+          const double ramp_s = p.accel_mps2 > 0 ? std::min(tau_s, p.speed_mps / p.accel_mps2) : 0.0;
+          return 0.5 * p.accel_mps2 * ramp_s * ramp_s + p.speed_mps * (tau_s - ramp_s);
+        },
+        [&](Eigen::Index) { return held_course_deg; });
+  }
+  void operator()(const WrongTurnParameters& p) const {
+    bent_heading(clean, onset, fake, [&](double tau_s) { return p.angle_deg * std::min(tau_s / p.turn_s, 1.0); });
+  }
+  void operator()(const JumpParameters& p) const {
+    offset_attack(
+        clean, onset, fake, [&](double) { return p.offset_m; }, [&](Eigen::Index) { return p.bearing_deg; });
+  }
+  void operator()(const DriftParameters& p) const {
+    offset_attack(
+        clean, onset, fake, [&](double tau_s) { return p.rate_mps * tau_s + 0.5 * p.accel_mps2 * tau_s * tau_s; },
+        // The receiver's own course over ground: smooth, unlike the bearing between two noisy fixes.
+        [&](Eigen::Index i) {
+          if (p.direction == DriftDirection::along) return clean.bearing_deg[i];
+          if (p.direction == DriftDirection::across) return clean.bearing_deg[i] + 90.0;
+          return p.bearing_deg;
+        });
+  }
+  void operator()(const RotateParameters& p) const {
+    bent_heading(clean, onset, fake, [&](double tau_s) { return p.rate_degps * tau_s; });
+  }
+  void operator()(const ReplayParameters& p) const;
+  void operator()(const FreezeParameters&) const {
+    const LatLonDeg held = fake[onset];
+    std::fill(fake.begin() + onset, fake.end(), held);
+  }
+};
+
+void FakeTrackBuilder::operator()(const ReplayParameters& p) const {
   const Eigen::Index n = clean.fix_count();
   Eigen::Index k = 0;  // clean.t_boot_s[k] <= t < clean.t_boot_s[k + 1], advanced monotonically
   for (Eigen::Index i = onset; i < n; ++i) {
-    const double t = clean.t_boot_s[i] - spec.delay_s;
+    const double t = clean.t_boot_s[i] - p.delay_s;
     if (t <= clean.t_boot_s[0]) {
       fake[i] = {clean.lat_deg[0], clean.lon_deg[0]};
       continue;
@@ -162,14 +200,13 @@ void replay_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen:
   }
 }
 
-void route_attack(const AlignedSegment& clean, const ScenarioSpec& spec, Eigen::Index onset,
-                  const std::vector<LatLonDeg>* route, Track& fake) {
+void FakeTrackBuilder::operator()(const RouteParameters& p) const {
   if (route == nullptr || route->size() < 2) {
     throw DataError(clean.source, spec.name, "route attack needs a route of at least 2 points");
   }
   const Eigen::Index n = clean.fix_count();
-  if (spec.route_mode == RouteMode::naive) {
-    const Track vertices = spec.route_spacing_m > 0 ? resample_route(*route, spec.route_spacing_m) : *route;
+  if (p.route_mode == RouteMode::naive) {
+    const Track vertices = p.route_spacing_m > 0 ? resample_route(*route, p.route_spacing_m) : *route;
     for (Eigen::Index i = onset; i < n; ++i) {
       fake[i] = vertices[std::min<std::size_t>(static_cast<std::size_t>(i - onset), vertices.size() - 1)];
     }
@@ -201,29 +238,6 @@ void add_noise(const ScenarioSpec& spec, const Window& window, Track& fake) {
 
 }  // namespace
 
-AttackType parse_attack_type(const std::string& text, const std::string& key, const std::string& file) {
-  for (std::size_t i = 0; i < std::size(kAttackNames); ++i) {
-    if (text == kAttackNames[i]) return static_cast<AttackType>(i);
-  }
-  throw ConfigError(file, key,
-                    fmt::format("unknown attack type '{}', expected one of {}", text, fmt::join(kAttackNames, ", ")));
-}
-
-std::string to_string(AttackType type) { return kAttackNames[static_cast<std::size_t>(type)]; }
-
-RouteMode parse_route_mode(const std::string& text, const std::string& key, const std::string& file) {
-  if (text == "naive") return RouteMode::naive;
-  if (text == "true_speed") return RouteMode::true_speed;
-  throw ConfigError(file, key, fmt::format("unknown route mode '{}', expected naive or true_speed", text));
-}
-
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key, const std::string& file) {
-  if (text == "along") return DriftDirection::along;
-  if (text == "across") return DriftDirection::across;
-  if (text == "bearing") return DriftDirection::bearing;
-  throw ConfigError(file, key, fmt::format("unknown drift direction '{}', expected along, across or bearing", text));
-}
-
 void ScenarioSpec::validate(const std::string& file, const std::function<std::string(std::string_view)>& key_name) const {
   auto check = [&](const char* key, double value, bool positive) {
     if (!std::isfinite(value) || value < 0 || (positive && value == 0)) {
@@ -234,16 +248,9 @@ void ScenarioSpec::validate(const std::string& file, const std::function<std::st
   check("onset_s", onset_s, false);
   check("noise_m", noise_m, false);
   if (!std::isfinite(duration_s)) check("duration_s", duration_s, false);
-  switch (type) {
-    case AttackType::route: check("route_spacing_m", route_spacing_m, false); break;
-    case AttackType::jump: check("offset_m", offset_m, false); break;
-    case AttackType::drift: check("rate_mps", rate_mps, false); check("accel_mps2", accel_mps2, false); break;
-    case AttackType::turn_by_turn: check("max_angle_deg", max_angle_deg, false); break;
-    case AttackType::wrong_turn: check("turn_s", turn_s, true); break;
-    case AttackType::stop: check("decel_mps2", decel_mps2, true); break;
-    case AttackType::start: check("speed_mps", speed_mps, false); check("accel_mps2", accel_mps2, false); break;
-    case AttackType::replay: check("delay_s", delay_s, false); break;
-    default: break;
+  if (const std::optional<ParameterProblem> problem = check_attack_parameters(parameters)) {
+    throw ConfigError(file, key_name ? key_name(problem->key) : fmt::format("{}.{}", name, problem->key),
+                      problem->reason);
   }
 }
 
@@ -262,8 +269,9 @@ double route_length_m(const std::vector<LatLonDeg>& route) {
 void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
                       const std::vector<LatLonDeg>& route, Eigen::Index onset, const ScenarioKeys& keys) {
   const Eigen::Index n = clean.fix_count();
-  if (spec.route_mode == RouteMode::naive) {
-    const std::size_t vertices = spec.route_spacing_m > 0 ? resample_route(route, spec.route_spacing_m).size() : route.size();
+  const RouteParameters& p = std::get<RouteParameters>(spec.parameters);
+  if (p.route_mode == RouteMode::naive) {
+    const std::size_t vertices = p.route_spacing_m > 0 ? resample_route(route, p.route_spacing_m).size() : route.size();
     const auto fixes_left = static_cast<std::size_t>(n - onset);
     if (vertices > fixes_left) {
       throw ConfigError(keys.manifest, keys.route,
@@ -295,7 +303,7 @@ void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segmen
                       fmt::format("onset {} s is past the last fix of segment {} at {:.1f} s", spec.onset_s, segment_index,
                                   last_fix_s));
   }
-  if (spec.type == AttackType::route && route != nullptr && route->size() >= 2) {
+  if (spec.type() == AttackType::route && route != nullptr && route->size() >= 2) {
     check_route_fits(clean, segment_index, spec, *route, attack_window(clean, spec).onset, keys);
   }
 }
@@ -331,23 +339,7 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
   const Window window = attack_window(clean, spec);
   const Eigen::Index n = clean.fix_count();
   Track fake = clean_points(clean);
-  switch (spec.type) {
-    case AttackType::route: route_attack(clean, spec, window.onset, route, fake); break;
-    case AttackType::turn_by_turn:
-    case AttackType::overshoot:
-    case AttackType::wrong_turn:
-    case AttackType::rotate: bent_heading(clean, spec, window.onset, fake); break;
-    case AttackType::stop:
-    case AttackType::start: speed_ramp(clean, spec, window.onset, fake); break;
-    case AttackType::jump:
-    case AttackType::drift: offset_attack(clean, spec, window.onset, fake); break;
-    case AttackType::replay: replay_attack(clean, spec, window.onset, fake); break;
-    case AttackType::freeze: {
-      const LatLonDeg held = fake[window.onset];
-      std::fill(fake.begin() + window.onset, fake.end(), held);
-      break;
-    }
-  }
+  std::visit(FakeTrackBuilder{clean, spec, window.onset, route, fake}, spec.parameters);
   add_noise(spec, window, fake);
 
   SpoofedTrack spoofed{clean.lat_deg, clean.lon_deg, clean.gnss_speed_mps,

@@ -14,67 +14,25 @@
 #include <vector>
 
 #include "align/aligned_segment.hpp"
-#include "attack/route_file.hpp"
+#include "attack/attack_parameters.hpp"
+#include "geo/lat_lon.hpp"
 
 namespace gnssguard {
 
-enum class AttackType {
-  route,         ///< fake position follows a route polyline (route_mode: naive or true_speed)
-  turn_by_turn,  ///< fake heading bent away from the true one at rate_degps, up to max_angle_deg
-  overshoot,     ///< fake keeps the pre-onset heading at the true speed while the car turns
-  stop,          ///< fake decelerates at decel_mps2 to standstill and stays there
-  start,         ///< fake drives off from the onset position at accel_mps2 up to speed_mps
-  wrong_turn,    ///< fake turns by angle_deg (sign = direction, + clockwise) over turn_s
-  jump,          ///< sudden offset_m towards bearing_deg, kept afterwards
-  drift,         ///< offset growing as rate_mps * tau + accel_mps2 * tau^2 / 2 in `direction`
-  rotate,        ///< every step keeps its true length, turned by an angle rate_degps * tau
-  replay,        ///< the true track delayed by delay_s: fake(t) = clean(t - delay_s)
-  freeze,        ///< position held at the onset fix, reported speed 0
-};
-
-enum class RouteMode {
-  naive,       ///< one route vertex per fix (the paper's spoofer), then held at the last vertex
-  true_speed,  ///< moves along the route by the true (clean) step per fix, then held at its end
-};
-
-enum class DriftDirection { along, across, bearing };
-
-/// Parses the manifest spelling of each enum ("turn_by_turn", "true_speed", "across" ...).
-/// Throw ConfigError naming `file` and `key` with the accepted values.
-AttackType parse_attack_type(const std::string& text, const std::string& key = "type", const std::string& file = "");
-RouteMode parse_route_mode(const std::string& text, const std::string& key = "route_mode", const std::string& file = "");
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key = "direction",
-                                     const std::string& file = "");
-std::string to_string(AttackType type);
-
-/// One attack on one segment. Only the parameters of `type` are used; defaults are typical values.
+/// One attack on one segment: what every type has, and the parameters of its own type.
 struct ScenarioSpec {
   std::string name;
-  AttackType type = AttackType::jump;
   std::size_t segment = 0;  ///< index of the segment in align.h5 (the caller picks the segment)
   double onset_s = 10.0;     ///< attack starts at the first fix with t_boot_s >= t_boot_s[0] + onset_s
   double duration_s = 0.0;   ///< <= 0: to the end of the segment; afterwards the receiver is clean again
+  double noise_m = 0.0;      ///< std of white noise on each fake fix (east and north), m
+  std::uint64_t seed = 1;    ///< seeds the fake-fix noise
+  AttackParameters parameters = JumpParameters{};
 
-  RouteMode route_mode = RouteMode::naive;
-  double route_spacing_m = 0.0;  ///< naive: resample the route to this vertex spacing first (0: as given)
+  AttackType type() const { return attack_type(parameters); }
 
-  double offset_m = 10.0;     ///< jump
-  double bearing_deg = 90.0;  ///< jump, and drift with direction = bearing (clockwise from north)
-  double rate_mps = 0.5;      ///< drift: offset growth rate
-  double accel_mps2 = 0.0;    ///< drift: offset acceleration; start: acceleration of the fake
-  DriftDirection direction = DriftDirection::across;  ///< drift: along/right of the clean bearing_deg (course over ground), or bearing_deg
-  double rate_degps = 5.0;       ///< rotate, turn_by_turn: growth rate of the heading offset
-  double max_angle_deg = 30.0;   ///< turn_by_turn: the heading offset stops growing at this size
-  double angle_deg = 90.0;       ///< wrong_turn: total turn, + = clockwise (right), - = left
-  double turn_s = 3.0;           ///< wrong_turn: time over which the turn is made
-  double decel_mps2 = 3.0;       ///< stop: deceleration of the fake
-  double speed_mps = 10.0;       ///< start: top speed of the fake
-  double delay_s = 2.0;          ///< replay
-  double noise_m = 0.0;          ///< std of white noise on each fake fix (east and north), m
-  std::uint64_t seed = 1;        ///< seeds the fake-fix noise
-
-  /// Throws ConfigError for a negative or non-finite parameter of `type`, naming `file` and
-  /// key_name(key) (the manifest key; "<name>.<key>" when no key_name is given).
+  /// Throws ConfigError for a negative or non-finite parameter, naming `file` and key_name(key)
+  /// (the manifest key; "<name>.<key>" when no key_name is given).
   void validate(const std::string& file = "",
                 const std::function<std::string(std::string_view key)>& key_name = {}) const;
 };

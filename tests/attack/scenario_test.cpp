@@ -25,10 +25,10 @@ double course_deg(const Eigen::VectorXd& lat, const Eigen::VectorXd& lon, Eigen:
 }
 double wrap_deg(double angle) { return std::remainder(angle, 360.0); }
 
-ScenarioSpec spec_of(AttackType type) {
+ScenarioSpec spec_of(AttackParameters parameters) {
   ScenarioSpec spec;
   spec.name = "test";
-  spec.type = type;
+  spec.parameters = parameters;
   spec.onset_s = 10.0;
   return spec;
 }
@@ -42,7 +42,7 @@ TEST_F(Scenario, OnsetIsFirstFixAtOrAfterOnsetTimeAndPreOnsetIsUnchanged) {
   for (AttackType type : {AttackType::jump, AttackType::drift, AttackType::rotate, AttackType::replay,
                           AttackType::freeze, AttackType::stop, AttackType::start, AttackType::overshoot,
                           AttackType::wrong_turn, AttackType::turn_by_turn}) {
-    ScenarioSpec spec = spec_of(type);
+    ScenarioSpec spec = spec_of(default_parameters(type));
     spec.onset_s = 5.72;  // falls between fixes: onset must be the fix at 5.8 s (epoch 57 is dropped)
     const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
     ASSERT_NEAR(clean_.t_boot_s[fake.onset_fix] - clean_.t_boot_s[0], 5.8, 1e-9) << to_string(type);
@@ -57,7 +57,7 @@ TEST_F(Scenario, OnsetIsFirstFixAtOrAfterOnsetTimeAndPreOnsetIsUnchanged) {
 }
 
 TEST_F(Scenario, DurationEndsAttackAndRestoresCleanTrack) {
-  ScenarioSpec spec = spec_of(AttackType::jump);
+  ScenarioSpec spec = spec_of(JumpParameters{});
   spec.duration_s = 5.0;
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   Eigen::Index attacked = 0, expected = 0;
@@ -72,9 +72,7 @@ TEST_F(Scenario, DurationEndsAttackAndRestoresCleanTrack) {
 }
 
 TEST_F(Scenario, JumpHasTheAskedOffsetAndBearing) {
-  ScenarioSpec spec = spec_of(AttackType::jump);
-  spec.offset_m = 7.5;
-  spec.bearing_deg = 250.0;
+  ScenarioSpec spec = spec_of(JumpParameters{.offset_m = 7.5, .bearing_deg = 250.0});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   for (Eigen::Index i = fake.onset_fix; i < clean_.fix_count(); ++i) {
     ASSERT_NEAR(offset_m(clean_, fake, i), 7.5, 1e-6);
@@ -84,9 +82,7 @@ TEST_F(Scenario, JumpHasTheAskedOffsetAndBearing) {
 }
 
 TEST_F(Scenario, DriftGrowsAtTheRate) {
-  ScenarioSpec spec = spec_of(AttackType::drift);
-  spec.rate_mps = 0.8;
-  spec.direction = DriftDirection::across;
+  ScenarioSpec spec = spec_of(DriftParameters{.rate_mps = 0.8, .direction = DriftDirection::across});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   const double t0 = clean_.t_boot_s[fake.onset_fix];
   for (Eigen::Index i = fake.onset_fix; i < clean_.fix_count(); ++i) {
@@ -100,10 +96,8 @@ TEST_F(Scenario, DriftGrowsAtTheRate) {
 }
 
 TEST_F(Scenario, DriftWithAccelerationGrowsQuadratically) {
-  ScenarioSpec spec = spec_of(AttackType::drift);
-  spec.rate_mps = 0.0;
-  spec.accel_mps2 = 0.2;
-  spec.direction = DriftDirection::along;
+  ScenarioSpec spec =
+      spec_of(DriftParameters{.rate_mps = 0.0, .accel_mps2 = 0.2, .direction = DriftDirection::along});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   const Eigen::Index i = fake.onset_fix + 100;
   const double tau = clean_.t_boot_s[i] - clean_.t_boot_s[fake.onset_fix];
@@ -111,8 +105,7 @@ TEST_F(Scenario, DriftWithAccelerationGrowsQuadratically) {
 }
 
 TEST_F(Scenario, RotateKeepsEveryStepLengthAndHeadingErrorGrowsAtRate) {
-  ScenarioSpec spec = spec_of(AttackType::rotate);
-  spec.rate_degps = 4.0;
+  ScenarioSpec spec = spec_of(RotateParameters{.rate_degps = 4.0});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   const double t0 = clean_.t_boot_s[fake.onset_fix];
   for (Eigen::Index i = fake.onset_fix; i + 1 < clean_.fix_count(); ++i) {
@@ -126,16 +119,12 @@ TEST_F(Scenario, RotateKeepsEveryStepLengthAndHeadingErrorGrowsAtRate) {
 }
 
 TEST_F(Scenario, TurnByTurnSaturatesAtMaxAngleAndWrongTurnReachesItsAngle) {
-  ScenarioSpec bend = spec_of(AttackType::turn_by_turn);
-  bend.rate_degps = -10.0;
-  bend.max_angle_deg = 25.0;
+  ScenarioSpec bend = spec_of(TurnByTurnParameters{.rate_degps = -10.0, .max_angle_deg = 25.0});
   const SpoofedTrack bent = inject_attack(clean_, bend, nullptr);
   const Eigen::Index late = bent.onset_fix + 60;
   EXPECT_NEAR(wrap_deg(course_deg(bent.lat_deg, bent.lon_deg, late) - course_deg(clean_.lat_deg, clean_.lon_deg, late)),
               -25.0, 1e-6);
-  ScenarioSpec turn = spec_of(AttackType::wrong_turn);
-  turn.angle_deg = 90.0;
-  turn.turn_s = 4.0;
+  ScenarioSpec turn = spec_of(WrongTurnParameters{.angle_deg = 90.0, .turn_s = 4.0});
   const SpoofedTrack wrong = inject_attack(clean_, turn, nullptr);
   const Eigen::Index half = wrong.onset_fix + 20, done = wrong.onset_fix + 45;
   EXPECT_NEAR(wrap_deg(course_deg(wrong.lat_deg, wrong.lon_deg, half) - course_deg(clean_.lat_deg, clean_.lon_deg, half)),
@@ -145,7 +134,7 @@ TEST_F(Scenario, TurnByTurnSaturatesAtMaxAngleAndWrongTurnReachesItsAngle) {
 }
 
 TEST_F(Scenario, OvershootGoesStraightWhileTheCarTurns) {
-  ScenarioSpec spec = spec_of(AttackType::overshoot);
+  ScenarioSpec spec = spec_of(OvershootParameters{});
   spec.onset_s = 19.0;  // just before the arc starting at 20 s
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   const double held = course_deg(clean_.lat_deg, clean_.lon_deg, fake.onset_fix - 1);
@@ -157,8 +146,7 @@ TEST_F(Scenario, OvershootGoesStraightWhileTheCarTurns) {
 }
 
 TEST_F(Scenario, StopDeceleratesToStandstillAndStays) {
-  ScenarioSpec spec = spec_of(AttackType::stop);
-  spec.decel_mps2 = 4.0;
+  ScenarioSpec spec = spec_of(StopParameters{.decel_mps2 = 4.0});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   const double v0 = clean_.gnss_speed_mps[fake.onset_fix];
   const Eigen::Index one_s = fake.onset_fix + 10;
@@ -170,9 +158,7 @@ TEST_F(Scenario, StopDeceleratesToStandstillAndStays) {
 }
 
 TEST_F(Scenario, StartDrivesOffAtTheAskedAccelerationUpToTopSpeed) {
-  ScenarioSpec spec = spec_of(AttackType::start);
-  spec.accel_mps2 = 2.0;
-  spec.speed_mps = 6.0;
+  ScenarioSpec spec = spec_of(StartParameters{.accel_mps2 = 2.0, .speed_mps = 6.0});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   const Eigen::Index two_s = fake.onset_fix + 20;
   EXPECT_NEAR(fake.speed_mps[two_s], 2.0 * 2.05, 1e-6);
@@ -180,8 +166,7 @@ TEST_F(Scenario, StartDrivesOffAtTheAskedAccelerationUpToTopSpeed) {
 }
 
 TEST_F(Scenario, ReplayEqualsTheDelayedTrack) {
-  ScenarioSpec spec = spec_of(AttackType::replay);
-  spec.delay_s = 3.0;  // a whole number of epochs: fake(t) is the clean fix 3 s earlier
+  ScenarioSpec spec = spec_of(ReplayParameters{.delay_s = 3.0});  // a whole number of epochs: fake(t) is the clean fix 3 s earlier
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   Eigen::Index checked = 0;
   for (Eigen::Index i = fake.onset_fix; i < clean_.fix_count(); ++i) {
@@ -197,7 +182,7 @@ TEST_F(Scenario, ReplayEqualsTheDelayedTrack) {
 }
 
 TEST_F(Scenario, FreezeHoldsTheOnsetPositionWithZeroSpeed) {
-  const SpoofedTrack fake = inject_attack(clean_, spec_of(AttackType::freeze), nullptr);
+  const SpoofedTrack fake = inject_attack(clean_, spec_of(FreezeParameters{}), nullptr);
   const Eigen::Index last = clean_.fix_count() - 1;
   EXPECT_EQ(fake.lat_deg[last], clean_.lat_deg[fake.onset_fix]);
   EXPECT_EQ(fake.speed_mps[fake.onset_fix + 5], 0.0);
@@ -212,9 +197,7 @@ std::vector<LatLonDeg> exit_ramp(const AlignedSegment& clean, Eigen::Index from)
 }
 
 TEST_F(Scenario, RouteNaiveVisitsOneRouteVertexPerFix) {
-  ScenarioSpec spec = spec_of(AttackType::route);
-  spec.route_mode = RouteMode::naive;
-  spec.route_spacing_m = 5.0;
+  ScenarioSpec spec = spec_of(RouteParameters{.route_mode = RouteMode::naive, .route_spacing_m = 5.0});
   const auto route = exit_ramp(clean_, 100);
   const auto vertices = resample_route(route, 5.0);
   ASSERT_EQ(vertices.size(), 101u);
@@ -230,8 +213,7 @@ TEST_F(Scenario, RouteNaiveVisitsOneRouteVertexPerFix) {
 // fake step equals the true step, not CAN x dt (which would fall 1 % per step behind the truth).
 TEST_F(Scenario, RouteTrueSpeedStepsEqualTheTrueStepsWhenCanReadsLow) {
   clean_.can_speed_mps *= 0.99;
-  ScenarioSpec spec = spec_of(AttackType::route);
-  spec.route_mode = RouteMode::true_speed;
+  ScenarioSpec spec = spec_of(RouteParameters{.route_mode = RouteMode::true_speed});
   const auto route = exit_ramp(clean_, 100);
   const SpoofedTrack fake = inject_attack(clean_, spec, &route);
   EXPECT_NEAR(fake.lat_deg[fake.onset_fix], route[0].lat_deg, 1e-12);
@@ -247,12 +229,12 @@ TEST_F(Scenario, RouteTrueSpeedStepsEqualTheTrueStepsWhenCanReadsLow) {
 }
 
 TEST_F(Scenario, RouteAttackWithoutRouteIsAnError) {
-  EXPECT_THAT([&] { inject_attack(clean_, spec_of(AttackType::route), nullptr); },
+  EXPECT_THAT([&] { inject_attack(clean_, spec_of(RouteParameters{}), nullptr); },
               ::testing::ThrowsMessage<DataError>(::testing::HasSubstr("route attack needs a route")));
 }
 
 TEST_F(Scenario, OnsetPastTheEndIsAnError) {
-  ScenarioSpec spec = spec_of(AttackType::jump);
+  ScenarioSpec spec = spec_of(JumpParameters{});
   spec.onset_s = 100.0;
   EXPECT_THAT([&] { inject_attack(clean_, spec, nullptr); },
               ::testing::ThrowsMessage<DataError>(::testing::HasSubstr("onset 100 s is past the last fix at 60 s")));
@@ -282,7 +264,7 @@ Eigen::Index fixes_from(const AlignedSegment& clean, double onset_s) {
 }
 
 TEST_F(Scenario, OnsetPastTheLastFixIsAConfigErrorNamingTheManifestKey) {
-  ScenarioSpec spec = spec_of(AttackType::jump);
+  ScenarioSpec spec = spec_of(JumpParameters{});
   spec.onset_s = 100.0;
   EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 4, spec, nullptr, manifest_keys()); },
               ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
@@ -292,7 +274,7 @@ TEST_F(Scenario, OnsetPastTheLastFixIsAConfigErrorNamingTheManifestKey) {
 }
 
 TEST_F(Scenario, NaiveRouteWithMoreVerticesThanFixesLeftIsAConfigErrorNamingTheRouteKey) {
-  ScenarioSpec spec = spec_of(AttackType::route);
+  ScenarioSpec spec = spec_of(RouteParameters{});
   const auto fixes_left = static_cast<std::size_t>(fixes_from(clean_, spec.onset_s));
   const std::vector<LatLonDeg> fits = straight_route(clean_, fixes_left, 1.0);
   EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 0, spec, &fits, manifest_keys()));
@@ -304,8 +286,7 @@ TEST_F(Scenario, NaiveRouteWithMoreVerticesThanFixesLeftIsAConfigErrorNamingTheR
 }
 
 TEST_F(Scenario, TrueSpeedRouteLongerThanTheDistanceDrivenIsAConfigError) {
-  ScenarioSpec spec = spec_of(AttackType::route);
-  spec.route_mode = RouteMode::true_speed;
+  ScenarioSpec spec = spec_of(RouteParameters{.route_mode = RouteMode::true_speed});
   // 50 s at 10-14 m/s after a 10 s onset: 500 to 700 m of driving.
   const std::vector<LatLonDeg> short_route = straight_route(clean_, 41, 10.0);  // 400 m
   EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 0, spec, &short_route, manifest_keys()));
@@ -316,8 +297,7 @@ TEST_F(Scenario, TrueSpeedRouteLongerThanTheDistanceDrivenIsAConfigError) {
 }
 
 TEST_F(Scenario, BadParametersNameTheManifestKeyWhenGivenOne) {
-  ScenarioSpec spec = spec_of(AttackType::stop);
-  spec.decel_mps2 = -2.0;
+  ScenarioSpec spec = spec_of(StopParameters{.decel_mps2 = -2.0});
   EXPECT_THAT([&] { spec.validate("m.toml", [](std::string_view key) { return fmt::format("attack-inject.scenario[0].{} (line 4)", key); }); },
               ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
                   "m.toml: attack-inject.scenario[0].decel_mps2 (line 4): expected a finite value > 0, got -2")));
@@ -326,18 +306,17 @@ TEST_F(Scenario, BadParametersNameTheManifestKeyWhenGivenOne) {
 }
 
 TEST_F(Scenario, BadParametersAndNamesAreConfigErrors) {
-  ScenarioSpec spec = spec_of(AttackType::wrong_turn);
-  spec.turn_s = 0.0;
+  ScenarioSpec spec = spec_of(WrongTurnParameters{.turn_s = 0.0});
   EXPECT_THAT([&] { spec.validate(); },
               ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("test.turn_s: expected a finite value > 0, got 0")));
-  EXPECT_THAT([] { parse_attack_type("teleport", "attack.type"); },
+  EXPECT_THAT([] { parse_attack_type("teleport", "attack.type", "m.toml"); },
               ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("attack.type: unknown attack type 'teleport'")));
-  EXPECT_EQ(parse_attack_type("turn_by_turn"), AttackType::turn_by_turn);
+  EXPECT_EQ(parse_attack_type("turn_by_turn", "type", "m.toml"), AttackType::turn_by_turn);
   EXPECT_EQ(to_string(AttackType::freeze), "freeze");
 }
 
 TEST_F(Scenario, NoiseIsSeededAndReproducible) {
-  ScenarioSpec spec = spec_of(AttackType::jump);
+  ScenarioSpec spec = spec_of(JumpParameters{});
   spec.noise_m = 0.5;
   const SpoofedTrack a = inject_attack(clean_, spec, nullptr), b = inject_attack(clean_, spec, nullptr);
   EXPECT_EQ(a.lat_deg, b.lat_deg);

@@ -41,21 +41,22 @@ testing::DriveOptions noisy(std::uint64_t seed) {
   return o;
 }
 
-ScenarioSpec scenario(AttackType type, double onset_s) {
+ScenarioSpec scenario(AttackParameters parameters, double onset_s) {
   ScenarioSpec spec;
   spec.name = "t";
-  spec.type = type;
+  spec.parameters = parameters;
   spec.onset_s = onset_s;
   return spec;
 }
 
 TEST(StepDetector, PaperDetectorCatchesJumpAboveGammaOnFirstSpoofedFixButNotBelow) {
   const AlignedSegment clean = testing::synthetic_drive();
-  ScenarioSpec spec = scenario(AttackType::jump, 10.0);
+  ScenarioSpec spec = scenario(JumpParameters{}, 10.0);
+  JumpParameters& jump = std::get<JumpParameters>(spec.parameters);
   const PaperDetectorOptions paper;
   ASSERT_DOUBLE_EQ(paper.gamma_m(), 1.565);
-  spec.bearing_deg = clean.bearing_deg[100];  // along the course: the step grows by the offset
-  spec.offset_m = 1.7;
+  jump.bearing_deg = clean.bearing_deg[100];  // along the course: the step grows by the offset
+  jump.offset_m = 1.7;
   const SpoofedTrack above = inject_attack(clean, spec, nullptr);
   const DetectorOutput out = run_paper_detector(spoofed_input(clean, above), paper);
   const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, above, out.alarm);
@@ -64,7 +65,7 @@ TEST(StepDetector, PaperDetectorCatchesJumpAboveGammaOnFirstSpoofedFixButNotBelo
   EXPECT_EQ(d.time_to_detect_s, 0.0);
   EXPECT_EQ(alarm_count(out), 1u);  // afterwards the offset is kept and steps are true again
 
-  spec.offset_m = 1.4;
+  jump.offset_m = 1.4;
   const SpoofedTrack below = inject_attack(clean, spec, nullptr);
   EXPECT_EQ(alarm_count(run_paper_detector(spoofed_input(clean, below), paper)), 0u);
 }
@@ -94,9 +95,8 @@ TEST(StepDetector, CusumCatchesSlowDriftTheStepThresholdMisses) {
                                              parse_threshold_rule("max*1.5"));
   EXPECT_EQ(alarm_count(run_cusum_detector(clean_input(clean), cusum)), 0u);
 
-  ScenarioSpec spec = scenario(AttackType::drift, 10.0);
-  spec.direction = DriftDirection::along;
-  spec.rate_mps = 0.2;  // 2 cm more per step
+  // 2 cm more per step
+  ScenarioSpec spec = scenario(DriftParameters{.rate_mps = 0.2, .direction = DriftDirection::along}, 10.0);
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   const DetectorInput input = spoofed_input(clean, fake);
   const double step_threshold =
@@ -145,8 +145,7 @@ TEST(MotionDetector, CleanDriveWithArcAndGapsRaisesNoAlarm) {
 
 TEST(MotionDetector, RotateAttackPassesPaperDetectorButDisplacementAndHeadingCatchIt) {
   const AlignedSegment clean = testing::synthetic_drive(noisy(6));
-  ScenarioSpec spec = scenario(AttackType::rotate, 10.0);
-  spec.rate_degps = 5.0;
+  ScenarioSpec spec = scenario(RotateParameters{.rate_degps = 5.0}, 10.0);
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   const DetectorInput input = spoofed_input(clean, fake);
   EXPECT_EQ(alarm_count(run_paper_detector(input, {})), 0u);
@@ -172,7 +171,7 @@ TEST(MotionDetector, SteeringModelReplacesAMissingGyro) {
   const double threshold = calibrate_threshold(run_heading_detector(clean_input(clean), options, 0).score,
                                                parse_threshold_rule("max"));
   EXPECT_LT(threshold, 4.0);  // sigmas: the arc's 5.7 deg/s is followed
-  ScenarioSpec spec = scenario(AttackType::overshoot, 19.5);  // straight on while the car takes the arc
+  ScenarioSpec spec = scenario(OvershootParameters{}, 19.5);  // straight on while the car takes the arc
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake,
                                          run_heading_detector(spoofed_input(clean, fake), options, 1.5 * threshold).alarm);
@@ -182,7 +181,7 @@ TEST(MotionDetector, SteeringModelReplacesAMissingGyro) {
 
 TEST(MotionDetector, StopAttackIsCaughtByDisplacementOnceTheFakeHasSlowedAndWhileItStandsStill) {
   const AlignedSegment clean = testing::synthetic_drive(noisy(8));
-  ScenarioSpec spec = scenario(AttackType::stop, 10.0);  // 3 m/s^2 down to standstill, then held
+  ScenarioSpec spec = scenario(StopParameters{}, 10.0);  // 3 m/s^2 down to standstill, then held
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   MotionOptions options;
   options.gyro_bias_radps = 5e-4;
@@ -198,7 +197,7 @@ TEST(MotionDetector, StopAttackIsCaughtByDisplacementOnceTheFakeHasSlowedAndWhil
 
 TEST(MotionDetector, FreezeAttackIsCaughtByDisplacementAtOnceAndWhileTheFakeStandsStill) {
   const AlignedSegment clean = testing::synthetic_drive(noisy(8));
-  ScenarioSpec spec = scenario(AttackType::freeze, 10.0);
+  ScenarioSpec spec = scenario(FreezeParameters{}, 10.0);
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   MotionOptions options;
   options.gyro_bias_radps = 5e-4;

@@ -25,9 +25,8 @@ std::vector<LatLonDeg> spoofed_from_onset(const SpoofedTrack& track) {
 SpoofedTrack rotate_attack(const AlignedSegment& drive) {
   ScenarioSpec spec;
   spec.name = "rotate";
-  spec.type = AttackType::rotate;
+  spec.parameters = RotateParameters{.rate_degps = 5.0};
   spec.onset_s = 20.0;
-  spec.rate_degps = 5.0;
   return inject_attack(drive, spec, nullptr);
 }
 

@@ -84,9 +84,8 @@ TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHa
 
   ScenarioSpec spec;
   spec.name = "rotate";
-  spec.type = AttackType::rotate;
+  spec.parameters = RotateParameters{.rate_degps = 10.0};
   spec.onset_s = 20.0;
-  spec.rate_degps = 10.0;
   const SpoofedTrack fake = inject_attack(s, spec, nullptr);
   const DetectorInput attacked = make_detector_input(s, fake.lat_deg, fake.lon_deg, speed_times_dt(s));
   const AttackDetection by_step =
