@@ -15,6 +15,7 @@
 #include "core/manifest_paths.hpp"
 #include "core/parallel_for.hpp"
 #include "geo/haversine.hpp"
+#include "io/route_file.hpp"
 #include "schema/attacks_file.hpp"
 
 namespace gnssguard {

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "align/aligned_segment.hpp"
-#include "attack/route_file.hpp"
 #include "attack/scenario.hpp"
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "geo/lat_lon.hpp"
 
 namespace gnssguard {
 

@@ -1,5 +1,5 @@
 // Spoofed tracks scored by detect: the scenarios of attacks.h5, and external traces a researcher
-// brings (issue #5 item 5): a route file (KML/GPX/CSV, read by attack/route_file) or an HDF5 file
+// brings (issue #5 item 5): a route file (KML/GPX/CSV, read by io/route_file) or an HDF5 file
 // with the attacks.h5 layout, played against one segment of align.h5. Both become the same
 // SpoofedTrack, so they go through the same detectors, thresholds and metrics.
 #pragma once
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "align/aligned_segment.hpp"
-#include "attack/route_file.hpp"
+#include "io/route_file.hpp"
 #include "attack/scenario.hpp"
 
 namespace gnssguard {

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "attack/route_file.hpp"
+#include "io/kml_route.hpp"
 #include "geo/enu.hpp"
 
 namespace gnssguard::synth {

@@ -1,5 +1,5 @@
 // Road branches as spoofed-route KML, such as the freeway exit ramp that the paper's attack spoofs
-// the car onto (data/routes/freeway-exit-spoof.kml), written by attack/route_file's one KML writer.
+// the car onto (data/routes/freeway-exit-spoof.kml), written by io/kml_route's one KML writer.
 #pragma once
 
 #include <string>

@@ -7,7 +7,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "attack/route_file.hpp"
+#include "io/kml_route.hpp"
+#include "io/route_file.hpp"
 #include "io/hdf5_reader.hpp"
 #include "report/report_data.hpp"
 #include "report/report_tables.hpp"

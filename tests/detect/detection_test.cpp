@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "attack/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
+#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "core/manifest.hpp"

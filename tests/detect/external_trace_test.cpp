@@ -9,6 +9,7 @@
 
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
+#include "io/kml_route.hpp"
 #include "io/hdf5_writer.hpp"
 #include "support/test_support.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "attack/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
+#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "stats/distributions.hpp"
 

@@ -2,7 +2,7 @@
 // and only when that gives the same numbers; an error inside the parallel seed loop reaches the caller.
 #include <gtest/gtest.h>
 
-#include "attack/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
+#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "core/sha256.hpp"

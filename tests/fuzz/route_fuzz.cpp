@@ -9,7 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "attack/route_file.hpp"
+#include "io/kml_route.hpp"
+#include "io/route_file.hpp"
 #include "core/error.hpp"
 #include "scratch_folder.hpp"
 

@@ -1,5 +1,6 @@
 // Tests of reading and writing spoofed-route files (KML, GPX, CSV).
-#include "attack/route_file.hpp"
+#include "io/kml_route.hpp"
+#include "io/route_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
