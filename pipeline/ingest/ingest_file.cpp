@@ -78,22 +78,28 @@ SegmentStreams read_segment_streams(const Hdf5Reader& reader, const std::string&
   return streams;
 }
 
+std::string to_string(BadSegmentPolicy policy) { return policy == BadSegmentPolicy::skip ? "skip" : "fail"; }
+
 IngestOptions IngestOptions::from_manifest(ManifestSection section) {
   IngestOptions options;
-  options.on_bad_segment = section.string("on_bad_segment", options.on_bad_segment, {"fail", "skip"});
+  const std::string policy = section.string("on_bad_segment", to_string(options.on_bad_segment), {"fail", "skip"});
+  options.on_bad_segment = policy == "skip" ? BadSegmentPolicy::skip : BadSegmentPolicy::fail;
   section.finish();
   return options;
 }
 
-void ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments, const SegmentReadFunction& read,
-                     const IngestOptions& options, IngestSummary& summary, const std::function<void(const std::string&)>& warn) {
+IngestSummary ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments,
+                              const SegmentReadFunction& read, const IngestOptions& options,
+                              const std::function<void(const std::string&)>& warn) {
+  IngestSummary summary;
+  summary.segments_found = segments.size();
   Progress progress("ingest", "segments", segments.size());
   for (std::size_t i = 0; i < segments.size(); ++i) {
     std::optional<SegmentStreams> streams;
     try {
       streams = read(segments[i]);
     } catch (const DataError& error) {
-      if (options.on_bad_segment == "fail") throw;
+      if (options.on_bad_segment == BadSegmentPolicy::fail) throw;
       summary.skipped.push_back(fmt::format("{}: {}", segments[i].string(), error.what()));
       if (warn) warn(fmt::format("warning: skipped segment {}", error.what()));
     }
@@ -105,18 +111,17 @@ void ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path
     progress.update(i + 1);
   }
   progress.finish();
+  return summary;
 }
 
 IngestSummary run_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,
                          const IngestOptions& options, const Provenance& provenance,
                          const std::function<void(const std::string&)>& warn) {
-  IngestSummary summary;
   const std::vector<std::filesystem::path> segments = find_segments(data_root);
-  summary.segments_found = segments.size();
   if (segments.empty()) throw DataError(data_root.string(), "", "no comma2k19 segment (processed_log/GNSS/live_gnss_ublox) found");
 
   Hdf5Writer writer(output);
-  ingest_segments(writer, segments, read_segment, options, summary, warn);
+  const IngestSummary summary = ingest_segments(writer, segments, read_segment, options, warn);
   if (summary.segments_ingested == 0) {
     throw DataError(data_root.string(), "", fmt::format("all {} segments were bad; nothing to ingest", segments.size()));
   }

@@ -19,10 +19,19 @@ class Hdf5Reader;
 void write_segment_streams(Hdf5Writer& writer, const std::string& group, const SegmentStreams& streams);
 SegmentStreams read_segment_streams(const Hdf5Reader& reader, const std::string& group);
 
-/// Settings of the ingest stage ([ingest] in the manifest).
+/// What ingest does with a segment whose read or checks fail (ingest.on_bad_segment).
+enum class BadSegmentPolicy {
+  fail,  ///< stop at the first bad segment with its reason
+  skip,  ///< warn, skip it, count it in /summary
+};
+
+/// The manifest name ("fail", "skip").
+std::string to_string(BadSegmentPolicy policy);
+
+/// Settings of the ingest stage ([ingest] in the manifest). Its one setting is a name parsed into an
+/// enum, so there is nothing left for a validate() to check once it is read.
 struct IngestOptions {
-  /// "fail": stop at the first bad segment with its reason. "skip": warn, skip it, count it.
-  std::string on_bad_segment = "fail";
+  BadSegmentPolicy on_bad_segment = BadSegmentPolicy::fail;
 
   static IngestOptions from_manifest(ManifestSection section);
 };
@@ -36,11 +45,12 @@ struct IngestSummary {
 using SegmentReadFunction = std::function<SegmentStreams(const std::filesystem::path&)>;
 
 /// Reads each segment with `read` and writes it to /segments/<k> (k counts the ingested ones).
-/// With on_bad_segment = "skip", a segment whose read or checks fail (a DataError from `read`) is
-/// skipped and listed in `summary`; an error writing the file is never skipped, since it can leave
+/// With on_bad_segment = skip, a segment whose read or checks fail (a DataError from `read`) is
+/// skipped and listed in the summary; an error writing the file is never skipped, since it can leave
 /// a half-written /segments/<k>.
-void ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments, const SegmentReadFunction& read,
-                     const IngestOptions& options, IngestSummary& summary, const std::function<void(const std::string&)>& warn);
+IngestSummary ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments,
+                              const SegmentReadFunction& read, const IngestOptions& options,
+                              const std::function<void(const std::string&)>& warn);
 
 /// Reads every segment under `data_root` and writes `output` (atomically) with the provenance.
 /// `warn` receives one line per skipped segment.

@@ -7,6 +7,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -70,7 +74,7 @@ void assign_splits(LabelSet& labels, const LabelOptions& options, const std::vec
                    const std::string& manifest_file) {
   const auto total = static_cast<std::int64_t>(labels.size());
   labels.split.assign(static_cast<std::size_t>(total), kSplitTest);
-  if (options.split == "sources") {
+  if (options.split == LabelSplit::sources) {
     const std::vector<std::int64_t> split_of_segment = splits_by_source(sources, options, manifest_file);
     for (std::size_t i = 0; i < labels.split.size(); ++i) labels.split[i] = split_of_segment[static_cast<std::size_t>(labels.segment[i])];
     for (const SplitId id : {kSplitTrain, kSplitValidation, kSplitTest}) {
@@ -80,7 +84,7 @@ void assign_splits(LabelSet& labels, const LabelOptions& options, const std::vec
     }
     return;
   }
-  if (options.split == "segments") {
+  if (options.split == LabelSplit::segments) {
     const std::int64_t segment_count = labels.segment.empty() ? 0 : labels.segment.back() + 1;
     const auto train_segments = static_cast<std::int64_t>(std::llround(options.train_fraction * static_cast<double>(segment_count)));
     const auto validation_segments = static_cast<std::int64_t>(std::llround(options.validation_fraction * static_cast<double>(segment_count)));
@@ -95,7 +99,7 @@ void assign_splits(LabelSet& labels, const LabelOptions& options, const std::vec
   }
   std::int64_t train = options.train_count;
   std::int64_t validation = options.validation_count;
-  if (options.split == "fractions") {
+  if (options.split == LabelSplit::fractions) {
     train = static_cast<std::int64_t>(std::floor(options.train_fraction * static_cast<double>(total)));
     validation = static_cast<std::int64_t>(std::floor(options.validation_fraction * static_cast<double>(total)));
   } else if (train + validation > total) {
@@ -119,34 +123,98 @@ const std::vector<std::string>& available_feature_names() {
   return names;
 }
 
+namespace {
+
+constexpr std::pair<LabelSplit, const char*> kSplitNames[] = {
+    {LabelSplit::counts, "counts"}, {LabelSplit::fractions, "fractions"},
+    {LabelSplit::segments, "segments"}, {LabelSplit::sources, "sources"}};
+constexpr std::pair<LabelGapPolicy, const char*> kGapPolicyNames[] = {{LabelGapPolicy::drop, "drop"},
+                                                                      {LabelGapPolicy::keep, "keep"}};
+
+template <typename Enum, std::size_t N>
+std::vector<std::string> names_of(const std::pair<Enum, const char*> (&table)[N]) {
+  std::vector<std::string> names;
+  for (const auto& [value, name] : table) names.emplace_back(name);
+  return names;
+}
+
+template <typename Enum, std::size_t N>
+Enum value_of(const std::pair<Enum, const char*> (&table)[N], const std::string& name) {
+  for (const auto& [value, known] : table) {
+    if (name == known) return value;
+  }
+  throw std::logic_error("a name ManifestSection::string accepted is not in its table");
+}
+
+template <typename Enum, std::size_t N>
+std::string name_of(const std::pair<Enum, const char*> (&table)[N], Enum value) {
+  for (const auto& [known, name] : table) {
+    if (value == known) return name;
+  }
+  throw std::logic_error("an enum value outside its name table");
+}
+
+}  // namespace
+
+std::string to_string(LabelSplit split) { return name_of(kSplitNames, split); }
+std::string to_string(LabelGapPolicy policy) { return name_of(kGapPolicyNames, policy); }
+
 LabelOptions LabelOptions::from_manifest(ManifestSection section) {
   LabelOptions options;
   options.features = section.strings("features", options.features, available_feature_names());
-  if (options.features.empty()) throw ConfigError(section.file(), section.key_name("features"), "needs at least one feature");
-  options.earth_radius_m = section.number("earth_radius_m", options.earth_radius_m, 6.0e6, 6.5e6);
-  options.split = section.string("split", options.split, {"counts", "fractions", "segments", "sources"});
-  options.train_count = section.integer("train_count", options.train_count, 1);
-  options.validation_count = section.integer("validation_count", options.validation_count, 1);
-  options.train_fraction = section.number("train_fraction", options.train_fraction, 0.0, 1.0);
-  options.validation_fraction = section.number("validation_fraction", options.validation_fraction, 0.0, 1.0);
-  if (options.train_fraction + options.validation_fraction > 1.0 + 1e-12) {
-    throw ConfigError(section.file(), section.key_name("validation_fraction"),
-                      fmt::format("train_fraction + validation_fraction = {} exceeds 1", options.train_fraction + options.validation_fraction));
-  }
-  options.gap_policy = section.string("gap_policy", options.gap_policy, {"drop", "keep"});
+  options.earth_radius_m = section.number("earth_radius_m", options.earth_radius_m);
+  options.split = value_of(kSplitNames, section.string("split", to_string(options.split), names_of(kSplitNames)));
+  options.train_count = section.integer("train_count", options.train_count);
+  options.validation_count = section.integer("validation_count", options.validation_count);
+  options.train_fraction = section.number("train_fraction", options.train_fraction);
+  options.validation_fraction = section.number("validation_fraction", options.validation_fraction);
+  options.gap_policy = value_of(kGapPolicyNames, section.string("gap_policy", to_string(options.gap_policy),
+                                                                names_of(kGapPolicyNames)));
   options.train_sources = section.strings("train_sources", {});
   options.validation_sources = section.strings("validation_sources", {});
   options.test_sources = section.strings("test_sources", {});
-  const bool has_sources = !options.train_sources.empty() || !options.validation_sources.empty() || !options.test_sources.empty();
-  if (options.split == "sources") {
-    for (const char* key : {"train_sources", "validation_sources", "test_sources"}) {
-      if (section.strings(key, {}).empty()) throw ConfigError(section.file(), section.key_name(key), "split = \"sources\" needs a non-empty list");
-    }
-  } else if (has_sources) {
-    throw ConfigError(section.file(), section.key_name("split"), "the *_sources keys need split = \"sources\"");
-  }
+  options.validate(section.file(), [&](std::string_view key) { return section.key_name(key); });
   section.finish();
   return options;
+}
+
+void LabelOptions::validate(const std::string& manifest_file,
+                            const std::function<std::string(std::string_view)>& key_name) const {
+  auto fail = [&](const char* key, const std::string& reason) {
+    throw ConfigError(manifest_file, key_name ? key_name(key) : fmt::format("label.{}", key), reason);
+  };
+  if (features.empty()) fail("features", "needs at least one feature");
+  for (const std::string& name : features) {
+    const auto& available = available_feature_names();
+    if (std::find(available.begin(), available.end(), name) == available.end()) {
+      fail("features", fmt::format("\"{}\" is not one of {}", name, fmt::join(available, ", ")));
+    }
+  }
+  if (!(earth_radius_m >= 6.0e6 && earth_radius_m <= 6.5e6)) {
+    fail("earth_radius_m", fmt::format("{} is outside [6000000, 6500000]", earth_radius_m));
+  }
+  if (train_count < 1) fail("train_count", fmt::format("{} is below 1", train_count));
+  if (validation_count < 1) fail("validation_count", fmt::format("{} is below 1", validation_count));
+  if (!(train_fraction >= 0.0 && train_fraction <= 1.0)) {
+    fail("train_fraction", fmt::format("{} is outside [0, 1]", train_fraction));
+  }
+  if (!(validation_fraction >= 0.0 && validation_fraction <= 1.0)) {
+    fail("validation_fraction", fmt::format("{} is outside [0, 1]", validation_fraction));
+  }
+  if (train_fraction + validation_fraction > 1.0 + 1e-12) {
+    fail("validation_fraction",
+         fmt::format("train_fraction + validation_fraction = {} exceeds 1", train_fraction + validation_fraction));
+  }
+  const bool has_sources = !train_sources.empty() || !validation_sources.empty() || !test_sources.empty();
+  if (split == LabelSplit::sources) {
+    for (const auto& [key, list] : {std::pair{"train_sources", &train_sources},
+                                    std::pair{"validation_sources", &validation_sources},
+                                    std::pair{"test_sources", &test_sources}}) {
+      if (list->empty()) fail(key, "split = \"sources\" needs a non-empty list");
+    }
+  } else if (has_sources) {
+    fail("split", "the *_sources keys need split = \"sources\"");
+  }
 }
 
 std::size_t LabelSet::count(SplitId id) const {
@@ -174,7 +242,7 @@ void LabelBuilder::add_segment(const AlignedSegment& segment) {
   const Eigen::MatrixXd features = feature_matrix(segment, options_.features, manifest_file_);
   for (Eigen::Index i = 0; i + 1 < segment.fix_count(); ++i) {
     const bool gap = segment.gap[static_cast<std::size_t>(i)] != 0;
-    if (gap && options_.gap_policy == "drop") {
+    if (gap && options_.gap_policy == LabelGapPolicy::drop) {
       ++labels_.gap_steps_dropped;
       continue;
     }
@@ -248,8 +316,8 @@ void write_label_file(const std::filesystem::path& output, const LabelSet& label
   writer.set_attribute(label_file::kSummary, "validation", static_cast<std::int64_t>(labels.count(kSplitValidation)));
   writer.set_attribute(label_file::kSummary, "test", static_cast<std::int64_t>(labels.count(kSplitTest)));
   writer.set_attribute(label_file::kSummary, "gap_steps_dropped", static_cast<std::int64_t>(labels.gap_steps_dropped));
-  writer.set_attribute(label_file::kSummary, "gap_policy", options.gap_policy);
-  writer.set_attribute(label_file::kSummary, "split", options.split);
+  writer.set_attribute(label_file::kSummary, "gap_policy", to_string(options.gap_policy));
+  writer.set_attribute(label_file::kSummary, "split", to_string(options.split));
   writer.set_attribute(label_file::kSummary, "earth_radius_m", options.earth_radius_m);
   write_provenance(writer, provenance);
   writer.commit();

@@ -7,7 +7,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "align/aligned_segment.hpp"
@@ -19,26 +21,43 @@ namespace gnssguard {
 
 enum SplitId : std::int64_t { kSplitTrain = 0, kSplitValidation = 1, kSplitTest = 2 };
 
+/// How samples go to the train, validation and test splits (label.split).
+enum class LabelSplit {
+  counts,     ///< chronological, train_count then validation_count, the rest test (the paper: 4500/1487)
+  fractions,  ///< chronological by train_fraction and validation_fraction
+  segments,   ///< whole segments to each split by the fractions
+  sources,    ///< whole segments by folder: the split one of whose *_sources strings its path contains
+};
+
+/// What becomes of a gap step (a dropped epoch between its fixes) (label.gap_policy).
+enum class LabelGapPolicy {
+  drop,  ///< leaves the samples (paper-faithful: its model cannot know dt), counted
+  keep,  ///< kept and flagged in /samples/gap
+};
+
+/// The manifest names ("counts", "keep", ...), as label.h5's /summary records them.
+std::string to_string(LabelSplit split);
+std::string to_string(LabelGapPolicy policy);
+
 /// Settings of the label stage ([label]).
 struct LabelOptions {
   /// Feature columns by name; the paper's three by default. See available_feature_names().
   std::vector<std::string> features = {"can_speed_mps", "steering_deg", "accel_forward_mps2"};
   double earth_radius_m = kMeanEarthRadiusM;
-  /// "counts": chronological, train_count then validation_count, the rest test (the paper: 4500/1487).
-  /// "fractions": chronological by fractions. "segments": whole segments to each split by fractions.
-  /// "sources": whole segments by their folder: a segment goes to the split one of whose
-  /// *_sources strings its folder path contains (e.g. a dongle id: one car), exactly one.
-  std::string split = "fractions";
+  LabelSplit split = LabelSplit::fractions;
   std::int64_t train_count = 4500;
   std::int64_t validation_count = 1487;
   double train_fraction = 0.6;
   double validation_fraction = 0.2;
   std::vector<std::string> train_sources, validation_sources, test_sources;
-  /// "drop": gap steps (dropped epochs) leave the samples (paper-faithful: its model cannot know dt).
-  /// "keep": kept and flagged in /samples/gap.
-  std::string gap_policy = "drop";
+  LabelGapPolicy gap_policy = LabelGapPolicy::drop;
 
+  /// Reads [label] and validates it; unknown keys and names are ConfigErrors naming the key.
   static LabelOptions from_manifest(ManifestSection section);
+  /// Throws ConfigError naming `manifest_file`, key_name(key) (the manifest key; "label.<key>" when no
+  /// key_name is given), the value and the constraint.
+  void validate(const std::string& manifest_file,
+                const std::function<std::string(std::string_view key)>& key_name = {}) const;
 };
 
 const std::vector<std::string>& available_feature_names();

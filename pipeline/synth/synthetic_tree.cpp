@@ -80,16 +80,16 @@ double write_route(const SynthOptions& options, const SynthProfile& profile, con
   return car.station_m() - start_station_m;
 }
 
-void check_positive(long long value, const char* key, long long max) {
+void check_positive(long long value, const std::string& file, const std::string& key, long long max) {
   if (value < 1 || value > max) {
-    throw ConfigError("", fmt::format("synth.{}", key), fmt::format("{} is outside [1, {}]", value, max));
+    throw ConfigError(file, key, fmt::format("{} is outside [1, {}]", value, max));
   }
 }
 
-void check_dongle(const std::string& dongle, const std::string& key) {
+void check_dongle(const std::string& dongle, const std::string& file, const std::string& key) {
   const bool hex = std::all_of(dongle.begin(), dongle.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
   if (!dongle.empty() && (dongle.size() != 16 || !hex)) {
-    throw ConfigError("", key, fmt::format("\"{}\" is not 16 hex digits (a comma2k19 dongle id)", dongle));
+    throw ConfigError(file, key, fmt::format("\"{}\" is not 16 hex digits (a comma2k19 dongle id)", dongle));
   }
 }
 
@@ -100,7 +100,7 @@ SynthDrive read_drive(ManifestSection& table, const SynthOptions& defaults, std:
   if (!table.has("segments")) throw ConfigError(table.file(), table.key_name("segments"), "required in every [[synth.drive]]");
   drive.segments = static_cast<int>(table.integer("segments", 1, 1, 100000));
   drive.dongle = table.string("dongle", "");
-  check_dongle(drive.dongle, table.key_name("dongle"));
+  check_dongle(drive.dongle, table.file(), table.key_name("dongle"));
   drive.profile = read_profile(table, defaults.profile);
   table.finish();
   return drive;
@@ -129,6 +129,7 @@ int SynthOptions::total_segments() const {
 
 SynthOptions SynthOptions::from_manifest(ManifestSection& section) {
   SynthOptions options;
+  options.manifest_file = section.file();
   options.road = section.string("road", options.road);
   options.roads_dir = section.string("roads_dir", options.roads_dir.string());
   options.segments = static_cast<int>(section.integer("segments", options.segments, 1, 100000));
@@ -145,30 +146,34 @@ SynthOptions SynthOptions::from_manifest(ManifestSection& section) {
     throw ConfigError(section.file(), section.key_name("segments"), "give segments in each [[synth.drive]], not in [synth]");
   }
   section.finish();
+  options.validate();
   return options;
 }
 
 void SynthOptions::validate() const {
-  check_positive(segments, "segments", 100000);
-  check_positive(segments_per_route, "segments_per_route", 10000);
-  check_positive(routes_per_chunk, "routes_per_chunk", 100000);
+  check_positive(segments, manifest_file, "synth.segments", 100000);
+  check_positive(segments_per_route, manifest_file, "synth.segments_per_route", 10000);
+  check_positive(routes_per_chunk, manifest_file, "synth.routes_per_chunk", 100000);
   if (!(duration_s >= 5.0 && duration_s <= 3600.0)) {
-    throw ConfigError("", "synth.duration_s", fmt::format("{} is outside [5, 3600]", duration_s));
+    throw ConfigError(manifest_file, "synth.duration_s", fmt::format("{} is outside [5, 3600]", duration_s));
   }
   std::vector<std::string> dongles;
-  for (const SynthDrive& drive : drives) {
-    check_positive(drive.segments, "drive.segments", 100000);
-    check_dongle(drive.dongle, "synth.drive.dongle");
+  for (std::size_t d = 0; d < drives.size(); ++d) {
+    const SynthDrive& drive = drives[d];
+    const std::string key = fmt::format("synth.drive[{}]", d);
+    check_positive(drive.segments, manifest_file, key + ".segments", 100000);
+    check_dongle(drive.dongle, manifest_file, key + ".dongle");
     if (!drive.dongle.empty() && std::find(dongles.begin(), dongles.end(), drive.dongle) != dongles.end()) {
-      throw ConfigError("", "synth.drive.dongle", fmt::format("\"{}\" is given to two drives", drive.dongle));
+      throw ConfigError(manifest_file, key + ".dongle", fmt::format("\"{}\" is given to two drives", drive.dongle));
     }
     dongles.push_back(drive.dongle);
   }
-  if (output_dir.empty()) throw ConfigError("", "synth.output_dir", "empty (give --out DIR)");
 }
 
 SynthSummary write_synthetic_tree(const SynthOptions& options) {
   options.validate();
+  // Not a manifest setting: the stage's --out.
+  if (options.output_dir.empty()) throw ConfigError(options.manifest_file, "--out", "empty (give --out DIR)");
   const std::filesystem::path final_dir = std::filesystem::absolute(options.output_dir).lexically_normal();
   if (std::filesystem::exists(final_dir) && !options.overwrite) {
     throw DataError(final_dir.string(), "", "output folder exists (remove it or set synth.overwrite)");

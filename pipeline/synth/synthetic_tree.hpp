@@ -43,13 +43,15 @@ struct SynthOptions {
   SynthProfile profile;            ///< [synth] profile and its overrides ("comma": the real segment's car)
   std::vector<SynthDrive> drives;  ///< [[synth.drive]]; empty: one drive of road, profile, segments
   std::function<void(int segments_done, int segments_total)> progress;  ///< optional
+  std::string manifest_file;       ///< where the settings came from, named by validate's errors
 
   /// Reads [synth]: road, roads_dir, segments, segments_per_route, routes_per_chunk, seed,
   /// duration_s, overwrite, profile and its overrides (synth/profile.hpp), and [[synth.drive]]
   /// (name, road, segments, dongle, profile and overrides; unset keys from [synth]). Unknown keys
-  /// are ConfigError.
+  /// are ConfigError. Calls validate().
   static SynthOptions from_manifest(ManifestSection& section);
-  /// Throws ConfigError naming the synth.* key, the value and the constraint.
+  /// Throws ConfigError naming manifest_file, the synth.* key (synth.drive[k].* for a drive), the
+  /// value and the constraint.
   void validate() const;
   /// The drives to write: `drives`, or the one drive of road, profile and segments.
   std::vector<SynthDrive> resolved_drives() const;

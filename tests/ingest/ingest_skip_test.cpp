@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/manifest.hpp"
 #include "ingest/ingest_file.hpp"
 #include "ingest/segment_reader.hpp"
 #include "io/hdf5_reader.hpp"
@@ -15,8 +16,16 @@ namespace fs = std::filesystem;
 
 IngestOptions skip_options() {
   IngestOptions options;
-  options.on_bad_segment = "skip";
+  options.on_bad_segment = BadSegmentPolicy::skip;
   return options;
+}
+
+TEST(IngestSkip, OnBadSegmentIsParsedOnceIntoItsEnum) {
+  const Manifest manifest = Manifest::parse("[ingest]\non_bad_segment = \"skip\"\n", "m.toml");
+  EXPECT_EQ(IngestOptions::from_manifest(manifest.section("ingest")).on_bad_segment, BadSegmentPolicy::skip);
+  EXPECT_EQ(IngestOptions::from_manifest(ManifestSection::empty("ingest", "m.toml")).on_bad_segment,
+            BadSegmentPolicy::fail);
+  EXPECT_EQ(to_string(BadSegmentPolicy::skip), "skip");
 }
 
 TEST(IngestSkip, ABadSegmentIsSkippedAndTheNextTakesItsNumber) {
@@ -27,8 +36,7 @@ TEST(IngestSkip, ABadSegmentIsSkippedAndTheNextTakesItsNumber) {
     return good;
   };
   Hdf5Writer writer(dir / "ingest.h5");
-  IngestSummary summary;
-  ingest_segments(writer, {"bad", "good"}, read, skip_options(), summary, {});
+  const IngestSummary summary = ingest_segments(writer, {"bad", "good"}, read, skip_options(), {});
   writer.commit();
   EXPECT_EQ(summary.segments_ingested, 1u);
   ASSERT_EQ(summary.skipped.size(), 1u);
@@ -41,9 +49,8 @@ TEST(IngestSkip, AnErrorWritingTheSegmentIsNotSkipped) {
   SegmentStreams unwritable = read_segment(testing::real_segment_dir());
   unwritable.can_speed.columns = {"speed_mps", "extra"};  // one column of values: the writer refuses two names
   Hdf5Writer writer(dir / "ingest.h5");
-  IngestSummary summary;
-  EXPECT_THROW(ingest_segments(writer, {"segment"}, [&](const fs::path&) { return unwritable; }, skip_options(), summary, {}), DataError);
-  EXPECT_TRUE(summary.skipped.empty());
+  EXPECT_THROW(ingest_segments(writer, {"segment"}, [&](const fs::path&) { return unwritable; }, skip_options(), {}),
+               DataError);
 }
 
 }  // namespace

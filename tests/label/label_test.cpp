@@ -8,6 +8,7 @@
 
 #include "align/align.hpp"
 #include "core/error.hpp"
+#include "core/manifest.hpp"
 #include "ingest/segment_reader.hpp"
 #include "support/test_support.hpp"
 #include "synth/synthetic_tree.hpp"
@@ -23,7 +24,7 @@ std::vector<AlignedSegment> real_aligned() {
 TEST(MakeLabels, KeepingGapsGivesEveryStepFromPointEightOneToThreeNinetyNineMetres) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
-  options.gap_policy = "keep";
+  options.gap_policy = LabelGapPolicy::keep;
   const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
   ASSERT_EQ(labels.size(), 578);
   EXPECT_NEAR(labels.target_step_m.minCoeff(), 0.81, 0.005);
@@ -63,7 +64,7 @@ TEST(MakeLabels, TargetIsTheHaversineDistanceToTheNextFix) {
 TEST(MakeLabels, CountSplitIsChronologicalAndTheRestIsTest) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
-  options.split = "counts";
+  options.split = LabelSplit::counts;
   options.train_count = 300;
   options.validation_count = 100;
   const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
@@ -77,7 +78,7 @@ TEST(MakeLabels, CountSplitIsChronologicalAndTheRestIsTest) {
 TEST(MakeLabels, AskingForMoreSamplesThanThereAreNamesTheKey) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
-  options.split = "counts";
+  options.split = LabelSplit::counts;
   try {
     make_labels(real_aligned(), options, "paper.toml");
     FAIL() << "no error";
@@ -89,7 +90,7 @@ TEST(MakeLabels, AskingForMoreSamplesThanThereAreNamesTheKey) {
 TEST(MakeLabels, NormalisationUsesTheTrainingSplitOnly) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
-  options.split = "counts";
+  options.split = LabelSplit::counts;
   options.train_count = 100;
   options.validation_count = 100;
   const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
@@ -105,7 +106,7 @@ TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
   segments.push_back(segments[0]);
   segments.push_back(segments[0]);
   LabelOptions options;
-  options.split = "segments";
+  options.split = LabelSplit::segments;
   options.train_fraction = 0.34;
   options.validation_fraction = 0.33;
   const LabelSet labels = make_labels(segments, options, "m.toml");
@@ -126,7 +127,7 @@ std::vector<AlignedSegment> segments_of_cars() {
 
 LabelOptions source_split(std::vector<std::string> train, std::vector<std::string> validation, std::vector<std::string> test) {
   LabelOptions options;
-  options.split = "sources";
+  options.split = LabelSplit::sources;
   options.train_sources = std::move(train);
   options.validation_sources = std::move(validation);
   options.test_sources = std::move(test);
@@ -177,6 +178,46 @@ TEST(LabelOptions, SourceListsNeedTheSourcesSplitAndTheSplitNeedsEveryList) {
   EXPECT_EQ(LabelOptions::from_manifest(full.section("label")).validation_sources, std::vector<std::string>{"b"});
 }
 
+TEST(LabelOptions, ModesAreParsedOnceIntoEnumsAndAnUnknownNameListsTheAllowedOnes) {
+  Manifest manifest = Manifest::parse("[label]\nsplit = \"segments\"\ngap_policy = \"keep\"\n", "m.toml");
+  const LabelOptions options = LabelOptions::from_manifest(manifest.section("label"));
+  EXPECT_EQ(options.split, LabelSplit::segments);
+  EXPECT_EQ(options.gap_policy, LabelGapPolicy::keep);
+  EXPECT_EQ(to_string(options.split), "segments");
+  EXPECT_EQ(to_string(options.gap_policy), "keep");
+  Manifest unknown = Manifest::parse("[label]\nsplit = \"random\"\n", "m.toml");
+  try {
+    LabelOptions::from_manifest(unknown.section("label"));
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_STREQ(error.what(), "m.toml: label.split (line 2): \"random\" is not one of \"counts\", \"fractions\", "
+                               "\"segments\", \"sources\"");
+  }
+}
+
+TEST(LabelOptions, ValidateNamesTheManifestKeyInOneForm) {
+  LabelOptions options;
+  options.train_fraction = 0.5;
+  options.validation_fraction = 0.75;
+  try {
+    options.validate("m.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_STREQ(error.what(), "m.toml: label.validation_fraction: train_fraction + validation_fraction = 1.25 exceeds 1");
+  }
+  Manifest manifest = Manifest::parse("[label]\ntrain_fraction = 0.5\nvalidation_fraction = 0.75\n", "m.toml");
+  try {
+    LabelOptions::from_manifest(manifest.section("label"));
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_STREQ(error.what(),
+                 "m.toml: label.validation_fraction (line 3): train_fraction + validation_fraction = 1.25 exceeds 1");
+  }
+  options = LabelOptions{};
+  options.features.clear();
+  EXPECT_THROW(options.validate("m.toml"), ConfigError);
+}
+
 // tests/data/transfer-tiny.toml end to end through synth, ingest, align and label: each car's
 // segments land whole in its split, and the test car's fixes are the quantised phone-urban ones.
 TEST(MakeLabels, TinyTransferManifestPutsEachCarIntoItsSplit) {
@@ -203,7 +244,7 @@ TEST(MakeLabels, DtCanBeAFeature) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   LabelOptions options;
   options.features = {"can_speed_mps", "dt_s"};
-  options.gap_policy = "keep";
+  options.gap_policy = LabelGapPolicy::keep;
   const LabelSet labels = make_labels(real_aligned(), options, "m.toml");
   EXPECT_NEAR(labels.features.col(1).maxCoeff(), 0.2, 1e-6);
 }

@@ -2,6 +2,7 @@
 // default profile changes nothing, and the manifest keys are read and checked.
 #include "synth/profile.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -256,6 +257,21 @@ TEST(SynthProfileManifest, UnknownProfileAndDriveWithoutSegmentsNameTheirKeys) {
   Manifest bad_dongle = Manifest::parse("[synth]\n[[synth.drive]]\nsegments = 1\ndongle = \"xyz\"\n", "m.toml");
   ManifestSection c = bad_dongle.section("synth");
   EXPECT_THROW(SynthOptions::from_manifest(c), ConfigError);
+}
+
+TEST(SynthProfileManifest, ValidateNamesTheManifestAndTheDriveOfADongleGivenTwice) {
+  Manifest twice = Manifest::parse("[synth]\n[[synth.drive]]\nsegments = 1\ndongle = \"00000000000000aa\"\n"
+                                   "[[synth.drive]]\nsegments = 1\ndongle = \"00000000000000aa\"\n",
+                                   "m.toml");
+  ManifestSection section = twice.section("synth");
+  EXPECT_THAT([&] { SynthOptions::from_manifest(section); },
+              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
+                  "m.toml: synth.drive[1].dongle: \"00000000000000aa\" is given to two drives")));
+  SynthOptions options;
+  options.manifest_file = "m.toml";
+  options.segments = 0;  // as a --segments on the command line could set it
+  EXPECT_THAT([&] { options.validate(); }, ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
+                                               "m.toml: synth.segments: 0 is outside [1, 100000]")));
 }
 
 TEST(SynthProfileManifest, DrivesWriteTheirCarsRoutesOneAfterAnother) {
