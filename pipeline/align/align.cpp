@@ -197,7 +197,8 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
     const SegmentStreams streams = read_segment_streams(reader, group);
     AlignedSegment segment;
     try {
-      segment = align_segment(streams, options, summary);
+      // A computation's error (interpolation) names no file: it gets the segment's source folder.
+      segment = naming_file(streams.source, [&] { return align_segment(streams, options, summary); });
     } catch (const DataError& error) {
       // align_segment names the segment's source folder; the user also needs the file it came in.
       throw DataError(ingest_file.string(), group, fmt::format("segment {}: {}", error.file(), error.reason()));

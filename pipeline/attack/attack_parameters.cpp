@@ -48,8 +48,8 @@ struct Keys {
 };
 template <>
 struct Keys<RouteParameters> {
-  static constexpr std::array numbers = {
-      NumberField<RouteParameters>{"route_spacing_m", &RouteParameters::route_spacing_m, ValueRange::non_negative}};
+  static constexpr std::array numbers = {NumberField<RouteParameters>{
+      "route_spacing_m", &RouteParameters::route_spacing_m, ValueRange::non_negative}};
   static constexpr std::array<std::string_view, 3> choices = {"route", "route_mode", "anchor_route"};
 };
 template <>
@@ -156,7 +156,8 @@ RouteMode parse_route_mode(const std::string& text, const std::string& key, cons
   throw ConfigError(file, key, fmt::format("unknown route mode '{}', expected naive or true_speed", text));
 }
 
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key, const std::string& file) {
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key,
+                                     const std::string& file) {
   if (text == "along") return DriftDirection::along;
   if (text == "across") return DriftDirection::across;
   if (text == "bearing") return DriftDirection::bearing;
@@ -211,14 +212,16 @@ std::optional<ParameterProblem> check_attack_parameters(const AttackParameters& 
           const double value = p.*field.member;
           if (field.range == ValueRange::finite) {
             if (!std::isfinite(value)) {
-              return ParameterProblem{std::string(field.key), fmt::format("expected a finite value, got {}", value)};
+              return ParameterProblem{std::string(field.key),
+                                      fmt::format("expected a finite value, got {}", value)};
             }
             continue;
           }
           const bool positive = field.range == ValueRange::positive;
           if (!std::isfinite(value) || value < 0 || (positive && value == 0)) {
-            return ParameterProblem{std::string(field.key), fmt::format("expected a finite value {} 0, got {}",
-                                                                         positive ? ">" : ">=", value)};
+            const char* relation = positive ? ">" : ">=";
+            return ParameterProblem{std::string(field.key),
+                                    fmt::format("expected a finite value {} 0, got {}", relation, value)};
           }
         }
         return std::nullopt;

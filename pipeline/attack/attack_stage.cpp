@@ -98,42 +98,50 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     ScenarioSpec& spec = base.spec;
     base.parameters_text = table.canonical_text();
     base.keys = {table.file(), table.key_name("onset_s"), table.key_name("onset"), table.key_name("segment"), table.key_name("route")};
-    const AttackType type = parse_attack_type(table.string("type", "jump"), table.key_name("type"), table.file());
+    const AttackType type =
+        parse_attack_type(table.string("type", "jump"), table.key_name("type"), table.file());
     reject_foreign_keys(table, type);
     spec.parameters = default_parameters(type);
     spec.name = table.string("name", to_string(type));
-    if (table.has("segment")) {
-      try {
-        spec.segment = static_cast<std::size_t>(table.integer("segment", 0, 0));
-      } catch (const ConfigError&) {
-        base.segment_rule = table.string("segment", "last", {"last", "last_passing_route_start"});
-      }
+    if (table.is_integer("segment")) {
+      base.segment_rule = SegmentRule::given;
+      spec.segment = static_cast<std::size_t>(table.integer("segment", 0, 0));
     } else {
-      base.segment_rule = "last";
+      base.segment_rule = table.string("segment", "last", {"last", "last_passing_route_start"}) == "last"
+                              ? SegmentRule::last
+                              : SegmentRule::last_passing_route_start;
     }
     if (table.has("onset") ) base.onset_at_route_start = table.string("onset", "route_start", {"route_start"}) == "route_start";
     if (auto* route = std::get_if<RouteParameters>(&spec.parameters)) {
-      if (table.has("route")) base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
-      route->route_mode = parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"), table.file());
+      if (table.has("route")) {
+        base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
+      }
+      route->route_mode =
+          parse_route_mode(table.string("route_mode", "naive"), table.key_name("route_mode"), table.file());
       base.anchor_route = table.boolean("anchor_route", route->route_mode == RouteMode::true_speed);
     }
     if (auto* drift = std::get_if<DriftParameters>(&spec.parameters)) {
-      drift->direction = parse_drift_direction(table.string("direction", "across"), table.key_name("direction"), table.file());
+      drift->direction = parse_drift_direction(table.string("direction", "across"),
+                                               table.key_name("direction"), table.file());
     }
     spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, 0));
-    if ((base.segment_rule == "last_passing_route_start" || base.onset_at_route_start) && base.route_file.empty()) {
+    const bool needs_route_start =
+        base.segment_rule == SegmentRule::last_passing_route_start || base.onset_at_route_start;
+    if (needs_route_start && base.route_file.empty()) {
       throw ConfigError(table.file(), base.onset_at_route_start ? base.keys.onset : base.keys.segment,
                         "\"route_start\" rules need a route file (route = \"<file>\")");
     }
 
     // Numeric keys: a scalar sets the value, a list expands into one scenario per value.
     std::vector<ScenarioPlan> expanded = {base};
-    std::vector<std::string_view> number_keys(std::begin(kCommonNumbersBefore), std::end(kCommonNumbersBefore));
+    std::vector<std::string_view> number_keys(std::begin(kCommonNumbersBefore),
+                                              std::end(kCommonNumbersBefore));
     for (std::string_view key : attack_number_keys(type)) number_keys.push_back(key);
     number_keys.insert(number_keys.end(), std::begin(kCommonNumbersAfter), std::end(kCommonNumbersAfter));
     for (std::string_view key : number_keys) {
       if (!table.has(key)) continue;
-      const std::vector<double> values = table.is_array(key) ? table.numbers(key, {}) : std::vector<double>{table.number(key, 0.0)};
+      const std::vector<double> values =
+          table.is_array(key) ? table.numbers(key, {}) : std::vector<double>{table.number(key, 0.0)};
       if (values.empty()) throw ConfigError(table.file(), table.key_name(key), "empty list");
       std::vector<ScenarioPlan> next;
       for (const ScenarioPlan& plan : expanded) {
@@ -159,21 +167,21 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
   return plans;
 }
 
-std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments,
-                                            std::vector<std::vector<LatLonDeg>>& routes) {
-  std::vector<ScenarioSpec> specs;
-  routes.clear();
+ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
+                                    const std::vector<AlignedSegment>& segments) {
+  ResolvedScenarios resolved;
   for (const ScenarioPlan& plan : plans) {
     ScenarioSpec spec = plan.spec;
     std::vector<LatLonDeg> route;
     if (!plan.route_file.empty()) route = read_route(plan.route_file);
-    const bool needs_route_start = plan.segment_rule == "last_passing_route_start" || plan.onset_at_route_start;
+    const bool needs_route_start =
+        plan.segment_rule == SegmentRule::last_passing_route_start || plan.onset_at_route_start;
     if (needs_route_start && route.empty()) {
       throw ConfigError(plan.keys.manifest, plan.onset_at_route_start ? plan.keys.onset : plan.keys.segment,
                         "\"route_start\" rules need a route file (route = \"<file>\")");
     }
-    if (plan.segment_rule == "last") spec.segment = segments.size() - 1;
-    if (plan.segment_rule == "last_passing_route_start") {
+    if (plan.segment_rule == SegmentRule::last) spec.segment = segments.size() - 1;
+    if (plan.segment_rule == SegmentRule::last_passing_route_start) {
       bool found = false;
       for (std::size_t s = segments.size(); s-- > 0;) {
         if (nearest_fix(segments[s], route.front()).distance_m < kRouteStartToleranceM) {
@@ -208,21 +216,24 @@ std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& pla
       }
     }
     check_scenario_fits_segment(segments[spec.segment], spec.segment, spec, route.empty() ? nullptr : &route, plan.keys);
-    specs.push_back(spec);
-    routes.push_back(std::move(route));
+    resolved.specs.push_back(spec);
+    resolved.routes.push_back(std::move(route));
   }
-  return specs;
+  return resolved;
 }
 
 void run_attack_inject(const fs::path& align_file, const fs::path& output, const std::vector<ScenarioPlan>& plans,
                        const Provenance& provenance) {
-  if (plans.empty()) throw ConfigError("", "attack-inject.scenario", "no scenario: add [[attack-inject.scenario]] tables");
   const std::vector<AlignedSegment> segments = read_aligned_file(align_file);
-  std::vector<std::vector<LatLonDeg>> routes;
-  const std::vector<ScenarioSpec> specs = resolve_scenarios(plans, segments, routes);
+  const ResolvedScenarios resolved = resolve_scenarios(plans, segments);
+  const std::vector<ScenarioSpec>& specs = resolved.specs;
+  const std::vector<std::vector<LatLonDeg>>& routes = resolved.routes;
   std::vector<SpoofedTrack> tracks(specs.size());
   parallel_for(specs.size(), [&](std::size_t i) {
-    tracks[i] = inject_attack(segments[specs[i].segment], specs[i], routes[i].empty() ? nullptr : &routes[i]);
+    // The data's errors name the segment's source; a spec's own (validated when read) the manifest.
+    tracks[i] = naming_file(plans[i].keys.manifest, [&] {
+      return inject_attack(segments[specs[i].segment], specs[i], routes[i].empty() ? nullptr : &routes[i]);
+    });
   });
   AttacksContent attacks;
   for (std::size_t k = 0; k < specs.size(); ++k) attacks.scenarios.push_back(scenario_record(fmt::format("{}", k), specs[k], plans[k], segments[specs[k].segment], tracks[k]));

@@ -14,10 +14,17 @@
 
 namespace gnssguard {
 
+/// How a scenario's segment is chosen (its `segment` key: an index, "last" or "last_passing_route_start").
+enum class SegmentRule {
+  given,                     ///< spec.segment, the index the manifest gives
+  last,                      ///< the last segment of align.h5 (the default)
+  last_passing_route_start,  ///< the last segment passing within kRouteStartToleranceM of the route's start
+};
+
 /// One scenario as configured: the spec plus how its segment and onset are chosen.
 struct ScenarioPlan {
   ScenarioSpec spec;
-  std::string segment_rule;          ///< "" (spec.segment as given), "last", "last_passing_route_start"
+  SegmentRule segment_rule = SegmentRule::last;
   bool onset_at_route_start = false; ///< onset = "route_start": the fix nearest the route's first point
   bool anchor_route = false;         ///< shift the route to start at the onset fix (default for true_speed)
   std::filesystem::path route_file;  ///< for type "route"
@@ -26,14 +33,25 @@ struct ScenarioPlan {
 };
 
 /// Reads [[attack-inject.scenario]]; relative route paths are taken from the working directory,
-/// else from the manifest's folder and its parent.
+/// else from the manifest's folder and its parent. Every check that needs no data runs here, so a
+/// run rejects a bad scenario before any stage starts: a key another attack type takes, an unknown
+/// key, a value out of range, a route_start rule without a route. No table gives no plan: a sweep
+/// may plan a manifest without scenarios; the stage refuses to run one.
 std::vector<ScenarioPlan> read_scenarios(ManifestSection section);
+
+/// The scenarios resolved against the aligned data: one spec and one route (empty when the scenario
+/// has none) per plan, in the plans' order.
+struct ResolvedScenarios {
+  std::vector<ScenarioSpec> specs;
+  std::vector<std::vector<LatLonDeg>> routes;
+};
 
 /// Resolves each plan's segment and onset against the aligned data, and checks that each resolved
 /// scenario fits its segment (check_scenario_fits_segment); errors name the manifest key.
-std::vector<ScenarioSpec> resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments,
-                                            std::vector<std::vector<LatLonDeg>>& routes);
+ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments);
 
+/// Injects every plan into its resolved segment and writes attacks.h5.
+/// An error a scenario's injection throws without a file names the plan's manifest.
 void run_attack_inject(const std::filesystem::path& align_file, const std::filesystem::path& output,
                        const std::vector<ScenarioPlan>& plans, const Provenance& provenance);
 

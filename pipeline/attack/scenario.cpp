@@ -158,7 +158,8 @@ struct FakeTrackBuilder {
         [&](Eigen::Index) { return held_course_deg; });
   }
   void operator()(const WrongTurnParameters& p) const {
-    bent_heading(clean, onset, fake, [&](double tau_s) { return p.angle_deg * std::min(tau_s / p.turn_s, 1.0); });
+    bent_heading(clean, onset, fake,
+                 [&](double tau_s) { return p.angle_deg * std::min(tau_s / p.turn_s, 1.0); });
   }
   void operator()(const JumpParameters& p) const {
     offset_attack(
@@ -166,7 +167,8 @@ struct FakeTrackBuilder {
   }
   void operator()(const DriftParameters& p) const {
     offset_attack(
-        clean, onset, fake, [&](double tau_s) { return p.rate_mps * tau_s + 0.5 * p.accel_mps2 * tau_s * tau_s; },
+        clean, onset, fake,
+        [&](double tau_s) { return p.rate_mps * tau_s + 0.5 * p.accel_mps2 * tau_s * tau_s; },
         // The receiver's own course over ground: smooth, unlike the bearing between two noisy fixes.
         [&](Eigen::Index i) {
           if (p.direction == DriftDirection::along) return clean.bearing_deg[i];
@@ -271,7 +273,8 @@ void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, co
   const Eigen::Index n = clean.fix_count();
   const RouteParameters& p = std::get<RouteParameters>(spec.parameters);
   if (p.route_mode == RouteMode::naive) {
-    const std::size_t vertices = p.route_spacing_m > 0 ? resample_route(route, p.route_spacing_m).size() : route.size();
+    const std::size_t vertices =
+        p.route_spacing_m > 0 ? resample_route(route, p.route_spacing_m).size() : route.size();
     const auto fixes_left = static_cast<std::size_t>(n - onset);
     if (vertices > fixes_left) {
       throw ConfigError(keys.manifest, keys.route,

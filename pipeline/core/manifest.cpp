@@ -55,6 +55,11 @@ bool ManifestSection::is_array(std::string_view key) const {
   return node && node->is_array();
 }
 
+bool ManifestSection::is_integer(std::string_view key) const {
+  const toml::node* node = table_ ? table_->get(key) : nullptr;
+  return node && node->is_integer();
+}
+
 const toml::node* ManifestSection::find(std::string_view key) {
   read_keys_.emplace(key);
   return table_ ? table_->get(key) : nullptr;

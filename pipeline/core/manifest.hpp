@@ -27,6 +27,8 @@ class ManifestSection {
   bool has(std::string_view key) const;
   /// True when the key holds an array (e.g. a list of attack strengths to expand).
   bool is_array(std::string_view key) const;
+  /// True when the key holds an integer (a key that takes an index or a name, e.g. a scenario's segment).
+  bool is_integer(std::string_view key) const;
   double number(std::string_view key, double default_value, double min = -1e300, double max = 1e300);
   long long integer(std::string_view key, long long default_value, long long min = -(1LL << 62),
                     long long max = (1LL << 62));

@@ -82,7 +82,8 @@ std::string to_string(BadSegmentPolicy policy) { return policy == BadSegmentPoli
 
 IngestOptions IngestOptions::from_manifest(ManifestSection section) {
   IngestOptions options;
-  const std::string policy = section.string("on_bad_segment", to_string(options.on_bad_segment), {"fail", "skip"});
+  const std::string policy =
+      section.string("on_bad_segment", to_string(options.on_bad_segment), {"fail", "skip"});
   options.on_bad_segment = policy == "skip" ? BadSegmentPolicy::skip : BadSegmentPolicy::fail;
   section.finish();
   return options;

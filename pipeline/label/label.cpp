@@ -163,7 +163,8 @@ LabelOptions LabelOptions::from_manifest(ManifestSection section) {
   LabelOptions options;
   options.features = section.strings("features", options.features, available_feature_names());
   options.earth_radius_m = section.number("earth_radius_m", options.earth_radius_m);
-  options.split = value_of(kSplitNames, section.string("split", to_string(options.split), names_of(kSplitNames)));
+  options.split =
+      value_of(kSplitNames, section.string("split", to_string(options.split), names_of(kSplitNames)));
   options.train_count = section.integer("train_count", options.train_count);
   options.validation_count = section.integer("validation_count", options.validation_count);
   options.train_fraction = section.number("train_fraction", options.train_fraction);
@@ -203,7 +204,8 @@ void LabelOptions::validate(const std::string& manifest_file,
   }
   if (train_fraction + validation_fraction > 1.0 + 1e-12) {
     fail("validation_fraction",
-         fmt::format("train_fraction + validation_fraction = {} exceeds 1", train_fraction + validation_fraction));
+         fmt::format("train_fraction + validation_fraction = {} exceeds 1",
+                     train_fraction + validation_fraction));
   }
   const bool has_sources = !train_sources.empty() || !validation_sources.empty() || !test_sources.empty();
   if (split == LabelSplit::sources) {

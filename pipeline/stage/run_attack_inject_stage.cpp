@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "attack/attack_stage.hpp"
+#include "core/error.hpp"
 #include "stage/stage_commands.hpp"
 #include "stage/stage_context.hpp"
 
@@ -12,6 +13,10 @@ void check_attack_inject_settings(ManifestSection& section, std::uint64_t) { rea
 std::string run_attack_inject_stage(const StageArguments& arguments, const CLI::App&) {
   const StageContext context = make_stage_context(arguments);
   const std::vector<ScenarioPlan> plans = read_scenarios(context.section());
+  if (plans.empty()) {
+    throw ConfigError(context.manifest_source(), "attack-inject.scenario",
+                      "no scenario: add [[attack-inject.scenario]] tables");
+  }
   run_attack_inject(context.input("align"), context.output, plans, context.provenance);
   return fmt::format("attack-inject: {} scenarios -> {}", plans.size(), context.output.string());
 }

@@ -164,7 +164,8 @@ void SynthOptions::validate() const {
     check_positive(drive.segments, manifest_file, key + ".segments", 100000);
     check_dongle(drive.dongle, manifest_file, key + ".dongle");
     if (!drive.dongle.empty() && std::find(dongles.begin(), dongles.end(), drive.dongle) != dongles.end()) {
-      throw ConfigError(manifest_file, key + ".dongle", fmt::format("\"{}\" is given to two drives", drive.dongle));
+      throw ConfigError(manifest_file, key + ".dongle",
+                        fmt::format("\"{}\" is given to two drives", drive.dongle));
     }
     dongles.push_back(drive.dongle);
   }

@@ -102,6 +102,20 @@ TEST(ScenarioKeys, ARouteStartRuleWithoutARouteIsRejectedWhenParsed) {
                   "m.toml: attack-inject.scenario[0].onset (line 4): \"route_start\" rules need a route file")));
 }
 
+TEST(ScenarioKeys, SegmentIsAnIndexOrARuleParsedOnce) {
+  EXPECT_EQ(plans_of("type = \"jump\"\n")[0].segment_rule, SegmentRule::last);
+  const std::vector<ScenarioPlan> given = plans_of("type = \"jump\"\nsegment = 2\n");
+  EXPECT_EQ(given[0].segment_rule, SegmentRule::given);
+  EXPECT_EQ(given[0].spec.segment, 2u);
+  EXPECT_EQ(plans_of(type_lines("route") + "segment = \"last_passing_route_start\"\n")[0].segment_rule,
+            SegmentRule::last_passing_route_start);
+  EXPECT_THAT([] { plans_of("type = \"jump\"\nsegment = \"first\"\n"); },
+              ThrowsMessage<ConfigError>(StrEq("m.toml: attack-inject.scenario[0].segment (line 4): \"first\" is not "
+                                               "one of \"last\", \"last_passing_route_start\"")));
+  EXPECT_THAT([] { plans_of("type = \"jump\"\nsegment = -1\n"); },
+              ThrowsMessage<ConfigError>(HasSubstr("m.toml: attack-inject.scenario[0].segment (line 4): -1 is outside")));
+}
+
 TEST(ScenarioKeys, TypeNamesRoundTripThroughTheTable) {
   for (const std::string& type : attack_type_names()) {
     const AttackType attack = parse_attack_type(type, "type", "m.toml");

@@ -166,7 +166,8 @@ TEST_F(Scenario, StartDrivesOffAtTheAskedAccelerationUpToTopSpeed) {
 }
 
 TEST_F(Scenario, ReplayEqualsTheDelayedTrack) {
-  ScenarioSpec spec = spec_of(ReplayParameters{.delay_s = 3.0});  // a whole number of epochs: fake(t) is the clean fix 3 s earlier
+  // A whole number of epochs: fake(t) is the clean fix 3 s earlier.
+  ScenarioSpec spec = spec_of(ReplayParameters{.delay_s = 3.0});
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   Eigen::Index checked = 0;
   for (Eigen::Index i = fake.onset_fix; i < clean_.fix_count(); ++i) {
