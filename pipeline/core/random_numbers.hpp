@@ -1,7 +1,8 @@
 // The tool's one source of random numbers: explicitly seeded std::mt19937_64 engines, uniforms from
 // their raw bits and Box-Muller normals, so the values do not depend on a standard library's
 // distributions. One seed-mixing scheme (mix_seed) derives every independent stream from a run seed:
-// the synthetic models, the attack noise and the training shuffle each draw from their own.
+// the synthetic models, the attack noise, the initial LSTM weights and the training shuffle each
+// draw from their own.
 #pragma once
 
 #include <cstdint>

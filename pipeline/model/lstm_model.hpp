@@ -88,8 +88,9 @@ struct BasicLstmModel {
 using LstmModel = BasicLstmModel<float>;
 using LstmModelDouble = BasicLstmModel<double>;
 
-/// Draws initial parameters for `config` from std::mt19937_64 seeded with `seed`. The same seed
-/// always gives the same values; float models are drawn in double and rounded.
+/// Draws initial parameters for `config` from the initialisation stream of `seed` (a RandomStream of
+/// core/random_numbers). The same seed always gives the same values; float models are drawn in
+/// double and rounded.
 template <typename Scalar>
 BasicLstmModel<Scalar> initialise_lstm(const LstmConfig& config, std::uint64_t seed);
 

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numeric>
-#include <random>
 
 #include "core/error.hpp"
 #include "model/lstm_network.hpp"
@@ -32,6 +31,10 @@ void TrainOptions::validate() const {
 
 namespace {
 
+// The training shuffle's own stream of the run seed (core/random_numbers), apart from the initial
+// weights' (lstm_model.cpp).
+constexpr std::uint64_t kTrainingShuffleStream = 4002;
+
 void check_matches(const SequenceSet& set, const std::string& name, const LstmConfig& config, bool allow_empty) {
   set.validate(name);
   if (set.features != config.input_features || set.window != config.window) {
@@ -43,8 +46,10 @@ void check_matches(const SequenceSet& set, const std::string& name, const LstmCo
 }
 
 // Fisher-Yates with uniform_index, so the order is the same with every standard library.
-void shuffle_indices(std::vector<Eigen::Index>& order, std::mt19937_64& engine) {
-  for (std::size_t k = order.size(); k > 1; --k) std::swap(order[k - 1], order[uniform_index(engine, k)]);
+void shuffle_indices(std::vector<Eigen::Index>& order, RandomStream& stream) {
+  for (std::size_t k = order.size(); k > 1; --k) {
+    std::swap(order[k - 1], order[uniform_index(stream.engine(), k)]);
+  }
 }
 
 // Runs one epoch of mini-batches over `order`; returns the sample-weighted mean batch loss.
@@ -93,14 +98,14 @@ TrainResult train_lstm(const SequenceSet& train, const SequenceSet& validation, 
   const Eigen::MatrixXf validation_columns = validation.inputs.transpose();
   const AdamOptions adam{options.learning_rate, options.adam_beta1, options.adam_beta2, options.adam_epsilon};
   EpochWorkspace work{LstmBatchEvaluator<float>(config), {}, {}, {}, {}, {}};
-  std::mt19937_64 shuffle_engine(options.seed ^ 0x9E3779B97F4A7C15ULL);  // its own stream, apart from init
+  RandomStream shuffle_stream(options.seed, kTrainingShuffleStream);
   std::vector<Eigen::Index> order(static_cast<std::size_t>(train.size()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
 
   Eigen::VectorXf best_parameters = result.model.parameters;
   double best_loss = std::numeric_limits<double>::infinity();
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
-    if (options.shuffle) shuffle_indices(order, shuffle_engine);
+    if (options.shuffle) shuffle_indices(order, shuffle_stream);
     const double train_loss =
         run_epoch(train_columns, train.targets, order, options, adam, result.model.parameters, work);
     double validation_loss = std::numeric_limits<double>::quiet_NaN();
