@@ -78,7 +78,7 @@ TailFit fit_score_tail(const DesignInputs& inputs, const std::string& detector) 
       fit.shape = 0.0;
       fit.scale = excesses.mean();
     }
-  } catch (const std::invalid_argument& error) {
+  } catch (const NumericError& error) {
     throw DataError("", key, fmt::format("GPD fit to {} run maxima failed: {}", fit.cluster_count, error.what()));
   }
   return fit;

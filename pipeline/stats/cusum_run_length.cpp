@@ -1,7 +1,8 @@
 #include "stats/cusum_run_length.hpp"
 
 #include <cmath>
-#include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace gnssguard {
 
@@ -11,7 +12,7 @@ constexpr double kOvershootCorrection = 1.166;
 }  // namespace
 
 double cusum_average_run_length(double drift_k, double threshold_h, double mean) {
-  if (!(drift_k >= 0.0) || !(threshold_h >= 0.0)) throw std::invalid_argument("CUSUM k and h must be >= 0");
+  if (!(drift_k >= 0.0) || !(threshold_h >= 0.0)) throw NumericError("", "", "CUSUM k and h must be >= 0");
   const double delta = mean - drift_k;
   const double b = threshold_h + kOvershootCorrection;
   if (std::abs(delta) < 1e-9) return b * b;
@@ -19,8 +20,8 @@ double cusum_average_run_length(double drift_k, double threshold_h, double mean)
 }
 
 double cusum_threshold_for_run_length(double drift_k, double run_length_samples) {
-  if (!(drift_k > 0.0)) throw std::invalid_argument("CUSUM drift k must be > 0 for a finite design");
-  if (!(run_length_samples > 1.0)) throw std::invalid_argument("CUSUM run length must be > 1 sample");
+  if (!(drift_k > 0.0)) throw NumericError("", "", "CUSUM drift k must be > 0 for a finite design");
+  if (!(run_length_samples > 1.0)) throw NumericError("", "", "CUSUM run length must be > 1 sample");
   if (cusum_average_run_length(drift_k, 0.0) >= run_length_samples) return 0.0;
   double low = 0.0;
   double high = 1.0;

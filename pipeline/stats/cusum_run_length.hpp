@@ -11,7 +11,7 @@ namespace gnssguard {
 double cusum_average_run_length(double drift_k, double threshold_h, double mean = 0.0);
 
 /// The h >= 0 whose in-control (mean 0) average run length is `run_length_samples` (> 1), by
-/// bisection on the monotone approximation above. Throws std::invalid_argument for k <= 0.
+/// bisection on the monotone approximation above. Throws NumericError for k <= 0.
 double cusum_threshold_for_run_length(double drift_k, double run_length_samples);
 
 }  // namespace gnssguard

@@ -18,7 +18,7 @@ double normal_upper_quantile(double tail_probability);
 
 /// The exact (Garwood) one-sided upper confidence bound on a Poisson rate per hour, from
 /// `event_count` events seen in `hours` of exposure: chi-square(confidence; 2n + 2) / (2 hours).
-/// With no events at 95 % this is -ln(0.05) / hours, about 3.0 / hours. Throws std::invalid_argument
+/// With no events at 95 % this is -ln(0.05) / hours, about 3.0 / hours. Throws NumericError
 /// for hours <= 0 or confidence outside (0, 1).
 double poisson_rate_upper_bound(std::size_t event_count, double hours, double confidence = 0.95);
 

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <vector>
+
+#include "core/error.hpp"
 
 namespace gnssguard {
 namespace {
@@ -20,20 +21,22 @@ double GeneralizedPareto::survival(double excess) const {
 }
 
 double GeneralizedPareto::upper_quantile(double tail_probability) const {
-  if (!(tail_probability > 0.0 && tail_probability <= 1.0)) throw std::invalid_argument("GPD tail probability must be in (0, 1]");
+  if (!(tail_probability > 0.0 && tail_probability <= 1.0)) {
+    throw NumericError("", "", "GPD tail probability must be in (0, 1]");
+  }
   if (std::abs(shape) < kExponentialShape) return -scale * std::log(tail_probability);
   return scale / shape * (std::pow(tail_probability, -shape) - 1.0);
 }
 
 GeneralizedPareto fit_generalized_pareto_pwm(const Eigen::VectorXd& excesses) {
   const auto n = static_cast<std::size_t>(excesses.size());
-  if (n < 2) throw std::invalid_argument("a GPD fit needs at least 2 excesses");
+  if (n < 2) throw NumericError("", "", "a GPD fit needs at least 2 excesses");
   std::vector<double> sorted(excesses.data(), excesses.data() + n);
   for (double y : sorted) {
-    if (!std::isfinite(y) || y < 0.0) throw std::invalid_argument("GPD excesses must be finite and >= 0");
+    if (!std::isfinite(y) || y < 0.0) throw NumericError("", "", "GPD excesses must be finite and >= 0");
   }
   std::sort(sorted.begin(), sorted.end());
-  if (sorted.front() == sorted.back()) throw std::invalid_argument("GPD excesses have no spread");
+  if (sorted.front() == sorted.back()) throw NumericError("", "", "GPD excesses have no spread");
   double a0 = 0.0, a1 = 0.0;
   for (std::size_t j = 0; j < n; ++j) {  // j from 0: weight (n - 1 - j) / (n - 1) is (n - j') / (n - 1) for j' = j + 1
     a0 += sorted[j];
@@ -42,7 +45,9 @@ GeneralizedPareto fit_generalized_pareto_pwm(const Eigen::VectorXd& excesses) {
   a0 /= static_cast<double>(n);
   a1 /= static_cast<double>(n);
   const double denominator = a0 - 2.0 * a1;
-  if (!(denominator > 0.0)) throw std::invalid_argument("GPD PWM fit: a0 <= 2 a1, the sample has no tail of this family (shape >= 1)");
+  if (!(denominator > 0.0)) {
+    throw NumericError("", "", "GPD PWM fit: a0 <= 2 a1, the sample has no tail of this family (shape >= 1)");
+  }
   return {2.0 - a0 / denominator, 2.0 * a0 * a1 / denominator};
 }
 

@@ -24,7 +24,7 @@ struct GeneralizedPareto {
 /// with a0 the mean and a1 = mean of y_(j) (n - j) / (n - 1) over the ascending order statistics,
 /// xi = 2 - a0 / (a0 - 2 a1) and sigma = 2 a0 a1 / (a0 - 2 a1). Hosking and Wallis show it less
 /// biased than maximum likelihood below a few hundred excesses, which is what validation offers;
-/// it needs shape < 1/2 (a finite variance) to be consistent. Throws std::invalid_argument
+/// it needs shape < 1/2 (a finite variance) to be consistent. Throws NumericError
 /// for fewer than 2 excesses, a negative or non-finite one, or no spread.
 GeneralizedPareto fit_generalized_pareto_pwm(const Eigen::VectorXd& excesses);
 

@@ -5,7 +5,8 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace gnssguard {
 namespace {
@@ -42,7 +43,7 @@ TEST(CusumRunLength, ApproximationAgreesWithSimulationWithinTenPercent) {
 }
 
 TEST(CusumRunLength, NonPositiveDriftHasNoFiniteDesign) {
-  EXPECT_THROW(cusum_threshold_for_run_length(0.0, 1e4), std::invalid_argument);
+  EXPECT_THROW(cusum_threshold_for_run_length(0.0, 1e4), NumericError);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace gnssguard {
 namespace {
@@ -38,9 +39,9 @@ TEST(Distributions, PoissonBoundWithEventsUsesChiSquareOf2nPlus2) {
 }
 
 TEST(Distributions, BadArgumentsThrow) {
-  EXPECT_THROW(poisson_rate_upper_bound(0, 0.0), std::invalid_argument);
-  EXPECT_THROW(chi_square_upper_quantile(0.0, 2.0), std::invalid_argument);
-  EXPECT_THROW(chi_square_upper_quantile(0.5, 0.0), std::invalid_argument);
+  EXPECT_THROW(poisson_rate_upper_bound(0, 0.0), NumericError);
+  EXPECT_THROW(chi_square_upper_quantile(0.0, 2.0), NumericError);
+  EXPECT_THROW(chi_square_upper_quantile(0.5, 0.0), NumericError);
 }
 
 }  // namespace

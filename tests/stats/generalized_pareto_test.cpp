@@ -6,7 +6,8 @@
 
 #include <cmath>
 #include <random>
-#include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace gnssguard {
 namespace {
@@ -57,10 +58,10 @@ TEST(GeneralizedParetoFit, SmallSampleQuantileIsNearTheTrueOne) {
 }
 
 TEST(GeneralizedParetoFit, RefusesTooFewNegativeOrIdenticalExcesses) {
-  EXPECT_THROW(fit_generalized_pareto_pwm(Eigen::VectorXd::Constant(1, 1.0)), std::invalid_argument);
-  EXPECT_THROW(fit_generalized_pareto_pwm(Eigen::VectorXd::Constant(5, 1.0)), std::invalid_argument);
-  EXPECT_THROW(fit_generalized_pareto_pwm((Eigen::VectorXd(3) << 1.0, -0.5, 2.0).finished()), std::invalid_argument);
-  EXPECT_THROW(fit_generalized_pareto_pwm((Eigen::VectorXd(3) << 1.0, NAN, 2.0).finished()), std::invalid_argument);
+  EXPECT_THROW(fit_generalized_pareto_pwm(Eigen::VectorXd::Constant(1, 1.0)), NumericError);
+  EXPECT_THROW(fit_generalized_pareto_pwm(Eigen::VectorXd::Constant(5, 1.0)), NumericError);
+  EXPECT_THROW(fit_generalized_pareto_pwm((Eigen::VectorXd(3) << 1.0, -0.5, 2.0).finished()), NumericError);
+  EXPECT_THROW(fit_generalized_pareto_pwm((Eigen::VectorXd(3) << 1.0, NAN, 2.0).finished()), NumericError);
 }
 
 }  // namespace
