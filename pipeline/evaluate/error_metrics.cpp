@@ -26,7 +26,7 @@ std::vector<double> ErrorMetrics::as_row() const {
 
 ErrorMetrics compute_error_metrics(const Eigen::VectorXd& predicted, const Eigen::VectorXd& target) {
   if (predicted.size() != target.size()) {
-    throw NumericError("", "", "predictions and targets differ in length");
+    throw std::logic_error("compute_error_metrics: predictions and targets differ in length");  // a bug
   }
   std::vector<double> absolute;
   double sum_abs = 0.0, sum_square = 0.0;

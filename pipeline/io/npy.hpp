@@ -42,8 +42,9 @@ NpyArray parse_npy(std::span<const std::uint8_t> bytes, const std::string& sourc
 /// Serialises as numpy 1.24 `np.save` does: format 1.0, C order, little endian, header dict
 /// "{'descr': ..., 'fortran_order': False, 'shape': (...), }" padded with spaces (numpy's 21-digit
 /// growth room, then up to a multiple of 64 bytes) and ending in '\n'. Deterministic.
-/// Throws DataError("", "", reason) when values/strings do not match the shape or a value cannot be
-/// stored in the dtype (a fraction or out-of-range value in an integer or bool array).
+/// Throws DataError naming no file (write_npy names its path) when values/strings do not match the
+/// shape or a value cannot be stored in the dtype (a fraction or out-of-range value in an integer or
+/// bool array).
 std::vector<std::uint8_t> serialize_npy(const NpyArray& array);
 
 /// Writes `array` to `path` atomically (temporary file, then rename). Throws DataError(path, ...).

@@ -29,7 +29,7 @@ const NumericType& numeric_type(NpyDtype dtype) {
   for (const NumericType& type : kNumericTypes) {
     if (type.dtype == dtype) return type;
   }
-  throw std::invalid_argument("numeric_type: kBytes is not numeric");
+  throw std::logic_error("numeric_type: kBytes is not numeric");  // every caller handles kBytes first
 }
 
 DtypeInfo parse_descr(const std::string& descr, const std::string& source) {

@@ -27,7 +27,7 @@ struct NumericType {
   bool integral;
 };
 
-/// The numeric type of `dtype`; std::invalid_argument for kBytes.
+/// The numeric type of `dtype`; std::logic_error (a bug) for kBytes.
 const NumericType& numeric_type(NpyDtype dtype);
 
 /// The element type a header's descr names.

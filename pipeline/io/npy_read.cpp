@@ -176,12 +176,13 @@ NpyArray read_npy(const std::filesystem::path& path) {
 
 Eigen::MatrixXd npy_to_matrix(const NpyArray& array) {
   if (array.dtype == NpyDtype::kBytes)
-    throw std::invalid_argument("npy_to_matrix: an S<n> array is not numeric");
+    throw std::logic_error("npy_to_matrix: an S<n> array is not numeric");  // read_numeric_npy gives none
   const auto rows = static_cast<Eigen::Index>(array.rows());
   const auto cols = static_cast<Eigen::Index>(array.cols());
   if (static_cast<std::size_t>(rows * cols) != array.values.size()) {
-    throw std::invalid_argument(fmt::format("npy_to_matrix: shape {} does not hold {} values",
-                                            npy_shape_string(array.shape), array.values.size()));
+    // parse_npy checks the values against the shape: only a hand-built array gets here.
+    throw std::logic_error(fmt::format("npy_to_matrix: shape {} does not hold {} values",
+                                       npy_shape_string(array.shape), array.values.size()));
   }
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   return Eigen::Map<const RowMajor>(array.values.data(), rows, cols);

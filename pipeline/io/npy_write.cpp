@@ -119,12 +119,7 @@ std::vector<std::uint8_t> serialize_npy(const NpyArray& array) {
 
 void write_npy(const std::filesystem::path& path, const NpyArray& array) {
   const std::string source = path.string();
-  std::vector<std::uint8_t> bytes;
-  try {
-    bytes = serialize_npy(array);
-  } catch (const DataError& error) {
-    fail(source, error.reason());
-  }
+  const std::vector<std::uint8_t> bytes = naming_file(source, [&] { return serialize_npy(array); });
   write_bytes_atomically(path, bytes, "the .npy file");
 }
 

@@ -35,8 +35,9 @@ namespace {
 template <typename Scalar>
 void check_lengths(Eigen::Index predictions, Eigen::Index targets) {
   if (predictions != targets || predictions == 0) {
-    throw DataError("", "loss", fmt::format("expected as many targets as predictions (> 0), got {} and {}",
-                                            targets, predictions));
+    // train_lstm checks its sample sets first: only a bug gets here.
+    throw std::logic_error(fmt::format("loss: expected as many targets as predictions (> 0), got {} and {}",
+                                       targets, predictions));
   }
 }
 

@@ -107,13 +107,15 @@ template <typename Scalar>
 const typename LstmBatchEvaluator<Scalar>::Vector& LstmBatchEvaluator<Scalar>::forward(
     const Vector& parameters, const Eigen::Ref<const Matrix>& batch) {
   if (parameters.size() != layout_.parameter_count) {
-    throw DataError("", "model.parameters",
-                    fmt::format("expected {} parameters, got {}", layout_.parameter_count, parameters.size()));
+    // read_model_file and train_lstm size the parameters by the layout: only a bug gets here.
+    throw std::logic_error(fmt::format("LstmBatchEvaluator: expected {} parameters, got {}",
+                                       layout_.parameter_count, parameters.size()));
   }
   if (batch.rows() != static_cast<Eigen::Index>(window_) * features_) {
-    throw DataError("", "inputs",
-                    fmt::format("expected {} rows per sample (window {} x {} features), got {}",
-                                window_ * features_, window_, features_, batch.rows()));
+    // Callers build the samples from the model's own window and features: only a bug gets here.
+    throw std::logic_error(
+        fmt::format("LstmBatchEvaluator: expected {} rows per sample (window {} x {} features), got {}",
+            window_ * features_, window_, features_, batch.rows()));
   }
   resize(batch.cols());
   const SerialProductsScope serial;
@@ -185,8 +187,9 @@ template <typename Scalar>
 void LstmBatchEvaluator<Scalar>::backward(const Vector& parameters, const Eigen::Ref<const Matrix>& batch,
                                           const Vector& d_prediction, Vector& gradient) {
   if (d_prediction.size() != batch_width_) {
-    throw DataError("", "d_prediction",
-                    fmt::format("expected {} values (the last batch), got {}", batch_width_, d_prediction.size()));
+    throw std::logic_error(
+        fmt::format("LstmBatchEvaluator::backward: expected {} values (the last batch), got {}",
+            batch_width_, d_prediction.size()));
   }
   gradient.setZero(layout_.parameter_count);
   const SerialProductsScope serial;

@@ -55,8 +55,10 @@ template VectorX<double> predict_columns<double>(const LstmModelDouble&, const E
 
 LstmStepPredictor::LstmStepPredictor(LstmModel model) : model_(std::move(model)), layout_(lstm_layout(model_.config)) {
   if (model_.parameters.size() != layout_.parameter_count) {
-    throw DataError("", "model.parameters", fmt::format("expected {} parameters, got {}", layout_.parameter_count,
-                                                        model_.parameters.size()));
+    // read_model_file sizes the parameters by the layout: only a bug gets here.
+    throw std::logic_error(
+        fmt::format("LstmStepPredictor: expected {} parameters, got {}", layout_.parameter_count,
+            model_.parameters.size()));
   }
   for (const LstmLayerLayout& layer : layout_.layers) {
     const Eigen::Index gates = 4 * static_cast<Eigen::Index>(layer.hidden_units);
@@ -71,9 +73,9 @@ float LstmStepPredictor::predict(std::span<const float> window_features) {
   const Eigen::Index features = model_.config.input_features;
   const Eigen::Index window = model_.config.window;
   if (window_features.size() != static_cast<std::size_t>(window * features)) {
-    throw DataError("", "window_features",
-                    fmt::format("expected {} values (window {} x {} features), got {}", window * features, window,
-                                features, window_features.size()));
+    throw std::logic_error(
+        fmt::format("LstmStepPredictor::predict: expected {} values (window {} x {} features), got {}",
+            window * features, window, features, window_features.size()));
   }
   const float* parameters = model_.parameters.data();
   for (Eigen::Index t = 0; t < window; ++t) {

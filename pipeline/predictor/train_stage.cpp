@@ -41,7 +41,7 @@ TrainSearchOptions read_search(ManifestSection section, std::uint64_t seed) {
     throw ConfigError(section.file(), section.path(), fmt::format("no parameter to search; give bounds for any of {}", fmt::join(searchable_names(), ", ")));
   }
   section.finish();
-  options.search.validate(options.parameters);
+  naming_file(section.file(), [&] { options.search.validate(options.parameters); });
   return options;
 }
 
@@ -109,7 +109,7 @@ TrainStageOptions TrainStageOptions::from_manifest(ManifestSection section, std:
   options.training.seed = static_cast<std::uint64_t>(section.integer("seed", static_cast<long long>(seed), 0));
   if (section.has("search")) options.search = read_search(section.table("search"), options.training.seed);
   section.finish();
-  options.training.validate();
+  naming_file(section.file(), [&] { options.training.validate(); });
   return options;
 }
 

@@ -18,7 +18,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void check_lengths(const char* function, Eigen::Index t_size, Eigen::Index v_size) {
   if (t_size != v_size) {
-    throw DataError("", "", fmt::format("{}: t has {} samples but values have {}", function, t_size, v_size));
+    // ingest checks every stream's times against its values: only a bug gets here.
+    throw std::logic_error(fmt::format("{}: t has {} samples but values have {}", function, t_size, v_size));
   }
 }
 
@@ -43,9 +44,9 @@ Eigen::VectorXd interpolate_sorted_ref(const Eigen::VectorXd& t, const Eigen::Re
       continue;
     }
     if (q < previous_query) {
-      throw DataError("", "",
-                      fmt::format("interpolate_linear_sorted: query {} ({}) is below query before it ({})", j,
-                                  q, previous_query));
+      throw std::logic_error(
+          fmt::format("interpolate_linear_sorted: query {} ({}) is below the query before it ({})", j, q,
+              previous_query));
     }
     previous_query = q;
     if (n == 0 || q < t[0] || q > t[n - 1]) {
@@ -91,8 +92,8 @@ Eigen::VectorXd interpolate_column_sorted(const Eigen::VectorXd& t, const Eigen:
                                           Eigen::Index col, const Eigen::VectorXd& t_queries) {
   check_lengths("interpolate_column_sorted", t.size(), values.rows());
   if (col < 0 || col >= values.cols()) {
-    throw DataError(
-        "", "", fmt::format("interpolate_column_sorted: column {} outside 0..{}", col, values.cols() - 1));
+    throw std::logic_error(
+        fmt::format("interpolate_column_sorted: column {} outside 0..{}", col, values.cols() - 1));
   }
   return interpolate_sorted_ref(t, values.col(col), t_queries);
 }

@@ -1,6 +1,7 @@
 // train: label.h5 -> model.h5 (the LSTM, optionally after an NLopt hyperparameter search).
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "predictor/train_stage.hpp"
 #include "stage/stage_commands.hpp"
 #include "stage/stage_context.hpp"
@@ -12,7 +13,9 @@ void check_train_settings(ManifestSection& section, std::uint64_t seed) { TrainS
 std::string run_train_stage(const StageArguments& arguments, const CLI::App&) {
   const StageContext context = make_stage_context(arguments);
   const TrainStageOptions options = TrainStageOptions::from_manifest(context.section(), context.seed);
-  const TrainedModel trained = train_model(read_label_file(context.input("label")), options);
+  // The trainer does not know its samples' file: its errors name label.h5 here.
+  const std::string label_file = context.input("label").string();
+  const TrainedModel trained = naming_file(label_file, [&] { return train_model(read_label_file(label_file), options); });
   write_model_file(context.output, trained, context.provenance);
   const double best_validation_loss =
       trained.validation_loss.empty() ? 0.0 : trained.validation_loss[static_cast<std::size_t>(trained.best_epoch - 1)];

@@ -38,7 +38,7 @@ TEST(ErrorMetrics, MatchHandComputedValuesAndSkipNonFinitePairs) {
 TEST(ErrorMetrics, NoFinitePairIsANumericError) {
   const Eigen::VectorXd nan = Eigen::VectorXd::Constant(3, NAN);
   EXPECT_THROW(compute_error_metrics(nan, Eigen::VectorXd::Zero(3)), NumericError);
-  EXPECT_THROW(compute_error_metrics(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(3)), NumericError);
+  EXPECT_THROW(compute_error_metrics(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(3)), std::logic_error);
 }
 
 // Eight samples, two features (can speed, steering): rows 0-3 train, 4-5 validation, 6-7 test.

@@ -192,7 +192,7 @@ TEST(LstmStepPredictor, AgreesWithBatchPredictionAndNeverAllocates) {
     EXPECT_EQ(g_allocations.load(), before) << "heap allocation in predict, row " << r;
     ASSERT_NEAR(single, batch[r], 1e-5f) << "row " << r;
   }
-  EXPECT_THROW(predictor.predict(std::span<const float>(sample.data(), 11)), DataError);
+  EXPECT_THROW(predictor.predict(std::span<const float>(sample.data(), 11)), std::logic_error);
   const long before_batch = g_allocations.load();
   predict(model, Eigen::MatrixXf(inputs.topRows(2)));
   EXPECT_GT(g_allocations.load(), before_batch) << "the allocation counter does not see Eigen";

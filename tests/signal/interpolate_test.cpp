@@ -126,7 +126,7 @@ TEST(InterpolateColumns, InterpolatesEachColumnOfAMatrix) {
   EXPECT_DOUBLE_EQ(all(0, 0), 0.5);
   EXPECT_DOUBLE_EQ(all(1, 0), 3.0);
   EXPECT_EQ(all(1, 1), second[1]);
-  EXPECT_THROW(interpolate_column_sorted(t, values, 2, q), DataError);
+  EXPECT_THROW(interpolate_column_sorted(t, values, 2, q), std::logic_error);
 }
 
 TEST(FirstNonIncreasingIndex, FindsRepeatsDropsAndNaN) {
