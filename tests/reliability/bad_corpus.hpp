@@ -4,9 +4,11 @@
 // (manifests, route files) come from tests/data/bad/.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,18 +51,17 @@ inline void PrintTo(const BadInputCase& bad, std::ostream* out) { *out << bad.na
 
 inline fs::path source_file(const std::string& relative) { return fs::path(GNSSGUARD_SOURCE_DIR) / relative; }
 
+/// Where a case folder's copy of the real segment goes.
+inline const char* const kSegmentInCase = "data root/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
+
 /// A copy of the real segment as a one-segment data root; returns the segment folder.
 inline fs::path segment_copy(const fs::path& folder) {
-  const fs::path segment = folder / "data root/b0c9d2329ad1606b|2018-08-02--08-34-47/40";
+  const fs::path segment = folder / kSegmentInCase;
   copy_real_segment(segment);
   return segment;
 }
 inline fs::path stream_file(const fs::path& segment, const std::string& stream, const std::string& file) {
   return segment / "processed_log" / stream / file;
-}
-inline StageRun ingest_run(const fs::path& folder) {
-  return {"gnssguard-ingest", {"--data", (folder / "data root").string(), "--out", (folder / "out/ingest.h5").string()},
-          folder / "out/ingest.h5"};
 }
 inline StageRun stage_run(const std::string& stage, const fs::path& input, const fs::path& folder,
                           const fs::path& manifest = {}) {
@@ -93,176 +94,259 @@ inline void truncate_file(const fs::path& file, double keep_fraction) {
   fs::resize_file(file, static_cast<std::uintmax_t>(static_cast<double>(fs::file_size(file)) * keep_fraction));
 }
 
+using PathOfFolder = std::function<fs::path(const fs::path& folder)>;
+using Spoil = std::function<void(const fs::path& path)>;
+
+/// How a case's input is made in its folder, then spoilt.
+struct CaseInput {
+  enum class Start {
+    kRealSegment,  ///< a copy of the real segment as the data root (spoil gets the segment folder)
+    kGoodOutput,   ///< a copy of good.*_h5 as `name` (spoil gets the copy), or the file in place
+    kWritten,      ///< spoil writes `name` itself
+  };
+  Start start;
+  fs::path GoodOutputs::*good = nullptr;
+  /// The input's name in the case folder; for kRealSegment and a stage after ingest, where
+  /// ingest's output goes before that stage reads it.
+  std::string name;
+  Spoil spoil;
+};
+inline CaseInput segment(Spoil spoil, std::string ingest_output = "") {
+  return {CaseInput::Start::kRealSegment, nullptr, std::move(ingest_output), std::move(spoil)};
+}
+inline CaseInput good_output(fs::path GoodOutputs::*good) {
+  return {CaseInput::Start::kGoodOutput, good, "", {}};
+}
+inline void unchanged(const fs::path&) {}
+inline CaseInput copy_of(fs::path GoodOutputs::*good, std::string name, Spoil spoil = unchanged) {
+  return {CaseInput::Start::kGoodOutput, good, std::move(name), std::move(spoil)};
+}
+inline CaseInput written(std::string name, Spoil spoil) {
+  return {CaseInput::Start::kWritten, nullptr, std::move(name), std::move(spoil)};
+}
+
+/// What the stage gets besides its input: a manifest of tests/data/bad/manifests, or a route file
+/// of tests/data/bad/routes named by an attack-inject scenario.
+struct CaseSettings {
+  enum class Kind { kNone, kManifest, kRoute };
+  Kind kind = Kind::kNone;
+  std::string file;
+  fs::path source() const {
+    if (kind == Kind::kNone) return {};
+    const std::string folder = kind == Kind::kRoute ? "tests/data/bad/routes/" : "tests/data/bad/manifests/";
+    return source_file(folder + file);
+  }
+};
+inline CaseSettings manifest(std::string file) { return {CaseSettings::Kind::kManifest, std::move(file)}; }
+inline CaseSettings route(std::string file) { return {CaseSettings::Kind::kRoute, std::move(file)}; }
+
+/// One row of the corpus table.
+struct BadInputRow {
+  std::string name;
+  CaseInput input;
+  std::string stage;  ///< the stage that must reject it
+  CaseSettings settings;
+  int exit_code;  ///< 2 config, 3 data
+  std::vector<std::string> words;  ///< besides the file: the dataset or key, and the problem
+  PathOfFolder file_of;  ///< the file the error must name; none: the settings file
+};
+
+/// `stream/file` of the case folder's segment copy.
+inline PathOfFolder segment_file(std::string stream, std::string file) {
+  return [stream, file](const fs::path& folder) {
+    return stream_file(folder / kSegmentInCase, stream, file);
+  };
+}
+inline PathOfFolder case_file(std::string relative) {
+  return [relative](const fs::path& folder) { return folder / relative; };
+}
+/// A spoil of one stream file of the segment.
+inline Spoil in_stream(std::string stream, std::string file, Spoil edit) {
+  return [stream, file, edit](const fs::path& segment) { edit(stream_file(segment, stream, file)); };
+}
+inline Spoil set_value(std::size_t index, double value) {
+  return [index, value](const fs::path& file) { set_npy_value(file, index, value); };
+}
+inline Spoil truncated(double keep_fraction) {
+  return [keep_fraction](const fs::path& file) { truncate_file(file, keep_fraction); };
+}
+inline Spoil edit_npy(std::function<void(NpyArray&)> edit) {
+  return [edit](const fs::path& file) {
+    NpyArray array = read_npy(file);
+    edit(array);
+    write_npy(file, array);
+  };
+}
+
+inline const std::vector<BadInputRow>& bad_input_rows() {
+  const std::string gnss = "GNSS/live_gnss_ublox";
+  const double nan = std::nan("");
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto shorter_by_7 = [](NpyArray& times) {
+    times.values.resize(times.values.size() - 7);
+    times.shape = {times.values.size()};
+  };
+  const auto two_columns = [](NpyArray& speed) {
+    const std::size_t rows = speed.rows();
+    speed.values.resize(rows * 2, 0.0);
+    speed.shape = {rows, 2};
+  };
+  const auto strings_for_numbers = [](const fs::path& value) {
+    const std::size_t rows = read_npy(value).rows();
+    write_npy(value, make_npy_bytes(std::vector<std::string>(rows, "12.5"), {rows}));
+  };
+  const auto complex_times = [](const fs::path& t) {
+    write_raw_npy(t, "{'descr': '<c16', 'fortran_order': False, 'shape': (2,), }", std::string(32, '\0'));
+  };
+  const auto empty_speed = [](const fs::path& segment) {
+    write_npy(stream_file(segment, "CAN/speed", "t"), make_npy_float64({}, {0}));
+    write_npy(stream_file(segment, "CAN/speed", "value"), make_npy_float64({}, {0, 1}));
+  };
+  const auto an_hour_later = [](NpyArray& times) {
+    for (double& value : times.values) value += 3600.0;
+  };
+  const auto no_accelerometer = [](const fs::path& segment) {
+    fs::remove_all(segment / "processed_log/IMU/accelerometer");
+  };
+  const auto removed = [](const fs::path& file) { fs::remove(file); };
+  const auto text = [](const fs::path& file) { std::ofstream(file) << "lat,lon\n1,2\n"; };
+  const std::string accelerometer_folder = std::string(kSegmentInCase) + "/processed_log/IMU/accelerometer";
+  constexpr auto ingest_h5 = &GoodOutputs::ingest_h5;
+  constexpr auto align_h5 = &GoodOutputs::align_h5;
+  constexpr auto label_h5 = &GoodOutputs::label_h5;
+
+  // clang-format off
+  static const std::vector<BadInputRow> rows = {
+    // .npy files: cut short, shapes that disagree, dtypes that are not numbers.
+    {"TruncatedNpy", segment(in_stream(gnss, "value", truncated(0.5))), "ingest",
+     {}, 3, {"truncated"}, segment_file(gnss, "value")},
+    {"TimeAndValueLengthsMismatch", segment(in_stream("IMU/accelerometer", "t", edit_npy(shorter_by_7))),
+     "ingest",
+     {}, 3, {"6256 rows but", "6249 times"}, segment_file("IMU/accelerometer", "value")},
+    {"WrongColumnCount", segment(in_stream("CAN/speed", "value", edit_npy(two_columns))), "ingest",
+     {}, 3, {"expected 1 column(s)", "(4974, 2)"}, segment_file("CAN/speed", "value")},
+    {"BytesDtypeInsteadOfNumbers", segment(in_stream("CAN/steering_angle", "value", strings_for_numbers)),
+     "ingest",
+     {}, 3, {"expected numbers", "|S4"}, segment_file("CAN/steering_angle", "value")},
+    {"ComplexDtypeIsUnsupported", segment(in_stream("CAN/speed", "t", complex_times)), "ingest",
+     {}, 3, {"<c16"}, segment_file("CAN/speed", "t")},
+    // Values: NaN, infinity and coordinates outside the globe (6 values per fix).
+    {"NaNLatitude", segment(in_stream(gnss, "value", set_value(10 * 6 + 0, nan))), "ingest",
+     {}, 3, {"non-finite value nan at row 10, column 0"}, segment_file(gnss, "value")},
+    {"InfiniteLongitude", segment(in_stream(gnss, "value", set_value(20 * 6 + 1, inf))), "ingest",
+     {}, 3, {"non-finite value inf at row 20, column 1"}, segment_file(gnss, "value")},
+    {"LatitudeOutOfRange", segment(in_stream(gnss, "value", set_value(3 * 6 + 0, 91.0))), "ingest",
+     {}, 3, {"latitude/longitude out of range at row 3"}, segment_file(gnss, "value")},
+    {"LongitudeOutOfRange", segment(in_stream(gnss, "value", set_value(5 * 6 + 1, -180.5))), "ingest",
+     {}, 3, {"latitude/longitude out of range at row 5"}, segment_file(gnss, "value")},
+    // Time: going back, standing still, and a GNSS log that never meets the CAN/IMU log (ingest
+    // accepts each stream on its own, align has no fix to put on the CAN/IMU clock).
+    {"DecreasingTimestamps", segment(in_stream("CAN/speed", "t", edit_npy([](NpyArray& times) {
+       std::swap(times.values[100], times.values[101]); }))), "ingest",
+     {}, 3, {"time not strictly increasing: row 101"}, segment_file("CAN/speed", "t")},
+    {"DuplicateTimestamps", segment(in_stream("IMU/accelerometer", "t", edit_npy([](NpyArray& times) {
+       times.values[41] = times.values[40]; }))), "ingest",
+     {}, 3, {"time not strictly increasing: row 41"}, segment_file("IMU/accelerometer", "t")},
+    {"DuplicateUtcTimestamps", segment(in_stream(gnss, "value", edit_npy([](NpyArray& fixes) {
+       fixes.values[8 * 6 + 3] = fixes.values[7 * 6 + 3]; }))), "ingest",
+     {}, 3, {"utc_timestamp (column 3) not strictly increasing: row 8"}, segment_file(gnss, "value")},
+    {"NoOverlapBetweenGnssAndCanImu", segment(in_stream(gnss, "t", edit_npy(an_hour_later)), "ingest.h5"),
+     "align",
+     {}, 3, {"/segments/0", "no GNSS fix inside the CAN/IMU time span"}, case_file("ingest.h5")},
+    // Streams: empty, missing, a file missing in a stream folder; optional means "may be absent",
+    // not "may be broken".
+    {"EmptyStream", segment(empty_speed), "ingest",
+     {}, 3, {"empty stream"}, segment_file("CAN/speed", "value")},
+    {"MissingRequiredStream", segment(no_accelerometer), "ingest",
+     {}, 3, {"missing stream folder"}, case_file(accelerometer_folder)},
+    {"MissingValueFile", segment(in_stream("CAN/steering_angle", "value", removed)), "ingest",
+     {}, 3, {"cannot open"}, segment_file("CAN/steering_angle", "value")},
+    {"BrokenOptionalStream", segment(in_stream("IMU/gyro", "value", truncated(0.3))), "ingest",
+     {}, 3, {"truncated"}, segment_file("IMU/gyro", "value")},
+    // HDF5 inputs: cut short, not HDF5 at all, or the output of another stage.
+    {"TruncatedHdf5", copy_of(align_h5, "align.h5", truncated(0.5)), "label",
+     {}, 3, {"truncated or corrupted HDF5 file"}, case_file("align.h5")},
+    {"TextFileGivenAsHdf5", written("align.h5", text), "label",
+     {}, 3, {"not an HDF5 file"}, case_file("align.h5")},
+    {"AlignFileWhereLabelFileBelongs", copy_of(align_h5, "label.h5"), "train",
+     {}, 3, {"/samples/features", "missing"}, case_file("label.h5")},
+    {"IngestFileWhereAlignFileBelongs", copy_of(ingest_h5, "align.h5"), "label",
+     {}, 3, {"/segments/0/", "missing"}, case_file("align.h5")},
+    {"LabelFileWhereIngestFileBelongs", copy_of(label_h5, "ingest.h5"), "align",
+     {}, 3, {"/segments", "missing"}, case_file("ingest.h5")},
+    // Manifests: the key and what is wrong with it.
+    {"ManifestUnknownKey", good_output(align_h5), "label",
+     manifest("label_unknown_key.toml"), 2, {"label.trian_fraction (line 4)", "unknown key"}, {}},
+    {"ManifestWrongType", good_output(align_h5), "label",
+     manifest("label_wrong_type.toml"), 2, {"label.train_fraction (line 3)", "expected a number"}, {}},
+    {"ManifestOutOfRange", good_output(align_h5), "label",
+     manifest("label_out_of_range.toml"), 2, {"label.train_fraction (line 3)", "1.5"}, {}},
+    {"ManifestValueNotAllowed", good_output(align_h5), "label",
+     manifest("label_unknown_value.toml"), 2, {"label.split (line 3)", "random"}, {}},
+    {"ManifestAlignWrongType", good_output(ingest_h5), "align",
+     manifest("align_wrong_type.toml"), 2, {"align.gap_factor (line 3)", "expected a number"}, {}},
+    {"ManifestAlignOutOfRange", good_output(ingest_h5), "align",
+     manifest("align_out_of_range.toml"), 2, {"align.gap_factor (line 3)", "-1"}, {}},
+    {"ManifestIngestValueNotAllowed", segment(unchanged), "ingest",
+     manifest("ingest_unknown_value.toml"), 2, {"ingest.on_bad_segment (line 3)", "ignore"}, {}},
+    {"ManifestSyntaxError", good_output(align_h5), "label",
+     manifest("syntax_error.toml"), 2, {"line 2"}, {}},
+    {"ManifestTableIsAValue", segment(unchanged), "ingest",
+     manifest("table_is_a_value.toml"), 2, {"ingest: expected a table [ingest], found an integer"}, {}},
+    // Route files given to attack-inject through a scenario.
+    {"RouteKmlUnclosed", good_output(align_h5), "attack-inject",
+     route("unclosed_tags.kml"), 3, {"broken XML at byte offset"}, {}},
+    {"RouteLatitudeOutOfRange", good_output(align_h5), "attack-inject",
+     route("latitude_out_of_range.kml"), 3, {"route", "point 1", "out of range"}, {}},
+    {"RouteOnePoint", good_output(align_h5), "attack-inject",
+     route("one_point.gpx"), 3, {"route", "expected at least 2 points, got 1"}, {}},
+    {"RouteCsvNaN", good_output(align_h5), "attack-inject",
+     route("nan_latitude.csv"), 3, {"route", "out of range"}, {}},
+    {"RouteCsvWithoutLatLon", good_output(align_h5), "attack-inject",
+     route("no_lat_lon_columns.csv"), 3, {"header", "expected lat and lon columns"}, {}},
+  };
+  // clang-format on
+  return rows;
+}
+
+/// The run of one row in `folder`: its input made and spoilt, its settings file, its stage.
+inline StageRun make_bad_input_run(const BadInputRow& row, const fs::path& folder, const GoodOutputs& good) {
+  fs::path manifest = row.settings.source();
+  if (row.settings.kind == CaseSettings::Kind::kRoute) {
+    manifest = folder / "attack.toml";
+    std::ofstream(manifest) << "[[attack-inject.scenario]]\nname = \"bad_route\"\ntype = \"route\"\n"
+                            << "route = \"" << row.settings.source().string()
+                            << "\"\nroute_mode = \"naive\"\n";
+  }
+  const CaseInput& input = row.input;
+  if (input.start == CaseInput::Start::kRealSegment) {
+    input.spoil(segment_copy(folder));
+    const fs::path ingest_manifest = row.stage == "ingest" ? manifest : fs::path{};
+    const StageRun ingest = stage_run("ingest", folder / "data root", folder, ingest_manifest);
+    if (row.stage == "ingest") return ingest;
+    if (run_tool(ingest.tool, ingest.arguments).exit_code != 0) return ingest;  // fails the case
+    fs::rename(ingest.output, folder / input.name);
+    return stage_run(row.stage, folder / input.name, folder, manifest);
+  }
+  if (input.name.empty()) return stage_run(row.stage, good.*input.good, folder, manifest);
+  if (input.start == CaseInput::Start::kGoodOutput) fs::copy_file(good.*input.good, folder / input.name);
+  input.spoil(folder / input.name);
+  return stage_run(row.stage, folder / input.name, folder, manifest);
+}
+
+/// The corpus: one case per row of bad_input_rows().
 inline std::vector<BadInputCase> bad_input_cases() {
-  using Folder = const fs::path&;
-  using Good = const GoodOutputs&;
-  const auto gnss = [](Folder folder) { return stream_file(segment_copy(folder), "GNSS/live_gnss_ublox", "value"); };
-  const auto gnss_path = [](Folder folder) { return stream_file(folder / "data root/b0c9d2329ad1606b|2018-08-02--08-34-47/40", "GNSS/live_gnss_ublox", "value"); };
-  const auto stream_path = [](std::string stream, std::string file) {
-    return [stream, file](Folder folder) {
-      return stream_file(folder / "data root/b0c9d2329ad1606b|2018-08-02--08-34-47/40", stream, file);
-    };
-  };
   std::vector<BadInputCase> cases;
-
-  // .npy files: cut short, shapes that disagree, dtypes that are not numbers.
-  cases.push_back({"TruncatedNpy", [&](Folder folder, Good) { truncate_file(gnss(folder), 0.5); return ingest_run(folder); },
-                   3, {"{file}", "truncated"}, gnss_path});
-  cases.push_back({"TimeAndValueLengthsMismatch", [](Folder folder, Good) {
-                     const fs::path t = stream_file(segment_copy(folder), "IMU/accelerometer", "t");
-                     NpyArray times = read_npy(t);
-                     times.values.resize(times.values.size() - 7);
-                     times.shape = {times.values.size()};
-                     write_npy(t, times);
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "6256 rows but", "6249 times"}, stream_path("IMU/accelerometer", "value")});
-  cases.push_back({"WrongColumnCount", [](Folder folder, Good) {
-                     const fs::path value = stream_file(segment_copy(folder), "CAN/speed", "value");
-                     NpyArray speed = read_npy(value);
-                     const std::size_t rows = speed.rows();
-                     speed.values.resize(rows * 2, 0.0);
-                     speed.shape = {rows, 2};
-                     write_npy(value, speed);
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "expected 1 column(s)", "(4974, 2)"}, stream_path("CAN/speed", "value")});
-  cases.push_back({"BytesDtypeInsteadOfNumbers", [](Folder folder, Good) {
-                     const fs::path value = stream_file(segment_copy(folder), "CAN/steering_angle", "value");
-                     const std::size_t rows = read_npy(value).rows();
-                     write_npy(value, make_npy_bytes(std::vector<std::string>(rows, "12.5"), {rows}));
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "expected numbers", "|S4"}, stream_path("CAN/steering_angle", "value")});
-  cases.push_back({"ComplexDtypeIsUnsupported", [](Folder folder, Good) {
-                     const fs::path t = stream_file(segment_copy(folder), "CAN/speed", "t");
-                     write_raw_npy(t, "{'descr': '<c16', 'fortran_order': False, 'shape': (2,), }", std::string(32, '\0'));
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "<c16"}, stream_path("CAN/speed", "t")});
-  // Values: NaN, infinity and coordinates outside the globe.
-  cases.push_back({"NaNLatitude", [&](Folder folder, Good) { set_npy_value(gnss(folder), 10 * 6 + 0, std::nan("")); return ingest_run(folder); },
-                   3, {"{file}", "non-finite value nan at row 10, column 0"}, gnss_path});
-  cases.push_back({"InfiniteLongitude", [&](Folder folder, Good) {
-                     set_npy_value(gnss(folder), 20 * 6 + 1, std::numeric_limits<double>::infinity());
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "non-finite value inf at row 20, column 1"}, gnss_path});
-  cases.push_back({"LatitudeOutOfRange", [&](Folder folder, Good) { set_npy_value(gnss(folder), 3 * 6 + 0, 91.0); return ingest_run(folder); },
-                   3, {"{file}", "latitude/longitude out of range at row 3"}, gnss_path});
-  cases.push_back({"LongitudeOutOfRange", [&](Folder folder, Good) { set_npy_value(gnss(folder), 5 * 6 + 1, -180.5); return ingest_run(folder); },
-                   3, {"{file}", "latitude/longitude out of range at row 5"}, gnss_path});
-  // Time: going back, standing still, and a GNSS log that never meets the CAN/IMU log.
-  cases.push_back({"DecreasingTimestamps", [](Folder folder, Good) {
-                     const fs::path t = stream_file(segment_copy(folder), "CAN/speed", "t");
-                     NpyArray times = read_npy(t);
-                     std::swap(times.values[100], times.values[101]);
-                     write_npy(t, times);
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "time not strictly increasing: row 101"}, stream_path("CAN/speed", "t")});
-  cases.push_back({"DuplicateTimestamps", [](Folder folder, Good) {
-                     const fs::path t = stream_file(segment_copy(folder), "IMU/accelerometer", "t");
-                     NpyArray times = read_npy(t);
-                     times.values[41] = times.values[40];
-                     write_npy(t, times);
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "time not strictly increasing: row 41"}, stream_path("IMU/accelerometer", "t")});
-  cases.push_back({"DuplicateUtcTimestamps", [&](Folder folder, Good) {
-                     const fs::path value = gnss(folder);
-                     NpyArray fixes = read_npy(value);
-                     fixes.values[8 * 6 + 3] = fixes.values[7 * 6 + 3];
-                     write_npy(value, fixes);
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "utc_timestamp (column 3) not strictly increasing: row 8"}, gnss_path});
-  cases.push_back({"NoOverlapBetweenGnssAndCanImu", [](Folder folder, Good) {
-                     // The GNSS log starts an hour after the CAN/IMU logs end: ingest accepts each
-                     // stream on its own, align has no fix to put on the CAN/IMU clock.
-                     const fs::path t = stream_file(segment_copy(folder), "GNSS/live_gnss_ublox", "t");
-                     NpyArray times = read_npy(t);
-                     for (double& value : times.values) value += 3600.0;
-                     write_npy(t, times);
-                     const StageRun ingest = ingest_run(folder);
-                     if (run_tool(ingest.tool, ingest.arguments).exit_code != 0) return ingest;  // fails the case
-                     const fs::path moved = folder / "ingest.h5";
-                     fs::rename(ingest.output, moved);
-                     return stage_run("align", moved, folder);
-                   }, 3, {"{file}", "/segments/0", "no GNSS fix inside the CAN/IMU time span"}, [](Folder folder) { return folder / "ingest.h5"; }});
-  // Streams: empty, missing, or a file missing in a stream folder.
-  cases.push_back({"EmptyStream", [](Folder folder, Good) {
-                     const fs::path segment = segment_copy(folder);
-                     write_npy(stream_file(segment, "CAN/speed", "t"), make_npy_float64({}, {0}));
-                     write_npy(stream_file(segment, "CAN/speed", "value"), make_npy_float64({}, {0, 1}));
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "empty stream"}, stream_path("CAN/speed", "value")});
-  cases.push_back({"MissingRequiredStream", [](Folder folder, Good) {
-                     fs::remove_all(segment_copy(folder) / "processed_log/IMU/accelerometer");
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "missing stream folder"}, [](Folder folder) {
-                     return folder / "data root/b0c9d2329ad1606b|2018-08-02--08-34-47/40/processed_log/IMU/accelerometer";
-                   }});
-  cases.push_back({"MissingValueFile", [](Folder folder, Good) {
-                     fs::remove(stream_file(segment_copy(folder), "CAN/steering_angle", "value"));
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "cannot open"}, stream_path("CAN/steering_angle", "value")});
-  cases.push_back({"BrokenOptionalStream", [](Folder folder, Good) {
-                     // Optional means "may be absent", not "may be broken".
-                     truncate_file(stream_file(segment_copy(folder), "IMU/gyro", "value"), 0.3);
-                     return ingest_run(folder);
-                   }, 3, {"{file}", "truncated"}, stream_path("IMU/gyro", "value")});
-  // HDF5 inputs: cut short, not HDF5 at all, or the output of another stage.
-  cases.push_back({"TruncatedHdf5", [](Folder folder, Good good) {
-                     fs::copy_file(good.align_h5, folder / "align.h5");
-                     truncate_file(folder / "align.h5", 0.5);
-                     return stage_run("label", folder / "align.h5", folder);
-                   }, 3, {"{file}", "truncated or corrupted HDF5 file"}, [](Folder folder) { return folder / "align.h5"; }});
-  cases.push_back({"TextFileGivenAsHdf5", [](Folder folder, Good) {
-                     std::ofstream(folder / "align.h5") << "lat,lon\n1,2\n";
-                     return stage_run("label", folder / "align.h5", folder);
-                   }, 3, {"{file}", "not an HDF5 file"}, [](Folder folder) { return folder / "align.h5"; }});
-  cases.push_back({"AlignFileWhereLabelFileBelongs", [](Folder folder, Good good) {
-                     fs::copy_file(good.align_h5, folder / "label.h5");
-                     return stage_run("train", folder / "label.h5", folder);
-                   }, 3, {"{file}", "/samples/features", "missing"}, [](Folder folder) { return folder / "label.h5"; }});
-  cases.push_back({"IngestFileWhereAlignFileBelongs", [](Folder folder, Good good) {
-                     fs::copy_file(good.ingest_h5, folder / "align.h5");
-                     return stage_run("label", folder / "align.h5", folder);
-                   }, 3, {"{file}", "/segments/0/", "missing"}, [](Folder folder) { return folder / "align.h5"; }});
-  cases.push_back({"LabelFileWhereIngestFileBelongs", [](Folder folder, Good good) {
-                     fs::copy_file(good.label_h5, folder / "ingest.h5");
-                     return stage_run("align", folder / "ingest.h5", folder);
-                   }, 3, {"{file}", "/segments", "missing"}, [](Folder folder) { return folder / "ingest.h5"; }});
-
-  // Manifests (tests/data/bad/manifests): the key and what is wrong with it.
-  const auto manifest_case = [&](std::string name, std::string stage, std::string file, std::vector<std::string> words) {
-    const fs::path manifest = source_file("tests/data/bad/manifests/" + file);
+  for (const BadInputRow& row : bad_input_rows()) {
+    std::vector<std::string> words = row.words;
     words.insert(words.begin(), "{file}");
-    cases.push_back({std::move(name), [stage, manifest](Folder folder, Good good) {
-                       const fs::path input = stage == "ingest" ? folder / "data root" : stage == "align" ? good.ingest_h5 : good.align_h5;
-                       if (stage == "ingest") segment_copy(folder);
-                       return stage_run(stage, input, folder, manifest);
-                     }, 2, words, [manifest](Folder) { return manifest; }});
-  };
-  manifest_case("ManifestUnknownKey", "label", "label_unknown_key.toml", {"label.trian_fraction (line 4)", "unknown key"});
-  manifest_case("ManifestWrongType", "label", "label_wrong_type.toml", {"label.train_fraction (line 3)", "expected a number"});
-  manifest_case("ManifestOutOfRange", "label", "label_out_of_range.toml", {"label.train_fraction (line 3)", "1.5"});
-  manifest_case("ManifestValueNotAllowed", "label", "label_unknown_value.toml", {"label.split (line 3)", "random"});
-  manifest_case("ManifestAlignWrongType", "align", "align_wrong_type.toml", {"align.gap_factor (line 3)", "expected a number"});
-  manifest_case("ManifestAlignOutOfRange", "align", "align_out_of_range.toml", {"align.gap_factor (line 3)", "-1"});
-  manifest_case("ManifestIngestValueNotAllowed", "ingest", "ingest_unknown_value.toml", {"ingest.on_bad_segment (line 3)", "ignore"});
-  manifest_case("ManifestSyntaxError", "label", "syntax_error.toml", {"line 2"});
-  manifest_case("ManifestTableIsAValue", "ingest", "table_is_a_value.toml", {"ingest: expected a table [ingest], found an integer"});
-
-  // Route files (tests/data/bad/routes) given to attack-inject through a scenario.
-  const auto route_case = [&](std::string name, std::string file, std::vector<std::string> words) {
-    const fs::path route = source_file("tests/data/bad/routes/" + file);
-    words.insert(words.begin(), "{file}");
-    cases.push_back({std::move(name), [route](Folder folder, Good good) {
-                       const fs::path manifest = folder / "attack.toml";
-                       std::ofstream(manifest) << "[[attack-inject.scenario]]\nname = \"bad_route\"\ntype = \"route\"\n"
-                                               << "route = \"" << route.string() << "\"\nroute_mode = \"naive\"\n";
-                       return stage_run("attack-inject", good.align_h5, folder, manifest);
-                     }, 3, words, [route](Folder) { return route; }});
-  };
-  route_case("RouteKmlUnclosed", "unclosed_tags.kml", {"broken XML at byte offset"});
-  route_case("RouteLatitudeOutOfRange", "latitude_out_of_range.kml", {"route", "point 1", "out of range"});
-  route_case("RouteOnePoint", "one_point.gpx", {"route", "expected at least 2 points, got 1"});
-  route_case("RouteCsvNaN", "nan_latitude.csv", {"route", "out of range"});
-  route_case("RouteCsvWithoutLatLon", "no_lat_lon_columns.csv", {"header", "expected lat and lon columns"});
+    PathOfFolder file_of = row.file_of;
+    if (!file_of) file_of = [settings = row.settings.source()](const fs::path&) { return settings; };
+    const auto make = [&row](const fs::path& folder, const GoodOutputs& good) {
+      return make_bad_input_run(row, folder, good);
+    };
+    cases.push_back({row.name, make, row.exit_code, words, file_of});
+  }
   return cases;
 }
 
