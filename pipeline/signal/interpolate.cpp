@@ -45,7 +45,7 @@ Eigen::VectorXd interpolate_sorted_ref(const Eigen::VectorXd& t, const Eigen::Re
     }
     if (q < previous_query) {
       throw std::logic_error(
-          fmt::format("interpolate_linear_sorted: query {} ({}) is below the query before it ({})", j, q,
+          fmt::format("interpolate_linear_sorted: query {} ({}) is below query before it ({})", j, q,
               previous_query));
     }
     previous_query = q;

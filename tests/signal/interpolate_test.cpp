@@ -57,7 +57,7 @@ TEST(InterpolateLinear, RejectsMismatchedLengths) {
   try {
     interpolate_linear(vec({0.0, 1.0}), vec({0.0}), 0.5);
     FAIL() << "no error";
-  } catch (const DataError& error) {
+  } catch (const std::logic_error& error) {
     EXPECT_STREQ(error.what(), "interpolate_linear: t has 2 samples but values have 1");
   }
 }
@@ -109,7 +109,7 @@ TEST(InterpolateLinearSorted, RejectsDecreasingQueries) {
   try {
     interpolate_linear_sorted(vec({0.0, 1.0}), vec({0.0, 1.0}), vec({0.5, 0.25}));
     FAIL() << "no error";
-  } catch (const DataError& error) {
+  } catch (const std::logic_error& error) {
     EXPECT_STREQ(error.what(), "interpolate_linear_sorted: query 1 (0.25) is below query before it (0.5)");
   }
 }
