@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "experiment/sweep.hpp"
 #include "experiment/slurm_executor.hpp"
+#include "experiment/stage_settings_check.hpp"
 #include "experiment/sweep_driver.hpp"
 
 extern char** environ;
@@ -109,6 +110,7 @@ std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
   }
   if (const std::optional<SweepSpec> sweep = read_sweep(manifest)) return run_sweep(options, manifest, *sweep);
   const ExperimentSettings settings = read_experiment(manifest, options.overrides);
+  check_experiment_settings(manifest, settings);  // every stage's settings before the first stage runs
   const std::vector<StagePlan> plans = plan_experiment(settings);
   const auto [first, last] = stage_window(settings.stages, options);
 

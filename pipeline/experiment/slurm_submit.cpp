@@ -7,6 +7,7 @@
 
 #include "experiment/batch_script.hpp"
 #include "experiment/slurm_executor.hpp"
+#include "experiment/stage_settings_check.hpp"
 #include "experiment/sweep_driver.hpp"
 #include "io/atomic_output.hpp"
 
@@ -200,6 +201,7 @@ void submit_to_slurm(const DriverOptions& options, const Manifest& manifest) {
     std::cout << fmt::format("sweep {}: {} runs -> {} (executor slurm)\n", settings.name, sweep->runs.size(), settings.run_dir().string());
     jobs = plan_sweep_jobs(*sweep, options);
   } else {
+    check_experiment_settings(manifest, settings);  // as plan_sweep checks every run: before any job exists
     std::cout << fmt::format("experiment {} (seed {}): {} -> {} (executor slurm)\n", settings.name, settings.seed,
                              options.manifest.string(), settings.run_dir().string());
     const std::vector<StagePlan> plans = plan_experiment(settings);

@@ -125,7 +125,7 @@ void check_run(const Manifest& sweep_manifest, const SweepSpec& spec, const Swee
                                       stage, fmt::join(settings.stages, ", ")));
       }
     }
-    for (const std::string& stage : settings.stages) check_stage_settings(manifest, stage, settings.seed);
+    check_experiment_settings(manifest, settings);
   } catch (const ConfigError& error) {
     if (error.file() == sweep_manifest.source() && error.dataset().starts_with("sweep.")) throw;
     const std::string key = without_line(error.dataset());

@@ -82,6 +82,42 @@ TEST(Driver, UnknownManifestTableIsOneLineAndExitTwo) {
   EXPECT_NE(lines[0].find("[lable] (line 8): unknown table"), std::string::npos) << lines[0];
 }
 
+/// A manifest of every stage from synth on (no data needed), with `extra` appended.
+fs::path write_full_pipeline_manifest(const testing::ScratchDir& dir, const std::string& extra) {
+  const fs::path path = dir / "full.toml";
+  std::ofstream(path) << "[experiment]\nname = \"full\"\nstages = [\"synth\", \"ingest\", \"align\", \"label\", "
+                         "\"train\", \"evaluate\", \"attack-inject\", \"detect\", \"report\"]\n\n"
+                         "[synth]\nsegments = 2\n\n" << extra;
+  return path;
+}
+
+/// `gnssguard run` on `manifest` must stop before any stage: exit 2, one line naming the manifest
+/// and `key`, and no run or report folder.
+void expect_stopped_before_any_stage(const testing::ScratchDir& dir, const fs::path& manifest, const std::string& key) {
+  const auto result = testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(),
+                                                      "--reports", (dir / "reports").string()});
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  const auto lines = testing::non_empty_lines(result.output);
+  ASSERT_EQ(lines.size(), 1u) << result.output;
+  EXPECT_NE(lines[0].find(manifest.string()), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find(key), std::string::npos) << lines[0];
+  EXPECT_FALSE(fs::exists(dir / "runs")) << result.output;
+  EXPECT_FALSE(fs::exists(dir / "reports")) << result.output;
+}
+
+TEST(Driver, BadDetectKeyStopsTheRunBeforeSynth) {
+  testing::ScratchDir dir("driver");
+  const fs::path manifest = write_full_pipeline_manifest(dir, "[detect]\nno_such_key = 1\n");
+  expect_stopped_before_any_stage(dir, manifest, "detect.no_such_key");
+}
+
+TEST(Driver, BadAttackScenarioValueStopsTheRunBeforeSynth) {
+  testing::ScratchDir dir("driver");
+  const fs::path manifest =
+      write_full_pipeline_manifest(dir, "[[attack-inject.scenario]]\ntype = \"freeze\"\nonset_s = \"soon\"\n");
+  expect_stopped_before_any_stage(dir, manifest, "onset_s");
+}
+
 class BadSegmentThroughIngest : public ::testing::Test {
  protected:
   BadSegmentThroughIngest() : dir_("ingest-exe"), root_(dir_ / "data"), segment_(root_ / "route/0") {}

@@ -157,13 +157,13 @@ testing::CommandResult run_driver(const testing::ScratchDir& dir, const fs::path
   return testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(), "--data-root", data_root.string()});
 }
 
-TEST(DriverExitCode, AStageRejectingItsManifestTableMakesTheRunExitTwo) {
+TEST(DriverExitCode, AStageTableItsParserRejectsMakesTheRunExitTwoBeforeAnyStage) {
   testing::ScratchDir dir("registry-exit");
   const fs::path manifest = write_manifest(dir, "stages = [\"ingest\", \"align\"]\n\n[align]\nno_such_key = 1\n");
   const auto result = run_driver(dir, manifest, testing::real_data_root());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("align.no_such_key"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("stage failed (exit 2)"), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("ingest: running"), std::string::npos) << result.output;  // the align parser, not align, said so
 }
 
 TEST(DriverExitCode, ACorruptInputMakesTheRunExitThree) {
