@@ -1,18 +1,14 @@
-// The pre-check of runs and sweeps: each stage's table read by the option parser of its registry command.
+// The pre-check of runs and sweeps: each stage's table read by the option parser of its registry row.
 #include "experiment/stage_settings_check.hpp"
 
-#include "core/error.hpp"
-#include "stage/stage_commands.hpp"
+#include "stage/stage_registry.hpp"
 
 namespace gnssguard {
 
 void check_stage_settings(const Manifest& manifest, const std::string& stage, std::uint64_t seed) {
-  for (const StageCommand& command : stage_commands()) {
-    if (command.stage != stage) continue;
-    ManifestSection section = manifest.section(stage);
-    return command.check_settings(section, seed);
-  }
-  throw ConfigError(manifest.source(), stage, "not a stage");
+  const StageRow& row = stage_row(stage, manifest.source());
+  ManifestSection section = manifest.section(stage);
+  row.check_settings(section, seed);
 }
 
 void check_experiment_settings(const Manifest& manifest, const ExperimentSettings& settings) {

@@ -1,5 +1,5 @@
 // Checking a manifest's stage tables without running the stages: each table is read by the same
-// from_manifest the stage executable uses (its StageCommand::check_settings), so a run or a sweep
+// from_manifest the stage executable uses (its registry row's check_settings), so a run or a sweep
 // rejects a bad setting before anything runs, with exactly the stage's own message (unknown key,
 // wrong type, out of range).
 #pragma once

@@ -9,7 +9,6 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/atomic_output.hpp"
 #include "schema/detect_file.hpp"
@@ -33,13 +32,14 @@ const StagePlan* plan_of(const std::vector<StagePlan>& plans, const std::string&
   return nullptr;
 }
 
-void add_training_results(const Hdf5Reader& model, std::vector<NamedValue>& results) {
-  const std::int64_t best_epoch = model.integer_attribute(model_file::kTraining, "best_epoch");
-  results.push_back({"train_seconds", model.number_attribute(model_file::kTraining, "seconds")});
-  results.push_back({"epochs_run", static_cast<double>(model.integer_attribute(model_file::kTraining, "epochs_run"))});
+void add_training_results(const TrainedModel& model, std::vector<NamedValue>& results) {
+  const std::vector<double>& validation_loss = model.validation_loss;
+  const int best_epoch = model.best_epoch;
+  results.push_back({"train_seconds", model.seconds});
+  results.push_back({"epochs_run", static_cast<double>(model.train_loss.size())});
   results.push_back({"best_epoch", static_cast<double>(best_epoch)});
-  const Eigen::VectorXd validation_loss = model.read_vector(model_file::kValidationLoss);
-  results.push_back({"best_validation_loss", best_epoch >= 1 && best_epoch <= validation_loss.size() ? validation_loss[best_epoch - 1] : kNaN});
+  const bool has_best = best_epoch >= 1 && static_cast<std::size_t>(best_epoch) <= validation_loss.size();
+  results.push_back({"best_validation_loss", has_best ? validation_loss[static_cast<std::size_t>(best_epoch - 1)] : kNaN});
 }
 
 /// The named column at `row`, NaN when the file has no such column (an older or partial output).
@@ -48,34 +48,30 @@ double value_or_nan(const NamedMatrix& table, Eigen::Index row, const std::strin
   return column && row < table.values.rows() ? table.values(row, *column) : kNaN;
 }
 
-void add_evaluation_results(const Hdf5Reader& evaluation, std::vector<NamedValue>& results) {
-  for (const std::string split : {"validation", "test"}) {
-    const std::string path = std::string(evaluate_file::kMetrics) + "/" + split;
-    if (!evaluation.has(path)) continue;
-    const NamedMatrix table = read_named_matrix(evaluation, path, path + "_methods");
-    const auto lstm = table.find_row("lstm");
+void add_evaluation_results(const EvaluateResult& evaluation, std::vector<NamedValue>& results) {
+  for (const SplitEvaluationRecord& split : evaluation.splits) {  // validation, then test
+    const auto lstm = split.metrics.find_row("lstm");
     if (!lstm) continue;
     for (const char* metric : {"mae_m", "rmse_m", "max_m", "p99_m"}) {
-      results.push_back({split + "_" + metric, value_or_nan(table, *lstm, metric)});
+      results.push_back({split.name + "_" + metric, value_or_nan(split.metrics, *lstm, metric)});
     }
   }
-  if (evaluation.has(evaluate_file::kSeedSummary)) {
-    const NamedMatrix summary = read_named_matrix(evaluation, evaluate_file::kSeedSummary);
+  if (evaluation.seed_spread) {
+    const NamedMatrix& summary = evaluation.seed_spread->summary;
     results.push_back({"seeds_mae_mean_m", value_or_nan(summary, 0, "mae_m")});
     results.push_back({"seeds_mae_sd_m", value_or_nan(summary, 1, "mae_m")});
     results.push_back({"seeds_max_mean_m", value_or_nan(summary, 0, "max_m")});
   }
 }
 
-void add_detection_results(const Hdf5Reader& detection, std::vector<NamedValue>& results) {
-  const std::vector<std::string> detectors = detection.strings_attribute(detect_file::kDetectors, "names");
-  const std::vector<std::string> row_detector = detection.read_strings(detect_file::kResultsDetector);
-  const NamedMatrix results_table = read_named_matrix(detection, detect_file::kResultsTable);
-  const Eigen::MatrixXd& table = results_table.values;
-  const Eigen::Index detected_column = results_table.column_index("detected");
-  const Eigen::Index time_column = results_table.column_index("time_to_detect_s");
-  for (const std::string& detector : detectors) {
-    results.push_back({detector + "_threshold", detection.number_attribute(std::string(detect_file::kDetectors) + "/" + detector, "threshold")});
+void add_detection_results(const DetectResult& detection, std::vector<NamedValue>& results) {
+  const std::vector<std::string>& row_detector = detection.result_detector;
+  const Eigen::MatrixXd& table = detection.results.values;
+  const Eigen::Index detected_column = detection.results.column_index("detected");
+  const Eigen::Index time_column = detection.results.column_index("time_to_detect_s");
+  for (std::size_t d = 0; d < detection.detectors.size(); ++d) {
+    const std::string& detector = detection.detectors[d].id;
+    results.push_back({detector + "_threshold", detection.detectors[d].threshold});
     double scenarios = 0.0, detected = 0.0, time_sum_s = 0.0;
     for (std::size_t r = 0; r < row_detector.size() && static_cast<Eigen::Index>(r) < table.rows(); ++r) {
       if (row_detector[r] != detector) continue;
@@ -88,9 +84,7 @@ void add_detection_results(const Hdf5Reader& detection, std::vector<NamedValue>&
     }
     results.push_back({detector + "_detection_rate", scenarios > 0.0 ? detected / scenarios : kNaN});
     results.push_back({detector + "_mean_time_to_detect_s", detected > 0.0 ? time_sum_s / detected : kNaN});
-    const std::string clean = std::string(detect_file::kClean) + "/" + detector;
-    results.push_back({detector + "_false_alarms_per_hour",
-                       detection.has(clean) ? detection.number_attribute(clean, "false_alarms_per_hour") : kNaN});
+    results.push_back({detector + "_false_alarms_per_hour", detection.clean[d].false_alarms_per_hour});
   }
 }
 
@@ -124,9 +118,15 @@ std::optional<double> result_of(const SweepRow& row, const std::string& name) {
 std::vector<NamedValue> read_run_results(const std::vector<StagePlan>& plans,
                                          const std::vector<std::filesystem::path>& outputs_to_read) {
   std::vector<NamedValue> results;
-  if (const StagePlan* train = plan_of(plans, "train", outputs_to_read)) add_training_results(Hdf5Reader(train->output), results);
-  if (const StagePlan* evaluate = plan_of(plans, "evaluate", outputs_to_read)) add_evaluation_results(Hdf5Reader(evaluate->output), results);
-  if (const StagePlan* detect = plan_of(plans, "detect", outputs_to_read)) add_detection_results(Hdf5Reader(detect->output), results);
+  if (const StagePlan* train = plan_of(plans, "train", outputs_to_read)) {
+    add_training_results(read_model_file(train->output), results);
+  }
+  if (const StagePlan* evaluate = plan_of(plans, "evaluate", outputs_to_read)) {
+    add_evaluation_results(read_evaluate_file(evaluate->output), results);
+  }
+  if (const StagePlan* detect = plan_of(plans, "detect", outputs_to_read)) {
+    add_detection_results(read_detect_file(detect->output), results);
+  }
   return results;
 }
 

@@ -6,9 +6,8 @@
 
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
-#include "io/hdf5_writer.hpp"
-#include "io/provenance_attributes.hpp"
 #include "report/gnuplot_figure.hpp"
+#include "schema/report_file.hpp"
 
 namespace gnssguard::report {
 namespace {
@@ -28,20 +27,6 @@ void drop_empty_figures(Document& document) {
   }
 }
 
-void write_report_file(const std::filesystem::path& path, const Provenance& provenance, const Document& document,
-                       const std::vector<std::string>& missing_inputs) {
-  Hdf5Writer writer(path);
-  write_provenance(writer, provenance);
-  writer.create_group("/summary");
-  writer.set_attribute("/summary", "figures", static_cast<std::int64_t>(document.figures().size()));
-  writer.set_attribute("/summary", "missing_inputs", missing_inputs.empty() ? std::string("none")
-                                                                            : fmt::format("{}", fmt::join(missing_inputs, ", ")));
-  std::vector<std::string> names;
-  for (const Figure* figure : document.figures()) names.push_back(figure->name);
-  if (!names.empty()) writer.write("/summary/figure_names", names, DatasetAttributes{});
-  writer.commit();
-}
-
 }  // namespace
 
 ReportOptions ReportOptions::from_manifest(ManifestSection section) {
@@ -55,7 +40,7 @@ ReportOptions ReportOptions::from_manifest(ManifestSection section) {
   return options;
 }
 
-ReportSummary run_report(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& output_dir,
+ReportSummary run_report(const std::vector<ReportInput>& inputs, const std::filesystem::path& output_dir,
                          const ReportOptions& options, const Provenance& provenance) {
   if (output_dir.empty()) throw ConfigError("", "--out", "no output folder given");
   const std::filesystem::path gnuplot = find_gnuplot(options.gnuplot, "report.gnuplot");
@@ -65,7 +50,7 @@ ReportSummary run_report(const std::vector<std::filesystem::path>& inputs, const
 
   ReportSummary summary;
   for (const InputFile& file : data.inputs) {
-    if (!file.present) summary.missing_inputs.push_back(file.role);
+    if (!file.present) summary.missing_inputs.push_back(file.stage);
   }
   const std::filesystem::path target = output_dir.has_filename() ? output_dir : output_dir.parent_path();
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
@@ -73,7 +58,9 @@ ReportSummary run_report(const std::vector<std::filesystem::path>& inputs, const
   for (const Figure* figure : document.figures()) draw_figure(*figure, partial.path(), gnuplot, options.png);
   write_text_file_atomically(partial.path() / "report.md", render_markdown(document), "the Markdown report");
   write_text_file_atomically(partial.path() / "index.html", render_html(document), "the HTML report");
-  write_report_file(partial.path() / "report.h5", provenance, document, summary.missing_inputs);
+  ReportFileContent report_file{{}, summary.missing_inputs};
+  for (const Figure* figure : document.figures()) report_file.figure_names.push_back(figure->name);
+  write_report_file(partial.path() / "report.h5", report_file, provenance);
   partial.commit();  // swapped with the old report when there is one: readers never see neither
   summary.figures = document.figures().size();
   return summary;

@@ -28,13 +28,14 @@ Document build_document(const ReportData& data, const ReportOptions& options);
 
 struct ReportSummary {
   std::size_t figures = 0;
-  std::vector<std::string> missing_inputs;  ///< roles whose file was not given or does not exist
+  std::vector<std::string> missing_inputs;  ///< writer stages of the inputs not given or not there
 };
 
-/// Reads `inputs` (any subset, any order; missing files become notes), draws the figures and writes
+/// Reads `inputs` (the report row's roles; a role not given or whose file is missing becomes a
+/// note), draws the figures and writes
 /// `output_dir` atomically: built at its partial name, then swapped into place (io/atomic_output.hpp). A
 /// missing gnuplot is a ConfigError naming report.gnuplot.
-ReportSummary run_report(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& output_dir,
+ReportSummary run_report(const std::vector<ReportInput>& inputs, const std::filesystem::path& output_dir,
                          const ReportOptions& options, const Provenance& provenance);
 
 }  // namespace gnssguard::report

@@ -1,4 +1,5 @@
-// Reading the report's inputs with Hdf5Reader, path by path as docs/hdf5-schema.md lists them.
+// The report's inputs as the report shows them: evaluate.h5, attacks.h5 and detect.h5 through their
+// schema readers (schema/), align.h5, label.h5 and model.h5 by the schema's paths.
 #include "report/report_data.hpp"
 
 #include <fmt/format.h>
@@ -29,15 +30,6 @@ std::optional<double> optional_number(const Hdf5Reader& reader, const std::strin
 std::string optional_string(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
   if (!reader.has(object)) return {};
   return reader.optional_string_attribute(object, name).value_or("");
-}
-
-/// A named matrix whose rows, without a row-name dataset, are numbered for the tables.
-NamedTable read_named_table(const Hdf5Reader& reader, const std::string& path, const std::string& rows_path) {
-  NamedTable table = gnssguard::read_named_matrix(reader, path, rows_path);
-  if (rows_path.empty()) {
-    for (Eigen::Index row = 0; row < table.values.rows(); ++row) table.row_names.push_back(std::to_string(row));
-  }
-  return table;
 }
 
 }  // namespace
@@ -102,183 +94,110 @@ ModelData read_model_data(const std::filesystem::path& path) {
   return data;
 }
 
-namespace {
-
-void read_evaluate_splits(const Hdf5Reader& reader, EvaluateData& data) {
-  if (reader.has(evaluate_file::kPredictions)) {
-    for (const std::string& split : reader.members(evaluate_file::kPredictions)) {
-      const std::string group = "/predictions/" + split;
-      SplitPredictions predictions;
-      predictions.target_step_m = reader.read_vector(group + "/target_step_m");
-      const Eigen::Index n = predictions.target_step_m.size();
-      predictions.predicted_step_m = reader.read_vector(group + "/predicted_step_m", n);
-      predictions.abs_error_m = reader.read_vector(group + "/abs_error_m", n);
-      data.predictions[split] = std::move(predictions);
-    }
-  }
-  if (reader.has(evaluate_file::kMetrics)) {
-    for (const std::string& name : reader.members(evaluate_file::kMetrics)) {
-      if (name.ends_with("_methods")) continue;
-      data.metrics[name] = read_named_table(reader, "/metrics/" + name, "/metrics/" + name + "_methods");
-    }
-  }
-  if (reader.has(evaluate_file::kHistogram)) {
-    for (const std::string& split : reader.members(evaluate_file::kHistogram)) {
-      Histogram histogram;
-      histogram.bin_edges_m = reader.read_vector("/histogram/" + split + "/bin_edges_m");
-      histogram.counts = reader.read_vector("/histogram/" + split + "/counts", histogram.bin_edges_m.size() - 1);
-      data.histograms[split] = std::move(histogram);
-    }
-  }
-  if (reader.has(evaluate_file::kThresholdTerms)) {
-    for (const std::string& split : reader.members(evaluate_file::kThresholdTerms)) {
-      const std::string path = "/threshold_terms/" + split;
-      NamedTable terms;
-      const Eigen::VectorXd values = reader.read_vector(path);
-      terms.column_names = reader.strings_attribute(path, "names");
-      if (static_cast<Eigen::Index>(terms.column_names.size()) != values.size()) {
-        throw DataError(reader.path().string(), path, fmt::format("names attribute has {} entries, dataset has {} values",
-                                                                  terms.column_names.size(), values.size()));
-      }
-      terms.row_names = {"lstm"};
-      terms.values = values.transpose();
-      data.threshold_terms[split] = std::move(terms);
-    }
-  }
-}
-
-}  // namespace
-
 EvaluateData read_evaluate_data(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
+  const EvaluateResult result = read_evaluate_file(path);
   EvaluateData data;
-  read_evaluate_splits(reader, data);
-  if (reader.has(evaluate_file::kSeedMetrics)) {
-    data.seed_metrics = read_named_table(reader, evaluate_file::kSeedMetrics, "");
-    const Eigen::VectorXd seeds = reader.read_vector(evaluate_file::kSeedSeed, data.seed_metrics->values.rows());
-    for (Eigen::Index row = 0; row < seeds.size(); ++row) {
-      data.seed_metrics->row_names[static_cast<std::size_t>(row)] = fmt::format("{}", static_cast<std::int64_t>(seeds(row)));
-    }
+  for (const SplitEvaluationRecord& split : result.splits) {
+    data.predictions[split.name] = {split.target_step_m, split.predicted_step_m, split.abs_error_m};
+    data.metrics[split.name] = split.metrics;
+    data.histograms[split.name] = {split.histogram_bin_edges_m, split.histogram_counts};
+    NamedTable terms = split.threshold_terms;
+    terms.row_names = {"lstm"};
+    data.threshold_terms[split.name] = std::move(terms);
   }
-  if (reader.has(evaluate_file::kSeedSummary)) data.seed_summary = read_named_table(reader, evaluate_file::kSeedSummary, evaluate_file::kSeedSummaryRows);
-  if (reader.has("/dt_feature/metrics")) data.dt_feature_metrics = read_named_table(reader, "/dt_feature/metrics", "");
-  data.primary_split = optional_string(reader, "/", "primary_split");
-  data.rmse_formula = optional_string(reader, "/", "rmse_formula");
-  data.can_speed_scale = optional_number(reader, "/", "can_speed_scale");
-  data.step_latency_us_median = optional_number(reader, "/", "step_latency_us_median");
+  if (result.seed_spread) {
+    data.seed_metrics = result.seed_spread->metrics;
+    data.seed_metrics->row_names.clear();
+    for (const std::int64_t seed : result.seed_spread->seeds) data.seed_metrics->row_names.push_back(fmt::format("{}", seed));
+    data.seed_summary = result.seed_spread->summary;
+  }
+  data.primary_split = result.primary_split;
+  data.rmse_formula = result.rmse_formula;
+  data.can_speed_scale = result.can_speed_scale;
+  data.step_latency_us_median = result.step_latency_us_median;
   return data;
 }
 
 AttacksData read_attacks_data(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
+  AttacksContent content = read_attacks_file(path);
   AttacksData data;
-  for (const std::string& id : reader.members(attacks_file::kScenarios)) {
-    const std::string group = attack_scenario_path(id);
-    AttackScenario scenario;
-    scenario.name = reader.string_attribute(group, "name");
-    scenario.type = optional_string(reader, group, "type");
-    scenario.segment = static_cast<std::int64_t>(optional_number(reader, group, "segment").value_or(0.0));
-    scenario.onset_s = reader.number_attribute(group, "onset_s");
-    scenario.duration_s = optional_number(reader, group, "duration_s").value_or(0.0);
-    scenario.onset_fix = static_cast<std::int64_t>(reader.number_attribute(group, "onset_fix"));
-    scenario.t_boot_s = reader.read_vector(attack_scenario_path(id, attacks_file::kTBootS));
-    const Eigen::Index n = scenario.t_boot_s.size();
-    scenario.true_lat_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kTrueLatDeg), n);
-    scenario.true_lon_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kTrueLonDeg), n);
-    scenario.spoofed_lat_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kSpoofedLatDeg), n);
-    scenario.spoofed_lon_deg = reader.read_vector(attack_scenario_path(id, attacks_file::kSpoofedLonDeg), n);
-    scenario.attacked = reader.read_uint8(attack_scenario_path(id, attacks_file::kAttacked), n);
-    scenario.offset_m = reader.read_vector(attack_scenario_path(id, attacks_file::kOffsetM), n);
-    data.scenario_ids.push_back(id);
-    data.scenarios.push_back(std::move(scenario));
+  for (AttackScenarioRecord& record : content.scenarios) {
+    data.scenario_ids.push_back(record.id);
+    data.scenarios.push_back({record.name, record.type, record.segment, record.onset_s, record.duration_s, record.onset_fix,
+                              std::move(record.t_boot_s), std::move(record.true_lat_deg), std::move(record.true_lon_deg),
+                              std::move(record.spoofed_lat_deg), std::move(record.spoofed_lon_deg), std::move(record.attacked),
+                              std::move(record.offset_m)});
   }
   return data;
 }
 
 namespace {
 
-DetectorInfo read_detector_info(const Hdf5Reader& reader, const std::string& name) {
-  const std::string group = "/detectors/" + name;
+/// The speed bins with scores: each bin's middle (m/s) and its p99 and max score ratios.
+void add_scores_by_speed(const NamedMatrix& by_speed, DetectorInfo& info) {
+  if (by_speed.values.rows() == 0) return;
+  const Eigen::VectorXd fixes = by_speed.column("fixes"), low = by_speed.column("speed_low_mps"),
+                        high = by_speed.column("speed_high_mps"), bin_p99 = by_speed.column("p99_score_ratio"),
+                        bin_max = by_speed.column("max_score_ratio");
+  std::vector<double> mid, p99, max;
+  for (Eigen::Index b = 0; b < fixes.size(); ++b) {
+    if (!(fixes[b] > 0)) continue;
+    mid.push_back(0.5 * (low[b] + high[b]));
+    p99.push_back(bin_p99[b]);
+    max.push_back(bin_max[b]);
+  }
+  info.by_speed_mps = Eigen::Map<const Eigen::VectorXd>(mid.data(), static_cast<Eigen::Index>(mid.size()));
+  info.by_speed_p99_ratio = Eigen::Map<const Eigen::VectorXd>(p99.data(), static_cast<Eigen::Index>(p99.size()));
+  info.by_speed_max_ratio = Eigen::Map<const Eigen::VectorXd>(max.data(), static_cast<Eigen::Index>(max.size()));
+}
+
+DetectorInfo detector_info(const DetectResult& result, std::size_t d) {
+  const DetectorRecord& detector = result.detectors[d];
+  const CleanFalseAlarms& clean = result.clean[d];
   DetectorInfo info;
-  info.name = name;
-  info.threshold = reader.number_attribute(group, "threshold");
-  info.threshold_rule = optional_string(reader, group, "threshold_rule");
-  info.units = optional_string(reader, group, "units");
-  info.description = optional_string(reader, group, "description");
-  info.false_alarms_per_hour = optional_number(reader, "/clean/" + name, "false_alarms_per_hour");
-  info.clean_hours = optional_number(reader, "/clean/" + name, "clean_hours");
-  info.alarm_events = optional_number(reader, "/clean/" + name, "alarm_events");
-  info.false_alarms_per_hour_upper95 = optional_number(reader, "/clean/" + name, "false_alarms_per_hour_upper95");
-  info.designed_false_alarms_per_hour = optional_number(reader, group, "designed_false_alarms_per_hour");
-  const std::string roc = "/roc/" + name;
-  if (reader.has(roc + "/false_alarm_rate")) {
-    info.roc_false_alarm_rate = reader.read_vector(roc + "/false_alarm_rate");
-    info.roc_detection_probability = reader.read_vector(roc + "/detection_probability", info.roc_false_alarm_rate.size());
-    info.auc = optional_number(reader, roc, "auc");
+  info.name = detector.id;
+  info.threshold = detector.threshold;
+  info.threshold_rule = detector.threshold_rule;
+  info.units = detector.units;
+  info.description = detector.description;
+  info.false_alarms_per_hour = clean.false_alarms_per_hour;
+  info.clean_hours = clean.clean_hours;
+  info.alarm_events = static_cast<double>(clean.alarm_events);
+  info.false_alarms_per_hour_upper95 = clean.false_alarms_per_hour_upper95;
+  info.designed_false_alarms_per_hour = detector.designed_false_alarms_per_hour;
+  if (const std::optional<RocRecord>& roc = result.roc[d]) {
+    info.roc_false_alarm_rate = roc->false_alarm_rate;
+    info.roc_detection_probability = roc->detection_probability;
+    info.auc = roc->auc;
   }
-  info.step_us_median = optional_number(reader, detect_file::kLatency, name + "_step_us_median");
-  if (reader.has("/clean/" + name + "/by_speed")) {
-    const NamedMatrix by_speed = read_named_matrix(reader, "/clean/" + name + "/by_speed");
-    const Eigen::VectorXd fixes = by_speed.column("fixes"), low = by_speed.column("speed_low_mps"),
-                          high = by_speed.column("speed_high_mps"), bin_p99 = by_speed.column("p99_score_ratio"),
-                          bin_max = by_speed.column("max_score_ratio");
-    std::vector<double> mid, p99, max;
-    for (Eigen::Index b = 0; b < fixes.size(); ++b) {
-      if (!(fixes[b] > 0)) continue;
-      mid.push_back(0.5 * (low[b] + high[b]));
-      p99.push_back(bin_p99[b]);
-      max.push_back(bin_max[b]);
-    }
-    info.by_speed_mps = Eigen::Map<const Eigen::VectorXd>(mid.data(), static_cast<Eigen::Index>(mid.size()));
-    info.by_speed_p99_ratio = Eigen::Map<const Eigen::VectorXd>(p99.data(), static_cast<Eigen::Index>(p99.size()));
-    info.by_speed_max_ratio = Eigen::Map<const Eigen::VectorXd>(max.data(), static_cast<Eigen::Index>(max.size()));
-  }
+  info.step_us_median = result.step_us_median[d];
+  add_scores_by_speed(clean.by_speed, info);
   return info;
 }
 
 }  // namespace
 
 DetectData read_detect_data(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
+  const DetectResult result = read_detect_file(path);
   DetectData data;
-  for (const std::string& name : reader.strings_attribute(detect_file::kDetectors, "names")) {
-    data.detectors.push_back(read_detector_info(reader, name));
-  }
-  if (reader.has(detect_file::kScenarios)) {
-    for (const std::string& id : reader.members(detect_file::kScenarios)) {
-      for (const DetectorInfo& info : data.detectors) {
-        const std::string group = "/scenarios/" + id + "/" + info.name;
-        if (!reader.has(group + "/score")) continue;
-        DetectorTrace trace;
-        trace.score = reader.read_vector(group + "/score");
-        trace.alarm = reader.read_uint8(group + "/alarm", trace.score.size());
-        data.traces[id][info.name] = std::move(trace);
-      }
-      const std::string group = "/scenarios/" + id;
-      if (optional_number(reader, group, "control").value_or(0.0) != 0.0) data.control_scenarios.push_back(optional_string(reader, group, "name"));
-      if (optional_number(reader, group, "external").value_or(0.0) != 0.0) {
-        data.external_scenarios.push_back({id, optional_string(reader, group, "name"), optional_string(reader, group, "source"),
-                                           reader.integer_attribute(group, "segment"), reader.integer_attribute(group, "onset_fix")});
-      }
+  for (std::size_t d = 0; d < result.detectors.size(); ++d) data.detectors.push_back(detector_info(result, d));
+  for (const ScenarioRecord& scenario : result.scenarios) {
+    for (std::size_t d = 0; d < result.detectors.size(); ++d) {
+      data.traces[scenario.id][result.detectors[d].id] = {scenario.detectors[d].score, scenario.detectors[d].alarm};
+    }
+    if (scenario.control) data.control_scenarios.push_back(scenario.name);
+    if (scenario.external) {
+      data.external_scenarios.push_back({scenario.id, scenario.name, scenario.source, scenario.segment, scenario.onset_fix});
     }
   }
-  if (reader.has(detect_file::kEqualFarSummary)) {
-    EqualFalseAlarmData equal;
-    equal.summary = read_named_table(reader, detect_file::kEqualFarSummary, detect_file::kEqualFarSummaryDetector);
-    equal.clean_hours = reader.number_attribute(detect_file::kEqualFar, "clean_hours");
-    equal.resolution_per_hour = reader.number_attribute(detect_file::kEqualFar, "resolution_per_hour");
-    data.equal_false_alarm = std::move(equal);
+  if (result.equal_false_alarm) {
+    data.equal_false_alarm = EqualFalseAlarmData{result.equal_false_alarm->summary, result.equal_false_alarm->clean_hours,
+                                                 result.equal_false_alarm->resolution_per_hour};
   }
-  if (reader.has(detect_file::kResultsTable)) {
-    data.results = read_named_table(reader, detect_file::kResultsTable, "");
-    data.result_scenarios = reader.read_strings(detect_file::kResultsScenario);
-    data.result_detectors = reader.read_strings(detect_file::kResultsDetector);
-    const auto rows = static_cast<std::size_t>(data.results.values.rows());
-    if (data.result_scenarios.size() != rows || data.result_detectors.size() != rows) {
-      throw DataError(path.string(), "/results", fmt::format("{} rows but {} scenario and {} detector labels", rows,
-                                                              data.result_scenarios.size(), data.result_detectors.size()));
-    }
-  }
+  data.results = result.results;
+  for (Eigen::Index row = 0; row < data.results.values.rows(); ++row) data.results.row_names.push_back(std::to_string(row));
+  data.result_scenarios = result.result_scenario;
+  data.result_detectors = result.result_detector;
   return data;
 }
 

@@ -65,7 +65,6 @@ struct EvaluateData {
   std::map<std::string, NamedTable> threshold_terms;  ///< one row "lstm"
   std::optional<NamedTable> seed_metrics;             ///< rows: the seeds
   std::optional<NamedTable> seed_summary;             ///< rows mean, sd, min, max
-  std::optional<NamedTable> dt_feature_metrics;
   std::string primary_split;
   std::string rmse_formula;
   std::optional<double> can_speed_scale;
@@ -149,18 +148,28 @@ struct DetectData {
   Eigen::Index result_row(const std::string& scenario, const std::string& detector) const;
 };
 
+/// One input of the report as the report stage's registry row names it (stage/stage_registry.hpp).
+struct ReportInput {
+  std::string role;            ///< align, label, model, evaluate, attacks, detect: the --<role> option
+  std::string file_name;       ///< "model.h5": the writer's output name, shown in the report's notes
+  std::string writer_stage;    ///< "train": the stage whose output it is
+  std::filesystem::path path;  ///< empty when not given
+};
+
 /// One input file of the report: where it is and, when present, its provenance.
 struct InputFile {
-  std::string role;  ///< align, label, train, evaluate, attack-inject, detect
-  std::filesystem::path path;
-  bool given = false;    ///< named by an --in argument
+  std::string role;       ///< the registry's role (ReportInput::role)
+  std::string stage;      ///< the stage that writes it: align, label, train, evaluate, attack-inject, detect
+  std::string file_name;  ///< "model.h5"
+  std::filesystem::path path;  ///< the file name when not given
+  bool given = false;    ///< a path was given for the role
   bool present = false;  ///< given and the file exists
   std::optional<Provenance> provenance;
 };
 
 /// Everything the report shows; each part is absent when its file is.
 struct ReportData {
-  std::vector<InputFile> inputs;  ///< one per role, in pipeline order
+  std::vector<InputFile> inputs;  ///< one per role of the report's registry row, in its order
   std::optional<AlignData> align;
   std::optional<LabelData> label;
   std::optional<ModelData> model;
@@ -178,15 +187,12 @@ EvaluateData read_evaluate_data(const std::filesystem::path& path);
 AttacksData read_attacks_data(const std::filesystem::path& path);
 DetectData read_detect_data(const std::filesystem::path& path);
 
-/// The report's input roles in pipeline order and the file name each has in a run folder.
-const std::vector<std::pair<std::string, std::string>>& input_roles();
-
-/// Assigns each given path a role: an existing file by the `stage` in its provenance, a missing one
-/// by its file name (align.h5, label.h5, model.h5, evaluate.h5, attacks.h5, detect.h5). Two files
-/// of one role, or a missing file whose name is none of these, are ConfigErrors naming --in.
-std::vector<InputFile> classify_inputs(const std::vector<std::filesystem::path>& paths);
+/// Each input with its provenance when its file exists. A file written by another stage than its
+/// role's writer is a DataError naming the file and both stages (`--model detect.h5` is refused
+/// instead of shown as the detect input).
+std::vector<InputFile> locate_inputs(const std::vector<ReportInput>& inputs);
 
 /// Reads every present input.
-ReportData read_report_data(const std::vector<std::filesystem::path>& paths);
+ReportData read_report_data(const std::vector<ReportInput>& inputs);
 
 }  // namespace gnssguard::report

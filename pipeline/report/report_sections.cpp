@@ -9,26 +9,18 @@
 namespace gnssguard::report {
 namespace {
 
-std::string role_file_name(const std::string& role) {
-  for (const auto& [name, file_name] : input_roles()) {
-    if (name == role) return file_name;
-  }
-  return role;
-}
-
 /// "model.h5 (train stage) not found at runs/x/model.h5: the loss curves need it." or "... not given: ..."
 std::string missing_note(const ReportData& data, const std::string& role, const std::string& needed_for) {
   const InputFile& file = data.input(role);
-  const std::string file_name = role_file_name(role);
   const std::string where = file.given ? "not found at " + file.path.string() : "was not given (--in)";
-  return fmt::format("{} ({} stage) {}: {} need it.", file_name, role, where, needed_for);
+  return fmt::format("{} ({} stage) {}: {} need it.", file.file_name, file.stage, where, needed_for);
 }
 
 Section summary_section(const ReportData& data) {
   Section section{"Summary", {}, {}, {}, {}, {}};
   std::vector<std::string> present;
   std::vector<std::string> absent;
-  for (const InputFile& file : data.inputs) (file.present ? present : absent).push_back(role_file_name(file.role));
+  for (const InputFile& file : data.inputs) (file.present ? present : absent).push_back(file.file_name);
   section.paragraphs.push_back(fmt::format("Inputs read: {}.", present.empty() ? "none" : fmt::format("{}", fmt::join(present, ", "))));
   if (!absent.empty()) section.paragraphs.push_back(fmt::format("Inputs missing: {} (their sections say what is left out).", fmt::join(absent, ", ")));
   section.paragraphs.push_back("Data: " + data_source_description(data) + ".");
@@ -65,7 +57,7 @@ Section training_data_section(const ReportData& data) {
 Section training_section(const ReportData& data) {
   Section section{"Training (paper Figure 4) and hyperparameter search", {}, {}, {}, {}, {}};
   if (!data.model) {
-    section.missing.push_back(missing_note(data, "train", "the loss curves and the search trace"));
+    section.missing.push_back(missing_note(data, "model", "the loss curves and the search trace"));
     return section;
   }
   section.paragraphs.push_back(fmt::format("The paper trains {} units, {} epochs, batch {}, learning rate {} (its Table 4).",
@@ -91,15 +83,6 @@ Section accuracy_section(const ReportData& data) {
   if (evaluate.histograms.count(split)) section.figures.push_back(error_histogram_figure(evaluate, split));
   for (Table& table : baseline_tables(evaluate)) section.tables.push_back(std::move(table));
   if (auto seeds = seed_table(evaluate)) section.tables.push_back(std::move(*seeds));
-  if (evaluate.dt_feature_metrics) {
-    Table table{"LSTM with dt_s as an extra feature (m)", {"model"}, {}, {}};
-    const NamedTable& metrics = *evaluate.dt_feature_metrics;
-    table.header.insert(table.header.end(), metrics.column_names.begin(), metrics.column_names.end());
-    std::vector<std::string> cells = {"lstm + dt_s"};
-    for (Eigen::Index col = 0; col < metrics.values.cols(); ++col) cells.push_back(format_number(metrics.values(0, col)));
-    table.rows.push_back(std::move(cells));
-    section.tables.push_back(std::move(table));
-  }
   return section;
 }
 
@@ -126,7 +109,7 @@ void add_scenario_figures(Section& section, const ReportData& data, const Report
 
 Section attack_section(const ReportData& data, const ReportOptions& options) {
   Section section{"Attacks and detection (paper Figure 9)", {}, {}, {}, {}, {}};
-  if (!data.attacks) section.missing.push_back(missing_note(data, "attack-inject", "the attack suite and the Figure 9 plots"));
+  if (!data.attacks) section.missing.push_back(missing_note(data, "attacks", "the attack suite and the Figure 9 plots"));
   if (!data.detect) section.missing.push_back(missing_note(data, "detect", "the residual plots, threshold ablation and ROC"));
   if (data.detect && options.detector != "" && !data.detect->detector(options.detector)) {
     section.paragraphs.push_back(fmt::format("detect.h5 has no detector '{}' (report.detector); Figure 9b shows the first one.",
@@ -150,7 +133,7 @@ Section provenance_section(const ReportData& data) {
   for (const InputFile& file : data.inputs) {
     if (!file.provenance) continue;
     const std::string& text = file.provenance->settings_text;
-    section.code_blocks.push_back({fmt::format("[{}] settings ({})", file.role, role_file_name(file.role)),
+    section.code_blocks.push_back({fmt::format("[{}] settings ({})", file.stage, file.file_name),
                                    text.empty() ? "# defaults (no manifest table)" : text});
   }
   return section;

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "report/paper_reference.hpp"
 #include "report/report_figures.hpp"
+#include "schema/evaluate_file.hpp"
 #include "stats/percentile.hpp"
 
 namespace gnssguard::report {
@@ -100,7 +101,7 @@ std::vector<std::string> gamma_row(const ReportData& data, const std::string& de
   const auto terms = data.evaluate->threshold_terms.find("validation");
   const std::optional<double> validation_max_m = terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
   if (!validation_max_m) {
-    throw DataError(data.input("evaluate").path.string(), "/threshold_terms/validation",
+    throw DataError(data.input("evaluate").path.string(), std::string(evaluate_file::kThresholdTerms) + "/validation",
                     "no validation maximum to compute gamma from (the report never takes it from the test split)");
   }
   return metric_row(label, paper::kGammaM, paper::kGnssPositionErrorM + *validation_max_m,
@@ -335,11 +336,11 @@ Table provenance_table(const ReportData& data) {
   Table table{"Provenance", {"input", "file", "stage", "git commit", "seed", "settings SHA-256", "created (UTC)"}, {}, {}};
   for (const InputFile& file : data.inputs) {
     if (!file.provenance) {
-      table.rows.push_back({file.role, file.path.string(), "missing", kAbsent, kAbsent, kAbsent, kAbsent});
+      table.rows.push_back({file.stage, file.path.string(), "missing", kAbsent, kAbsent, kAbsent, kAbsent});
       continue;
     }
     const Provenance& p = *file.provenance;
-    table.rows.push_back({file.role, file.path.string(), p.stage, p.git_commit, std::to_string(p.seed),
+    table.rows.push_back({file.stage, file.path.string(), p.stage, p.git_commit, std::to_string(p.seed),
                           p.settings_sha256.substr(0, 12), p.created_utc});
   }
   table.notes.push_back("Data source: " + data_source_description(data));

@@ -102,15 +102,14 @@ int stage_main(const std::string& stage, int argc, char** argv) {
   H5::Exception::dontPrint();
 
   const StageRow& row = stage_row(stage);
-  const StageCommand& command = stage_command(stage);
   StageArguments arguments;
   arguments.stage = stage;
-  CLI::App app{command.description, program};
+  CLI::App app{row.description, program};
   app.option_defaults()->always_capture_default();
   add_common_options(app, row, arguments);
   std::uint64_t seed = 0;
   CLI::Option* seed_option = app.add_option("--seed", seed, "Random seed; overrides [experiment].seed");
-  if (command.add_options) command.add_options(app);
+  if (row.add_options) row.add_options(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& help) {  // --help
@@ -126,7 +125,7 @@ int stage_main(const std::string& stage, int argc, char** argv) {
   omp_set_num_threads(arguments.threads);
   try {
     settle_inputs(row, app, arguments);
-    const std::string summary = command.run(arguments, app);
+    const std::string summary = row.run(arguments, app);
     if (!summary.empty()) std::cout << summary << "\n";
     return kExitOk;
   } catch (...) {

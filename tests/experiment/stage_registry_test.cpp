@@ -1,4 +1,4 @@
-// The stage registry: its rows agree with each other, with the stage commands and with the plan;
+// The stage registry: its rows agree with each other, each has its functions, and with the plan;
 // the stages' command lines take named input roles; and `gnssguard run` exits as its stage did.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -9,7 +9,6 @@
 #include "core/error.hpp"
 #include "experiment/driver.hpp"
 #include "experiment/experiment.hpp"
-#include "stage/stage_commands.hpp"
 #include "stage/stage_registry.hpp"
 #include "support/test_support.hpp"
 
@@ -32,12 +31,11 @@ TEST(StageRegistry, EveryInputIsTheOutputOfAnEarlierStage) {
   }
 }
 
-TEST(StageRegistry, EveryRowHasACommandInTheSameOrder) {
-  ASSERT_EQ(stage_commands().size(), stage_rows().size());
-  for (std::size_t i = 0; i < stage_rows().size(); ++i) {
-    EXPECT_EQ(stage_commands()[i].stage, stage_rows()[i].name);
-    EXPECT_NE(stage_commands()[i].check_settings, nullptr) << stage_rows()[i].name;
-    EXPECT_NE(stage_commands()[i].run, nullptr) << stage_rows()[i].name;
+TEST(StageRegistry, EveryRowHasItsHelpSettingsCheckAndRunFunction) {
+  for (const StageRow& row : stage_rows()) {
+    EXPECT_FALSE(row.description.empty()) << row.name;
+    EXPECT_NE(row.check_settings, nullptr) << row.name;
+    EXPECT_NE(row.run, nullptr) << row.name;
   }
 }
 

@@ -9,12 +9,16 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "core/provenance.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/provenance_attributes.hpp"
+#include "report/report_data.hpp"
+#include "schema/detect_file.hpp"
+#include "stage/stage_registry.hpp"
 
 namespace gnssguard::report::testing {
 
@@ -242,79 +246,91 @@ inline void write_attacks(const std::filesystem::path& path, const FixtureValues
   writer.commit();
 }
 
-inline void write_detector_scenario(Hdf5Writer& writer, int k, const std::string& detector, double threshold,
-                                    const FixtureValues& v) {
+/// A detector's score and alarms on scenario `k`: quiet before the onset, rising after it.
+inline DetectorScores detector_scores(int k, double threshold, const FixtureValues& v) {
   const int n = v.fixes;
-  Eigen::VectorXd score(n);
-  for (int i = 0; i < n; ++i) score(i) = i < v.onset_fix ? 0.05 + 0.02 * std::sin(i) : 0.3 * (i - v.onset_fix + 1) * (k + 1);
-  score(n - 1) = NAN;  // the last fix has no step
-  std::vector<std::uint8_t> alarm(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < n; ++i) alarm[static_cast<std::size_t>(i)] = std::isfinite(score(i)) && score(i) > threshold ? 1 : 0;
-  const std::string g = fmt::format("/scenarios/{}/{}", k, detector);
-  writer.write(g + "/score", score, units("m"));
-  writer.write(g + "/alarm", alarm, units("1"));
+  DetectorScores scores;
+  scores.score.resize(n);
+  for (int i = 0; i < n; ++i) {
+    scores.score(i) = i < v.onset_fix ? 0.05 + 0.02 * std::sin(i) : 0.3 * (i - v.onset_fix + 1) * (k + 1);
+  }
+  scores.score(n - 1) = NAN;  // the last fix has no step
+  scores.alarm.assign(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    scores.alarm[static_cast<std::size_t>(i)] = std::isfinite(scores.score(i)) && scores.score(i) > threshold ? 1 : 0;
+  }
+  return scores;
 }
 
+/// detect.h5 through the schema's writer (schema/detect_file.hpp), so the report reads it as it reads detect's.
 inline void write_detect(const std::filesystem::path& path, const FixtureValues& v) {
-  Hdf5Writer writer(path);
-  stamp(writer, "detect");
+  DetectResult result;
   const std::vector<std::string> detectors = {"paper", "calibrated_max"};
   const double thresholds[] = {v.paper_threshold_m, 0.12};
-  writer.create_group("/detectors");
-  writer.set_attribute("/detectors", "names", detectors);
-  for (int d = 0; d < 2; ++d) {
-    const std::string g = "/detectors/" + detectors[static_cast<std::size_t>(d)];
-    writer.create_group(g);
-    writer.set_attribute(g, "threshold", thresholds[d]);
-    writer.set_attribute(g, "threshold_rule", std::string(d == 0 ? "gnss_error_plus_max" : "clean_max"));
-    writer.set_attribute(g, "units", std::string("m"));
-    writer.set_attribute(g, "description", std::string("step residual"));
-    writer.create_group("/clean/" + detectors[static_cast<std::size_t>(d)]);
-    writer.set_attribute("/clean/" + detectors[static_cast<std::size_t>(d)], "false_alarms_per_hour", d == 0 ? 0.0 : 2.5);
-    writer.set_attribute("/clean/" + detectors[static_cast<std::size_t>(d)], "clean_hours", 0.4);
-    writer.set_attribute("/clean/" + detectors[static_cast<std::size_t>(d)], "alarm_events", std::int64_t{d});
-    Eigen::MatrixXd by_speed(3, 6);  // three speed bins, the middle one empty
-    by_speed << 0.0, 0.3, 50.0, 0.1, 0.4, 0.5, 0.3, 2.0, 0.0, NAN, NAN, NAN, 2.0, 5.0, 80.0, 0.2, 0.6 + 0.1 * d, 0.9;
-    writer.write("/clean/" + detectors[static_cast<std::size_t>(d)] + "/by_speed", by_speed,
-                 {"m/s,m/s,1,1,1,1", {"speed_low_mps", "speed_high_mps", "fixes", "median_score_ratio", "p99_score_ratio", "max_score_ratio"}, ""});
-    const std::string roc = "/roc/" + detectors[static_cast<std::size_t>(d)];
-    writer.write(roc + "/threshold", ramp(5, 2.0, -0.5), units("m"));
-    writer.write(roc + "/false_alarm_rate", (Eigen::VectorXd(5) << 0, 0, 0.01, 0.2, 1).finished(), units("1"));
-    writer.write(roc + "/false_alarms_per_hour", (Eigen::VectorXd(5) << 0, 0, 3, 40, 200).finished(), units("1/h"));
-    writer.write(roc + "/detection_probability", (Eigen::VectorXd(5) << 0, 0.5, 1, 1, 1).finished(), units("1"));
-    writer.set_attribute(roc, "auc", d == 0 ? 0.97 : 0.99);
+  for (std::size_t d = 0; d < 2; ++d) {
+    result.detectors.push_back(
+        {detectors[d], thresholds[d], d == 0 ? "gnss_error_plus_max" : "clean_max", "m", "step residual", std::nullopt, NAN});
+    NamedMatrix by_speed;  // three speed bins, the middle one empty
+    by_speed.values.resize(3, 6);
+    by_speed.values << 0.0, 0.3, 50.0, 0.1, 0.4, 0.5,  //
+        0.3, 2.0, 0.0, NAN, NAN, NAN,                   //
+        2.0, 5.0, 80.0, 0.2, 0.6 + 0.1 * static_cast<double>(d), 0.9;
+    by_speed.column_names = {"speed_low_mps", "speed_high_mps", "fixes", "median_score_ratio", "p99_score_ratio", "max_score_ratio"};
+    result.clean.push_back({0.4, static_cast<std::int64_t>(d), d == 0 ? 0.0 : 2.5, NAN, by_speed});
+    RocRecord roc;
+    roc.threshold = ramp(5, 2.0, -0.5);
+    roc.false_alarm_rate = (Eigen::VectorXd(5) << 0, 0, 0.01, 0.2, 1).finished();
+    roc.false_alarms_per_hour = (Eigen::VectorXd(5) << 0, 0, 3, 40, 200).finished();
+    roc.detection_probability = (Eigen::VectorXd(5) << 0, 0.5, 1, 1, 1).finished();
+    roc.auc = d == 0 ? 0.97 : 0.99;
+    result.roc.push_back(roc);
   }
+  const char* names[] = {"exit_ramp", "jump"};
   for (int k = 0; k < 2; ++k) {
-    for (int d = 0; d < 2; ++d) write_detector_scenario(writer, k, detectors[static_cast<std::size_t>(d)], thresholds[d], v);
-    writer.write(fmt::format("/scenarios/{}/predicted_step_m", k), constant(v.fixes, 2.5), units("m"));
-    writer.write(fmt::format("/scenarios/{}/gnss_step_m", k), constant(v.fixes, 2.5), units("m"));
+    ScenarioRecord scenario;
+    scenario.id = std::to_string(k);
+    scenario.name = names[k];
+    scenario.source = "attacks.h5";
+    scenario.predicted_step_m = constant(v.fixes, 2.5);
+    scenario.gnss_step_m = constant(v.fixes, 2.5);
+    for (int d = 0; d < 2; ++d) scenario.detectors.push_back(detector_scores(k, thresholds[d], v));
+    result.scenarios.push_back(std::move(scenario));
   }
-  Eigen::MatrixXd table(4, 5);
-  table << 1, v.exit_time_to_detect_s, 0.05, 0.01, 0,  //
-      1, 0.1, 0.01, 0.0, 1,                            //
-      1, 0.0, 30, 0, 0,                                //
+  result.results.values.resize(4, 5);
+  result.results.values << 1, v.exit_time_to_detect_s, 0.05, 0.01, 0,  //
+      1, 0.1, 0.01, 0.0, 1,                                            //
+      1, 0.0, 30, 0, 0,                                                //
       1, 0.0, 30, 0, 1;
-  writer.write("/results/table", table, units("1", {"detected", "time_to_detect_s", "offset_at_detection_m",
-                                                    "max_undetected_offset_m", "false_alarms_before_onset"}));
-  writer.write("/results/scenario", std::vector<std::string>{"exit_ramp", "exit_ramp", "jump", "jump"}, units("1"));
-  writer.write("/results/detector", std::vector<std::string>{"paper", "calibrated_max", "paper", "calibrated_max"}, units("1"));
-  writer.create_group("/latency");
-  writer.set_attribute("/latency", "paper_step_us_median", v.paper_step_us_median);
-  writer.set_attribute("/latency", "calibrated_max_step_us_median", 110.0);
-  writer.commit();
+  result.results.column_names = detect_result_columns();
+  result.result_scenario = {"exit_ramp", "exit_ramp", "jump", "jump"};
+  result.result_detector = {"paper", "calibrated_max", "paper", "calibrated_max"};
+  result.step_us_median = {v.paper_step_us_median, 110.0};
+  write_detect_file(path, result, make_provenance("detect", "[detect]\nsetting = 1\n", 7, {}));
 }
 
-/// All six inputs in `folder`, in the order the stage documents.
-inline std::vector<std::filesystem::path> write_experiment(const std::filesystem::path& folder, const FixtureValues& v = {}) {
-  const std::vector<std::filesystem::path> paths = {folder / "align.h5",    folder / "label.h5",   folder / "model.h5",
-                                                    folder / "evaluate.h5", folder / "attacks.h5", folder / "detect.h5"};
-  write_align(paths[0], v);
-  write_label(paths[1], v);
-  write_model(paths[2], true);
-  write_evaluate(paths[3], v);
-  write_attacks(paths[4], v);
-  write_detect(paths[5], v);
-  return paths;
+/// The report row's roles (stage/stage_registry.hpp), each with its path in `given` (by role) or
+/// not given, as the report stage passes them.
+inline std::vector<ReportInput> report_inputs(const std::map<std::string, std::filesystem::path>& given) {
+  std::vector<ReportInput> inputs;
+  for (const InputRole& role : stage_row("report").inputs) {
+    const auto path = given.find(role.role);
+    inputs.push_back({role.role, role.file_name, role.writer_stage, path == given.end() ? "" : path->second});
+  }
+  return inputs;
+}
+
+/// All six inputs in `folder`, in the registry's order: align, label, model, evaluate, attacks, detect.
+inline std::vector<ReportInput> write_experiment(const std::filesystem::path& folder, const FixtureValues& v = {}) {
+  const std::vector<ReportInput> inputs =
+      report_inputs({{"align", folder / "align.h5"}, {"label", folder / "label.h5"}, {"model", folder / "model.h5"},
+                     {"evaluate", folder / "evaluate.h5"}, {"attacks", folder / "attacks.h5"}, {"detect", folder / "detect.h5"}});
+  write_align(inputs[0].path, v);
+  write_label(inputs[1].path, v);
+  write_model(inputs[2].path, true);
+  write_evaluate(inputs[3].path, v);
+  write_attacks(inputs[4].path, v);
+  write_detect(inputs[5].path, v);
+  return inputs;
 }
 
 }  // namespace gnssguard::report::testing

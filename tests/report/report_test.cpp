@@ -171,8 +171,9 @@ TEST_F(ReportStage, MissingOptionalInputsAreNotedInsteadOfFailing) {
   testing::write_align(folder_ / "align.h5", values);
   testing::write_label(folder_ / "label.h5", values);
   // model.h5 is named but does not exist; evaluate/attacks/detect are not given at all.
-  const ReportSummary summary =
-      run_report({folder_ / "label.h5", folder_ / "model.h5", folder_ / "align.h5"}, output_, ReportOptions{}, report_provenance());
+  const ReportSummary summary = run_report(
+      testing::report_inputs({{"label", folder_ / "label.h5"}, {"model", folder_ / "model.h5"}, {"align", folder_ / "align.h5"}}),
+      output_, ReportOptions{}, report_provenance());
   EXPECT_EQ(summary.figures, 1u);  // Figure 3 only
   EXPECT_THAT(summary.missing_inputs, ::testing::ElementsAre("train", "evaluate", "attack-inject", "detect"));
   const std::string markdown = read_text(output_ / "report.md");
@@ -184,28 +185,27 @@ TEST_F(ReportStage, MissingOptionalInputsAreNotedInsteadOfFailing) {
   EXPECT_THAT(read_text(output_ / "index.html"), HasSubstr("<p class=\"missing\"><b>Missing:</b> model.h5"));
 }
 
-TEST_F(ReportStage, InputsAreRecognisedByTheirProvenanceInAnyOrder) {
+TEST_F(ReportStage, InputsAreTakenByTheirRoleWhateverTheirFileName) {
   auto inputs = testing::write_experiment(folder_);
-  std::filesystem::rename(inputs[3], folder_ / "renamed-evaluation.h5");
-  inputs[3] = folder_ / "renamed-evaluation.h5";
-  std::reverse(inputs.begin(), inputs.end());
-  const std::vector<InputFile> files = classify_inputs(inputs);
+  std::filesystem::rename(inputs[3].path, folder_ / "renamed-evaluation.h5");
+  inputs[3].path = folder_ / "renamed-evaluation.h5";
+  const std::vector<InputFile> files = locate_inputs(inputs);
   ASSERT_EQ(files.size(), 6u);
   EXPECT_EQ(files[3].role, "evaluate");
+  EXPECT_EQ(files[3].stage, "evaluate");
   EXPECT_EQ(files[3].path, folder_ / "renamed-evaluation.h5");
   for (const InputFile& file : files) EXPECT_TRUE(file.present) << file.role;
 }
 
-TEST_F(ReportStage, TwoInputsOfOneStageAreAConfigError) {
-  testing::write_align(folder_ / "align.h5", {});
-  testing::write_align(folder_ / "align-copy.h5", {});
+TEST_F(ReportStage, AFileOfAnotherStageIsADataErrorNamingTheFileAndBothStages) {
+  const auto inputs = testing::write_experiment(folder_);
   try {
-    classify_inputs({folder_ / "align.h5", folder_ / "align-copy.h5"});
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("--in: two inputs for align: "));
+    locate_inputs(testing::report_inputs({{"model", inputs[5].path}}));
+    FAIL() << "expected DataError";
+  } catch (const DataError& error) {
+    EXPECT_THAT(error.what(), HasSubstr(inputs[5].path.string()));
+    EXPECT_THAT(error.what(), HasSubstr("written by stage 'detect', but given as --model (the output of train)"));
   }
-  EXPECT_THROW(classify_inputs({folder_ / "no-such-thing.h5"}), ConfigError);
 }
 
 TEST_F(ReportStage, AReRunReplacesTheOldFolderWhole) {
@@ -240,11 +240,11 @@ TEST_F(ReportStage, UnknownManifestKeyIsAConfigError) {
 
 TEST_F(ReportStage, AFileGivenForAnotherRoleIsADataErrorNamingTheFileAndBothStages) {
   const auto inputs = testing::write_experiment(folder_);  // align, label, model, evaluate, attacks, detect
-  const auto result = gnssguard::testing::run_tool("gnssguard-report", {"--model", inputs[5].string(), "--out", output_.string()});
+  const auto result = gnssguard::testing::run_tool("gnssguard-report", {"--model", inputs[5].path.string(), "--out", output_.string()});
   EXPECT_EQ(result.exit_code, 3) << result.output;
   const auto lines = gnssguard::testing::non_empty_lines(result.output);
   ASSERT_EQ(lines.size(), 1u) << result.output;
-  EXPECT_THAT(lines[0], HasSubstr(inputs[5].string()));
+  EXPECT_THAT(lines[0], HasSubstr(inputs[5].path.string()));
   EXPECT_THAT(lines[0], HasSubstr("written by stage 'detect', but given as --model (the output of train)"));
   EXPECT_FALSE(std::filesystem::exists(output_));
 }

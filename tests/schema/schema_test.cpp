@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/provenance_attributes.hpp"
 #include "model/lstm_predictor.hpp"
 #include "detect/score_by_speed.hpp"
 #include "schema/align_file.hpp"
@@ -22,6 +23,7 @@
 #include "schema/label_file.hpp"
 #include "schema/model_file.hpp"
 #include "schema/named_matrix.hpp"
+#include "schema/report_file.hpp"
 #include "schema/sweep_file.hpp"
 #include "support/test_support.hpp"
 
@@ -337,6 +339,17 @@ TEST(AttacksFile, WhatIsWrittenIsReadBack) {
   EXPECT_EQ(back.offset_m, scenario.offset_m);
 }
 
+TEST(ReportFile, HoldsItsFiguresMissingInputsAndProvenance) {
+  testing::ScratchDir dir("schema-report");
+  const Provenance provenance = make_provenance("report", "[report]\n", 7, {});
+  write_report_file(dir / "report.h5", {{"fig3_steps", "fig4_loss"}, {"train", "detect"}}, provenance);
+  const Hdf5Reader reader(dir / "report.h5");
+  EXPECT_EQ(reader.integer_attribute(report_file::kSummary, "figures"), 2);
+  EXPECT_EQ(reader.string_attribute(report_file::kSummary, "missing_inputs"), "train, detect");
+  EXPECT_EQ(reader.read_strings(report_file::kFigureNames), (std::vector<std::string>{"fig3_steps", "fig4_loss"}));
+  EXPECT_EQ(read_provenance(dir / "report.h5").stage, "report");
+}
+
 TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
   std::ifstream file(std::string(GNSSGUARD_SOURCE_DIR) + "/docs/hdf5-schema.md");
   std::stringstream text;
@@ -359,7 +372,8 @@ TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
                            align_file::kSummary, label_file::kFeatures, label_file::kTargetStepM, label_file::kDtS, label_file::kCanSpeedMps,
                            label_file::kGnssSpeedMps, label_file::kSegment, label_file::kFixIndex, label_file::kSplit, label_file::kGap,
                            label_file::kNormalizationMin, label_file::kNormalizationMax, label_file::kSummary,
-                           sweep_file::kRunsId, sweep_file::kRunsStatus, sweep_file::kRunsFailedStage, sweep_file::kAxes, sweep_file::kTable}) {
+                           sweep_file::kRunsId, sweep_file::kRunsStatus, sweep_file::kRunsFailedStage, sweep_file::kAxes, sweep_file::kTable,
+                           report_file::kSummary, report_file::kFigureNames}) {
     EXPECT_NE(doc.find(std::string("`") + path), std::string::npos) << path;
   }
 }
