@@ -31,8 +31,12 @@ CLI::Option* add_experiment_options(CLI::App& app, DriverOptions& options, std::
 
 /// --executor slurm and its resources; each --slurm-* value replaces the same key of [experiment.slurm].
 void add_slurm_options(CLI::App& app, DriverOptions& options) {
-  app.add_option("--executor", options.executor, "local (child processes, default) or slurm (batch jobs; docs/cluster.md)")
-      ->check(CLI::IsMember({"local", "slurm"}));
+  std::vector<std::string> executors;
+  for (const auto& [name, executor] : executor_names()) executors.push_back(name);
+  app.add_option_function<std::string>(
+         "--executor", [&options](const std::string& name) { options.executor = executor_names().at(name); },
+         "local (child processes, default) or slurm (batch jobs; docs/cluster.md)")
+      ->check(CLI::IsMember(executors));
   app.add_option("--slurm-partition", options.slurm.partition, "Slurm partition (else [experiment.slurm].partition, else the default)");
   app.add_option("--slurm-time", options.slurm.time, "Time limit per job, Slurm syntax (e.g. 30, 1:00:00)");
   app.add_option("--slurm-cpus", options.slurm.cpus, "CPUs per job (default 2)")->check(CLI::Range(1, 1024));
@@ -76,11 +80,8 @@ int run_command(int argc, char** argv) {
   try {
     run_experiment(options);
     return kExitOk;
-  } catch (const StageFailed& failure) {
-    // The stage printed why; this line says which stage, and the exit code is the stage's own.
-    std::cerr << "gnssguard run: error: " << failure.what() << "\n";
-    return failure.exit_code();
-  } catch (const JobsFailed& failure) {
+  } catch (const RunFailed& failure) {
+    // The stage or job printed why; this line says which, and the exit code is its own.
     std::cerr << "gnssguard run: error: " << failure.what() << "\n";
     return failure.exit_code();
   } catch (...) {

@@ -51,24 +51,31 @@ int run_program(const std::filesystem::path& program, const std::vector<std::str
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
-StageFailed::StageFailed(const std::string& manifest, const std::string& stage, int exit_code, double seconds)
-    : Error(manifest, stage, fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds)),
-      exit_code_(exit_code) {}
+const std::map<std::string, Executor>& executor_names() {
+  static const std::map<std::string, Executor> names = {{"local", Executor::local}, {"slurm", Executor::slurm}};
+  return names;
+}
 
 namespace {
 
-std::size_t stage_position(const std::vector<std::string>& stages, const std::string& stage, const std::string& flag) {
+std::size_t stage_position(const std::vector<std::string>& stages, const std::string& stage, const std::string& flag,
+                           const std::string& manifest) {
   const auto it = std::find(stages.begin(), stages.end(), stage);
   if (it != stages.end()) return static_cast<std::size_t>(it - stages.begin());
-  throw ConfigError("", flag, fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
+  throw ConfigError(manifest, flag,
+                    fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
 }
 
 }  // namespace
 
 std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options) {
-  const std::size_t first = options.from_stage.empty() ? 0 : stage_position(stages, options.from_stage, "--from");
-  const std::size_t last = options.until_stage.empty() ? stages.size() - 1 : stage_position(stages, options.until_stage, "--until");
-  if (first > last) throw ConfigError("", "--from", fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
+  const std::string manifest = options.manifest.string();
+  const std::size_t first = options.from_stage.empty() ? 0 : stage_position(stages, options.from_stage, "--from", manifest);
+  const std::size_t last =
+      options.until_stage.empty() ? stages.size() - 1 : stage_position(stages, options.until_stage, "--until", manifest);
+  if (first > last) {
+    throw ConfigError(manifest, "--from", fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
+  }
   return {first, last};
 }
 
@@ -96,7 +103,7 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const st
 }
 
 std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
-  if (options.executor == "slurm") require_sbatch();  // before anything is read or written
+  if (options.executor == Executor::slurm) require_sbatch(options.manifest.string());  // before anything is read or written
   const Manifest manifest = Manifest::load(options.manifest);
   if (options.table_only) {
     const std::optional<SweepSpec> sweep = read_sweep(manifest);
@@ -104,7 +111,7 @@ std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
     write_sweep_table_from_records(options, manifest, *sweep);
     return {};
   }
-  if (options.executor == "slurm") {
+  if (options.executor == Executor::slurm) {
     submit_to_slurm(options, manifest);
     return {};
   }

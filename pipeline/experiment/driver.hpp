@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -11,20 +12,19 @@
 
 #include "core/error.hpp"
 #include "experiment/experiment.hpp"
+#include "experiment/run_failed.hpp"
 #include "experiment/slurm_settings.hpp"
 
 namespace gnssguard {
 
-/// A stage that exited non-zero. `gnssguard run` exits with the stage's own code (2 configuration,
-/// 3 data, 4 numerics, 130 interrupted, 128 + signal when killed), so a caller can tell them apart.
-class StageFailed : public Error {
- public:
-  StageFailed(const std::string& manifest, const std::string& stage, int exit_code, double seconds);
-  int exit_code() const { return exit_code_; }
-
- private:
-  int exit_code_;
+/// Where the stages run: `gnssguard run --executor local|slurm`.
+enum class Executor {
+  local,  ///< child processes, one stage after another
+  slurm,  ///< batch jobs (experiment/slurm_executor.hpp)
 };
+
+/// The executors by their --executor name, the one table the option is parsed with.
+const std::map<std::string, Executor>& executor_names();
 
 struct DriverOptions {
   std::filesystem::path manifest;
@@ -35,7 +35,7 @@ struct DriverOptions {
   bool dry_run = false;     ///< print the plan and what would run, run nothing
   int threads = 2;
   std::filesystem::path bin_dir;  ///< where gnssguard-<stage> executables are
-  std::string executor = "local";  ///< "local": child processes; "slurm": batch jobs (experiment/slurm_executor.hpp)
+  Executor executor = Executor::local;
   SlurmOverrides slurm;            ///< --slurm-* and --max-parallel, over [experiment.slurm]
   bool wait = false;               ///< slurm: block until the jobs end, print progress, fail on a failed job
   bool table_only = false;         ///< sweep: only write sweep.csv/.h5 from the runs' outputs (the Slurm table job)
@@ -50,7 +50,7 @@ struct StageOutcome {
 
 /// Runs the experiment (or, with [sweep], every run of the sweep); a failing stage stops it with
 /// StageFailed, naming the stage and carrying its exit code (the stage itself has printed the reason).
-/// With options.executor "slurm" it submits the same stages as jobs instead (and with options.wait
+/// With Executor::slurm it submits the same stages as jobs instead (and with options.wait
 /// waits for them); with options.table_only it writes a sweep's table and runs nothing.
 std::vector<StageOutcome> run_experiment(const DriverOptions& options);
 

@@ -18,31 +18,21 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
     const auto& names = all_stage_names();
     if (name != "experiment" && name != "sweep" && std::find(names.begin(), names.end(), name) == names.end()) {
       throw ConfigError(manifest.source(), fmt::format("[{}] (line {})", name, node.source().begin.line),
-                        fmt::format("unknown table; expected [experiment], [sweep] or one of {}", fmt::join(names, ", ")));
+                        fmt::format("unknown table: {} (or experiment, sweep)", not_a_stage_reason(name)));
     }
   }
   ManifestSection section = manifest.section("experiment");
   ExperimentSettings settings;
   settings.manifest_path = manifest.source();
   settings.name = section.string("name", std::filesystem::path(manifest.source()).stem().string());
-  if (settings.name.empty() || settings.name.find('/') != std::string::npos) {
-    throw ConfigError(manifest.source(), section.key_name("name"), "must be a non-empty name without '/'");
-  }
   settings.seed = static_cast<std::uint64_t>(section.integer("seed", 1, 0));
   std::vector<std::string> default_stages(all_stage_names().begin() + 1, all_stage_names().end());
   settings.stages = section.strings("stages", default_stages, all_stage_names());
-  for (std::size_t i = 1; i < settings.stages.size(); ++i) {
-    const auto& names = all_stage_names();
-    if (std::find(names.begin(), names.end(), settings.stages[i]) <=
-        std::find(names.begin(), names.end(), settings.stages[i - 1])) {
-      throw ConfigError(manifest.source(), section.key_name("stages"),
-                        fmt::format("stages must be listed once each, in pipeline order ({})", fmt::join(names, ", ")));
-    }
-  }
   settings.data_root = section.string("data_root", "");
   settings.reports_dir = section.string("reports_dir", "reports");
   settings.slurm = read_slurm_settings(section.table("slurm"));
   section.finish();
+  settings.validate();
 
   if (overrides.seed) settings.seed = *overrides.seed;
   if (!overrides.data_root.empty()) settings.data_root = overrides.data_root;
@@ -51,6 +41,20 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
   const bool synthesises = std::find(settings.stages.begin(), settings.stages.end(), "synth") != settings.stages.end();
   if (synthesises) settings.data_root = settings.run_dir() / "synth";
   return settings;
+}
+
+void ExperimentSettings::validate() const {
+  const std::string manifest = manifest_path.string();
+  if (name.empty() || name.find('/') != std::string::npos) {
+    throw ConfigError(manifest, "experiment.name", "must be a non-empty name without '/'");
+  }
+  const auto& names = all_stage_names();
+  for (std::size_t i = 1; i < stages.size(); ++i) {
+    if (std::find(names.begin(), names.end(), stages[i]) <= std::find(names.begin(), names.end(), stages[i - 1])) {
+      throw ConfigError(manifest, "experiment.stages",
+                        fmt::format("stages must be listed once each, in pipeline order ({})", fmt::join(names, ", ")));
+    }
+  }
 }
 
 std::filesystem::path StagePlan::provenance_file() const {

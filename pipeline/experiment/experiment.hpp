@@ -27,6 +27,9 @@ struct ExperimentSettings {
   SlurmSettings slurm;  ///< [experiment.slurm]: resources of the jobs under --executor slurm
 
   std::filesystem::path run_dir() const { return runs_dir / name; }
+  /// Every setting checked; the first bad one is a ConfigError naming manifest_path and its key
+  /// ("experiment.stages").
+  void validate() const;
 };
 
 struct ExperimentOverrides {

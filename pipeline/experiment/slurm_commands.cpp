@@ -80,9 +80,9 @@ bool on_path(const std::string& program) {
   return false;
 }
 
-void require_sbatch() {
+void require_sbatch(const std::string& manifest) {
   if (!on_path("sbatch")) {
-    throw ConfigError("", "--executor slurm",
+    throw ConfigError(manifest, "--executor slurm",
                       "sbatch is not on PATH: install Slurm's client commands, or start a one-node cluster with scripts/slurm-local.sh start");
   }
 }

@@ -21,8 +21,8 @@ CapturedOutput run_captured(const std::string& program, const std::vector<std::s
 /// True when `program` is an executable file in a folder of PATH.
 bool on_path(const std::string& program);
 
-/// Throws a one-line ConfigError when sbatch is not on PATH (nothing can be submitted).
-void require_sbatch();
+/// Throws a one-line ConfigError naming `manifest` when sbatch is not on PATH (nothing can be submitted).
+void require_sbatch(const std::string& manifest);
 
 /// Submits `script` with `sbatch --parsable`; returns the job id. A refusal is a DataError carrying
 /// sbatch's own message.

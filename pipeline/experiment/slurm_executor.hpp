@@ -14,20 +14,11 @@
 #include "core/manifest.hpp"
 #include "experiment/driver.hpp"
 #include "experiment/job_table.hpp"
+#include "experiment/run_failed.hpp"
 #include "experiment/slurm_commands.hpp"
 #include "experiment/sweep.hpp"
 
 namespace gnssguard {
-
-/// Jobs that failed under --wait; `gnssguard run` exits with the first failed stage's exit code.
-class JobsFailed : public Error {
- public:
-  JobsFailed(const std::string& manifest, std::size_t failed, std::size_t total, int exit_code);
-  int exit_code() const { return exit_code_; }
-
- private:
-  int exit_code_;
-};
 
 /// Plans, writes the batch scripts, submits them and appends jobs.tsv; with options.wait, then waits
 /// (wait_for_jobs). Refuses (ConfigError) while jobs of the experiment's last submission are still
@@ -43,10 +34,15 @@ struct JobsEnded {
 /// changes; then prints each failed job with its log.
 JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries);
 
-/// What one job ended as, from its outcome record, else sacct when it answers: "ok", "failed
-/// (exit N) at STAGE", or "ended without an outcome record (...)". `failed` is set unless "ok".
-std::string job_outcome_text(const JobEntry& entry, const std::map<std::string, std::string>& accounted, bool& failed,
-                             int& exit_code);
+/// What one job ended as.
+struct JobOutcome {
+  std::string text;    ///< "ok", "failed at STAGE (exit N)", an sacct state, or "ended without an outcome record (...)"
+  bool failed = true;  ///< anything but "ok" (or sacct's COMPLETED)
+  int exit_code = 1;   ///< the failed stage's; 1 without an outcome record; 0 when not failed
+};
+
+/// What `entry` ended as, from its outcome record, else sacct's state in `accounted` when it answers.
+JobOutcome job_outcome(const JobEntry& entry, const std::map<std::string, std::string>& accounted);
 
 /// --table-only (the sweep's last job): sweep.csv and sweep.h5 from the runs' current outputs; a run
 /// that is not done is "failed" with its stage and exit code when its job's outcome record says so,

@@ -184,10 +184,6 @@ void write_sweep_manifests(const SweepPlan& sweep) {
 
 }  // namespace
 
-JobsFailed::JobsFailed(const std::string& manifest, std::size_t failed, std::size_t total, int exit_code)
-    : Error(manifest, "--wait", fmt::format("{} of {} jobs failed; each is listed above with its log", failed, total)),
-      exit_code_(exit_code) {}
-
 void submit_to_slurm(const DriverOptions& options, const Manifest& manifest) {
   const std::optional<SweepSpec> spec = read_sweep(manifest);
   const ExperimentSettings settings = read_experiment(manifest, options.overrides);

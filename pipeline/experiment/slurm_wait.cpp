@@ -10,25 +10,16 @@
 
 namespace gnssguard {
 
-std::string job_outcome_text(const JobEntry& entry, const std::map<std::string, std::string>& accounted, bool& failed,
-                             int& exit_code) {
-  failed = true;
-  exit_code = 1;
+JobOutcome job_outcome(const JobEntry& entry, const std::map<std::string, std::string>& accounted) {
   if (const std::optional<OutcomeRecord> record = read_outcome(entry)) {
-    if (record->exit_code == 0) {
-      failed = false;
-      exit_code = 0;
-      return "ok";
-    }
-    exit_code = record->exit_code;
-    return fmt::format("failed at {} (exit {})", record->stage, record->exit_code);
+    if (record->exit_code == 0) return {"ok", false, 0};
+    return {fmt::format("failed at {} (exit {})", record->stage, record->exit_code), true, record->exit_code};
   }
   if (const auto state = accounted.find(entry.job_id); state != accounted.end()) {
-    failed = state->second != "COMPLETED";
-    exit_code = failed ? 1 : 0;
-    return fmt::format("{} (sacct; no outcome record)", state->second);
+    const bool failed = state->second != "COMPLETED";
+    return {fmt::format("{} (sacct; no outcome record)", state->second), failed, failed ? 1 : 0};
   }
-  return "ended without an outcome record (cancelled, killed, or a job it depends on failed)";
+  return {"ended without an outcome record (cancelled, killed, or a job it depends on failed)", true, 1};
 }
 
 JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries) {
@@ -60,13 +51,11 @@ JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries) {
   const std::map<std::string, std::string> accounted = accounted_job_states(without_record);
   JobsEnded ended;
   for (const JobEntry& entry : entries) {
-    bool failed = false;
-    int exit_code = 0;
-    const std::string text = job_outcome_text(entry, accounted, failed, exit_code);
-    if (!failed) continue;
-    if (ended.failed++ == 0) ended.exit_code = exit_code;
+    const JobOutcome outcome = job_outcome(entry, accounted);
+    if (!outcome.failed) continue;
+    if (ended.failed++ == 0) ended.exit_code = outcome.exit_code;
     std::cerr << fmt::format("failed: job {} ({}{}): {}; log {}\n", entry.job_id, entry.name,
-                             entry.run_id.empty() ? "" : ", run " + entry.run_id, text, entry.log.string());
+                             entry.run_id.empty() ? "" : ", run " + entry.run_id, outcome.text, entry.log.string());
   }
   return ended;
 }

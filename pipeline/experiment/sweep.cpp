@@ -48,8 +48,7 @@ void check_axis_key(const std::string& source, const std::string& key, const std
     return;
   }
   if (std::find(stages.begin(), stages.end(), parts[0]) == stages.end()) {
-    throw ConfigError(source, key_name, fmt::format("\"{}\" is not a stage; expected experiment.seed or a key of {}",
-                                                    parts[0], fmt::join(stages, ", ")));
+    throw ConfigError(source, key_name, not_a_stage_reason(parts[0]) + " (or experiment, whose seed alone can be swept)");
   }
 }
 

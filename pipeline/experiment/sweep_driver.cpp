@@ -45,7 +45,7 @@ void run_shared_stages(const SweepPlan& sweep, const DriverOptions& options, std
 /// Runs one run's own stages; a failing stage ends the run and is recorded in its row with the
 /// stage's exit code.
 SweepRow run_one(const SweepPlan& sweep, const PreparedRun& run, const DriverOptions& options, std::vector<StageOutcome>& outcomes) {
-  SweepRow row{run.run.id, "ok", "", 0, run.run.value_texts, run.run.value_numbers, {}};
+  SweepRow row{run.run.id, RunStatus::ok, "", 0, run.run.value_texts, run.run.value_numbers, {}};
   const std::string progress = fmt::format("run {}/{}", run.run.index + 1, sweep.runs.size());
   std::cout << fmt::format("{} {} -> {}\n", progress, run.run.id, run.manifest_path.parent_path().string()) << std::flush;
   if (!options.dry_run) write_text_file_atomically(run.manifest_path, run.run.manifest_text, "the run manifest");
@@ -59,7 +59,7 @@ SweepRow run_one(const SweepPlan& sweep, const PreparedRun& run, const DriverOpt
     } catch (const StageFailed& failure) {
       std::cout << fmt::format("{} {}: failed at {} (exit {}): {}\n", progress, run.run.id, plan.stage, failure.exit_code(),
                                failure.what()) << std::flush;
-      row.status = "failed";
+      row.status = RunStatus::failed;
       row.failed_stage = plan.stage;
       row.exit_code = failure.exit_code();
       break;
@@ -73,7 +73,7 @@ SweepRow run_one(const SweepPlan& sweep, const PreparedRun& run, const DriverOpt
 void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
   const std::vector<std::string> failed_ids = write_sweep_table(sweep, spec, manifest, table);
   if (failed_ids.empty()) return;
-  const auto first_failure = std::find_if(table.rows.begin(), table.rows.end(), [](const SweepRow& row) { return row.status == "failed"; });
+  const auto first_failure = std::find_if(table.rows.begin(), table.rows.end(), [](const SweepRow& row) { return row.status == RunStatus::failed; });
   std::cerr << fmt::format("gnssguard run: {} of {} runs failed ({}); sweep.csv marks them\n", failed_ids.size(),
                            sweep.runs.size(), fmt::join(failed_ids, " "));
   throw StageFailed(manifest.source(), first_failure->failed_stage, first_failure->exit_code, 0.0);
@@ -83,14 +83,14 @@ void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest&
 
 std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
   for (std::size_t r = 0; r < sweep.runs.size(); ++r) {
-    if (table.rows[r].status == "ok") table.rows[r].results = read_run_results(sweep.runs[r].plans, current_result_outputs(sweep.runs[r]));
+    if (table.rows[r].status == RunStatus::ok) table.rows[r].results = read_run_results(sweep.runs[r].plans, current_result_outputs(sweep.runs[r]));
   }
   const fs::path csv = sweep.settings.run_dir() / "sweep.csv";
   const fs::path h5 = sweep.settings.run_dir() / "sweep.h5";
   write_sweep_summary(table, spec, manifest.source(), csv, h5);
   std::vector<std::string> failed_ids;
   for (const SweepRow& row : table.rows) {
-    if (row.status == "failed") failed_ids.push_back(row.run_id);
+    if (row.status == RunStatus::failed) failed_ids.push_back(row.run_id);
   }
   std::cout << fmt::format("summary: {} runs, {} failed -> {}, {}\n", sweep.runs.size(), failed_ids.size(), csv.string(), h5.string());
   return failed_ids;
@@ -109,11 +109,11 @@ std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest
     if (stopped) {
       std::cout << fmt::format("run {}/{} {}: not run (an earlier run failed and [sweep].on_failure = \"stop\")\n",
                                run.run.index + 1, sweep.runs.size(), run.run.id);
-      table.rows.push_back({run.run.id, "not_run", "", 0, run.run.value_texts, run.run.value_numbers, {}});
+      table.rows.push_back({run.run.id, RunStatus::not_run, "", 0, run.run.value_texts, run.run.value_numbers, {}});
       continue;
     }
     table.rows.push_back(run_one(sweep, run, options, outcomes));
-    stopped = table.rows.back().status == "failed" && !spec.continue_after_failure;
+    stopped = table.rows.back().status == RunStatus::failed && !spec.continue_after_failure;
   }
   if (!options.dry_run) finish_sweep(sweep, spec, manifest, table);
   return outcomes;

@@ -115,6 +115,15 @@ std::optional<double> result_of(const SweepRow& row, const std::string& name) {
 
 }  // namespace
 
+const char* run_status_name(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok: return "ok";
+    case RunStatus::failed: return "failed";
+    case RunStatus::not_run: return "not_run";
+  }
+  return "ok";  // unreachable: every enumerator is named above
+}
+
 std::vector<NamedValue> read_run_results(const std::vector<StagePlan>& plans,
                                          const std::vector<std::filesystem::path>& outputs_to_read) {
   std::vector<NamedValue> results;
@@ -157,7 +166,7 @@ std::string format_sweep_csv(const SweepTable& table) {
   for (const std::string& name : results) header.push_back(csv_field(name));
   lines.push_back(fmt::format("{}", fmt::join(header, ",")));
   for (const SweepRow& row : table.rows) {
-    std::vector<std::string> fields = {csv_field(row.run_id), row.status, csv_field(row.failed_stage), std::to_string(row.exit_code)};
+    std::vector<std::string> fields = {csv_field(row.run_id), run_status_name(row.status), csv_field(row.failed_stage), std::to_string(row.exit_code)};
     for (const std::string& value : row.value_texts) fields.push_back(csv_field(value));
     for (const std::string& name : results) {
       const std::optional<double> value = result_of(row, name);
@@ -177,7 +186,7 @@ void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const s
   std::vector<std::int64_t> exit_codes;
   for (const SweepRow& row : table.rows) {
     ids.push_back(row.run_id);
-    statuses.push_back(row.status);
+    statuses.push_back(run_status_name(row.status));
     failed_stages.push_back(row.failed_stage);
     exit_codes.push_back(row.exit_code);
   }
@@ -210,7 +219,7 @@ void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const s
                                     "one row per run: numeric axes, then results; NaN where a run has no such result"});
   }
   std::int64_t failed = 0;
-  for (const SweepRow& row : table.rows) failed += row.status == "failed" ? 1 : 0;
+  for (const SweepRow& row : table.rows) failed += row.status == RunStatus::failed ? 1 : 0;
   writer.set_attribute("/", "manifest", manifest_source);
   writer.set_attribute("/", "mode", std::string(spec.mode == SweepMode::grid ? "grid" : "zip"));
   writer.set_attribute("/", "axes", table.axis_keys);

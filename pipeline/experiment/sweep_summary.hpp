@@ -25,11 +25,21 @@ struct NamedValue {
 std::vector<NamedValue> read_run_results(const std::vector<StagePlan>& plans,
                                          const std::vector<std::filesystem::path>& outputs_to_read);
 
+/// How a run of a sweep ended, as sweep.csv and sweep.h5 /runs/status write it (run_status_name).
+enum class RunStatus {
+  ok,
+  failed,
+  not_run,  ///< after a failure with on_failure = "stop", or (Slurm) its job has not ended well
+};
+
+/// "ok", "failed", "not_run".
+const char* run_status_name(RunStatus status);
+
 struct SweepRow {
   std::string run_id;
-  std::string status;        ///< "ok", "failed" or "not_run" (after a failure with on_failure = "stop")
-  std::string failed_stage;  ///< for "failed"
-  int exit_code = 0;         ///< for "failed": the stage's exit code (2 configuration, 3 data, 4 numerics, ...)
+  RunStatus status = RunStatus::ok;
+  std::string failed_stage;  ///< for failed
+  int exit_code = 0;         ///< for failed: the stage's exit code (2 configuration, 3 data, 4 numerics, ...)
   std::vector<std::string> value_texts;              ///< per axis
   std::vector<std::optional<double>> value_numbers;  ///< per axis
   std::vector<NamedValue> results;

@@ -35,15 +35,21 @@ ReportOptions ReportOptions::from_manifest(ManifestSection section) {
   options.gnuplot = section.string("gnuplot", options.gnuplot);
   options.png = section.boolean("png", options.png);
   options.detector = section.string("detector", options.detector);
-  if (options.gnuplot.empty()) throw ConfigError(section.file(), section.key_name("gnuplot"), "must name an executable, got \"\"");
+  options.manifest_file = section.file();
   section.finish();
+  options.validate();
   return options;
+}
+
+void ReportOptions::validate() const {
+  if (gnuplot.empty()) throw ConfigError(manifest_file, "report.gnuplot", "must name an executable, got \"\"");
 }
 
 ReportSummary run_report(const std::vector<ReportInput>& inputs, const std::filesystem::path& output_dir,
                          const ReportOptions& options, const Provenance& provenance) {
   if (output_dir.empty()) throw ConfigError("", "--out", "no output folder given");
-  const std::filesystem::path gnuplot = find_gnuplot(options.gnuplot, "report.gnuplot");
+  const std::filesystem::path gnuplot =
+      naming_file(options.manifest_file, [&] { return find_gnuplot(options.gnuplot, "report.gnuplot"); });
   const ReportData data = read_report_data(inputs);
   Document document = build_document(data, options);
   drop_empty_figures(document);

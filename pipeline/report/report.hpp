@@ -19,8 +19,13 @@ struct ReportOptions {
   std::string gnuplot = "gnuplot";         ///< executable name (searched on PATH) or path
   bool png = true;                         ///< also draw each figure as PNG (pngcairo)
   std::string detector = "paper";          ///< the detector shown in Figure 9b and paper-versus-ours
+  std::string manifest_file;               ///< where these came from: the file their errors name
 
+  /// Reads [report] (unknown keys are errors), then validate().
   static ReportOptions from_manifest(ManifestSection section);
+  /// Every setting checked; the first bad one is a ConfigError naming manifest_file and its key
+  /// ("report.gnuplot").
+  void validate() const;
 };
 
 /// The document for `data`: every section, with a "missing" note where an input is absent.

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
@@ -52,7 +53,7 @@ const InputFile& ReportData::input(const std::string& role) const {
   for (const InputFile& file : inputs) {
     if (file.role == role) return file;
   }
-  throw DataError("", role, "no such report input role");
+  throw std::logic_error("the report has no input role " + role);  // a section asks for a role the row lacks: a bug
 }
 
 AlignData read_align_data(const std::filesystem::path& path) {

@@ -118,6 +118,17 @@ TEST(Driver, BadAttackScenarioValueStopsTheRunBeforeSynth) {
   expect_stopped_before_any_stage(dir, manifest, "onset_s");
 }
 
+TEST(Driver, UnknownExecutorIsExitTwoNamingTheExecutors) {
+  testing::ScratchDir dir("driver");
+  const fs::path manifest = write_full_pipeline_manifest(dir, "");
+  const auto result = testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(),
+                                                      "--executor", "slurmm"});
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("local"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("slurm"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir / "runs")) << result.output;
+}
+
 class BadSegmentThroughIngest : public ::testing::Test {
  protected:
   BadSegmentThroughIngest() : dir_("ingest-exe"), root_(dir_ / "data"), segment_(root_ / "route/0") {}
