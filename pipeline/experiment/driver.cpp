@@ -14,9 +14,9 @@
 #include <iostream>
 
 #include "core/error.hpp"
-#include "experiment/sweep.hpp"
 #include "experiment/slurm_executor.hpp"
 #include "experiment/stage_settings_check.hpp"
+#include "experiment/sweep.hpp"
 #include "experiment/sweep_driver.hpp"
 
 extern char** environ;
@@ -52,29 +52,35 @@ int run_program(const std::filesystem::path& program, const std::vector<std::str
 }
 
 const std::map<std::string, Executor>& executor_names() {
-  static const std::map<std::string, Executor> names = {{"local", Executor::local}, {"slurm", Executor::slurm}};
+  static const std::map<std::string, Executor> names = {{"local", Executor::local},
+                                                        {"slurm", Executor::slurm}};
   return names;
 }
 
 namespace {
 
-std::size_t stage_position(const std::vector<std::string>& stages, const std::string& stage, const std::string& flag,
-                           const std::string& manifest) {
+std::size_t stage_position(const std::vector<std::string>& stages, const std::string& stage,
+                           const std::string& flag, const std::string& manifest) {
   const auto it = std::find(stages.begin(), stages.end(), stage);
   if (it != stages.end()) return static_cast<std::size_t>(it - stages.begin());
-  throw ConfigError(manifest, flag,
-                    fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
+  throw ConfigError(
+      manifest, flag,
+      fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
 }
 
 }  // namespace
 
 std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options) {
   const std::string manifest = options.manifest.string();
-  const std::size_t first = options.from_stage.empty() ? 0 : stage_position(stages, options.from_stage, "--from", manifest);
-  const std::size_t last =
-      options.until_stage.empty() ? stages.size() - 1 : stage_position(stages, options.until_stage, "--until", manifest);
+  const std::size_t first =
+      options.from_stage.empty() ? 0 : stage_position(stages, options.from_stage, "--from", manifest);
+  const std::size_t last = options.until_stage.empty()
+                               ? stages.size() - 1
+                               : stage_position(stages, options.until_stage, "--until", manifest);
   if (first > last) {
-    throw ConfigError(manifest, "--from", fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
+    throw ConfigError(
+        manifest, "--from",
+        fmt::format("\"{}\" comes after --until \"{}\"", options.from_stage, options.until_stage));
   }
   return {first, last};
 }
@@ -103,7 +109,8 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const st
 }
 
 std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
-  if (options.executor == Executor::slurm) require_sbatch(options.manifest.string());  // before anything is read or written
+  // Before anything is read or written.
+  if (options.executor == Executor::slurm) require_sbatch(options.manifest.string());
   const Manifest manifest = Manifest::load(options.manifest);
   if (options.table_only) {
     const std::optional<SweepSpec> sweep = read_sweep(manifest);

@@ -50,9 +50,11 @@ void ExperimentSettings::validate() const {
   }
   const auto& names = all_stage_names();
   for (std::size_t i = 1; i < stages.size(); ++i) {
-    if (std::find(names.begin(), names.end(), stages[i]) <= std::find(names.begin(), names.end(), stages[i - 1])) {
-      throw ConfigError(manifest, "experiment.stages",
-                        fmt::format("stages must be listed once each, in pipeline order ({})", fmt::join(names, ", ")));
+    if (std::find(names.begin(), names.end(), stages[i]) <=
+        std::find(names.begin(), names.end(), stages[i - 1])) {
+      throw ConfigError(
+          manifest, "experiment.stages",
+          fmt::format("stages must be listed once each, in pipeline order ({})", fmt::join(names, ", ")));
     }
   }
 }

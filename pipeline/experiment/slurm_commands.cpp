@@ -83,7 +83,8 @@ bool on_path(const std::string& program) {
 void require_sbatch(const std::string& manifest) {
   if (!on_path("sbatch")) {
     throw ConfigError(manifest, "--executor slurm",
-                      "sbatch is not on PATH: install Slurm's client commands, or start a one-node cluster with scripts/slurm-local.sh start");
+                      "sbatch is not on PATH: install Slurm's client commands, or start a one-node cluster "
+                      "with scripts/slurm-local.sh start");
   }
 }
 

@@ -36,7 +36,8 @@ JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries);
 
 /// What one job ended as.
 struct JobOutcome {
-  std::string text;    ///< "ok", "failed at STAGE (exit N)", an sacct state, or "ended without an outcome record (...)"
+  /// "ok", "failed at STAGE (exit N)", an sacct state, or "ended without an outcome record (...)".
+  std::string text;
   bool failed = true;  ///< anything but "ok" (or sacct's COMPLETED)
   int exit_code = 1;   ///< the failed stage's; 1 without an outcome record; 0 when not failed
 };

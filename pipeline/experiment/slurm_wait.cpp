@@ -55,7 +55,8 @@ JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries) {
     if (!outcome.failed) continue;
     if (ended.failed++ == 0) ended.exit_code = outcome.exit_code;
     std::cerr << fmt::format("failed: job {} ({}{}): {}; log {}\n", entry.job_id, entry.name,
-                             entry.run_id.empty() ? "" : ", run " + entry.run_id, outcome.text, entry.log.string());
+                             entry.run_id.empty() ? "" : ", run " + entry.run_id, outcome.text,
+                             entry.log.string());
   }
   return ended;
 }

@@ -48,7 +48,8 @@ void check_axis_key(const std::string& source, const std::string& key, const std
     return;
   }
   if (std::find(stages.begin(), stages.end(), parts[0]) == stages.end()) {
-    throw ConfigError(source, key_name, not_a_stage_reason(parts[0]) + " (or experiment, whose seed alone can be swept)");
+    throw ConfigError(source, key_name,
+                      not_a_stage_reason(parts[0]) + " (or experiment, whose seed alone can be swept)");
   }
 }
 

@@ -73,7 +73,9 @@ SweepRow run_one(const SweepPlan& sweep, const PreparedRun& run, const DriverOpt
 void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
   const std::vector<std::string> failed_ids = write_sweep_table(sweep, spec, manifest, table);
   if (failed_ids.empty()) return;
-  const auto first_failure = std::find_if(table.rows.begin(), table.rows.end(), [](const SweepRow& row) { return row.status == RunStatus::failed; });
+  const auto first_failure = std::find_if(table.rows.begin(), table.rows.end(), [](const SweepRow& row) {
+    return row.status == RunStatus::failed;
+  });
   std::cerr << fmt::format("gnssguard run: {} of {} runs failed ({}); sweep.csv marks them\n", failed_ids.size(),
                            sweep.runs.size(), fmt::join(failed_ids, " "));
   throw StageFailed(manifest.source(), first_failure->failed_stage, first_failure->exit_code, 0.0);
@@ -83,7 +85,9 @@ void finish_sweep(const SweepPlan& sweep, const SweepSpec& spec, const Manifest&
 
 std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table) {
   for (std::size_t r = 0; r < sweep.runs.size(); ++r) {
-    if (table.rows[r].status == RunStatus::ok) table.rows[r].results = read_run_results(sweep.runs[r].plans, current_result_outputs(sweep.runs[r]));
+    if (table.rows[r].status == RunStatus::ok) {
+      table.rows[r].results = read_run_results(sweep.runs[r].plans, current_result_outputs(sweep.runs[r]));
+    }
   }
   const fs::path csv = sweep.settings.run_dir() / "sweep.csv";
   const fs::path h5 = sweep.settings.run_dir() / "sweep.h5";
@@ -109,7 +113,8 @@ std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest
     if (stopped) {
       std::cout << fmt::format("run {}/{} {}: not run (an earlier run failed and [sweep].on_failure = \"stop\")\n",
                                run.run.index + 1, sweep.runs.size(), run.run.id);
-      table.rows.push_back({run.run.id, RunStatus::not_run, "", 0, run.run.value_texts, run.run.value_numbers, {}});
+      table.rows.push_back(
+          {run.run.id, RunStatus::not_run, "", 0, run.run.value_texts, run.run.value_numbers, {}});
       continue;
     }
     table.rows.push_back(run_one(sweep, run, options, outcomes));

@@ -9,8 +9,8 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "io/hdf5_writer.hpp"
 #include "io/atomic_output.hpp"
+#include "io/hdf5_writer.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
@@ -39,7 +39,8 @@ void add_training_results(const TrainedModel& model, std::vector<NamedValue>& re
   results.push_back({"epochs_run", static_cast<double>(model.train_loss.size())});
   results.push_back({"best_epoch", static_cast<double>(best_epoch)});
   const bool has_best = best_epoch >= 1 && static_cast<std::size_t>(best_epoch) <= validation_loss.size();
-  results.push_back({"best_validation_loss", has_best ? validation_loss[static_cast<std::size_t>(best_epoch - 1)] : kNaN});
+  results.push_back(
+      {"best_validation_loss", has_best ? validation_loss[static_cast<std::size_t>(best_epoch - 1)] : kNaN});
 }
 
 /// The named column at `row`, NaN when the file has no such column (an older or partial output).
@@ -117,9 +118,12 @@ std::optional<double> result_of(const SweepRow& row, const std::string& name) {
 
 const char* run_status_name(RunStatus status) {
   switch (status) {
-    case RunStatus::ok: return "ok";
-    case RunStatus::failed: return "failed";
-    case RunStatus::not_run: return "not_run";
+    case RunStatus::ok:
+      return "ok";
+    case RunStatus::failed:
+      return "failed";
+    case RunStatus::not_run:
+      return "not_run";
   }
   return "ok";  // unreachable: every enumerator is named above
 }
@@ -166,7 +170,8 @@ std::string format_sweep_csv(const SweepTable& table) {
   for (const std::string& name : results) header.push_back(csv_field(name));
   lines.push_back(fmt::format("{}", fmt::join(header, ",")));
   for (const SweepRow& row : table.rows) {
-    std::vector<std::string> fields = {csv_field(row.run_id), run_status_name(row.status), csv_field(row.failed_stage), std::to_string(row.exit_code)};
+    std::vector<std::string> fields = {csv_field(row.run_id), run_status_name(row.status),
+                                       csv_field(row.failed_stage), std::to_string(row.exit_code)};
     for (const std::string& value : row.value_texts) fields.push_back(csv_field(value));
     for (const std::string& name : results) {
       const std::optional<double> value = result_of(row, name);

@@ -42,7 +42,9 @@ ReportOptions ReportOptions::from_manifest(ManifestSection section) {
 }
 
 void ReportOptions::validate() const {
-  if (gnuplot.empty()) throw ConfigError(manifest_file, "report.gnuplot", "must name an executable, got \"\"");
+  if (gnuplot.empty()) {
+    throw ConfigError(manifest_file, "report.gnuplot", "must name an executable, got \"\"");
+  }
 }
 
 ReportSummary run_report(const std::vector<ReportInput>& inputs, const std::filesystem::path& output_dir,

@@ -53,7 +53,8 @@ const InputFile& ReportData::input(const std::string& role) const {
   for (const InputFile& file : inputs) {
     if (file.role == role) return file;
   }
-  throw std::logic_error("the report has no input role " + role);  // a section asks for a role the row lacks: a bug
+  // A section asking for a role the report's row lacks is a bug, not bad data.
+  throw std::logic_error("the report has no input role " + role);
 }
 
 AlignData read_align_data(const std::filesystem::path& path) {
@@ -109,7 +110,9 @@ EvaluateData read_evaluate_data(const std::filesystem::path& path) {
   if (result.seed_spread) {
     data.seed_metrics = result.seed_spread->metrics;
     data.seed_metrics->row_names.clear();
-    for (const std::int64_t seed : result.seed_spread->seeds) data.seed_metrics->row_names.push_back(fmt::format("{}", seed));
+    for (const std::int64_t seed : result.seed_spread->seeds) {
+      data.seed_metrics->row_names.push_back(fmt::format("{}", seed));
+    }
     data.seed_summary = result.seed_spread->summary;
   }
   data.primary_split = result.primary_split;
@@ -124,9 +127,10 @@ AttacksData read_attacks_data(const std::filesystem::path& path) {
   AttacksData data;
   for (AttackScenarioRecord& record : content.scenarios) {
     data.scenario_ids.push_back(record.id);
-    data.scenarios.push_back({record.name, record.type, record.segment, record.onset_s, record.duration_s, record.onset_fix,
-                              std::move(record.t_boot_s), std::move(record.true_lat_deg), std::move(record.true_lon_deg),
-                              std::move(record.spoofed_lat_deg), std::move(record.spoofed_lon_deg), std::move(record.attacked),
+    data.scenarios.push_back({record.name, record.type, record.segment, record.onset_s, record.duration_s,
+                              record.onset_fix, std::move(record.t_boot_s), std::move(record.true_lat_deg),
+                              std::move(record.true_lon_deg), std::move(record.spoofed_lat_deg),
+                              std::move(record.spoofed_lon_deg), std::move(record.attacked),
                               std::move(record.offset_m)});
   }
   return data;
@@ -138,7 +142,8 @@ namespace {
 void add_scores_by_speed(const NamedMatrix& by_speed, DetectorInfo& info) {
   if (by_speed.values.rows() == 0) return;
   const Eigen::VectorXd fixes = by_speed.column("fixes"), low = by_speed.column("speed_low_mps"),
-                        high = by_speed.column("speed_high_mps"), bin_p99 = by_speed.column("p99_score_ratio"),
+                        high = by_speed.column("speed_high_mps"),
+                        bin_p99 = by_speed.column("p99_score_ratio"),
                         bin_max = by_speed.column("max_score_ratio");
   std::vector<double> mid, p99, max;
   for (Eigen::Index b = 0; b < fixes.size(); ++b) {
@@ -148,8 +153,10 @@ void add_scores_by_speed(const NamedMatrix& by_speed, DetectorInfo& info) {
     max.push_back(bin_max[b]);
   }
   info.by_speed_mps = Eigen::Map<const Eigen::VectorXd>(mid.data(), static_cast<Eigen::Index>(mid.size()));
-  info.by_speed_p99_ratio = Eigen::Map<const Eigen::VectorXd>(p99.data(), static_cast<Eigen::Index>(p99.size()));
-  info.by_speed_max_ratio = Eigen::Map<const Eigen::VectorXd>(max.data(), static_cast<Eigen::Index>(max.size()));
+  info.by_speed_p99_ratio =
+      Eigen::Map<const Eigen::VectorXd>(p99.data(), static_cast<Eigen::Index>(p99.size()));
+  info.by_speed_max_ratio =
+      Eigen::Map<const Eigen::VectorXd>(max.data(), static_cast<Eigen::Index>(max.size()));
 }
 
 DetectorInfo detector_info(const DetectResult& result, std::size_t d) {
@@ -181,22 +188,29 @@ DetectorInfo detector_info(const DetectResult& result, std::size_t d) {
 DetectData read_detect_data(const std::filesystem::path& path) {
   const DetectResult result = read_detect_file(path);
   DetectData data;
-  for (std::size_t d = 0; d < result.detectors.size(); ++d) data.detectors.push_back(detector_info(result, d));
+  for (std::size_t d = 0; d < result.detectors.size(); ++d) {
+    data.detectors.push_back(detector_info(result, d));
+  }
   for (const ScenarioRecord& scenario : result.scenarios) {
     for (std::size_t d = 0; d < result.detectors.size(); ++d) {
-      data.traces[scenario.id][result.detectors[d].id] = {scenario.detectors[d].score, scenario.detectors[d].alarm};
+      data.traces[scenario.id][result.detectors[d].id] = {scenario.detectors[d].score,
+                                                          scenario.detectors[d].alarm};
     }
     if (scenario.control) data.control_scenarios.push_back(scenario.name);
     if (scenario.external) {
-      data.external_scenarios.push_back({scenario.id, scenario.name, scenario.source, scenario.segment, scenario.onset_fix});
+      data.external_scenarios.push_back(
+          {scenario.id, scenario.name, scenario.source, scenario.segment, scenario.onset_fix});
     }
   }
   if (result.equal_false_alarm) {
-    data.equal_false_alarm = EqualFalseAlarmData{result.equal_false_alarm->summary, result.equal_false_alarm->clean_hours,
-                                                 result.equal_false_alarm->resolution_per_hour};
+    data.equal_false_alarm =
+        EqualFalseAlarmData{result.equal_false_alarm->summary, result.equal_false_alarm->clean_hours,
+                            result.equal_false_alarm->resolution_per_hour};
   }
   data.results = result.results;
-  for (Eigen::Index row = 0; row < data.results.values.rows(); ++row) data.results.row_names.push_back(std::to_string(row));
+  for (Eigen::Index row = 0; row < data.results.values.rows(); ++row) {
+    data.results.row_names.push_back(std::to_string(row));
+  }
   data.result_scenarios = result.result_scenario;
   data.result_detectors = result.result_detector;
   return data;

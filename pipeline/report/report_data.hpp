@@ -162,7 +162,7 @@ struct InputFile {
   std::string stage;      ///< the stage that writes it: align, label, train, evaluate, attack-inject, detect
   std::string file_name;  ///< "model.h5"
   std::filesystem::path path;  ///< the file name when not given
-  bool given = false;    ///< a path was given for the role
+  bool given = false;          ///< a path was given for the role
   bool present = false;  ///< given and the file exists
   std::optional<Provenance> provenance;
 };

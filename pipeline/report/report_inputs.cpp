@@ -10,15 +10,17 @@ namespace gnssguard::report {
 std::vector<InputFile> locate_inputs(const std::vector<ReportInput>& inputs) {
   std::vector<InputFile> files;
   for (const ReportInput& input : inputs) {
-    InputFile file{input.role, input.writer_stage, input.file_name, input.path, !input.path.empty(), false, std::nullopt};
+    InputFile file{input.role, input.writer_stage, input.file_name, input.path, !input.path.empty(),
+                   false,      std::nullopt};
     if (!file.given) file.path = input.file_name;
     std::error_code error;
     if (file.given && std::filesystem::is_regular_file(input.path, error)) {
       file.present = true;
       file.provenance = read_provenance(input.path);
       if (file.provenance->stage != input.writer_stage) {
-        throw DataError(input.path.string(), "/", fmt::format("written by stage '{}', but given as --{} (the output of {})",
-                                                              file.provenance->stage, input.role, input.writer_stage));
+        throw DataError(input.path.string(), "/",
+                        fmt::format("written by stage '{}', but given as --{} (the output of {})",
+                                    file.provenance->stage, input.role, input.writer_stage));
       }
     }
     files.push_back(std::move(file));

@@ -109,7 +109,9 @@ void add_scenario_figures(Section& section, const ReportData& data, const Report
 
 Section attack_section(const ReportData& data, const ReportOptions& options) {
   Section section{"Attacks and detection (paper Figure 9)", {}, {}, {}, {}, {}};
-  if (!data.attacks) section.missing.push_back(missing_note(data, "attacks", "the attack suite and the Figure 9 plots"));
+  if (!data.attacks) {
+    section.missing.push_back(missing_note(data, "attacks", "the attack suite and the Figure 9 plots"));
+  }
   if (!data.detect) section.missing.push_back(missing_note(data, "detect", "the residual plots, threshold ablation and ROC"));
   if (data.detect && options.detector != "" && !data.detect->detector(options.detector)) {
     section.paragraphs.push_back(fmt::format("detect.h5 has no detector '{}' (report.detector); Figure 9b shows the first one.",

@@ -101,8 +101,9 @@ std::vector<std::string> gamma_row(const ReportData& data, const std::string& de
   const auto terms = data.evaluate->threshold_terms.find("validation");
   const std::optional<double> validation_max_m = terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
   if (!validation_max_m) {
-    throw DataError(data.input("evaluate").path.string(), std::string(evaluate_file::kThresholdTerms) + "/validation",
-                    "no validation maximum to compute gamma from (the report never takes it from the test split)");
+    throw DataError(
+        data.input("evaluate").path.string(), std::string(evaluate_file::kThresholdTerms) + "/validation",
+        "no validation maximum to compute gamma from (the report never takes it from the test split)");
   }
   return metric_row(label, paper::kGammaM, paper::kGnssPositionErrorM + *validation_max_m,
                     "no detect.h5: the paper's 1.5 m GNSS error + our validation max abs error");

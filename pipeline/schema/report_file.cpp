@@ -11,14 +11,16 @@ namespace gnssguard {
 
 using namespace report_file;  // this file is the schema: its paths read unqualified
 
-void write_report_file(const std::filesystem::path& output, const ReportFileContent& content, const Provenance& provenance) {
+void write_report_file(const std::filesystem::path& output, const ReportFileContent& content,
+                       const Provenance& provenance) {
   Hdf5Writer writer(output);
   write_provenance(writer, provenance);
   writer.create_group(kSummary);
   writer.set_attribute(kSummary, "figures", static_cast<std::int64_t>(content.figure_names.size()));
-  writer.set_attribute(kSummary, "missing_inputs", content.missing_inputs.empty()
-                                                       ? std::string("none")
-                                                       : fmt::format("{}", fmt::join(content.missing_inputs, ", ")));
+  writer.set_attribute(kSummary, "missing_inputs",
+                       content.missing_inputs.empty()
+                           ? std::string("none")
+                           : fmt::format("{}", fmt::join(content.missing_inputs, ", ")));
   if (!content.figure_names.empty()) writer.write(kFigureNames, content.figure_names, DatasetAttributes{});
   writer.commit();
 }

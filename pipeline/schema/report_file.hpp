@@ -21,6 +21,7 @@ struct ReportFileContent {
   std::vector<std::string> missing_inputs;  ///< the writer stages of the inputs not given or not there
 };
 
-void write_report_file(const std::filesystem::path& output, const ReportFileContent& content, const Provenance& provenance);
+void write_report_file(const std::filesystem::path& output, const ReportFileContent& content,
+                       const Provenance& provenance);
 
 }  // namespace gnssguard

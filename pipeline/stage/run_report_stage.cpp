@@ -23,7 +23,8 @@ std::string run_report_stage(const StageArguments& arguments, const CLI::App&) {
   std::vector<report::ReportInput> inputs;
   for (const InputRole& role : stage_row("report").inputs) {
     const auto given = context.inputs.find(role.role);
-    inputs.push_back({role.role, role.file_name, role.writer_stage, given == context.inputs.end() ? "" : given->second});
+    inputs.push_back(
+        {role.role, role.file_name, role.writer_stage, given == context.inputs.end() ? "" : given->second});
   }
   const report::ReportSummary summary = report::run_report(inputs, context.output, options, context.provenance);
   return fmt::format("report: {} figures, {} missing input(s){} -> {}", summary.figures, summary.missing_inputs.size(),

@@ -85,17 +85,21 @@ TEST(Driver, UnknownManifestTableIsOneLineAndExitTwo) {
 /// A manifest of every stage from synth on (no data needed), with `extra` appended.
 fs::path write_full_pipeline_manifest(const testing::ScratchDir& dir, const std::string& extra) {
   const fs::path path = dir / "full.toml";
-  std::ofstream(path) << "[experiment]\nname = \"full\"\nstages = [\"synth\", \"ingest\", \"align\", \"label\", "
-                         "\"train\", \"evaluate\", \"attack-inject\", \"detect\", \"report\"]\n\n"
-                         "[synth]\nsegments = 2\n\n" << extra;
+  std::ofstream(path)
+      << "[experiment]\nname = \"full\"\nstages = [\"synth\", \"ingest\", \"align\", \"label\", "
+         "\"train\", \"evaluate\", \"attack-inject\", \"detect\", \"report\"]\n\n"
+         "[synth]\nsegments = 2\n\n"
+      << extra;
   return path;
 }
 
 /// `gnssguard run` on `manifest` must stop before any stage: exit 2, one line naming the manifest
 /// and `key`, and no run or report folder.
-void expect_stopped_before_any_stage(const testing::ScratchDir& dir, const fs::path& manifest, const std::string& key) {
-  const auto result = testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(),
-                                                      "--reports", (dir / "reports").string()});
+void expect_stopped_before_any_stage(const testing::ScratchDir& dir, const fs::path& manifest,
+                                     const std::string& key) {
+  const auto result = testing::run_tool(
+      "gnssguard",
+      {"run", manifest.string(), "--out", (dir / "runs").string(), "--reports", (dir / "reports").string()});
   EXPECT_EQ(result.exit_code, 2) << result.output;
   const auto lines = testing::non_empty_lines(result.output);
   ASSERT_EQ(lines.size(), 1u) << result.output;
@@ -113,16 +117,16 @@ TEST(Driver, BadDetectKeyStopsTheRunBeforeSynth) {
 
 TEST(Driver, BadAttackScenarioValueStopsTheRunBeforeSynth) {
   testing::ScratchDir dir("driver");
-  const fs::path manifest =
-      write_full_pipeline_manifest(dir, "[[attack-inject.scenario]]\ntype = \"freeze\"\nonset_s = \"soon\"\n");
+  const fs::path manifest = write_full_pipeline_manifest(
+      dir, "[[attack-inject.scenario]]\ntype = \"freeze\"\nonset_s = \"soon\"\n");
   expect_stopped_before_any_stage(dir, manifest, "onset_s");
 }
 
 TEST(Driver, UnknownExecutorIsExitTwoNamingTheExecutors) {
   testing::ScratchDir dir("driver");
   const fs::path manifest = write_full_pipeline_manifest(dir, "");
-  const auto result = testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(),
-                                                      "--executor", "slurmm"});
+  const auto result = testing::run_tool(
+      "gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(), "--executor", "slurmm"});
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("local"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("slurm"), std::string::npos) << result.output;

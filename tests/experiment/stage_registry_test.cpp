@@ -1,5 +1,7 @@
 // The stage registry: its rows agree with each other, each has its functions, and with the plan;
 // the stages' command lines take named input roles; and `gnssguard run` exits as its stage did.
+#include "stage/stage_registry.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -9,7 +11,6 @@
 #include "core/error.hpp"
 #include "experiment/driver.hpp"
 #include "experiment/experiment.hpp"
-#include "stage/stage_registry.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -161,7 +162,8 @@ TEST(DriverExitCode, AStageTableItsParserRejectsMakesTheRunExitTwoBeforeAnyStage
   const auto result = run_driver(dir, manifest, testing::real_data_root());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("align.no_such_key"), std::string::npos) << result.output;
-  EXPECT_EQ(result.output.find("ingest: running"), std::string::npos) << result.output;  // the align parser, not align, said so
+  // The align parser said so, before ingest ran.
+  EXPECT_EQ(result.output.find("ingest: running"), std::string::npos) << result.output;
 }
 
 TEST(DriverExitCode, ACorruptInputMakesTheRunExitThree) {

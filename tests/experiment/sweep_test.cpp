@@ -183,7 +183,13 @@ TEST(SweepLayout, OnlyTheSweptStageAndWhatReadsItRunPerRun) {
 TEST(SweepSummary, CsvHasOneRowPerRunAndLeavesMissingResultsEmpty) {
   SweepTable table;
   table.axis_keys = {"train.hidden_units", "label.features"};
-  table.rows.push_back({"a", RunStatus::ok, "", 0, {"20", "x,y"}, {20.0, std::nullopt}, {{"test_mae_m", 0.25}, {"best_epoch", 7}}});
+  table.rows.push_back({"a",
+                        RunStatus::ok,
+                        "",
+                        0,
+                        {"20", "x,y"},
+                        {20.0, std::nullopt},
+                        {{"test_mae_m", 0.25}, {"best_epoch", 7}}});
   table.rows.push_back({"b", RunStatus::failed, "train", 3, {"50", "z"}, {50.0, std::nullopt}, {}});
   EXPECT_EQ(format_sweep_csv(table),
             "run,status,failed_stage,exit_code,train.hidden_units,label.features,test_mae_m,best_epoch\n"

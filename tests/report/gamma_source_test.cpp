@@ -20,7 +20,8 @@ NamedTable one_lstm_value(const std::string& column, double value) {
 
 ReportData evaluate_only(bool with_validation_terms) {
   ReportData data;
-  data.inputs.push_back({"evaluate", "evaluate", "evaluate.h5", "/runs/example/evaluate.h5", true, true, std::nullopt});
+  data.inputs.push_back(
+      {"evaluate", "evaluate", "evaluate.h5", "/runs/example/evaluate.h5", true, true, std::nullopt});
   EvaluateData evaluate;
   evaluate.primary_split = "test";
   evaluate.metrics["test"] = one_lstm_value("max_m", 0.3);  // the shown split's maximum

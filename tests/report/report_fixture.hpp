@@ -2,10 +2,10 @@
 // tests run without the train/evaluate/attack/detect stages. Values a test changes are in FixtureValues.
 #pragma once
 
-#include <Eigen/Core>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -257,25 +257,28 @@ inline DetectorScores detector_scores(int k, double threshold, const FixtureValu
   scores.score(n - 1) = NAN;  // the last fix has no step
   scores.alarm.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
-    scores.alarm[static_cast<std::size_t>(i)] = std::isfinite(scores.score(i)) && scores.score(i) > threshold ? 1 : 0;
+    scores.alarm[static_cast<std::size_t>(i)] =
+        std::isfinite(scores.score(i)) && scores.score(i) > threshold ? 1 : 0;
   }
   return scores;
 }
 
-/// detect.h5 through the schema's writer (schema/detect_file.hpp), so the report reads it as it reads detect's.
+/// detect.h5 through the schema's writer (schema/detect_file.hpp), so the report reads it as it reads
+/// detect's.
 inline void write_detect(const std::filesystem::path& path, const FixtureValues& v) {
   DetectResult result;
   const std::vector<std::string> detectors = {"paper", "calibrated_max"};
   const double thresholds[] = {v.paper_threshold_m, 0.12};
   for (std::size_t d = 0; d < 2; ++d) {
-    result.detectors.push_back(
-        {detectors[d], thresholds[d], d == 0 ? "gnss_error_plus_max" : "clean_max", "m", "step residual", std::nullopt, NAN});
+    result.detectors.push_back({detectors[d], thresholds[d], d == 0 ? "gnss_error_plus_max" : "clean_max",
+                                "m", "step residual", std::nullopt, NAN});
     NamedMatrix by_speed;  // three speed bins, the middle one empty
     by_speed.values.resize(3, 6);
     by_speed.values << 0.0, 0.3, 50.0, 0.1, 0.4, 0.5,  //
-        0.3, 2.0, 0.0, NAN, NAN, NAN,                   //
+        0.3, 2.0, 0.0, NAN, NAN, NAN,                  //
         2.0, 5.0, 80.0, 0.2, 0.6 + 0.1 * static_cast<double>(d), 0.9;
-    by_speed.column_names = {"speed_low_mps", "speed_high_mps", "fixes", "median_score_ratio", "p99_score_ratio", "max_score_ratio"};
+    by_speed.column_names = {"speed_low_mps",      "speed_high_mps",  "fixes",
+                             "median_score_ratio", "p99_score_ratio", "max_score_ratio"};
     result.clean.push_back({0.4, static_cast<std::int64_t>(d), d == 0 ? 0.0 : 2.5, NAN, by_speed});
     RocRecord roc;
     roc.threshold = ramp(5, 2.0, -0.5);
@@ -320,10 +323,14 @@ inline std::vector<ReportInput> report_inputs(const std::map<std::string, std::f
 }
 
 /// All six inputs in `folder`, in the registry's order: align, label, model, evaluate, attacks, detect.
-inline std::vector<ReportInput> write_experiment(const std::filesystem::path& folder, const FixtureValues& v = {}) {
-  const std::vector<ReportInput> inputs =
-      report_inputs({{"align", folder / "align.h5"}, {"label", folder / "label.h5"}, {"model", folder / "model.h5"},
-                     {"evaluate", folder / "evaluate.h5"}, {"attacks", folder / "attacks.h5"}, {"detect", folder / "detect.h5"}});
+inline std::vector<ReportInput> write_experiment(const std::filesystem::path& folder,
+                                                 const FixtureValues& v = {}) {
+  const std::vector<ReportInput> inputs = report_inputs({{"align", folder / "align.h5"},
+                                                         {"label", folder / "label.h5"},
+                                                         {"model", folder / "model.h5"},
+                                                         {"evaluate", folder / "evaluate.h5"},
+                                                         {"attacks", folder / "attacks.h5"},
+                                                         {"detect", folder / "detect.h5"}});
   write_align(inputs[0].path, v);
   write_label(inputs[1].path, v);
   write_model(inputs[2].path, true);

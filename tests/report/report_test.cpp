@@ -171,9 +171,10 @@ TEST_F(ReportStage, MissingOptionalInputsAreNotedInsteadOfFailing) {
   testing::write_align(folder_ / "align.h5", values);
   testing::write_label(folder_ / "label.h5", values);
   // model.h5 is named but does not exist; evaluate/attacks/detect are not given at all.
-  const ReportSummary summary = run_report(
-      testing::report_inputs({{"label", folder_ / "label.h5"}, {"model", folder_ / "model.h5"}, {"align", folder_ / "align.h5"}}),
-      output_, ReportOptions{}, report_provenance());
+  const ReportSummary summary = run_report(testing::report_inputs({{"label", folder_ / "label.h5"},
+                                                                   {"model", folder_ / "model.h5"},
+                                                                   {"align", folder_ / "align.h5"}}),
+                                           output_, ReportOptions{}, report_provenance());
   EXPECT_EQ(summary.figures, 1u);  // Figure 3 only
   EXPECT_THAT(summary.missing_inputs, ::testing::ElementsAre("train", "evaluate", "attack-inject", "detect"));
   const std::string markdown = read_text(output_ / "report.md");
@@ -204,7 +205,8 @@ TEST_F(ReportStage, AFileOfAnotherStageIsADataErrorNamingTheFileAndBothStages) {
     FAIL() << "expected DataError";
   } catch (const DataError& error) {
     EXPECT_THAT(error.what(), HasSubstr(inputs[5].path.string()));
-    EXPECT_THAT(error.what(), HasSubstr("written by stage 'detect', but given as --model (the output of train)"));
+    EXPECT_THAT(error.what(),
+                HasSubstr("written by stage 'detect', but given as --model (the output of train)"));
   }
 }
 
@@ -240,7 +242,8 @@ TEST_F(ReportStage, UnknownManifestKeyIsAConfigError) {
 
 TEST_F(ReportStage, AFileGivenForAnotherRoleIsADataErrorNamingTheFileAndBothStages) {
   const auto inputs = testing::write_experiment(folder_);  // align, label, model, evaluate, attacks, detect
-  const auto result = gnssguard::testing::run_tool("gnssguard-report", {"--model", inputs[5].path.string(), "--out", output_.string()});
+  const auto result = gnssguard::testing::run_tool(
+      "gnssguard-report", {"--model", inputs[5].path.string(), "--out", output_.string()});
   EXPECT_EQ(result.exit_code, 3) << result.output;
   const auto lines = gnssguard::testing::non_empty_lines(result.output);
   ASSERT_EQ(lines.size(), 1u) << result.output;
