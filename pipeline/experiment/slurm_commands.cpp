@@ -80,10 +80,11 @@ bool on_path(const std::string& program) {
   return false;
 }
 
-void require_sbatch() {
+void require_sbatch(const std::string& manifest) {
   if (!on_path("sbatch")) {
-    throw ConfigError("", "--executor slurm",
-                      "sbatch is not on PATH: install Slurm's client commands, or start a one-node cluster with scripts/slurm-local.sh start");
+    throw ConfigError(manifest, "--executor slurm",
+                      "sbatch is not on PATH: install Slurm's client commands, or start a one-node cluster "
+                      "with scripts/slurm-local.sh start");
   }
 }
 

@@ -48,8 +48,8 @@ void check_axis_key(const std::string& source, const std::string& key, const std
     return;
   }
   if (std::find(stages.begin(), stages.end(), parts[0]) == stages.end()) {
-    throw ConfigError(source, key_name, fmt::format("\"{}\" is not a stage; expected experiment.seed or a key of {}",
-                                                    parts[0], fmt::join(stages, ", ")));
+    throw ConfigError(source, key_name,
+                      not_a_stage_reason(parts[0]) + " (or experiment, whose seed alone can be swept)");
   }
 }
 
@@ -125,7 +125,7 @@ void check_run(const Manifest& sweep_manifest, const SweepSpec& spec, const Swee
                                       stage, fmt::join(settings.stages, ", ")));
       }
     }
-    for (const std::string& stage : settings.stages) check_stage_settings(manifest, stage, settings.seed);
+    check_experiment_settings(manifest, settings);
   } catch (const ConfigError& error) {
     if (error.file() == sweep_manifest.source() && error.dataset().starts_with("sweep.")) throw;
     const std::string key = without_line(error.dataset());

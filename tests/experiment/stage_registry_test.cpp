@@ -1,5 +1,7 @@
-// The stage registry: its rows agree with each other, with the stage commands and with the plan;
+// The stage registry: its rows agree with each other, each has its functions, and with the plan;
 // the stages' command lines take named input roles; and `gnssguard run` exits as its stage did.
+#include "stage/stage_registry.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -9,8 +11,6 @@
 #include "core/error.hpp"
 #include "experiment/driver.hpp"
 #include "experiment/experiment.hpp"
-#include "stage/stage_commands.hpp"
-#include "stage/stage_registry.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -32,12 +32,11 @@ TEST(StageRegistry, EveryInputIsTheOutputOfAnEarlierStage) {
   }
 }
 
-TEST(StageRegistry, EveryRowHasACommandInTheSameOrder) {
-  ASSERT_EQ(stage_commands().size(), stage_rows().size());
-  for (std::size_t i = 0; i < stage_rows().size(); ++i) {
-    EXPECT_EQ(stage_commands()[i].stage, stage_rows()[i].name);
-    EXPECT_NE(stage_commands()[i].check_settings, nullptr) << stage_rows()[i].name;
-    EXPECT_NE(stage_commands()[i].run, nullptr) << stage_rows()[i].name;
+TEST(StageRegistry, EveryRowHasItsHelpSettingsCheckAndRunFunction) {
+  for (const StageRow& row : stage_rows()) {
+    EXPECT_FALSE(row.description.empty()) << row.name;
+    EXPECT_NE(row.check_settings, nullptr) << row.name;
+    EXPECT_NE(row.run, nullptr) << row.name;
   }
 }
 
@@ -157,13 +156,14 @@ testing::CommandResult run_driver(const testing::ScratchDir& dir, const fs::path
   return testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(), "--data-root", data_root.string()});
 }
 
-TEST(DriverExitCode, AStageRejectingItsManifestTableMakesTheRunExitTwo) {
+TEST(DriverExitCode, AStageTableItsParserRejectsMakesTheRunExitTwoBeforeAnyStage) {
   testing::ScratchDir dir("registry-exit");
   const fs::path manifest = write_manifest(dir, "stages = [\"ingest\", \"align\"]\n\n[align]\nno_such_key = 1\n");
   const auto result = run_driver(dir, manifest, testing::real_data_root());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("align.no_such_key"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("stage failed (exit 2)"), std::string::npos) << result.output;
+  // The align parser said so, before ingest ran.
+  EXPECT_EQ(result.output.find("ingest: running"), std::string::npos) << result.output;
 }
 
 TEST(DriverExitCode, ACorruptInputMakesTheRunExitThree) {
