@@ -122,6 +122,14 @@ TEST(Driver, BadAttackScenarioValueStopsTheRunBeforeSynth) {
   expect_stopped_before_any_stage(dir, manifest, "onset_s");
 }
 
+// An offset belongs to a jump, not to a freeze: a key of another attack type is an error before synth.
+TEST(Driver, AttackKeyOfAnotherTypeStopsTheRunBeforeSynth) {
+  testing::ScratchDir dir("driver");
+  const fs::path manifest = write_full_pipeline_manifest(
+      dir, "[[attack-inject.scenario]]\ntype = \"freeze\"\noffset_m = 3.0\n");
+  expect_stopped_before_any_stage(dir, manifest, "offset_m");
+}
+
 TEST(Driver, UnknownExecutorIsExitTwoNamingTheExecutors) {
   testing::ScratchDir dir("driver");
   const fs::path manifest = write_full_pipeline_manifest(dir, "");
