@@ -1,17 +1,19 @@
 # One test executable per module folder (tests/<module>/*_test.cpp -> test_<module>), so a failing
-# module builds and runs on its own. Tests find the real segment through GNSSGUARD_SHARED_DATA.
+# module builds and runs on its own. Tests find the real segment (shipped in data/comma2k19-example)
+# through GNSSGUARD_EXAMPLE_DATA.
 include(GoogleTest)
-set(GNSSGUARD_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding comma2k19/ for tests")
+set(GNSSGUARD_EXAMPLE_DATA "${CMAKE_SOURCE_DIR}/data/comma2k19-example" CACHE PATH
+    "The real comma2k19 data root (holding Example_1/) the tests read")
 add_library(gnssguard_test_support STATIC support/test_support.cpp)
 target_link_libraries(gnssguard_test_support PUBLIC pipeline)
 target_include_directories(gnssguard_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gnssguard_test_support PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(gnssguard_test_support PRIVATE
-  GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  GNSSGUARD_EXAMPLE_DATA="${GNSSGUARD_EXAMPLE_DATA}" GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 
 # Every test executable has the same flags, so they share one precompiled header (GNSSGUARD_PCH,
 # cmake/precompiled_headers.cmake), built by a target of their flags that has no test of its own.
-set(test_definitions GNSSGUARD_SHARED_DATA="${GNSSGUARD_SHARED_DATA}" GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+set(test_definitions GNSSGUARD_EXAMPLE_DATA="${GNSSGUARD_EXAMPLE_DATA}" GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 set(test_libraries pipeline gnssguard_test_support GTest::gtest_main GTest::gmock)
 # The code under test (the library, the stages) is built -O3 in Release; the test sources themselves

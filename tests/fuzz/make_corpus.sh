@@ -7,7 +7,7 @@ set -euo pipefail
 script_dir=$(cd "$(dirname "$0")" && pwd)
 repo_dir=$(cd "$script_dir/../.." && pwd)
 corpus_dir=${1:?usage: make_corpus.sh CORPUS_DIR [DATA_DIR]}
-data_dir=${2:-$repo_dir/../shared/data/comma2k19}
+data_dir=${2:-$repo_dir/data/comma2k19-example}
 
 mkdir -p "$corpus_dir"
 corpus_dir=$(cd "$corpus_dir" && pwd)

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang in their own build folder, seeds each corpus from real
-# files (the comma2k19 segment, experiments/*.toml, data/routes, tests/data/bad) and runs every
-# target for FUZZ_SECONDS. Fails when a target reports a crash, a timeout (hang), a leak or a
-# sanitizer error; the reproducer is left in $FUZZ_BUILD/findings/<target>/ and becomes a
-# regression test (tests/reliability/fuzz_regression_test.cpp).
+# files (the comma2k19 example segment in data/comma2k19-example, experiments/*.toml, data/routes,
+# tests/data/bad) and runs every target for FUZZ_SECONDS. Fails when a target reports a crash, a
+# timeout (hang), a leak or a sanitizer error; the reproducer is left in
+# $FUZZ_BUILD/findings/<target>/ and becomes a regression test (tests/reliability/fuzz_regression_test.cpp).
 #   FUZZ_SECONDS=60 tests/fuzz/run.sh      every target, 60 s each (make fuzz)
 #   FUZZ_SECONDS=15 tests/fuzz/run.sh      the CI pass (make test-fuzz)
 #   FUZZ_TARGETS="route" tests/fuzz/run.sh some targets only
@@ -19,7 +19,7 @@ jobs=${JOBS:-2}
 targets=${FUZZ_TARGETS:-"npy manifest route hdf5_schema"}
 seed_option=()
 if [[ -n ${FUZZ_SEED:-} ]]; then seed_option=(-seed="$FUZZ_SEED"); fi
-data_dir=${GNSSGUARD_SHARED_DATA:-$repo_dir/../shared/data}/comma2k19
+data_dir=${GNSSGUARD_EXAMPLE_DATA:-$repo_dir/data/comma2k19-example}
 
 # Debug: asserts stay on (Release would define NDEBUG); the targets add -O1 themselves.
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \

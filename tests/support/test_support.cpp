@@ -25,7 +25,7 @@ ScratchDir::~ScratchDir() {
   fs::remove_all(path_, error);
 }
 
-fs::path real_data_root() { return fs::path(GNSSGUARD_SHARED_DATA) / "comma2k19"; }
+fs::path real_data_root() { return fs::path(GNSSGUARD_EXAMPLE_DATA); }
 
 fs::path real_segment_dir() {
   return real_data_root() / "Example_1" / "b0c9d2329ad1606b|2018-08-02--08-34-47" / "40";
@@ -34,13 +34,14 @@ fs::path real_segment_dir() {
 std::string real_data_missing() {
   std::error_code error;
   if (fs::is_directory(real_segment_dir(), error)) return "";
-  return fmt::format("needs ../shared/data/comma2k19 (the real segment); not present at {}", real_segment_dir().string());
+  return fmt::format("needs the real comma2k19 example segment (data/comma2k19-example); not present at {}",
+                     real_segment_dir().string());
 }
 
 void copy_real_segment(const fs::path& destination) {
   fs::create_directories(destination.parent_path());
   fs::copy(real_segment_dir(), destination, fs::copy_options::recursive);
-  // The shared copy is read-only in CI; tests corrupt their copies, so make them writable.
+  // A checkout may be read-only; tests corrupt their copies, so make them writable.
   for (const auto& entry : fs::recursive_directory_iterator(destination)) {
     fs::permissions(entry.path(), fs::perms::owner_write, fs::perm_options::add);
   }

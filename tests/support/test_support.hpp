@@ -6,8 +6,9 @@
 #include <string>
 #include <vector>
 
-/// First line of every test (or SetUpTestSuite) that reads ../shared/data: skips it with one clear
-/// message when the real segment is missing, instead of failing on a missing file.
+/// First line of every test (or SetUpTestSuite) that reads the real segment: skips it with one clear
+/// message when the segment is missing (a checkout without data/comma2k19-example), instead of
+/// failing on a missing file.
 #define GNSSGUARD_SKIP_WITHOUT_REAL_DATA()                                                      \
   do {                                                                                          \
     if (const std::string why = ::gnssguard::testing::real_data_missing(); !why.empty()) {      \
@@ -31,7 +32,8 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-/// ../shared/data/comma2k19 (the data root holding Example_1/).
+/// data/comma2k19-example, the real segment shipped in the repository (the data root holding
+/// Example_1/, laid out as the comma2k19 download is).
 std::filesystem::path real_data_root();
 /// Why a test that reads the real segment cannot run ("needs ... not present at <path>"), or ""
 /// when the segment is there. Tests call it through GNSSGUARD_SKIP_WITHOUT_REAL_DATA().
