@@ -5,7 +5,8 @@ ASAN_BUILD ?= build-asan
 JOBS       ?= 2
 MANIFEST   ?= experiments/paper.toml
 
-.PHONY: all deps configure build build-stages demo test test-release test-asan test-fuzz test-slurm bench fuzz tidy clean
+.PHONY: all deps configure build build-stages demo test test-release test-asan test-fuzz test-slurm bench fuzz tidy \
+        format-check clean
 
 all: build
 
@@ -30,9 +31,14 @@ demo: build-stages
 	@$(BUILD)/bin/gnssguard run $(MANIFEST)
 	@echo "report: $$(pwd)/reports/paper/index.html (Markdown: reports/paper/report.md)"
 
-# The whole suite in Release, then the parser and end-to-end tests again under ASan+UBSan, then a
-# short bounded fuzzing pass over every parser, then the Slurm executor on a local one-node cluster.
-test: test-release test-asan test-fuzz test-slurm
+# The formatting first (seconds), then the whole suite in Release, then the parser and end-to-end
+# tests again under ASan+UBSan, then a short bounded fuzzing pass over every parser, then the Slurm
+# executor on a local one-node cluster.
+test: format-check test-release test-asan test-fuzz test-slurm
+
+# Every tracked C++ file as clang-format (.clang-format) would write it; lists the files that differ.
+format-check: deps
+	@bash scripts/format-check.sh
 
 # No test runs a benchmark, so the suite's build leaves them out (make bench builds and runs them).
 test-release: BENCH = OFF

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package gnssguard builds, tests or reports with. Idempotent: installs only
 # what is missing, so a second run is fast and changes nothing. Uses sudo when not root.
-#   scripts/install-deps.sh            build + test + report packages
+#   scripts/install-deps.sh            build + test + report packages (and clang-format: make format-check)
 #   scripts/install-deps.sh --clang    also clang, its libFuzzer/sanitizer runtimes and clang-tidy (make test-fuzz, make tidy)
 #   scripts/install-deps.sh --extras   also the optional tools (PyTorch comparison, clang fuzzing, clang-tidy)
 set -euo pipefail
@@ -12,8 +12,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   libtomlplusplus-dev libcli11-dev libpugixml-dev libboost-math-dev
   gnuplot-nox python3 python3-numpy python3-h5py chromium
+  clang-format
 )
-clang_packages=(clang libclang-rt-14-dev clang-tidy)
+clang_packages=(clang libclang-rt-14-dev libomp-dev clang-tidy)
 if [[ "${1:-}" == "--clang" ]]; then
   packages+=("${clang_packages[@]}")
 elif [[ "${1:-}" == "--extras" ]]; then
