@@ -45,16 +45,19 @@ test-release: BENCH = OFF
 test-release: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600
 
-# Parsers, file I/O and the end-to-end runs (which run the sanitized stage executables); -O1 -g1
-# keeps the sanitized build quick.
+# Parsers, file I/O and the end-to-end runs (which run the sanitized stage executables) under
+# ASan+UBSan, in the one sanitised clang build (cmake/sanitized.cmake) that the fuzz targets share:
+# they are built here too, from the same library objects, so test-fuzz builds nothing.
 ASAN_LABELS  = core|io|ingest|align|label|experiment|attack|pipeline|reliability
 ASAN_TARGETS = test_core test_io test_ingest test_align test_label test_experiment test_attack test_pipeline test_reliability \
                gnssguard gnssguard-synth gnssguard-ingest gnssguard-align gnssguard-label gnssguard-train \
                gnssguard-evaluate gnssguard-attack-inject gnssguard-detect gnssguard-report
+FUZZ_TARGETS = fuzz_npy fuzz_manifest fuzz_route fuzz_hdf5_schema fuzz_hdf5_schema_seed
 test-asan: deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DGNSSGUARD_SANITIZE=ON \
-	  -DGNSSGUARD_BUILD_BENCH=OFF > $(ASAN_BUILD).configure.log 2>&1 || (cat $(ASAN_BUILD).configure.log; exit 1)
-	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target $(ASAN_TARGETS)
+	@bash scripts/install-deps.sh --clang
+	@cmake -C cmake/sanitized.cmake -S . -B $(ASAN_BUILD) > $(ASAN_BUILD).configure.log 2>&1 || \
+	  (cat $(ASAN_BUILD).configure.log; exit 1)
+	@cmake --build $(ASAN_BUILD) -j$(JOBS) --target $(ASAN_TARGETS) $(FUZZ_TARGETS)
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS) --timeout 900 -L '$(ASAN_LABELS)'
 
@@ -72,17 +75,17 @@ bench: deps
 	@cmake --build $(BUILD) -j$(JOBS)
 	@for b in $(BUILD)/bin/bench_*; do echo "== $$b"; $$b; done
 
-# Every libFuzzer target for FUZZ_SECONDS each (clang build in build-fuzz; see tests/fuzz/run.sh).
+# Every libFuzzer target for FUZZ_SECONDS each (the sanitised build; see tests/fuzz/run.sh).
 FUZZ_SECONDS ?= 60
 fuzz:
 	@bash scripts/install-deps.sh --clang
-	@FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash tests/fuzz/run.sh
+	@FUZZ_BUILD=$(ASAN_BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash tests/fuzz/run.sh
 
-# The CI pass: each target for 15 s from its seeded corpus (about 3 minutes with the clang build),
-# with a fixed libFuzzer seed so that a failing pass can be replayed; `make fuzz` explores anew.
+# The CI pass: each target for 15 s from its seeded corpus, with a fixed libFuzzer seed so that a
+# failing pass can be replayed; `make fuzz` explores anew.
 test-fuzz:
 	@bash scripts/install-deps.sh --clang
-	@FUZZ_SECONDS=15 FUZZ_SEED=1 JOBS=$(JOBS) bash tests/fuzz/run.sh
+	@FUZZ_BUILD=$(ASAN_BUILD) FUZZ_SECONDS=15 FUZZ_SEED=1 JOBS=$(JOBS) bash tests/fuzz/run.sh
 
 # clang-tidy's bugprone checks (.clang-tidy) on the pipeline library, from the Release build's
 # compile_commands.json; any finding fails.
@@ -91,4 +94,4 @@ tidy: build
 	@JOBS=$(JOBS) bash scripts/run-tidy.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz $(BUILD).configure.log $(ASAN_BUILD).configure.log build-fuzz.configure.log
+	rm -rf $(BUILD) $(ASAN_BUILD) $(BUILD).configure.log $(ASAN_BUILD).configure.log

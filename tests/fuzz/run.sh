@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang in their own build folder, seeds each corpus from real
+# Builds the libFuzzer targets in the sanitised clang build (build-asan), seeds each corpus from real
 # files (the comma2k19 example segment in data/comma2k19-example, experiments/*.toml, data/routes,
 # tests/data/bad) and runs every target for FUZZ_SECONDS. Fails when a target reports a crash, a
 # timeout (hang), a leak or a sanitizer error; the reproducer is left in
@@ -14,17 +14,17 @@ cd "$(dirname "$0")/../.."
 repo_dir=$(pwd)
 
 seconds=${FUZZ_SECONDS:-60}
-build_dir=${FUZZ_BUILD:-build-fuzz}
+build_dir=${FUZZ_BUILD:-build-asan}
 jobs=${JOBS:-2}
 targets=${FUZZ_TARGETS:-"npy manifest route hdf5_schema"}
 seed_option=()
 if [[ -n ${FUZZ_SEED:-} ]]; then seed_option=(-seed="$FUZZ_SEED"); fi
 data_dir=${GNSSGUARD_EXAMPLE_DATA:-$repo_dir/data/comma2k19-example}
 
-# Debug: asserts stay on (Release would define NDEBUG); the targets add -O1 themselves.
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DGNSSGUARD_BUILD_FUZZ=ON -DGNSSGUARD_BUILD_TESTS=OFF -DGNSSGUARD_BUILD_BENCH=OFF \
-  > "$build_dir.configure.log" 2>&1 || { cat "$build_dir.configure.log"; exit 1; }
+# The one sanitised build (cmake/sanitized.cmake), shared with make test-asan: when that ran first,
+# this configures nothing new and builds nothing.
+cmake -C cmake/sanitized.cmake -S . -B "$build_dir" > "$build_dir.configure.log" 2>&1 ||
+  { cat "$build_dir.configure.log"; exit 1; }
 build_targets=(fuzz_hdf5_schema_seed)
 for target in $targets; do build_targets+=("fuzz_$target"); done
 nice cmake --build "$build_dir" -j"$jobs" --target "${build_targets[@]}"
