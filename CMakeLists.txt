@@ -14,7 +14,11 @@ option(GNSSGUARD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(GNSSGUARD_WERROR "Treat compiler warnings as errors" OFF)
 option(GNSSGUARD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GNSSGUARD_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(GNSSGUARD_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(GNSSGUARD_BUILD_FUZZ "Build libFuzzer targets (needs clang and GNSSGUARD_SANITIZE)" OFF)
+if(GNSSGUARD_BUILD_FUZZ AND NOT (CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND GNSSGUARD_SANITIZE))
+  message(FATAL_ERROR "GNSSGUARD_BUILD_FUZZ needs clang and GNSSGUARD_SANITIZE: "
+                      "configure with -C cmake/sanitized.cmake")
+endif()
 
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -29,6 +33,7 @@ find_package(Boost 1.74 REQUIRED)  # header-only Boost.Math: chi-square, normal 
 
 include(cmake/warnings.cmake)
 include(cmake/precompiled_headers.cmake)  # GNSSGUARD_PCH: on for a build without a compiler cache (CI)
+include(cmake/fuzz_coverage.cmake)
 
 execute_process(COMMAND git rev-parse --short=12 HEAD
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -41,6 +46,7 @@ endif()
 add_subdirectory(pipeline)
 gnssguard_precompile_library_headers(pipeline)
 add_subdirectory(stages)
+include(cmake/install.cmake)  # cmake --install: the library, include/gnssguard/ and the CMake package
 
 if(GNSSGUARD_BUILD_TESTS)
   enable_testing()
@@ -52,5 +58,5 @@ if(GNSSGUARD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 if(GNSSGUARD_BUILD_FUZZ)
-  add_subdirectory(tests/fuzz)  # tests/fuzz/run.sh (make fuzz, make test-fuzz) builds it with clang in build-fuzz
+  add_subdirectory(tests/fuzz)  # the sanitised build (cmake/sanitized.cmake); tests/fuzz/run.sh runs them
 endif()

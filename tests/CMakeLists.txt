@@ -5,7 +5,10 @@ include(GoogleTest)
 set(GNSSGUARD_EXAMPLE_DATA "${CMAKE_SOURCE_DIR}/data/comma2k19-example" CACHE PATH
     "The real comma2k19 data root (holding Example_1/) the tests read")
 add_library(gnssguard_test_support STATIC support/test_support.cpp)
-target_link_libraries(gnssguard_test_support PUBLIC pipeline)
+# The tests include internal headers that include HDF5's C++ API, toml++ and CLI11, private to the
+# library, so they link them themselves.
+set(internal_header_libraries HDF5::HDF5 tomlplusplus::tomlplusplus CLI11::CLI11)
+target_link_libraries(gnssguard_test_support PUBLIC pipeline ${internal_header_libraries})
 target_include_directories(gnssguard_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gnssguard_test_support PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(gnssguard_test_support PRIVATE
@@ -78,3 +81,12 @@ foreach(dir ${test_dirs})
     gtest_discover_tests(test_${module} PROPERTIES LABELS ${module} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The installed package, used as an outside program would (tests/install/install_test.cmake).
+set(example_segment "${GNSSGUARD_EXAMPLE_DATA}/Example_1/b0c9d2329ad1606b|2018-08-02--08-34-47/40")
+add_test(NAME InstalledPackage.MonitorsTheExampleSegment
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/installed-package -DSEGMENT=${example_segment}
+                 -DCXX=${CMAKE_CXX_COMPILER} -DC=${CMAKE_C_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(InstalledPackage.MonitorsTheExampleSegment PROPERTIES LABELS install TIMEOUT 600)

@@ -1,0 +1,16 @@
+// The public Drive (include/gnssguard/drive.hpp) to and from the library's aligned segment and
+// detector input.
+#pragma once
+
+#include "align/aligned_segment.hpp"
+#include "detect/detector.hpp"
+#include "gnssguard/drive.hpp"
+
+namespace gnssguard::api {
+
+Drive from_library(const AlignedSegment& segment);
+/// The detector input of the drive's own fixes (no model prediction); a DataError naming the
+/// drive's source when its series differ in length.
+DetectorInput to_detector_input(const Drive& drive);
+
+}  // namespace gnssguard::api
