@@ -15,6 +15,7 @@
 #include "ingest/segment_reader.hpp"
 #include "monitor/drive_monitor.hpp"
 #include "monitor/monitor_detector.hpp"
+#include "monitor/monitor_thresholds.hpp"
 #include "schema/detect_file.hpp"
 #include "support/test_support.hpp"
 
