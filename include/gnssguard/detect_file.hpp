@@ -28,8 +28,8 @@ struct ScenarioInfo {
   std::string id;
   std::string name;
   std::string source;
-  bool control = false;                 ///< a no-attack control: an alarm on it is a false alarm
-  std::vector<std::uint8_t> attacked;   ///< per fix
+  bool control = false;                   ///< a no-attack control: an alarm on it is a false alarm
+  std::vector<std::uint8_t> attacked;     ///< per fix
   std::vector<ScenarioScores> detectors;  ///< one per DetectFile::detectors, same order
 };
 

@@ -11,15 +11,15 @@
 namespace gnssguard::api {
 
 struct Drive {
-  std::string source;                  ///< the segment folder it came from
-  std::vector<double> t_boot_s;        ///< fix time on the device boot clock (the CAN/IMU clock), s
-  std::vector<double> dt_s;            ///< GNSS time from fix i to fix i+1, s; NaN for the last fix
+  std::string source;            ///< the segment folder it came from
+  std::vector<double> t_boot_s;  ///< fix time on the device boot clock (the CAN/IMU clock), s
+  std::vector<double> dt_s;      ///< GNSS time from fix i to fix i+1, s; NaN for the last fix
   std::vector<double> lat_deg;
   std::vector<double> lon_deg;
   std::vector<double> can_speed_mps;
-  std::vector<double> steering_deg;    ///< CAN steering wheel angle, + = left
-  std::vector<double> gyro_down_radps; ///< heading rate about the IMU's down axis; empty without a gyro
-  std::vector<std::uint8_t> gap;       ///< 1 where the step from fix i is a dropped epoch
+  std::vector<double> steering_deg;     ///< CAN steering wheel angle, + = left
+  std::vector<double> gyro_down_radps;  ///< heading rate about the IMU's down axis; empty without a gyro
+  std::vector<std::uint8_t> gap;        ///< 1 where the step from fix i is a dropped epoch
 
   std::size_t fix_count() const { return lat_deg.size(); }
 };

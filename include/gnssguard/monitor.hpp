@@ -17,16 +17,16 @@ namespace gnssguard::api {
 struct NoiseModel {
   NoiseModel();  ///< the library's defaults
 
-  double position_white_m;            ///< white part of each fix's error, per axis
-  double position_walk_m2ps;          ///< random-walk density of the slow part, m^2/s per axis
-  double position_drift_mps;          ///< rate of change of the slow part, per axis
-  double speed_scale_error;           ///< relative CAN speed error left after the scale fit
-  double gyro_noise_rad_per_sqrt_s;   ///< angle random walk of the heading rate
-  double gyro_bias_error_radps;       ///< bias error left after the fit
-  double gyro_scale_error;            ///< relative error of the heading rate
-  double timing_error_s;              ///< CAN-to-fix timing error left after a latency fit
-  double hold_release_m;              ///< jump a receiver's static hold releases when the car pulls away
-  double standstill_speed_mps;        ///< CAN speed below it: the car stands
+  double position_white_m;           ///< white part of each fix's error, per axis
+  double position_walk_m2ps;         ///< random-walk density of the slow part, m^2/s per axis
+  double position_drift_mps;         ///< rate of change of the slow part, per axis
+  double speed_scale_error;          ///< relative CAN speed error left after the scale fit
+  double gyro_noise_rad_per_sqrt_s;  ///< angle random walk of the heading rate
+  double gyro_bias_error_radps;      ///< bias error left after the fit
+  double gyro_scale_error;           ///< relative error of the heading rate
+  double timing_error_s;             ///< CAN-to-fix timing error left after a latency fit
+  double hold_release_m;             ///< jump a receiver's static hold releases when the car pulls away
+  double standstill_speed_mps;       ///< CAN speed below it: the car stands
 };
 
 struct MonitorThresholds {
@@ -39,30 +39,30 @@ struct MonitorOptions {
   MonitorOptions();
 
   NoiseModel noise;
-  double initial_speed_scale;             ///< CAN speed x scale = true speed, the training fit
-  double initial_gyro_bias_radps;         ///< the training fit; the filter tracks it per drive
+  double initial_speed_scale;      ///< CAN speed x scale = true speed, the training fit
+  double initial_gyro_bias_radps;  ///< the training fit; the filter tracks it per drive
   double initial_heading_sigma_rad;
-  double speed_scale_prior_sigma;         ///< how much cars differ in CAN scale
+  double speed_scale_prior_sigma;  ///< how much cars differ in CAN scale
   double gyro_bias_prior_sigma_radps;
   double gyro_scale_prior_sigma;
-  double can_latency_prior_sigma_s;       ///< CAN speed's delay against GNSS time
+  double can_latency_prior_sigma_s;  ///< CAN speed's delay against GNSS time
   double speed_scale_walk_per_sqrt_s;
   double gyro_bias_walk_radps_per_sqrt_s;
   double gyro_scale_walk_per_sqrt_s;
-  double gyro_wobble_radps;               ///< first-order Gauss-Markov heading-rate error (a phone in its mount)
+  double gyro_wobble_radps;  ///< first-order Gauss-Markov heading-rate error (a phone in its mount)
   double gyro_wobble_correlation_s;
   double gyro_scale_correlation_s;
   double gnss_error_rate_correlation_s;
-  double course_baseline_m;               ///< the first course is taken over this distance
+  double course_baseline_m;  ///< the first course is taken over this distance
   double unmoved_fix_slack_m;
-  int nis_window_fixes;                   ///< fixes summed in the windowed NIS (chi-square, 2 x this dof)
-  double cusum_drift_k;                   ///< CUSUM reference value, in sigmas
+  int nis_window_fixes;  ///< fixes summed in the windowed NIS (chi-square, 2 x this dof)
+  double cusum_drift_k;  ///< CUSUM reference value, in sigmas
   double standstill_position_sigma_m;
-  int warmup_fixes;                       ///< updates after initialisation before any fix is scored
-  std::vector<double> gyro_wobble_candidates_radps;          ///< the per-drive noise choice's candidates
+  int warmup_fixes;  ///< updates after initialisation before any fix is scored
+  std::vector<double> gyro_wobble_candidates_radps;  ///< the per-drive noise choice's candidates
   std::vector<double> gyro_wobble_correlation_candidates_s;
   std::vector<double> gyro_scale_error_candidates;
-  int noise_selection_fixes;              ///< moving updates the noise choice takes
+  int noise_selection_fixes;  ///< moving updates the noise choice takes
   MonitorThresholds thresholds;
 };
 

@@ -20,7 +20,8 @@ DetectFile read_detect_file(const std::filesystem::path& detect_h5) {
     info.control = scenario.control;
     info.attacked = scenario.attacked;
     for (const auto& scores : scenario.detectors) {
-      info.detectors.push_back({{scores.score.data(), scores.score.data() + scores.score.size()}, scores.alarm});
+      info.detectors.push_back(
+          {{scores.score.data(), scores.score.data() + scores.score.size()}, scores.alarm});
     }
     file.scenarios.push_back(std::move(info));
   }

@@ -11,7 +11,9 @@
 namespace gnssguard::api {
 namespace {
 
-std::vector<double> to_vector(const Eigen::VectorXd& values) { return {values.data(), values.data() + values.size()}; }
+std::vector<double> to_vector(const Eigen::VectorXd& values) {
+  return {values.data(), values.data() + values.size()};
+}
 
 Eigen::VectorXd to_eigen(const std::vector<double>& values) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
@@ -54,7 +56,8 @@ Drive read_segment_drive(const std::filesystem::path& segment_dir) {
 
 std::vector<Drive> read_align_file(const std::filesystem::path& align_h5) {
   std::vector<Drive> drives;
-  for_each_aligned_segment(align_h5, [&](const AlignedSegment& segment) { drives.push_back(from_library(segment)); });
+  for_each_aligned_segment(align_h5,
+                           [&](const AlignedSegment& segment) { drives.push_back(from_library(segment)); });
   return drives;
 }
 

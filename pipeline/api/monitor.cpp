@@ -117,7 +117,9 @@ StreamingMonitor::~StreamingMonitor() = default;
 StreamingMonitor::StreamingMonitor(StreamingMonitor&&) noexcept = default;
 StreamingMonitor& StreamingMonitor::operator=(StreamingMonitor&&) noexcept = default;
 
-void StreamingMonitor::push_speed(double t_s, double can_speed_mps) { state_->monitor.push_speed(t_s, can_speed_mps); }
+void StreamingMonitor::push_speed(double t_s, double can_speed_mps) {
+  state_->monitor.push_speed(t_s, can_speed_mps);
+}
 
 void StreamingMonitor::push_heading_rate(double t_s, double heading_rate_radps) {
   state_->monitor.push_heading_rate(t_s, heading_rate_radps);

@@ -151,7 +151,8 @@ TEST(PublicApi, ADetectFileReadsAsTheSchemaReaderReadsIt) {
   scenario.predicted_step_m = scenario.gnss_step_m = Eigen::VectorXd::Constant(3, 1.0);
   scenario.detectors = {{(Eigen::VectorXd(3) << kNaN, 0.5, 2.0).finished(), {0, 0, 1}}};
   result.scenarios = {scenario};
-  result.results.values = Eigen::MatrixXd::Constant(1, static_cast<Eigen::Index>(detect_result_columns().size()), 3.0);
+  result.results.values =
+      Eigen::MatrixXd::Constant(1, static_cast<Eigen::Index>(detect_result_columns().size()), 3.0);
   result.results.column_names = detect_result_columns();
   result.result_scenario = {"drift"};
   result.result_detector = {"monitor"};

@@ -1,11 +1,10 @@
 // monitor_segment SEGMENT_DIR: the consistency monitor of gnssguard's public API on one comma2k19
 // segment, both fed sample by sample (StreamingMonitor) and over the whole drive (score_drive).
 // Exits 0 when every fix of both has a finite score and the monitor scored most of them.
-#include <gnssguard/gnssguard.hpp>
-
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <gnssguard/gnssguard.hpp>
 #include <iostream>
 #include <vector>
 
@@ -58,8 +57,8 @@ int main(int argc, char** argv) {
 
     const Tally s = tally(streamed), b = tally(batch);
     std::cout << drive.fix_count() << " fixes; streamed: " << s.finite << " finite, " << s.evaluated
-              << " evaluated, " << s.alarms << " alarms; score_drive: " << b.finite << " finite, " << b.evaluated
-              << " evaluated, " << b.alarms << " alarms\n";
+              << " evaluated, " << s.alarms << " alarms; score_drive: " << b.finite << " finite, "
+              << b.evaluated << " evaluated, " << b.alarms << " alarms\n";
     const std::size_t n = drive.fix_count();
     const bool ok = n > 0 && streamed.size() == n && batch.size() == n && s.finite == n && b.finite == n &&
                     s.evaluated > n / 2 && b.evaluated > n / 2;
