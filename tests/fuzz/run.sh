@@ -21,8 +21,8 @@ seed_option=()
 if [[ -n ${FUZZ_SEED:-} ]]; then seed_option=(-seed="$FUZZ_SEED"); fi
 data_dir=${GNSSGUARD_EXAMPLE_DATA:-$repo_dir/data/comma2k19-example}
 
-# The one sanitised build (cmake/sanitized.cmake), shared with make test-asan: when that ran first,
-# this configures nothing new and builds nothing.
+# The one sanitised build (cmake/sanitized.cmake), shared with make test-asan: when that ran first
+# on the same commit (make test), this configures nothing new and builds nothing.
 cmake -C cmake/sanitized.cmake -S . -B "$build_dir" > "$build_dir.configure.log" 2>&1 ||
   { cat "$build_dir.configure.log"; exit 1; }
 build_targets=(fuzz_hdf5_schema_seed)
