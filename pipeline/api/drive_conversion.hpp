@@ -3,7 +3,7 @@
 #pragma once
 
 #include "align/aligned_segment.hpp"
-#include "detect/detector.hpp"
+#include "detection/signals/detector_io.hpp"
 #include "gnssguard/drive.hpp"
 
 namespace gnssguard::api {

@@ -3,8 +3,8 @@
 #include "gnssguard/monitor.hpp"
 
 #include "api/monitor_conversion.hpp"
-#include "monitor/drive_monitor.hpp"
-#include "monitor/monitor_thresholds.hpp"
+#include "detection/detectors/monitor/drive_monitor.hpp"
+#include "detection/thresholds/monitor_thresholds.hpp"
 
 namespace gnssguard::api {
 namespace {

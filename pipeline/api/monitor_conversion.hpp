@@ -3,7 +3,7 @@
 #pragma once
 
 #include "gnssguard/monitor.hpp"
-#include "monitor/consistency_monitor.hpp"
+#include "detection/detectors/monitor/consistency_monitor.hpp"
 
 namespace gnssguard::api {
 
