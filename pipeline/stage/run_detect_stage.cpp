@@ -35,7 +35,9 @@ std::string run_detect_stage(const StageArguments& arguments, const CLI::App& ap
   if (trace_file) also_fingerprinted.push_back(*trace_file);
   const StageContext context = make_stage_context(arguments, also_fingerprinted);
   DetectOptions options = DetectOptions::from_manifest(context.section());
-  if (trace_file) options.traces.push_back({*trace_file, trace_segment, trace_onset_s, trace_name});
+  if (trace_file) {
+    options.evaluation.traces.push_back({*trace_file, trace_segment, trace_onset_s, trace_name});
+  }
   const DetectInputs inputs{context.input("model"), context.input("evaluate"), context.optional_input("attacks"),
                             context.input("align"), context.input("label")};
   run_detect(inputs, context.output, options, context.provenance, context.manifest_source());

@@ -143,10 +143,10 @@ TEST(CarTail, TheDesignedRateBoundsTheHistorysEventsAtNinetyFivePercent) {
 
 TEST(CarTail, TheManifestKeyNeedsADesignedRate) {
   const DetectOptions defaults = DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
-  EXPECT_EQ(defaults.threshold_learning, ThresholdLearning::none);
+  EXPECT_EQ(defaults.thresholds.threshold_learning, ThresholdLearning::none);
   const DetectOptions car = DetectOptions::from_manifest(
       Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"car\"\n", "m.toml").section("detect"));
-  EXPECT_EQ(car.threshold_learning, ThresholdLearning::car);
+  EXPECT_EQ(car.thresholds.threshold_learning, ThresholdLearning::car);
   EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\nthreshold_learning = \"car\"\n", "m.toml").section("detect")), ConfigError);
   EXPECT_THROW(DetectOptions::from_manifest(
                    Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"drive\"\n", "m.toml").section("detect")),

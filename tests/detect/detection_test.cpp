@@ -78,11 +78,11 @@ TEST(ComputeDetection, NothingToScoreIsAConfigError) {
 
 TEST(ComputeDetection, ADesignedRateSetsAndRecordsEveryThresholdButThePapers) {
   DetectOptions options;
-  options.false_alarms_per_hour = 1.0;
+  options.thresholds.false_alarms_per_hour = 1.0;
   testing::DriveOptions noisy;  // 60 s of validation with receiver noise: dozens of runs above p90
   noisy.duration_s = 300.0;
   noisy.position_noise_m = 0.05;
-  options.tail_base_percentile = 90.0;
+  options.thresholds.tail_base_percentile = 90.0;
   const DetectResult result = compute_detection(drive_inputs(noisy), options);
   ASSERT_EQ(result.detectors.size(), 5u);  // one designed calibrated detector, not one per rule
   EXPECT_EQ(result.detectors[1].id, "calibrated");
@@ -100,8 +100,8 @@ TEST(ComputeDetection, ADesignedRateSetsAndRecordsEveryThresholdButThePapers) {
 TEST(ComputeDetection, TooLittleValidationForATailIsAnErrorNamingTheDetector) {
   DetectOptions options;
   options.detectors = {"heading"};
-  options.false_alarms_per_hour = 1.0;
-  options.tail_base_percentile = 99.99;  // leaves at most a run or two above the base level
+  options.thresholds.false_alarms_per_hour = 1.0;
+  options.thresholds.tail_base_percentile = 99.99;  // leaves at most a run or two above the base level
   try {
     compute_detection(drive_inputs(), options);
     FAIL() << "expected a DataError";
@@ -123,8 +123,8 @@ TEST(ComputeDetection, DesignedRateUpperBoundAndControlRoundTripThroughDetectH5)
   inputs.tracks.push_back(control);
   DetectOptions options;
   options.detectors = {"paper", "heading"};
-  options.false_alarms_per_hour = 5.0;
-  options.tail_base_percentile = 90.0;
+  options.thresholds.false_alarms_per_hour = 5.0;
+  options.thresholds.tail_base_percentile = 90.0;
   const DetectResult result = compute_detection(inputs, options);
   EXPECT_FALSE(result.scenarios[0].control);
   EXPECT_TRUE(result.scenarios[2].control);
@@ -143,15 +143,18 @@ TEST(DetectOptions, ADesignedRateAndAThresholdRuleTogetherAreAConfigError) {
   EXPECT_THROW(DetectOptions::from_manifest(both.section("detect")), ConfigError);
   const Manifest designed = Manifest::parse("[detect]\nfalse_alarms_per_hour = 2.0\ntail_base_percentile = 95.0\n", "m.toml");
   const DetectOptions options = DetectOptions::from_manifest(designed.section("detect"));
-  EXPECT_EQ(options.false_alarms_per_hour, 2.0);
-  EXPECT_EQ(options.tail_base_percentile, 95.0);
-  EXPECT_FALSE(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect")).false_alarms_per_hour);
+  EXPECT_EQ(options.thresholds.false_alarms_per_hour, 2.0);
+  EXPECT_EQ(options.thresholds.tail_base_percentile, 95.0);
+  EXPECT_FALSE(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"))
+                   .thresholds.false_alarms_per_hour);
 }
 
 TEST(DetectOptions, TheMonitorsCusumReferenceValueIsReadAndItsRangeChecked) {
-  EXPECT_EQ(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect")).monitor_cusum_drift_k, 1.0);
+  EXPECT_EQ(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"))
+                .monitor.monitor_cusum_drift_k,
+            1.0);
   const Manifest half = Manifest::parse("[detect]\nmonitor_cusum_drift_k = 0.5\n", "m.toml");
-  EXPECT_EQ(DetectOptions::from_manifest(half.section("detect")).monitor_cusum_drift_k, 0.5);
+  EXPECT_EQ(DetectOptions::from_manifest(half.section("detect")).monitor.monitor_cusum_drift_k, 0.5);
   const Manifest zero = Manifest::parse("[detect]\nmonitor_cusum_drift_k = 0.0\n", "m.toml");
   EXPECT_THROW(DetectOptions::from_manifest(zero.section("detect")), ConfigError);
 }

@@ -59,12 +59,12 @@ TEST(DetectorRegistry, TheDefaultDetectorsAreTheRowsOnByDefault) {
 TEST(DetectOptions, ThresholdRulesAreParsedOnceWithTheirText) {
   const DetectOptions options =
       parsed("calibrated_rules = [\"percentile:99.5*1.1\"]\nmotion_threshold_rule = \"max*2\"\n");
-  ASSERT_EQ(options.calibrated_rules.size(), 1u);
-  EXPECT_EQ(options.calibrated_rules[0].kind, ThresholdRule::Kind::percentile);
-  EXPECT_DOUBLE_EQ(options.calibrated_rules[0].percentile, 99.5);
-  EXPECT_DOUBLE_EQ(options.calibrated_rules[0].margin, 1.1);
-  EXPECT_EQ(options.calibrated_rules[0].text, "percentile:99.5*1.1");
-  EXPECT_DOUBLE_EQ(options.motion_threshold_rule.margin, 2.0);
+  ASSERT_EQ(options.thresholds.calibrated_rules.size(), 1u);
+  EXPECT_EQ(options.thresholds.calibrated_rules[0].kind, ThresholdRule::Kind::percentile);
+  EXPECT_DOUBLE_EQ(options.thresholds.calibrated_rules[0].percentile, 99.5);
+  EXPECT_DOUBLE_EQ(options.thresholds.calibrated_rules[0].margin, 1.1);
+  EXPECT_EQ(options.thresholds.calibrated_rules[0].text, "percentile:99.5*1.1");
+  EXPECT_DOUBLE_EQ(options.thresholds.motion_threshold_rule.margin, 2.0);
   const std::vector<DetectorSpec> specs = detector_specs(options, 0.1);
   bool found = false;
   for (const DetectorSpec& spec : specs) found = found || spec.id == "calibrated_p99_5x1_1";

@@ -301,7 +301,7 @@ namespace {
 TEST(MonitorDetectorRow, ManifestNameMonitorBuildsAMonitorSpecThatRunDetectorDispatches) {
   DetectOptions options;
   options.detectors = {"monitor"};
-  options.false_alarms_per_hour = 2.0;
+  options.thresholds.false_alarms_per_hour = 2.0;
   std::vector<DetectorSpec> specs = detector_specs(options, 0.0);
   ASSERT_EQ(specs.size(), 1u);
   EXPECT_EQ(specs[0].row, &detector_row("monitor"));

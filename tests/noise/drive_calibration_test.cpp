@@ -161,8 +161,8 @@ TEST(DriveCalibration, ARouteIsItsSegmentFolderWithoutTheNumber) {
 
 TEST(DriveCalibration, ManifestKeysAreCheckedAndDefaultToTheTrainingCar) {
   const DetectOptions defaults = DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
-  EXPECT_EQ(defaults.noise_learning, NoiseLearning::training);
-  EXPECT_EQ(defaults.drive_learning_segments, 10);
+  EXPECT_EQ(defaults.learning.noise_learning, NoiseLearning::training);
+  EXPECT_EQ(defaults.learning.drive_learning_segments, 10);
   EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\nnoise_learning = \"often\"\n", "m.toml").section("detect")), ConfigError);
   EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\ndrive_learning_segments = 0\n", "m.toml").section("detect")), ConfigError);
 }

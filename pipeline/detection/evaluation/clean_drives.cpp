@@ -60,16 +60,17 @@ std::vector<DetectorInput> training_stretches(const CleanDrives& drives) {
 void fit_monitor_spec(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
   const std::vector<DetectorInput> training = training_stretches(drives);
   MonitorOptions base;
-  base.cusum_drift_k = options.monitor_cusum_drift_k;
+  base.cusum_drift_k = options.monitor.monitor_cusum_drift_k;
   spec.monitor = fit_monitor(training, drives.motion, base).options;
-  spec.monitor.thresholds = monitor_thresholds_for_rate(spec.monitor, options.false_alarms_per_hour.value_or(1.0), fix_rate_hz(training));
+  spec.monitor.thresholds = monitor_thresholds_for_rate(
+      spec.monitor, options.thresholds.false_alarms_per_hour.value_or(1.0), fix_rate_hz(training));
   spec.threshold = 1.0;
 }
 
 /// Motion model constants from the trusted (training) stretch of the first segment that has one.
 MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& options) {
   MotionOptions motion;
-  motion.window_s = options.window_s;
+  motion.window_s = options.residuals.window_s;
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     const FixRange& train = drives.ranges[s][kSplitTrain];
     if (train.empty()) continue;
@@ -122,7 +123,7 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
   }
   drives.motion = fit_motion_model(drives, options);
   drives.route_calibration_of.assign(drives.segments.size(), -1);
-  if (options.noise_learning == NoiseLearning::drive) {
+  if (options.learning.noise_learning == NoiseLearning::drive) {
     // Segments are sorted by route, then number: a segment after others of its own route learns on
     // the latest drive_learning_segments of them (as they were recorded), which follows a phone
     // gyro's wobble and bias as they drift over a drive better than the drive's first stretch.
@@ -137,7 +138,7 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
       const std::size_t s = learns_before[k];
       const std::string route = route_of(drives.segments[s].source);
       std::size_t first = s - 1;
-      while (first > 0 && s - first < static_cast<std::size_t>(options.drive_learning_segments) &&
+      while (first > 0 && s - first < static_cast<std::size_t>(options.learning.drive_learning_segments) &&
              route_of(drives.segments[first - 1].source) == route) {
         --first;
       }
@@ -206,8 +207,8 @@ ValidationScores validation_scores(const DetectorSpec& spec, const CleanDrives& 
 
 DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOptions& options) {
   DesignInputs design;
-  design.false_alarms_per_hour = *options.false_alarms_per_hour;
-  design.tail_base_percentile = options.tail_base_percentile;
+  design.false_alarms_per_hour = *options.thresholds.false_alarms_per_hour;
+  design.tail_base_percentile = options.thresholds.tail_base_percentile;
   std::vector<double> dt_s;
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     const FixRange& range = drives.ranges[s][kSplitValidation];
@@ -254,8 +255,8 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
       // Its two statistics have closed-form nulls (chi-square window, Siegmund CUSUM): the fit sets
       // both thresholds for the rate and scores their ratio, so the alarm threshold is 1.
       fit_monitor_spec(spec, drives, options);
-      if (options.false_alarms_per_hour) {
-        spec.design.designed_false_alarms_per_hour = *options.false_alarms_per_hour;
+      if (options.thresholds.false_alarms_per_hour) {
+        spec.design.designed_false_alarms_per_hour = *options.thresholds.false_alarms_per_hour;
       } else {
         spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), *spec.threshold_rule);
       }
@@ -267,7 +268,7 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
                                                *spec.drift_rule);
       spec.threshold = kInfinity;
     }
-    if (options.false_alarms_per_hour) {
+    if (options.thresholds.false_alarms_per_hour) {
       design_on_validation(spec, drives, options, validation_design_inputs(drives, options));
       continue;
     }

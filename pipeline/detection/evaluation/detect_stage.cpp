@@ -48,9 +48,9 @@ DetectionInputs read_detection_inputs(const DetectInputs& inputs, TrainedModel t
   data.trained = std::move(trained);
   data.segments = read_aligned_file(inputs.align);
   data.labels = read_label_file(inputs.label);
-  data.prediction_error_term_m = evaluation.term_m(options.prediction_error);
+  data.prediction_error_term_m = evaluation.term_m(options.thresholds.prediction_error);
   data.lstm_step_us_median = evaluation.step_latency_us_median;
-  data.tracks = read_tracks(inputs.attacks, options.traces, data.segments, manifest_file);
+  data.tracks = read_tracks(inputs.attacks, options.evaluation.traces, data.segments, manifest_file);
   data.manifest_file = manifest_file;
   return data;
 }
@@ -79,10 +79,11 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
                 const Provenance& provenance, const std::string& manifest_file) {
   // The model first: settings that contradict it are reported before any other input is read.
   TrainedModel trained = read_model_file(inputs.model);
-  const ModelSettingsSource source{manifest_file, options.gap_policy_key, inputs.model.string()};
+  const ModelSettingsSource source{manifest_file, options.residuals.gap_policy_key, inputs.model.string()};
   check_features_spoofer_cannot_control(trained.feature_names, source);
   DetectOptions resolved = options;
-  resolved.gap_policy = gap_policy_for_model(options.gap_policy, trained.feature_names, source);
+  resolved.residuals.gap_policy =
+      gap_policy_for_model(options.residuals.gap_policy, trained.feature_names, source);
   DetectionInputs detection_inputs = read_detection_inputs(inputs, std::move(trained), resolved, manifest_file);
   // The computation knows no file: a setting it rejects is the manifest's, anything else is about
   // the clean drives of align.h5 it calibrates and scores on.

@@ -81,7 +81,9 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
                                                options, inputs.manifest_file);
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
-  if (options.threshold_learning == ThresholdLearning::car) learn_car_tails(specs, drives, options);
+  if (options.thresholds.threshold_learning == ThresholdLearning::car) {
+    learn_car_tails(specs, drives, options);
+  }
   std::vector<ScenarioRun> runs = scenario_runs(inputs.tracks, inputs.manifest_file);
   score_scenarios(runs, specs, drives, options);
   const std::vector<double> seconds_per_fix = detector_seconds_per_fix(specs, drives, options);
@@ -97,10 +99,13 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
     tests.push_back(run_on_clean_test(specs[d], drives, options));
     result.clean.push_back(clean_false_alarms(tests.back(), specs[d].threshold));
     const bool has_roc = !tests.back().scores.empty() && std::any_of(runs.begin(), runs.end(), [](const ScenarioRun& run) { return !run.control; });
-    result.roc.push_back(has_roc ? std::optional<RocRecord>(roc_record(tests.back(), runs, d, options.roc_points)) : std::nullopt);
+    result.roc.push_back(
+        has_roc ? std::optional<RocRecord>(roc_record(tests.back(), runs, d, options.evaluation.roc_points))
+                : std::nullopt);
     result.step_us_median.push_back(seconds_per_fix[d] * 1e6 + (specs[d].uses_lstm() ? inputs.lstm_step_us_median : 0.0));
   }
-  result.equal_false_alarm = equal_false_alarm(specs, tests, runs, drives, options.equal_false_alarm_per_hour);
+  result.equal_false_alarm =
+      equal_false_alarm(specs, tests, runs, drives, options.evaluation.equal_false_alarm_per_hour);
   return result;
 }
 

@@ -27,21 +27,37 @@ enum class ThresholdLearning { none, car };
 inline constexpr std::array<std::pair<std::string_view, ThresholdLearning>, 2> kThresholdLearningNames{
     {{"none", ThresholdLearning::none}, {"car", ThresholdLearning::car}}};
 
-/// [detect].
-struct DetectOptions {
-  std::vector<std::string> detectors = default_detector_names();  ///< rows of registry/detector_registry.cpp
+// [detect] is split by concern below; each field is named as its flat manifest key, so that a
+// field and the key that sets it are found by the same name. Each part's validate() throws one
+// form, ConfigError(manifest_file, "detect.<key>", reason), as Ceres' Solver::Options::IsValid
+// checks every field in one place; from_manifest calls DetectOptions::validate.
+
+/// How the step residuals are formed (signals/step_residuals.hpp).
+struct ResidualOptions {
   double gnss_error_m = 1.5;                 ///< paper: u-blox M8 2.5 m, 40% better with Laika
-  std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
-  /// One calibrated detector each.
-  std::vector<ThresholdRule> calibrated_rules = {parse_threshold_rule("max"), parse_threshold_rule("percentile:99")};
-  ThresholdRule cusum_drift_rule = parse_threshold_rule("percentile:95");
-  ThresholdRule cusum_threshold_rule = parse_threshold_rule("max*1.2");
-  ThresholdRule motion_threshold_rule = parse_threshold_rule("max*1.2");  ///< displacement, heading, monitor
   double window_s = 1.0;                     ///< displacement/heading window
   /// scale_prediction: predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
   /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature. Unless the
   /// manifest sets it, run_detect derives it from the model's features (gap_policy_for_model.hpp).
   GapPolicy gap_policy = GapPolicy::scale_prediction;
+  std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
+
+  void validate(const std::string& manifest_file) const;
+};
+
+/// [detect] prediction_error: evaluate's threshold term.
+inline constexpr std::array<std::string_view, 6> kPredictionErrorNames{"max", "p50", "p90", "p95", "p99",
+                                                                       "p99_9"};
+
+/// How each detector's threshold is set.
+struct ThresholdOptions {
+  std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
+  /// One calibrated detector each.
+  std::vector<ThresholdRule> calibrated_rules = {parse_threshold_rule("max"),
+                                                 parse_threshold_rule("percentile:99")};
+  ThresholdRule cusum_drift_rule = parse_threshold_rule("percentile:95");
+  ThresholdRule cusum_threshold_rule = parse_threshold_rule("max*1.2");
+  ThresholdRule motion_threshold_rule = parse_threshold_rule("max*1.2");  ///< displacement, heading, monitor
   /// A designed false-alarm rate (alarm events per clean hour): every detector but the paper's sets
   /// its threshold from a model of its null distribution for it (thresholds/designed_threshold.hpp)
   /// instead of calibrated_rules, cusum_threshold_rule and motion_threshold_rule; the monitor's two
@@ -49,17 +65,35 @@ struct DetectOptions {
   std::optional<double> false_alarms_per_hour;
   /// The base level u of the peaks-over-threshold fit, as a percentile of the clean validation scores.
   double tail_base_percentile = 97.5;
-  /// Where the calibrated, cusum, displacement and heading detectors take their CAN latency and
-  /// scale, gyro bias and noise model from: "training" (the training split's fit, for every drive) or
-  /// "drive" (the drive's own earlier driving; noise/drive_calibration.hpp, docs/noise-models.md).
-  NoiseLearning noise_learning = NoiseLearning::training;
-  double drive_learning_moving_s = 30.0;  ///< a route's first segment learns on this much of its own moving driving
-  int drive_learning_segments = 10;       ///< a later segment learns on up to this many segments before it
   /// "none", or "car": each route's scores are divided by how far its car's earlier routes' tail
   /// exceeds the designed threshold (thresholds/car_tail.hpp); needs false_alarms_per_hour.
   ThresholdLearning threshold_learning = ThresholdLearning::none;
+
+  void validate(const std::string& manifest_file) const;
+};
+
+/// Where the calibrated, cusum, displacement and heading detectors take their CAN latency and
+/// scale, gyro bias and noise model from.
+struct NoiseLearningOptions {
+  /// "training" (the training split's fit, for every drive) or "drive" (the drive's own earlier
+  /// driving; noise/drive_calibration.hpp, docs/noise-models.md).
+  NoiseLearning noise_learning = NoiseLearning::training;
+  /// A route's first segment learns on this much of its own moving driving.
+  double drive_learning_moving_s = 30.0;
+  int drive_learning_segments = 10;  ///< a later segment learns on up to this many segments before it
+
+  void validate(const std::string& manifest_file) const;
+};
+
+/// What [detect] sets of the consistency monitor; the fit sets the rest (MonitorOptions).
+struct MonitorSettings {
   double monitor_cusum_drift_k = 1.0;  ///< the monitor's CUSUM reference value, sigmas (docs/noise-models.md)
-  std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
+
+  void validate(const std::string& manifest_file) const;
+};
+
+/// What is scored and written besides each detector's alarms.
+struct EvaluationOptions {
   int roc_points = 40;
   /// Common false-alarm budgets (alarm events per clean test hour): every detector's threshold is
   /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are
@@ -68,6 +102,21 @@ struct DetectOptions {
   /// [[detect.trace]]: external spoofed tracks, scored next to attacks.h5's scenarios.
   std::vector<ExternalTrace> traces;
 
+  void validate(const std::string& manifest_file) const;
+};
+
+/// [detect].
+struct DetectOptions {
+  std::vector<std::string> detectors = default_detector_names();  ///< rows of registry/detector_registry.cpp
+  ResidualOptions residuals;
+  ThresholdOptions thresholds;
+  NoiseLearningOptions learning;
+  MonitorSettings monitor;
+  EvaluationOptions evaluation;
+
+  /// Every part's validate(), and that each detector names a registry row.
+  void validate(const std::string& manifest_file) const;
+  /// Reads [detect] (unknown keys are errors), then validate().
   static DetectOptions from_manifest(ManifestSection section);
 };
 

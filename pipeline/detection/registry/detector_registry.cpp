@@ -42,21 +42,21 @@ DetectorSpec spec_of(const DetectorRow& row, std::string id, std::string rule_te
 
 std::vector<DetectorSpec> paper_specs(const DetectorRow& row, const DetectOptions& options,
                                       double gamma_term_m) {
-  DetectorSpec spec =
-      spec_of(row, std::string(row.name),
-              fmt::format("gnss_error_m {} + validation {}", options.gnss_error_m, options.prediction_error),
-              std::string(row.description));
-  spec.threshold = options.gnss_error_m + gamma_term_m;
+  DetectorSpec spec = spec_of(row, std::string(row.name),
+                              fmt::format("gnss_error_m {} + validation {}", options.residuals.gnss_error_m,
+                                          options.thresholds.prediction_error),
+                              std::string(row.description));
+  spec.threshold = options.residuals.gnss_error_m + gamma_term_m;
   return {spec};
 }
 
 std::vector<DetectorSpec> calibrated_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  if (options.false_alarms_per_hour) {  // one designed threshold, not one per rule
+  if (options.thresholds.false_alarms_per_hour) {  // one designed threshold, not one per rule
     return {spec_of(row, std::string(row.name), "designed",
                     fmt::format("{}, threshold designed for a false-alarm rate", row.description))};
   }
   std::vector<DetectorSpec> specs;
-  for (const ThresholdRule& rule : options.calibrated_rules) {
+  for (const ThresholdRule& rule : options.thresholds.calibrated_rules) {
     specs.push_back(spec_of(row, fmt::format("{}_{}", row.name, rule_id(rule.text)), rule.text,
                             fmt::format("{}, threshold from clean validation scores", row.description)));
     specs.back().threshold_rule = rule;
@@ -65,35 +65,36 @@ std::vector<DetectorSpec> calibrated_specs(const DetectorRow& row, const DetectO
 }
 
 std::vector<DetectorSpec> cusum_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  DetectorSpec spec = spec_of(row, std::string(row.name),
-                              options.cusum_drift_rule.text + " / " + options.cusum_threshold_rule.text,
-                              std::string(row.description));
-  spec.threshold_rule = options.cusum_threshold_rule;
-  spec.drift_rule = options.cusum_drift_rule;
+  DetectorSpec spec =
+      spec_of(row, std::string(row.name),
+              options.thresholds.cusum_drift_rule.text + " / " + options.thresholds.cusum_threshold_rule.text,
+              std::string(row.description));
+  spec.threshold_rule = options.thresholds.cusum_threshold_rule;
+  spec.drift_rule = options.thresholds.cusum_drift_rule;
   return {spec};
 }
 
 std::vector<DetectorSpec> motion_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  DetectorSpec spec =
-      spec_of(row, std::string(row.name), options.motion_threshold_rule.text, std::string(row.description));
-  spec.threshold_rule = options.motion_threshold_rule;
+  DetectorSpec spec = spec_of(row, std::string(row.name), options.thresholds.motion_threshold_rule.text,
+                              std::string(row.description));
+  spec.threshold_rule = options.thresholds.motion_threshold_rule;
   return {spec};
 }
 
 std::vector<DetectorSpec> monitor_specs(const DetectorRow& row, const DetectOptions& options, double) {
   const std::string rule =
-      options.false_alarms_per_hour
+      options.thresholds.false_alarms_per_hour
           ? fmt::format("designed {} per hour: chi-square window NIS and Siegmund CUSUMs",
-                        *options.false_alarms_per_hour)
-          : options.motion_threshold_rule.text;
+                        *options.thresholds.false_alarms_per_hour)
+          : options.thresholds.motion_threshold_rule.text;
   DetectorSpec spec = spec_of(row, std::string(row.name), rule, std::string(row.description));
-  spec.threshold_rule = options.motion_threshold_rule;
+  spec.threshold_rule = options.thresholds.motion_threshold_rule;
   return {spec};
 }
 
 DetectorOutput run_paper(const DetectorRun& run) {
   PaperDetectorOptions paper;
-  paper.gnss_error_m = run.options.gnss_error_m;
+  paper.gnss_error_m = run.options.residuals.gnss_error_m;
   paper.prediction_error_m = run.gamma_term_m;
   paper.steps = run.steps;
   return run_paper_detector(run.input, paper);

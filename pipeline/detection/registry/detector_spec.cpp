@@ -14,7 +14,7 @@ std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double ga
     const DetectorRow& row = detector_row(name);
     for (DetectorSpec& spec : row.specs(row, options, gamma_term_m)) specs.push_back(std::move(spec));
   }
-  if (options.noise_learning == NoiseLearning::drive && options.false_alarms_per_hour) {
+  if (options.learning.noise_learning == NoiseLearning::drive && options.thresholds.false_alarms_per_hour) {
     // Learnt per drive and scaled until their null holds there, these scores have closed-form
     // nulls; a tail fitted to another car's validation would carry that car's tail instead.
     for (DetectorSpec& spec : specs) {
@@ -30,7 +30,7 @@ namespace {
 DetectorOutput run_with(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
                         const MotionOptions& motion, double prediction_scale, double gamma_term_m) {
   StepResidualOptions steps;
-  steps.gap_policy = options.gap_policy;
+  steps.gap_policy = options.residuals.gap_policy;
   steps.noise = motion.noise;  // calibrated and CUSUM score in sigmas; the paper detector drops it
   steps.prediction_scale = prediction_scale;
   return spec.row->run({spec, input, options, motion, steps, gamma_term_m});
@@ -46,13 +46,13 @@ MotionOptions for_detector(const DriveCalibration& drive, const DetectorSpec& sp
 }  // namespace
 
 bool learns_noise_per_drive(const DetectorSpec& spec, const DetectOptions& options) {
-  return spec.row->learns_per_drive && options.noise_learning == NoiseLearning::drive;
+  return spec.row->learns_per_drive && options.learning.noise_learning == NoiseLearning::drive;
 }
 
 DriveLearningOptions drive_learning_options(const DetectOptions& options) {
   DriveLearningOptions learning;
-  learning.learning_moving_s = options.drive_learning_moving_s;
-  learning.steps.gap_policy = options.gap_policy;
+  learning.learning_moving_s = options.learning.drive_learning_moving_s;
+  learning.steps.gap_policy = options.residuals.gap_policy;
   return learning;
 }
 
