@@ -17,6 +17,10 @@ struct SlurmSettings {
   std::string mem;        ///< --mem per job ("4G"); empty: cluster default
   std::string account;    ///< --account; empty: the user's default
   int max_parallel = 0;   ///< array tasks running at once (--array=0-N%max_parallel); 0: no limit
+
+  /// ConfigError(manifest_file, "experiment.slurm.<key>", "<value> is outside [min, max]") for a
+  /// value Slurm would refuse; read_slurm_settings calls it.
+  void validate(const std::string& manifest_file) const;
 };
 
 /// Values given on the command line; each one replaces the manifest's.

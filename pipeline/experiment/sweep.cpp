@@ -209,22 +209,24 @@ void apply_sweep_labels(const Manifest& manifest, const toml::table& labels, std
   }
 }
 
-/// Every axis has distinct value texts (they name the runs); zip axes have one length.
-void check_sweep_axes(const Manifest& manifest, const SweepSpec& spec) {
-  for (const SweepAxis& axis : spec.axes) {
+}  // namespace
+
+void SweepSpec::validate(const std::string& manifest_file) const {
+  for (const SweepAxis& axis : axes) {
     const std::set<std::string> distinct(axis.value_texts.begin(), axis.value_texts.end());
     if (distinct.size() != axis.value_texts.size()) {
-      throw ConfigError(manifest.source(), axis.key_name, "two values of the axis read the same; runs need distinct values (or [sweep.labels])");
+      throw ConfigError(
+          manifest_file, axis.key_name,
+          "two values of the axis read the same; runs need distinct values (or [sweep.labels])");
     }
-    if (spec.mode == SweepMode::zip && axis.values.size() != spec.axes.front().values.size()) {
-      throw ConfigError(manifest.source(), axis.key_name,
-                        fmt::format("mode = \"zip\" needs axes of one length: this one has {} values, {} has {}", axis.values.size(),
-                                    spec.axes.front().key, spec.axes.front().values.size()));
+    if (mode == SweepMode::zip && axis.values.size() != axes.front().values.size()) {
+      throw ConfigError(
+          manifest_file, axis.key_name,
+          fmt::format("mode = \"zip\" needs axes of one length: this one has {} values, {} has {}",
+                      axis.values.size(), axes.front().key, axes.front().values.size()));
     }
   }
 }
-
-}  // namespace
 
 std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
   if (!manifest.has_section("sweep")) return std::nullopt;
@@ -239,7 +241,7 @@ std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
   const toml::table& sweep = *manifest.root().get("sweep")->as_table();
   spec.axes = read_sweep_axes(manifest, sweep.get_as<toml::table>("axes"), section.key_name("axes"));
   if (const toml::table* labels = sweep.get_as<toml::table>("labels")) apply_sweep_labels(manifest, *labels, spec.axes);
-  check_sweep_axes(manifest, spec);
+  spec.validate(manifest.source());
   return spec;
 }
 

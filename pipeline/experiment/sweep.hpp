@@ -28,6 +28,10 @@ struct SweepSpec {
   SweepMode mode = SweepMode::grid;
   bool continue_after_failure = true;  ///< [sweep].on_failure = "continue" (default) or "stop"
   std::vector<SweepAxis> axes;         ///< in the order they are written in the manifest
+
+  /// Every axis has distinct value texts (they name the runs) and zip axes have one length: else a
+  /// ConfigError(manifest_file, the axis's key_name, reason). read_sweep calls it.
+  void validate(const std::string& manifest_file) const;
 };
 
 struct SweepRun {
