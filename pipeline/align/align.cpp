@@ -1,4 +1,4 @@
-// Interpolating CAN/IMU at GNSS fixes, and align.h5 I/O.
+// Interpolating CAN/IMU at GNSS fixes, and the align stage over ingest.h5.
 #include "align/align.hpp"
 
 #include <fmt/format.h>
@@ -9,51 +9,14 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
-#include "ingest/ingest_file.hpp"
-#include "io/hdf5_reader.hpp"
 #include "schema/align_file.hpp"
 #include "schema/ingest_file.hpp"
-#include "io/hdf5_writer.hpp"
-#include "io/provenance_attributes.hpp"
 #include "signal/interpolate.hpp"
 
 namespace gnssguard {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct Column {
-  const char* name;
-  const char* units;
-  Eigen::VectorXd AlignedSegment::*member;
-};
-
-const std::vector<Column>& fix_columns() {
-  static const std::vector<Column> columns = {
-      {"t_boot_s", "s", &AlignedSegment::t_boot_s},
-      {"t_utc_s", "s", &AlignedSegment::t_utc_s},
-      {"dt_s", "s", &AlignedSegment::dt_s},
-      {"lat_deg", "deg", &AlignedSegment::lat_deg},
-      {"lon_deg", "deg", &AlignedSegment::lon_deg},
-      {"gnss_speed_mps", "m/s", &AlignedSegment::gnss_speed_mps},
-      {"bearing_deg", "deg", &AlignedSegment::bearing_deg},
-      {"can_speed_mps", "m/s", &AlignedSegment::can_speed_mps},
-      {"steering_deg", "deg", &AlignedSegment::steering_deg},
-      {"accel_forward_mps2", "m/s^2", &AlignedSegment::accel_forward_mps2},
-      {"accel_right_mps2", "m/s^2", &AlignedSegment::accel_right_mps2},
-      {"accel_down_mps2", "m/s^2", &AlignedSegment::accel_down_mps2},
-  };
-  return columns;
-}
-
-const std::vector<Column>& gyro_columns() {
-  static const std::vector<Column> columns = {
-      {"gyro_forward_radps", "rad/s", &AlignedSegment::gyro_forward_radps},
-      {"gyro_right_radps", "rad/s", &AlignedSegment::gyro_right_radps},
-      {"gyro_down_radps", "rad/s", &AlignedSegment::gyro_down_radps},
-  };
-  return columns;
-}
 
 Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column, const std::vector<double>& query_s) {
   const Eigen::Map<const Eigen::VectorXd> queries(query_s.data(), static_cast<Eigen::Index>(query_s.size()));
@@ -142,88 +105,37 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
   return segment;
 }
 
-void write_aligned_segment(Hdf5Writer& writer, const std::string& group, const AlignedSegment& segment) {
-  writer.create_group(group);
-  writer.set_attribute(group, "source", segment.source);
-  for (const Column& column : fix_columns()) {
-    writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
-  }
-  if (segment.has_gyro()) {
-    for (const Column& column : gyro_columns()) {
-      writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
-    }
-  }
-  writer.write(group + "/gap", segment.gap, {"1", {}, "1 where the step from this fix to the next is a dropped epoch"});
-}
-
-AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string& group) {
-  AlignedSegment segment;
-  segment.source = reader.string_attribute(group, "source");
-  segment.t_boot_s = reader.read_vector(group + "/t_boot_s");
-  const Eigen::Index count = segment.t_boot_s.size();
-  for (const Column& column : fix_columns()) segment.*column.member = reader.read_vector(group + "/" + column.name, count);
-  if (reader.has(group + "/gyro_down_radps")) {
-    for (const Column& column : gyro_columns()) segment.*column.member = reader.read_vector(group + "/" + column.name, count);
-  }
-  segment.gap = reader.read_uint8(group + "/gap", count);
-  return segment;
-}
-
-void for_each_aligned_segment(const std::filesystem::path& path, const std::function<void(const AlignedSegment&)>& visit) {
-  Hdf5Reader reader(path);
-  for (const std::string& name : reader.members(align_file::kSegments)) {
-    visit(read_aligned_segment(reader, std::string(align_file::kSegments) + "/" + name));
-    reader.release_cached_metadata();
-  }
-}
-
-std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path) {
-  std::vector<AlignedSegment> segments;
-  for_each_aligned_segment(path, [&](const AlignedSegment& segment) { segments.push_back(segment); });
-  return segments;
-}
-
 void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output, const AlignOptions& options,
                const Provenance& provenance) {
-  Hdf5Reader reader(ingest_file);
-  const std::vector<std::string> names = reader.members(ingest_file::kSegments);
-  Hdf5Writer writer(output);
+  IngestFileReader reader(ingest_file);
+  const std::vector<std::string>& names = reader.segment_names();
+  AlignFileWriter writer(output);
   Progress progress("align", "segments", names.size());
-  std::size_t fixes_in = 0, dropped = 0, gaps = 0;
+  AlignFileSummary file_summary;
+  file_summary.segments = names.size();
   for (std::size_t i = 0; i < names.size(); ++i) {
     // align.h5 keeps ingest.h5's segment numbering: /segments/<k> in one is /segments/<k> in the other.
-    const std::string group = std::string(align_file::kSegments) + "/" + names[i];
     AlignedSegmentSummary summary;
-    const SegmentStreams streams = read_segment_streams(reader, group);
+    const SegmentStreams streams = reader.read_segment(names[i]);
     AlignedSegment segment;
     try {
       // A computation's error (interpolation) names no file: it gets the segment's source folder.
       segment = naming_file(streams.source, [&] { return align_segment(streams, options, summary); });
     } catch (const DataError& error) {
       // align_segment names the segment's source folder; the user also needs the file it came in.
-      throw DataError(ingest_file.string(), group, fmt::format("segment {}: {}", error.file(), error.reason()));
+      throw DataError(ingest_file.string(), ingest_file::segment_group(names[i]),
+                      fmt::format("segment {}: {}", error.file(), error.reason()));
     }
-    write_aligned_segment(writer, group, segment);
-    writer.set_attribute(group, "fixes_in", static_cast<std::int64_t>(summary.fixes_in));
-    writer.set_attribute(group, "fixes_dropped_outside_span", static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
-    writer.set_attribute(group, "gaps", static_cast<std::int64_t>(summary.gaps));
-    writer.release_cached_metadata();
-    reader.release_cached_metadata();
-    fixes_in += summary.fixes_in;
-    dropped += summary.fixes_dropped_outside_span;
-    gaps += summary.gaps;
+    writer.write_segment(names[i], segment, summary);
+    file_summary.fixes_in += summary.fixes_in;
+    file_summary.fixes_dropped_outside_span += summary.fixes_dropped_outside_span;
+    file_summary.gaps += summary.gaps;
     progress.update(i + 1);
   }
   progress.finish();
-  writer.create_group(align_file::kSummary);
-  writer.set_attribute(align_file::kSummary, "segments", static_cast<std::int64_t>(names.size()));
-  writer.set_attribute(align_file::kSummary, "fixes_in", static_cast<std::int64_t>(fixes_in));
-  writer.set_attribute(align_file::kSummary, "fixes_dropped_outside_span", static_cast<std::int64_t>(dropped));
-  writer.set_attribute(align_file::kSummary, "gaps", static_cast<std::int64_t>(gaps));
-  writer.set_attribute(align_file::kSummary, "latency_s", options.latency_s);
-  writer.set_attribute(align_file::kSummary, "gap_threshold_s", options.gap_factor * options.nominal_step_s);
-  write_provenance(writer, provenance);
-  writer.commit();
+  file_summary.latency_s = options.latency_s;
+  file_summary.gap_threshold_s = options.gap_factor * options.nominal_step_s;
+  writer.finish(file_summary, provenance);
 }
 
 }  // namespace gnssguard

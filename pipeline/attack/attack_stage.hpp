@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "attack/scenario.hpp"
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"

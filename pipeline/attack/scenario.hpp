@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "attack/attack_parameters.hpp"
 #include "geo/lat_lon.hpp"
 

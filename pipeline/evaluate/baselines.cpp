@@ -4,6 +4,7 @@
 #include <Eigen/QR>
 
 #include "core/error.hpp"
+#include "schema/label_file.hpp"
 
 namespace gnssguard {
 
@@ -17,7 +18,7 @@ BaselineModels fit_baselines(const LabelSet& labels) {
   for (Eigen::Index i = 0; i < labels.size(); ++i) {
     if (labels.split[static_cast<std::size_t>(i)] == kSplitTrain) train.push_back(i);
   }
-  if (train.empty()) throw DataError("", "/samples/split", "no training sample to fit the baselines on");
+  if (train.empty()) throw DataError("", label_file::kSplit, "no training sample to fit the baselines on");
   BaselineModels models;
   double sum_xy = 0.0, sum_xx = 0.0;
   const auto rows = static_cast<Eigen::Index>(train.size());

@@ -20,6 +20,7 @@
 #include "model/trainer.hpp"
 #include "predictor/predictor_data.hpp"
 #include "schema/evaluate_file.hpp"
+#include "schema/label_file.hpp"
 #include "schema/model_file.hpp"
 #include "stats/moments.hpp"
 #include "stats/percentile.hpp"
@@ -179,7 +180,8 @@ bool model_trained_on(const std::filesystem::path& model_file, const std::filesy
 EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, const EvaluateOptions& options, bool trained_on_labels,
                                   const std::string& label_file) {
   if (labels.feature_names != trained.feature_names) {
-    throw DataError(label_file, "/samples/features", "features differ from the model's (/model/feature_names)");
+    throw DataError(label_file, label_file::kFeatures,
+                    fmt::format("features differ from the model's ({})", model_file::kFeatureNames));
   }
   // The model owns its scaling: apply model.h5's, whatever label.h5 says.
   labels.normalization_min = trained.normalization_min;
@@ -199,7 +201,7 @@ EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, 
     result.splits.push_back(split_record(labels, baselines, split, options.histogram_bins));
     splits.push_back(std::move(split));
   }
-  if (splits.empty()) throw DataError(label_file, "/samples/split", "no validation or test sample to evaluate");
+  if (splits.empty()) throw DataError(label_file, label_file::kSplit, "no validation or test sample to evaluate");
   const SplitEvaluation& primary = splits.back();  // test when there is one
   if (!options.seeds.empty()) result.seed_spread = seed_spread(trained, labels, primary, options.seeds, trained_on_labels);
   result.can_speed_scale = baselines.can_speed_scale;

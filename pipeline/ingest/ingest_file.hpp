@@ -1,5 +1,5 @@
-// ingest.h5: one group per segment (/segments/<k>/) holding its native-rate streams; see
-// docs/hdf5-schema.md. Segments are written and read one at a time, so memory stays flat.
+// The ingest stage: every segment of a comma2k19 tree into ingest.h5 (written by
+// schema/ingest_file), with bad segments failed or skipped.
 #pragma once
 
 #include <filesystem>
@@ -9,15 +9,10 @@
 
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
-#include "ingest/segment_streams.hpp"
+#include "schema/ingest_file.hpp"
+#include "schema/segment_streams.hpp"
 
 namespace gnssguard {
-
-class Hdf5Writer;
-class Hdf5Reader;
-
-void write_segment_streams(Hdf5Writer& writer, const std::string& group, const SegmentStreams& streams);
-SegmentStreams read_segment_streams(const Hdf5Reader& reader, const std::string& group);
 
 /// What ingest does with a segment whose read or checks fail (ingest.on_bad_segment).
 enum class BadSegmentPolicy {
@@ -36,19 +31,13 @@ struct IngestOptions {
   static IngestOptions from_manifest(ManifestSection section);
 };
 
-struct IngestSummary {
-  std::size_t segments_found = 0;
-  std::size_t segments_ingested = 0;
-  std::vector<std::string> skipped;  ///< "<segment>: <reason>" for each skipped segment
-};
-
 using SegmentReadFunction = std::function<SegmentStreams(const std::filesystem::path&)>;
 
 /// Reads each segment with `read` and writes it to /segments/<k> (k counts the ingested ones).
 /// With on_bad_segment = skip, a segment whose read or checks fail (a DataError from `read`) is
 /// skipped and listed in the summary; an error writing the file is never skipped, since it can leave
 /// a half-written /segments/<k>.
-IngestSummary ingest_segments(Hdf5Writer& writer, const std::vector<std::filesystem::path>& segments,
+IngestSummary ingest_segments(IngestFileWriter& writer, const std::vector<std::filesystem::path>& segments,
                               const SegmentReadFunction& read, const IngestOptions& options,
                               const std::function<void(const std::string&)>& warn);
 

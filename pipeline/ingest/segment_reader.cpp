@@ -132,11 +132,6 @@ std::pair<std::string, long long> segment_order(const fs::path& segment) {
 
 }  // namespace
 
-const std::vector<std::string>& gnss_ublox_columns() {
-  static const std::vector<std::string> columns = {"lat_deg", "lon_deg", "speed_mps", "utc_timestamp_ms", "altitude_m", "bearing_deg"};
-  return columns;
-}
-
 std::vector<fs::path> find_segments(const fs::path& root) {
   std::error_code error;
   if (!fs::is_directory(root, error)) throw DataError(root.string(), "", "data root is not a folder");

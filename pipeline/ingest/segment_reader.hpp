@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "ingest/segment_streams.hpp"
+#include "schema/segment_streams.hpp"
 
 namespace gnssguard {
 

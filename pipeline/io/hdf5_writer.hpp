@@ -32,7 +32,7 @@ class Hdf5Writer {
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
-  /// Creates the group and its parents ("/segments/0"); existing groups are kept.
+  /// Creates the group and its parents; existing groups are kept.
   void create_group(const std::string& path);
 
   void write(const std::string& path, const Eigen::VectorXd& values, const DatasetAttributes& attributes);

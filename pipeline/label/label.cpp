@@ -1,4 +1,4 @@
-// Building, writing and reading the label table (label.h5).
+// Building the label table (schema/label_file writes and reads label.h5).
 #include "label/label.hpp"
 
 #include <fmt/format.h>
@@ -13,11 +13,6 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "core/units.hpp"
-#include "io/hdf5_reader.hpp"
-#include "schema/label_file.hpp"
-#include "io/hdf5_writer.hpp"
-#include "io/provenance_attributes.hpp"
 
 namespace gnssguard {
 namespace {
@@ -159,6 +154,10 @@ std::string name_of(const std::pair<Enum, const char*> (&table)[N], Enum value) 
 std::string to_string(LabelSplit split) { return name_of(kSplitNames, split); }
 std::string to_string(LabelGapPolicy policy) { return name_of(kGapPolicyNames, policy); }
 
+LabelSettingsRecord LabelOptions::settings_record() const {
+  return {to_string(split), to_string(gap_policy), earth_radius_m};
+}
+
 LabelOptions LabelOptions::from_manifest(ManifestSection section) {
   LabelOptions options;
   options.features = section.strings("features", options.features, available_feature_names());
@@ -217,10 +216,6 @@ void LabelOptions::validate(const std::string& manifest_file,
   } else if (has_sources) {
     fail("split", "the *_sources keys need split = \"sources\"");
   }
-}
-
-std::size_t LabelSet::count(SplitId id) const {
-  return static_cast<std::size_t>(std::count(split.begin(), split.end(), static_cast<std::int64_t>(id)));
 }
 
 Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names, const std::string& manifest_file) {
@@ -295,57 +290,6 @@ LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOpt
   LabelBuilder builder(options, manifest_file);
   for (const AlignedSegment& segment : segments) builder.add_segment(segment);
   return std::move(builder).finish();
-}
-
-void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelOptions& options,
-                      const Provenance& provenance) {
-  Hdf5Writer writer(output);
-  const std::string units = units_from_names(labels.feature_names);
-  writer.write(label_file::kFeatures, labels.features, {units, labels.feature_names, "raw, not normalised"});
-  writer.write(label_file::kTargetStepM, labels.target_step_m, {"m", {}, "Haversine distance from fix i to fix i+1"});
-  writer.write(label_file::kDtS, labels.dt_s, {"s", {}, "utc_timestamp step from fix i to fix i+1"});
-  writer.write(label_file::kCanSpeedMps, labels.can_speed_mps, {"m/s", {}, "CAN speed at fix i (for baselines)"});
-  writer.write(label_file::kGnssSpeedMps, labels.gnss_speed_mps, {"m/s", {}, "u-blox speed at fix i (for baselines)"});
-  writer.write(label_file::kSegment, labels.segment, {"1", {}, "segment index in align.h5"});
-  writer.write(label_file::kFixIndex, labels.fix_index, {"1", {}, "fix index within the segment"});
-  writer.write(label_file::kSplit, labels.split, {"1", {}, "0 train, 1 validation, 2 test"});
-  writer.write(label_file::kGap, labels.gap, {"1", {}, "1 where the step is a dropped epoch (gap_policy keep)"});
-  writer.write(label_file::kNormalizationMin, labels.normalization_min, {units, labels.feature_names, "training split"});
-  writer.write(label_file::kNormalizationMax, labels.normalization_max, {units, labels.feature_names, "training split"});
-  writer.create_group(label_file::kSummary);
-  writer.set_attribute(label_file::kSummary, "samples", static_cast<std::int64_t>(labels.size()));
-  writer.set_attribute(label_file::kSummary, "train", static_cast<std::int64_t>(labels.count(kSplitTrain)));
-  writer.set_attribute(label_file::kSummary, "validation", static_cast<std::int64_t>(labels.count(kSplitValidation)));
-  writer.set_attribute(label_file::kSummary, "test", static_cast<std::int64_t>(labels.count(kSplitTest)));
-  writer.set_attribute(label_file::kSummary, "gap_steps_dropped", static_cast<std::int64_t>(labels.gap_steps_dropped));
-  writer.set_attribute(label_file::kSummary, "gap_policy", to_string(options.gap_policy));
-  writer.set_attribute(label_file::kSummary, "split", to_string(options.split));
-  writer.set_attribute(label_file::kSummary, "earth_radius_m", options.earth_radius_m);
-  write_provenance(writer, provenance);
-  writer.commit();
-}
-
-LabelSet read_label_file(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
-  LabelSet labels;
-  labels.features = reader.read_matrix(label_file::kFeatures);
-  const Eigen::Index count = labels.features.rows();
-  labels.feature_names = reader.strings_attribute(label_file::kFeatures, "names");
-  if (static_cast<Eigen::Index>(labels.feature_names.size()) != labels.features.cols()) {
-    throw DataError(path.string(), label_file::kFeatures, fmt::format("{} names for {} columns", labels.feature_names.size(), labels.features.cols()));
-  }
-  labels.target_step_m = reader.read_vector(label_file::kTargetStepM, count);
-  labels.dt_s = reader.read_vector(label_file::kDtS, count);
-  labels.can_speed_mps = reader.read_vector(label_file::kCanSpeedMps, count);
-  labels.gnss_speed_mps = reader.read_vector(label_file::kGnssSpeedMps, count);
-  labels.segment = reader.read_int64(label_file::kSegment, count);
-  labels.fix_index = reader.read_int64(label_file::kFixIndex, count);
-  labels.split = reader.read_int64(label_file::kSplit, count);
-  labels.gap = reader.read_uint8(label_file::kGap, count);
-  labels.normalization_min = reader.read_vector(label_file::kNormalizationMin, labels.features.cols());
-  labels.normalization_max = reader.read_vector(label_file::kNormalizationMax, labels.features.cols());
-  labels.gap_steps_dropped = static_cast<std::size_t>(reader.integer_attribute(label_file::kSummary, "gap_steps_dropped"));
-  return labels;
 }
 
 }  // namespace gnssguard

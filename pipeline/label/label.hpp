@@ -1,6 +1,6 @@
 // label: the paper's training table. One sample per step (fix i -> fix i+1 of the same segment):
 // features at fix i, target the Haversine distance to fix i+1 (the paper's equation 1), a split,
-// and min-max normalisation fitted on the training split only.
+// and min-max normalisation fitted on the training split only. label.h5 is schema/label_file's.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,14 +12,12 @@
 #include <string_view>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "core/manifest.hpp"
-#include "core/provenance.hpp"
 #include "geo/haversine.hpp"
+#include "schema/label_file.hpp"
 
 namespace gnssguard {
-
-enum SplitId : std::int64_t { kSplitTrain = 0, kSplitValidation = 1, kSplitTest = 2 };
 
 /// How samples go to the train, validation and test splits (label.split).
 enum class LabelSplit {
@@ -58,28 +56,11 @@ struct LabelOptions {
   /// key_name is given), the value and the constraint.
   void validate(const std::string& manifest_file,
                 const std::function<std::string(std::string_view key)>& key_name = {}) const;
+  /// The settings label.h5's /summary records.
+  LabelSettingsRecord settings_record() const;
 };
 
 const std::vector<std::string>& available_feature_names();
-
-struct LabelSet {
-  std::vector<std::string> feature_names;
-  Eigen::MatrixXd features;         ///< N x F, raw (not normalised)
-  Eigen::VectorXd target_step_m;    ///< Haversine distance from fix i to fix i+1
-  Eigen::VectorXd dt_s;
-  Eigen::VectorXd can_speed_mps;    ///< kept for baselines whatever the features
-  Eigen::VectorXd gnss_speed_mps;
-  std::vector<std::int64_t> segment;
-  std::vector<std::int64_t> fix_index;
-  std::vector<std::int64_t> split;
-  std::vector<std::uint8_t> gap;
-  Eigen::VectorXd normalization_min;  ///< per feature, on the training split
-  Eigen::VectorXd normalization_max;
-  std::size_t gap_steps_dropped = 0;
-
-  Eigen::Index size() const { return target_step_m.size(); }
-  std::size_t count(SplitId id) const;
-};
 
 /// The named feature columns at every fix of one segment (F columns); a feature the segment lacks
 /// (gyro) is a ConfigError naming label.features.
@@ -108,10 +89,5 @@ class LabelBuilder {
 
 /// The whole table from a list of aligned segments (a LabelBuilder over them).
 LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file);
-
-void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelOptions& options,
-                      const Provenance& provenance);
-/// Reads label.h5 checking every path and shape; errors name the dataset.
-LabelSet read_label_file(const std::filesystem::path& path);
 
 }  // namespace gnssguard

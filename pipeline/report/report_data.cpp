@@ -1,5 +1,4 @@
-// The report's inputs as the report shows them: evaluate.h5, attacks.h5 and detect.h5 through their
-// schema readers (schema/), align.h5, label.h5 and model.h5 by the schema's paths.
+// The report's inputs as the report shows them, each file through its schema reader (schema/).
 #include "report/report_data.hpp"
 
 #include <fmt/format.h>
@@ -8,7 +7,6 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
-#include "io/hdf5_reader.hpp"
 #include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
@@ -17,23 +15,6 @@
 #include "schema/model_file.hpp"
 
 namespace gnssguard::report {
-namespace {
-
-std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
-  if (!reader.has(object)) return std::nullopt;
-  try {
-    return reader.number_attribute(object, name);
-  } catch (const DataError&) {
-    return std::nullopt;  // absent attribute: the figure or table cell that needs it says so
-  }
-}
-
-std::string optional_string(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
-  if (!reader.has(object)) return {};
-  return reader.optional_string_attribute(object, name).value_or("");
-}
-
-}  // namespace
 
 const DetectorInfo* DetectData::detector(const std::string& name) const {
   for (const DetectorInfo& info : detectors) {
@@ -58,43 +39,27 @@ const InputFile& ReportData::input(const std::string& role) const {
 }
 
 AlignData read_align_data(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
+  AlignFileReader reader(path);
   AlignData data;
-  for (const std::string& segment : reader.members(align_file::kSegments)) {
-    const std::string group = std::string(align_file::kSegments) + "/" + segment;
-    data.segment_sources.push_back(reader.string_attribute(group, "source"));
-    data.fixes += reader.read_vector(group + "/" + align_file::kLatDeg).size();
+  for (const std::string& name : reader.segment_names()) {
+    const AlignedSegment segment = reader.read_segment(name);
+    data.segment_sources.push_back(segment.source);
+    data.fixes += segment.fix_count();
   }
-  data.gaps = static_cast<std::int64_t>(optional_number(reader, align_file::kSummary, "gaps").value_or(0.0));
+  data.gaps = static_cast<std::int64_t>(reader.summary_gaps());
   return data;
 }
 
 LabelData read_label_data(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
+  LabelSet labels = read_label_file(path);
   LabelData data;
-  data.target_step_m = reader.read_vector(label_file::kTargetStepM);
-  data.split = reader.read_int64(label_file::kSplit, data.target_step_m.size());
-  data.gap_policy = optional_string(reader, label_file::kSummary, "gap_policy");
+  data.target_step_m = std::move(labels.target_step_m);
+  data.split = std::move(labels.split);
+  data.gap_policy = read_label_settings(path).gap_policy;
   return data;
 }
 
-ModelData read_model_data(const std::filesystem::path& path) {
-  const Hdf5Reader reader(path);
-  ModelData data;
-  data.train_loss = reader.read_vector(model_file::kTrainLoss);
-  data.validation_loss = reader.read_vector(model_file::kValidationLoss);
-  data.loss_name = optional_string(reader, model_file::kTraining, "loss");
-  data.best_epoch = static_cast<std::int64_t>(optional_number(reader, model_file::kTraining, "best_epoch").value_or(-1.0));
-  if (reader.has(model_file::kSearchObjective)) {
-    SearchTrace search;
-    search.objective = reader.read_vector(model_file::kSearchObjective);
-    search.objective_name = optional_string(reader, model_file::kSearch, "objective");
-    search.algorithm = optional_string(reader, model_file::kSearch, "algorithm");
-    search.best_trial = static_cast<std::int64_t>(optional_number(reader, model_file::kSearch, "best_trial").value_or(-1.0));
-    data.search = std::move(search);
-  }
-  return data;
-}
+ModelData read_model_data(const std::filesystem::path& path) { return read_model_history(path); }
 
 EvaluateData read_evaluate_data(const std::filesystem::path& path) {
   const EvaluateResult result = read_evaluate_file(path);

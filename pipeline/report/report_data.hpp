@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/provenance.hpp"
+#include "schema/model_file.hpp"
 #include "schema/named_matrix.hpp"
 
 namespace gnssguard::report {
@@ -32,20 +33,8 @@ struct LabelData {
   std::string gap_policy;
 };
 
-struct SearchTrace {
-  Eigen::VectorXd objective;
-  std::string objective_name;
-  std::string algorithm;
-  std::int64_t best_trial = -1;
-};
-
-struct ModelData {
-  Eigen::VectorXd train_loss;
-  Eigen::VectorXd validation_loss;
-  std::string loss_name;
-  std::int64_t best_epoch = -1;
-  std::optional<SearchTrace> search;
-};
+using SearchTrace = ModelSearchTrace;
+using ModelData = ModelHistory;  ///< model.h5 as schema/model_file's read_model_history reads it
 
 struct SplitPredictions {
   Eigen::VectorXd target_step_m;

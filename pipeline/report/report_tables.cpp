@@ -102,7 +102,7 @@ std::vector<std::string> gamma_row(const ReportData& data, const std::string& de
   const std::optional<double> validation_max_m = terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
   if (!validation_max_m) {
     throw DataError(
-        data.input("evaluate").path.string(), std::string(evaluate_file::kThresholdTerms) + "/validation",
+        data.input("evaluate").path.string(), evaluate_file::threshold_terms_path("validation"),
         "no validation maximum to compute gamma from (the report never takes it from the test split)");
   }
   return metric_row(label, paper::kGammaM, paper::kGnssPositionErrorM + *validation_max_m,

@@ -23,6 +23,9 @@ inline constexpr const char* kSeedSeed = "/seeds/seed";
 inline constexpr const char* kSeedMetrics = "/seeds/metrics";
 inline constexpr const char* kSeedSummary = "/seeds/summary";
 inline constexpr const char* kSeedSummaryRows = "/seeds/summary_rows";
+
+/// /threshold_terms/<split>.
+inline std::string threshold_terms_path(const std::string& split) { return std::string(kThresholdTerms) + "/" + split; }
 }  // namespace gnssguard::evaluate_file
 
 namespace gnssguard {

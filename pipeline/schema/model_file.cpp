@@ -93,6 +93,20 @@ Eigen::VectorXf read_parameters(const Hdf5Reader& reader, const std::filesystem:
                               alternative, stored.size()));
 }
 
+std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
+  if (!reader.has(object)) return std::nullopt;
+  try {
+    return reader.number_attribute(object, name);
+  } catch (const DataError&) {
+    return std::nullopt;  // absent attribute: the figure or table cell that needs it says so
+  }
+}
+
+std::string optional_string(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
+  if (!reader.has(object)) return {};
+  return reader.optional_string_attribute(object, name).value_or("");
+}
+
 }  // namespace
 
 std::string hidden_units_text(const std::vector<int>& hidden_units) { return fmt::format("{}", fmt::join(hidden_units, ",")); }
@@ -157,6 +171,24 @@ TrainedModel read_model_file(const std::filesystem::path& path) {
   t.shuffle = reader.integer_attribute(kTraining, "shuffle") != 0;
   t.seed = static_cast<std::uint64_t>(reader.integer_attribute(kTraining, "seed"));
   return trained;
+}
+
+ModelHistory read_model_history(const std::filesystem::path& path) {
+  const Hdf5Reader reader(path);
+  ModelHistory history;
+  history.train_loss = reader.read_vector(kTrainLoss);
+  history.validation_loss = reader.read_vector(kValidationLoss);
+  history.loss_name = optional_string(reader, kTraining, "loss");
+  history.best_epoch = static_cast<std::int64_t>(optional_number(reader, kTraining, "best_epoch").value_or(-1.0));
+  if (reader.has(kSearchObjective)) {
+    ModelSearchTrace search;
+    search.objective = reader.read_vector(kSearchObjective);
+    search.objective_name = optional_string(reader, kSearch, "objective");
+    search.algorithm = optional_string(reader, kSearch, "algorithm");
+    search.best_trial = static_cast<std::int64_t>(optional_number(reader, kSearch, "best_trial").value_or(-1.0));
+    history.search = std::move(search);
+  }
+  return history;
 }
 
 }  // namespace gnssguard

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -55,6 +56,28 @@ void write_model_file(const std::filesystem::path& output, const TrainedModel& t
 /// The network, scaling and training options (what evaluate and detect need) and the loss curves;
 /// not the search trace. DataError naming the file and dataset for a missing or mis-sized one.
 TrainedModel read_model_file(const std::filesystem::path& path);
+
+/// The search trace as the report shows it (/search).
+struct ModelSearchTrace {
+  Eigen::VectorXd objective;
+  std::string objective_name;
+  std::string algorithm;
+  std::int64_t best_trial = -1;
+};
+
+/// How the model was trained, as the report shows it: the loss curves, the loss, the best epoch and
+/// the search trace when there was a search.
+struct ModelHistory {
+  Eigen::VectorXd train_loss;
+  Eigen::VectorXd validation_loss;
+  std::string loss_name;         ///< empty when the file does not record it
+  std::int64_t best_epoch = -1;  ///< -1 when the file does not record it
+  std::optional<ModelSearchTrace> search;
+};
+
+/// The loss curves (DataError naming the file and dataset when missing or mis-sized), the loss name,
+/// best epoch and search trace (each absent when the file lacks it).
+ModelHistory read_model_history(const std::filesystem::path& path);
 
 /// "50" or "64,32".
 std::string hidden_units_text(const std::vector<int>& hidden_units);

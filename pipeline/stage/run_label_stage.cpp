@@ -1,8 +1,9 @@
 // label: align.h5 -> label.h5 (features, target step distance, splits, normalisation).
 #include <fmt/format.h>
 
-#include "align/align.hpp"
 #include "label/label.hpp"
+#include "schema/align_file.hpp"
+#include "schema/label_file.hpp"
 #include "stage/stage_commands.hpp"
 #include "stage/stage_context.hpp"
 
@@ -16,7 +17,7 @@ std::string run_label_stage(const StageArguments& arguments, const CLI::App&) {
   LabelBuilder builder(options, context.manifest_source());
   for_each_aligned_segment(context.input("align"), [&](const AlignedSegment& segment) { builder.add_segment(segment); });
   const LabelSet labels = std::move(builder).finish();
-  write_label_file(context.output, labels, options, context.provenance);
+  write_label_file(context.output, labels, options.settings_record(), context.provenance);
   return fmt::format("label: {} samples (train {}, validation {}, test {}; {} gap steps dropped) -> {}", labels.size(),
                      labels.count(kSplitTrain), labels.count(kSplitValidation), labels.count(kSplitTest),
                      labels.gap_steps_dropped, context.output.string());

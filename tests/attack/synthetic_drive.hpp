@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "core/vehicle_geometry.hpp"
 #include "geo/haversine.hpp"
 

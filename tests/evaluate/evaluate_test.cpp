@@ -87,10 +87,10 @@ TEST(EvaluateSeeds, TheModelsSeedIsReadNotTrainedAgain) {
 TEST(EvaluateSeeds, AModelIsTrainedOnTheLabelFileItsProvenanceHashes) {
   const testing::ScratchDir dir("evaluate-trained-on");
   const LabelSet labels = drive_labels();
-  write_label_file(dir / "label.h5", labels, LabelOptions{}, Provenance{});
+  write_label_file(dir / "label.h5", labels, LabelOptions{}.settings_record(), Provenance{});
   LabelSet other = labels;
   other.target_step_m.array() += 1.0;
-  write_label_file(dir / "other.h5", other, LabelOptions{}, Provenance{});
+  write_label_file(dir / "other.h5", other, LabelOptions{}.settings_record(), Provenance{});
   write_model_file(dir / "model.h5", train_model(labels, small_training(7)), trained_on_provenance(dir / "label.h5"));
   EXPECT_TRUE(model_trained_on(dir / "model.h5", dir / "label.h5"));
   EXPECT_FALSE(model_trained_on(dir / "model.h5", dir / "other.h5"));

@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "align/align.hpp"
 #include "core/error.hpp"
 #include "core/provenance.hpp"
 #include "hdf5_schema.hpp"
-#include "ingest/ingest_file.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/provenance_attributes.hpp"
-#include "label/label.hpp"
+#include "schema/align_file.hpp"
+#include "schema/ingest_file.hpp"
+#include "schema/label_file.hpp"
 #include "scratch_folder.hpp"
 
 namespace {
@@ -173,8 +173,8 @@ void read_with_stage_reader(Reader reader, const fs::path& path) {
     case kReadAligned: (void)gnssguard::read_aligned_file(path); break;
     case kReadIngest: {
       // What gnssguard-align does with its input before aligning: every segment's streams.
-      const gnssguard::Hdf5Reader file(path);
-      for (const std::string& name : file.members("/segments")) (void)gnssguard::read_segment_streams(file, "/segments/" + name);
+      gnssguard::IngestFileReader file(path);
+      for (const std::string& name : file.segment_names()) (void)file.read_segment(name);
       break;
     }
     default: (void)gnssguard::read_provenance(path);

@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
     label_options.split = LabelSplit::fractions;
     const gnssguard::LabelSet labels =
         gnssguard::make_labels(gnssguard::read_aligned_file(files / "align.h5"), label_options, "");
-    gnssguard::write_label_file(files / "label.h5", labels, label_options, provenance);
+    gnssguard::write_label_file(files / "label.h5", labels, label_options.settings_record(), provenance);
     // Each reader on its own file, then files from another stage (align.h5 where label.h5 belongs...).
     write_seed(corpus / "ingest_as_ingest", encode_file(kReadIngest, files / "ingest.h5"));
     write_seed(corpus / "align_as_align", encode_file(kReadAligned, files / "align.h5"));

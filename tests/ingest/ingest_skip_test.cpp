@@ -7,7 +7,7 @@
 #include "ingest/ingest_file.hpp"
 #include "ingest/segment_reader.hpp"
 #include "io/hdf5_reader.hpp"
-#include "io/hdf5_writer.hpp"
+#include "schema/ingest_file.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -35,9 +35,9 @@ TEST(IngestSkip, ABadSegmentIsSkippedAndTheNextTakesItsNumber) {
     if (segment == "bad") throw DataError("bad", "", "corrupted");
     return good;
   };
-  Hdf5Writer writer(dir / "ingest.h5");
+  IngestFileWriter writer(dir / "ingest.h5");
   const IngestSummary summary = ingest_segments(writer, {"bad", "good"}, read, skip_options(), {});
-  writer.commit();
+  writer.finish(summary, Provenance{});
   EXPECT_EQ(summary.segments_ingested, 1u);
   ASSERT_EQ(summary.skipped.size(), 1u);
   EXPECT_NE(summary.skipped[0].find("corrupted"), std::string::npos);
@@ -48,7 +48,7 @@ TEST(IngestSkip, AnErrorWritingTheSegmentIsNotSkipped) {
   const testing::ScratchDir dir("ingest-skip-write");
   SegmentStreams unwritable = read_segment(testing::real_segment_dir());
   unwritable.can_speed.columns = {"speed_mps", "extra"};  // one column of values: the writer refuses two names
-  Hdf5Writer writer(dir / "ingest.h5");
+  IngestFileWriter writer(dir / "ingest.h5");
   EXPECT_THROW(ingest_segments(writer, {"segment"}, [&](const fs::path&) { return unwritable; }, skip_options(), {}),
                DataError);
 }

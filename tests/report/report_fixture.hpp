@@ -118,10 +118,12 @@ inline void write_label(const std::filesystem::path& path, const FixtureValues& 
   writer.write("/samples/segment", zeros, units("1"));
   writer.write("/samples/fix_index", index, units("1"));
   writer.write("/samples/split", split, units("1"));
+  writer.write("/samples/gap", std::vector<std::uint8_t>(static_cast<std::size_t>(n), 0), units("1"));
   writer.write("/normalization/min", Eigen::VectorXd(Eigen::Vector3d(25.0, 0.0, -0.5)), units("1"));
   writer.write("/normalization/max", Eigen::VectorXd(Eigen::Vector3d(25.0, 0.0, 0.5)), units("1"));
   writer.create_group("/summary");
   writer.set_attribute("/summary", "samples", std::int64_t{n});
+  writer.set_attribute("/summary", "gap_steps_dropped", std::int64_t{0});
   writer.set_attribute("/summary", "gap_policy", std::string("drop"));
   writer.set_attribute("/summary", "split", std::string("fractions"));
   writer.commit();

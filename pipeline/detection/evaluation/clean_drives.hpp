@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "detection/thresholds/designed_threshold.hpp"
 #include "detection/registry/detector_spec.hpp"
 #include "detection/thresholds/car_tail.hpp"  // route_of

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "detection/tracks/external_trace.hpp"
 #include "label/label.hpp"
 #include "schema/detect_file.hpp"

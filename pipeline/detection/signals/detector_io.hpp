@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 
 namespace gnssguard {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "io/route_file.hpp"
 #include "attack/scenario.hpp"
 

@@ -1,5 +1,5 @@
 // The native-rate sensor streams of one comma2k19 segment, as ingest reads them from the .npy tree
-// and stores them in ingest.h5. Value types only; reading lives in segment_reader.hpp.
+// and stores them in ingest.h5. Value types only; reading the tree lives in ingest/segment_reader.hpp.
 #pragma once
 
 #include <Eigen/Core>
