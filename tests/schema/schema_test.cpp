@@ -116,6 +116,96 @@ TEST(ModelFile, WhatIsWrittenIsReadBack) {
   EXPECT_EQ(read.seconds, 1.5);
 }
 
+SensorStream stream(std::vector<std::string> columns, double first_s) {
+  SensorStream result;
+  result.t_boot_s = (Eigen::VectorXd(3) << first_s, first_s + 0.1, first_s + 0.2).finished();
+  result.value = Eigen::MatrixXd::Constant(3, static_cast<Eigen::Index>(columns.size()), first_s);
+  result.columns = std::move(columns);
+  return result;
+}
+
+TEST(IngestFile, WhatIsWrittenIsReadBackSegmentBySegment) {
+  const testing::ScratchDir dir("schema-ingest");
+  SegmentStreams streams;
+  streams.source = "route/3";
+  streams.gnss_ublox = stream(gnss_ublox_columns(), 1.0);
+  streams.can_speed = stream({"speed_mps"}, 2.0);
+  streams.can_steering = stream({"steering_deg"}, 3.0);
+  streams.accelerometer = stream({"accel_forward_mps2", "accel_right_mps2", "accel_down_mps2"}, 4.0);
+  streams.gyro = stream({"gyro_forward_radps", "gyro_right_radps", "gyro_down_radps"}, 5.0);
+  IngestFileWriter writer(dir / "ingest.h5");
+  writer.write_segment(0, streams);
+  writer.finish({1, 1, {}}, Provenance{});
+  IngestFileReader reader(dir / "ingest.h5");
+  ASSERT_EQ(reader.segment_names(), std::vector<std::string>{"0"});
+  const SegmentStreams read = reader.read_segment("0");
+  EXPECT_EQ(read.source, "route/3");
+  EXPECT_EQ(read.gnss_ublox.value, streams.gnss_ublox.value);
+  EXPECT_EQ(read.accelerometer.columns, streams.accelerometer.columns);
+  ASSERT_TRUE(read.gyro.has_value());
+  EXPECT_EQ(read.gyro->t_boot_s, streams.gyro->t_boot_s);
+  EXPECT_FALSE(read.wheel_speed.has_value());
+  EXPECT_FALSE(read.global_pose.has_value());
+}
+
+TEST(AlignFile, WhatIsWrittenIsReadBackUnderTheSegmentNamesGiven) {
+  const testing::ScratchDir dir("schema-align");
+  AlignedSegment segment;
+  segment.source = "route/7";
+  const Eigen::VectorXd ramp = (Eigen::VectorXd(2) << 1.0, 2.0).finished();
+  for (Eigen::VectorXd* column : {&segment.t_boot_s, &segment.t_utc_s, &segment.lat_deg, &segment.lon_deg,
+                                  &segment.gnss_speed_mps, &segment.bearing_deg, &segment.can_speed_mps,
+                                  &segment.steering_deg, &segment.accel_forward_mps2, &segment.accel_right_mps2,
+                                  &segment.accel_down_mps2}) {
+    *column = ramp;
+  }
+  segment.dt_s = (Eigen::VectorXd(2) << 1.0, kNaN).finished();
+  segment.gap = {1, 0};
+  AlignFileWriter writer(dir / "align.h5");
+  writer.write_segment("12", segment, {2, 0, 1});
+  AlignFileSummary summary;
+  summary.segments = 1;
+  summary.gaps = 1;
+  writer.finish(summary, Provenance{});
+  AlignFileReader reader(dir / "align.h5");
+  ASSERT_EQ(reader.segment_names(), std::vector<std::string>{"12"});
+  EXPECT_EQ(reader.summary_gaps(), 1u);
+  const AlignedSegment read = reader.read_segment("12");
+  EXPECT_EQ(read.source, "route/7");
+  EXPECT_TRUE(same_values(read.dt_s, segment.dt_s));
+  EXPECT_EQ(read.lat_deg, segment.lat_deg);
+  EXPECT_EQ(read.gap, segment.gap);
+  EXPECT_FALSE(read.has_gyro());
+  EXPECT_EQ(read_aligned_file(dir / "align.h5").size(), 1u);
+}
+
+TEST(LabelFile, WhatIsWrittenIsReadBackWithTheSettingsItRecords) {
+  const testing::ScratchDir dir("schema-label");
+  LabelSet labels;
+  labels.feature_names = {"can_speed_mps"};
+  labels.features = (Eigen::MatrixXd(2, 1) << 10.0, 20.0).finished();
+  labels.target_step_m = labels.dt_s = labels.can_speed_mps = labels.gnss_speed_mps =
+      (Eigen::VectorXd(2) << 1.0, 2.0).finished();
+  labels.segment = {0, 0};
+  labels.fix_index = {0, 1};
+  labels.split = {kSplitTrain, kSplitTest};
+  labels.gap = {0, 1};
+  labels.normalization_min = Eigen::VectorXd::Constant(1, 10.0);
+  labels.normalization_max = Eigen::VectorXd::Constant(1, 20.0);
+  labels.gap_steps_dropped = 3;
+  write_label_file(dir / "label.h5", labels, {"segments", "keep", 6371000.0}, Provenance{});
+  const LabelSet read = read_label_file(dir / "label.h5");
+  EXPECT_EQ(read.features, labels.features);
+  EXPECT_EQ(read.split, labels.split);
+  EXPECT_EQ(read.gap, labels.gap);
+  EXPECT_EQ(read.gap_steps_dropped, 3u);
+  EXPECT_EQ(read.count(kSplitTest), 1u);
+  const LabelSettingsRecord settings = read_label_settings(dir / "label.h5");
+  EXPECT_EQ(settings.split, "segments");
+  EXPECT_EQ(settings.gap_policy, "keep");
+  EXPECT_EQ(settings.earth_radius_m, 6371000.0);
+}
+
 // Before issue 12 a Keras model stored PyTorch's two bias vectors per layer (b_ih, b_hh): such a
 // model.h5 still reads, its biases folded into Keras's one (b_ih + b_hh), predicting the same.
 TEST(ModelFile, AnOlderTwoBiasKerasModelReadsWithItsBiasesFoldedIntoOne) {
