@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <span>
 #include <iostream>
+#include <span>
 
 #include "core/error.hpp"
 #include "core/parallel_for.hpp"
@@ -201,7 +201,9 @@ EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, 
     result.splits.push_back(split_record(labels, baselines, split, options.histogram_bins));
     splits.push_back(std::move(split));
   }
-  if (splits.empty()) throw DataError(label_file, label_file::kSplit, "no validation or test sample to evaluate");
+  if (splits.empty()) {
+    throw DataError(label_file, label_file::kSplit, "no validation or test sample to evaluate");
+  }
   const SplitEvaluation& primary = splits.back();  // test when there is one
   if (!options.seeds.empty()) result.seed_spread = seed_spread(trained, labels, primary, options.seeds, trained_on_labels);
   result.can_speed_scale = baselines.can_speed_scale;

@@ -59,7 +59,8 @@ void write_aligned_segment(Hdf5Writer& writer, const std::string& group, const A
       writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
     }
   }
-  writer.write(group + kGap, segment.gap, {"1", {}, "1 where the step from this fix to the next is a dropped epoch"});
+  writer.write(group + kGap, segment.gap,
+               {"1", {}, "1 where the step from this fix to the next is a dropped epoch"});
 }
 
 AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string& group) {
@@ -67,9 +68,11 @@ AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string&
   segment.source = reader.string_attribute(group, "source");
   segment.t_boot_s = reader.read_vector(group + kTBootS);
   const Eigen::Index count = segment.t_boot_s.size();
-  for (const Column& column : fix_columns()) segment.*column.member = reader.read_vector(group + "/" + column.name, count);
+  for (const Column& column : fix_columns())
+    segment.*column.member = reader.read_vector(group + "/" + column.name, count);
   if (reader.has(group + kGyroDownRadps)) {
-    for (const Column& column : gyro_columns()) segment.*column.member = reader.read_vector(group + "/" + column.name, count);
+    for (const Column& column : gyro_columns())
+      segment.*column.member = reader.read_vector(group + "/" + column.name, count);
   }
   segment.gap = reader.read_uint8(group + kGap, count);
   return segment;
@@ -86,7 +89,8 @@ void AlignFileWriter::write_segment(const std::string& name, const AlignedSegmen
   const std::string group = segment_group(name);
   write_aligned_segment(writer_, group, segment);
   writer_.set_attribute(group, "fixes_in", static_cast<std::int64_t>(summary.fixes_in));
-  writer_.set_attribute(group, "fixes_dropped_outside_span", static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
+  writer_.set_attribute(group, "fixes_dropped_outside_span",
+                        static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
   writer_.set_attribute(group, "gaps", static_cast<std::int64_t>(summary.gaps));
   writer_.release_cached_metadata();
 }
@@ -95,7 +99,8 @@ void AlignFileWriter::finish(const AlignFileSummary& summary, const Provenance& 
   writer_.create_group(kSummary);
   writer_.set_attribute(kSummary, "segments", static_cast<std::int64_t>(summary.segments));
   writer_.set_attribute(kSummary, "fixes_in", static_cast<std::int64_t>(summary.fixes_in));
-  writer_.set_attribute(kSummary, "fixes_dropped_outside_span", static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
+  writer_.set_attribute(kSummary, "fixes_dropped_outside_span",
+                        static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
   writer_.set_attribute(kSummary, "gaps", static_cast<std::int64_t>(summary.gaps));
   writer_.set_attribute(kSummary, "latency_s", summary.latency_s);
   writer_.set_attribute(kSummary, "gap_threshold_s", summary.gap_threshold_s);
@@ -120,7 +125,8 @@ std::size_t AlignFileReader::summary_gaps() const {
   }
 }
 
-void for_each_aligned_segment(const std::filesystem::path& path, const std::function<void(const AlignedSegment&)>& visit) {
+void for_each_aligned_segment(const std::filesystem::path& path,
+                              const std::function<void(const AlignedSegment&)>& visit) {
   AlignFileReader reader(path);
   for (const std::string& name : reader.segment_names()) visit(reader.read_segment(name));
 }

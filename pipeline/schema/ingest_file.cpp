@@ -67,7 +67,8 @@ SegmentStreams read_segment_streams(const Hdf5Reader& reader, const std::string&
   streams.gnss_ublox = read_stream(reader, group + kGnssUblox);
   if (streams.gnss_ublox.value.cols() != static_cast<Eigen::Index>(gnss_ublox_columns().size())) {
     throw DataError(reader.path().string(), group + kGnssUblox + kValue,
-                    fmt::format("expected {} columns, found {}", gnss_ublox_columns().size(), streams.gnss_ublox.value.cols()));
+                    fmt::format("expected {} columns, found {}", gnss_ublox_columns().size(),
+                                streams.gnss_ublox.value.cols()));
   }
   streams.can_speed = read_stream(reader, group + kCanSpeed);
   streams.can_steering = read_stream(reader, group + kCanSteering);
@@ -88,10 +89,13 @@ SegmentStreams read_segment_streams(const Hdf5Reader& reader, const std::string&
 
 }  // namespace
 
-std::string ingest_file::segment_group(const std::string& name) { return std::string(kSegments) + "/" + name; }
+std::string ingest_file::segment_group(const std::string& name) {
+  return std::string(kSegments) + "/" + name;
+}
 
 const std::vector<std::string>& gnss_ublox_columns() {
-  static const std::vector<std::string> columns = {"lat_deg", "lon_deg", "speed_mps", "utc_timestamp_ms", "altitude_m", "bearing_deg"};
+  static const std::vector<std::string> columns = {"lat_deg",          "lon_deg",    "speed_mps",
+                                                   "utc_timestamp_ms", "altitude_m", "bearing_deg"};
   return columns;
 }
 

@@ -19,8 +19,8 @@ std::size_t LabelSet::count(SplitId id) const {
   return static_cast<std::size_t>(std::count(split.begin(), split.end(), static_cast<std::int64_t>(id)));
 }
 
-void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelSettingsRecord& settings,
-                      const Provenance& provenance) {
+void write_label_file(const std::filesystem::path& output, const LabelSet& labels,
+                      const LabelSettingsRecord& settings, const Provenance& provenance) {
   Hdf5Writer writer(output);
   const std::string units = units_from_names(labels.feature_names);
   writer.write(kFeatures, labels.features, {units, labels.feature_names, "raw, not normalised"});
@@ -54,7 +54,9 @@ LabelSet read_label_file(const std::filesystem::path& path) {
   const Eigen::Index count = labels.features.rows();
   labels.feature_names = reader.strings_attribute(kFeatures, "names");
   if (static_cast<Eigen::Index>(labels.feature_names.size()) != labels.features.cols()) {
-    throw DataError(path.string(), kFeatures, fmt::format("{} names for {} columns", labels.feature_names.size(), labels.features.cols()));
+    throw DataError(
+        path.string(), kFeatures,
+        fmt::format("{} names for {} columns", labels.feature_names.size(), labels.features.cols()));
   }
   labels.target_step_m = reader.read_vector(kTargetStepM, count);
   labels.dt_s = reader.read_vector(kDtS, count);
@@ -66,7 +68,8 @@ LabelSet read_label_file(const std::filesystem::path& path) {
   labels.gap = reader.read_uint8(kGap, count);
   labels.normalization_min = reader.read_vector(kNormalizationMin, labels.features.cols());
   labels.normalization_max = reader.read_vector(kNormalizationMax, labels.features.cols());
-  labels.gap_steps_dropped = static_cast<std::size_t>(reader.integer_attribute(kSummary, "gap_steps_dropped"));
+  labels.gap_steps_dropped =
+      static_cast<std::size_t>(reader.integer_attribute(kSummary, "gap_steps_dropped"));
   return labels;
 }
 

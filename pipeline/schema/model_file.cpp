@@ -93,7 +93,8 @@ Eigen::VectorXf read_parameters(const Hdf5Reader& reader, const std::filesystem:
                               alternative, stored.size()));
 }
 
-std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
+std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object,
+                                      const std::string& name) {
   if (!reader.has(object)) return std::nullopt;
   try {
     return reader.number_attribute(object, name);
@@ -179,13 +180,15 @@ ModelHistory read_model_history(const std::filesystem::path& path) {
   history.train_loss = reader.read_vector(kTrainLoss);
   history.validation_loss = reader.read_vector(kValidationLoss);
   history.loss_name = optional_string(reader, kTraining, "loss");
-  history.best_epoch = static_cast<std::int64_t>(optional_number(reader, kTraining, "best_epoch").value_or(-1.0));
+  history.best_epoch =
+      static_cast<std::int64_t>(optional_number(reader, kTraining, "best_epoch").value_or(-1.0));
   if (reader.has(kSearchObjective)) {
     ModelSearchTrace search;
     search.objective = reader.read_vector(kSearchObjective);
     search.objective_name = optional_string(reader, kSearch, "objective");
     search.algorithm = optional_string(reader, kSearch, "algorithm");
-    search.best_trial = static_cast<std::int64_t>(optional_number(reader, kSearch, "best_trial").value_or(-1.0));
+    search.best_trial =
+        static_cast<std::int64_t>(optional_number(reader, kSearch, "best_trial").value_or(-1.0));
     history.search = std::move(search);
   }
   return history;

@@ -153,10 +153,10 @@ TEST(AlignFile, WhatIsWrittenIsReadBackUnderTheSegmentNamesGiven) {
   AlignedSegment segment;
   segment.source = "route/7";
   const Eigen::VectorXd ramp = (Eigen::VectorXd(2) << 1.0, 2.0).finished();
-  for (Eigen::VectorXd* column : {&segment.t_boot_s, &segment.t_utc_s, &segment.lat_deg, &segment.lon_deg,
-                                  &segment.gnss_speed_mps, &segment.bearing_deg, &segment.can_speed_mps,
-                                  &segment.steering_deg, &segment.accel_forward_mps2, &segment.accel_right_mps2,
-                                  &segment.accel_down_mps2}) {
+  for (Eigen::VectorXd* column :
+       {&segment.t_boot_s, &segment.t_utc_s, &segment.lat_deg, &segment.lon_deg, &segment.gnss_speed_mps,
+        &segment.bearing_deg, &segment.can_speed_mps, &segment.steering_deg, &segment.accel_forward_mps2,
+        &segment.accel_right_mps2, &segment.accel_down_mps2}) {
     *column = ramp;
   }
   segment.dt_s = (Eigen::VectorXd(2) << 1.0, kNaN).finished();

@@ -34,7 +34,10 @@ void check_coordinates(const SpoofedTrack& track, const std::string& file, const
   for (Eigen::Index i = 0; i < track.lat_deg.size(); ++i) {
     const double lat = track.lat_deg[i], lon = track.lon_deg[i];
     if (!(std::abs(lat) <= 90.0) || !(std::abs(lon) <= 180.0)) {
-      throw DataError(file, group + "/" + kSpoofedLatDeg, fmt::format("fix {}: ({}, {}) is not a latitude in [-90, 90] and a longitude in [-180, 180]", i, lat, lon));
+      throw DataError(
+          file, group + "/" + kSpoofedLatDeg,
+          fmt::format("fix {}: ({}, {}) is not a latitude in [-90, 90] and a longitude in [-180, 180]", i,
+                      lat, lon));
     }
   }
 }
