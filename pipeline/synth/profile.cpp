@@ -15,7 +15,7 @@ namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr std::size_t kDownAxis = 2;
 
-// The second real drive of issue 12 (../shared/notes/detection.md): a logger writing 6 decimals,
+// The second real drive of issue 12 (as measured there, docs/synthetic-data.md): a logger writing 6 decimals,
 // a phone gyro on the dashboard at about 10 Hz projected on the vertical (scale 10-20 % off,
 // correlation 0.8-0.9 with the course rate, bias about 0.1 deg/s), CAN 1-2 % low with up to
 // 0.1 s latency, urban driving standing a quarter of the time with sharp turns at 5-12 m/s.

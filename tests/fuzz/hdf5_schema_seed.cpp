@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
     gnssguard::run_ingest(argv[1], files / "ingest.h5", {}, provenance, [](const std::string&) {});
     gnssguard::run_align(files / "ingest.h5", files / "align.h5", {}, provenance);
     gnssguard::LabelOptions label_options;
-    label_options.split = LabelSplit::fractions;
+    label_options.split = gnssguard::LabelSplit::fractions;
     const gnssguard::LabelSet labels =
         gnssguard::make_labels(gnssguard::read_aligned_file(files / "align.h5"), label_options, "");
     gnssguard::write_label_file(files / "label.h5", labels, label_options.settings_record(), provenance);
