@@ -28,7 +28,8 @@ fs::path make_copies(int count) {
   if (fs::exists(root / "route" / std::to_string(count - 1))) return root;
   fs::remove_all(root);
   fs::create_directories(root / "route");
-  for (int i = 0; i < count; ++i) fs::copy(real_segment(), root / "route" / std::to_string(i), fs::copy_options::recursive);
+  for (int i = 0; i < count; ++i)
+    fs::copy(real_segment(), root / "route" / std::to_string(i), fs::copy_options::recursive);
   return root;
 }
 
@@ -59,21 +60,34 @@ void IngestStageManySegments(benchmark::State& state) {
   state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_kb()) / 1024.0;
 }
 // Run 1 first, then more: peak RSS is a process high-water mark, so flat numbers mean flat memory.
-BENCHMARK(IngestStageManySegments)->Arg(1)->Arg(8)->Arg(32)->Arg(96)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(IngestStageManySegments)
+    ->Arg(1)
+    ->Arg(8)
+    ->Arg(32)
+    ->Arg(96)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 // align reads ingest.h5 one segment at a time and writes align.h5 one segment at a time: flat too.
 void AlignStageManySegments(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));
   const fs::path root = make_copies(count);
   const fs::path ingest_output = root.string() + "-ingest.h5";
-  if (!fs::exists(ingest_output)) run_ingest(root, ingest_output, IngestOptions{}, make_provenance("ingest", "", 1, {}), {});
+  if (!fs::exists(ingest_output))
+    run_ingest(root, ingest_output, IngestOptions{}, make_provenance("ingest", "", 1, {}), {});
   const fs::path output = root.string() + "-align.h5";
   const Provenance provenance = make_provenance("align", "", 1, {});
   for (auto _ : state) run_align(ingest_output, output, AlignOptions{}, provenance);
   state.counters["segments"] = count;
   state.counters["peak_rss_MB"] = static_cast<double>(peak_rss_kb()) / 1024.0;
 }
-BENCHMARK(AlignStageManySegments)->Arg(1)->Arg(8)->Arg(32)->Arg(96)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(AlignStageManySegments)
+    ->Arg(1)
+    ->Arg(8)
+    ->Arg(32)
+    ->Arg(96)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
 
 }  // namespace
 

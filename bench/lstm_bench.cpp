@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "model/lstm_predictor.hpp"
 #include "core/random_numbers.hpp"
+#include "model/lstm_predictor.hpp"
 #include "model/trainer.hpp"
 
 namespace gnssguard {
@@ -31,7 +31,8 @@ SequenceSet synthetic_set(Eigen::Index count, int window, std::uint64_t seed) {
   set.inputs.resize(count, 3 * window);
   set.targets.resize(count);
   for (Eigen::Index r = 0; r < count; ++r) {
-    for (Eigen::Index k = 0; k < set.inputs.cols(); ++k) set.inputs(r, k) = static_cast<float>(uniform_01(engine));
+    for (Eigen::Index k = 0; k < set.inputs.cols(); ++k)
+      set.inputs(r, k) = static_cast<float>(uniform_01(engine));
     const Eigen::Index last = 3 * (window - 1);
     set.targets[r] = 2.0f * set.inputs(r, last) + 0.1f * std::sin(3.0f * set.inputs(r, last + 1));
   }
@@ -45,12 +46,17 @@ void BM_SingleStepInference(benchmark::State& state) {
   std::vector<float> sample(static_cast<std::size_t>(3 * window));
   Eigen::Index row = 0;
   for (auto _ : state) {
-    for (std::size_t k = 0; k < sample.size(); ++k) sample[k] = samples.inputs(row, static_cast<Eigen::Index>(k));
+    for (std::size_t k = 0; k < sample.size(); ++k)
+      sample[k] = samples.inputs(row, static_cast<Eigen::Index>(k));
     benchmark::DoNotOptimize(predictor.predict(sample));
     row = (row + 1) % samples.size();
   }
 }
-BENCHMARK(BM_SingleStepInference)->Arg(1)->Arg(10)->Unit(benchmark::kNanosecond)->Repetitions(5)
+BENCHMARK(BM_SingleStepInference)
+    ->Arg(1)
+    ->Arg(10)
+    ->Unit(benchmark::kNanosecond)
+    ->Repetitions(5)
     ->ReportAggregatesOnly(true);
 
 void BM_BatchPredictValidationSet(benchmark::State& state) {

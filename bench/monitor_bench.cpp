@@ -8,10 +8,10 @@
 #include <cmath>
 #include <vector>
 
-#include "geo/enu.hpp"
 #include "detection/detectors/monitor/consistency_monitor.hpp"
 #include "detection/detectors/monitor/drive_monitor.hpp"
 #include "detection/thresholds/monitor_thresholds.hpp"
+#include "geo/enu.hpp"
 
 namespace {
 
@@ -55,15 +55,22 @@ void BM_MonitorPerFix(benchmark::State& state) {
         monitor.push_speed(ts, 12.0);
         monitor.push_heading_rate(ts, yaw_rate(ts));
       }
-      alarms += monitor.push_fix(t, drive.lat_deg[static_cast<std::size_t>(i)], drive.lon_deg[static_cast<std::size_t>(i)]).alarm;
+      alarms += monitor
+                    .push_fix(t, drive.lat_deg[static_cast<std::size_t>(i)],
+                              drive.lon_deg[static_cast<std::size_t>(i)])
+                    .alarm;
     }
   }
   benchmark::DoNotOptimize(alarms);
   state.SetItemsProcessed(state.iterations() * kFixes);
   // CPU seconds per fix (shown with an SI prefix: 300n = 0.3 us).
-  state.counters["s_per_fix"] = benchmark::Counter(kFixes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_fix"] =
+      benchmark::Counter(kFixes, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_TEMPLATE(BM_MonitorPerFix, gnssguard::ConsistencyMonitor)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_MonitorPerFix, gnssguard::ConsistencyMonitor)
+    ->Arg(1)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_MonitorPerFix, gnssguard::DriveMonitor)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace

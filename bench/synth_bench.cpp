@@ -26,8 +26,8 @@ void BM_GenerateSegments(benchmark::State& state) {
     gnssguard::synth::write_synthetic_tree(options);
   }
   std::filesystem::remove_all(out);
-  state.counters["segments_per_s"] = benchmark::Counter(static_cast<double>(segments * state.iterations()),
-                                                        benchmark::Counter::kIsRate);
+  state.counters["segments_per_s"] =
+      benchmark::Counter(static_cast<double>(segments * state.iterations()), benchmark::Counter::kIsRate);
   state.counters["peak_rss_MB"] = peak_rss_mb();
 }
 BENCHMARK(BM_GenerateSegments)->Arg(1)->Arg(10)->Arg(40)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -2,12 +2,12 @@
 // time and the test-split metrics; bench/compare_pytorch.py runs it next to PyTorch.
 // Usage: bench_train_label LABEL.h5 [--epochs N] [--seed S] [--window W] [--loss mae|mse|huber]
 #include <H5Cpp.h>
+#include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,8 +52,10 @@ Label read_label(const std::string& path) {
   const std::vector<double> upper = read_doubles(file, "/normalization/max", unused);
   std::vector<double> segment(target.size(), 0.0);
   if (file.nameExists("/samples/segment")) segment = read_doubles(file, "/samples/segment", unused);
-  if (dims.size() != 2 || dims[0] != target.size() || dims[1] != lower.size() || upper.size() != lower.size()) {
-    throw std::runtime_error(path + ": /samples/features: expected N x F matching target_step_m and normalization");
+  if (dims.size() != 2 || dims[0] != target.size() || dims[1] != lower.size() ||
+      upper.size() != lower.size()) {
+    throw std::runtime_error(path +
+                             ": /samples/features: expected N x F matching target_step_m and normalization");
   }
   Label label;
   label.features = static_cast<int>(dims[1]);
@@ -84,17 +86,23 @@ Label read_label(const std::string& path) {
 
 int main(int argc, char** argv) {
   try {
-    if (argc < 2) throw std::runtime_error("usage: bench_train_label LABEL.h5 [--epochs N] [--seed S] [--window W]");
+    if (argc < 2)
+      throw std::runtime_error("usage: bench_train_label LABEL.h5 [--epochs N] [--seed S] [--window W]");
     gnssguard::TrainOptions options;
     gnssguard::LstmConfig config;
     for (int k = 2; k + 1 < argc; k += 2) {
       const std::string key = argv[k];
       const std::string value = argv[k + 1];
-      if (key == "--epochs") options.epochs = std::stoi(value);
-      else if (key == "--seed") options.seed = std::stoull(value);
-      else if (key == "--window") config.window = std::stoi(value);
-      else if (key == "--loss") options.loss.kind = gnssguard::loss_kind_from_string(value);
-      else throw std::runtime_error("unknown option " + key);
+      if (key == "--epochs")
+        options.epochs = std::stoi(value);
+      else if (key == "--seed")
+        options.seed = std::stoull(value);
+      else if (key == "--window")
+        config.window = std::stoi(value);
+      else if (key == "--loss")
+        options.loss.kind = gnssguard::loss_kind_from_string(value);
+      else
+        throw std::runtime_error("unknown option " + key);
     }
     const Label label = read_label(argv[1]);
     config.input_features = label.features;
@@ -107,13 +115,14 @@ int main(int argc, char** argv) {
     const Eigen::VectorXf predicted = gnssguard::predict(result.model, sets[2].inputs);
     const Eigen::ArrayXd error = (predicted - sets[2].targets).cast<double>().array().abs();
     const double count = static_cast<double>(std::max<Eigen::Index>(1, error.size()));
-    std::printf("%s\n", fmt::format("{{\"tool\": \"gnssguard\", \"train_seconds\": {:.4f}, \"epochs\": {}, "
-                                    "\"best_epoch\": {}, \"train\": {}, \"validation\": {}, \"test\": {}, "
-                                    "\"test_mae_m\": {:.6f}, \"test_rmse_m\": {:.6f}, \"test_max_m\": {:.6f}}}",
-                                    result.seconds, result.train_loss.size(), result.best_epoch, sets[0].size(),
-                                    sets[1].size(), sets[2].size(), error.sum() / count,
-                                    std::sqrt(error.square().sum() / count), error.size() ? error.maxCoeff() : 0.0)
-                            .c_str());
+    std::printf("%s\n",
+                fmt::format("{{\"tool\": \"gnssguard\", \"train_seconds\": {:.4f}, \"epochs\": {}, "
+                            "\"best_epoch\": {}, \"train\": {}, \"validation\": {}, \"test\": {}, "
+                            "\"test_mae_m\": {:.6f}, \"test_rmse_m\": {:.6f}, \"test_max_m\": {:.6f}}}",
+                            result.seconds, result.train_loss.size(), result.best_epoch, sets[0].size(),
+                            sets[1].size(), sets[2].size(), error.sum() / count,
+                            std::sqrt(error.square().sum() / count), error.size() ? error.maxCoeff() : 0.0)
+                    .c_str());
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "bench_train_label: %s\n", error.what());

@@ -10,10 +10,10 @@
 #include <algorithm>
 #include <iostream>
 
-#include "stage/stage_main.hpp"
-#include "stage/stage_registry.hpp"
 #include "experiment/driver.hpp"
 #include "experiment/slurm_executor.hpp"
+#include "stage/stage_main.hpp"
+#include "stage/stage_registry.hpp"
 
 namespace {
 using namespace gnssguard;
@@ -21,9 +21,12 @@ using namespace gnssguard;
 /// The options that say which experiment and which of its outputs: run, status and cancel share them.
 CLI::Option* add_experiment_options(CLI::App& app, DriverOptions& options, std::uint64_t& seed) {
   app.add_option("manifest", options.manifest, "Experiment manifest (TOML)")->required();
-  app.add_option("--data-root", options.overrides.data_root, "comma2k19-shaped data folder (else GNSSGUARD_DATA, else [experiment].data_root)");
-  app.add_option("--out", options.overrides.runs_dir, "Folder for run outputs (default runs/); files go to <out>/<experiment>/");
-  app.add_option("--reports", options.overrides.reports_dir, "Folder for reports (default reports/); the report goes to <reports>/<experiment>/");
+  app.add_option("--data-root", options.overrides.data_root,
+                 "comma2k19-shaped data folder (else GNSSGUARD_DATA, else [experiment].data_root)");
+  app.add_option("--out", options.overrides.runs_dir,
+                 "Folder for run outputs (default runs/); files go to <out>/<experiment>/");
+  app.add_option("--reports", options.overrides.reports_dir,
+                 "Folder for reports (default reports/); the report goes to <reports>/<experiment>/");
   app.add_option("--from", options.from_stage, "First stage to run");
   app.add_option("--until", options.until_stage, "Last stage to run");
   return app.add_option("--seed", seed, "Override [experiment].seed");
@@ -37,19 +40,24 @@ void add_slurm_options(CLI::App& app, DriverOptions& options) {
          "--executor", [&options](const std::string& name) { options.executor = executor_names().at(name); },
          "local (child processes, default) or slurm (batch jobs; docs/cluster.md)")
       ->check(CLI::IsMember(executors));
-  app.add_option("--slurm-partition", options.slurm.partition, "Slurm partition (else [experiment.slurm].partition, else the default)");
+  app.add_option("--slurm-partition", options.slurm.partition,
+                 "Slurm partition (else [experiment.slurm].partition, else the default)");
   app.add_option("--slurm-time", options.slurm.time, "Time limit per job, Slurm syntax (e.g. 30, 1:00:00)");
   app.add_option("--slurm-cpus", options.slurm.cpus, "CPUs per job (default 2)")->check(CLI::Range(1, 1024));
   app.add_option("--slurm-mem", options.slurm.mem, "Memory per job (e.g. 4G)");
   app.add_option("--slurm-account", options.slurm.account, "Slurm account to charge");
-  app.add_option("--max-parallel", options.slurm.max_parallel, "Sweep runs running at once (--array=0-N%M; default no limit)")
+  app.add_option("--max-parallel", options.slurm.max_parallel,
+                 "Sweep runs running at once (--array=0-N%M; default no limit)")
       ->check(CLI::Range(1, 1000000));
-  app.add_flag("--wait", options.wait, "slurm: wait until the jobs end, print progress, exit non-zero naming each failed job");
-  app.add_flag("--table-only", options.table_only, "Sweep: only write sweep.csv/sweep.h5 from the runs' outputs (the Slurm table job)");
+  app.add_flag("--wait", options.wait,
+               "slurm: wait until the jobs end, print progress, exit non-zero naming each failed job");
+  app.add_flag("--table-only", options.table_only,
+               "Sweep: only write sweep.csv/sweep.h5 from the runs' outputs (the Slurm table job)");
 }
 
 /// Parses `gnssguard <command> ...`; returns an exit code when parsing ends the command (--help, error).
-std::optional<int> parse(CLI::App& app, int argc, char** argv, DriverOptions& options, std::uint64_t& seed, CLI::Option* seed_option) {
+std::optional<int> parse(CLI::App& app, int argc, char** argv, DriverOptions& options, std::uint64_t& seed,
+                         CLI::Option* seed_option) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -65,18 +73,21 @@ std::optional<int> parse(CLI::App& app, int argc, char** argv, DriverOptions& op
 int run_command(int argc, char** argv) {
   DriverOptions options;
   options.bin_dir = executable_dir();
-  CLI::App app{"Run an experiment manifest: every stage in order, skipping stages whose outputs are up to date.\n"
-               "With [sweep], every run of the sweep: stages no axis changes once (shared), the others per run in\n"
-               "<out>/<experiment>/<run-id>/, and the table <out>/<experiment>/sweep.csv and sweep.h5.\n"
-               "With --executor slurm, the same stages as Slurm batch jobs (sweep runs as a job array).",
-               "gnssguard run"};
+  CLI::App app{
+      "Run an experiment manifest: every stage in order, skipping stages whose outputs are up to date.\n"
+      "With [sweep], every run of the sweep: stages no axis changes once (shared), the others per run in\n"
+      "<out>/<experiment>/<run-id>/, and the table <out>/<experiment>/sweep.csv and sweep.h5.\n"
+      "With --executor slurm, the same stages as Slurm batch jobs (sweep runs as a job array).",
+      "gnssguard run"};
   std::uint64_t seed = 0;
   CLI::Option* seed_option = add_experiment_options(app, options, seed);
   app.add_flag("--force", options.force, "Re-run stages even when up to date");
-  app.add_flag("--dry-run", options.dry_run, "Print what would run (for a sweep: every run, its id and stages)");
+  app.add_flag("--dry-run", options.dry_run,
+               "Print what would run (for a sweep: every run, its id and stages)");
   app.add_option("--threads,-j", options.threads, "OpenMP threads per stage")->check(CLI::Range(1, 64));
   add_slurm_options(app, options);
-  if (const std::optional<int> exit_code = parse(app, argc, argv, options, seed, seed_option)) return *exit_code;
+  if (const std::optional<int> exit_code = parse(app, argc, argv, options, seed, seed_option))
+    return *exit_code;
   try {
     run_experiment(options);
     return kExitOk;
@@ -93,13 +104,16 @@ int run_command(int argc, char** argv) {
 int jobs_command(const std::string& command, int argc, char** argv) {
   DriverOptions options;
   options.bin_dir = executable_dir();
-  CLI::App app{command == "status" ? "Each stage (each run's stages, for a sweep) done, queued, running or failed (with its log),\n"
-                                     "from the outputs' provenance, the jobs' outcome records, squeue and, where it answers, sacct."
-                                   : "Cancel the Slurm jobs of this experiment that are still queued or running.",
-               "gnssguard " + command};
+  CLI::App app{
+      command == "status"
+          ? "Each stage (each run's stages, for a sweep) done, queued, running or failed (with its log),\n"
+            "from the outputs' provenance, the jobs' outcome records, squeue and, where it answers, sacct."
+          : "Cancel the Slurm jobs of this experiment that are still queued or running.",
+      "gnssguard " + command};
   std::uint64_t seed = 0;
   CLI::Option* seed_option = add_experiment_options(app, options, seed);
-  if (const std::optional<int> exit_code = parse(app, argc, argv, options, seed, seed_option)) return *exit_code;
+  if (const std::optional<int> exit_code = parse(app, argc, argv, options, seed, seed_option))
+    return *exit_code;
   try {
     return command == "status" ? print_experiment_status(options) : cancel_experiment(options);
   } catch (...) {
@@ -108,16 +122,22 @@ int jobs_command(const std::string& command, int argc, char** argv) {
 }
 
 void print_usage() {
-  std::cout << "gnssguard: GNSS spoofing detection from a vehicle's own sensors (Dasgupta et al., TRB 2021, and beyond)\n\n"
-               "Usage:\n"
-               "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] [--force] [--dry-run] [--threads N]\n"
-               "      [--executor slurm [--slurm-partition P] [--slurm-time T] [--slurm-cpus N] [--slurm-mem M] [--slurm-account A]\n"
-               "       [--max-parallel N] [--wait]]    an experiment, or every run of a sweep ([sweep] in the manifest)\n"
-               "  gnssguard status MANIFEST [--out DIR] each stage done, queued, running or failed (Slurm jobs: docs/cluster.md)\n"
-               "  gnssguard cancel MANIFEST [--out DIR] cancel the experiment's queued and running Slurm jobs\n"
-               "  gnssguard <stage> [stage options]      run one stage; see gnssguard <stage> --help\n\n"
-               "Stages, in order: "
-            << fmt::format("{}", fmt::join(gnssguard::all_stage_names(), " ")) << "\n";
+  std::cout
+      << "gnssguard: GNSS spoofing detection from a vehicle's own sensors (Dasgupta et al., TRB 2021, and "
+         "beyond)\n\n"
+         "Usage:\n"
+         "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] "
+         "[--force] [--dry-run] [--threads N]\n"
+         "      [--executor slurm [--slurm-partition P] [--slurm-time T] [--slurm-cpus N] [--slurm-mem M] "
+         "[--slurm-account A]\n"
+         "       [--max-parallel N] [--wait]]    an experiment, or every run of a sweep ([sweep] in the "
+         "manifest)\n"
+         "  gnssguard status MANIFEST [--out DIR] each stage done, queued, running or failed (Slurm jobs: "
+         "docs/cluster.md)\n"
+         "  gnssguard cancel MANIFEST [--out DIR] cancel the experiment's queued and running Slurm jobs\n"
+         "  gnssguard <stage> [stage options]      run one stage; see gnssguard <stage> --help\n\n"
+         "Stages, in order: "
+      << fmt::format("{}", fmt::join(gnssguard::all_stage_names(), " ")) << "\n";
 }
 
 }  // namespace

@@ -18,14 +18,16 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column, const std::vector<double>& query_s) {
+Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column,
+                               const std::vector<double>& query_s) {
   const Eigen::Map<const Eigen::VectorXd> queries(query_s.data(), static_cast<Eigen::Index>(query_s.size()));
   return interpolate_column_sorted(stream.t_boot_s, stream.value, column, queries);
 }
 
 /// dt_s from fix to fix on the UTC clock (NaN for the last fix), and the gap flag where a step is
 /// longer than gap_factor x nominal_step_s (a dropped epoch).
-void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options, AlignedSegmentSummary& summary) {
+void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options,
+                        AlignedSegmentSummary& summary) {
   const Eigen::Index count = segment.t_utc_s.size();
   segment.dt_s = Eigen::VectorXd::Constant(count, kNaN);
   segment.gap.assign(static_cast<std::size_t>(count), 0);
@@ -50,8 +52,10 @@ AlignOptions AlignOptions::from_manifest(ManifestSection section) {
   return options;
 }
 
-AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& options, AlignedSegmentSummary& summary) {
-  std::vector<const SensorStream*> interpolated = {&streams.can_speed, &streams.can_steering, &streams.accelerometer};
+AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& options,
+                             AlignedSegmentSummary& summary) {
+  std::vector<const SensorStream*> interpolated = {&streams.can_speed, &streams.can_steering,
+                                                   &streams.accelerometer};
   if (streams.gyro) interpolated.push_back(&*streams.gyro);
   double span_begin_s = -std::numeric_limits<double>::infinity();
   double span_end_s = std::numeric_limits<double>::infinity();
@@ -73,7 +77,9 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
   }
   summary.fixes_dropped_outside_span = summary.fixes_in - kept.size();
   if (kept.empty()) {
-    throw DataError(streams.source, "", fmt::format("no GNSS fix inside the CAN/IMU time span [{:.3f}, {:.3f}] s", span_begin_s, span_end_s));
+    throw DataError(
+        streams.source, "",
+        fmt::format("no GNSS fix inside the CAN/IMU time span [{:.3f}, {:.3f}] s", span_begin_s, span_end_s));
   }
 
   AlignedSegment segment;
@@ -81,11 +87,13 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
   const Eigen::Index count = static_cast<Eigen::Index>(kept.size());
   auto gnss_column = [&](Eigen::Index column) {
     Eigen::VectorXd values(count);
-    for (Eigen::Index k = 0; k < count; ++k) values[k] = gnss.value(kept[static_cast<std::size_t>(k)], column);
+    for (Eigen::Index k = 0; k < count; ++k)
+      values[k] = gnss.value(kept[static_cast<std::size_t>(k)], column);
     return values;
   };
   segment.t_boot_s = gnss_column(0);
-  for (Eigen::Index k = 0; k < count; ++k) segment.t_boot_s[k] = gnss.t_boot_s[kept[static_cast<std::size_t>(k)]];
+  for (Eigen::Index k = 0; k < count; ++k)
+    segment.t_boot_s[k] = gnss.t_boot_s[kept[static_cast<std::size_t>(k)]];
   segment.t_utc_s = gnss_column(kGnssUtcMs) / 1000.0;
   segment.lat_deg = gnss_column(kGnssLat);
   segment.lon_deg = gnss_column(kGnssLon);
@@ -105,8 +113,8 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
   return segment;
 }
 
-void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output, const AlignOptions& options,
-               const Provenance& provenance) {
+void run_align(const std::filesystem::path& ingest_file, const std::filesystem::path& output,
+               const AlignOptions& options, const Provenance& provenance) {
   IngestFileReader reader(ingest_file);
   const std::vector<std::string>& names = reader.segment_names();
   AlignFileWriter writer(output);

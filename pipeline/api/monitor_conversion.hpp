@@ -2,8 +2,8 @@
 // place: the public API adds no behaviour, only the translation.
 #pragma once
 
-#include "gnssguard/monitor.hpp"
 #include "detection/detectors/monitor/consistency_monitor.hpp"
+#include "gnssguard/monitor.hpp"
 
 namespace gnssguard::api {
 

@@ -3,8 +3,8 @@
 
 #include "api/drive_conversion.hpp"
 #include "api/monitor_conversion.hpp"
-#include "detection/signals/motion_residuals.hpp"
 #include "detection/detectors/monitor/monitor_detector.hpp"
+#include "detection/signals/motion_residuals.hpp"
 
 namespace gnssguard::api {
 

@@ -20,11 +20,11 @@ struct AttackTypeRow {
 
 // The one place an attack type gets its manifest name; rows are found by type, not by position.
 constexpr AttackTypeRow kAttackTypes[] = {
-    {AttackType::route, "route"},   {AttackType::turn_by_turn, "turn_by_turn"},
+    {AttackType::route, "route"},         {AttackType::turn_by_turn, "turn_by_turn"},
     {AttackType::overshoot, "overshoot"}, {AttackType::stop, "stop"},
-    {AttackType::start, "start"},   {AttackType::wrong_turn, "wrong_turn"},
-    {AttackType::jump, "jump"},     {AttackType::drift, "drift"},
-    {AttackType::rotate, "rotate"}, {AttackType::replay, "replay"},
+    {AttackType::start, "start"},         {AttackType::wrong_turn, "wrong_turn"},
+    {AttackType::jump, "jump"},           {AttackType::drift, "drift"},
+    {AttackType::rotate, "rotate"},       {AttackType::replay, "replay"},
     {AttackType::freeze, "freeze"},
 };
 static_assert(std::size(kAttackTypes) == std::variant_size_v<AttackParameters>,

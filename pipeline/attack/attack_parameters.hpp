@@ -86,10 +86,9 @@ struct FreezeParameters {
   static constexpr AttackType kType = AttackType::freeze;
 };
 
-using AttackParameters =
-    std::variant<RouteParameters, TurnByTurnParameters, OvershootParameters, StopParameters, StartParameters,
-                 WrongTurnParameters, JumpParameters, DriftParameters, RotateParameters, ReplayParameters,
-                 FreezeParameters>;
+using AttackParameters = std::variant<RouteParameters, TurnByTurnParameters, OvershootParameters,
+                                      StopParameters, StartParameters, WrongTurnParameters, JumpParameters,
+                                      DriftParameters, RotateParameters, ReplayParameters, FreezeParameters>;
 
 AttackType attack_type(const AttackParameters& parameters);
 /// The parameters of `type` with their defaults.
@@ -99,7 +98,8 @@ AttackParameters default_parameters(AttackType type);
 /// Throw ConfigError naming `file` and `key` with the accepted values.
 AttackType parse_attack_type(const std::string& text, const std::string& key, const std::string& file);
 RouteMode parse_route_mode(const std::string& text, const std::string& key, const std::string& file);
-DriftDirection parse_drift_direction(const std::string& text, const std::string& key, const std::string& file);
+DriftDirection parse_drift_direction(const std::string& text, const std::string& key,
+                                     const std::string& file);
 std::string to_string(AttackType type);
 /// Every attack type's manifest name, in the name table's order, e.g. for a list of allowed values.
 std::vector<std::string> attack_type_names();

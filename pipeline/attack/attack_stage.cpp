@@ -56,15 +56,19 @@ void reject_foreign_keys(const ManifestSection& table, AttackType type) {
 
 /// Sets the numeric key `key` of a scenario: a common one or one of its type's parameters.
 void set_number(ScenarioSpec& spec, std::string_view key, double value) {
-  if (key == "onset_s") spec.onset_s = value;
-  else if (key == "duration_s") spec.duration_s = value;
-  else if (key == "noise_m") spec.noise_m = value;
-  else if (!set_attack_number(spec.parameters, key, value)) throw std::logic_error("not a key of its type");
+  if (key == "onset_s")
+    spec.onset_s = value;
+  else if (key == "duration_s")
+    spec.duration_s = value;
+  else if (key == "noise_m")
+    spec.noise_m = value;
+  else if (!set_attack_number(spec.parameters, key, value))
+    throw std::logic_error("not a key of its type");
 }
 
 /// One scenario as attacks.h5 holds it: the clean fixes, the spoofed track and the offset between them.
-AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, const ScenarioPlan& plan, const AlignedSegment& clean,
-                                     const SpoofedTrack& track) {
+AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, const ScenarioPlan& plan,
+                                     const AlignedSegment& clean, const SpoofedTrack& track) {
   AttackScenarioRecord record;
   record.id = std::move(id);
   record.name = spec.name;
@@ -84,7 +88,8 @@ AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, c
   record.attacked = track.attacked;
   record.offset_m.resize(clean.fix_count());
   for (Eigen::Index i = 0; i < clean.fix_count(); ++i) {
-    record.offset_m[i] = haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], track.lat_deg[i], track.lon_deg[i]);
+    record.offset_m[i] =
+        haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], track.lat_deg[i], track.lon_deg[i]);
   }
   return record;
 }
@@ -97,7 +102,8 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     ScenarioPlan base;
     ScenarioSpec& spec = base.spec;
     base.parameters_text = table.canonical_text();
-    base.keys = {table.file(), table.key_name("onset_s"), table.key_name("onset"), table.key_name("segment"), table.key_name("route")};
+    base.keys = {table.file(), table.key_name("onset_s"), table.key_name("onset"), table.key_name("segment"),
+                 table.key_name("route")};
     const AttackType type =
         parse_attack_type(table.string("type", "jump"), table.key_name("type"), table.file());
     reject_foreign_keys(table, type);
@@ -111,7 +117,8 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
                               ? SegmentRule::last
                               : SegmentRule::last_passing_route_start;
     }
-    if (table.has("onset") ) base.onset_at_route_start = table.string("onset", "route_start", {"route_start"}) == "route_start";
+    if (table.has("onset"))
+      base.onset_at_route_start = table.string("onset", "route_start", {"route_start"}) == "route_start";
     if (auto* route = std::get_if<RouteParameters>(&spec.parameters)) {
       if (table.has("route")) {
         base.route_file = resolve_manifest_path(table.string("route", ""), table.file());
@@ -157,7 +164,8 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
     table.finish();
     for (ScenarioPlan& plan : expanded) {
       if (plan.spec.type() == AttackType::route && plan.route_file.empty()) {
-        throw ConfigError(table.file(), table.key_name("route"), "a route attack needs route = \"<file.kml|.gpx|.csv>\"");
+        throw ConfigError(table.file(), table.key_name("route"),
+                          "a route attack needs route = \"<file.kml|.gpx|.csv>\"");
       }
       plan.spec.validate(table.file(), [&](std::string_view key) { return table.key_name(key); });
       plans.push_back(std::move(plan));
@@ -190,18 +198,24 @@ ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
           break;
         }
       }
-      if (!found) throw DataError(plan.route_file.string(), spec.name, fmt::format("no segment passes within {} m of the route's first point", kRouteStartToleranceM));
+      if (!found)
+        throw DataError(
+            plan.route_file.string(), spec.name,
+            fmt::format("no segment passes within {} m of the route's first point", kRouteStartToleranceM));
     }
     if (spec.segment >= segments.size()) {
-      throw ConfigError(plan.keys.manifest, plan.keys.segment,
-                        fmt::format("segment {} does not exist (align.h5 has {})", spec.segment, segments.size()));
+      throw ConfigError(
+          plan.keys.manifest, plan.keys.segment,
+          fmt::format("segment {} does not exist (align.h5 has {})", spec.segment, segments.size()));
     }
     if (plan.onset_at_route_start) {
       const AlignedSegment& segment = segments[spec.segment];
       const NearestFix start = nearest_fix(segment, route.front());
       const Eigen::Index nearest = start.index;
       if (start.distance_m > kRouteStartToleranceM) {
-        throw DataError(plan.route_file.string(), spec.name, fmt::format("segment {} passes the route's first point at {:.0f} m at best", spec.segment, start.distance_m));
+        throw DataError(plan.route_file.string(), spec.name,
+                        fmt::format("segment {} passes the route's first point at {:.0f} m at best",
+                                    spec.segment, start.distance_m));
       }
       spec.onset_s = segment.t_boot_s[nearest] - segment.t_boot_s[0];
       // A careful spoofer starts the fake track where the receiver already is (route drawn on a map
@@ -215,15 +229,16 @@ ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
         }
       }
     }
-    check_scenario_fits_segment(segments[spec.segment], spec.segment, spec, route.empty() ? nullptr : &route, plan.keys);
+    check_scenario_fits_segment(segments[spec.segment], spec.segment, spec, route.empty() ? nullptr : &route,
+                                plan.keys);
     resolved.specs.push_back(spec);
     resolved.routes.push_back(std::move(route));
   }
   return resolved;
 }
 
-void run_attack_inject(const fs::path& align_file, const fs::path& output, const std::vector<ScenarioPlan>& plans,
-                       const Provenance& provenance) {
+void run_attack_inject(const fs::path& align_file, const fs::path& output,
+                       const std::vector<ScenarioPlan>& plans, const Provenance& provenance) {
   const std::vector<AlignedSegment> segments = read_aligned_file(align_file);
   const ResolvedScenarios resolved = resolve_scenarios(plans, segments);
   const std::vector<ScenarioSpec>& specs = resolved.specs;
@@ -236,7 +251,9 @@ void run_attack_inject(const fs::path& align_file, const fs::path& output, const
     });
   });
   AttacksContent attacks;
-  for (std::size_t k = 0; k < specs.size(); ++k) attacks.scenarios.push_back(scenario_record(fmt::format("{}", k), specs[k], plans[k], segments[specs[k].segment], tracks[k]));
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    attacks.scenarios.push_back(
+        scenario_record(fmt::format("{}", k), specs[k], plans[k], segments[specs[k].segment], tracks[k]));
   write_attacks_file(output, attacks, provenance);
 }
 

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
 #include "attack/scenario.hpp"
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
 #include "geo/lat_lon.hpp"
+#include "schema/aligned_segment.hpp"
 
 namespace gnssguard {
 
@@ -25,11 +25,11 @@ enum class SegmentRule {
 struct ScenarioPlan {
   ScenarioSpec spec;
   SegmentRule segment_rule = SegmentRule::last;
-  bool onset_at_route_start = false; ///< onset = "route_start": the fix nearest the route's first point
-  bool anchor_route = false;         ///< shift the route to start at the onset fix (default for true_speed)
-  std::filesystem::path route_file;  ///< for type "route"
-  std::string parameters_text;       ///< the scenario table, for the record
-  ScenarioKeys keys;                 ///< where it was configured, for errors about the data
+  bool onset_at_route_start = false;  ///< onset = "route_start": the fix nearest the route's first point
+  bool anchor_route = false;          ///< shift the route to start at the onset fix (default for true_speed)
+  std::filesystem::path route_file;   ///< for type "route"
+  std::string parameters_text;        ///< the scenario table, for the record
+  ScenarioKeys keys;                  ///< where it was configured, for errors about the data
 };
 
 /// Reads [[attack-inject.scenario]]; relative route paths are taken from the working directory,
@@ -48,7 +48,8 @@ struct ResolvedScenarios {
 
 /// Resolves each plan's segment and onset against the aligned data, and checks that each resolved
 /// scenario fits its segment (check_scenario_fits_segment); errors name the manifest key.
-ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans, const std::vector<AlignedSegment>& segments);
+ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
+                                    const std::vector<AlignedSegment>& segments);
 
 /// Injects every plan into its resolved segment and writes attacks.h5.
 /// An error a scenario's injection throws without a file names the plan's manifest.

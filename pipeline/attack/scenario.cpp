@@ -196,7 +196,8 @@ void FakeTrackBuilder::operator()(const ReplayParameters& p) const {
       continue;
     }
     while (k + 2 < n && clean.t_boot_s[k + 1] <= t) ++k;
-    const double w = std::clamp((t - clean.t_boot_s[k]) / (clean.t_boot_s[k + 1] - clean.t_boot_s[k]), 0.0, 1.0);
+    const double w =
+        std::clamp((t - clean.t_boot_s[k]) / (clean.t_boot_s[k + 1] - clean.t_boot_s[k]), 0.0, 1.0);
     fake[i] = {clean.lat_deg[k] + w * (clean.lat_deg[k + 1] - clean.lat_deg[k]),
                clean.lon_deg[k] + w * (clean.lon_deg[k + 1] - clean.lon_deg[k])};
   }
@@ -240,7 +241,8 @@ void add_noise(const ScenarioSpec& spec, const Window& window, Track& fake) {
 
 }  // namespace
 
-void ScenarioSpec::validate(const std::string& file, const std::function<std::string(std::string_view)>& key_name) const {
+void ScenarioSpec::validate(const std::string& file,
+                            const std::function<std::string(std::string_view)>& key_name) const {
   auto check = [&](const char* key, double value, bool positive) {
     if (!std::isfinite(value) || value < 0 || (positive && value == 0)) {
       throw ConfigError(file, key_name ? key_name(key) : fmt::format("{}.{}", name, key),
@@ -261,7 +263,8 @@ namespace {
 double route_length_m(const std::vector<LatLonDeg>& route) {
   double length_m = 0.0;
   for (std::size_t k = 0; k + 1 < route.size(); ++k) {
-    length_m += haversine_distance_m(route[k].lat_deg, route[k].lon_deg, route[k + 1].lat_deg, route[k + 1].lon_deg);
+    length_m +=
+        haversine_distance_m(route[k].lat_deg, route[k].lon_deg, route[k + 1].lat_deg, route[k + 1].lon_deg);
   }
   return length_m;
 }
@@ -277,9 +280,11 @@ void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, co
         p.route_spacing_m > 0 ? resample_route(route, p.route_spacing_m).size() : route.size();
     const auto fixes_left = static_cast<std::size_t>(n - onset);
     if (vertices > fixes_left) {
-      throw ConfigError(keys.manifest, keys.route,
-                        fmt::format("the route has {} vertices (one per fix) but segment {} has only {} fixes from the onset on",
-                                    vertices, segment_index, fixes_left));
+      throw ConfigError(
+          keys.manifest, keys.route,
+          fmt::format(
+              "the route has {} vertices (one per fix) but segment {} has only {} fixes from the onset on",
+              vertices, segment_index, fixes_left));
     }
     return;
   }
@@ -287,24 +292,27 @@ void check_route_fits(const AlignedSegment& clean, std::size_t segment_index, co
   for (Eigen::Index i = onset; i + 1 < n; ++i) driven_m += clean_step_m(clean, i);
   const double length_m = route_length_m(route);
   if (length_m > driven_m) {
-    throw ConfigError(keys.manifest, keys.route,
-                      fmt::format("the route is {:.0f} m long but the car drives only {:.0f} m in segment {} after the onset",
-                                  length_m, driven_m, segment_index));
+    throw ConfigError(
+        keys.manifest, keys.route,
+        fmt::format(
+            "the route is {:.0f} m long but the car drives only {:.0f} m in segment {} after the onset",
+            length_m, driven_m, segment_index));
   }
 }
 
 }  // namespace
 
-void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
-                                 const std::vector<LatLonDeg>* route, const ScenarioKeys& keys) {
+void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index,
+                                 const ScenarioSpec& spec, const std::vector<LatLonDeg>* route,
+                                 const ScenarioKeys& keys) {
   const Eigen::Index n = clean.fix_count();
   if (n < 2) return;
   const double last_fix_s = clean.t_boot_s[n - 1] - clean.t_boot_s[0];
   // The same comparison attack_window makes, so the two never disagree.
   if (!(clean.t_boot_s[n - 1] >= clean.t_boot_s[0] + spec.onset_s)) {
     throw ConfigError(keys.manifest, keys.onset_s,
-                      fmt::format("onset {} s is past the last fix of segment {} at {:.1f} s", spec.onset_s, segment_index,
-                                  last_fix_s));
+                      fmt::format("onset {} s is past the last fix of segment {} at {:.1f} s", spec.onset_s,
+                                  segment_index, last_fix_s));
   }
   if (spec.type() == AttackType::route && route != nullptr && route->size() >= 2) {
     check_route_fits(clean, segment_index, spec, *route, attack_window(clean, spec).onset, keys);
@@ -316,7 +324,8 @@ std::vector<LatLonDeg> resample_route(const std::vector<LatLonDeg>& route, doubl
   const double length_m = route_length_m(route);
   std::vector<LatLonDeg> resampled;
   const auto count = static_cast<std::size_t>(std::floor(length_m / spacing_m));
-  for (std::size_t k = 0; k <= count; ++k) resampled.push_back(point_along_route(route, static_cast<double>(k) * spacing_m));
+  for (std::size_t k = 0; k <= count; ++k)
+    resampled.push_back(point_along_route(route, static_cast<double>(k) * spacing_m));
   if (length_m - static_cast<double>(count) * spacing_m > 1e-9) resampled.push_back(route.back());
   return resampled;
 }
@@ -328,8 +337,8 @@ LatLonDeg point_along_route(const std::vector<LatLonDeg>& route, double distance
     const LatLonDeg& b = route[k + 1];
     const double segment_m = haversine_distance_m(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg);
     if (remaining_m <= segment_m) {
-      return destination_point(a.lat_deg, a.lon_deg, initial_bearing_deg(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg),
-                               remaining_m);
+      return destination_point(a.lat_deg, a.lon_deg,
+                               initial_bearing_deg(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg), remaining_m);
     }
     remaining_m -= segment_m;
   }
@@ -345,17 +354,17 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
   std::visit(FakeTrackBuilder{clean, spec, window.onset, route, fake}, spec.parameters);
   add_noise(spec, window, fake);
 
-  SpoofedTrack spoofed{clean.lat_deg, clean.lon_deg, clean.gnss_speed_mps,
-                       std::vector<std::uint8_t>(n, 0), window.onset};
+  SpoofedTrack spoofed{clean.lat_deg, clean.lon_deg, clean.gnss_speed_mps, std::vector<std::uint8_t>(n, 0),
+                       window.onset};
   for (Eigen::Index i = window.onset; i < window.end; ++i) {
     spoofed.attacked[i] = 1;
     spoofed.lat_deg[i] = fake[i].lat_deg;
     spoofed.lon_deg[i] = fake[i].lon_deg;
     const bool has_next = i + 1 < n && clean.dt_s[i] > 0;
-    spoofed.speed_mps[i] =
-        has_next ? haversine_distance_m(fake[i].lat_deg, fake[i].lon_deg, fake[i + 1].lat_deg, fake[i + 1].lon_deg) /
-                       clean.dt_s[i]
-                 : (i > window.onset ? spoofed.speed_mps[i - 1] : 0.0);
+    spoofed.speed_mps[i] = has_next ? haversine_distance_m(fake[i].lat_deg, fake[i].lon_deg,
+                                                           fake[i + 1].lat_deg, fake[i + 1].lon_deg) /
+                                          clean.dt_s[i]
+                                    : (i > window.onset ? spoofed.speed_mps[i - 1] : 0.0);
   }
   return spoofed;
 }
@@ -363,7 +372,8 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
 NearestFix nearest_fix(const AlignedSegment& segment, const LatLonDeg& point) {
   NearestFix nearest;
   for (Eigen::Index i = 0; i < segment.fix_count(); ++i) {
-    const double distance_m = haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], point.lat_deg, point.lon_deg);
+    const double distance_m =
+        haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], point.lat_deg, point.lon_deg);
     if (distance_m < nearest.distance_m) nearest = {i, distance_m};
   }
   return nearest;

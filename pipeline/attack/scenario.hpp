@@ -13,9 +13,9 @@
 #include <string_view>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
 #include "attack/attack_parameters.hpp"
 #include "geo/lat_lon.hpp"
+#include "schema/aligned_segment.hpp"
 
 namespace gnssguard {
 
@@ -23,10 +23,10 @@ namespace gnssguard {
 struct ScenarioSpec {
   std::string name;
   std::size_t segment = 0;  ///< index of the segment in align.h5 (the caller picks the segment)
-  double onset_s = 10.0;     ///< attack starts at the first fix with t_boot_s >= t_boot_s[0] + onset_s
-  double duration_s = 0.0;   ///< <= 0: to the end of the segment; afterwards the receiver is clean again
-  double noise_m = 0.0;      ///< std of white noise on each fake fix (east and north), m
-  std::uint64_t seed = 1;    ///< seeds the fake-fix noise
+  double onset_s = 10.0;    ///< attack starts at the first fix with t_boot_s >= t_boot_s[0] + onset_s
+  double duration_s = 0.0;  ///< <= 0: to the end of the segment; afterwards the receiver is clean again
+  double noise_m = 0.0;     ///< std of white noise on each fake fix (east and north), m
+  std::uint64_t seed = 1;   ///< seeds the fake-fix noise
   AttackParameters parameters = JumpParameters{};
 
   AttackType type() const { return attack_type(parameters); }
@@ -49,9 +49,9 @@ struct ScenarioKeys {
 struct SpoofedTrack {
   Eigen::VectorXd lat_deg;
   Eigen::VectorXd lon_deg;
-  Eigen::VectorXd speed_mps;        ///< the speed the spoofed receiver reports
+  Eigen::VectorXd speed_mps;           ///< the speed the spoofed receiver reports
   std::vector<std::uint8_t> attacked;  ///< 1 while the attack is active at this fix
-  Eigen::Index onset_fix = 0;       ///< first attacked fix
+  Eigen::Index onset_fix = 0;          ///< first attacked fix
 };
 
 /// Injects `spec` into `clean`. Before the onset (and after the attack ends) spoofed == clean.
@@ -67,8 +67,9 @@ SpoofedTrack inject_attack(const AlignedSegment& clean, const ScenarioSpec& spec
 /// longer than what is left of the drive after the onset (it would be cut short, never reaching
 /// its end). Throws ConfigError naming `keys`. A segment of fewer than 2 fixes is left to
 /// inject_attack's DataError.
-void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index, const ScenarioSpec& spec,
-                                 const std::vector<LatLonDeg>* route, const ScenarioKeys& keys);
+void check_scenario_fits_segment(const AlignedSegment& clean, std::size_t segment_index,
+                                 const ScenarioSpec& spec, const std::vector<LatLonDeg>* route,
+                                 const ScenarioKeys& keys);
 
 /// Resamples a polyline at equal arc-length spacing (along great circles), keeping both ends.
 std::vector<LatLonDeg> resample_route(const std::vector<LatLonDeg>& route, double spacing_m);

@@ -23,13 +23,20 @@ double number_value(const toml::node& node) {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
   }
 }
 
@@ -106,7 +113,8 @@ bool ManifestSection::boolean(std::string_view key, bool default_value) {
   const toml::node* node = find(key);
   if (!node) return default_value;
   if (!node->is_boolean()) {
-    throw ConfigError(file_, key_name(key), fmt::format("expected true or false, found {}", type_name(*node)));
+    throw ConfigError(file_, key_name(key),
+                      fmt::format("expected true or false, found {}", type_name(*node)));
   }
   return node->value<bool>().value();
 }
@@ -133,16 +141,19 @@ std::vector<std::string> ManifestSection::strings(std::string_view key,
   if (!node) return default_value;
   const toml::array* array = node->as_array();
   if (!array) {
-    throw ConfigError(file_, key_name(key), fmt::format("expected an array of strings, found {}", type_name(*node)));
+    throw ConfigError(file_, key_name(key),
+                      fmt::format("expected an array of strings, found {}", type_name(*node)));
   }
   std::vector<std::string> values;
   for (const toml::node& element : *array) {
     if (!element.is_string()) {
-      throw ConfigError(file_, key_name(key), fmt::format("expected an array of strings, found {} in it", type_name(element)));
+      throw ConfigError(file_, key_name(key),
+                        fmt::format("expected an array of strings, found {} in it", type_name(element)));
     }
     std::string value = element.value<std::string>().value();
     if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
-      throw ConfigError(file_, key_name(key), fmt::format("\"{}\" is not one of {}", value, quoted_list(allowed)));
+      throw ConfigError(file_, key_name(key),
+                        fmt::format("\"{}\" is not one of {}", value, quoted_list(allowed)));
     }
     values.push_back(std::move(value));
   }
@@ -155,12 +166,14 @@ std::vector<double> ManifestSection::numbers(std::string_view key, const std::ve
   if (!node) return default_value;
   const toml::array* array = node->as_array();
   if (!array) {
-    throw ConfigError(file_, key_name(key), fmt::format("expected an array of numbers, found {}", type_name(*node)));
+    throw ConfigError(file_, key_name(key),
+                      fmt::format("expected an array of numbers, found {}", type_name(*node)));
   }
   std::vector<double> values;
   for (const toml::node& element : *array) {
     if (!element.is_number()) {
-      throw ConfigError(file_, key_name(key), fmt::format("expected an array of numbers, found {} in it", type_name(element)));
+      throw ConfigError(file_, key_name(key),
+                        fmt::format("expected an array of numbers, found {} in it", type_name(element)));
     }
     const double value = number_value(element);
     if (!std::isfinite(value) || value < min || value > max) {
@@ -187,7 +200,9 @@ std::vector<ManifestSection> ManifestSection::tables(std::string_view key) {
   if (!node) return sections;
   const toml::array* array = node->as_array();
   if (!array || !array->is_array_of_tables()) {
-    throw ConfigError(file_, key_name(key), fmt::format("expected an array of tables ([[{}.{}]]), found {}", path_, key, type_name(*node)));
+    throw ConfigError(
+        file_, key_name(key),
+        fmt::format("expected an array of tables ([[{}.{}]]), found {}", path_, key, type_name(*node)));
   }
   for (std::size_t i = 0; i < array->size(); ++i) {
     sections.emplace_back((*array)[i].as_table(), fmt::format("{}.{}[{}]", path_, key, i), file_);
@@ -222,8 +237,10 @@ Manifest Manifest::load(const std::filesystem::path& path) {
     manifest.source_ = path.string();
     return manifest;
   } catch (const toml::parse_error& parse_error) {
-    throw ConfigError(path.string(), fmt::format("line {}, column {}", parse_error.source().begin.line, parse_error.source().begin.column),
-                      std::string(parse_error.description()));
+    throw ConfigError(
+        path.string(),
+        fmt::format("line {}, column {}", parse_error.source().begin.line, parse_error.source().begin.column),
+        std::string(parse_error.description()));
   }
 }
 
@@ -234,8 +251,10 @@ Manifest Manifest::parse(std::string_view text, std::string source_name) {
     manifest.source_ = std::move(source_name);
     return manifest;
   } catch (const toml::parse_error& parse_error) {
-    throw ConfigError(source_name, fmt::format("line {}, column {}", parse_error.source().begin.line, parse_error.source().begin.column),
-                      std::string(parse_error.description()));
+    throw ConfigError(
+        source_name,
+        fmt::format("line {}, column {}", parse_error.source().begin.line, parse_error.source().begin.column),
+        std::string(parse_error.description()));
   }
 }
 
@@ -243,7 +262,8 @@ ManifestSection Manifest::section(std::string_view name) const {
   const toml::node* node = root_.get(name);
   if (!node) return ManifestSection::empty(std::string(name), source_);
   if (!node->is_table()) {
-    throw ConfigError(source_, std::string(name), fmt::format("expected a table [{}], found {}", name, type_name(*node)));
+    throw ConfigError(source_, std::string(name),
+                      fmt::format("expected a table [{}], found {}", name, type_name(*node)));
   }
   return ManifestSection(node->as_table(), std::string(name), source_);
 }

@@ -11,8 +11,12 @@ namespace gnssguard {
 bool Progress::stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 
 Progress::Progress(std::string label, std::string unit, std::size_t total)
-    : label_(std::move(label)), unit_(std::move(unit)), total_(total), terminal_(stderr_is_terminal()),
-      start_(std::chrono::steady_clock::now()), last_draw_(start_ - std::chrono::seconds(1)) {}
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      total_(total),
+      terminal_(stderr_is_terminal()),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_ - std::chrono::seconds(1)) {}
 
 Progress::~Progress() { finish(); }
 
@@ -23,7 +27,8 @@ void Progress::update(std::size_t done, const std::string& note) {
   last_draw_ = now;
   drawn_ = true;
   const double elapsed_s = std::chrono::duration<double>(now - start_).count();
-  std::string line = total_ > 0 ? fmt::format("{}: {}/{} {}", label_, done, total_, unit_) : fmt::format("{}: {} {}", label_, done, unit_);
+  std::string line = total_ > 0 ? fmt::format("{}: {}/{} {}", label_, done, total_, unit_)
+                                : fmt::format("{}: {} {}", label_, done, unit_);
   if (!note.empty()) line += "  " + note;
   line += fmt::format("  [{:.1f} s]", elapsed_s);
   std::fprintf(stderr, "\r\033[K%s", line.c_str());

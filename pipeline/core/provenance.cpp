@@ -28,7 +28,8 @@ std::string tool_git_commit() { return GNSSGUARD_GIT_COMMIT; }
 
 bool Provenance::same_origin(const Provenance& other) const {
   if (tool_version != other.tool_version || git_commit != other.git_commit || stage != other.stage ||
-      settings_sha256 != other.settings_sha256 || seed != other.seed || inputs.size() != other.inputs.size()) {
+      settings_sha256 != other.settings_sha256 || seed != other.seed ||
+      inputs.size() != other.inputs.size()) {
     return false;
   }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -57,14 +58,16 @@ namespace {
 // however many segments lie below (a whole listing of comma2k19 is 40 000 files). Paths are hashed
 // relative to the root, built up on the way down (std::filesystem::relative would canonicalise
 // both paths, with system calls, for every file).
-void hash_folder_listing(const std::filesystem::path& folder, const std::filesystem::path& relative_folder, Sha256& hash) {
+void hash_folder_listing(const std::filesystem::path& folder, const std::filesystem::path& relative_folder,
+                         Sha256& hash) {
   std::error_code error;
   std::vector<std::filesystem::directory_entry> entries;
-  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
-       it.increment(error)) {
+  for (auto it = std::filesystem::directory_iterator(folder, error);
+       !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
     entries.push_back(*it);
   }
-  std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
+  std::sort(entries.begin(), entries.end(),
+            [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
   for (const auto& entry : entries) {
     const std::filesystem::path relative_path = relative_folder / entry.path().filename();
     if (entry.is_directory(error) && !entry.is_symlink(error)) {  // as before: no loops through links

@@ -36,7 +36,8 @@ double standard_normal(std::mt19937_64& engine) {
   return box_muller_cosine(u1, u2);
 }
 
-RandomStream::RandomStream(std::uint64_t seed, std::uint64_t stream_id) : engine_(mix_seed(seed, stream_id)) {}
+RandomStream::RandomStream(std::uint64_t seed, std::uint64_t stream_id)
+    : engine_(mix_seed(seed, stream_id)) {}
 
 double RandomStream::normal() {
   if (has_cached_normal_) {

@@ -8,12 +8,20 @@ namespace gnssguard {
 
 std::string units_from_name(const std::string& name) {
   static const std::array<std::pair<const char*, const char*>, 9> suffixes = {{
-      {"_mps2", "m/s^2"}, {"_mps", "m/s"}, {"_radps", "rad/s"}, {"_degps", "deg/s"}, {"_deg", "deg"},
-      {"_ms", "ms"}, {"_m", "m"}, {"_s", "s"}, {"_rad", "rad"},
+      {"_mps2", "m/s^2"},
+      {"_mps", "m/s"},
+      {"_radps", "rad/s"},
+      {"_degps", "deg/s"},
+      {"_deg", "deg"},
+      {"_ms", "ms"},
+      {"_m", "m"},
+      {"_s", "s"},
+      {"_rad", "rad"},
   }};
   for (const auto& [suffix, unit] : suffixes) {
     const std::string text(suffix);
-    if (name.size() > text.size() && name.compare(name.size() - text.size(), text.size(), text) == 0) return unit;
+    if (name.size() > text.size() && name.compare(name.size() - text.size(), text.size(), text) == 0)
+      return unit;
   }
   return "1";
 }

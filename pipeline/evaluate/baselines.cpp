@@ -9,7 +9,8 @@
 namespace gnssguard {
 
 const std::vector<std::string>& baseline_names() {
-  static const std::vector<std::string> names = {"can_speed_dt", "can_speed_dt_scaled", "linear_regression", "gnss_speed_dt"};
+  static const std::vector<std::string> names = {"can_speed_dt", "can_speed_dt_scaled", "linear_regression",
+                                                 "gnss_speed_dt"};
   return names;
 }
 
@@ -49,7 +50,8 @@ std::vector<Eigen::VectorXd> baseline_predictions(const LabelSet& labels, const 
     const double can_step_m = labels.can_speed_mps[i] * labels.dt_s[i];
     predictions[0][k] = can_step_m;
     predictions[1][k] = models.can_speed_scale * can_step_m;
-    predictions[2][k] = labels.features.row(i).dot(models.linear_coefficients.head(features)) + models.linear_coefficients[features];
+    predictions[2][k] = labels.features.row(i).dot(models.linear_coefficients.head(features)) +
+                        models.linear_coefficients[features];
     predictions[3][k] = labels.gnss_speed_mps[i] * labels.dt_s[i];
   }
   return predictions;

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <string>
 #include <vector>
 
@@ -13,8 +12,8 @@
 namespace gnssguard {
 
 struct BaselineModels {
-  double can_speed_scale = 1.0;           ///< least-squares scale of CAN speed x dt on the training split
-  Eigen::VectorXd linear_coefficients;    ///< on raw features, then the intercept
+  double can_speed_scale = 1.0;         ///< least-squares scale of CAN speed x dt on the training split
+  Eigen::VectorXd linear_coefficients;  ///< on raw features, then the intercept
 };
 
 /// Fits every baseline on the training split.

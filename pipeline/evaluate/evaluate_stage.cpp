@@ -34,15 +34,18 @@ Eigen::VectorXd lstm_predictions(const LstmModel& model, const SequenceSet& set)
 
 Eigen::VectorXd targets_of(const LabelSet& labels, const std::vector<Eigen::Index>& rows) {
   Eigen::VectorXd target(static_cast<Eigen::Index>(rows.size()));
-  for (std::size_t k = 0; k < rows.size(); ++k) target[static_cast<Eigen::Index>(k)] = labels.target_step_m[rows[k]];
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    target[static_cast<Eigen::Index>(k)] = labels.target_step_m[rows[k]];
   return target;
 }
 
 Eigen::MatrixXd metrics_table(const std::vector<ErrorMetrics>& metrics) {
-  Eigen::MatrixXd table(static_cast<Eigen::Index>(metrics.size()), static_cast<Eigen::Index>(metric_names().size()));
+  Eigen::MatrixXd table(static_cast<Eigen::Index>(metrics.size()),
+                        static_cast<Eigen::Index>(metric_names().size()));
   for (std::size_t r = 0; r < metrics.size(); ++r) {
     const std::vector<double> row = metrics[r].as_row();
-    for (std::size_t c = 0; c < row.size(); ++c) table(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
+    for (std::size_t c = 0; c < row.size(); ++c)
+      table(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row[c];
   }
   return table;
 }
@@ -64,7 +67,8 @@ NamedMatrix named_metrics(const std::vector<ErrorMetrics>& metrics, std::vector<
   return table;
 }
 
-SplitEvaluationRecord split_record(const LabelSet& labels, const BaselineModels& baselines, const SplitEvaluation& split, int histogram_bins) {
+SplitEvaluationRecord split_record(const LabelSet& labels, const BaselineModels& baselines,
+                                   const SplitEvaluation& split, int histogram_bins) {
   SplitEvaluationRecord record;
   record.name = split.name;
   record.sample_index.assign(split.rows.begin(), split.rows.end());
@@ -84,7 +88,8 @@ SplitEvaluationRecord split_record(const LabelSet& labels, const BaselineModels&
   record.histogram_counts = histogram.counts;
   record.threshold_terms.values.resize(1, 1 + static_cast<Eigen::Index>(reported_percentiles().size()));
   record.threshold_terms.values(0, 0) = split.lstm.max_m;
-  for (std::size_t p = 0; p < split.lstm.percentiles_m.size(); ++p) record.threshold_terms.values(0, static_cast<Eigen::Index>(p) + 1) = split.lstm.percentiles_m[p];
+  for (std::size_t p = 0; p < split.lstm.percentiles_m.size(); ++p)
+    record.threshold_terms.values(0, static_cast<Eigen::Index>(p) + 1) = split.lstm.percentiles_m[p];
   record.threshold_terms.column_names = threshold_term_names();
   return record;
 }
@@ -146,7 +151,8 @@ double median_step_latency_us(const LstmModel& model, const SequenceSet& set, in
     for (Eigen::Index c = 0; c < width; ++c) window[static_cast<std::size_t>(c)] = set.inputs(row, c);
     const auto start = std::chrono::steady_clock::now();
     sink = sink + predictor.predict(window);
-    micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    micros.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
   }
   return finite_percentile(micros, 50.0);
 }
@@ -157,8 +163,10 @@ EvaluateOptions EvaluateOptions::from_manifest(ManifestSection section) {
   EvaluateOptions options;
   const std::vector<double> seeds = section.numbers("seeds", {1, 2, 3}, 0, 1e15);
   options.seeds.assign(seeds.begin(), seeds.end());
-  options.histogram_bins = static_cast<int>(section.integer("histogram_bins", options.histogram_bins, 1, 10000));
-  options.latency_steps = static_cast<int>(section.integer("latency_steps", options.latency_steps, 1, 10000000));
+  options.histogram_bins =
+      static_cast<int>(section.integer("histogram_bins", options.histogram_bins, 1, 10000));
+  options.latency_steps =
+      static_cast<int>(section.integer("latency_steps", options.latency_steps, 1, 10000000));
   section.finish();
   return options;
 }
@@ -177,7 +185,8 @@ bool model_trained_on(const std::filesystem::path& model_file, const std::filesy
   return false;
 }
 
-EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, const EvaluateOptions& options, bool trained_on_labels,
+EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels,
+                                  const EvaluateOptions& options, bool trained_on_labels,
                                   const std::string& label_file) {
   if (labels.feature_names != trained.feature_names) {
     throw DataError(label_file, label_file::kFeatures,
@@ -205,26 +214,32 @@ EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, 
     throw DataError(label_file, label_file::kSplit, "no validation or test sample to evaluate");
   }
   const SplitEvaluation& primary = splits.back();  // test when there is one
-  if (!options.seeds.empty()) result.seed_spread = seed_spread(trained, labels, primary, options.seeds, trained_on_labels);
+  if (!options.seeds.empty())
+    result.seed_spread = seed_spread(trained, labels, primary, options.seeds, trained_on_labels);
   result.can_speed_scale = baselines.can_speed_scale;
   result.primary_split = primary.name;
   result.rmse_formula = "sqrt(mean(e^2)); the paper prints (1/N)*sqrt(sum e^2), a typo";
-  const SequenceSet primary_set = make_split_sequences(labels, primary.name == "test" ? kSplitTest : kSplitValidation, window);
+  const SequenceSet primary_set =
+      make_split_sequences(labels, primary.name == "test" ? kSplitTest : kSplitValidation, window);
   result.step_latency_us_median = median_step_latency_us(trained.model, primary_set, options.latency_steps);
   return result;
 }
 
 void run_evaluate(const std::filesystem::path& model_file, const std::filesystem::path& label_file,
-                  const std::filesystem::path& output, const EvaluateOptions& options, const Provenance& provenance) {
+                  const std::filesystem::path& output, const EvaluateOptions& options,
+                  const Provenance& provenance) {
   const TrainedModel trained = read_model_file(model_file);
   const EvaluateResult result =
-      compute_evaluation(trained, read_label_file(label_file), options, model_trained_on(model_file, label_file), label_file.string());
+      compute_evaluation(trained, read_label_file(label_file), options,
+                         model_trained_on(model_file, label_file), label_file.string());
   write_evaluate_file(output, result, provenance);
   const SplitEvaluationRecord& primary = result.splits.back();
   const NamedMatrix& metrics = primary.metrics;
-  std::cout << fmt::format("evaluate: {} split: LSTM MAE {:.4f} m, RMSE {:.4f} m, max {:.4f} m; CAN speed x dt (scaled) MAE {:.4f} m\n",
-                           primary.name, *metrics.find("lstm", "mae_m"), *metrics.find("lstm", "rmse_m"), *metrics.find("lstm", "max_m"),
-                           *metrics.find(baseline_names()[1], "mae_m"));
+  std::cout << fmt::format(
+      "evaluate: {} split: LSTM MAE {:.4f} m, RMSE {:.4f} m, max {:.4f} m; CAN speed x dt (scaled) MAE "
+      "{:.4f} m\n",
+      primary.name, *metrics.find("lstm", "mae_m"), *metrics.find("lstm", "rmse_m"),
+      *metrics.find("lstm", "max_m"), *metrics.find(baseline_names()[1], "mae_m"));
 }
 
 }  // namespace gnssguard

@@ -35,10 +35,12 @@ bool model_trained_on(const std::filesystem::path& model_file, const std::filesy
 /// model.h5's training seed reuses model.h5's network instead of training it again: train used the
 /// same options on the same data, so the retrain would give the same network bit for bit.
 /// `label_file` names the labels in errors.
-EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels, const EvaluateOptions& options, bool trained_on_labels,
+EvaluateResult compute_evaluation(const TrainedModel& trained, LabelSet labels,
+                                  const EvaluateOptions& options, bool trained_on_labels,
                                   const std::string& label_file);
 
 void run_evaluate(const std::filesystem::path& model_file, const std::filesystem::path& label_file,
-                  const std::filesystem::path& output, const EvaluateOptions& options, const Provenance& provenance);
+                  const std::filesystem::path& output, const EvaluateOptions& options,
+                  const Provenance& provenance);
 
 }  // namespace gnssguard

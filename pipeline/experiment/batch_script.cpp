@@ -30,7 +30,8 @@ std::string sbatch_lines(const BatchJob& job, const SlurmSettings& slurm, const 
   }
   std::vector<std::string> dependencies;
   if (!job.after_ok.empty()) dependencies.push_back(fmt::format("afterok:{}", fmt::join(job.after_ok, ":")));
-  if (!job.after_any.empty()) dependencies.push_back(fmt::format("afterany:{}", fmt::join(job.after_any, ":")));
+  if (!job.after_any.empty())
+    dependencies.push_back(fmt::format("afterany:{}", fmt::join(job.after_any, ":")));
   if (!dependencies.empty()) {
     line(fmt::format("--dependency={}", fmt::join(dependencies, ",")));
     line("--kill-on-invalid-dep=yes");
@@ -47,7 +48,8 @@ std::string task_case(const JobTask& task, std::size_t index) {
     std::vector<std::string> words = {step.program.string()};
     words.insert(words.end(), step.arguments.begin(), step.arguments.end());
     for (std::string& word : words) word = shell_quoted(word);
-    text += fmt::format("    step {} {}{}\n", step.stage, fmt::join(words, " "), k + 1 < task.steps.size() ? " &&" : "");
+    text += fmt::format("    step {} {}{}\n", step.stage, fmt::join(words, " "),
+                        k + 1 < task.steps.size() ? " &&" : "");
   }
   return text + "    ;;\n";
 }
@@ -55,8 +57,11 @@ std::string task_case(const JobTask& task, std::size_t index) {
 // Records the outcome atomically (write, then rename) so that a reader never sees half a record.
 constexpr const char* kOutcome =
     "end=$(date -u +%Y-%m-%dT%H:%M:%SZ)\n"
-    "printf 'job_id=%s\\nrun=%s\\nstage=%s\\nexit_code=%s\\nstart=%s\\nend=%s\\nstart_unix=%s\\nend_unix=%s\\nhost=%s\\n' \\\n"
-    "  \"$job_id\" \"$run_id\" \"$stage\" \"$code\" \"$start\" \"$end\" \"$start_unix\" \"$(date -u +%s)\" \"$(hostname -s)\" \\\n"
+    "printf "
+    "'job_id=%s\\nrun=%s\\nstage=%s\\nexit_code=%s\\nstart=%s\\nend=%s\\nstart_unix=%s\\nend_unix=%s\\nhost=%"
+    "s\\n' \\\n"
+    "  \"$job_id\" \"$run_id\" \"$stage\" \"$code\" \"$start\" \"$end\" \"$start_unix\" \"$(date -u +%s)\" "
+    "\"$(hostname -s)\" \\\n"
     "  > \"$outcome.part\" && mv -f \"$outcome.part\" \"$outcome\"\n"
     "echo \"gnssguard: ${stage:-job} ended with exit code $code\"\n"
     "exit \"$code\"\n";
@@ -65,7 +70,8 @@ constexpr const char* kOutcome =
 
 std::string shell_quoted(const std::string& text) {
   const bool safe = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || std::string_view("/._-+:=,%@").find(c) != std::string_view::npos;
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string_view("/._-+:=,%@").find(c) != std::string_view::npos;
   });
   if (safe) return text;
   std::string quoted = "'";
@@ -77,8 +83,11 @@ std::string batch_script_text(const BatchJob& job, const SlurmSettings& slurm, c
                               const fs::path& folder, const fs::path& work_dir) {
   std::string text = "#!/bin/bash\n";
   text += fmt::format("# gnssguard: {}.\n", job.description);
-  text += "# Written and submitted (sbatch --parsable) by `gnssguard run MANIFEST --executor slurm`; each step is the\n"
-          "# command line the local driver runs. When it ends, the job writes <name>-<job id>.outcome next to its log.\n";
+  text +=
+      "# Written and submitted (sbatch --parsable) by `gnssguard run MANIFEST --executor slurm`; each step "
+      "is the\n"
+      "# command line the local driver runs. When it ends, the job writes <name>-<job id>.outcome next to "
+      "its log.\n";
   text += sbatch_lines(job, slurm, experiment, folder, work_dir);
   text += "set -u\n";
   // A time limit or scancel sends TERM to the stage too; trapping it here lets the record be written.

@@ -44,7 +44,8 @@ int run_program(const std::filesystem::path& program, const std::vector<std::str
     // A signal arriving while we wait is the one reason to wait again; anything else (ECHILD when
     // SIGCHLD is ignored, say) will fail the same way forever.
     if (errno != EINTR) {
-      throw DataError(program.string(), "", fmt::format("cannot wait for the stage: {}", std::strerror(errno)));
+      throw DataError(program.string(), "",
+                      fmt::format("cannot wait for the stage: {}", std::strerror(errno)));
     }
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -70,7 +71,8 @@ std::size_t stage_position(const std::vector<std::string>& stages, const std::st
 
 }  // namespace
 
-std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options) {
+std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages,
+                                                 const DriverOptions& options) {
   const std::string manifest = options.manifest.string();
   const std::size_t first =
       options.from_stage.empty() ? 0 : stage_position(stages, options.from_stage, "--from", manifest);
@@ -85,8 +87,9 @@ std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>&
   return {first, last};
 }
 
-StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const std::filesystem::path& manifest_path,
-                       std::uint64_t seed, const DriverOptions& options, const std::string& tag) {
+StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest,
+                       const std::filesystem::path& manifest_path, std::uint64_t seed,
+                       const DriverOptions& options, const std::string& tag) {
   if (!options.force && stage_up_to_date(plan, manifest, seed)) {
     std::cout << fmt::format("{}: up to date ({})\n", tag, plan.output.string()) << std::flush;
     return {plan.stage, "", true, 0.0};
@@ -122,14 +125,15 @@ std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
     submit_to_slurm(options, manifest);
     return {};
   }
-  if (const std::optional<SweepSpec> sweep = read_sweep(manifest)) return run_sweep(options, manifest, *sweep);
+  if (const std::optional<SweepSpec> sweep = read_sweep(manifest))
+    return run_sweep(options, manifest, *sweep);
   const ExperimentSettings settings = read_experiment(manifest, options.overrides);
   check_experiment_settings(manifest, settings);  // every stage's settings before the first stage runs
   const std::vector<StagePlan> plans = plan_experiment(settings);
   const auto [first, last] = stage_window(settings.stages, options);
 
-  std::cout << fmt::format("experiment {} (seed {}): {} -> {}\n", settings.name, settings.seed, options.manifest.string(),
-                           settings.run_dir().string());
+  std::cout << fmt::format("experiment {} (seed {}): {} -> {}\n", settings.name, settings.seed,
+                           options.manifest.string(), settings.run_dir().string());
   std::vector<StageOutcome> outcomes;
   for (std::size_t i = first; i <= last; ++i) {
     const std::string tag = fmt::format("[{}/{}] {}", i + 1, plans.size(), plans[i].stage);

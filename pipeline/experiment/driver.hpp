@@ -36,9 +36,9 @@ struct DriverOptions {
   int threads = 2;
   std::filesystem::path bin_dir;  ///< where gnssguard-<stage> executables are
   Executor executor = Executor::local;
-  SlurmOverrides slurm;            ///< --slurm-* and --max-parallel, over [experiment.slurm]
-  bool wait = false;               ///< slurm: block until the jobs end, print progress, fail on a failed job
-  bool table_only = false;         ///< sweep: only write sweep.csv/.h5 from the runs' outputs (the Slurm table job)
+  SlurmOverrides slurm;     ///< --slurm-* and --max-parallel, over [experiment.slurm]
+  bool wait = false;        ///< slurm: block until the jobs end, print progress, fail on a failed job
+  bool table_only = false;  ///< sweep: only write sweep.csv/.h5 from the runs' outputs (the Slurm table job)
 };
 
 struct StageOutcome {
@@ -55,12 +55,14 @@ struct StageOutcome {
 std::vector<StageOutcome> run_experiment(const DriverOptions& options);
 
 /// Positions in `stages` of --from and --until (first and last stage when not given).
-std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages, const DriverOptions& options);
+std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages,
+                                                 const DriverOptions& options);
 
 /// Runs one stage with `manifest_path` unless it is up to date (or options.force is set), printing
 /// "<tag>: up to date | running | done in s | would run ..."; a failing stage throws StageFailed.
-StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest, const std::filesystem::path& manifest_path,
-                       std::uint64_t seed, const DriverOptions& options, const std::string& tag);
+StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest,
+                       const std::filesystem::path& manifest_path, std::uint64_t seed,
+                       const DriverOptions& options, const std::string& tag);
 
 /// Runs `program` with `arguments`, inheriting stdout/stderr; returns its exit code (128+signal if
 /// killed). Waiting is retried after EINTR only; any other waitpid failure is a DataError.

@@ -16,7 +16,8 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
   for (const auto& [key, node] : manifest.root()) {
     const std::string name(key.str());
     const auto& names = all_stage_names();
-    if (name != "experiment" && name != "sweep" && std::find(names.begin(), names.end(), name) == names.end()) {
+    if (name != "experiment" && name != "sweep" &&
+        std::find(names.begin(), names.end(), name) == names.end()) {
       throw ConfigError(manifest.source(), fmt::format("[{}] (line {})", name, node.source().begin.line),
                         fmt::format("unknown table: {} (or experiment, sweep)", not_a_stage_reason(name)));
     }
@@ -38,7 +39,8 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
   if (!overrides.data_root.empty()) settings.data_root = overrides.data_root;
   if (!overrides.runs_dir.empty()) settings.runs_dir = overrides.runs_dir;
   if (!overrides.reports_dir.empty()) settings.reports_dir = overrides.reports_dir;
-  const bool synthesises = std::find(settings.stages.begin(), settings.stages.end(), "synth") != settings.stages.end();
+  const bool synthesises =
+      std::find(settings.stages.begin(), settings.stages.end(), "synth") != settings.stages.end();
   if (synthesises) settings.data_root = settings.run_dir() / "synth";
   return settings;
 }
@@ -82,8 +84,9 @@ std::filesystem::path input_path(const ExperimentSettings& settings, const Input
                                  const std::function<std::filesystem::path(const std::string&)>& folder_of) {
   if (role.from_data_root && !runs_stage(settings, role.writer_stage)) {
     if (settings.data_root.empty()) {
-      throw ConfigError(settings.manifest_path.string(), "experiment.data_root",
-                        "no data: give --data-root, set GNSSGUARD_DATA, set [experiment].data_root, or run synth first");
+      throw ConfigError(
+          settings.manifest_path.string(), "experiment.data_root",
+          "no data: give --data-root, set GNSSGUARD_DATA, set [experiment].data_root, or run synth first");
     }
     return settings.data_root;
   }
@@ -101,7 +104,8 @@ std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const
   for (const std::string& stage : settings.stages) {
     const StageRow& row = stage_row(stage);
     StagePlan plan{stage, {}, {}};
-    for (const InputRole& role : row.inputs) plan.inputs.push_back({role.role, input_path(settings, role, folder_of)});
+    for (const InputRole& role : row.inputs)
+      plan.inputs.push_back({role.role, input_path(settings, role, folder_of)});
     if (row.output_place == OutputPlace::report_folder) {
       plan.output = settings.reports_dir / settings.name;
       if (layout.per_run_stages.contains(stage)) plan.output /= layout.run_id;
@@ -115,8 +119,9 @@ std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const
 
 std::vector<std::string> stage_command_line(const StagePlan& plan, const std::filesystem::path& manifest_path,
                                             std::uint64_t seed, int threads) {
-  std::vector<std::string> arguments = {"--manifest", manifest_path.string(), "--seed", std::to_string(seed),
-                                        "--threads", std::to_string(threads), "--out", plan.output.string()};
+  std::vector<std::string> arguments = {
+      "--manifest", manifest_path.string(),  "--seed", std::to_string(seed),
+      "--threads",  std::to_string(threads), "--out",  plan.output.string()};
   for (const InputRole& role : stage_row(plan.stage).inputs) {
     for (const PlannedInput& input : plan.inputs) {
       if (input.role != role.role) continue;

@@ -52,9 +52,9 @@ struct PlannedInput {
 /// One stage's place in an experiment: what it reads and what it writes.
 struct StagePlan {
   std::string stage;
-  std::vector<PlannedInput> inputs;  ///< every role of the stage's row, in row order
-  std::filesystem::path output;      ///< an .h5 file, or a folder for synth and report
-  std::filesystem::path provenance_file() const;  ///< where its provenance is stored
+  std::vector<PlannedInput> inputs;                        ///< every role of the stage's row, in row order
+  std::filesystem::path output;                            ///< an .h5 file, or a folder for synth and report
+  std::filesystem::path provenance_file() const;           ///< where its provenance is stored
   std::vector<std::filesystem::path> input_paths() const;  ///< in row order, as the provenance lists them
 };
 
@@ -65,7 +65,9 @@ struct RunLayout {
   std::string run_id;  ///< empty for a plain experiment: everything in <run_dir>/
   std::set<std::string> per_run_stages;
 
-  std::filesystem::path run_folder(const ExperimentSettings& settings) const { return settings.run_dir() / run_id; }
+  std::filesystem::path run_folder(const ExperimentSettings& settings) const {
+    return settings.run_dir() / run_id;
+  }
 };
 
 /// The stages of `settings` with their inputs and outputs; each input is read from the folder of the

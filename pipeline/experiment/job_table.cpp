@@ -20,9 +20,12 @@ constexpr const char* kHeader = "job_id\tname\trun\tstages\tsubmitted_unix\tscri
 JobEntry parse_entry(const std::string& line, const fs::path& file, std::size_t line_number) {
   const std::vector<std::string> fields = split_fields(line, '\t');
   if (fields.size() != 8) {
-    throw DataError(file.string(), fmt::format("line {}", line_number), fmt::format("expected 8 tab-separated fields, found {}", fields.size()));
+    throw DataError(file.string(), fmt::format("line {}", line_number),
+                    fmt::format("expected 8 tab-separated fields, found {}", fields.size()));
   }
-  JobEntry entry{fields[0], fields[1], fields[2] == "-" ? "" : fields[2], split_fields(fields[3], ','), 0, fields[5], fields[6], fields[7]};
+  JobEntry entry{
+      fields[0], fields[1], fields[2] == "-" ? "" : fields[2], split_fields(fields[3], ','), 0, fields[5],
+      fields[6], fields[7]};
   try {
     entry.submitted_unix = std::stoll(fields[4]);
   } catch (const std::exception&) {
@@ -73,14 +76,16 @@ void append_job_table(const fs::path& folder, const std::vector<JobEntry>& entri
   std::ofstream stream(file, std::ios::app);
   if (fresh) stream << kHeader << "\n";
   for (const JobEntry& entry : entries) {
-    stream << fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", entry.job_id, entry.name, entry.run_id.empty() ? "-" : entry.run_id,
-                          fmt::join(entry.stages, ","), entry.submitted_unix, entry.script.string(), entry.log.string(),
+    stream << fmt::format("{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n", entry.job_id, entry.name,
+                          entry.run_id.empty() ? "-" : entry.run_id, fmt::join(entry.stages, ","),
+                          entry.submitted_unix, entry.script.string(), entry.log.string(),
                           entry.outcome.string());
   }
   if (!stream.flush()) throw DataError(file.string(), "", "cannot append to the job table");
 }
 
-const JobEntry* current_job(const std::vector<JobEntry>& entries, const std::string& run, const std::string& stage) {
+const JobEntry* current_job(const std::vector<JobEntry>& entries, const std::string& run,
+                            const std::string& stage) {
   for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
     if (it->covers(run, stage)) return &*it;
   }
@@ -93,7 +98,8 @@ std::vector<JobEntry> current_jobs(const std::vector<JobEntry>& entries) {
   for (auto it = entries.rbegin(); it != entries.rend(); ++it) {
     // A job is superseded when a newer one runs any of its stages for the same run.
     bool superseded = false;
-    for (const std::string& stage : it->stages) superseded = superseded || seen.contains(it->run_id + "\t" + stage);
+    for (const std::string& stage : it->stages)
+      superseded = superseded || seen.contains(it->run_id + "\t" + stage);
     if (superseded) continue;
     for (const std::string& stage : it->stages) seen.insert(it->run_id + "\t" + stage);
     current.insert(current.begin(), *it);
@@ -110,7 +116,8 @@ std::optional<OutcomeRecord> read_outcome(const JobEntry& entry) {
     const auto equals = line.find('=');
     if (equals != std::string::npos) fields[line.substr(0, equals)] = line.substr(equals + 1);
   }
-  OutcomeRecord record{fields["job_id"], fields["run"], fields["stage"], 0, fields["start"], fields["end"], 0};
+  OutcomeRecord record{
+      fields["job_id"], fields["run"], fields["stage"], 0, fields["start"], fields["end"], 0};
   try {
     record.exit_code = std::stoi(fields["exit_code"]);
     record.start_unix = std::stoll(fields["start_unix"]);

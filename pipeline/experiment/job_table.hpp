@@ -14,9 +14,9 @@
 namespace gnssguard {
 
 struct JobEntry {
-  std::string job_id;   ///< "123", or "123_4" for task 4 of array job 123 (as squeue -r prints it)
-  std::string name;     ///< the script's name: a stage, "runs" (the sweep's array) or "sweep-table"
-  std::string run_id;   ///< the sweep run of an array task; empty otherwise
+  std::string job_id;  ///< "123", or "123_4" for task 4 of array job 123 (as squeue -r prints it)
+  std::string name;    ///< the script's name: a stage, "runs" (the sweep's array) or "sweep-table"
+  std::string run_id;  ///< the sweep run of an array task; empty otherwise
   std::vector<std::string> stages;  ///< the stages the job runs, in order
   long long submitted_unix = 0;
   std::filesystem::path script, log, outcome;
@@ -27,7 +27,7 @@ struct JobEntry {
 struct OutcomeRecord {
   std::string job_id;
   std::string run_id;
-  std::string stage;   ///< the stage that failed, or the last one run
+  std::string stage;  ///< the stage that failed, or the last one run
   int exit_code = 0;
   std::string start, end;  ///< UTC, ISO 8601
   long long start_unix = 0;
@@ -38,8 +38,10 @@ std::filesystem::path slurm_folder(const std::filesystem::path& run_dir);
 
 /// <folder>/<name>-<job id>.log and .outcome: what the batch script's #SBATCH --output and its
 /// outcome line expand to.
-std::filesystem::path job_log_path(const std::filesystem::path& folder, const std::string& name, const std::string& job_id);
-std::filesystem::path job_outcome_path(const std::filesystem::path& folder, const std::string& name, const std::string& job_id);
+std::filesystem::path job_log_path(const std::filesystem::path& folder, const std::string& name,
+                                   const std::string& job_id);
+std::filesystem::path job_outcome_path(const std::filesystem::path& folder, const std::string& name,
+                                       const std::string& job_id);
 
 /// Every line of jobs.tsv in order; none when it does not exist. A malformed line is a DataError.
 std::vector<JobEntry> read_job_table(const std::filesystem::path& folder);
@@ -47,7 +49,8 @@ std::vector<JobEntry> read_job_table(const std::filesystem::path& folder);
 void append_job_table(const std::filesystem::path& folder, const std::vector<JobEntry>& entries);
 
 /// The newest entry that runs `stage` for `run` (empty run: a plain or shared stage), if any.
-const JobEntry* current_job(const std::vector<JobEntry>& entries, const std::string& run, const std::string& stage);
+const JobEntry* current_job(const std::vector<JobEntry>& entries, const std::string& run,
+                            const std::string& stage);
 /// The entries of the newest submission of each (run, stages) job: what is current.
 std::vector<JobEntry> current_jobs(const std::vector<JobEntry>& entries);
 

@@ -57,15 +57,18 @@ CapturedOutput run_captured(const std::string& program, const std::vector<std::s
   CapturedOutput result;
   char buffer[4096];
   for (ssize_t n; (n = read(pipe_fds[0], buffer, sizeof buffer)) != 0;) {
-    if (n > 0) result.output.append(buffer, static_cast<std::size_t>(n));
-    else if (errno != EINTR) break;
+    if (n > 0)
+      result.output.append(buffer, static_cast<std::size_t>(n));
+    else if (errno != EINTR)
+      break;
   }
   close(pipe_fds[0]);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) throw DataError(program, "", "cannot wait for it");
   }
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  result.exit_code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return result;
 }
 
@@ -99,14 +102,18 @@ std::string submit_batch_script(const std::string& script) {
   const std::string id = last_line.substr(0, last_line.find(';'));
   const bool numeric = !id.empty() && id.find_first_not_of("0123456789") == std::string::npos;
   if (result.exit_code != 0 || !numeric) {
-    throw DataError(script, "sbatch", fmt::format("submission refused (exit {}): {}", result.exit_code, one_line(result.output)));
+    throw DataError(
+        script, "sbatch",
+        fmt::format("submission refused (exit {}): {}", result.exit_code, one_line(result.output)));
   }
   return id;
 }
 
 std::map<std::string, std::string> queued_job_states() {
   const CapturedOutput result = run_captured("squeue", {"--noheader", "--array", "--me", "--format=%i|%T"});
-  if (result.exit_code != 0) throw DataError("squeue", "", fmt::format("failed (exit {}): {}", result.exit_code, one_line(result.output)));
+  if (result.exit_code != 0)
+    throw DataError("squeue", "",
+                    fmt::format("failed (exit {}): {}", result.exit_code, one_line(result.output)));
   std::map<std::string, std::string> states;
   std::istringstream lines(result.output);
   for (std::string line; std::getline(lines, line);) {
@@ -119,8 +126,9 @@ std::map<std::string, std::string> queued_job_states() {
 std::map<std::string, std::string> accounted_job_states(const std::vector<std::string>& job_ids) {
   std::map<std::string, std::string> states;
   if (job_ids.empty() || !on_path("sacct")) return states;
-  const CapturedOutput result = run_captured(
-      "sacct", {"--noheader", "--parsable2", "--allocations", "--format=JobID,State", fmt::format("--jobs={}", fmt::join(job_ids, ","))});
+  const CapturedOutput result =
+      run_captured("sacct", {"--noheader", "--parsable2", "--allocations", "--format=JobID,State",
+                             fmt::format("--jobs={}", fmt::join(job_ids, ","))});
   // Without accounting sacct prints "Slurm accounting storage is disabled" and may still exit 0.
   if (result.exit_code != 0 || result.output.find("disabled") != std::string::npos) return states;
   std::istringstream lines(result.output);
@@ -136,7 +144,9 @@ std::map<std::string, std::string> accounted_job_states(const std::vector<std::s
 void cancel_jobs(const std::vector<std::string>& job_ids) {
   if (job_ids.empty()) return;
   const CapturedOutput result = run_captured("scancel", job_ids);
-  if (result.exit_code != 0) throw DataError("scancel", "", fmt::format("failed (exit {}): {}", result.exit_code, one_line(result.output)));
+  if (result.exit_code != 0)
+    throw DataError("scancel", "",
+                    fmt::format("failed (exit {}): {}", result.exit_code, one_line(result.output)));
 }
 
 }  // namespace gnssguard

@@ -27,7 +27,8 @@ void submit_to_slurm(const DriverOptions& options, const Manifest& manifest);
 
 struct JobsEnded {
   std::size_t failed = 0;
-  int exit_code = 0;  ///< the first failed job's (1 for one that ended without an outcome record); 0 when none failed
+  int exit_code =
+      0;  ///< the first failed job's (1 for one that ended without an outcome record); 0 when none failed
 };
 
 /// Polls squeue until none of `entries` is queued or running, printing "jobs done / total" as it
@@ -48,7 +49,8 @@ JobOutcome job_outcome(const JobEntry& entry, const std::map<std::string, std::s
 /// --table-only (the sweep's last job): sweep.csv and sweep.h5 from the runs' current outputs; a run
 /// that is not done is "failed" with its stage and exit code when its job's outcome record says so,
 /// else "not_run".
-void write_sweep_table_from_records(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec);
+void write_sweep_table_from_records(const DriverOptions& options, const Manifest& manifest,
+                                    const SweepSpec& spec);
 
 /// `gnssguard status MANIFEST`: each stage (each run's stages for a sweep) done, queued, running,
 /// failed (with its log), cancelled or not submitted. Returns the exit code (0).

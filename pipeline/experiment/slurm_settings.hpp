@@ -12,11 +12,11 @@ namespace gnssguard {
 
 struct SlurmSettings {
   std::string partition;  ///< --partition; empty: the cluster's default partition
-  std::string time;       ///< --time per job, Slurm's syntax ("30", "1:00:00", "1-0"); empty: partition default
-  int cpus = 2;           ///< --cpus-per-task
-  std::string mem;        ///< --mem per job ("4G"); empty: cluster default
-  std::string account;    ///< --account; empty: the user's default
-  int max_parallel = 0;   ///< array tasks running at once (--array=0-N%max_parallel); 0: no limit
+  std::string time;     ///< --time per job, Slurm's syntax ("30", "1:00:00", "1-0"); empty: partition default
+  int cpus = 2;         ///< --cpus-per-task
+  std::string mem;      ///< --mem per job ("4G"); empty: cluster default
+  std::string account;  ///< --account; empty: the user's default
+  int max_parallel = 0;  ///< array tasks running at once (--array=0-N%max_parallel); 0: no limit
 
   /// ConfigError(manifest_file, "experiment.slurm.<key>", "<value> is outside [min, max]") for a
   /// value Slurm would refuse; read_slurm_settings calls it.

@@ -34,7 +34,8 @@ JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries) {
       (state->second == "PENDING" ? queued : running) += 1;
     }
     const std::size_t done = entries.size() - queued - running;
-    const std::string progress = fmt::format("slurm: {}/{} jobs done, {} running, {} queued", done, entries.size(), running, queued);
+    const std::string progress =
+        fmt::format("slurm: {}/{} jobs done, {} running, {} queued", done, entries.size(), running, queued);
     if (progress != last_progress) {
       std::cout << progress << "\n" << std::flush;
       last_progress = progress;
@@ -42,7 +43,8 @@ JobsEnded wait_for_jobs(const std::vector<JobEntry>& entries) {
     }
     if (queued + running == 0) break;
     std::this_thread::sleep_for(poll);
-    poll = std::min(poll * 2, std::chrono::milliseconds(10000));  // quick on a test cluster, polite on a real one
+    poll = std::min(poll * 2,
+                    std::chrono::milliseconds(10000));  // quick on a test cluster, polite on a real one
   }
   std::vector<std::string> without_record;
   for (const JobEntry& entry : entries) {

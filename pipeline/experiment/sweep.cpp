@@ -37,13 +37,16 @@ std::string axis_key_name(const std::string& key, const toml::node& node) {
 
 void check_axis_key(const std::string& source, const std::string& key, const std::string& key_name) {
   const std::vector<std::string> parts = split_key(key);
-  if (parts.size() < 2 || std::any_of(parts.begin(), parts.end(), [](const std::string& part) { return part.empty(); })) {
-    throw ConfigError(source, key_name, "an axis is a dotted manifest key \"<table>.<key>\", e.g. \"train.hidden_units\"");
+  if (parts.size() < 2 ||
+      std::any_of(parts.begin(), parts.end(), [](const std::string& part) { return part.empty(); })) {
+    throw ConfigError(source, key_name,
+                      "an axis is a dotted manifest key \"<table>.<key>\", e.g. \"train.hidden_units\"");
   }
   const auto& stages = all_stage_names();
   if (parts[0] == "experiment") {
     if (key != "experiment.seed") {
-      throw ConfigError(source, key_name, "of [experiment] only seed can be swept (name, stages and folders are the sweep's)");
+      throw ConfigError(source, key_name,
+                        "of [experiment] only seed can be swept (name, stages and folders are the sweep's)");
     }
     return;
   }
@@ -54,8 +57,8 @@ void check_axis_key(const std::string& source, const std::string& key, const std
 }
 
 /// Sets `key` (dotted) to `value` in `root`, creating the tables on the way.
-void set_dotted_key(toml::table& root, const std::string& key, const toml::node& value, const std::string& source,
-                    const std::string& key_name) {
+void set_dotted_key(toml::table& root, const std::string& key, const toml::node& value,
+                    const std::string& source, const std::string& key_name) {
   const std::vector<std::string> parts = split_key(key);
   toml::table* table = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -63,9 +66,12 @@ void set_dotted_key(toml::table& root, const std::string& key, const toml::node&
     if (!child) child = &table->insert_or_assign(parts[i], toml::table{}).first->second;
     table = child->as_table();
     if (!table) {
-      throw ConfigError(source, key_name, fmt::format("{} is not a table in the manifest, so it has no key {}",
-                                                      fmt::join(std::vector<std::string>(parts.begin(), parts.begin() + static_cast<long>(i) + 1), "."),
-                                                      parts[i + 1]));
+      throw ConfigError(source, key_name,
+                        fmt::format("{} is not a table in the manifest, so it has no key {}",
+                                    fmt::join(std::vector<std::string>(
+                                                  parts.begin(), parts.begin() + static_cast<long>(i) + 1),
+                                              "."),
+                                    parts[i + 1]));
     }
   }
   value.visit([&](const auto& typed) { table->insert_or_assign(parts.back(), typed); });
@@ -74,7 +80,8 @@ void set_dotted_key(toml::table& root, const std::string& key, const toml::node&
 std::string readable_id_part(const std::string& key, const std::string& text) {
   std::string part = key + "=" + text;
   for (char& c : part) {
-    const bool allowed = std::isalnum(static_cast<unsigned char>(c)) || std::string_view("._=+-").find(c) != std::string_view::npos;
+    const bool allowed = std::isalnum(static_cast<unsigned char>(c)) ||
+                         std::string_view("._=+-").find(c) != std::string_view::npos;
     if (!allowed) c = '_';
   }
   return part;
@@ -119,10 +126,12 @@ void check_run(const Manifest& sweep_manifest, const SweepSpec& spec, const Swee
     const ExperimentSettings settings = read_experiment(manifest, {});
     for (const SweepAxis& axis : spec.axes) {
       const std::string stage = split_key(axis.key).front();
-      if (stage != "experiment" && std::find(settings.stages.begin(), settings.stages.end(), stage) == settings.stages.end()) {
-        throw ConfigError(sweep_manifest.source(), axis.key_name,
-                          fmt::format("[{}] is not among experiment.stages ({}), so this axis would not change any run",
-                                      stage, fmt::join(settings.stages, ", ")));
+      if (stage != "experiment" &&
+          std::find(settings.stages.begin(), settings.stages.end(), stage) == settings.stages.end()) {
+        throw ConfigError(
+            sweep_manifest.source(), axis.key_name,
+            fmt::format("[{}] is not among experiment.stages ({}), so this axis would not change any run",
+                        stage, fmt::join(settings.stages, ", ")));
       }
     }
     check_experiment_settings(manifest, settings);
@@ -132,12 +141,14 @@ void check_run(const Manifest& sweep_manifest, const SweepSpec& spec, const Swee
     for (std::size_t a = 0; a < spec.axes.size(); ++a) {
       const std::string& axis_key = spec.axes[a].key;
       if (key == axis_key || key.starts_with(axis_key + ".") || key.starts_with(axis_key + "[")) {
-        throw ConfigError(sweep_manifest.source(), spec.axes[a].key_name,
-                          fmt::format("value {} (run {}): {}: {}", run.value_texts[a], run.id, key, error.reason()));
+        throw ConfigError(
+            sweep_manifest.source(), spec.axes[a].key_name,
+            fmt::format("value {} (run {}): {}: {}", run.value_texts[a], run.id, key, error.reason()));
       }
     }
     const toml::node_view<const toml::node> original = toml::at_path(sweep_manifest.root(), key);
-    const std::string named = original ? fmt::format("{} (line {})", key, original.node()->source().begin.line) : key;
+    const std::string named =
+        original ? fmt::format("{} (line {})", key, original.node()->source().begin.line) : key;
     throw ConfigError(sweep_manifest.source(), named, fmt::format("{} (in run {})", error.reason(), run.id));
   }
 }
@@ -162,10 +173,12 @@ std::string sweep_value_text(const toml::node& value) {
 namespace {
 
 /// [sweep.axes], in the order the manifest lists them.
-std::vector<SweepAxis> read_sweep_axes(const Manifest& manifest, const toml::table* axes, const std::string& axes_key_name) {
+std::vector<SweepAxis> read_sweep_axes(const Manifest& manifest, const toml::table* axes,
+                                       const std::string& axes_key_name) {
   if (!axes || axes->empty()) {
-    throw ConfigError(manifest.source(), axes_key_name,
-                      "a sweep needs [sweep.axes] with at least one axis, e.g. \"train.hidden_units\" = [[20], [50]]");
+    throw ConfigError(
+        manifest.source(), axes_key_name,
+        "a sweep needs [sweep.axes] with at least one axis, e.g. \"train.hidden_units\" = [[20], [50]]");
   }
   std::vector<SweepAxis> result;
   for (const auto& [key, node] : *axes) {
@@ -175,10 +188,12 @@ std::vector<SweepAxis> read_sweep_axes(const Manifest& manifest, const toml::tab
     check_axis_key(manifest.source(), axis.key, axis.key_name);
     const toml::array* values = node.as_array();
     if (!values || values->empty()) {
-      throw ConfigError(manifest.source(), axis.key_name, "expected a non-empty array of values, one per step of the axis");
+      throw ConfigError(manifest.source(), axis.key_name,
+                        "expected a non-empty array of values, one per step of the axis");
     }
     for (const toml::node& value : *values) {
-      if (value.is_table()) throw ConfigError(manifest.source(), axis.key_name, "an axis value cannot be a table");
+      if (value.is_table())
+        throw ConfigError(manifest.source(), axis.key_name, "an axis value cannot be a table");
       axis.value_texts.push_back(sweep_value_text(value));
     }
     axis.values = *values;
@@ -196,16 +211,20 @@ std::vector<SweepAxis> read_sweep_axes(const Manifest& manifest, const toml::tab
 /// [sweep.labels]: the names that stand for an axis's values in run ids and tables.
 void apply_sweep_labels(const Manifest& manifest, const toml::table& labels, std::vector<SweepAxis>& axes) {
   for (const auto& [key, node] : labels) {
-    const std::string label_name = fmt::format("sweep.labels.\"{}\" (line {})", key.str(), node.source().begin.line);
+    const std::string label_name =
+        fmt::format("sweep.labels.\"{}\" (line {})", key.str(), node.source().begin.line);
     const std::string axis_key(key.str());  // clang 14 cannot capture a structured binding
-    const auto axis = std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == axis_key; });
-    if (axis == axes.end()) throw ConfigError(manifest.source(), label_name, "labels for an axis that [sweep.axes] does not have");
+    const auto axis =
+        std::find_if(axes.begin(), axes.end(), [&](const SweepAxis& a) { return a.key == axis_key; });
+    if (axis == axes.end())
+      throw ConfigError(manifest.source(), label_name, "labels for an axis that [sweep.axes] does not have");
     const toml::array* texts = node.as_array();
     if (!texts || texts->size() != axis->values.size() || !texts->is_homogeneous(toml::node_type::string)) {
       throw ConfigError(manifest.source(), label_name,
                         fmt::format("expected {} strings, one per value of the axis", axis->values.size()));
     }
-    for (std::size_t k = 0; k < texts->size(); ++k) axis->value_texts[k] = (*texts)[k].value<std::string>().value();
+    for (std::size_t k = 0; k < texts->size(); ++k)
+      axis->value_texts[k] = (*texts)[k].value<std::string>().value();
   }
 }
 
@@ -240,7 +259,8 @@ std::optional<SweepSpec> read_sweep(const Manifest& manifest) {
 
   const toml::table& sweep = *manifest.root().get("sweep")->as_table();
   spec.axes = read_sweep_axes(manifest, sweep.get_as<toml::table>("axes"), section.key_name("axes"));
-  if (const toml::table* labels = sweep.get_as<toml::table>("labels")) apply_sweep_labels(manifest, *labels, spec.axes);
+  if (const toml::table* labels = sweep.get_as<toml::table>("labels"))
+    apply_sweep_labels(manifest, *labels, spec.axes);
   spec.validate(manifest.source());
   return spec;
 }
@@ -273,11 +293,12 @@ std::vector<SweepRun> expand_sweep(const Manifest& manifest, const SweepSpec& sp
     run.id = fmt::format("{}", fmt::join(id_parts, ","));
     readable = readable && run.id.size() <= kMaxReadableIdLength;
     std::ostringstream text;
-    text << fmt::format("# Run {} of {} of the sweep {} ({}), written by gnssguard run: the sweep's\n"
-                        "# manifest without [sweep], with\n{}"
-                        "# Stages that no axis changes ran once, shared, in the folder above this one.\n\n",
-                        r + 1, indexes.size(), manifest.source(), spec.mode == SweepMode::grid ? "grid" : "zip",
-                        fmt::join(header_parts, ""))
+    text << fmt::format(
+                "# Run {} of {} of the sweep {} ({}), written by gnssguard run: the sweep's\n"
+                "# manifest without [sweep], with\n{}"
+                "# Stages that no axis changes ran once, shared, in the folder above this one.\n\n",
+                r + 1, indexes.size(), manifest.source(), spec.mode == SweepMode::grid ? "grid" : "zip",
+                fmt::join(header_parts, ""))
          << toml::toml_formatter{root} << "\n";
     run.manifest_text = text.str();
     runs.push_back(std::move(run));

@@ -37,8 +37,8 @@ struct SweepSpec {
 struct SweepRun {
   std::size_t index = 0;  ///< 0-based; shown as run index+1 of N
   std::string id;         ///< folder name: "train.hidden_units=50,train.seed=2" (or "run-0003" when too long)
-  std::vector<std::string> value_texts;               ///< per axis
-  std::vector<std::optional<double>> value_numbers;   ///< per axis, for a scalar numeric value
+  std::vector<std::string> value_texts;              ///< per axis
+  std::vector<std::optional<double>> value_numbers;  ///< per axis, for a scalar numeric value
   std::string manifest_text;  ///< the whole manifest of this run: the sweep's, [sweep] removed, axis keys set
 };
 

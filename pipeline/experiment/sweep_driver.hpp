@@ -18,10 +18,12 @@ namespace gnssguard {
 /// failed in the table with its stage and exit code; the others run unless [sweep].on_failure =
 /// "stop". When any run failed, the table is still written and then StageFailed carries the first
 /// failed run's exit code. A failing shared stage stops the sweep (no run could use it).
-std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec);
+std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest,
+                                    const SweepSpec& spec);
 
 /// Reads each "ok" row's results from the run's current outputs, writes sweep.csv and sweep.h5,
 /// prints the summary line and returns the ids of the failed runs.
-std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSpec& spec, const Manifest& manifest, SweepTable& table);
+std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSpec& spec,
+                                           const Manifest& manifest, SweepTable& table);
 
 }  // namespace gnssguard

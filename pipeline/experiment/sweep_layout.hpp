@@ -22,6 +22,7 @@ struct RunStageSettings {
 };
 
 /// The stages of `settings.stages` whose output differs between runs (see the file comment).
-std::set<std::string> per_run_stages(const ExperimentSettings& settings, const std::vector<RunStageSettings>& runs);
+std::set<std::string> per_run_stages(const ExperimentSettings& settings,
+                                     const std::vector<RunStageSettings>& runs);
 
 }  // namespace gnssguard

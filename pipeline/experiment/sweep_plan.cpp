@@ -20,16 +20,20 @@ std::vector<fs::path> current_result_outputs(const PreparedRun& prepared) {
 
 bool run_is_done(const SweepPlan& sweep, const PreparedRun& prepared) {
   for (const StagePlan& plan : prepared.plans) {
-    if (sweep.per_run.contains(plan.stage) && !stage_up_to_date(plan, prepared.manifest, prepared.settings.seed)) return false;
+    if (sweep.per_run.contains(plan.stage) &&
+        !stage_up_to_date(plan, prepared.manifest, prepared.settings.seed))
+      return false;
   }
   return true;
 }
 
 SweepPlan plan_sweep(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
   const std::vector<SweepRun> runs = expand_sweep(manifest, spec);
-  const bool seed_is_axis = std::any_of(spec.axes.begin(), spec.axes.end(), [](const SweepAxis& axis) { return axis.key == "experiment.seed"; });
+  const bool seed_is_axis = std::any_of(spec.axes.begin(), spec.axes.end(),
+                                        [](const SweepAxis& axis) { return axis.key == "experiment.seed"; });
   if (seed_is_axis && options.overrides.seed) {
-    throw ConfigError(manifest.source(), "--seed", "experiment.seed is an axis of this sweep; --seed would override every run's");
+    throw ConfigError(manifest.source(), "--seed",
+                      "experiment.seed is an axis of this sweep; --seed would override every run's");
   }
   SweepPlan sweep{read_experiment(manifest, options.overrides), {}, {}, {}, {}};
   for (const SweepRun& run : runs) {
@@ -44,7 +48,8 @@ SweepPlan plan_sweep(const DriverOptions& options, const Manifest& manifest, con
   for (PreparedRun& run : sweep.runs) run.plans = plan_experiment(run.settings, {run.run.id, sweep.per_run});
   const std::vector<std::string>& stages = sweep.settings.stages;
   const auto [first, last] = stage_window(stages, options);
-  for (std::size_t i = first; i <= last; ++i) (sweep.per_run.contains(stages[i]) ? sweep.run_steps : sweep.shared_steps).push_back(i);
+  for (std::size_t i = first; i <= last; ++i)
+    (sweep.per_run.contains(stages[i]) ? sweep.run_steps : sweep.shared_steps).push_back(i);
   return sweep;
 }
 

@@ -26,7 +26,8 @@ const StagePlan* plan_of(const std::vector<StagePlan>& plans, const std::string&
                          const std::vector<std::filesystem::path>& outputs_to_read) {
   for (const StagePlan& plan : plans) {
     if (plan.stage != stage) continue;
-    const bool readable = std::find(outputs_to_read.begin(), outputs_to_read.end(), plan.output) != outputs_to_read.end();
+    const bool readable =
+        std::find(outputs_to_read.begin(), outputs_to_read.end(), plan.output) != outputs_to_read.end();
     return readable ? &plan : nullptr;
   }
   return nullptr;
@@ -156,7 +157,8 @@ std::vector<std::string> SweepTable::result_names() const {
 std::vector<std::size_t> SweepTable::numeric_axes() const {
   std::vector<std::size_t> axes;
   for (std::size_t a = 0; a < axis_keys.size(); ++a) {
-    const bool numeric = std::all_of(rows.begin(), rows.end(), [&](const SweepRow& row) { return row.value_numbers[a].has_value(); });
+    const bool numeric = std::all_of(rows.begin(), rows.end(),
+                                     [&](const SweepRow& row) { return row.value_numbers[a].has_value(); });
     if (numeric && !rows.empty()) axes.push_back(a);
   }
   return axes;
@@ -197,31 +199,38 @@ void write_sweep_summary(const SweepTable& table, const SweepSpec& spec, const s
   }
   writer.write(sweep_file::kRunsId, ids, {"1", {}, "run folder under runs/<experiment>/"});
   writer.write(sweep_file::kRunsStatus, statuses, {"1", {}, "ok, failed or not_run"});
-  writer.write(sweep_file::kRunsFailedStage, failed_stages, {"1", {}, "the stage that failed, empty otherwise"});
-  writer.write(sweep_file::kRunsExitCode, exit_codes, {"1", {}, "the failed stage's exit code (2 config, 3 data, 4 numerics), 0 otherwise"});
+  writer.write(sweep_file::kRunsFailedStage, failed_stages,
+               {"1", {}, "the stage that failed, empty otherwise"});
+  writer.write(sweep_file::kRunsExitCode, exit_codes,
+               {"1", {}, "the failed stage's exit code (2 config, 3 data, 4 numerics), 0 otherwise"});
   for (std::size_t a = 0; a < table.axis_keys.size(); ++a) {
     std::vector<std::string> values;
     for (const SweepRow& row : table.rows) values.push_back(row.value_texts[a]);
-    writer.write(std::string(sweep_file::kAxes) + "/" + table.axis_keys[a], values, {"1", {}, "axis value of each run (as in the run id)"});
+    writer.write(std::string(sweep_file::kAxes) + "/" + table.axis_keys[a], values,
+                 {"1", {}, "axis value of each run (as in the run id)"});
   }
   std::vector<std::string> columns;
   for (std::size_t a : table.numeric_axes()) columns.push_back(table.axis_keys[a]);
   const std::vector<std::string> results = table.result_names();
   columns.insert(columns.end(), results.begin(), results.end());
   if (!columns.empty()) {
-    Eigen::MatrixXd values(static_cast<Eigen::Index>(table.rows.size()), static_cast<Eigen::Index>(columns.size()));
+    Eigen::MatrixXd values(static_cast<Eigen::Index>(table.rows.size()),
+                           static_cast<Eigen::Index>(columns.size()));
     for (std::size_t r = 0; r < table.rows.size(); ++r) {
       const SweepRow& row = table.rows[r];
       std::size_t c = 0;
-      for (std::size_t a : table.numeric_axes()) values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c++)) = *row.value_numbers[a];
+      for (std::size_t a : table.numeric_axes())
+        values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c++)) = *row.value_numbers[a];
       for (const std::string& name : results) {
-        values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c++)) = result_of(row, name).value_or(kNaN);
+        values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c++)) =
+            result_of(row, name).value_or(kNaN);
       }
     }
     std::vector<std::string> units;
     for (const std::string& column : columns) units.push_back(column_units(column));
-    writer.write(sweep_file::kTable, values, {fmt::format("{}", fmt::join(units, ",")), columns,
-                                    "one row per run: numeric axes, then results; NaN where a run has no such result"});
+    writer.write(sweep_file::kTable, values,
+                 {fmt::format("{}", fmt::join(units, ",")), columns,
+                  "one row per run: numeric axes, then results; NaN where a run has no such result"});
   }
   std::int64_t failed = 0;
   for (const SweepRow& row : table.rows) failed += row.status == RunStatus::failed ? 1 : 0;

@@ -6,7 +6,8 @@
 
 namespace gnssguard {
 
-void write_sweep_table_from_records(const DriverOptions& options, const Manifest& manifest, const SweepSpec& spec) {
+void write_sweep_table_from_records(const DriverOptions& options, const Manifest& manifest,
+                                    const SweepSpec& spec) {
   const SweepPlan sweep = plan_sweep(options, manifest, spec);
   const std::vector<JobEntry> entries = read_job_table(slurm_folder(sweep.settings.run_dir()));
   SweepTable table;

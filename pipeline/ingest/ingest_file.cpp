@@ -52,12 +52,15 @@ IngestSummary run_ingest(const std::filesystem::path& data_root, const std::file
                          const IngestOptions& options, const Provenance& provenance,
                          const std::function<void(const std::string&)>& warn) {
   const std::vector<std::filesystem::path> segments = find_segments(data_root);
-  if (segments.empty()) throw DataError(data_root.string(), "", "no comma2k19 segment (processed_log/GNSS/live_gnss_ublox) found");
+  if (segments.empty())
+    throw DataError(data_root.string(), "",
+                    "no comma2k19 segment (processed_log/GNSS/live_gnss_ublox) found");
 
   IngestFileWriter writer(output);
   const IngestSummary summary = ingest_segments(writer, segments, read_segment, options, warn);
   if (summary.segments_ingested == 0) {
-    throw DataError(data_root.string(), "", fmt::format("all {} segments were bad; nothing to ingest", segments.size()));
+    throw DataError(data_root.string(), "",
+                    fmt::format("all {} segments were bad; nothing to ingest", segments.size()));
   }
   writer.finish(summary, provenance);
   return summary;

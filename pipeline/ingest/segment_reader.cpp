@@ -30,7 +30,8 @@ NpyArray read_numeric_npy(const fs::path& path) {
 Eigen::VectorXd read_time_vector(const fs::path& path) {
   const NpyArray array = read_numeric_npy(path);
   if (array.shape.size() == 2 && array.cols() != 1) {
-    throw DataError(path.string(), "", fmt::format("expected a time vector, found shape {}", npy_shape_string(array.shape)));
+    throw DataError(path.string(), "",
+                    fmt::format("expected a time vector, found shape {}", npy_shape_string(array.shape)));
   }
   return npy_column(array, 0);
 }
@@ -39,7 +40,8 @@ void check_finite(const fs::path& path, const Eigen::MatrixXd& values) {
   for (Eigen::Index row = 0; row < values.rows(); ++row) {
     for (Eigen::Index col = 0; col < values.cols(); ++col) {
       if (!std::isfinite(values(row, col))) {
-        throw DataError(path.string(), "", fmt::format("non-finite value {} at row {}, column {}", values(row, col), row, col));
+        throw DataError(path.string(), "",
+                        fmt::format("non-finite value {} at row {}, column {}", values(row, col), row, col));
       }
     }
   }
@@ -48,7 +50,9 @@ void check_finite(const fs::path& path, const Eigen::MatrixXd& values) {
 void check_strictly_increasing(const fs::path& path, const Eigen::VectorXd& t, const char* what) {
   const Eigen::Index i = first_non_increasing_index(t);
   if (i > 0) {
-    throw DataError(path.string(), "", fmt::format("{} not strictly increasing: row {} is {} after {}", what, i, t[i], t[i - 1]));
+    throw DataError(
+        path.string(), "",
+        fmt::format("{} not strictly increasing: row {} is {} after {}", what, i, t[i], t[i - 1]));
   }
 }
 
@@ -62,10 +66,14 @@ SensorStream read_stream(const fs::path& dir, const std::vector<std::string>& co
   const fs::path value_path = dir / "value";
   const NpyArray value = read_numeric_npy(value_path);
   if (value.cols() != columns.size()) {
-    throw DataError(value_path.string(), "", fmt::format("expected {} column(s), found shape {}", columns.size(), npy_shape_string(value.shape)));
+    throw DataError(
+        value_path.string(), "",
+        fmt::format("expected {} column(s), found shape {}", columns.size(), npy_shape_string(value.shape)));
   }
   if (value.rows() != static_cast<std::size_t>(stream.t_boot_s.size())) {
-    throw DataError(value_path.string(), "", fmt::format("{} rows but {} has {} times", value.rows(), (dir / "t").string(), stream.t_boot_s.size()));
+    throw DataError(value_path.string(), "",
+                    fmt::format("{} rows but {} has {} times", value.rows(), (dir / "t").string(),
+                                stream.t_boot_s.size()));
   }
   if (value.rows() == 0) throw DataError(value_path.string(), "", "empty stream");
   stream.value = npy_to_matrix(value);
@@ -75,7 +83,8 @@ SensorStream read_stream(const fs::path& dir, const std::vector<std::string>& co
   return stream;
 }
 
-std::optional<SensorStream> read_optional_stream(const fs::path& dir, const std::vector<std::string>& columns) {
+std::optional<SensorStream> read_optional_stream(const fs::path& dir,
+                                                 const std::vector<std::string>& columns) {
   std::error_code error;
   if (!fs::exists(dir, error)) return std::nullopt;
   return read_stream(dir, columns);
@@ -87,7 +96,8 @@ void check_gnss_ranges(const fs::path& dir, const SensorStream& gnss) {
     const double lat = gnss.value(row, kGnssLat);
     const double lon = gnss.value(row, kGnssLon);
     if (lat < -90.0 || lat > 90.0 || lon < -180.0 || lon > 180.0) {
-      throw DataError(path.string(), "", fmt::format("latitude/longitude out of range at row {}: {}, {}", row, lat, lon));
+      throw DataError(path.string(), "",
+                      fmt::format("latitude/longitude out of range at row {}: {}, {}", row, lat, lon));
     }
   }
   check_strictly_increasing(path, gnss.value.col(kGnssUtcMs), "utc_timestamp (column 3)");
@@ -108,7 +118,9 @@ std::optional<GlobalPose> read_global_pose(const fs::path& dir) {
   const auto read_xyz = [&](const char* name) {
     const NpyArray array = read_numeric_npy(dir / name);
     if (array.cols() != 3 || array.rows() != static_cast<std::size_t>(pose.t_boot_s.size())) {
-      throw DataError((dir / name).string(), "", fmt::format("expected shape ({}, 3), found {}", pose.t_boot_s.size(), npy_shape_string(array.shape)));
+      throw DataError((dir / name).string(), "",
+                      fmt::format("expected shape ({}, 3), found {}", pose.t_boot_s.size(),
+                                  npy_shape_string(array.shape)));
     }
     Eigen::MatrixXd values = npy_to_matrix(array);
     check_finite(dir / name, values);
@@ -117,7 +129,9 @@ std::optional<GlobalPose> read_global_pose(const fs::path& dir) {
   pose.position_ecef_m = read_xyz("frame_positions");
   pose.velocity_ecef_mps = read_xyz("frame_velocities");
   if (pose.gps_time_s.size() != pose.t_boot_s.size()) {
-    throw DataError((dir / "frame_gps_times").string(), "", fmt::format("{} rows but frame_times has {}", pose.gps_time_s.size(), pose.t_boot_s.size()));
+    throw DataError(
+        (dir / "frame_gps_times").string(), "",
+        fmt::format("{} rows but frame_times has {}", pose.gps_time_s.size(), pose.t_boot_s.size()));
   }
   check_strictly_increasing(dir / "frame_times", pose.t_boot_s, "time");
   return pose;
@@ -126,7 +140,8 @@ std::optional<GlobalPose> read_global_pose(const fs::path& dir) {
 /// Sort key: route folder name, then segment number (as an integer when it is one).
 std::pair<std::string, long long> segment_order(const fs::path& segment) {
   const std::string name = segment.filename().string();
-  const bool numeric = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool numeric =
+      !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
   return {segment.parent_path().string(), numeric && name.size() < 18 ? std::stoll(name) : -1};
 }
 
@@ -169,10 +184,13 @@ SegmentStreams read_segment(const fs::path& segment_dir) {
   check_gnss_ranges(log / "GNSS" / "live_gnss_ublox", streams.gnss_ublox);
   streams.can_speed = read_stream(log / "CAN" / "speed", {"speed_mps"});
   streams.can_steering = read_stream(log / "CAN" / "steering_angle", {"steering_deg"});
-  streams.accelerometer = read_stream(log / "IMU" / "accelerometer", {"accel_forward_mps2", "accel_right_mps2", "accel_down_mps2"});
-  streams.gyro = read_optional_stream(log / "IMU" / "gyro", {"gyro_forward_radps", "gyro_right_radps", "gyro_down_radps"});
-  streams.wheel_speed = read_optional_stream(log / "CAN" / "wheel_speed",
-                                             {"wheel_front_left_mps", "wheel_front_right_mps", "wheel_rear_left_mps", "wheel_rear_right_mps"});
+  streams.accelerometer = read_stream(log / "IMU" / "accelerometer",
+                                      {"accel_forward_mps2", "accel_right_mps2", "accel_down_mps2"});
+  streams.gyro = read_optional_stream(log / "IMU" / "gyro",
+                                      {"gyro_forward_radps", "gyro_right_radps", "gyro_down_radps"});
+  streams.wheel_speed = read_optional_stream(
+      log / "CAN" / "wheel_speed",
+      {"wheel_front_left_mps", "wheel_front_right_mps", "wheel_rear_left_mps", "wheel_rear_right_mps"});
   streams.global_pose = read_global_pose(segment_dir / "global_pose");
   return streams;
 }

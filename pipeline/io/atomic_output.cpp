@@ -52,14 +52,17 @@ void unregister_open_temporary(int slot) {
 pid_t partial_owner(const std::string& name, const std::string& prefix) {
   if (name.rfind(prefix, 0) != 0) return -1;
   const std::string pid_text = name.substr(prefix.size());
-  if (pid_text.empty() || pid_text.size() > 10 || pid_text.find_first_not_of("0123456789") != std::string::npos) return -1;
+  if (pid_text.empty() || pid_text.size() > 10 ||
+      pid_text.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
   const long long pid_value = std::stoll(pid_text);
   if (pid_value > std::numeric_limits<pid_t>::max()) return -1;
   return static_cast<pid_t>(pid_value);
 }
 
 [[noreturn]] void fail_folder_commit(const std::filesystem::path& output, const std::error_code& error) {
-  throw DataError(output.string(), "", fmt::format("cannot move the finished folder into place: {}", error.message()));
+  throw DataError(output.string(), "",
+                  fmt::format("cannot move the finished folder into place: {}", error.message()));
 }
 
 // File systems without RENAME_EXCHANGE: the old folder is moved aside first (and back on failure).
@@ -95,8 +98,8 @@ void remove_abandoned_partial_outputs(const std::filesystem::path& named_output)
   std::error_code error;
   const std::filesystem::path folder = output.has_parent_path() ? output.parent_path() : ".";
   const std::string prefix = output.filename().string() + ".partial-";
-  for (auto it = std::filesystem::directory_iterator(folder, error); !error && it != std::filesystem::directory_iterator();
-       it.increment(error)) {
+  for (auto it = std::filesystem::directory_iterator(folder, error);
+       !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
     const pid_t pid = partial_owner(it->path().filename().string(), prefix);
     // kill(pid, 0) fails with ESRCH only when no such process exists.
     if (pid >= 0 && pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH) {
@@ -134,7 +137,8 @@ void PartialFile::commit() {
   std::error_code error;
   std::filesystem::rename(partial_path_, output_, error);
   if (error) {
-    throw DataError(output_.string(), "", fmt::format("cannot rename the finished output into place: {}", error.message()));
+    throw DataError(output_.string(), "",
+                    fmt::format("cannot rename the finished output into place: {}", error.message()));
   }
   committed_ = true;
   unregister_open_temporary(registry_slot_);  // after the rename: an interrupt now keeps the output
@@ -150,7 +154,8 @@ PartialFolder::PartialFolder(std::filesystem::path output)
   std::filesystem::remove_all(partial_path_, error);
   if (!error) std::filesystem::create_directories(partial_path_, error);
   if (error) {
-    throw DataError(output_.string(), "", fmt::format("cannot create the folder {}: {}", partial_path_.string(), error.message()));
+    throw DataError(output_.string(), "",
+                    fmt::format("cannot create the folder {}: {}", partial_path_.string(), error.message()));
   }
 }
 
@@ -173,16 +178,21 @@ void PartialFolder::commit() {
 
 // ---------------------------------------------------------------------------------------------
 
-void write_bytes_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes, std::string_view what) {
+void write_bytes_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes,
+                            std::string_view what) {
   PartialFile partial(path);
   {
     std::ofstream out(partial.path(), std::ios::binary | std::ios::trunc);
-    if (!out) throw DataError(path.string(), "", fmt::format("cannot write {}: cannot create {}", what, partial.path().string()));
+    if (!out)
+      throw DataError(path.string(), "",
+                      fmt::format("cannot write {}: cannot create {}", what, partial.path().string()));
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     // Checked after close(): a full disk may only show when the buffer is flushed, and renaming the
     // cut-off file into place would make it look like a whole one.
     out.close();
-    if (!out) throw DataError(path.string(), "", fmt::format("cannot write {}: writing {} failed", what, partial.path().string()));
+    if (!out)
+      throw DataError(path.string(), "",
+                      fmt::format("cannot write {}: writing {} failed", what, partial.path().string()));
   }
   try {
     partial.commit();
@@ -191,7 +201,8 @@ void write_bytes_atomically(const std::filesystem::path& path, std::span<const s
   }
 }
 
-void write_text_file_atomically(const std::filesystem::path& path, std::string_view text, std::string_view what) {
+void write_text_file_atomically(const std::filesystem::path& path, std::string_view text,
+                                std::string_view what) {
   std::error_code error;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), error);
   write_bytes_atomically(path, {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()}, what);

@@ -85,9 +85,11 @@ class PartialFolder {
 /// Writes `bytes` to `path` through its partial name and a rename. A failed write (also one that
 /// only shows when the buffer is flushed at close; nothing is renamed then) or rename is a
 /// DataError naming `path` and saying "cannot write <what>". Creates no folder.
-void write_bytes_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes, std::string_view what);
+void write_bytes_atomically(const std::filesystem::path& path, std::span<const std::uint8_t> bytes,
+                            std::string_view what);
 
 /// As write_bytes_atomically for a text, and the folder of `path` is created first.
-void write_text_file_atomically(const std::filesystem::path& path, std::string_view text, std::string_view what);
+void write_text_file_atomically(const std::filesystem::path& path, std::string_view text,
+                                std::string_view what);
 
 }  // namespace gnssguard

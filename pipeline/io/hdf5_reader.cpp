@@ -13,7 +13,8 @@ namespace {
 
 bool all_integers(const std::vector<std::string>& names) {
   return std::all_of(names.begin(), names.end(), [](const std::string& name) {
-    return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    return !name.empty() &&
+           std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
   });
 }
 
@@ -40,12 +41,14 @@ Hdf5Reader::Hdf5Reader(std::filesystem::path path) : path_(std::move(path)) {
     throw DataError(path_.string(), "", "cannot open: no such file");
   }
   H5::Exception::dontPrint();
-  if (H5Fis_hdf5(path_.c_str()) <= 0) throw DataError(path_.string(), "", "not an HDF5 file (bad signature or truncated)");
+  if (H5Fis_hdf5(path_.c_str()) <= 0)
+    throw DataError(path_.string(), "", "not an HDF5 file (bad signature or truncated)");
   try {
     file_ = std::make_unique<H5::H5File>(path_.string(), H5F_ACC_RDONLY);
   } catch (const H5::Exception& exception) {
     // The signature is there but the file does not open: the usual cause is a cut-off copy.
-    throw DataError(path_.string(), "", fmt::format("truncated or corrupted HDF5 file ({})", exception.getDetailMsg()));
+    throw DataError(path_.string(), "",
+                    fmt::format("truncated or corrupted HDF5 file ({})", exception.getDetailMsg()));
   }
 }
 
@@ -100,40 +103,48 @@ std::vector<hsize_t> Hdf5Reader::dims(const H5::DataSet& dataset) const {
 
 H5::DataSet Hdf5Reader::open_dataset(const std::string& path, int expected_rank) const {
   if (!has(path)) throw DataError(path_.string(), path, "missing dataset");
-  if (file_->childObjType(path) != H5O_TYPE_DATASET) throw DataError(path_.string(), path, "expected a dataset, found a group");
+  if (file_->childObjType(path) != H5O_TYPE_DATASET)
+    throw DataError(path_.string(), path, "expected a dataset, found a group");
   H5::DataSet dataset = file_->openDataSet(path);
   const std::vector<hsize_t> shape = dims(dataset);
   if (static_cast<int>(shape.size()) != expected_rank) {
-    throw DataError(path_.string(), path, fmt::format("expected a {}-D dataset, found shape {}", expected_rank, shape_text(shape)));
+    throw DataError(path_.string(), path,
+                    fmt::format("expected a {}-D dataset, found shape {}", expected_rank, shape_text(shape)));
   }
   return dataset;
 }
 
-Eigen::VectorXd Hdf5Reader::read_vector(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+Eigen::VectorXd Hdf5Reader::read_vector(const std::string& path,
+                                        std::optional<Eigen::Index> expected_size) const {
   H5::DataSet dataset = open_dataset(path, 1);
   if (dataset.getTypeClass() != H5T_FLOAT && dataset.getTypeClass() != H5T_INTEGER) {
     throw DataError(path_.string(), path, "expected numbers");
   }
   Eigen::VectorXd values(static_cast<Eigen::Index>(dims(dataset)[0]));
   if (expected_size && values.size() != *expected_size) {
-    throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
+    throw DataError(path_.string(), path,
+                    fmt::format("expected {} values, found {}", *expected_size, values.size()));
   }
-  if (values.size() > 0) read_or_throw(path_, path, [&] { dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE); });
+  if (values.size() > 0)
+    read_or_throw(path_, path, [&] { dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE); });
   return values;
 }
 
-Eigen::MatrixXd Hdf5Reader::read_matrix(const std::string& path, std::optional<Eigen::Index> expected_cols) const {
+Eigen::MatrixXd Hdf5Reader::read_matrix(const std::string& path,
+                                        std::optional<Eigen::Index> expected_cols) const {
   H5::DataSet dataset = open_dataset(path, 2);
   if (dataset.getTypeClass() != H5T_FLOAT && dataset.getTypeClass() != H5T_INTEGER) {
     throw DataError(path_.string(), path, "expected numbers");
   }
   const std::vector<hsize_t> shape = dims(dataset);
   if (expected_cols && static_cast<Eigen::Index>(shape[1]) != *expected_cols) {
-    throw DataError(path_.string(), path, fmt::format("expected {} columns, found shape {}", *expected_cols, shape_text(shape)));
+    throw DataError(path_.string(), path,
+                    fmt::format("expected {} columns, found shape {}", *expected_cols, shape_text(shape)));
   }
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values(static_cast<Eigen::Index>(shape[0]),
-                                                                               static_cast<Eigen::Index>(shape[1]));
-  if (values.size() > 0) read_or_throw(path_, path, [&] { dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE); });
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> values(
+      static_cast<Eigen::Index>(shape[0]), static_cast<Eigen::Index>(shape[1]));
+  if (values.size() > 0)
+    read_or_throw(path_, path, [&] { dataset.read(values.data(), H5::PredType::NATIVE_DOUBLE); });
   return values;
 }
 
@@ -144,17 +155,20 @@ std::vector<Integer> Hdf5Reader::read_integers(const std::string& path, const H5
   if (dataset.getTypeClass() != H5T_INTEGER) throw DataError(path_.string(), path, "expected integers");
   std::vector<Integer> values(dims(dataset)[0]);
   if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
-    throw DataError(path_.string(), path, fmt::format("expected {} values, found {}", *expected_size, values.size()));
+    throw DataError(path_.string(), path,
+                    fmt::format("expected {} values, found {}", *expected_size, values.size()));
   }
   if (!values.empty()) read_or_throw(path_, path, [&] { dataset.read(values.data(), memory_type); });
   return values;
 }
 
-std::vector<std::int64_t> Hdf5Reader::read_int64(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+std::vector<std::int64_t> Hdf5Reader::read_int64(const std::string& path,
+                                                 std::optional<Eigen::Index> expected_size) const {
   return read_integers<std::int64_t>(path, H5::PredType::NATIVE_INT64, expected_size);
 }
 
-std::vector<std::uint8_t> Hdf5Reader::read_uint8(const std::string& path, std::optional<Eigen::Index> expected_size) const {
+std::vector<std::uint8_t> Hdf5Reader::read_uint8(const std::string& path,
+                                                 std::optional<Eigen::Index> expected_size) const {
   return read_integers<std::uint8_t>(path, H5::PredType::NATIVE_UINT8, expected_size);
 }
 
@@ -175,7 +189,8 @@ H5::Attribute Hdf5Reader::open_attribute(const std::string& object_path, const s
   if (H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
     throw DataError(path_.string(), object_path, fmt::format("missing attribute '{}'", name));
   }
-  const hid_t id = H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t id =
+      H5Aopen_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
   if (id < 0) throw DataError(path_.string(), object_path, fmt::format("cannot open attribute '{}'", name));
   // H5::Attribute(id) takes a reference of its own; without dropping the one H5Aopen_by_name gave,
   // the attribute never closes and keeps the whole file open after the reader is gone.
@@ -189,7 +204,8 @@ void Hdf5Reader::check_single_value(const H5::Attribute& attribute, const std::s
   // Reading a list into one value would make HDF5 write every element into the space of one.
   const hssize_t count = attribute.getSpace().getSimpleExtentNpoints();
   if (count != 1) {
-    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' holds {} values, expected one", name, count));
+    throw DataError(path_.string(), object_path,
+                    fmt::format("attribute '{}' holds {} values, expected one", name, count));
   }
 }
 
@@ -204,23 +220,29 @@ std::string Hdf5Reader::string_attribute(const std::string& object_path, const s
   return value;
 }
 
-std::optional<std::string> Hdf5Reader::optional_string_attribute(const std::string& object_path, const std::string& name) const {
-  if (!has(object_path) || H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
+std::optional<std::string> Hdf5Reader::optional_string_attribute(const std::string& object_path,
+                                                                 const std::string& name) const {
+  if (!has(object_path) ||
+      H5Aexists_by_name(file_->getId(), object_path.c_str(), name.c_str(), H5P_DEFAULT) <= 0) {
     return std::nullopt;
   }
   return string_attribute(object_path, name);
 }
 
-std::vector<std::string> Hdf5Reader::strings_attribute(const std::string& object_path, const std::string& name) const {
+std::vector<std::string> Hdf5Reader::strings_attribute(const std::string& object_path,
+                                                       const std::string& name) const {
   H5::Attribute attribute = open_attribute(object_path, name);
   if (attribute.getTypeClass() != H5T_STRING) {
-    throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a list of strings", name));
+    throw DataError(path_.string(), object_path,
+                    fmt::format("attribute '{}' is not a list of strings", name));
   }
   const H5::DataSpace space = attribute.getSpace();
   hssize_t count = space.getSimpleExtentNpoints();
   std::vector<char*> pointers(static_cast<std::size_t>(count));
   const H5::StrType type = attribute.getStrType();
-  if (!type.isVariableStr()) throw DataError(path_.string(), object_path, fmt::format("attribute '{}' is not a list of variable-length strings", name));
+  if (!type.isVariableStr())
+    throw DataError(path_.string(), object_path,
+                    fmt::format("attribute '{}' is not a list of variable-length strings", name));
   if (count > 0) read_or_throw(path_, object_path, [&] { attribute.read(type, pointers.data()); });
   std::vector<std::string> values(pointers.begin(), pointers.end());
   if (count > 0) H5Dvlen_reclaim(type.getId(), space.getId(), H5P_DEFAULT, pointers.data());

@@ -1,9 +1,9 @@
 // Reading gnssguard's HDF5 files with errors that name the file, the dataset and what was expected.
 #pragma once
 
-#include <Eigen/Core>
 #include <H5Cpp.h>
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -29,12 +29,15 @@ class Hdf5Reader {
   Eigen::VectorXd read_vector(const std::string& path, std::optional<Eigen::Index> expected_size = {}) const;
   /// A 2-D dataset; `expected_cols` is checked when given.
   Eigen::MatrixXd read_matrix(const std::string& path, std::optional<Eigen::Index> expected_cols = {}) const;
-  std::vector<std::int64_t> read_int64(const std::string& path, std::optional<Eigen::Index> expected_size = {}) const;
-  std::vector<std::uint8_t> read_uint8(const std::string& path, std::optional<Eigen::Index> expected_size = {}) const;
+  std::vector<std::int64_t> read_int64(const std::string& path,
+                                       std::optional<Eigen::Index> expected_size = {}) const;
+  std::vector<std::uint8_t> read_uint8(const std::string& path,
+                                       std::optional<Eigen::Index> expected_size = {}) const;
   std::vector<std::string> read_strings(const std::string& path) const;
 
   std::string string_attribute(const std::string& object_path, const std::string& name) const;
-  std::optional<std::string> optional_string_attribute(const std::string& object_path, const std::string& name) const;
+  std::optional<std::string> optional_string_attribute(const std::string& object_path,
+                                                       const std::string& name) const;
   std::vector<std::string> strings_attribute(const std::string& object_path, const std::string& name) const;
   double number_attribute(const std::string& object_path, const std::string& name) const;
   std::int64_t integer_attribute(const std::string& object_path, const std::string& name) const;
@@ -47,7 +50,8 @@ class Hdf5Reader {
   std::vector<Integer> read_integers(const std::string& path, const H5::PredType& memory_type,
                                      std::optional<Eigen::Index> expected_size) const;
   H5::Attribute open_attribute(const std::string& object_path, const std::string& name) const;
-  void check_single_value(const H5::Attribute& attribute, const std::string& object_path, const std::string& name) const;
+  void check_single_value(const H5::Attribute& attribute, const std::string& object_path,
+                          const std::string& name) const;
   std::vector<hsize_t> dims(const H5::DataSet& dataset) const;
 
   std::filesystem::path path_;

@@ -26,13 +26,15 @@ std::vector<const char*> c_strings(const std::vector<std::string>& values) {
 
 Hdf5Writer::Hdf5Writer(std::filesystem::path final_path) : partial_(std::move(final_path)) {
   std::error_code error;
-  if (partial_.output().has_parent_path()) std::filesystem::create_directories(partial_.output().parent_path(), error);
+  if (partial_.output().has_parent_path())
+    std::filesystem::create_directories(partial_.output().parent_path(), error);
   try {
     H5::FileCreatPropList creation;
     H5Pset_obj_track_times(creation.getId(), false);
     file_ = std::make_unique<H5::H5File>(partial_.path().string(), H5F_ACC_TRUNC, creation);
   } catch (const H5::Exception& exception) {
-    throw DataError(partial_.output().string(), "", fmt::format("cannot create output file: {}", exception.getDetailMsg()));
+    throw DataError(partial_.output().string(), "",
+                    fmt::format("cannot create output file: {}", exception.getDetailMsg()));
   }
 }
 
@@ -55,7 +57,8 @@ void Hdf5Writer::create_group(const std::string& path) {
       H5Pset_create_intermediate_group(link_creation.getId(), 1);
       const hid_t group_creation = H5Pcreate(H5P_GROUP_CREATE);
       H5Pset_obj_track_times(group_creation, false);
-      const hid_t group = H5Gcreate2(file_->getId(), prefix.c_str(), link_creation.getId(), group_creation, H5P_DEFAULT);
+      const hid_t group =
+          H5Gcreate2(file_->getId(), prefix.c_str(), link_creation.getId(), group_creation, H5P_DEFAULT);
       H5Pclose(group_creation);
       if (group < 0) throw DataError(final_path().string(), prefix, "cannot create group");
       H5Gclose(group);
@@ -64,7 +67,8 @@ void Hdf5Writer::create_group(const std::string& path) {
   }
 }
 
-H5::DataSet Hdf5Writer::create_dataset(const std::string& path, const H5::DataType& type, const std::vector<hsize_t>& dims) {
+H5::DataSet Hdf5Writer::create_dataset(const std::string& path, const H5::DataType& type,
+                                       const std::vector<hsize_t>& dims) {
   const std::size_t slash = path.find_last_of('/');
   if (slash != std::string::npos && slash > 0) create_group(path.substr(0, slash));
   H5::DataSpace space(static_cast<int>(dims.size()), dims.data());
@@ -90,37 +94,45 @@ void Hdf5Writer::write_dataset_attributes(H5::DataSet& dataset, const DatasetAtt
   }
 }
 
-void Hdf5Writer::write(const std::string& path, const Eigen::VectorXd& values, const DatasetAttributes& attributes) {
+void Hdf5Writer::write(const std::string& path, const Eigen::VectorXd& values,
+                       const DatasetAttributes& attributes) {
   H5::DataSet dataset = create_dataset(path, H5::PredType::IEEE_F64LE, {static_cast<hsize_t>(values.size())});
   if (values.size() > 0) dataset.write(values.data(), H5::PredType::NATIVE_DOUBLE);
   write_dataset_attributes(dataset, attributes);
 }
 
-void Hdf5Writer::write(const std::string& path, const Eigen::MatrixXd& values, const DatasetAttributes& attributes) {
-  if (!attributes.column_names.empty() && attributes.column_names.size() != static_cast<std::size_t>(values.cols())) {
-    throw DataError(final_path().string(), path,
-                    fmt::format("{} column names for {} columns", attributes.column_names.size(), values.cols()));
+void Hdf5Writer::write(const std::string& path, const Eigen::MatrixXd& values,
+                       const DatasetAttributes& attributes) {
+  if (!attributes.column_names.empty() &&
+      attributes.column_names.size() != static_cast<std::size_t>(values.cols())) {
+    throw DataError(
+        final_path().string(), path,
+        fmt::format("{} column names for {} columns", attributes.column_names.size(), values.cols()));
   }
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> row_major = values;
-  H5::DataSet dataset = create_dataset(path, H5::PredType::IEEE_F64LE,
-                                       {static_cast<hsize_t>(values.rows()), static_cast<hsize_t>(values.cols())});
+  H5::DataSet dataset =
+      create_dataset(path, H5::PredType::IEEE_F64LE,
+                     {static_cast<hsize_t>(values.rows()), static_cast<hsize_t>(values.cols())});
   if (values.size() > 0) dataset.write(row_major.data(), H5::PredType::NATIVE_DOUBLE);
   write_dataset_attributes(dataset, attributes);
 }
 
-void Hdf5Writer::write(const std::string& path, const std::vector<std::int64_t>& values, const DatasetAttributes& attributes) {
+void Hdf5Writer::write(const std::string& path, const std::vector<std::int64_t>& values,
+                       const DatasetAttributes& attributes) {
   H5::DataSet dataset = create_dataset(path, H5::PredType::STD_I64LE, {values.size()});
   if (!values.empty()) dataset.write(values.data(), H5::PredType::NATIVE_INT64);
   write_dataset_attributes(dataset, attributes);
 }
 
-void Hdf5Writer::write(const std::string& path, const std::vector<std::uint8_t>& values, const DatasetAttributes& attributes) {
+void Hdf5Writer::write(const std::string& path, const std::vector<std::uint8_t>& values,
+                       const DatasetAttributes& attributes) {
   H5::DataSet dataset = create_dataset(path, H5::PredType::STD_U8LE, {values.size()});
   if (!values.empty()) dataset.write(values.data(), H5::PredType::NATIVE_UINT8);
   write_dataset_attributes(dataset, attributes);
 }
 
-void Hdf5Writer::write(const std::string& path, const std::vector<std::string>& values, const DatasetAttributes& attributes) {
+void Hdf5Writer::write(const std::string& path, const std::vector<std::string>& values,
+                       const DatasetAttributes& attributes) {
   const H5::StrType string_type = variable_string_type();
   H5::DataSet dataset = create_dataset(path, string_type, {values.size()});
   std::vector<const char*> pointers = c_strings(values);
@@ -128,29 +140,34 @@ void Hdf5Writer::write(const std::string& path, const std::vector<std::string>& 
   write_dataset_attributes(dataset, attributes);
 }
 
-void Hdf5Writer::write_attribute(const std::string& object_path, const std::string& name, const H5::DataType& file_type,
-                                 const H5::DataSpace& space, const H5::DataType& memory_type, const void* data) {
+void Hdf5Writer::write_attribute(const std::string& object_path, const std::string& name,
+                                 const H5::DataType& file_type, const H5::DataSpace& space,
+                                 const H5::DataType& memory_type, const void* data) {
   const std::string path = object_path.empty() ? "/" : object_path;
   if (path != "/" && !file_->nameExists(path)) {
     throw DataError(final_path().string(), path, "no such object for an attribute");
   }
   // The C API, closed here: wrapping the id in H5::Attribute adds a reference that is never
   // released, which kept one object per attribute open until the file closed (memory grew).
-  const hid_t attribute = H5Acreate_by_name(file_->getId(), path.c_str(), name.c_str(), file_type.getId(), space.getId(),
-                                            H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (attribute < 0) throw DataError(final_path().string(), path, fmt::format("cannot create attribute '{}'", name));
+  const hid_t attribute = H5Acreate_by_name(file_->getId(), path.c_str(), name.c_str(), file_type.getId(),
+                                            space.getId(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (attribute < 0)
+    throw DataError(final_path().string(), path, fmt::format("cannot create attribute '{}'", name));
   const herr_t written = data ? H5Awrite(attribute, memory_type.getId(), data) : 0;
   H5Aclose(attribute);
-  if (written < 0) throw DataError(final_path().string(), path, fmt::format("cannot write attribute '{}'", name));
+  if (written < 0)
+    throw DataError(final_path().string(), path, fmt::format("cannot write attribute '{}'", name));
 }
 
-void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, const std::string& value) {
+void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name,
+                               const std::string& value) {
   const H5::StrType string_type = variable_string_type();
   const char* text = value.c_str();
   write_attribute(object_path, name, string_type, H5::DataSpace(H5S_SCALAR), string_type, &text);
 }
 
-void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, const std::vector<std::string>& values) {
+void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name,
+                               const std::vector<std::string>& values) {
   const H5::StrType string_type = variable_string_type();
   const hsize_t count = values.size();
   std::vector<const char*> pointers = c_strings(values);
@@ -159,13 +176,13 @@ void Hdf5Writer::set_attribute(const std::string& object_path, const std::string
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, double value) {
-  write_attribute(object_path, name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR), H5::PredType::NATIVE_DOUBLE,
-                  &value);
+  write_attribute(object_path, name, H5::PredType::IEEE_F64LE, H5::DataSpace(H5S_SCALAR),
+                  H5::PredType::NATIVE_DOUBLE, &value);
 }
 
 void Hdf5Writer::set_attribute(const std::string& object_path, const std::string& name, std::int64_t value) {
-  write_attribute(object_path, name, H5::PredType::STD_I64LE, H5::DataSpace(H5S_SCALAR), H5::PredType::NATIVE_INT64,
-                  &value);
+  write_attribute(object_path, name, H5::PredType::STD_I64LE, H5::DataSpace(H5S_SCALAR),
+                  H5::PredType::NATIVE_INT64, &value);
 }
 
 void Hdf5Writer::release_cached_metadata() {
@@ -173,7 +190,8 @@ void Hdf5Writer::release_cached_metadata() {
     file_->close();
     file_ = std::make_unique<H5::H5File>(partial_.path().string(), H5F_ACC_RDWR);
   } catch (const H5::Exception& exception) {
-    throw DataError(final_path().string(), "", fmt::format("cannot reopen the output file: {}", exception.getDetailMsg()));
+    throw DataError(final_path().string(), "",
+                    fmt::format("cannot reopen the output file: {}", exception.getDetailMsg()));
   }
 }
 

@@ -3,9 +3,9 @@
 // never leaves a finished-looking file.
 #pragma once
 
-#include <Eigen/Core>
 #include <H5Cpp.h>
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -38,13 +38,17 @@ class Hdf5Writer {
   void write(const std::string& path, const Eigen::VectorXd& values, const DatasetAttributes& attributes);
   /// Stored row-major as rows x cols, the natural layout for h5py and h5dump.
   void write(const std::string& path, const Eigen::MatrixXd& values, const DatasetAttributes& attributes);
-  void write(const std::string& path, const std::vector<std::int64_t>& values, const DatasetAttributes& attributes);
-  void write(const std::string& path, const std::vector<std::uint8_t>& values, const DatasetAttributes& attributes);
-  void write(const std::string& path, const std::vector<std::string>& values, const DatasetAttributes& attributes);
+  void write(const std::string& path, const std::vector<std::int64_t>& values,
+             const DatasetAttributes& attributes);
+  void write(const std::string& path, const std::vector<std::uint8_t>& values,
+             const DatasetAttributes& attributes);
+  void write(const std::string& path, const std::vector<std::string>& values,
+             const DatasetAttributes& attributes);
 
   /// Attributes on a group or dataset ("/" for the root).
   void set_attribute(const std::string& object_path, const std::string& name, const std::string& value);
-  void set_attribute(const std::string& object_path, const std::string& name, const std::vector<std::string>& values);
+  void set_attribute(const std::string& object_path, const std::string& name,
+                     const std::vector<std::string>& values);
   void set_attribute(const std::string& object_path, const std::string& name, double value);
   void set_attribute(const std::string& object_path, const std::string& name, std::int64_t value);
 
@@ -59,7 +63,8 @@ class Hdf5Writer {
   const std::filesystem::path& final_path() const { return partial_.output(); }
 
  private:
-  H5::DataSet create_dataset(const std::string& path, const H5::DataType& type, const std::vector<hsize_t>& dims);
+  H5::DataSet create_dataset(const std::string& path, const H5::DataType& type,
+                             const std::vector<hsize_t>& dims);
   void write_dataset_attributes(H5::DataSet& dataset, const DatasetAttributes& attributes);
   void write_attribute(const std::string& object_path, const std::string& name, const H5::DataType& file_type,
                        const H5::DataSpace& space, const H5::DataType& memory_type, const void* data);

@@ -17,7 +17,8 @@ namespace gnssguard {
 std::vector<LatLonDeg> read_kml_route(const std::filesystem::path& path) {
   const pugi::xml_document document = load_route_xml(path);
   // KML files often carry a namespace prefix-free default namespace; match by local name.
-  const pugi::xpath_node node = document.select_node("//*[local-name()='LineString']/*[local-name()='coordinates']");
+  const pugi::xpath_node node =
+      document.select_node("//*[local-name()='LineString']/*[local-name()='coordinates']");
   if (!node) throw DataError(path.string(), "LineString/coordinates", "no LineString with coordinates");
   std::vector<LatLonDeg> route;
   std::istringstream tuples(node.node().child_value());

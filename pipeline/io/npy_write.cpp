@@ -20,8 +20,8 @@ using npy::element_count;
 using npy::fail;
 using npy::kMagic;
 using npy::kMagicLength;
-using npy::NumericType;
 using npy::numeric_type;
+using npy::NumericType;
 
 constexpr std::size_t kArrayAlign = 64;        // numpy ARRAY_ALIGN
 constexpr std::size_t kGrowthAxisDigits = 21;  // numpy GROWTH_AXIS_MAX_DIGITS (numpy >= 1.23)

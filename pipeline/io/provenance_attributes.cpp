@@ -39,7 +39,8 @@ Provenance read_provenance(const std::filesystem::path& path) {
   provenance.seed = static_cast<std::uint64_t>(reader.integer_attribute("/", "seed"));
   const auto paths = reader.strings_attribute("/", "input_paths");
   const auto hashes = reader.strings_attribute("/", "input_sha256");
-  for (std::size_t i = 0; i < paths.size() && i < hashes.size(); ++i) provenance.inputs.push_back({paths[i], hashes[i]});
+  for (std::size_t i = 0; i < paths.size() && i < hashes.size(); ++i)
+    provenance.inputs.push_back({paths[i], hashes[i]});
   provenance.created_utc = reader.string_attribute("/", "created_utc");
   return provenance;
 }

@@ -105,7 +105,8 @@ std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path) {
       lon_column = static_cast<std::ptrdiff_t>(c);
   }
   if (lat_column < 0 || lon_column < 0) {
-    throw DataError(path.string(), "header", fmt::format("expected lat and lon columns, got '{}'", trim(line)));
+    throw DataError(path.string(), "header",
+                    fmt::format("expected lat and lon columns, got '{}'", trim(line)));
   }
   std::vector<LatLonDeg> route;
   for (int row = 2; std::getline(stream, line); ++row) {
@@ -114,7 +115,8 @@ std::vector<LatLonDeg> read_csv_route(const std::filesystem::path& path) {
     const auto needed = static_cast<std::size_t>(std::max(lat_column, lon_column));
     const std::string where = fmt::format("line {}", row);
     if (cells.size() <= needed) {
-      throw DataError(path.string(), where, fmt::format("expected {} columns, got {}", header.size(), cells.size()));
+      throw DataError(path.string(), where,
+                      fmt::format("expected {} columns, got {}", header.size(), cells.size()));
     }
     route.push_back({parse_route_number(trim(cells[lat_column]), path.string(), where),
                      parse_route_number(trim(cells[lon_column]), path.string(), where)});

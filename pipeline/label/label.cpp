@@ -33,33 +33,41 @@ const Eigen::VectorXd* feature_column(const AlignedSegment& segment, const std::
 
 // The split of each segment whose folder contains one of a split's strings; a segment that matches
 // no split, or two, and a split that no segment matches, are ConfigErrors naming the keys.
-std::vector<std::int64_t> splits_by_source(const std::vector<std::string>& sources, const LabelOptions& options,
-                                           const std::string& manifest_file) {
-  const std::array<const std::vector<std::string>*, 3> lists = {&options.train_sources, &options.validation_sources,
-                                                                &options.test_sources};
-  const std::array<const char*, 3> keys = {"label.train_sources", "label.validation_sources", "label.test_sources"};
+std::vector<std::int64_t> splits_by_source(const std::vector<std::string>& sources,
+                                           const LabelOptions& options, const std::string& manifest_file) {
+  const std::array<const std::vector<std::string>*, 3> lists = {
+      &options.train_sources, &options.validation_sources, &options.test_sources};
+  const std::array<const char*, 3> keys = {"label.train_sources", "label.validation_sources",
+                                           "label.test_sources"};
   std::vector<std::int64_t> split_of_segment;
   std::array<std::size_t, 3> segments_in = {0, 0, 0};
   for (const std::string& source : sources) {
     std::int64_t found = -1;
     for (std::size_t k = 0; k < lists.size(); ++k) {
-      const bool match = std::any_of(lists[k]->begin(), lists[k]->end(), [&](const std::string& s) { return source.find(s) != std::string::npos; });
+      const bool match = std::any_of(lists[k]->begin(), lists[k]->end(), [&](const std::string& s) {
+        return source.find(s) != std::string::npos;
+      });
       if (!match) continue;
       if (found >= 0) {
-        throw ConfigError(manifest_file, keys[k], fmt::format("segment {} also matches {}", source, keys[static_cast<std::size_t>(found)]));
+        throw ConfigError(
+            manifest_file, keys[k],
+            fmt::format("segment {} also matches {}", source, keys[static_cast<std::size_t>(found)]));
       }
       found = static_cast<std::int64_t>(k);
     }
     if (found < 0) {
-      throw ConfigError(manifest_file, "label.split", fmt::format("segment {} matches none of train_sources, validation_sources, test_sources", source));
+      throw ConfigError(
+          manifest_file, "label.split",
+          fmt::format("segment {} matches none of train_sources, validation_sources, test_sources", source));
     }
     ++segments_in[static_cast<std::size_t>(found)];
     split_of_segment.push_back(found);
   }
   for (std::size_t k = 0; k < lists.size(); ++k) {
     if (segments_in[k] == 0) {
-      throw ConfigError(manifest_file, keys[k], fmt::format("[{}] matches none of the {} segments: the split would be empty",
-                                                            fmt::join(*lists[k], ", "), sources.size()));
+      throw ConfigError(manifest_file, keys[k],
+                        fmt::format("[{}] matches none of the {} segments: the split would be empty",
+                                    fmt::join(*lists[k], ", "), sources.size()));
     }
   }
   return split_of_segment;
@@ -71,24 +79,37 @@ void assign_splits(LabelSet& labels, const LabelOptions& options, const std::vec
   labels.split.assign(static_cast<std::size_t>(total), kSplitTest);
   if (options.split == LabelSplit::sources) {
     const std::vector<std::int64_t> split_of_segment = splits_by_source(sources, options, manifest_file);
-    for (std::size_t i = 0; i < labels.split.size(); ++i) labels.split[i] = split_of_segment[static_cast<std::size_t>(labels.segment[i])];
+    for (std::size_t i = 0; i < labels.split.size(); ++i)
+      labels.split[i] = split_of_segment[static_cast<std::size_t>(labels.segment[i])];
     for (const SplitId id : {kSplitTrain, kSplitValidation, kSplitTest}) {
       if (labels.count(id) == 0) {
-        throw ConfigError(manifest_file, "label.split", fmt::format("the {} split has segments but no samples", id == kSplitTrain ? "train" : id == kSplitValidation ? "validation" : "test"));
+        throw ConfigError(
+            manifest_file, "label.split",
+            fmt::format("the {} split has segments but no samples", id == kSplitTrain        ? "train"
+                                                                    : id == kSplitValidation ? "validation"
+                                                                                             : "test"));
       }
     }
     return;
   }
   if (options.split == LabelSplit::segments) {
     const std::int64_t segment_count = labels.segment.empty() ? 0 : labels.segment.back() + 1;
-    const auto train_segments = static_cast<std::int64_t>(std::llround(options.train_fraction * static_cast<double>(segment_count)));
-    const auto validation_segments = static_cast<std::int64_t>(std::llround(options.validation_fraction * static_cast<double>(segment_count)));
+    const auto train_segments =
+        static_cast<std::int64_t>(std::llround(options.train_fraction * static_cast<double>(segment_count)));
+    const auto validation_segments = static_cast<std::int64_t>(
+        std::llround(options.validation_fraction * static_cast<double>(segment_count)));
     if (train_segments < 1 || validation_segments < 1) {
-      throw ConfigError(manifest_file, "label.split", fmt::format("\"segments\" needs at least one training and one validation segment; there are {} segments", segment_count));
+      throw ConfigError(
+          manifest_file, "label.split",
+          fmt::format(
+              "\"segments\" needs at least one training and one validation segment; there are {} segments",
+              segment_count));
     }
     for (std::size_t i = 0; i < labels.split.size(); ++i) {
       const std::int64_t segment = labels.segment[i];
-      labels.split[i] = segment < train_segments ? kSplitTrain : segment < train_segments + validation_segments ? kSplitValidation : kSplitTest;
+      labels.split[i] = segment < train_segments                         ? kSplitTrain
+                        : segment < train_segments + validation_segments ? kSplitValidation
+                                                                         : kSplitTest;
     }
     return;
   }
@@ -96,33 +117,39 @@ void assign_splits(LabelSet& labels, const LabelOptions& options, const std::vec
   std::int64_t validation = options.validation_count;
   if (options.split == LabelSplit::fractions) {
     train = static_cast<std::int64_t>(std::floor(options.train_fraction * static_cast<double>(total)));
-    validation = static_cast<std::int64_t>(std::floor(options.validation_fraction * static_cast<double>(total)));
+    validation =
+        static_cast<std::int64_t>(std::floor(options.validation_fraction * static_cast<double>(total)));
   } else if (train + validation > total) {
     throw ConfigError(manifest_file, "label.train_count",
-                      fmt::format("train_count {} + validation_count {} exceeds the {} samples available", train, validation, total));
+                      fmt::format("train_count {} + validation_count {} exceeds the {} samples available",
+                                  train, validation, total));
   }
   if (train < 1 || validation < 1) {
-    throw ConfigError(manifest_file, "label.split", fmt::format("{} samples give an empty training or validation split", total));
+    throw ConfigError(manifest_file, "label.split",
+                      fmt::format("{} samples give an empty training or validation split", total));
   }
   for (std::int64_t i = 0; i < total; ++i) {
-    labels.split[static_cast<std::size_t>(i)] = i < train ? kSplitTrain : i < train + validation ? kSplitValidation : kSplitTest;
+    labels.split[static_cast<std::size_t>(i)] = i < train                ? kSplitTrain
+                                                : i < train + validation ? kSplitValidation
+                                                                         : kSplitTest;
   }
 }
 
 }  // namespace
 
 const std::vector<std::string>& available_feature_names() {
-  static const std::vector<std::string> names = {"can_speed_mps", "steering_deg", "accel_forward_mps2", "accel_right_mps2",
-                                                 "accel_down_mps2", "dt_s", "gnss_speed_mps", "gyro_forward_radps",
-                                                 "gyro_right_radps", "gyro_down_radps"};
+  static const std::vector<std::string> names = {
+      "can_speed_mps", "steering_deg",   "accel_forward_mps2", "accel_right_mps2", "accel_down_mps2",
+      "dt_s",          "gnss_speed_mps", "gyro_forward_radps", "gyro_right_radps", "gyro_down_radps"};
   return names;
 }
 
 namespace {
 
-constexpr std::pair<LabelSplit, const char*> kSplitNames[] = {
-    {LabelSplit::counts, "counts"}, {LabelSplit::fractions, "fractions"},
-    {LabelSplit::segments, "segments"}, {LabelSplit::sources, "sources"}};
+constexpr std::pair<LabelSplit, const char*> kSplitNames[] = {{LabelSplit::counts, "counts"},
+                                                              {LabelSplit::fractions, "fractions"},
+                                                              {LabelSplit::segments, "segments"},
+                                                              {LabelSplit::sources, "sources"}};
 constexpr std::pair<LabelGapPolicy, const char*> kGapPolicyNames[] = {{LabelGapPolicy::drop, "drop"},
                                                                       {LabelGapPolicy::keep, "keep"}};
 
@@ -202,15 +229,14 @@ void LabelOptions::validate(const std::string& manifest_file,
     fail("validation_fraction", fmt::format("{} is outside [0, 1]", validation_fraction));
   }
   if (train_fraction + validation_fraction > 1.0 + 1e-12) {
-    fail("validation_fraction",
-         fmt::format("train_fraction + validation_fraction = {} exceeds 1",
-                     train_fraction + validation_fraction));
+    fail("validation_fraction", fmt::format("train_fraction + validation_fraction = {} exceeds 1",
+                                            train_fraction + validation_fraction));
   }
   const bool has_sources = !train_sources.empty() || !validation_sources.empty() || !test_sources.empty();
   if (split == LabelSplit::sources) {
-    for (const auto& [key, list] : {std::pair{"train_sources", &train_sources},
-                                    std::pair{"validation_sources", &validation_sources},
-                                    std::pair{"test_sources", &test_sources}}) {
+    for (const auto& [key, list] :
+         {std::pair{"train_sources", &train_sources}, std::pair{"validation_sources", &validation_sources},
+          std::pair{"test_sources", &test_sources}}) {
       if (list->empty()) fail(key, "split = \"sources\" needs a non-empty list");
     }
   } else if (has_sources) {
@@ -218,12 +244,15 @@ void LabelOptions::validate(const std::string& manifest_file,
   }
 }
 
-Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names, const std::string& manifest_file) {
+Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names,
+                               const std::string& manifest_file) {
   Eigen::MatrixXd features(segment.fix_count(), static_cast<Eigen::Index>(names.size()));
   for (std::size_t c = 0; c < names.size(); ++c) {
     const Eigen::VectorXd* column = feature_column(segment, names[c]);
     if (!column) {
-      throw ConfigError(manifest_file, "label.features", fmt::format("feature \"{}\" is not available in {}: it has no gyro", names[c], segment.source));
+      throw ConfigError(
+          manifest_file, "label.features",
+          fmt::format("feature \"{}\" is not available in {}: it has no gyro", names[c], segment.source));
     }
     features.col(static_cast<Eigen::Index>(c)) = *column;
   }
@@ -244,8 +273,9 @@ void LabelBuilder::add_segment(const AlignedSegment& segment) {
       continue;
     }
     for (Eigen::Index c = 0; c < features.cols(); ++c) feature_values_.push_back(features(i, c));
-    target_step_m_.push_back(haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i], segment.lat_deg[i + 1],
-                                                  segment.lon_deg[i + 1], options_.earth_radius_m));
+    target_step_m_.push_back(haversine_distance_m(segment.lat_deg[i], segment.lon_deg[i],
+                                                  segment.lat_deg[i + 1], segment.lon_deg[i + 1],
+                                                  options_.earth_radius_m));
     dt_s_.push_back(segment.dt_s[i]);
     can_speed_mps_.push_back(segment.can_speed_mps[i]);
     gnss_speed_mps_.push_back(segment.gnss_speed_mps[i]);
@@ -276,8 +306,10 @@ LabelSet LabelBuilder::finish() && {
   labels.gnss_speed_mps = take_column(gnss_speed_mps_);
   assign_splits(labels, options_, segment_sources_, manifest_file_);
 
-  labels.normalization_min = Eigen::VectorXd::Constant(feature_count, std::numeric_limits<double>::infinity());
-  labels.normalization_max = Eigen::VectorXd::Constant(feature_count, -std::numeric_limits<double>::infinity());
+  labels.normalization_min =
+      Eigen::VectorXd::Constant(feature_count, std::numeric_limits<double>::infinity());
+  labels.normalization_max =
+      Eigen::VectorXd::Constant(feature_count, -std::numeric_limits<double>::infinity());
   for (Eigen::Index r = 0; r < count; ++r) {
     if (labels.split[static_cast<std::size_t>(r)] != kSplitTrain) continue;
     labels.normalization_min = labels.normalization_min.cwiseMin(labels.features.row(r).transpose());
@@ -286,7 +318,8 @@ LabelSet LabelBuilder::finish() && {
   return labels;
 }
 
-LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file) {
+LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options,
+                     const std::string& manifest_file) {
   LabelBuilder builder(options, manifest_file);
   for (const AlignedSegment& segment : segments) builder.add_segment(segment);
   return std::move(builder).finish();

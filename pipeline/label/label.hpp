@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -12,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
 #include "core/manifest.hpp"
 #include "geo/haversine.hpp"
+#include "schema/aligned_segment.hpp"
 #include "schema/label_file.hpp"
 
 namespace gnssguard {
@@ -64,7 +63,8 @@ const std::vector<std::string>& available_feature_names();
 
 /// The named feature columns at every fix of one segment (F columns); a feature the segment lacks
 /// (gyro) is a ConfigError naming label.features.
-Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names, const std::string& manifest_file);
+Eigen::MatrixXd feature_matrix(const AlignedSegment& segment, const std::vector<std::string>& names,
+                               const std::string& manifest_file);
 
 /// Builds the table one aligned segment at a time, so the stage holds the samples and never every
 /// segment (2019 comma2k19 segments are about 270 MB aligned, 90 MB as samples). Segment indices
@@ -88,6 +88,7 @@ class LabelBuilder {
 };
 
 /// The whole table from a list of aligned segments (a LabelBuilder over them).
-LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options, const std::string& manifest_file);
+LabelSet make_labels(const std::vector<AlignedSegment>& segments, const LabelOptions& options,
+                     const std::string& manifest_file);
 
 }  // namespace gnssguard

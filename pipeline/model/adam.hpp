@@ -39,8 +39,8 @@ void adam_step(const AdamOptions& options, AdamState<Scalar>& state,
   }
   ++state.step;
   const auto t = static_cast<double>(state.step);
-  const double step_size =
-      options.learning_rate * std::sqrt(1.0 - std::pow(options.beta2, t)) / (1.0 - std::pow(options.beta1, t));
+  const double step_size = options.learning_rate * std::sqrt(1.0 - std::pow(options.beta2, t)) /
+                           (1.0 - std::pow(options.beta1, t));
   const auto b1 = static_cast<Scalar>(options.beta1);
   const auto b2 = static_cast<Scalar>(options.beta2);
   state.first_moment = b1 * state.first_moment + (Scalar(1) - b1) * gradient;

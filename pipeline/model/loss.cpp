@@ -1,8 +1,9 @@
 // MAE, MSE and Huber losses with their gradients (batch means, as Keras and PyTorch define them).
 #include "model/loss.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "core/error.hpp"
 
@@ -18,14 +19,18 @@ LossKind loss_kind_from_string(const std::string& name) {
   if (name == "mae") return LossKind::kMae;
   if (name == "mse") return LossKind::kMse;
   if (name == "huber") return LossKind::kHuber;
-  throw ConfigError("", "train.loss", fmt::format("unknown loss \"{}\"; expected one of mae, mse, huber", name));
+  throw ConfigError("", "train.loss",
+                    fmt::format("unknown loss \"{}\"; expected one of mae, mse, huber", name));
 }
 
 std::string to_string(LossKind kind) {
   switch (kind) {
-    case LossKind::kMae: return "mae";
-    case LossKind::kMse: return "mse";
-    case LossKind::kHuber: return "huber";
+    case LossKind::kMae:
+      return "mae";
+    case LossKind::kMse:
+      return "mse";
+    case LossKind::kHuber:
+      return "huber";
   }
   return "unknown";
 }
@@ -69,7 +74,8 @@ Scalar residual_loss(const Loss& loss, Scalar residual, Scalar& derivative) {
 }  // namespace
 
 template <typename Scalar>
-Scalar loss_value(const Loss& loss, const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& predictions,
+Scalar loss_value(const Loss& loss,
+                  const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& predictions,
                   const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& targets) {
   check_lengths<Scalar>(predictions.size(), targets.size());
   double sum = 0.0;  // double accumulation: validation sets hold thousands of samples

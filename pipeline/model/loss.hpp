@@ -26,7 +26,8 @@ std::string to_string(LossKind kind);
 
 /// Mean loss of `predictions` against `targets` (same length, at least one).
 template <typename Scalar>
-Scalar loss_value(const Loss& loss, const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& predictions,
+Scalar loss_value(const Loss& loss,
+                  const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& predictions,
                   const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>>& targets);
 
 /// Mean loss, and its gradient with respect to each prediction written into `gradient`

@@ -1,9 +1,10 @@
 // Parameter layout and initialisations of the LSTM predictor (Keras 2 and PyTorch defaults).
 #include "model/lstm_model.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/QR>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "core/random_numbers.hpp"
@@ -98,7 +99,8 @@ void initialise_keras(const LstmLayout& layout, Eigen::VectorXd& parameters, Ran
 void initialise_pytorch(const LstmLayout& layout, Eigen::VectorXd& parameters, RandomStream& stream) {
   for (const LstmLayerLayout& layer : layout.layers) {
     const double limit = 1.0 / std::sqrt(static_cast<double>(layer.hidden_units));
-    const Eigen::Index end = layer.b_hh + 4 * static_cast<Eigen::Index>(layer.hidden_units);  // w_ih .. b_hh, contiguous
+    const Eigen::Index end =
+        layer.b_hh + 4 * static_cast<Eigen::Index>(layer.hidden_units);  // w_ih .. b_hh, contiguous
     fill_uniform(parameters, layer.w_ih, end - layer.w_ih, limit, stream);
   }
   const Eigen::Index top = layout.b_out - layout.w_out;

@@ -30,9 +30,9 @@ enum class Initialization {
 
 /// Architecture of the stacked LSTM + dense(1) head.
 struct LstmConfig {
-  int input_features = 3;              ///< features per time step (paper: speed, steering, accel)
+  int input_features = 3;                ///< features per time step (paper: speed, steering, accel)
   std::vector<int> hidden_units = {50};  ///< units per stacked layer, bottom first (paper: {50})
-  int window = 1;                      ///< time steps per sample (paper: 1)
+  int window = 1;                        ///< time steps per sample (paper: 1)
   Initialization init = Initialization::kKeras;
 
   /// Throws ConfigError naming the key ("model.window", ...) when a value is out of range.

@@ -17,8 +17,8 @@ Eigen::Map<const RowMajorMatrixX<Scalar>> weights(const VectorX<Scalar>& paramet
 }
 
 template <typename Scalar>
-Eigen::Map<RowMajorMatrixX<Scalar>> weights(VectorX<Scalar>& parameters, Eigen::Index offset, Eigen::Index rows,
-                                            Eigen::Index cols) {
+Eigen::Map<RowMajorMatrixX<Scalar>> weights(VectorX<Scalar>& parameters, Eigen::Index offset,
+                                            Eigen::Index rows, Eigen::Index cols) {
   return Eigen::Map<RowMajorMatrixX<Scalar>>(parameters.data() + offset, rows, cols);
 }
 
@@ -92,9 +92,9 @@ void LstmBatchEvaluator<Scalar>::forward_layer(const Vector& parameters, std::si
     }
     if (t > 0) z.noalias() += w_hh * at(hidden_, l, t - 1);  // h_0 = 0: nothing to add at t = 0
     z.colwise() += bias_sum_[l];
-    z.topRows(2 * units) = z.topRows(2 * units).array().logistic();  // i, f
+    z.topRows(2 * units) = z.topRows(2 * units).array().logistic();                  // i, f
     z.middleRows(2 * units, units) = z.middleRows(2 * units, units).array().tanh();  // g
-    z.bottomRows(units) = z.bottomRows(units).array().logistic();  // o
+    z.bottomRows(units) = z.bottomRows(units).array().logistic();                    // o
     Matrix& c = at(cell_, l, t);
     c = z.topRows(units).cwiseProduct(z.middleRows(2 * units, units));
     if (t > 0) c += z.middleRows(units, units).cwiseProduct(at(cell_, l, t - 1));
@@ -115,7 +115,7 @@ const typename LstmBatchEvaluator<Scalar>::Vector& LstmBatchEvaluator<Scalar>::f
     // Callers build the samples from the model's own window and features: only a bug gets here.
     throw std::logic_error(
         fmt::format("LstmBatchEvaluator: expected {} rows per sample (window {} x {} features), got {}",
-            window_ * features_, window_, features_, batch.rows()));
+                    window_ * features_, window_, features_, batch.rows()));
   }
   resize(batch.cols());
   const SerialProductsScope serial;
@@ -169,7 +169,8 @@ void LstmBatchEvaluator<Scalar>::backward_layer(const Vector& parameters, std::s
       dz.middleRows(units, units).setZero();  // c_0 = 0
     }
     if (l == 0) {
-      dw_ih.noalias() += dz * batch.middleRows(static_cast<Eigen::Index>(t) * features_, features_).transpose();
+      dw_ih.noalias() +=
+          dz * batch.middleRows(static_cast<Eigen::Index>(t) * features_, features_).transpose();
     } else {
       dw_ih.noalias() += dz * at(hidden_, l - 1, t).transpose();
       at(d_hidden_, l - 1, t).noalias() = w_ih.transpose() * dz;
@@ -180,7 +181,8 @@ void LstmBatchEvaluator<Scalar>::backward_layer(const Vector& parameters, std::s
     }
     gradient.segment(layer.b_ih, 4 * units) += dz.rowwise().sum();
   }
-  if (layer.has_recurrent_bias()) gradient.segment(layer.b_hh, 4 * units) = gradient.segment(layer.b_ih, 4 * units);  // same sum
+  if (layer.has_recurrent_bias())
+    gradient.segment(layer.b_hh, 4 * units) = gradient.segment(layer.b_ih, 4 * units);  // same sum
 }
 
 template <typename Scalar>
@@ -188,8 +190,8 @@ void LstmBatchEvaluator<Scalar>::backward(const Vector& parameters, const Eigen:
                                           const Vector& d_prediction, Vector& gradient) {
   if (d_prediction.size() != batch_width_) {
     throw std::logic_error(
-        fmt::format("LstmBatchEvaluator::backward: expected {} values (the last batch), got {}",
-            batch_width_, d_prediction.size()));
+        fmt::format("LstmBatchEvaluator::backward: expected {} values (the last batch), got {}", batch_width_,
+                    d_prediction.size()));
   }
   gradient.setZero(layout_.parameter_count);
   const SerialProductsScope serial;

@@ -52,12 +52,12 @@ class LstmBatchEvaluator {
   int window_ = 1;
   int features_ = 0;
   Eigen::Index batch_width_ = -1;
-  std::vector<Matrix> gates_;       // per (layer, step): activated [i, f, g, o], 4H x B
-  std::vector<Matrix> cell_;        // per (layer, step): c_t, H x B
-  std::vector<Matrix> tanh_cell_;   // per (layer, step): tanh(c_t), H x B
-  std::vector<Matrix> hidden_;      // per (layer, step): h_t, H x B
-  std::vector<Matrix> d_hidden_;    // per (layer, step): dLoss/dh_t arriving from above, H x B
-  std::vector<Vector> bias_sum_;    // per layer: gate_bias (b_ih, + b_hh where present)
+  std::vector<Matrix> gates_;      // per (layer, step): activated [i, f, g, o], 4H x B
+  std::vector<Matrix> cell_;       // per (layer, step): c_t, H x B
+  std::vector<Matrix> tanh_cell_;  // per (layer, step): tanh(c_t), H x B
+  std::vector<Matrix> hidden_;     // per (layer, step): h_t, H x B
+  std::vector<Matrix> d_hidden_;   // per (layer, step): dLoss/dh_t arriving from above, H x B
+  std::vector<Vector> bias_sum_;   // per layer: gate_bias (b_ih, + b_hh where present)
   Matrix d_gates_, d_cell_, d_h_, d_h_next_, d_cell_next_;
   Vector predictions_;
 };

@@ -27,7 +27,8 @@ VectorX<Scalar> predict_columns(const BasicLstmModel<Scalar>& model, const Matri
     for (Eigen::Index chunk = 0; chunk < chunks; ++chunk) {
       const Eigen::Index begin = chunk * kPredictChunk;
       const Eigen::Index width = std::min(kPredictChunk, count - begin);
-      predictions.segment(begin, width) = first.forward(model.parameters, samples_by_column.middleCols(begin, width));
+      predictions.segment(begin, width) =
+          first.forward(model.parameters, samples_by_column.middleCols(begin, width));
     }
     return predictions;
   }
@@ -37,7 +38,8 @@ VectorX<Scalar> predict_columns(const BasicLstmModel<Scalar>& model, const Matri
       [&](LstmBatchEvaluator<Scalar>& evaluator, std::size_t chunk) {
         const Eigen::Index begin = static_cast<Eigen::Index>(chunk) * kPredictChunk;
         const Eigen::Index width = std::min(kPredictChunk, count - begin);
-        predictions.segment(begin, width) = evaluator.forward(model.parameters, samples_by_column.middleCols(begin, width));
+        predictions.segment(begin, width) =
+            evaluator.forward(model.parameters, samples_by_column.middleCols(begin, width));
       });
   return predictions;
 }
@@ -53,12 +55,12 @@ template VectorX<double> predict<double>(const LstmModelDouble&, const Eigen::Ma
 template VectorX<float> predict_columns<float>(const LstmModel&, const Eigen::MatrixXf&, bool);
 template VectorX<double> predict_columns<double>(const LstmModelDouble&, const Eigen::MatrixXd&, bool);
 
-LstmStepPredictor::LstmStepPredictor(LstmModel model) : model_(std::move(model)), layout_(lstm_layout(model_.config)) {
+LstmStepPredictor::LstmStepPredictor(LstmModel model)
+    : model_(std::move(model)), layout_(lstm_layout(model_.config)) {
   if (model_.parameters.size() != layout_.parameter_count) {
     // read_model_file sizes the parameters by the layout: only a bug gets here.
-    throw std::logic_error(
-        fmt::format("LstmStepPredictor: expected {} parameters, got {}", layout_.parameter_count,
-            model_.parameters.size()));
+    throw std::logic_error(fmt::format("LstmStepPredictor: expected {} parameters, got {}",
+                                       layout_.parameter_count, model_.parameters.size()));
   }
   for (const LstmLayerLayout& layer : layout_.layers) {
     const Eigen::Index gates = 4 * static_cast<Eigen::Index>(layer.hidden_units);
@@ -75,18 +77,20 @@ float LstmStepPredictor::predict(std::span<const float> window_features) {
   if (window_features.size() != static_cast<std::size_t>(window * features)) {
     throw std::logic_error(
         fmt::format("LstmStepPredictor::predict: expected {} values (window {} x {} features), got {}",
-            window * features, window, features, window_features.size()));
+                    window * features, window, features, window_features.size()));
   }
   const float* parameters = model_.parameters.data();
   for (Eigen::Index t = 0; t < window; ++t) {
     for (std::size_t l = 0; l < layout_.layers.size(); ++l) {
       const LstmLayerLayout& layer = layout_.layers[l];
       const Eigen::Index units = layer.hidden_units;
-      const Eigen::Map<const RowMajorMatrixX<float>> w_ih(parameters + layer.w_ih, 4 * units, layer.input_size);
+      const Eigen::Map<const RowMajorMatrixX<float>> w_ih(parameters + layer.w_ih, 4 * units,
+                                                          layer.input_size);
       const Eigen::Map<const RowMajorMatrixX<float>> w_hh(parameters + layer.w_hh, 4 * units, units);
       Eigen::VectorXf& z = gates_[l];
       if (l == 0) {
-        z.noalias() = w_ih * Eigen::Map<const Eigen::VectorXf>(window_features.data() + t * features, features);
+        z.noalias() =
+            w_ih * Eigen::Map<const Eigen::VectorXf>(window_features.data() + t * features, features);
       } else {
         z.noalias() = w_ih * hidden_[l - 1];
       }
@@ -96,7 +100,8 @@ float LstmStepPredictor::predict(std::span<const float> window_features) {
       z.segment(2 * units, units) = z.segment(2 * units, units).array().tanh();
       z.tail(units) = z.tail(units).array().logistic();
       if (t > 0) {
-        cell_[l] = z.segment(units, units).cwiseProduct(cell_[l]) + z.head(units).cwiseProduct(z.segment(2 * units, units));
+        cell_[l] = z.segment(units, units).cwiseProduct(cell_[l]) +
+                   z.head(units).cwiseProduct(z.segment(2 * units, units));
       } else {
         cell_[l] = z.head(units).cwiseProduct(z.segment(2 * units, units));
       }

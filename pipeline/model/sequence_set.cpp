@@ -1,8 +1,9 @@
 // Building and checking windowed LSTM samples.
 #include "model/sequence_set.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "core/error.hpp"
 
@@ -11,20 +12,24 @@ namespace gnssguard {
 template <typename Scalar>
 void BasicSequenceSet<Scalar>::validate(const std::string& name) const {
   if (window < 1 || features < 1) {
-    throw DataError("", name, fmt::format("window and features must be >= 1, got {} and {}", window, features));
+    throw DataError("", name,
+                    fmt::format("window and features must be >= 1, got {} and {}", window, features));
   }
   if (inputs.cols() != static_cast<Eigen::Index>(window) * features) {
     throw DataError("", name + ".inputs",
-                    fmt::format("expected {} columns (window {} x {} features), got {}", window * features, window,
-                                features, inputs.cols()));
+                    fmt::format("expected {} columns (window {} x {} features), got {}", window * features,
+                                window, features, inputs.cols()));
   }
   if (targets.size() != inputs.rows()) {
-    throw DataError("", name + ".targets",
-                    fmt::format("expected {} values (one per input row), got {}", inputs.rows(), targets.size()));
+    throw DataError(
+        "", name + ".targets",
+        fmt::format("expected {} values (one per input row), got {}", inputs.rows(), targets.size()));
   }
   for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
-    if (!inputs.row(r).allFinite()) throw DataError("", name + ".inputs", fmt::format("row {} is not finite", r));
-    if (!std::isfinite(targets[r])) throw DataError("", name + ".targets", fmt::format("value {} is not finite", r));
+    if (!inputs.row(r).allFinite())
+      throw DataError("", name + ".inputs", fmt::format("row {} is not finite", r));
+    if (!std::isfinite(targets[r]))
+      throw DataError("", name + ".targets", fmt::format("value {} is not finite", r));
   }
 }
 
@@ -35,7 +40,8 @@ SequenceSet make_sequence_set(const Eigen::MatrixXf& features, const Eigen::Vect
                               const std::vector<int>& group, std::vector<Eigen::Index>* kept_rows) {
   if (window < 1) throw ConfigError("", "model.window", fmt::format("must be >= 1, got {}", window));
   if (targets.size() != features.rows()) {
-    throw DataError("", "targets", fmt::format("expected {} values, got {}", features.rows(), targets.size()));
+    throw DataError("", "targets",
+                    fmt::format("expected {} values, got {}", features.rows(), targets.size()));
   }
   if (!group.empty() && static_cast<Eigen::Index>(group.size()) != features.rows()) {
     throw DataError("", "group", fmt::format("expected {} values, got {}", features.rows(), group.size()));
@@ -54,7 +60,8 @@ SequenceSet make_sequence_set(const Eigen::MatrixXf& features, const Eigen::Vect
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const auto sample = static_cast<Eigen::Index>(k);
     for (int t = 0; t < window; ++t) {
-      set.inputs.row(sample).segment(t * features.cols(), features.cols()) = features.row(rows[k] - window + 1 + t);
+      set.inputs.row(sample).segment(t * features.cols(), features.cols()) =
+          features.row(rows[k] - window + 1 + t);
     }
     set.targets[sample] = targets[rows[k]];
   }

@@ -29,6 +29,7 @@ using SequenceSet = BasicSequenceSet<float>;
 /// example a segment id; empty means one group) are skipped, so no window spans two drives.
 /// `kept_rows`, when given, receives the row index each sample ends at.
 SequenceSet make_sequence_set(const Eigen::MatrixXf& features, const Eigen::VectorXf& targets, int window,
-                              const std::vector<int>& group = {}, std::vector<Eigen::Index>* kept_rows = nullptr);
+                              const std::vector<int>& group = {},
+                              std::vector<Eigen::Index>* kept_rows = nullptr);
 
 }  // namespace gnssguard

@@ -19,12 +19,12 @@ struct TrainOptions {
   double learning_rate = 0.01;  ///< Adam step size; paper: 0.01
   double adam_beta1 = 0.9;
   double adam_beta2 = 0.999;
-  double adam_epsilon = 1e-7;   ///< Keras default (PyTorch: 1e-8)
-  Loss loss;                    ///< paper: MAE
-  std::uint64_t seed = 0;       ///< initial weights (seed) and per-epoch shuffles (a derived stream)
-  bool shuffle = true;          ///< reshuffle the training samples every epoch (Keras default)
-  int patience = 0;             ///< stop after this many epochs without a better validation loss; 0 never
-  bool keep_best = true;        ///< return the weights of the best validation epoch, not the last
+  double adam_epsilon = 1e-7;  ///< Keras default (PyTorch: 1e-8)
+  Loss loss;                   ///< paper: MAE
+  std::uint64_t seed = 0;      ///< initial weights (seed) and per-epoch shuffles (a derived stream)
+  bool shuffle = true;         ///< reshuffle the training samples every epoch (Keras default)
+  int patience = 0;            ///< stop after this many epochs without a better validation loss; 0 never
+  bool keep_best = true;       ///< return the weights of the best validation epoch, not the last
 
   void validate() const;  ///< ConfigError naming "train.<key>"
 };
@@ -53,6 +53,7 @@ struct TrainResult {
 /// count). Throws ConfigError on bad options, DataError on inconsistent data and NumericError
 /// when the loss becomes NaN or infinite.
 TrainResult train_lstm(const SequenceSet& train, const SequenceSet& validation, const LstmConfig& config,
-                       const TrainOptions& options, const std::function<void(const EpochReport&)>& on_epoch = {});
+                       const TrainOptions& options,
+                       const std::function<void(const EpochReport&)>& on_epoch = {});
 
 }  // namespace gnssguard

@@ -16,7 +16,8 @@ namespace gnssguard {
 namespace {
 
 const std::vector<std::string>& searchable_names() {
-  static const std::vector<std::string> names = {"hidden_units", "log10_learning_rate", "batch_size", "window", "epochs"};
+  static const std::vector<std::string> names = {"hidden_units", "log10_learning_rate", "batch_size",
+                                                 "window", "epochs"};
   return names;
 }
 
@@ -34,11 +35,14 @@ TrainSearchOptions read_search(ManifestSection section, std::uint64_t seed) {
       throw ConfigError(section.file(), section.key_name(name), "expected [lower, upper] with lower < upper");
     }
     const bool integer = name != "log10_learning_rate";
-    if (integer && bounds[0] < 1) throw ConfigError(section.file(), section.key_name(name), "lower bound must be at least 1");
+    if (integer && bounds[0] < 1)
+      throw ConfigError(section.file(), section.key_name(name), "lower bound must be at least 1");
     options.parameters.push_back({name, bounds[0], bounds[1], integer, false});
   }
   if (options.parameters.empty()) {
-    throw ConfigError(section.file(), section.path(), fmt::format("no parameter to search; give bounds for any of {}", fmt::join(searchable_names(), ", ")));
+    throw ConfigError(section.file(), section.path(),
+                      fmt::format("no parameter to search; give bounds for any of {}",
+                                  fmt::join(searchable_names(), ", ")));
   }
   section.finish();
   naming_file(section.file(), [&] { options.search.validate(options.parameters); });
@@ -46,10 +50,12 @@ TrainSearchOptions read_search(ManifestSection section, std::uint64_t seed) {
 }
 
 /// The options with one trial's hyperparameters applied.
-TrainStageOptions with_trial(TrainStageOptions options, const TrainSearchOptions& search, const std::vector<double>& values) {
+TrainStageOptions with_trial(TrainStageOptions options, const TrainSearchOptions& search,
+                             const std::vector<double>& values) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     const std::string& name = search.parameters[i].name;
-    if (name == "hidden_units") options.network.hidden_units.assign(options.network.hidden_units.size(), static_cast<int>(values[i]));
+    if (name == "hidden_units")
+      options.network.hidden_units.assign(options.network.hidden_units.size(), static_cast<int>(values[i]));
     if (name == "log10_learning_rate") options.training.learning_rate = std::pow(10.0, values[i]);
     if (name == "batch_size") options.training.batch_size = static_cast<int>(values[i]);
     if (name == "window") options.network.window = static_cast<int>(values[i]);
@@ -69,9 +75,12 @@ TrainedModel train_once(const LabelSet& labels, const TrainStageOptions& options
   const SequenceSet train = make_split_sequences(labels, kSplitTrain, config.window);
   const SequenceSet validation = make_split_sequences(labels, kSplitValidation, config.window);
   Progress progress("train", "epochs", static_cast<std::size_t>(options.training.epochs));
-  const TrainResult result = train_lstm(train, validation, config, options.training, [&](const EpochReport& report) {
-    if (show_progress) progress.update(static_cast<std::size_t>(report.epoch), fmt::format("train {:.4f}  val {:.4f}", report.train_loss, report.validation_loss));
-  });
+  const TrainResult result =
+      train_lstm(train, validation, config, options.training, [&](const EpochReport& report) {
+        if (show_progress)
+          progress.update(static_cast<std::size_t>(report.epoch),
+                          fmt::format("train {:.4f}  val {:.4f}", report.train_loss, report.validation_loss));
+      });
   progress.finish();
   TrainedModel trained;
   trained.model = result.model;
@@ -97,7 +106,9 @@ TrainStageOptions TrainStageOptions::from_manifest(ManifestSection section, std:
   options.network.window = static_cast<int>(section.integer("window", 1, 1, 1000));
   options.manifest_file = section.file();
   options.window_key = section.key_name("window");
-  options.network.init = section.string("init", "keras", {"keras", "pytorch"}) == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
+  options.network.init = section.string("init", "keras", {"keras", "pytorch"}) == "keras"
+                             ? Initialization::kKeras
+                             : Initialization::kPyTorch;
   options.training.epochs = static_cast<int>(section.integer("epochs", 100, 1, 100000));
   options.training.batch_size = static_cast<int>(section.integer("batch_size", 50, 1, 1000000));
   options.training.learning_rate = section.number("learning_rate", 0.01, 1e-8, 10.0);
@@ -106,7 +117,8 @@ TrainStageOptions TrainStageOptions::from_manifest(ManifestSection section, std:
   options.training.shuffle = section.boolean("shuffle", true);
   options.training.patience = static_cast<int>(section.integer("patience", 0, 0, 100000));
   options.training.keep_best = section.string("keep", "best", {"best", "last"}) == "best";
-  options.training.seed = static_cast<std::uint64_t>(section.integer("seed", static_cast<long long>(seed), 0));
+  options.training.seed =
+      static_cast<std::uint64_t>(section.integer("seed", static_cast<long long>(seed), 0));
   if (section.has("search")) options.search = read_search(section.table("search"), options.training.seed);
   section.finish();
   naming_file(section.file(), [&] { options.training.validate(); });
@@ -118,11 +130,13 @@ namespace {
 // A window longer than every run of samples of a split in one segment leaves nothing to learn
 // from (or to validate on): say so naming the key, before training starts.
 void check_window_fits(const LabelSet& labels, const TrainStageOptions& options) {
-  for (const auto& [split, name] : {std::pair{kSplitTrain, "training"}, std::pair{kSplitValidation, "validation"}}) {
+  for (const auto& [split, name] :
+       {std::pair{kSplitTrain, "training"}, std::pair{kSplitValidation, "validation"}}) {
     if (make_split_sequences(labels, split, options.network.window).size() == 0) {
-      throw ConfigError(options.manifest_file, options.window_key,
-                        fmt::format("window {} leaves no {} sequence: no {} sample has {} earlier samples in its segment",
-                                    options.network.window, name, name, options.network.window - 1));
+      throw ConfigError(
+          options.manifest_file, options.window_key,
+          fmt::format("window {} leaves no {} sequence: no {} sample has {} earlier samples in its segment",
+                      options.network.window, name, name, options.network.window - 1));
     }
   }
 }
@@ -144,13 +158,16 @@ TrainedModel train_model(const LabelSet& labels, const TrainStageOptions& option
         if (search.objective == "validation_mae") {
           return *std::min_element(trained.validation_loss.begin(), trained.validation_loss.end());
         }
-        return max_abs_error(trained.model, make_split_sequences(labels, kSplitValidation, trial.network.window));
+        return max_abs_error(trained.model,
+                             make_split_sequences(labels, kSplitValidation, trial.network.window));
       },
       [&](const SearchResult& so_far) {
-        progress.update(static_cast<std::size_t>(so_far.evaluations), fmt::format("best {:.4f} m", so_far.trials[so_far.best_trial].objective));
+        progress.update(static_cast<std::size_t>(so_far.evaluations),
+                        fmt::format("best {:.4f} m", so_far.trials[so_far.best_trial].objective));
       });
   progress.finish();
-  TrainedModel best = train_once(labels, with_trial(options, search, result.trials[result.best_trial].values), true);
+  TrainedModel best =
+      train_once(labels, with_trial(options, search, result.trials[result.best_trial].values), true);
   best.search = result;
   for (const auto& parameter : search.parameters) best.search_parameter_names.push_back(parameter.name);
   best.search_algorithm = search.search.algorithm;

@@ -20,16 +20,17 @@ namespace gnssguard {
 /// [train.search]: which hyperparameters to search, within which bounds, by which NLopt algorithm.
 struct TrainSearchOptions {
   SearchOptions search;
-  std::vector<SearchParameter> parameters;  ///< names: hidden_units, log10_learning_rate, batch_size, window, epochs
+  std::vector<SearchParameter>
+      parameters;  ///< names: hidden_units, log10_learning_rate, batch_size, window, epochs
   std::string objective = "validation_mae";  ///< or "validation_max" (the threshold uses the maximum)
 };
 
 /// [train].
 struct TrainStageOptions {
-  LstmConfig network;   ///< input_features is set from the label file
+  LstmConfig network;  ///< input_features is set from the label file
   TrainOptions training;
   std::optional<TrainSearchOptions> search;
-  std::string manifest_file;               ///< for errors about values that do not fit the label file
+  std::string manifest_file;                ///< for errors about values that do not fit the label file
   std::string window_key = "train.window";  ///< "train.window (line N)"
 
   static TrainStageOptions from_manifest(ManifestSection section, std::uint64_t seed);

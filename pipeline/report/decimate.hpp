@@ -16,6 +16,7 @@ inline constexpr Eigen::Index kMaxDrawnPoints = 4000;
 /// largest finite y, in their original order, so every peak and trough is still drawn (an all-NaN
 /// run keeps one NaN row, so a gap stays a gap). Fewer rows come back unchanged. Returns the kept
 /// row indices.
-Eigen::VectorX<Eigen::Index> min_max_rows(const Eigen::VectorXd& y, Eigen::Index max_points = kMaxDrawnPoints);
+Eigen::VectorX<Eigen::Index> min_max_rows(const Eigen::VectorXd& y,
+                                          Eigen::Index max_points = kMaxDrawnPoints);
 
 }  // namespace gnssguard::report

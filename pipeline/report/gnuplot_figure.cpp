@@ -1,8 +1,8 @@
 // Writing a figure's data and gnuplot script, and running gnuplot on it as a child process.
 #include "report/gnuplot_figure.hpp"
 
-#include <fmt/format.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -55,7 +55,8 @@ std::vector<Block> figure_blocks(const Figure& figure) {
   Range x_range;
   Range y_range;
   for (const Series& series : figure.series) {
-    if (series.columns.rows() == 0 || series.columns.cols() < 2 || !has_finite_point(series.columns)) continue;
+    if (series.columns.rows() == 0 || series.columns.cols() < 2 || !has_finite_point(series.columns))
+      continue;
     blocks.push_back({series.title, series.column_names, series.columns, series.style, false});
     for (Eigen::Index row = 0; row < series.columns.rows(); ++row) {
       x_range.add(series.columns(row, 0));
@@ -87,9 +88,12 @@ std::vector<Block> figure_blocks(const Figure& figure) {
 std::string quoted(const std::string& text) {
   std::string out = "'";
   for (char c : text) {
-    if (c == '\'') out += "''";
-    else if (c == '\n') out += ' ';
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -97,16 +101,22 @@ std::string quoted(const std::string& text) {
 std::string style_clause(const Block& block, int line_style) {
   if (block.marker) return fmt::format("using 1:2 with lines ls {}", line_style);
   switch (block.style) {
-    case SeriesStyle::kPoints: return fmt::format("using 1:2 with points ls {} pt 7 ps 0.35", line_style);
-    case SeriesStyle::kLinesPoints: return fmt::format("using 1:2 with linespoints ls {} pt 7 ps 0.5", line_style);
-    case SeriesStyle::kSteps: return fmt::format("using 1:2 with steps ls {}", line_style);
-    case SeriesStyle::kBoxes: return fmt::format("using 1:2:3 with boxes ls {} fs solid 0.5", line_style);
-    case SeriesStyle::kLines: break;
+    case SeriesStyle::kPoints:
+      return fmt::format("using 1:2 with points ls {} pt 7 ps 0.35", line_style);
+    case SeriesStyle::kLinesPoints:
+      return fmt::format("using 1:2 with linespoints ls {} pt 7 ps 0.5", line_style);
+    case SeriesStyle::kSteps:
+      return fmt::format("using 1:2 with steps ls {}", line_style);
+    case SeriesStyle::kBoxes:
+      return fmt::format("using 1:2:3 with boxes ls {} fs solid 0.5", line_style);
+    case SeriesStyle::kLines:
+      break;
   }
   return fmt::format("using 1:2 with lines ls {}", line_style);
 }
 
-constexpr const char* kSeriesColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#7f7f7f"};
+constexpr const char* kSeriesColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd",
+                                          "#8c564b", "#e377c2", "#17becf", "#7f7f7f"};
 constexpr const char* kMarkerColours[] = {"#d62728", "#000000", "#bcbd22", "#ff9896"};
 
 }  // namespace
@@ -119,13 +129,15 @@ bool has_plottable_data(const Figure& figure) {
 }
 
 std::string data_file_text(const Figure& figure) {
-  std::string text = fmt::format("# {}\n# blocks are separated by two blank lines (gnuplot: index 0, 1, ...)\n", figure.title);
+  std::string text = fmt::format(
+      "# {}\n# blocks are separated by two blank lines (gnuplot: index 0, 1, ...)\n", figure.title);
   int index = 0;
   for (const Block& block : figure_blocks(figure)) {
     if (index > 0) text += "\n\n";
     std::string names;
     for (const auto& name : block.column_names) names += (names.empty() ? "" : " ") + name;
-    text += fmt::format("# index {}: {}{}\n# {}\n", index, block.marker ? "marker: " : "", block.title, names);
+    text +=
+        fmt::format("# index {}: {}{}\n# {}\n", index, block.marker ? "marker: " : "", block.title, names);
     for (Eigen::Index row = 0; row < block.columns.rows(); ++row) {
       for (Eigen::Index col = 0; col < block.columns.cols(); ++col) {
         const double value = block.columns(row, col);
@@ -142,7 +154,8 @@ std::string data_file_text(const Figure& figure) {
 std::string gnuplot_script_text(const Figure& figure, bool with_png) {
   std::ostringstream gp;
   gp << "# " << figure.title << "\n# Redraw from this folder with: gnuplot " << figure.name << ".gp\n"
-     << "# (writes " << figure.name << ".svg" << (with_png ? " and " + figure.name + ".png" : std::string()) << ")\n"
+     << "# (writes " << figure.name << ".svg" << (with_png ? " and " + figure.name + ".png" : std::string())
+     << ")\n"
      << "set termoption noenhanced\nset datafile missing 'NaN'\n"
      << "set title " << quoted(figure.title) << "\nset xlabel " << quoted(figure.x_label) << "\nset ylabel "
      << quoted(figure.y_label) << "\nset grid lc rgb '#dddddd'\nset key below\n";
@@ -156,12 +169,13 @@ std::string gnuplot_script_text(const Figure& figure, bool with_png) {
     const Block& block = blocks[index];
     const int style = static_cast<int>(index) + 1;
     if (block.marker) {
-      gp << fmt::format("set style line {} lc rgb '{}' lw 1.5 dt 2\n", style, kMarkerColours[marker_count++ % 4]);
+      gp << fmt::format("set style line {} lc rgb '{}' lw 1.5 dt 2\n", style,
+                        kMarkerColours[marker_count++ % 4]);
     } else {
       gp << fmt::format("set style line {} lc rgb '{}' lw 1.5\n", style, kSeriesColours[series_count++ % 8]);
     }
-    clauses.push_back(fmt::format("'{}.dat' index {} {} title {}", figure.name, index, style_clause(block, style),
-                                  quoted(block.title)));
+    clauses.push_back(fmt::format("'{}.dat' index {} {} title {}", figure.name, index,
+                                  style_clause(block, style), quoted(block.title)));
   }
   std::string plot = "plot ";
   for (std::size_t i = 0; i < clauses.size(); ++i) plot += (i > 0 ? ", \\\n     " : "") + clauses[i];
@@ -179,8 +193,10 @@ std::string gnuplot_script_text(const Figure& figure, bool with_png) {
 std::filesystem::path find_gnuplot(const std::string& requested, const std::string& key) {
   std::error_code error;
   if (requested.find('/') != std::string::npos) {
-    if (std::filesystem::is_regular_file(requested, error) && access(requested.c_str(), X_OK) == 0) return requested;
-    throw ConfigError("", key, fmt::format("gnuplot not found at {} (install gnuplot or set {})", requested, key));
+    if (std::filesystem::is_regular_file(requested, error) && access(requested.c_str(), X_OK) == 0)
+      return requested;
+    throw ConfigError("", key,
+                      fmt::format("gnuplot not found at {} (install gnuplot or set {})", requested, key));
   }
   const char* path_variable = std::getenv("PATH");
   std::stringstream folders(path_variable ? path_variable : "");
@@ -188,9 +204,11 @@ std::filesystem::path find_gnuplot(const std::string& requested, const std::stri
   while (std::getline(folders, folder, ':')) {
     if (folder.empty()) continue;
     const std::filesystem::path candidate = std::filesystem::path(folder) / requested;
-    if (std::filesystem::is_regular_file(candidate, error) && access(candidate.c_str(), X_OK) == 0) return candidate;
+    if (std::filesystem::is_regular_file(candidate, error) && access(candidate.c_str(), X_OK) == 0)
+      return candidate;
   }
-  throw ConfigError("", key, fmt::format("gnuplot ('{}') not found on PATH (install gnuplot or set {})", requested, key));
+  throw ConfigError(
+      "", key, fmt::format("gnuplot ('{}') not found on PATH (install gnuplot or set {})", requested, key));
 }
 
 namespace {
@@ -230,13 +248,14 @@ int run_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::pat
 
 }  // namespace
 
-void draw_figure(const Figure& figure, const std::filesystem::path& folder, const std::filesystem::path& gnuplot,
-                 bool with_png) {
+void draw_figure(const Figure& figure, const std::filesystem::path& folder,
+                 const std::filesystem::path& gnuplot, bool with_png) {
   if (!has_plottable_data(figure)) {
     throw DataError(figure.name, "", "figure has no finite data to plot");
   }
   const std::filesystem::path absolute_folder = std::filesystem::absolute(folder);
-  write_text_file_atomically(absolute_folder / (figure.name + ".dat"), data_file_text(figure), "the figure's data");
+  write_text_file_atomically(absolute_folder / (figure.name + ".dat"), data_file_text(figure),
+                             "the figure's data");
   const std::filesystem::path script = absolute_folder / (figure.name + ".gp");
   write_text_file_atomically(script, gnuplot_script_text(figure, with_png), "the figure's gnuplot script");
   const std::filesystem::path log = absolute_folder / (figure.name + ".gnuplot.log");
@@ -244,7 +263,8 @@ void draw_figure(const Figure& figure, const std::filesystem::path& folder, cons
   std::error_code error;
   const bool drawn = std::filesystem::exists(absolute_folder / (figure.name + ".svg"), error);
   if (code != 0 || !drawn) {
-    throw DataError(script.string(), "", fmt::format("gnuplot failed (exit {}): {}", code, first_line_of(log)));
+    throw DataError(script.string(), "",
+                    fmt::format("gnuplot failed (exit {}): {}", code, first_line_of(log)));
   }
   std::filesystem::remove(log, error);
 }

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,7 +29,7 @@ struct Marker {
 };
 
 struct Figure {
-  std::string name;     ///< file stem: name.svg, name.png, name.dat, name.gp
+  std::string name;  ///< file stem: name.svg, name.png, name.dat, name.gp
   std::string title;
   std::string caption;  ///< one sentence under the figure in the report
   std::string x_label;
@@ -54,8 +53,8 @@ std::string gnuplot_script_text(const Figure& figure, bool with_png);
 
 /// Writes name.dat and name.gp into `folder` and runs `gnuplot` there. A gnuplot that cannot be
 /// found or fails is a DataError naming the script and the exit code.
-void draw_figure(const Figure& figure, const std::filesystem::path& folder, const std::filesystem::path& gnuplot,
-                 bool with_png);
+void draw_figure(const Figure& figure, const std::filesystem::path& folder,
+                 const std::filesystem::path& gnuplot, bool with_png);
 
 /// The gnuplot executable: `requested` when it names an existing file, else the first `requested`
 /// found on PATH. Not found: ConfigError naming `key`.

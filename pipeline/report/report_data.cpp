@@ -25,7 +25,8 @@ const DetectorInfo* DetectData::detector(const std::string& name) const {
 
 Eigen::Index DetectData::result_row(const std::string& scenario, const std::string& detector_name) const {
   for (std::size_t row = 0; row < result_scenarios.size() && row < result_detectors.size(); ++row) {
-    if (result_scenarios[row] == scenario && result_detectors[row] == detector_name) return static_cast<Eigen::Index>(row);
+    if (result_scenarios[row] == scenario && result_detectors[row] == detector_name)
+      return static_cast<Eigen::Index>(row);
   }
   return -1;
 }

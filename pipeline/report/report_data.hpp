@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -88,12 +87,12 @@ struct DetectorInfo {
   std::optional<double> false_alarms_per_hour;  ///< /clean/<d>
   std::optional<double> clean_hours;
   std::optional<double> alarm_events;
-  std::optional<double> false_alarms_per_hour_upper95;  ///< exact 95 % Poisson bound
+  std::optional<double> false_alarms_per_hour_upper95;   ///< exact 95 % Poisson bound
   std::optional<double> designed_false_alarms_per_hour;  ///< /detectors/<d>; absent or NaN: a rule
-  std::optional<double> auc;                    ///< /roc/<d>
+  std::optional<double> auc;                             ///< /roc/<d>
   Eigen::VectorXd roc_false_alarm_rate;
   Eigen::VectorXd roc_detection_probability;
-  std::optional<double> step_us_median;         ///< /latency
+  std::optional<double> step_us_median;  ///< /latency
   /// /clean/<d>/by_speed: each speed bin's middle (m/s) and the clean test scores' 99th percentile
   /// and maximum there as multiples of the threshold; empty when absent or the bin has no score.
   Eigen::VectorXd by_speed_mps, by_speed_p99_ratio, by_speed_max_ratio;
@@ -152,7 +151,7 @@ struct InputFile {
   std::string file_name;  ///< "model.h5"
   std::filesystem::path path;  ///< the file name when not given
   bool given = false;          ///< a path was given for the role
-  bool present = false;  ///< given and the file exists
+  bool present = false;        ///< given and the file exists
   std::optional<Provenance> provenance;
 };
 

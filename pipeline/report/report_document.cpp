@@ -13,9 +13,12 @@ namespace {
 std::string markdown_cell(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n') out += ' ';
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n')
+      out += ' ';
+    else
+      out += c;
   }
   return out;
 }
@@ -39,7 +42,8 @@ void markdown_table(std::ostringstream& md, const Table& table) {
 std::string figure_links_markdown(const Figure& figure, bool with_png) {
   std::string links = fmt::format("[SVG]({0}.svg)", figure.name);
   if (with_png) links += fmt::format(" · [PNG]({}.png)", figure.name);
-  return links + fmt::format(" · [data]({0}.dat) · [gnuplot script]({0}.gp) (redraw: `gnuplot {0}.gp`)", figure.name);
+  return links +
+         fmt::format(" · [data]({0}.dat) · [gnuplot script]({0}.gp) (redraw: `gnuplot {0}.gp`)", figure.name);
 }
 
 constexpr const char* kStyle = R"css(
@@ -65,7 +69,8 @@ pre { background: #f6f8fa; padding: .6em; overflow-x: auto; font-size: .85em; }
 bool looks_numeric(const std::string& text) {
   if (text.empty()) return false;
   for (char c : text) {
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e')) return false;
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' || c == 'e'))
+      return false;
   }
   return true;
 }
@@ -91,12 +96,14 @@ void html_table(std::ostringstream& html, const Table& table) {
 
 void html_figure(std::ostringstream& html, const Figure& figure, bool with_png) {
   const std::string name = escape_html(figure.name);
-  html << "<figure id=\"" << name << "\">\n<a href=\"" << name << ".svg\"><img src=\"" << name << ".svg\" alt=\""
-       << escape_html(figure.title) << "\"></a>\n<figcaption><b>" << escape_html(figure.title) << ".</b> "
-       << escape_html(figure.caption) << " <a href=\"" << name << ".svg\">SVG</a>";
+  html << "<figure id=\"" << name << "\">\n<a href=\"" << name << ".svg\"><img src=\"" << name
+       << ".svg\" alt=\"" << escape_html(figure.title) << "\"></a>\n<figcaption><b>"
+       << escape_html(figure.title) << ".</b> " << escape_html(figure.caption) << " <a href=\"" << name
+       << ".svg\">SVG</a>";
   if (with_png) html << " · <a href=\"" << name << ".png\">PNG</a>";
-  html << " · <a href=\"" << name << ".dat\">data</a> · <a href=\"" << name << ".gp\">gnuplot script</a> (redraw: <code>gnuplot "
-       << name << ".gp</code>)</figcaption>\n</figure>\n";
+  html << " · <a href=\"" << name << ".dat\">data</a> · <a href=\"" << name
+       << ".gp\">gnuplot script</a> (redraw: <code>gnuplot " << name
+       << ".gp</code>)</figcaption>\n</figure>\n";
 }
 
 }  // namespace
@@ -114,11 +121,20 @@ std::string escape_html(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -133,11 +149,12 @@ std::string render_markdown(const Document& document) {
     for (const auto& paragraph : section.paragraphs) md << paragraph << "\n\n";
     for (const Table& table : section.tables) markdown_table(md, table);
     for (const Figure& figure : section.figures) {
-      md << "![" << figure.title << "](" << figure.name << ".svg)\n\n*" << figure.title << ".* " << figure.caption << " "
-         << figure_links_markdown(figure, document.with_png) << "\n\n";
+      md << "![" << figure.title << "](" << figure.name << ".svg)\n\n*" << figure.title << ".* "
+         << figure.caption << " " << figure_links_markdown(figure, document.with_png) << "\n\n";
     }
     for (const CodeBlock& block : section.code_blocks) {
-      md << "**" << block.title << "**\n\n```toml\n" << block.text << (block.text.ends_with('\n') ? "" : "\n") << "```\n\n";
+      md << "**" << block.title << "**\n\n```toml\n"
+         << block.text << (block.text.ends_with('\n') ? "" : "\n") << "```\n\n";
     }
   }
   return md.str();
@@ -145,17 +162,20 @@ std::string render_markdown(const Document& document) {
 
 std::string render_html(const Document& document) {
   std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << escape_html(document.title)
-       << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>" << escape_html(document.title)
-       << "</h1>\n<p class=\"subtitle\">" << escape_html(document.subtitle) << "</p>\n<nav><ul>\n";
+  html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+       << escape_html(document.title) << "</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n<h1>"
+       << escape_html(document.title) << "</h1>\n<p class=\"subtitle\">" << escape_html(document.subtitle)
+       << "</p>\n<nav><ul>\n";
   for (std::size_t i = 0; i < document.sections.size(); ++i) {
-    html << "<li><a href=\"#section-" << i << "\">" << escape_html(document.sections[i].title) << "</a></li>\n";
+    html << "<li><a href=\"#section-" << i << "\">" << escape_html(document.sections[i].title)
+         << "</a></li>\n";
   }
   html << "</ul></nav>\n";
   for (std::size_t i = 0; i < document.sections.size(); ++i) {
     const Section& section = document.sections[i];
     html << "<section id=\"section-" << i << "\">\n<h2>" << escape_html(section.title) << "</h2>\n";
-    for (const auto& note : section.missing) html << "<p class=\"missing\"><b>Missing:</b> " << escape_html(note) << "</p>\n";
+    for (const auto& note : section.missing)
+      html << "<p class=\"missing\"><b>Missing:</b> " << escape_html(note) << "</p>\n";
     for (const auto& paragraph : section.paragraphs) html << "<p>" << escape_html(paragraph) << "</p>\n";
     for (const Table& table : section.tables) html_table(html, table);
     for (const Figure& figure : section.figures) html_figure(html, figure, document.with_png);

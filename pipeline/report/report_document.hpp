@@ -20,7 +20,7 @@ struct Section {
   std::vector<std::string> paragraphs;  ///< plain text (escaped for HTML)
   std::vector<std::string> missing;     ///< "what is missing" notes, shown highlighted
   std::vector<Table> tables;
-  std::vector<Figure> figures;          ///< drawn as name.svg / name.png beside the page
+  std::vector<Figure> figures;  ///< drawn as name.svg / name.png beside the page
   std::vector<CodeBlock> code_blocks;
 };
 

@@ -12,8 +12,8 @@
 namespace gnssguard::report {
 namespace {
 
-Series xy_series(std::string title, std::vector<std::string> names, const Eigen::VectorXd& x, const Eigen::VectorXd& y,
-                 SeriesStyle style) {
+Series xy_series(std::string title, std::vector<std::string> names, const Eigen::VectorXd& x,
+                 const Eigen::VectorXd& y, SeriesStyle style) {
   Series series{std::move(title), std::move(names), Eigen::MatrixXd(x.size(), 2), style};
   series.columns.col(0) = x;
   series.columns.col(1) = y;
@@ -22,17 +22,19 @@ Series xy_series(std::string title, std::vector<std::string> names, const Eigen:
 
 /// Adds y(x) to `figure`, min/max-decimated when longer than kMaxDrawnPoints (x in increasing
 /// order: sample index or time), and says so once in the caption with the source in HDF5.
-void add_drawn_series(Figure& figure, std::string title, std::vector<std::string> names, const Eigen::VectorXd& x,
-                      const Eigen::VectorXd& y, SeriesStyle style, const char* source) {
+void add_drawn_series(Figure& figure, std::string title, std::vector<std::string> names,
+                      const Eigen::VectorXd& x, const Eigen::VectorXd& y, SeriesStyle style,
+                      const char* source) {
   const Eigen::VectorX<Eigen::Index> rows = min_max_rows(y);
   if (rows.size() == y.size()) {
     figure.series.push_back(xy_series(std::move(title), std::move(names), x, y, style));
     return;
   }
   figure.series.push_back(xy_series(std::move(title), std::move(names), x(rows), y(rows), style));
-  const std::string note = fmt::format(" Series longer than {} samples are drawn as the smallest and largest value of each of "
-                                       "{} runs of consecutive samples, so every peak is shown; every sample is in {}.",
-                                       kMaxDrawnPoints, kMaxDrawnPoints / 2, source);
+  const std::string note = fmt::format(
+      " Series longer than {} samples are drawn as the smallest and largest value of each of "
+      "{} runs of consecutive samples, so every peak is shown; every sample is in {}.",
+      kMaxDrawnPoints, kMaxDrawnPoints / 2, source);
   if (figure.caption.find(note) == std::string::npos) figure.caption += note;
 }
 
@@ -47,16 +49,21 @@ Eigen::VectorXd seconds_since_start(const AttackScenario& scenario) {
 }
 
 double onset_time_s(const AttackScenario& scenario) {
-  const Eigen::Index onset = std::clamp<Eigen::Index>(scenario.onset_fix, 0, std::max<Eigen::Index>(scenario.t_boot_s.size() - 1, 0));
+  const Eigen::Index onset = std::clamp<Eigen::Index>(
+      scenario.onset_fix, 0, std::max<Eigen::Index>(scenario.t_boot_s.size() - 1, 0));
   return scenario.t_boot_s.size() == 0 ? NAN : scenario.t_boot_s(onset) - scenario.t_boot_s(0);
 }
 
 const char* split_label(std::int64_t split) {
   switch (split) {
-    case 0: return "train";
-    case 1: return "validation";
-    case 2: return "test";
-    default: return "other";
+    case 0:
+      return "train";
+    case 1:
+      return "validation";
+    case 2:
+      return "test";
+    default:
+      return "other";
   }
 }
 
@@ -72,9 +79,15 @@ std::string shown_split(const EvaluateData& evaluate) {
 }
 
 Figure step_distance_figure(const LabelData& label) {
-  Figure figure{"fig3_step_distance", "Step distance to the next fix (paper Figure 3)",
+  Figure figure{"fig3_step_distance",
+                "Step distance to the next fix (paper Figure 3)",
                 "Haversine distance from each fix to the next, the LSTM's target, by sample and split.",
-                "sample index", "step distance (m)", {}, {}, false, false};
+                "sample index",
+                "step distance (m)",
+                {},
+                {},
+                false,
+                false};
   for (std::int64_t split = 0; split <= 2; ++split) {
     std::vector<Eigen::Index> rows;
     for (std::size_t i = 0; i < label.split.size(); ++i) {
@@ -88,18 +101,26 @@ Figure step_distance_figure(const LabelData& label) {
       y(k) = label.target_step_m(rows[static_cast<std::size_t>(k)]);
     }
     add_drawn_series(figure, fmt::format("{} ({} samples)", split_label(split), rows.size()),
-                     {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints, "label.h5 /samples/target_step_m");
+                     {"sample_index", "target_step_m"}, x, y, SeriesStyle::kPoints,
+                     "label.h5 /samples/target_step_m");
   }
   return figure;
 }
 
 Figure loss_figure(const ModelData& model) {
   const std::string loss = model.loss_name.empty() ? "loss" : model.loss_name;
-  Figure figure{"fig4_loss", fmt::format("Training and validation {} per epoch (paper Figure 4)", loss),
+  Figure figure{"fig4_loss",
+                fmt::format("Training and validation {} per epoch (paper Figure 4)", loss),
                 "Loss of the LSTM on the training and validation splits after each epoch.",
-                "epoch", fmt::format("{} (m)", loss), {}, {}, false, false};
-  figure.series.push_back(xy_series("training", {"epoch", "train_loss_m"}, counting_from(1, model.train_loss.size()),
-                                    model.train_loss, SeriesStyle::kLines));
+                "epoch",
+                fmt::format("{} (m)", loss),
+                {},
+                {},
+                false,
+                false};
+  figure.series.push_back(xy_series("training", {"epoch", "train_loss_m"},
+                                    counting_from(1, model.train_loss.size()), model.train_loss,
+                                    SeriesStyle::kLines));
   figure.series.push_back(xy_series("validation", {"epoch", "validation_loss_m"},
                                     counting_from(1, model.validation_loss.size()), model.validation_loss,
                                     SeriesStyle::kLines));
@@ -120,41 +141,66 @@ Figure search_figure(const SearchTrace& search) {
   }
   const std::string objective = search.objective_name.empty() ? "objective" : search.objective_name;
   Figure figure{"search_trace",
-                fmt::format("Hyperparameter search{}: {} per trial", search.algorithm.empty() ? "" : " (" + search.algorithm + ")", objective),
+                fmt::format("Hyperparameter search{}: {} per trial",
+                            search.algorithm.empty() ? "" : " (" + search.algorithm + ")", objective),
                 "Objective of every NLopt trial in trial order and the best found so far.",
-                "trial", fmt::format("{} (m)", objective), {}, {}, false, false};
+                "trial",
+                fmt::format("{} (m)", objective),
+                {},
+                {},
+                false,
+                false};
   const Eigen::VectorXd trial = counting_from(1, trials);
-  figure.series.push_back(xy_series("trial", {"trial", "objective_m"}, trial, search.objective, SeriesStyle::kPoints));
-  figure.series.push_back(xy_series("best so far", {"trial", "best_objective_m"}, trial, best, SeriesStyle::kSteps));
+  figure.series.push_back(
+      xy_series("trial", {"trial", "objective_m"}, trial, search.objective, SeriesStyle::kPoints));
+  figure.series.push_back(
+      xy_series("best so far", {"trial", "best_objective_m"}, trial, best, SeriesStyle::kSteps));
   return figure;
 }
 
 Figure prediction_figure(const EvaluateData& evaluate, const std::string& split) {
   const SplitPredictions& predictions = evaluate.predictions.at(split);
-  Figure figure{"fig5_prediction_" + split, fmt::format("True and predicted step distance, {} split (paper Figure 5)", split),
-                fmt::format("Ground-truth Haversine step distance and the LSTM's prediction for each {} sample.", split),
-                "sample of the split", "step distance (m)", {}, {}, false, false};
+  Figure figure{
+      "fig5_prediction_" + split,
+      fmt::format("True and predicted step distance, {} split (paper Figure 5)", split),
+      fmt::format("Ground-truth Haversine step distance and the LSTM's prediction for each {} sample.",
+                  split),
+      "sample of the split",
+      "step distance (m)",
+      {},
+      {},
+      false,
+      false};
   const Eigen::VectorXd index = counting_from(0, predictions.target_step_m.size());
   const std::string source = "evaluate.h5 /predictions/" + split;
   add_drawn_series(figure, "ground truth", {"sample", "target_step_m"}, index, predictions.target_step_m,
                    SeriesStyle::kLines, source.c_str());
-  add_drawn_series(figure, "LSTM prediction", {"sample", "predicted_step_m"}, index, predictions.predicted_step_m,
-                   SeriesStyle::kLines, source.c_str());
+  add_drawn_series(figure, "LSTM prediction", {"sample", "predicted_step_m"}, index,
+                   predictions.predicted_step_m, SeriesStyle::kLines, source.c_str());
   return figure;
 }
 
 Figure error_histogram_figure(const EvaluateData& evaluate, const std::string& split) {
   const Histogram& histogram = evaluate.histograms.at(split);
   const Eigen::Index bins = histogram.counts.size();
-  Series boxes{"absolute error", {"bin_centre_m", "count", "bin_width_m"}, Eigen::MatrixXd(bins, 3), SeriesStyle::kBoxes};
+  Series boxes{"absolute error",
+               {"bin_centre_m", "count", "bin_width_m"},
+               Eigen::MatrixXd(bins, 3),
+               SeriesStyle::kBoxes};
   for (Eigen::Index b = 0; b < bins; ++b) {
     const double left = histogram.bin_edges_m(b);
     const double right = histogram.bin_edges_m(b + 1);
     boxes.columns.row(b) << 0.5 * (left + right), histogram.counts(b), right - left;
   }
-  Figure figure{"fig8_error_histogram_" + split, fmt::format("Absolute prediction error, {} split (paper Figure 8)", split),
+  Figure figure{"fig8_error_histogram_" + split,
+                fmt::format("Absolute prediction error, {} split (paper Figure 8)", split),
                 "Histogram of |predicted - true| step distance with the maximum and upper percentiles.",
-                "absolute error (m)", "samples", {std::move(boxes)}, {}, false, false};
+                "absolute error (m)",
+                "samples",
+                {std::move(boxes)},
+                {},
+                false,
+                false};
   const auto terms = evaluate.threshold_terms.find(split);
   if (terms != evaluate.threshold_terms.end()) {
     for (const char* term : {"max", "p95", "p99", "p99_9"}) {
@@ -167,10 +213,17 @@ Figure error_histogram_figure(const EvaluateData& evaluate, const std::string& s
 }
 
 Figure offset_figure(const std::string& scenario_id, const AttackScenario& scenario) {
-  Figure figure{"fig9a_offset_" + scenario_id,
-                fmt::format("Scenario {} ({}): true-to-spoofed distance (paper Figure 9a)", scenario.name, scenario.type),
-                "Distance between the true and the spoofed position at each fix; the dashed line is the attack onset.",
-                "time since segment start (s)", "true-to-spoofed distance (m)", {}, {}, false, false};
+  Figure figure{
+      "fig9a_offset_" + scenario_id,
+      fmt::format("Scenario {} ({}): true-to-spoofed distance (paper Figure 9a)", scenario.name,
+                  scenario.type),
+      "Distance between the true and the spoofed position at each fix; the dashed line is the attack onset.",
+      "time since segment start (s)",
+      "true-to-spoofed distance (m)",
+      {},
+      {},
+      false,
+      false};
   add_drawn_series(figure, "offset", {"t_s", "offset_m"}, seconds_since_start(scenario), scenario.offset_m,
                    SeriesStyle::kLines, "attacks.h5 /scenarios/<k>/offset_m");
   figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
@@ -178,37 +231,55 @@ Figure offset_figure(const std::string& scenario_id, const AttackScenario& scena
 }
 
 Eigen::Index first_alarm_at_or_after(const std::vector<std::uint8_t>& alarm, std::int64_t onset_fix) {
-  for (std::size_t i = static_cast<std::size_t>(std::max<std::int64_t>(onset_fix, 0)); i < alarm.size(); ++i) {
+  for (std::size_t i = static_cast<std::size_t>(std::max<std::int64_t>(onset_fix, 0)); i < alarm.size();
+       ++i) {
     if (alarm[i] != 0) return static_cast<Eigen::Index>(i);
   }
   return -1;
 }
 
-Figure residual_figure(const std::string& scenario_id, const AttackScenario& scenario, const DetectorInfo& detector,
-                       const DetectorTrace& trace) {
+Figure residual_figure(const std::string& scenario_id, const AttackScenario& scenario,
+                       const DetectorInfo& detector, const DetectorTrace& trace) {
   const std::string units = detector.units.empty() ? "" : " (" + detector.units + ")";
   Figure figure{"fig9b_residual_" + scenario_id,
-                fmt::format("Scenario {}: {} detector score against its threshold (paper Figure 9b)", scenario.name, detector.name),
-                fmt::format("The {} detector's statistic at each fix, its threshold ({}), the attack onset and the first alarm.",
-                            detector.name, detector.threshold_rule.empty() ? "rule not recorded" : detector.threshold_rule),
-                "time since segment start (s)", "score" + units, {}, {}, false, false};
+                fmt::format("Scenario {}: {} detector score against its threshold (paper Figure 9b)",
+                            scenario.name, detector.name),
+                fmt::format("The {} detector's statistic at each fix, its threshold ({}), the attack onset "
+                            "and the first alarm.",
+                            detector.name,
+                            detector.threshold_rule.empty() ? "rule not recorded" : detector.threshold_rule),
+                "time since segment start (s)",
+                "score" + units,
+                {},
+                {},
+                false,
+                false};
   const Eigen::VectorXd t_s = seconds_since_start(scenario);
   if (t_s.size() == trace.score.size()) {
-    add_drawn_series(figure, detector.name + " score", {"t_s", "score"}, t_s, trace.score, SeriesStyle::kLines, "detect.h5 /scenarios/<k>/<d>/score");
+    add_drawn_series(figure, detector.name + " score", {"t_s", "score"}, t_s, trace.score,
+                     SeriesStyle::kLines, "detect.h5 /scenarios/<k>/<d>/score");
   }
-  figure.markers.push_back({Marker::Axis::kHorizontal, detector.threshold, fmt::format("threshold {:.4g}", detector.threshold)});
+  figure.markers.push_back(
+      {Marker::Axis::kHorizontal, detector.threshold, fmt::format("threshold {:.4g}", detector.threshold)});
   figure.markers.push_back({Marker::Axis::kVertical, onset_time_s(scenario), "attack onset"});
   const Eigen::Index first = first_alarm_at_or_after(trace.alarm, scenario.onset_fix);
   if (first >= 0 && first < t_s.size()) {
-    figure.markers.push_back({Marker::Axis::kVertical, t_s(first), fmt::format("first alarm {:.2f} s", t_s(first))});
+    figure.markers.push_back(
+        {Marker::Axis::kVertical, t_s(first), fmt::format("first alarm {:.2f} s", t_s(first))});
   }
   return figure;
 }
 
 Figure track_figure(const std::string& scenario_id, const AttackScenario& scenario) {
-  Figure figure{"track_" + scenario_id, fmt::format("Scenario {}: true and spoofed tracks", scenario.name),
+  Figure figure{"track_" + scenario_id,
+                fmt::format("Scenario {}: true and spoofed tracks", scenario.name),
                 "Positions in metres east and north of the first true fix (exact WGS-84 ENU frame).",
-                "east (m)", "north (m)", {}, {}, true, false};
+                "east (m)",
+                "north (m)",
+                {},
+                {},
+                true,
+                false};
   const Eigen::Index n = scenario.true_lat_deg.size();
   if (n == 0) return figure;
   const EnuFrame frame(Geodetic{scenario.true_lat_deg(0), scenario.true_lon_deg(0), 0.0});
@@ -227,27 +298,44 @@ Figure track_figure(const std::string& scenario_id, const AttackScenario& scenar
 }
 
 std::optional<Figure> roc_figure(const DetectData& detect) {
-  Figure figure{"roc", "ROC per detector", "Fraction of attacks detected against the fraction of clean fixes that alarm, over a threshold sweep.",
-                "false-alarm rate (clean fixes)", "detection probability (attacks)", {}, {}, false, false};
+  Figure figure{
+      "roc",
+      "ROC per detector",
+      "Fraction of attacks detected against the fraction of clean fixes that alarm, over a threshold sweep.",
+      "false-alarm rate (clean fixes)",
+      "detection probability (attacks)",
+      {},
+      {},
+      false,
+      false};
   for (const DetectorInfo& info : detect.detectors) {
     if (info.roc_false_alarm_rate.size() == 0) continue;
     const std::string title = info.auc ? fmt::format("{} (AUC {:.3f})", info.name, *info.auc) : info.name;
-    figure.series.push_back(xy_series(title, {"false_alarm_rate", "detection_probability"}, info.roc_false_alarm_rate,
-                                      info.roc_detection_probability, SeriesStyle::kLinesPoints));
+    figure.series.push_back(xy_series(title, {"false_alarm_rate", "detection_probability"},
+                                      info.roc_false_alarm_rate, info.roc_detection_probability,
+                                      SeriesStyle::kLinesPoints));
   }
   if (figure.series.empty()) return std::nullopt;
   return figure;
 }
 
 std::optional<Figure> score_by_speed_figure(const DetectData& detect) {
-  Figure figure{"clean_score_by_speed", "Clean test scores against speed",
-                "99th percentile of each detector's score on the clean test fixes per CAN speed bin, as a multiple of its "
-                "threshold (1: alarm; points at the bins' middles, log scale). A noise model that holds keeps its line flat and under 1.",
-                "CAN speed (m/s)", "score / threshold, 99th percentile", {}, {{Marker::Axis::kHorizontal, 1.0, "threshold"}}, false, true};
+  Figure figure{"clean_score_by_speed",
+                "Clean test scores against speed",
+                "99th percentile of each detector's score on the clean test fixes per CAN speed bin, as a "
+                "multiple of its "
+                "threshold (1: alarm; points at the bins' middles, log scale). A noise model that holds "
+                "keeps its line flat and under 1.",
+                "CAN speed (m/s)",
+                "score / threshold, 99th percentile",
+                {},
+                {{Marker::Axis::kHorizontal, 1.0, "threshold"}},
+                false,
+                true};
   for (const DetectorInfo& info : detect.detectors) {
     if (info.by_speed_mps.size() == 0) continue;
-    figure.series.push_back(xy_series(info.name, {"speed_mps", "p99_score_ratio"}, info.by_speed_mps, info.by_speed_p99_ratio,
-                                      SeriesStyle::kLinesPoints));
+    figure.series.push_back(xy_series(info.name, {"speed_mps", "p99_score_ratio"}, info.by_speed_mps,
+                                      info.by_speed_p99_ratio, SeriesStyle::kLinesPoints));
   }
   if (figure.series.empty()) return std::nullopt;
   return figure;

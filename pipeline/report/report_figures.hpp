@@ -30,8 +30,8 @@ Figure error_histogram_figure(const EvaluateData& evaluate, const std::string& s
 Figure offset_figure(const std::string& scenario_id, const AttackScenario& scenario);
 
 /// Figure 9b: `detector`'s score on the scenario against its threshold, onset and first alarm marked.
-Figure residual_figure(const std::string& scenario_id, const AttackScenario& scenario, const DetectorInfo& detector,
-                       const DetectorTrace& trace);
+Figure residual_figure(const std::string& scenario_id, const AttackScenario& scenario,
+                       const DetectorInfo& detector, const DetectorTrace& trace);
 
 /// The true and spoofed tracks in metres east/north of the first true fix (exact ENU frame).
 Figure track_figure(const std::string& scenario_id, const AttackScenario& scenario);

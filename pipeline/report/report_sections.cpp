@@ -21,12 +21,16 @@ Section summary_section(const ReportData& data) {
   std::vector<std::string> present;
   std::vector<std::string> absent;
   for (const InputFile& file : data.inputs) (file.present ? present : absent).push_back(file.file_name);
-  section.paragraphs.push_back(fmt::format("Inputs read: {}.", present.empty() ? "none" : fmt::format("{}", fmt::join(present, ", "))));
-  if (!absent.empty()) section.paragraphs.push_back(fmt::format("Inputs missing: {} (their sections say what is left out).", fmt::join(absent, ", ")));
+  section.paragraphs.push_back(fmt::format(
+      "Inputs read: {}.", present.empty() ? "none" : fmt::format("{}", fmt::join(present, ", "))));
+  if (!absent.empty())
+    section.paragraphs.push_back(
+        fmt::format("Inputs missing: {} (their sections say what is left out).", fmt::join(absent, ", ")));
   section.paragraphs.push_back("Data: " + data_source_description(data) + ".");
   if (data.align) {
-    section.paragraphs.push_back(fmt::format("align.h5: {} segments, {} fixes, {} gap steps (dropped epochs).",
-                                             data.align->segment_sources.size(), data.align->fixes, data.align->gaps));
+    section.paragraphs.push_back(
+        fmt::format("align.h5: {} segments, {} fixes, {} gap steps (dropped epochs).",
+                    data.align->segment_sources.size(), data.align->fixes, data.align->gaps));
   }
   return section;
 }
@@ -34,10 +38,12 @@ Section summary_section(const ReportData& data) {
 Section comparison_section(const ReportData& data, const ReportOptions& options) {
   Section section{"Paper versus ours", {}, {}, {}, {}, {}};
   section.paragraphs.push_back(
-      "Paper: Dasgupta, Rahman, Islam, Chowdhury, \"Prediction-based GNSS spoofing attack detection for autonomous "
+      "Paper: Dasgupta, Rahman, Islam, Chowdhury, \"Prediction-based GNSS spoofing attack detection for "
+      "autonomous "
       "vehicles\", TRB 2021. Every value in the 'ours' column is read from this experiment's HDF5 files.");
   if (!data.evaluate) section.missing.push_back(missing_note(data, "evaluate", "the error metrics"));
-  if (!data.detect) section.missing.push_back(missing_note(data, "detect", "gamma, the exit-ramp detection and the latency"));
+  if (!data.detect)
+    section.missing.push_back(missing_note(data, "detect", "gamma, the exit-ramp detection and the latency"));
   section.tables.push_back(paper_comparison_table(data, options.detector));
   return section;
 }
@@ -48,8 +54,9 @@ Section training_data_section(const ReportData& data) {
     section.missing.push_back(missing_note(data, "label", "the step-distance figure"));
     return section;
   }
-  section.paragraphs.push_back(fmt::format("{} samples{}.", data.label->target_step_m.size(),
-                                           data.label->gap_policy.empty() ? "" : "; gap policy: " + data.label->gap_policy));
+  section.paragraphs.push_back(
+      fmt::format("{} samples{}.", data.label->target_step_m.size(),
+                  data.label->gap_policy.empty() ? "" : "; gap policy: " + data.label->gap_policy));
   section.figures.push_back(step_distance_figure(*data.label));
   return section;
 }
@@ -60,8 +67,9 @@ Section training_section(const ReportData& data) {
     section.missing.push_back(missing_note(data, "model", "the loss curves and the search trace"));
     return section;
   }
-  section.paragraphs.push_back(fmt::format("The paper trains {} units, {} epochs, batch {}, learning rate {} (its Table 4).",
-                                           paper::kHiddenUnits, paper::kEpochs, paper::kBatchSize, paper::kLearningRate));
+  section.paragraphs.push_back(
+      fmt::format("The paper trains {} units, {} epochs, batch {}, learning rate {} (its Table 4).",
+                  paper::kHiddenUnits, paper::kEpochs, paper::kBatchSize, paper::kLearningRate));
   if (data.model->train_loss.size() > 0) section.figures.push_back(loss_figure(*data.model));
   if (data.model->search && data.model->search->objective.size() > 0) {
     section.figures.push_back(search_figure(*data.model->search));
@@ -74,7 +82,8 @@ Section training_section(const ReportData& data) {
 Section accuracy_section(const ReportData& data) {
   Section section{"Prediction accuracy (paper Figures 5 and 8) and baselines", {}, {}, {}, {}, {}};
   if (!data.evaluate) {
-    section.missing.push_back(missing_note(data, "evaluate", "the predictions, error histogram, baselines and seed tables"));
+    section.missing.push_back(
+        missing_note(data, "evaluate", "the predictions, error histogram, baselines and seed tables"));
     return section;
   }
   const EvaluateData& evaluate = *data.evaluate;
@@ -100,7 +109,8 @@ void add_scenario_figures(Section& section, const ReportData& data, const Report
       const auto by_scenario = data.detect->traces.find(id);
       if (by_scenario != data.detect->traces.end()) {
         const auto trace = by_scenario->second.find(shown->name);
-        if (trace != by_scenario->second.end()) section.figures.push_back(residual_figure(id, scenario, *shown, trace->second));
+        if (trace != by_scenario->second.end())
+          section.figures.push_back(residual_figure(id, scenario, *shown, trace->second));
       }
     }
     section.figures.push_back(track_figure(id, scenario));
@@ -112,14 +122,18 @@ Section attack_section(const ReportData& data, const ReportOptions& options) {
   if (!data.attacks) {
     section.missing.push_back(missing_note(data, "attacks", "the attack suite and the Figure 9 plots"));
   }
-  if (!data.detect) section.missing.push_back(missing_note(data, "detect", "the residual plots, threshold ablation and ROC"));
+  if (!data.detect)
+    section.missing.push_back(missing_note(data, "detect", "the residual plots, threshold ablation and ROC"));
   if (data.detect && options.detector != "" && !data.detect->detector(options.detector)) {
-    section.paragraphs.push_back(fmt::format("detect.h5 has no detector '{}' (report.detector); Figure 9b shows the first one.",
-                                             options.detector));
+    section.paragraphs.push_back(
+        fmt::format("detect.h5 has no detector '{}' (report.detector); Figure 9b shows the first one.",
+                    options.detector));
   }
-  if (data.attacks) section.tables.push_back(attack_suite_table(*data.attacks, data.detect ? &*data.detect : nullptr));
+  if (data.attacks)
+    section.tables.push_back(attack_suite_table(*data.attacks, data.detect ? &*data.detect : nullptr));
   if (data.detect) {
-    section.tables.push_back(threshold_ablation_table(*data.detect, data.attacks ? data.attacks->scenarios.size() : 0));
+    section.tables.push_back(
+        threshold_ablation_table(*data.detect, data.attacks ? data.attacks->scenarios.size() : 0));
     if (auto equal = equal_false_alarm_table(*data.detect)) section.tables.push_back(std::move(*equal));
     if (auto external = external_trace_table(*data.detect)) section.tables.push_back(std::move(*external));
     if (auto roc = roc_figure(*data.detect)) section.figures.push_back(std::move(*roc));
@@ -146,7 +160,8 @@ Section provenance_section(const ReportData& data) {
 Document build_document(const ReportData& data, const ReportOptions& options) {
   Document document;
   document.title = options.title;
-  document.subtitle = "Reproduction of Dasgupta et al. (TRB 2021), prediction-based GNSS spoofing detection, and beyond.";
+  document.subtitle =
+      "Reproduction of Dasgupta et al. (TRB 2021), prediction-based GNSS spoofing detection, and beyond.";
   document.with_png = options.png;
   document.sections.push_back(summary_section(data));
   document.sections.push_back(comparison_section(data, options));

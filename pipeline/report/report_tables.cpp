@@ -57,17 +57,20 @@ std::vector<std::string> metric_row(const std::string& label, std::optional<doub
 std::vector<std::string> exit_ramp_row(const ReportData& data, const std::string& detector) {
   const std::string label = "exit-ramp attack: time to detect (s)";
   const std::string paper_text = "at onset (0)";
-  if (!data.attacks || !data.detect) return {label, paper_text, kAbsent, kAbsent, "needs attacks.h5 and detect.h5"};
+  if (!data.attacks || !data.detect)
+    return {label, paper_text, kAbsent, kAbsent, "needs attacks.h5 and detect.h5"};
   const auto scenario = exit_ramp_scenario(*data.attacks);
   if (!scenario) return {label, paper_text, kAbsent, kAbsent, "attacks.h5 holds no scenario"};
   const Eigen::Index row = result_row(*data.detect, *data.attacks, *scenario, detector);
   const auto detected = result_value(*data.detect, row, "detected");
   const auto time_to_detect = result_value(*data.detect, row, "time_to_detect_s");
-  const std::string note = fmt::format("scenario '{}' ({}), detector '{}'; the paper's step is 0.1 s",
-                                       data.attacks->scenarios[*scenario].name, data.attacks->scenarios[*scenario].type, detector);
+  const std::string note =
+      fmt::format("scenario '{}' ({}), detector '{}'; the paper's step is 0.1 s",
+                  data.attacks->scenarios[*scenario].name, data.attacks->scenarios[*scenario].type, detector);
   if (!detected) return {label, paper_text, kAbsent, kAbsent, note + "; no result row in detect.h5"};
   if (*detected == 0.0) return {label, paper_text, "not detected", kAbsent, note};
-  return {label, paper_text, format_number(time_to_detect), format_difference(time_to_detect, paper::kTimeToDetectS), note};
+  return {label, paper_text, format_number(time_to_detect),
+          format_difference(time_to_detect, paper::kTimeToDetectS), note};
 }
 
 std::vector<std::string> latency_row(const ReportData& data, const std::string& detector) {
@@ -97,9 +100,11 @@ std::vector<std::string> gamma_row(const ReportData& data, const std::string& de
                       fmt::format("detect.h5 detector '{}' threshold ({})", detector,
                                   info->threshold_rule.empty() ? "rule not recorded" : info->threshold_rule));
   }
-  if (!data.evaluate) return metric_row(label, paper::kGammaM, std::nullopt, "needs evaluate.h5 or detect.h5");
+  if (!data.evaluate)
+    return metric_row(label, paper::kGammaM, std::nullopt, "needs evaluate.h5 or detect.h5");
   const auto terms = data.evaluate->threshold_terms.find("validation");
-  const std::optional<double> validation_max_m = terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
+  const std::optional<double> validation_max_m =
+      terms == data.evaluate->threshold_terms.end() ? std::nullopt : terms->second.find("lstm", "max");
   if (!validation_max_m) {
     throw DataError(
         data.input("evaluate").path.string(), evaluate_file::threshold_terms_path("validation"),
@@ -119,7 +124,8 @@ std::string format_number(std::optional<double> value) {
 std::string data_source_description(const ReportData& data) {
   if (!data.align) return "unknown (no align.h5)";
   std::size_t synthetic = 0;
-  for (const std::string& source : data.align->segment_sources) synthetic += is_synthetic_source(source) ? 1 : 0;
+  for (const std::string& source : data.align->segment_sources)
+    synthetic += is_synthetic_source(source) ? 1 : 0;
   const std::size_t total = data.align->segment_sources.size();
   if (total > 0 && synthetic == total) return fmt::format("synthetic (gnssguard synth, {} segments)", total);
   if (synthetic == 0) return fmt::format("real comma2k19 ({} segments)", total);
@@ -148,8 +154,9 @@ Table paper_comparison_table(const ReportData& data, const std::string& detector
   }
   auto ours = [&](const char* column) { return metrics ? metrics->find("lstm", column) : std::nullopt; };
   const std::string where = metrics ? fmt::format("LSTM, {} split", split) : "needs evaluate.h5 /metrics";
-  table.rows.push_back(metric_row("RMSE (m)", paper::kRmseM, ours("rmse_m"),
-                                  where + (metrics ? "; real RMSE sqrt(mean e²): the paper prints (1/N)·sqrt(Σe²), a typo" : "")));
+  table.rows.push_back(metric_row(
+      "RMSE (m)", paper::kRmseM, ours("rmse_m"),
+      where + (metrics ? "; real RMSE sqrt(mean e²): the paper prints (1/N)·sqrt(Σe²), a typo" : "")));
   table.rows.push_back(metric_row("MAE (m)", paper::kMaeM, ours("mae_m"), where));
   table.rows.push_back(metric_row("max absolute error (m)", paper::kMaxAbsErrorM, ours("max_m"), where));
   table.rows.push_back(metric_row("min absolute error (m)", paper::kMinAbsErrorM, ours("min_m"), where));
@@ -157,9 +164,11 @@ Table paper_comparison_table(const ReportData& data, const std::string& detector
   table.rows.push_back(exit_ramp_row(data, detector));
   table.rows.push_back(latency_row(data, detector));
   const std::string source = data_source_description(data);
-  table.notes.push_back(fmt::format("Data: ours {}; the paper's real comma2k19 (one chunk, {} training and {} validation samples).",
-                                    source, paper::kTrainingSamples, paper::kValidationSamples));
-  if (source.rfind("real", 0) != 0) table.notes.push_back("Not like for like: our data are not the paper's real drives.");
+  table.notes.push_back(fmt::format(
+      "Data: ours {}; the paper's real comma2k19 (one chunk, {} training and {} validation samples).", source,
+      paper::kTrainingSamples, paper::kValidationSamples));
+  if (source.rfind("real", 0) != 0)
+    table.notes.push_back("Not like for like: our data are not the paper's real drives.");
   if (data.evaluate && !data.evaluate->rmse_formula.empty()) {
     table.notes.push_back("RMSE formula (evaluate.h5): " + data.evaluate->rmse_formula);
   }
@@ -173,13 +182,16 @@ std::vector<Table> baseline_tables(const EvaluateData& evaluate) {
     table.header.insert(table.header.end(), metrics.column_names.begin(), metrics.column_names.end());
     for (Eigen::Index row = 0; row < metrics.values.rows(); ++row) {
       std::vector<std::string> cells = {metrics.row_names[static_cast<std::size_t>(row)]};
-      for (Eigen::Index col = 0; col < metrics.values.cols(); ++col) cells.push_back(format_number(metrics.values(row, col)));
+      for (Eigen::Index col = 0; col < metrics.values.cols(); ++col)
+        cells.push_back(format_number(metrics.values(row, col)));
       table.rows.push_back(std::move(cells));
     }
-    table.notes.push_back("gnss_speed_dt uses the GNSS speed, which a spoofer controls: a reference, not a detector input.");
+    table.notes.push_back(
+        "gnss_speed_dt uses the GNSS speed, which a spoofer controls: a reference, not a detector input.");
     if (evaluate.can_speed_scale) {
-      table.notes.push_back(fmt::format("can_speed_dt_scaled uses the CAN speed scale {} fitted on the training split.",
-                                        format_number(evaluate.can_speed_scale)));
+      table.notes.push_back(
+          fmt::format("can_speed_dt_scaled uses the CAN speed scale {} fitted on the training split.",
+                      format_number(evaluate.can_speed_scale)));
     }
     tables.push_back(std::move(table));
   }
@@ -200,7 +212,9 @@ std::optional<Table> seed_table(const EvaluateData& evaluate) {
       std::vector<std::string> cells = {part == summary ? name : "seed " + name};
       for (const std::string& column : shape.column_names) {
         const auto it = std::find(part->column_names.begin(), part->column_names.end(), column);
-        cells.push_back(it == part->column_names.end() ? kAbsent : format_number(part->values(row, it - part->column_names.begin())));
+        cells.push_back(it == part->column_names.end()
+                            ? kAbsent
+                            : format_number(part->values(row, it - part->column_names.begin())));
       }
       table.rows.push_back(std::move(cells));
     }
@@ -211,15 +225,16 @@ std::optional<Table> seed_table(const EvaluateData& evaluate) {
 
 namespace {
 bool is_control(const DetectData& detect, const std::string& scenario) {
-  return std::find(detect.control_scenarios.begin(), detect.control_scenarios.end(), scenario) != detect.control_scenarios.end();
+  return std::find(detect.control_scenarios.begin(), detect.control_scenarios.end(), scenario) !=
+         detect.control_scenarios.end();
 }
 }  // namespace
 
 Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_count) {
   Table table{"Threshold ablation: detectors and their threshold rules",
               {"detector", "rule", "threshold", "units", "attacks detected", "median time to detect (s)",
-               "largest undetected offset (m)", "designed false alarms / h", "clean false alarms / h", "upper 95 % / h", "alarm events",
-               "clean hours", "ROC AUC"},
+               "largest undetected offset (m)", "designed false alarms / h", "clean false alarms / h",
+               "upper 95 % / h", "alarm events", "clean hours", "ROC AUC"},
               {},
               {}};
   for (const DetectorInfo& info : detect.detectors) {
@@ -229,54 +244,75 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
     double largest_undetected_m = -INFINITY;
     for (std::size_t row = 0; row < detect.result_detectors.size(); ++row) {
       if (detect.result_detectors[row] != info.name) continue;
-      if (is_control(detect, detect.result_scenarios[row])) continue;  // no attack: its alarms are false alarms
+      if (is_control(detect, detect.result_scenarios[row]))
+        continue;  // no attack: its alarms are false alarms
       ++rows;
       const auto r = static_cast<Eigen::Index>(row);
       if (const auto value = result_value(detect, r, "detected"); value && *value != 0.0) {
         ++detected;
-        if (const auto t = result_value(detect, r, "time_to_detect_s"); t && std::isfinite(*t)) times.push_back(*t);
+        if (const auto t = result_value(detect, r, "time_to_detect_s"); t && std::isfinite(*t))
+          times.push_back(*t);
       }
-      if (const auto offset = result_value(detect, r, "max_undetected_offset_m"); offset && std::isfinite(*offset)) {
+      if (const auto offset = result_value(detect, r, "max_undetected_offset_m");
+          offset && std::isfinite(*offset)) {
         largest_undetected_m = std::max(largest_undetected_m, *offset);
       }
     }
     std::optional<double> median_s;
     if (!times.empty()) median_s = finite_percentile(times, 50.0);
-    table.rows.push_back({info.name, info.threshold_rule.empty() ? kAbsent : info.threshold_rule, format_number(info.threshold),
-                          info.units.empty() ? kAbsent : info.units, fmt::format("{} of {}", detected, rows),
-                          format_number(median_s),
-                          format_number(std::isfinite(largest_undetected_m) ? std::optional<double>(largest_undetected_m) : std::nullopt),
-                          format_number(info.designed_false_alarms_per_hour), format_number(info.false_alarms_per_hour),
-                          format_number(info.false_alarms_per_hour_upper95), format_number(info.alarm_events), format_number(info.clean_hours),
-                          format_number(info.auc)});
+    table.rows.push_back(
+        {info.name, info.threshold_rule.empty() ? kAbsent : info.threshold_rule,
+         format_number(info.threshold), info.units.empty() ? kAbsent : info.units,
+         fmt::format("{} of {}", detected, rows), format_number(median_s),
+         format_number(std::isfinite(largest_undetected_m) ? std::optional<double>(largest_undetected_m)
+                                                           : std::nullopt),
+         format_number(info.designed_false_alarms_per_hour), format_number(info.false_alarms_per_hour),
+         format_number(info.false_alarms_per_hour_upper95), format_number(info.alarm_events),
+         format_number(info.clean_hours), format_number(info.auc)});
   }
   if (!detect.control_scenarios.empty()) {
-    table.notes.push_back(fmt::format("The no-attack control ({}) is not counted as an attack: any alarm on it is a false alarm.",
-                                      fmt::join(detect.control_scenarios, ", ")));
+    table.notes.push_back(fmt::format(
+        "The no-attack control ({}) is not counted as an attack: any alarm on it is a false alarm.",
+        fmt::join(detect.control_scenarios, ", ")));
   }
-  table.notes.push_back("A rate is only as good as its hours: the upper 95 % bound is the exact Poisson bound from the alarm events "
-                        "and clean hours (3.0 / hours with none); a designed rate is judged by whether it lies within it.");
-  table.notes.push_back(fmt::format("Attack suite of {} scenarios (detect.h5 /results); false alarms on the held-out clean "
-                                    "drives (detect.h5 /clean).", scenario_count));
+  table.notes.push_back(
+      "A rate is only as good as its hours: the upper 95 % bound is the exact Poisson bound from the alarm "
+      "events "
+      "and clean hours (3.0 / hours with none); a designed rate is judged by whether it lies within it.");
+  table.notes.push_back(
+      fmt::format("Attack suite of {} scenarios (detect.h5 /results); false alarms on the held-out clean "
+                  "drives (detect.h5 /clean).",
+                  scenario_count));
   return table;
 }
 
 Table attack_suite_table(const AttacksData& attacks, const DetectData* detect) {
-  Table table{"Attack suite", {"scenario", "name", "type", "segment", "onset (s)", "duration (s)", "largest offset (m)"}, {}, {}};
+  Table table{"Attack suite",
+              {"scenario", "name", "type", "segment", "onset (s)", "duration (s)", "largest offset (m)"},
+              {},
+              {}};
   if (detect) {
-    for (const DetectorInfo& info : detect->detectors) table.header.push_back(info.name + ": time to detect (s)");
+    for (const DetectorInfo& info : detect->detectors)
+      table.header.push_back(info.name + ": time to detect (s)");
   }
   for (std::size_t i = 0; i < attacks.scenarios.size(); ++i) {
     const AttackScenario& scenario = attacks.scenarios[i];
     const double largest_offset_m = scenario.offset_m.size() > 0 ? scenario.offset_m.maxCoeff() : NAN;
-    std::vector<std::string> cells = {attacks.scenario_ids[i], scenario.name, scenario.type, std::to_string(scenario.segment),
-                                      format_number(scenario.onset_s), format_number(scenario.duration_s),
+    std::vector<std::string> cells = {attacks.scenario_ids[i],
+                                      scenario.name,
+                                      scenario.type,
+                                      std::to_string(scenario.segment),
+                                      format_number(scenario.onset_s),
+                                      format_number(scenario.duration_s),
                                       format_number(largest_offset_m)};
     if (detect) {
       for (const DetectorInfo& info : detect->detectors) {
         const Eigen::Index row = result_row(*detect, attacks, i, info.name);
         const auto detected = result_value(*detect, row, "detected");
-        cells.push_back(!detected ? kAbsent : (*detected == 0.0 ? "missed" : format_number(result_value(*detect, row, "time_to_detect_s"))));
+        cells.push_back(!detected ? kAbsent
+                                  : (*detected == 0.0
+                                         ? "missed"
+                                         : format_number(result_value(*detect, row, "time_to_detect_s"))));
       }
     }
     table.rows.push_back(std::move(cells));
@@ -289,8 +325,8 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
   if (!detect.equal_false_alarm) return std::nullopt;
   const EqualFalseAlarmData& equal = *detect.equal_false_alarm;
   Table table{"Detectors at equal false-alarm rates",
-              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h", "upper 95 % / h", "attacks detected",
-               "median time to detect (s)"},
+              {"detector", "target false alarms / h", "threshold", "achieved false alarms / h",
+               "upper 95 % / h", "attacks detected", "median time to detect (s)"},
               {},
               {}};
   auto column = [&](Eigen::Index row, const std::string& name) -> std::optional<double> {
@@ -301,40 +337,55 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect) {
   for (Eigen::Index row = 0; row < equal.summary.values.rows(); ++row) {
     const auto detected = column(row, "detected_scenarios");
     const auto rate = column(row, "detection_rate");
-    const std::string detected_text = detected && rate && *rate > 0.0 ? fmt::format("{:.0f} of {:.0f}", *detected, *detected / *rate)
-                                      : detected ? fmt::format("{:.0f}", *detected) : kAbsent;
-    table.rows.push_back({equal.summary.row_names[static_cast<std::size_t>(row)], format_number(column(row, "target_per_hour")),
-                          format_number(column(row, "threshold")), format_number(column(row, "false_alarms_per_hour")),
+    const std::string detected_text = detected && rate && *rate > 0.0
+                                          ? fmt::format("{:.0f} of {:.0f}", *detected, *detected / *rate)
+                                      : detected ? fmt::format("{:.0f}", *detected)
+                                                 : kAbsent;
+    table.rows.push_back({equal.summary.row_names[static_cast<std::size_t>(row)],
+                          format_number(column(row, "target_per_hour")),
+                          format_number(column(row, "threshold")),
+                          format_number(column(row, "false_alarms_per_hour")),
                           format_number(column(row, "false_alarms_per_hour_upper95")), detected_text,
                           format_number(column(row, "median_time_to_detect_s"))});
   }
-  table.notes.push_back(fmt::format("Each threshold is the lowest at which the detector raises at most the target number of alarm "
-                                    "events per hour on the clean test drives (in-sample: a point of its ROC). With {} clean hours a "
-                                    "rate can only be a multiple of {} per hour, so targets between multiples round down.",
-                                    format_number(equal.clean_hours), format_number(equal.resolution_per_hour)));
+  table.notes.push_back(fmt::format(
+      "Each threshold is the lowest at which the detector raises at most the target number of alarm "
+      "events per hour on the clean test drives (in-sample: a point of its ROC). With {} clean hours a "
+      "rate can only be a multiple of {} per hour, so targets between multiples round down.",
+      format_number(equal.clean_hours), format_number(equal.resolution_per_hour)));
   return table;
 }
 
 std::optional<Table> external_trace_table(const DetectData& detect) {
   if (detect.external_scenarios.empty()) return std::nullopt;
   Table table{"External traces", {"trace", "file", "segment", "onset fix"}, {}, {}};
-  for (const DetectorInfo& info : detect.detectors) table.header.push_back(info.name + ": time to detect (s)");
+  for (const DetectorInfo& info : detect.detectors)
+    table.header.push_back(info.name + ": time to detect (s)");
   for (const ExternalScenario& scenario : detect.external_scenarios) {
-    std::vector<std::string> cells = {scenario.name, scenario.source, std::to_string(scenario.segment), std::to_string(scenario.onset_fix)};
+    std::vector<std::string> cells = {scenario.name, scenario.source, std::to_string(scenario.segment),
+                                      std::to_string(scenario.onset_fix)};
     for (const DetectorInfo& info : detect.detectors) {
       const Eigen::Index row = detect.result_row(scenario.name, info.name);
       const auto detected = result_value(detect, row, "detected");
-      cells.push_back(!detected ? kAbsent : (*detected == 0.0 ? "missed" : format_number(result_value(detect, row, "time_to_detect_s"))));
+      cells.push_back(
+          !detected
+              ? kAbsent
+              : (*detected == 0.0 ? "missed" : format_number(result_value(detect, row, "time_to_detect_s"))));
     }
     table.rows.push_back(std::move(cells));
   }
-  table.notes.push_back("Spoofed tracks supplied as files (gnssguard detect --trace, [[detect.trace]]), scored with the same detectors, "
-                        "thresholds and metrics as the injected attacks.");
+  table.notes.push_back(
+      "Spoofed tracks supplied as files (gnssguard detect --trace, [[detect.trace]]), scored with the same "
+      "detectors, "
+      "thresholds and metrics as the injected attacks.");
   return table;
 }
 
 Table provenance_table(const ReportData& data) {
-  Table table{"Provenance", {"input", "file", "stage", "git commit", "seed", "settings SHA-256", "created (UTC)"}, {}, {}};
+  Table table{"Provenance",
+              {"input", "file", "stage", "git commit", "seed", "settings SHA-256", "created (UTC)"},
+              {},
+              {}};
   for (const InputFile& file : data.inputs) {
     if (!file.provenance) {
       table.rows.push_back({file.stage, file.path.string(), "missing", kAbsent, kAbsent, kAbsent, kAbsent});

@@ -47,7 +47,8 @@ class AlignFileWriter {
   explicit AlignFileWriter(const std::filesystem::path& output);
 
   /// /segments/<name> with its counts; the segment's cached metadata is released afterwards.
-  void write_segment(const std::string& name, const AlignedSegment& segment, const AlignedSegmentSummary& summary);
+  void write_segment(const std::string& name, const AlignedSegment& segment,
+                     const AlignedSegmentSummary& summary);
   /// /summary and the provenance, then the file is committed (atomically).
   void finish(const AlignFileSummary& summary, const Provenance& provenance);
 
@@ -75,6 +76,7 @@ class AlignFileReader {
 /// Every segment of an align.h5 (about 130 kB per segment).
 std::vector<AlignedSegment> read_aligned_file(const std::filesystem::path& path);
 /// Calls `visit` with each segment of an align.h5 in order, holding one segment at a time.
-void for_each_aligned_segment(const std::filesystem::path& path, const std::function<void(const AlignedSegment&)>& visit);
+void for_each_aligned_segment(const std::filesystem::path& path,
+                              const std::function<void(const AlignedSegment&)>& visit);
 
 }  // namespace gnssguard

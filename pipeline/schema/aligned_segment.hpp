@@ -28,7 +28,8 @@ struct AlignedSegment {
   Eigen::VectorXd gyro_forward_radps;
   Eigen::VectorXd gyro_right_radps;
   Eigen::VectorXd gyro_down_radps;
-  /// 1 where the step from fix i to i+1 is longer than gap_factor x nominal (a dropped epoch); 0 for the last fix.
+  /// 1 where the step from fix i to i+1 is longer than gap_factor x nominal (a dropped epoch); 0 for the last
+  /// fix.
   std::vector<std::uint8_t> gap;
 
   Eigen::Index fix_count() const { return t_boot_s.size(); }

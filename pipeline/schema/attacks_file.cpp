@@ -19,7 +19,8 @@ void write_scenario(Hdf5Writer& writer, const AttackScenarioRecord& scenario) {
   writer.write(path(kTrueLonDeg), scenario.true_lon_deg, {"deg", {}, ""});
   writer.write(path(kSpoofedLatDeg), scenario.spoofed_lat_deg, {"deg", {}, ""});
   writer.write(path(kSpoofedLonDeg), scenario.spoofed_lon_deg, {"deg", {}, ""});
-  writer.write(path(kSpoofedSpeedMps), scenario.spoofed_speed_mps, {"m/s", {}, "speed the spoofed receiver reports"});
+  writer.write(path(kSpoofedSpeedMps), scenario.spoofed_speed_mps,
+               {"m/s", {}, "speed the spoofed receiver reports"});
   writer.write(path(kAttacked), scenario.attacked, {"1", {}, "1 while the attack is active"});
   writer.write(path(kOffsetM), scenario.offset_m, {"m", {}, "true-to-spoofed distance"});
   writer.set_attribute(group, "name", scenario.name);
@@ -64,7 +65,8 @@ std::string attack_scenario_path(const std::string& id, const std::string& datas
   return dataset.empty() ? group : group + "/" + dataset;
 }
 
-void write_attacks_file(const std::filesystem::path& output, const AttacksContent& attacks, const Provenance& provenance) {
+void write_attacks_file(const std::filesystem::path& output, const AttacksContent& attacks,
+                        const Provenance& provenance) {
   Hdf5Writer writer(output);
   for (const AttackScenarioRecord& scenario : attacks.scenarios) write_scenario(writer, scenario);
   writer.create_group(kSummary);
@@ -76,7 +78,8 @@ void write_attacks_file(const std::filesystem::path& output, const AttacksConten
 AttacksContent read_attacks_file(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   AttacksContent attacks;
-  for (const std::string& id : reader.members(kScenarios)) attacks.scenarios.push_back(read_scenario(reader, id));
+  for (const std::string& id : reader.members(kScenarios))
+    attacks.scenarios.push_back(read_scenario(reader, id));
   return attacks;
 }
 

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -50,7 +49,8 @@ struct AttacksContent {
   std::vector<AttackScenarioRecord> scenarios;
 };
 
-void write_attacks_file(const std::filesystem::path& output, const AttacksContent& attacks, const Provenance& provenance);
+void write_attacks_file(const std::filesystem::path& output, const AttacksContent& attacks,
+                        const Provenance& provenance);
 /// Every scenario with every attribute and dataset (the file attack-inject writes); DataError naming
 /// the file and dataset for a missing or mis-sized one.
 AttacksContent read_attacks_file(const std::filesystem::path& path);

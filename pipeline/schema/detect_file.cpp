@@ -35,10 +35,13 @@ void write_detectors(Hdf5Writer& writer, const DetectResult& result) {
   }
 }
 
-void write_scenario(Hdf5Writer& writer, const ScenarioRecord& scenario, const std::vector<DetectorRecord>& detectors) {
+void write_scenario(Hdf5Writer& writer, const ScenarioRecord& scenario,
+                    const std::vector<DetectorRecord>& detectors) {
   const std::string group = std::string(kScenarios) + "/" + scenario.id;
-  writer.write(group + "/predicted_step_m", scenario.predicted_step_m, {"m", {}, "LSTM step prediction from fix i to i+1"});
-  writer.write(group + "/gnss_step_m", scenario.gnss_step_m, {"m", {}, "step distance of the (spoofed) fixes"});
+  writer.write(group + "/predicted_step_m", scenario.predicted_step_m,
+               {"m", {}, "LSTM step prediction from fix i to i+1"});
+  writer.write(group + "/gnss_step_m", scenario.gnss_step_m,
+               {"m", {}, "step distance of the (spoofed) fixes"});
   writer.set_attribute(group, "name", scenario.name);
   writer.set_attribute(group, "source", scenario.source);
   writer.set_attribute(group, "external", static_cast<std::int64_t>(scenario.external ? 1 : 0));
@@ -46,13 +49,16 @@ void write_scenario(Hdf5Writer& writer, const ScenarioRecord& scenario, const st
   if (scenario.external) {  // attacks.h5 does not hold these tracks, so detect.h5 keeps them
     writer.set_attribute(group, "segment", scenario.segment);
     writer.set_attribute(group, "onset_fix", scenario.onset_fix);
-    writer.write(group + "/spoofed_lat_deg", scenario.spoofed_lat_deg, {"deg", {}, "the external trace on the segment's fixes"});
+    writer.write(group + "/spoofed_lat_deg", scenario.spoofed_lat_deg,
+                 {"deg", {}, "the external trace on the segment's fixes"});
     writer.write(group + "/spoofed_lon_deg", scenario.spoofed_lon_deg, {"deg", {}, ""});
     writer.write(group + "/attacked", scenario.attacked, {"1", {}, "1 on the trace's fixes"});
   }
   for (std::size_t d = 0; d < detectors.size(); ++d) {
-    writer.write(group + "/" + detectors[d].id + "/score", scenario.detectors[d].score, {detectors[d].units, {}, "detector statistic"});
-    writer.write(group + "/" + detectors[d].id + "/alarm", scenario.detectors[d].alarm, {"1", {}, "score > threshold"});
+    writer.write(group + "/" + detectors[d].id + "/score", scenario.detectors[d].score,
+                 {detectors[d].units, {}, "detector statistic"});
+    writer.write(group + "/" + detectors[d].id + "/alarm", scenario.detectors[d].alarm,
+                 {"1", {}, "score > threshold"});
   }
 }
 
@@ -64,19 +70,24 @@ void write_clean_and_roc(Hdf5Writer& writer, const DetectResult& result) {
     writer.set_attribute(group, "clean_hours", result.clean[d].clean_hours);
     writer.set_attribute(group, "alarm_events", result.clean[d].alarm_events);
     writer.set_attribute(group, "false_alarms_per_hour", result.clean[d].false_alarms_per_hour);
-    writer.set_attribute(group, "false_alarms_per_hour_upper95", result.clean[d].false_alarms_per_hour_upper95);
+    writer.set_attribute(group, "false_alarms_per_hour_upper95",
+                         result.clean[d].false_alarms_per_hour_upper95);
     const NamedMatrix& by_speed = result.clean[d].by_speed;
     if (by_speed.values.rows() > 0) {
       writer.write(group + "/by_speed", by_speed.values,
-                   {"m/s,m/s,1,1,1,1", by_speed.column_names, "clean test scores by CAN speed, as multiples of the threshold"});
+                   {"m/s,m/s,1,1,1,1", by_speed.column_names,
+                    "clean test scores by CAN speed, as multiples of the threshold"});
     }
     if (!result.roc[d]) continue;
     const RocRecord& roc = *result.roc[d];
     const std::string roc_group = std::string(kRoc) + "/" + id;
     writer.write(roc_group + "/threshold", roc.threshold, {result.detectors[d].units, {}, ""});
-    writer.write(roc_group + "/false_alarm_rate", roc.false_alarm_rate, {"1", {}, "fraction of clean test fixes above the threshold"});
-    writer.write(roc_group + "/false_alarms_per_hour", roc.false_alarms_per_hour, {"1/h", {}, "alarm events per hour of clean driving"});
-    writer.write(roc_group + "/detection_probability", roc.detection_probability, {"1", {}, "fraction of scenarios detected"});
+    writer.write(roc_group + "/false_alarm_rate", roc.false_alarm_rate,
+                 {"1", {}, "fraction of clean test fixes above the threshold"});
+    writer.write(roc_group + "/false_alarms_per_hour", roc.false_alarms_per_hour,
+                 {"1/h", {}, "alarm events per hour of clean driving"});
+    writer.write(roc_group + "/detection_probability", roc.detection_probability,
+                 {"1", {}, "fraction of scenarios detected"});
     writer.set_attribute(roc_group, "auc", roc.auc);
   }
 }
@@ -92,12 +103,14 @@ void write_equal_false_alarm(Hdf5Writer& writer, const EqualFalseAlarmRecord& eq
                 "per (detector, target): the operating point and how many scenarios it detects"});
   writer.write(kEqualFarSummaryDetector, equal.summary.row_names, {"1", {}, "row labels of summary"});
   writer.write(kEqualFarTable, equal.table.values,
-               {"1/h,threshold units,1,s,m,m,1", equal_false_alarm_table_columns(), "per (detector, target, scenario)"});
+               {"1/h,threshold units,1,s,m,m,1", equal_false_alarm_table_columns(),
+                "per (detector, target, scenario)"});
   writer.write(kEqualFarScenario, equal.table_scenario, {"1", {}, "row labels of table"});
   writer.write(kEqualFarDetector, equal.table.row_names, {"1", {}, "row labels of table"});
 }
 
-std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object, const std::string& name) {
+std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object,
+                                      const std::string& name) {
   try {
     return reader.number_attribute(object, name);
   } catch (const DataError&) {
@@ -107,13 +120,18 @@ std::optional<double> optional_number(const Hdf5Reader& reader, const std::strin
 
 DetectorRecord read_detector(const Hdf5Reader& reader, const std::string& id) {
   const std::string group = std::string(kDetectors) + "/" + id;
-  return {id, reader.number_attribute(group, "threshold"), reader.string_attribute(group, "threshold_rule"),
-          reader.string_attribute(group, "units"), reader.string_attribute(group, "description"),
+  return {id,
+          reader.number_attribute(group, "threshold"),
+          reader.string_attribute(group, "threshold_rule"),
+          reader.string_attribute(group, "units"),
+          reader.string_attribute(group, "description"),
           optional_number(reader, group, "drift_m"),
-          optional_number(reader, group, "designed_false_alarms_per_hour").value_or(std::numeric_limits<double>::quiet_NaN())};
+          optional_number(reader, group, "designed_false_alarms_per_hour")
+              .value_or(std::numeric_limits<double>::quiet_NaN())};
 }
 
-ScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id, const std::vector<DetectorRecord>& detectors) {
+ScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id,
+                             const std::vector<DetectorRecord>& detectors) {
   const std::string group = std::string(kScenarios) + "/" + id;
   ScenarioRecord scenario;
   scenario.id = id;
@@ -160,7 +178,9 @@ EqualFalseAlarmRecord read_equal_false_alarm(const Hdf5Reader& reader) {
   equal.table = read_named_matrix(reader, kEqualFarTable, kEqualFarDetector);
   equal.table_scenario = reader.read_strings(kEqualFarScenario);
   if (static_cast<Eigen::Index>(equal.table_scenario.size()) != equal.table.values.rows()) {
-    throw DataError(reader.path().string(), kEqualFarScenario, fmt::format("{} labels for {} rows", equal.table_scenario.size(), equal.table.values.rows()));
+    throw DataError(
+        reader.path().string(), kEqualFarScenario,
+        fmt::format("{} labels for {} rows", equal.table_scenario.size(), equal.table.values.rows()));
   }
   return equal;
 }
@@ -168,29 +188,37 @@ EqualFalseAlarmRecord read_equal_false_alarm(const Hdf5Reader& reader) {
 }  // namespace
 
 const std::vector<std::string>& detect_result_columns() {
-  static const std::vector<std::string> names = {"detected", "time_to_detect_s", "offset_at_detection_m", "max_undetected_offset_m",
-                                                 "false_alarms_before_onset"};
+  static const std::vector<std::string> names = {"detected", "time_to_detect_s", "offset_at_detection_m",
+                                                 "max_undetected_offset_m", "false_alarms_before_onset"};
   return names;
 }
 
 const std::vector<std::string>& equal_false_alarm_summary_columns() {
-  static const std::vector<std::string> names = {"target_per_hour", "threshold", "false_alarms_per_hour", "alarm_events",
-                                                 "detection_rate", "median_time_to_detect_s", "detected_scenarios",
-                                                 "false_alarms_per_hour_upper95"};
+  static const std::vector<std::string> names = {"target_per_hour",       "threshold",
+                                                 "false_alarms_per_hour", "alarm_events",
+                                                 "detection_rate",        "median_time_to_detect_s",
+                                                 "detected_scenarios",    "false_alarms_per_hour_upper95"};
   return names;
 }
 
 const std::vector<std::string>& equal_false_alarm_table_columns() {
-  static const std::vector<std::string> names = {"target_per_hour", "threshold", "detected", "time_to_detect_s",
-                                                 "offset_at_detection_m", "max_undetected_offset_m", "false_alarms_before_onset"};
+  static const std::vector<std::string> names = {"target_per_hour",
+                                                 "threshold",
+                                                 "detected",
+                                                 "time_to_detect_s",
+                                                 "offset_at_detection_m",
+                                                 "max_undetected_offset_m",
+                                                 "false_alarms_before_onset"};
   return names;
 }
 
-void write_detect_file(const std::filesystem::path& output, const DetectResult& result, const Provenance& provenance) {
+void write_detect_file(const std::filesystem::path& output, const DetectResult& result,
+                       const Provenance& provenance) {
   Hdf5Writer writer(output);
   write_detectors(writer, result);
   for (const ScenarioRecord& scenario : result.scenarios) write_scenario(writer, scenario, result.detectors);
-  writer.write(kResultsTable, result.results.values, {"1,s,m,m,1", detect_result_columns(), "per (scenario, detector)"});
+  writer.write(kResultsTable, result.results.values,
+               {"1,s,m,m,1", detect_result_columns(), "per (scenario, detector)"});
   writer.write(kResultsScenario, result.result_scenario, {"1", {}, "row labels"});
   writer.write(kResultsDetector, result.result_detector, {"1", {}, "row labels"});
   write_clean_and_roc(writer, result);
@@ -206,25 +234,30 @@ void write_detect_file(const std::filesystem::path& output, const DetectResult& 
 DetectResult read_detect_file(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   DetectResult result;
-  for (const std::string& id : reader.strings_attribute(kDetectors, "names")) result.detectors.push_back(read_detector(reader, id));
+  for (const std::string& id : reader.strings_attribute(kDetectors, "names"))
+    result.detectors.push_back(read_detector(reader, id));
   result.gyro_bias_radps = reader.number_attribute(kDetectors, "gyro_bias_radps");
   result.speed_scale = reader.number_attribute(kDetectors, "speed_scale");
   result.prediction_error_term_m = reader.number_attribute(kDetectors, "prediction_error_term_m");
-  for (const std::string& id : reader.members(kScenarios)) result.scenarios.push_back(read_scenario(reader, id, result.detectors));
+  for (const std::string& id : reader.members(kScenarios))
+    result.scenarios.push_back(read_scenario(reader, id, result.detectors));
   result.results = read_named_matrix(reader, kResultsTable);
   result.result_scenario = reader.read_strings(kResultsScenario);
   result.result_detector = reader.read_strings(kResultsDetector);
   const auto rows = static_cast<std::size_t>(result.results.values.rows());
   if (result.result_scenario.size() != rows || result.result_detector.size() != rows) {
-    throw DataError(path.string(), "/results", fmt::format("{} rows but {} scenario and {} detector labels", rows,
-                                                            result.result_scenario.size(), result.result_detector.size()));
+    throw DataError(path.string(), "/results",
+                    fmt::format("{} rows but {} scenario and {} detector labels", rows,
+                                result.result_scenario.size(), result.result_detector.size()));
   }
   for (const DetectorRecord& detector : result.detectors) {
     const std::string clean = std::string(kClean) + "/" + detector.id;
-    result.clean.push_back({reader.number_attribute(clean, "clean_hours"), reader.integer_attribute(clean, "alarm_events"),
-                            reader.number_attribute(clean, "false_alarms_per_hour"),
-                            optional_number(reader, clean, "false_alarms_per_hour_upper95").value_or(std::numeric_limits<double>::quiet_NaN()),
-                            reader.has(clean + "/by_speed") ? read_named_matrix(reader, clean + "/by_speed") : NamedMatrix{}});
+    result.clean.push_back(
+        {reader.number_attribute(clean, "clean_hours"), reader.integer_attribute(clean, "alarm_events"),
+         reader.number_attribute(clean, "false_alarms_per_hour"),
+         optional_number(reader, clean, "false_alarms_per_hour_upper95")
+             .value_or(std::numeric_limits<double>::quiet_NaN()),
+         reader.has(clean + "/by_speed") ? read_named_matrix(reader, clean + "/by_speed") : NamedMatrix{}});
     const std::string roc = std::string(kRoc) + "/" + detector.id;
     result.roc.push_back(reader.has(roc) ? std::optional<RocRecord>(read_roc(reader, roc)) : std::nullopt);
     result.step_us_median.push_back(reader.number_attribute(kLatency, detector.id + "_step_us_median"));

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -78,7 +77,8 @@ struct CleanFalseAlarms {
   double clean_hours = 0.0;
   std::int64_t alarm_events = 0;
   double false_alarms_per_hour = 0.0;
-  /// Exact 95 % Poisson upper bound on the rate (stats/distributions poisson_rate_upper_bound); NaN without hours.
+  /// Exact 95 % Poisson upper bound on the rate (stats/distributions poisson_rate_upper_bound); NaN without
+  /// hours.
   double false_alarms_per_hour_upper95 = std::numeric_limits<double>::quiet_NaN();
   /// /clean/<id>/by_speed: the scores by CAN speed (detect/score_by_speed.hpp); no rows when absent.
   NamedMatrix by_speed;
@@ -109,7 +109,7 @@ struct DetectResult {
   std::vector<ScenarioRecord> scenarios;
   NamedMatrix results;  ///< per (scenario, detector), columns detect_result_columns(); row labels below
   std::vector<std::string> result_scenario, result_detector;
-  std::vector<CleanFalseAlarms> clean;       ///< one per detector
+  std::vector<CleanFalseAlarms> clean;        ///< one per detector
   std::vector<std::optional<RocRecord>> roc;  ///< one per detector; absent without clean test fixes
   std::optional<EqualFalseAlarmRecord> equal_false_alarm;
   std::vector<double> step_us_median;  ///< /latency, one per detector
@@ -120,7 +120,8 @@ const std::vector<std::string>& detect_result_columns();
 const std::vector<std::string>& equal_false_alarm_summary_columns();
 const std::vector<std::string>& equal_false_alarm_table_columns();
 
-void write_detect_file(const std::filesystem::path& output, const DetectResult& result, const Provenance& provenance);
+void write_detect_file(const std::filesystem::path& output, const DetectResult& result,
+                       const Provenance& provenance);
 /// Reads every part back; scenarios come in /scenarios member order. DataError naming the file and
 /// dataset for a missing or mis-sized part.
 DetectResult read_detect_file(const std::filesystem::path& path);

@@ -21,19 +21,24 @@ void write_split(Hdf5Writer& writer, const SplitEvaluationRecord& split) {
   writer.write(predictions + "/predicted_step_m", split.predicted_step_m, {"m", {}, "LSTM prediction"});
   writer.write(predictions + "/abs_error_m", split.abs_error_m, {"m", {}, "|predicted - target|"});
   const std::string metrics = std::string(kMetrics) + "/" + split.name;
-  writer.write(metrics, split.metrics.values, {"m", split.metrics.column_names, "rows: " + metrics + "_methods"});
+  writer.write(metrics, split.metrics.values,
+               {"m", split.metrics.column_names, "rows: " + metrics + "_methods"});
   writer.write(metrics + "_methods", split.metrics.row_names, {"1", {}, "row names of " + metrics});
   const std::string histogram = std::string(kHistogram) + "/" + split.name;
   writer.write(histogram + "/bin_edges_m", split.histogram_bin_edges_m, {"m", {}, ""});
   writer.write(histogram + "/counts", split.histogram_counts, {"1", {}, "samples per bin"});
-  writer.write(std::string(kThresholdTerms) + "/" + split.name, Eigen::VectorXd(split.threshold_terms.values.row(0).transpose()),
+  writer.write(std::string(kThresholdTerms) + "/" + split.name,
+               Eigen::VectorXd(split.threshold_terms.values.row(0).transpose()),
                {"m", threshold_term_names(), "candidate prediction-error terms"});
 }
 
 void write_seed_spread(Hdf5Writer& writer, const SeedSpread& spread) {
   writer.write(kSeedSeed, spread.seeds, {"1", {}, "training seed"});
-  writer.write(kSeedMetrics, spread.metrics.values, {"m", spread.metrics.column_names, "LSTM retrained per seed, on the " + spread.split + " split"});
-  writer.write(kSeedSummary, spread.summary.values, {"m", spread.summary.column_names, "rows: /seeds/summary_rows"});
+  writer.write(
+      kSeedMetrics, spread.metrics.values,
+      {"m", spread.metrics.column_names, "LSTM retrained per seed, on the " + spread.split + " split"});
+  writer.write(kSeedSummary, spread.summary.values,
+               {"m", spread.summary.column_names, "rows: /seeds/summary_rows"});
   writer.write(kSeedSummaryRows, spread.summary.row_names, {"1", {}, ""});
 }
 
@@ -45,7 +50,9 @@ NamedMatrix read_threshold_terms(const Hdf5Reader& reader, const std::string& pa
   terms.values = reader.read_vector(path).transpose();
   terms.column_names = reader.strings_attribute(path, "names");
   if (static_cast<Eigen::Index>(terms.column_names.size()) != terms.values.cols()) {
-    throw DataError(terms.file, path, fmt::format("names attribute has {} entries, dataset has {} values", terms.column_names.size(), terms.values.cols()));
+    throw DataError(terms.file, path,
+                    fmt::format("names attribute has {} entries, dataset has {} values",
+                                terms.column_names.size(), terms.values.cols()));
   }
   return terms;
 }
@@ -75,7 +82,8 @@ const std::vector<std::string>& threshold_term_names() {
   return names;
 }
 
-void write_evaluate_file(const std::filesystem::path& output, const EvaluateResult& result, const Provenance& provenance) {
+void write_evaluate_file(const std::filesystem::path& output, const EvaluateResult& result,
+                         const Provenance& provenance) {
   Hdf5Writer writer(output);
   for (const SplitEvaluationRecord& split : result.splits) write_split(writer, split);
   if (result.seed_spread) write_seed_spread(writer, *result.seed_spread);
@@ -91,7 +99,8 @@ EvaluateResult read_evaluate_file(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   EvaluateResult result;
   for (const std::string split : {"validation", "test"}) {
-    if (reader.has(std::string(kPredictions) + "/" + split)) result.splits.push_back(read_split(reader, split));
+    if (reader.has(std::string(kPredictions) + "/" + split))
+      result.splits.push_back(read_split(reader, split));
   }
   result.can_speed_scale = reader.number_attribute("/", "can_speed_scale");
   result.primary_split = reader.string_attribute("/", "primary_split");
@@ -114,7 +123,9 @@ EvaluateThresholdTerms read_evaluate_threshold_terms(const std::filesystem::path
   EvaluateThresholdTerms terms;
   // gamma and every calibrated threshold are judged on the test split: never take them from it.
   if (!reader.has(validation)) {
-    throw DataError(path.string(), validation, "no validation threshold terms: detect calibrates on the validation split, never on test (give label a validation split)");
+    throw DataError(path.string(), validation,
+                    "no validation threshold terms: detect calibrates on the validation split, never on test "
+                    "(give label a validation split)");
   }
   terms.terms = read_threshold_terms(reader, validation);
   terms.step_latency_us_median = reader.number_attribute("/", "step_latency_us_median");

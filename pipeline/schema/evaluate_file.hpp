@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -25,7 +24,9 @@ inline constexpr const char* kSeedSummary = "/seeds/summary";
 inline constexpr const char* kSeedSummaryRows = "/seeds/summary_rows";
 
 /// /threshold_terms/<split>.
-inline std::string threshold_terms_path(const std::string& split) { return std::string(kThresholdTerms) + "/" + split; }
+inline std::string threshold_terms_path(const std::string& split) {
+  return std::string(kThresholdTerms) + "/" + split;
+}
 }  // namespace gnssguard::evaluate_file
 
 namespace gnssguard {
@@ -70,7 +71,8 @@ struct EvaluateThresholdTerms {
 
 const std::vector<std::string>& threshold_term_names();
 
-void write_evaluate_file(const std::filesystem::path& output, const EvaluateResult& result, const Provenance& provenance);
+void write_evaluate_file(const std::filesystem::path& output, const EvaluateResult& result,
+                         const Provenance& provenance);
 /// Reads every part back. DataError naming the file and dataset for a missing or mis-sized part.
 EvaluateResult read_evaluate_file(const std::filesystem::path& path);
 EvaluateThresholdTerms read_evaluate_threshold_terms(const std::filesystem::path& path);

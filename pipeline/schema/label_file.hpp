@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -34,10 +33,10 @@ enum SplitId : std::int64_t { kSplitTrain = 0, kSplitValidation = 1, kSplitTest 
 /// The samples of label.h5: one per step (fix i -> fix i+1 of the same segment).
 struct LabelSet {
   std::vector<std::string> feature_names;
-  Eigen::MatrixXd features;         ///< N x F, raw (not normalised)
-  Eigen::VectorXd target_step_m;    ///< Haversine distance from fix i to fix i+1
+  Eigen::MatrixXd features;       ///< N x F, raw (not normalised)
+  Eigen::VectorXd target_step_m;  ///< Haversine distance from fix i to fix i+1
   Eigen::VectorXd dt_s;
-  Eigen::VectorXd can_speed_mps;    ///< kept for baselines whatever the features
+  Eigen::VectorXd can_speed_mps;  ///< kept for baselines whatever the features
   Eigen::VectorXd gnss_speed_mps;
   std::vector<std::int64_t> segment;
   std::vector<std::int64_t> fix_index;
@@ -58,8 +57,8 @@ struct LabelSettingsRecord {
   double earth_radius_m = 0.0;
 };
 
-void write_label_file(const std::filesystem::path& output, const LabelSet& labels, const LabelSettingsRecord& settings,
-                      const Provenance& provenance);
+void write_label_file(const std::filesystem::path& output, const LabelSet& labels,
+                      const LabelSettingsRecord& settings, const Provenance& provenance);
 /// Reads label.h5 checking every path and shape; errors name the dataset.
 LabelSet read_label_file(const std::filesystem::path& path);
 /// /summary's split and gap_policy; an empty string for one the file does not record.

@@ -70,27 +70,31 @@ Eigen::VectorXf fold_two_bias_parameters(const Eigen::VectorXd& two_bias, const 
     folded.segment(b.w_ih, b.b_ih - b.w_ih) = two_bias.segment(a.w_ih, a.b_ih - a.w_ih);  // w_ih, w_hh
     folded.segment(b.b_ih, 4 * b.hidden_units) = gate_bias(two_bias, a);
   }
-  folded.tail(to.parameter_count - to.w_out) = two_bias.tail(from.parameter_count - from.w_out);  // w_out, b_out
+  folded.tail(to.parameter_count - to.w_out) =
+      two_bias.tail(from.parameter_count - from.w_out);  // w_out, b_out
   return folded.cast<float>();
 }
 
-Eigen::VectorXf read_parameters(const Hdf5Reader& reader, const std::filesystem::path& path, const LstmConfig& config) {
+Eigen::VectorXf read_parameters(const Hdf5Reader& reader, const std::filesystem::path& path,
+                                const LstmConfig& config) {
   const Eigen::VectorXd stored = reader.read_vector(kParameters);
   const Eigen::Index expected = lstm_layout(config).parameter_count;
   if (stored.size() == expected) return stored.cast<float>();
   LstmConfig two_bias_config = config;
   two_bias_config.init = Initialization::kPyTorch;
   const Eigen::Index two_bias = lstm_layout(two_bias_config).parameter_count;
-  if (config.init == Initialization::kKeras && stored.size() == two_bias) return fold_two_bias_parameters(stored, config);
+  if (config.init == Initialization::kKeras && stored.size() == two_bias)
+    return fold_two_bias_parameters(stored, config);
   const std::string alternative =
       config.init == Initialization::kKeras
           ? fmt::format(" or {} (the two-bias layout of model files written before issue 12)", two_bias)
           : "";
-  throw DataError(path.string(), kParameters,
-                  fmt::format("expected {} parameters ({} layout, {}){}, got {}", expected,
-                              config.init == Initialization::kKeras ? "keras" : "pytorch",
-                              config.init == Initialization::kKeras ? "one bias per gate" : "two biases per gate",
-                              alternative, stored.size()));
+  throw DataError(
+      path.string(), kParameters,
+      fmt::format("expected {} parameters ({} layout, {}){}, got {}", expected,
+                  config.init == Initialization::kKeras ? "keras" : "pytorch",
+                  config.init == Initialization::kKeras ? "one bias per gate" : "two biases per gate",
+                  alternative, stored.size()));
 }
 
 std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object,
@@ -110,25 +114,40 @@ std::string optional_string(const Hdf5Reader& reader, const std::string& object,
 
 }  // namespace
 
-std::string hidden_units_text(const std::vector<int>& hidden_units) { return fmt::format("{}", fmt::join(hidden_units, ",")); }
+std::string hidden_units_text(const std::vector<int>& hidden_units) {
+  return fmt::format("{}", fmt::join(hidden_units, ","));
+}
 
-void write_model_file(const std::filesystem::path& output, const TrainedModel& trained, const Provenance& provenance) {
+void write_model_file(const std::filesystem::path& output, const TrainedModel& trained,
+                      const Provenance& provenance) {
   Hdf5Writer writer(output);
   const LstmConfig& config = trained.model.config;
-  writer.write(kParameters, Eigen::VectorXd(trained.model.parameters.cast<double>()), {"1", {}, "flat LSTM parameters, layout in docs/model.md"});
+  writer.write(kParameters, Eigen::VectorXd(trained.model.parameters.cast<double>()),
+               {"1", {}, "flat LSTM parameters, layout in docs/model.md"});
   writer.set_attribute(kModel, "input_features", static_cast<std::int64_t>(config.input_features));
   writer.set_attribute(kModel, "hidden_units", hidden_units_text(config.hidden_units));
   writer.set_attribute(kModel, "window", static_cast<std::int64_t>(config.window));
-  writer.set_attribute(kModel, "init", std::string(config.init == Initialization::kKeras ? "keras" : "pytorch"));
-  writer.set_attribute(kModel, "layout", std::string(config.init == Initialization::kKeras
-                                                         ? "per layer w_ih(4H x in) w_hh(4H x H) b(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"
-                                                         : "per layer w_ih(4H x in) w_hh(4H x H) b_ih(4H) b_hh(4H), row-major, gates i,f,g,o; then w_out(1 x H) b_out(1)"));
+  writer.set_attribute(kModel, "init",
+                       std::string(config.init == Initialization::kKeras ? "keras" : "pytorch"));
+  writer.set_attribute(kModel, "layout",
+                       std::string(config.init == Initialization::kKeras
+                                       ? "per layer w_ih(4H x in) w_hh(4H x H) b(4H), row-major, gates "
+                                         "i,f,g,o; then w_out(1 x H) b_out(1)"
+                                       : "per layer w_ih(4H x in) w_hh(4H x H) b_ih(4H) b_hh(4H), row-major, "
+                                         "gates i,f,g,o; then w_out(1 x H) b_out(1)"));
   writer.write(kFeatureNames, trained.feature_names, {"1", {}, "input features in order"});
   writer.write(kNormalizationMin, trained.normalization_min, {"1", trained.feature_names, "training split"});
   writer.write(kNormalizationMax, trained.normalization_max, {"1", trained.feature_names, "training split"});
   const std::string loss_units = trained.training.loss.kind == LossKind::kMse ? "m^2" : "m";
-  writer.write(kTrainLoss, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(trained.train_loss.data(), static_cast<Eigen::Index>(trained.train_loss.size()))), {loss_units, {}, "per epoch"});
-  writer.write(kValidationLoss, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(trained.validation_loss.data(), static_cast<Eigen::Index>(trained.validation_loss.size()))), {loss_units, {}, "per epoch"});
+  writer.write(kTrainLoss,
+               Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
+                   trained.train_loss.data(), static_cast<Eigen::Index>(trained.train_loss.size()))),
+               {loss_units, {}, "per epoch"});
+  writer.write(
+      kValidationLoss,
+      Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
+          trained.validation_loss.data(), static_cast<Eigen::Index>(trained.validation_loss.size()))),
+      {loss_units, {}, "per epoch"});
   write_training_attributes(writer, trained);
   if (trained.search) write_search(writer, trained);
   write_provenance(writer, provenance);
@@ -149,7 +168,8 @@ TrainedModel read_model_file(const std::filesystem::path& path) {
     start = end + 1;
   }
   config.window = static_cast<int>(reader.integer_attribute(kModel, "window"));
-  config.init = reader.string_attribute(kModel, "init") == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
+  config.init =
+      reader.string_attribute(kModel, "init") == "keras" ? Initialization::kKeras : Initialization::kPyTorch;
   trained.model.parameters = read_parameters(reader, path, config);
   trained.feature_names = reader.read_strings(kFeatureNames);
   trained.normalization_min = reader.read_vector(kNormalizationMin, config.input_features);

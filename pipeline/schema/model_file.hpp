@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -52,7 +51,8 @@ struct TrainedModel {
   std::string search_objective;
 };
 
-void write_model_file(const std::filesystem::path& output, const TrainedModel& trained, const Provenance& provenance);
+void write_model_file(const std::filesystem::path& output, const TrainedModel& trained,
+                      const Provenance& provenance);
 /// The network, scaling and training options (what evaluate and detect need) and the loss curves;
 /// not the search trace. DataError naming the file and dataset for a missing or mis-sized one.
 TrainedModel read_model_file(const std::filesystem::path& path);

@@ -41,20 +41,23 @@ std::optional<double> NamedMatrix::find(const std::string& row, const std::strin
   return values(*row_index, *column_index);
 }
 
-NamedMatrix read_named_matrix(const Hdf5Reader& reader, const std::string& path, const std::string& rows_path) {
+NamedMatrix read_named_matrix(const Hdf5Reader& reader, const std::string& path,
+                              const std::string& rows_path) {
   NamedMatrix matrix;
   matrix.file = reader.path().string();
   matrix.dataset = path;
   matrix.values = reader.read_matrix(path);
   matrix.column_names = reader.strings_attribute(path, "names");
   if (static_cast<Eigen::Index>(matrix.column_names.size()) != matrix.values.cols()) {
-    throw DataError(matrix.file, path, fmt::format("names attribute has {} entries, dataset has {} columns",
-                                                   matrix.column_names.size(), matrix.values.cols()));
+    throw DataError(matrix.file, path,
+                    fmt::format("names attribute has {} entries, dataset has {} columns",
+                                matrix.column_names.size(), matrix.values.cols()));
   }
   if (!rows_path.empty()) {
     matrix.row_names = reader.read_strings(rows_path);
     if (static_cast<Eigen::Index>(matrix.row_names.size()) != matrix.values.rows()) {
-      throw DataError(matrix.file, rows_path, fmt::format("{} row names for {} rows", matrix.row_names.size(), matrix.values.rows()));
+      throw DataError(matrix.file, rows_path,
+                      fmt::format("{} row names for {} rows", matrix.row_names.size(), matrix.values.rows()));
     }
   }
   return matrix;

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +33,7 @@ struct NamedMatrix {
 
 /// A 2-D dataset with its `names` attribute (one per column, checked), and the row names from the
 /// string dataset `rows_path` when given (one per row, checked).
-NamedMatrix read_named_matrix(const Hdf5Reader& reader, const std::string& path, const std::string& rows_path = "");
+NamedMatrix read_named_matrix(const Hdf5Reader& reader, const std::string& path,
+                              const std::string& rows_path = "");
 
 }  // namespace gnssguard

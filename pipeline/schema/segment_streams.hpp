@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,22 +12,22 @@ namespace gnssguard {
 /// One stream: sample times on the device boot clock and one row of values per sample.
 struct SensorStream {
   Eigen::VectorXd t_boot_s;
-  Eigen::MatrixXd value;              ///< rows = samples
-  std::vector<std::string> columns;   ///< names with units, one per column of `value`
+  Eigen::MatrixXd value;             ///< rows = samples
+  std::vector<std::string> columns;  ///< names with units, one per column of `value`
 
   Eigen::Index size() const { return t_boot_s.size(); }
 };
 
 /// comma2k19's global_pose: the pose from comma's INS/GNSS/vision optimiser, the best truth there is.
 struct GlobalPose {
-  Eigen::VectorXd t_boot_s;        ///< frame_times
-  Eigen::VectorXd gps_time_s;      ///< frame_gps_times as week x 604800 + time of week, s
-  Eigen::MatrixXd position_ecef_m;   ///< N x 3
-  Eigen::MatrixXd velocity_ecef_mps; ///< N x 3
+  Eigen::VectorXd t_boot_s;           ///< frame_times
+  Eigen::VectorXd gps_time_s;         ///< frame_gps_times as week x 604800 + time of week, s
+  Eigen::MatrixXd position_ecef_m;    ///< N x 3
+  Eigen::MatrixXd velocity_ecef_mps;  ///< N x 3
 };
 
 struct SegmentStreams {
-  std::string source;  ///< the segment folder
+  std::string source;          ///< the segment folder
   SensorStream gnss_ublox;     ///< lat_deg, lon_deg, speed_mps, utc_timestamp_ms, altitude_m, bearing_deg
   SensorStream can_speed;      ///< speed_mps
   SensorStream can_steering;   ///< steering_deg
@@ -41,7 +40,12 @@ struct SegmentStreams {
 /// Column names of the u-blox stream, in the file's order.
 const std::vector<std::string>& gnss_ublox_columns();
 enum GnssColumn : Eigen::Index {
-  kGnssLat = 0, kGnssLon = 1, kGnssSpeed = 2, kGnssUtcMs = 3, kGnssAltitude = 4, kGnssBearing = 5
+  kGnssLat = 0,
+  kGnssLon = 1,
+  kGnssSpeed = 2,
+  kGnssUtcMs = 3,
+  kGnssAltitude = 4,
+  kGnssBearing = 5
 };
 
 }  // namespace gnssguard

@@ -1,14 +1,14 @@
 // NLopt-driven minimisation in a normalised box with integer rounding, a point cache and budgets.
 #include "search/hyperparameter_search.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlopt.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <limits>
 #include <map>
 #include <memory>
@@ -36,22 +36,24 @@ nlopt_algorithm algorithm_from_name(const std::string& name) {
     if (std::find(valid.begin(), valid.end(), name) != valid.end()) return static_cast<nlopt_algorithm>(i);
   }
   throw ConfigError("", "search.algorithm",
-                    fmt::format("{} algorithm \"{}\"; expected one of {}", known ? "not a derivative-free" : "unknown", name,
-                                fmt::join(valid, ", ")));
+                    fmt::format("{} algorithm \"{}\"; expected one of {}",
+                                known ? "not a derivative-free" : "unknown", name, fmt::join(valid, ", ")));
 }
 
 double to_value(const SearchParameter& p, double unit) {
   unit = std::clamp(unit, 0.0, 1.0);  // LN_NEWUOA and LN_PRAXIS may step outside the box
-  double value = p.log10_scale ? std::pow(10.0, std::log10(p.lower) + unit * (std::log10(p.upper) - std::log10(p.lower)))
-                               : p.lower + unit * (p.upper - p.lower);
+  double value =
+      p.log10_scale ? std::pow(10.0, std::log10(p.lower) + unit * (std::log10(p.upper) - std::log10(p.lower)))
+                    : p.lower + unit * (p.upper - p.lower);
   if (p.integer) value = std::round(value);
   return std::clamp(value, p.lower, p.upper);
 }
 
 double to_unit(const SearchParameter& p, double value) {
   if (p.upper == p.lower) return 0.5;
-  return p.log10_scale ? (std::log10(value) - std::log10(p.lower)) / (std::log10(p.upper) - std::log10(p.lower))
-                       : (value - p.lower) / (p.upper - p.lower);
+  return p.log10_scale
+             ? (std::log10(value) - std::log10(p.lower)) / (std::log10(p.upper) - std::log10(p.lower))
+             : (value - p.lower) / (p.upper - p.lower);
 }
 
 enum class StopReason { kNone, kTrials, kTime, kObjectiveThrew };
@@ -78,7 +80,8 @@ void record(SearchState& state, Trial trial) {
   const std::size_t index = state.result.trials.size() - 1;
   const double value = state.result.trials[index].objective;
   const double best = state.result.trials[state.result.best_trial].objective;
-  if (std::isfinite(value) && (!std::isfinite(best) || value < best || index == 0)) state.result.best_trial = index;
+  if (std::isfinite(value) && (!std::isfinite(best) || value < best || index == 0))
+    state.result.best_trial = index;
   if (*state.on_trial) (*state.on_trial)(state.result);
 }
 
@@ -91,7 +94,8 @@ double evaluate(unsigned dimension, const double* unit, double* /*gradient*/, vo
     if (const auto hit = state.cache.find(values); hit != state.cache.end()) {
       record(state, Trial{values, hit->second, 0.0, true});
     } else {
-      const bool out_of_time = state.options->max_seconds > 0.0 && elapsed_s(state) >= state.options->max_seconds;
+      const bool out_of_time =
+          state.options->max_seconds > 0.0 && elapsed_s(state) >= state.options->max_seconds;
       if (state.result.evaluations >= state.options->max_trials || out_of_time) {
         state.stop = out_of_time ? StopReason::kTime : StopReason::kTrials;
         nlopt_force_stop(state.opt);
@@ -137,12 +141,15 @@ std::vector<std::string> derivative_free_algorithms() {
 void SearchOptions::validate(const std::vector<SearchParameter>& parameters) const {
   algorithm_from_name(algorithm);
   if (parameters.empty()) throw ConfigError("", "search.parameters", "must list at least one parameter");
-  if (max_trials < 1) throw ConfigError("", "search.max_trials", fmt::format("must be >= 1, got {}", max_trials));
-  if (!(max_seconds >= 0.0)) throw ConfigError("", "search.max_seconds", fmt::format("must be >= 0, got {}", max_seconds));
+  if (max_trials < 1)
+    throw ConfigError("", "search.max_trials", fmt::format("must be >= 1, got {}", max_trials));
+  if (!(max_seconds >= 0.0))
+    throw ConfigError("", "search.max_seconds", fmt::format("must be >= 0, got {}", max_seconds));
   for (const SearchParameter& p : parameters) {
     const std::string key = "search.parameters." + p.name;
     if (!(p.lower <= p.upper) || !std::isfinite(p.lower) || !std::isfinite(p.upper)) {
-      throw ConfigError("", key, fmt::format("expected finite lower <= upper, got [{}, {}]", p.lower, p.upper));
+      throw ConfigError("", key,
+                        fmt::format("expected finite lower <= upper, got [{}, {}]", p.lower, p.upper));
     }
     if (p.log10_scale && !(p.lower > 0.0)) {
       throw ConfigError("", key, fmt::format("log10 scale needs lower > 0, got {}", p.lower));
@@ -150,8 +157,9 @@ void SearchOptions::validate(const std::vector<SearchParameter>& parameters) con
   }
   if (!initial.empty()) {
     if (initial.size() != parameters.size()) {
-      throw ConfigError("", "search.initial",
-                        fmt::format("expected {} values (one per parameter), got {}", parameters.size(), initial.size()));
+      throw ConfigError(
+          "", "search.initial",
+          fmt::format("expected {} values (one per parameter), got {}", parameters.size(), initial.size()));
     }
     for (std::size_t k = 0; k < initial.size(); ++k) {
       if (!(initial[k] >= parameters[k].lower && initial[k] <= parameters[k].upper)) {
@@ -175,8 +183,9 @@ SearchResult minimise(const std::vector<SearchParameter>& parameters, const Sear
     local.reset(nlopt_create(NLOPT_LN_SBPLX, dimension));
     nlopt_set_local_optimizer(opt.get(), local.get());
   }
-  SearchState state{&parameters, &options, &objective, &on_trial, opt.get(), std::chrono::steady_clock::now(),
-                    {}, {}, StopReason::kNone, nullptr};
+  SearchState state{
+      &parameters, &options, &objective,        &on_trial, opt.get(), std::chrono::steady_clock::now(),
+      {},          {},       StopReason::kNone, nullptr};
   nlopt_srand(static_cast<unsigned long>(options.seed));
   nlopt_set_lower_bounds1(opt.get(), 0.0);
   nlopt_set_upper_bounds1(opt.get(), 1.0);
@@ -185,7 +194,8 @@ SearchResult minimise(const std::vector<SearchParameter>& parameters, const Sear
   if (options.max_seconds > 0.0) nlopt_set_maxtime(opt.get(), options.max_seconds);
   nlopt_set_xtol_abs1(opt.get(), 1e-4);  // a ten-thousandth of each range: finer is noise for hyperparameters
   std::vector<double> unit(dimension, 0.5);
-  for (std::size_t k = 0; k < options.initial.size(); ++k) unit[k] = to_unit(parameters[k], options.initial[k]);
+  for (std::size_t k = 0; k < options.initial.size(); ++k)
+    unit[k] = to_unit(parameters[k], options.initial[k]);
   double best_unit_value = 0.0;
   const nlopt_result code = nlopt_optimize(opt.get(), unit.data(), &best_unit_value);
   if (state.error) std::rethrow_exception(state.error);

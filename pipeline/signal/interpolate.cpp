@@ -44,9 +44,8 @@ Eigen::VectorXd interpolate_sorted_ref(const Eigen::VectorXd& t, const Eigen::Re
       continue;
     }
     if (q < previous_query) {
-      throw std::logic_error(
-          fmt::format("interpolate_linear_sorted: query {} ({}) is below query before it ({})", j, q,
-              previous_query));
+      throw std::logic_error(fmt::format(
+          "interpolate_linear_sorted: query {} ({}) is below query before it ({})", j, q, previous_query));
     }
     previous_query = q;
     if (n == 0 || q < t[0] || q > t[n - 1]) {

@@ -8,7 +8,9 @@
 
 namespace gnssguard {
 
-void check_evaluate_settings(ManifestSection& section, std::uint64_t) { EvaluateOptions::from_manifest(section); }
+void check_evaluate_settings(ManifestSection& section, std::uint64_t) {
+  EvaluateOptions::from_manifest(section);
+}
 
 std::string run_evaluate_stage(const StageArguments& arguments, const CLI::App&) {
   const StageContext context = make_stage_context(arguments);

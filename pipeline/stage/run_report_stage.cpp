@@ -9,7 +9,9 @@
 
 namespace gnssguard {
 
-void check_report_settings(ManifestSection& section, std::uint64_t) { report::ReportOptions::from_manifest(section); }
+void check_report_settings(ManifestSection& section, std::uint64_t) {
+  report::ReportOptions::from_manifest(section);
+}
 
 std::string run_report_stage(const StageArguments& arguments, const CLI::App&) {
   // Every role may be missing; a given path that does not exist is fingerprinted as "missing", as
@@ -26,10 +28,12 @@ std::string run_report_stage(const StageArguments& arguments, const CLI::App&) {
     inputs.push_back(
         {role.role, role.file_name, role.writer_stage, given == context.inputs.end() ? "" : given->second});
   }
-  const report::ReportSummary summary = report::run_report(inputs, context.output, options, context.provenance);
-  return fmt::format("report: {} figures, {} missing input(s){} -> {}", summary.figures, summary.missing_inputs.size(),
-                     summary.missing_inputs.empty() ? "" : fmt::format(" ({})", fmt::join(summary.missing_inputs, ", ")),
-                     context.output.string());
+  const report::ReportSummary summary =
+      report::run_report(inputs, context.output, options, context.provenance);
+  return fmt::format(
+      "report: {} figures, {} missing input(s){} -> {}", summary.figures, summary.missing_inputs.size(),
+      summary.missing_inputs.empty() ? "" : fmt::format(" ({})", fmt::join(summary.missing_inputs, ", ")),
+      context.output.string());
 }
 
 }  // namespace gnssguard

@@ -19,11 +19,13 @@
 namespace gnssguard {
 namespace {
 
-std::string calibration_table(const std::filesystem::path& real_segment, const std::optional<std::filesystem::path>& compare) {
+std::string calibration_table(const std::filesystem::path& real_segment,
+                              const std::optional<std::filesystem::path>& compare) {
   std::vector<std::string> names{"real: " + real_segment.filename().string()};
   std::vector<synth::SegmentStatistics> statistics{synth::measure_segment_statistics(real_segment)};
   if (compare) {
-    names.push_back("synthetic: " + compare->parent_path().filename().string().substr(0, 6) + "…/" + compare->filename().string());
+    names.push_back("synthetic: " + compare->parent_path().filename().string().substr(0, 6) + "…/" +
+                    compare->filename().string());
     statistics.push_back(synth::measure_segment_statistics(*compare));
   }
   std::string table = synth::format_statistics_table(names, statistics);
@@ -33,7 +35,8 @@ std::string calibration_table(const std::filesystem::path& real_segment, const s
 
 std::string write_kml(const synth::SynthOptions& options, const std::filesystem::path& path) {
   const synth::Road road = synth::load_road(synth::resolve_road_path(options.road, options.roads_dir));
-  const std::string text = synth::branch_kml(road, road.branches.empty() ? "exit" : road.branches.front().name);
+  const std::string text =
+      synth::branch_kml(road, road.branches.empty() ? "exit" : road.branches.front().name);
   write_text_file_atomically(path, text, "the KML file");
   return fmt::format("synth: wrote {}", path.string());
 }
@@ -45,7 +48,8 @@ synth::SynthOptions synth_options(const StageArguments& arguments, const CLI::Ap
   synth::SynthOptions options = synth::SynthOptions::from_manifest(section);
   const bool has_drives = !options.drives.empty();
   if (has_drives && (given_option<std::string>(app, "--road") || given_option<int>(app, "--segments"))) {
-    throw ConfigError(arguments.manifest.string(), "synth.drive", "--road and --segments apply to one drive; the manifest has [[synth.drive]] tables");
+    throw ConfigError(arguments.manifest.string(), "synth.drive",
+                      "--road and --segments apply to one drive; the manifest has [[synth.drive]] tables");
   }
   if (auto road = given_option<std::string>(app, "--road")) options.road = *road;
   if (auto segments = given_option<int>(app, "--segments")) options.segments = *segments;
@@ -55,7 +59,9 @@ synth::SynthOptions synth_options(const StageArguments& arguments, const CLI::Ap
 
 }  // namespace
 
-void check_synth_settings(ManifestSection& section, std::uint64_t) { synth::SynthOptions::from_manifest(section); }
+void check_synth_settings(ManifestSection& section, std::uint64_t) {
+  synth::SynthOptions::from_manifest(section);
+}
 
 void add_synth_options(CLI::App& app) {
   app.add_option("--road", "Road name under data/roads or a road .toml file")->type_name("ROAD");
@@ -78,7 +84,8 @@ std::string run_synth_stage(const StageArguments& arguments, const CLI::App& app
   const StageContext context = make_stage_context(arguments);
   if (isatty(STDERR_FILENO)) {
     options.progress = [](int done, int total) {
-      std::cerr << fmt::format("\rsynth: {}/{} segments", done, total) << (done == total ? "\n" : "") << std::flush;
+      std::cerr << fmt::format("\rsynth: {}/{} segments", done, total) << (done == total ? "\n" : "")
+                << std::flush;
     };
   }
   const synth::SynthSummary summary = synth::write_synthetic_tree(options);
@@ -96,8 +103,9 @@ std::string run_synth_stage(const StageArguments& arguments, const CLI::App& app
   writer.set_attribute("/", "distance_driven_m", summary.distance_driven_m);
   write_provenance(writer, context.provenance);
   writer.commit();
-  return fmt::format("synth: {} segments, {:.1f} km driven on \"{}\" (seed {}) -> {}", summary.segment_dirs.size(),
-                     summary.distance_driven_m / 1000.0, road_list, options.seed, options.output_dir.string());
+  return fmt::format("synth: {} segments, {:.1f} km driven on \"{}\" (seed {}) -> {}",
+                     summary.segment_dirs.size(), summary.distance_driven_m / 1000.0, road_list, options.seed,
+                     options.output_dir.string());
 }
 
 }  // namespace gnssguard

@@ -26,7 +26,8 @@ std::filesystem::path StageContext::optional_input(const std::string& role) cons
 
 std::string StageContext::manifest_source() const { return manifest ? manifest->source() : ""; }
 
-StageContext make_stage_context(const StageArguments& arguments, const std::vector<std::filesystem::path>& also_fingerprinted) {
+StageContext make_stage_context(const StageArguments& arguments,
+                                const std::vector<std::filesystem::path>& also_fingerprinted) {
   const StageRow& row = stage_row(arguments.stage);
   StageContext context;
   context.stage = arguments.stage;
@@ -39,14 +40,16 @@ StageContext make_stage_context(const StageArguments& arguments, const std::vect
     if (it == context.inputs.end()) continue;
     std::error_code error;
     if (!role.may_be_missing && !std::filesystem::exists(it->second, error)) {
-      throw DataError(it->second.string(), "", fmt::format("cannot open {} (--{}): no such file or folder",
-                                                           role.file_name, role.role));
+      throw DataError(
+          it->second.string(), "",
+          fmt::format("cannot open {} (--{}): no such file or folder", role.file_name, role.role));
     }
     fingerprinted.push_back(it->second);
   }
   for (const std::filesystem::path& path : also_fingerprinted) {
     std::error_code error;
-    if (!std::filesystem::exists(path, error)) throw DataError(path.string(), "", "cannot open: no such file or folder");
+    if (!std::filesystem::exists(path, error))
+      throw DataError(path.string(), "", "cannot open: no such file or folder");
     fingerprinted.push_back(path);
   }
   if (context.output.empty()) throw ConfigError("", "--out", "no output given");

@@ -1,12 +1,12 @@
 // Common command line of every stage and the translation of exceptions into one line + exit code.
 #include "stage/stage_main.hpp"
 
+#include <H5Cpp.h>
 #include <fmt/format.h>
 #include <omp.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <H5Cpp.h>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -38,15 +38,19 @@ std::string role_help(const InputRole& role) {
 
 /// The common options and one option per input role, bound to `arguments`.
 void add_common_options(CLI::App& app, const StageRow& row, StageArguments& arguments) {
-  app.add_option("--manifest,-m", arguments.manifest, "Experiment manifest (TOML); its [" + row.name +
-                 "] table configures this stage. Without it every setting takes its default.");
+  app.add_option("--manifest,-m", arguments.manifest,
+                 "Experiment manifest (TOML); its [" + row.name +
+                     "] table configures this stage. Without it every setting takes its default.");
   for (const InputRole& role : row.inputs) {
     // Options are bound to map nodes, which stay where they are while the map grows; untouched
     // ones are erased after parsing, so `inputs` holds exactly the given roles.
-    app.add_option(input_role_option(role), arguments.inputs[role.role], role_help(role))->type_name("PATH")->group("Inputs");
+    app.add_option(input_role_option(role), arguments.inputs[role.role], role_help(role))
+        ->type_name("PATH")
+        ->group("Inputs");
   }
-  app.add_option("--out,-o", arguments.output, "Output " + std::string(row.output_is_folder ? "folder" : "file") +
-                 " (written under a temporary name, renamed when complete)");
+  app.add_option("--out,-o", arguments.output,
+                 "Output " + std::string(row.output_is_folder ? "folder" : "file") +
+                     " (written under a temporary name, renamed when complete)");
   app.add_option("--threads,-j", arguments.threads, "OpenMP threads (results are identical at any count)")
       ->check(CLI::Range(1, 64));
   app.add_option("--data-root", arguments.data_root,
@@ -63,8 +67,9 @@ void settle_inputs(const StageRow& row, const CLI::App& app, StageArguments& arg
     const bool excused = !role.optional_with.empty() && app.get_option(role.optional_with)->count() > 0;
     if (role.required && !excused && !arguments.inputs.contains(role.role)) {
       const std::string alternative = role.optional_with.empty() ? "" : ", or give " + role.optional_with;
-      throw ConfigError("", input_role_option(role), fmt::format("missing required input {} (the output of {}){}",
-                                                                 role.file_name, role.writer_stage, alternative));
+      throw ConfigError("", input_role_option(role),
+                        fmt::format("missing required input {} (the output of {}){}", role.file_name,
+                                    role.writer_stage, alternative));
     }
   }
 }

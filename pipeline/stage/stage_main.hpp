@@ -15,13 +15,13 @@ namespace gnssguard {
 
 /// Arguments every stage accepts (docs/design.md, "Contracts").
 struct StageArguments {
-  std::string stage;               ///< e.g. "align"
-  std::filesystem::path manifest;  ///< --manifest; empty: all defaults
+  std::string stage;                                    ///< e.g. "align"
+  std::filesystem::path manifest;                       ///< --manifest; empty: all defaults
   std::map<std::string, std::filesystem::path> inputs;  ///< --<role> PATH, by role; only the given ones
-  std::filesystem::path output;    ///< --out
-  int threads = 2;                 ///< --threads (OpenMP)
-  std::optional<std::uint64_t> seed;  ///< --seed; overrides [experiment].seed
-  std::filesystem::path data_root;    ///< --data-root; else GNSSGUARD_DATA; else the manifest
+  std::filesystem::path output;                         ///< --out
+  int threads = 2;                                      ///< --threads (OpenMP)
+  std::optional<std::uint64_t> seed;                    ///< --seed; overrides [experiment].seed
+  std::filesystem::path data_root;  ///< --data-root; else GNSSGUARD_DATA; else the manifest
 };
 
 /// Runs stage `stage` (a registry row) on argv: parses it (an unknown option, or a missing required

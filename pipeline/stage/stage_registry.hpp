@@ -29,13 +29,13 @@ using RunStageFunction = std::string (*)(const StageArguments& arguments, const 
 
 /// One named input of a stage: `--<role> PATH` on its command line.
 struct InputRole {
-  std::string role;          ///< "model": the option --model
-  std::string file_name;     ///< "model.h5": the writer's output (a folder name for synth)
-  std::string writer_stage;  ///< "train": the stage whose output it is
-  bool required = true;      ///< else it may be left out
-  std::string optional_with;  ///< an option ("--trace") whose presence makes a required role optional
-  bool may_be_missing = false;   ///< a given path that does not exist is noted, not an error (report)
-  bool from_data_root = false;   ///< when not given: --data-root / GNSSGUARD_DATA (ingest's data folder)
+  std::string role;             ///< "model": the option --model
+  std::string file_name;        ///< "model.h5": the writer's output (a folder name for synth)
+  std::string writer_stage;     ///< "train": the stage whose output it is
+  bool required = true;         ///< else it may be left out
+  std::string optional_with;    ///< an option ("--trace") whose presence makes a required role optional
+  bool may_be_missing = false;  ///< a given path that does not exist is noted, not an error (report)
+  bool from_data_root = false;  ///< when not given: --data-root / GNSSGUARD_DATA (ingest's data folder)
 };
 
 /// Where a stage's output goes in an experiment.

@@ -32,13 +32,15 @@ double chi_square_upper_quantile(double tail_probability, double degrees_of_free
 
 double normal_upper_quantile(double tail_probability) {
   check_probability(tail_probability, "normal tail probability");
-  return boost::math::quantile(boost::math::complement(boost::math::normal_distribution<double>(), tail_probability));
+  return boost::math::quantile(
+      boost::math::complement(boost::math::normal_distribution<double>(), tail_probability));
 }
 
 double poisson_rate_upper_bound(std::size_t event_count, double hours, double confidence) {
   if (!(hours > 0.0)) throw NumericError("", "", "Poisson rate bound needs hours > 0");
   check_probability(confidence, "Poisson bound confidence");
-  const boost::math::chi_squared_distribution<double> distribution(2.0 * static_cast<double>(event_count) + 2.0);
+  const boost::math::chi_squared_distribution<double> distribution(2.0 * static_cast<double>(event_count) +
+                                                                   2.0);
   return boost::math::quantile(distribution, confidence) / (2.0 * hours);
 }
 

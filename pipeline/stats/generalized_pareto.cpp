@@ -38,7 +38,8 @@ GeneralizedPareto fit_generalized_pareto_pwm(const Eigen::VectorXd& excesses) {
   std::sort(sorted.begin(), sorted.end());
   if (sorted.front() == sorted.back()) throw NumericError("", "", "GPD excesses have no spread");
   double a0 = 0.0, a1 = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {  // j from 0: weight (n - 1 - j) / (n - 1) is (n - j') / (n - 1) for j' = j + 1
+  for (std::size_t j = 0; j < n;
+       ++j) {  // j from 0: weight (n - 1 - j) / (n - 1) is (n - j') / (n - 1) for j' = j + 1
     a0 += sorted[j];
     a1 += sorted[j] * static_cast<double>(n - 1 - j) / static_cast<double>(n - 1);
   }

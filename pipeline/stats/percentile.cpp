@@ -22,7 +22,8 @@ double finite_percentile(std::span<const double> values, double p) {
 }
 
 double finite_percentile(const Eigen::VectorXd& values, double p) {
-  return finite_percentile(std::span<const double>(values.data(), static_cast<std::size_t>(values.size())), p);
+  return finite_percentile(std::span<const double>(values.data(), static_cast<std::size_t>(values.size())),
+                           p);
 }
 
 }  // namespace gnssguard

@@ -21,7 +21,7 @@ namespace gnssguard::synth {
 namespace {
 
 using Vector = std::vector<double>;
-constexpr int kMovingMeanHalfWidth = 10;  // 21 samples: about 0.2 s of CAN or IMU
+constexpr int kMovingMeanHalfWidth = 10;    // 21 samples: about 0.2 s of CAN or IMU
 constexpr double kMinMovingSpeedMps = 2.0;  // heading and speed ratios are undefined when stopped
 
 NpyArray load(const std::filesystem::path& dir, const std::string& name) { return read_npy(dir / name); }
@@ -56,7 +56,8 @@ StreamTiming timing_of(const Vector& t) {
 ErrorSummary summarise(const Vector& errors) {
   Vector absolute(errors.size());
   std::transform(errors.begin(), errors.end(), absolute.begin(), [](double e) { return std::abs(e); });
-  return {mean(errors), mean(absolute), finite_percentile(absolute, 99.0), *std::max_element(absolute.begin(), absolute.end())};
+  return {mean(errors), mean(absolute), finite_percentile(absolute, 99.0),
+          *std::max_element(absolute.begin(), absolute.end())};
 }
 
 // Std of the signal minus its centred moving mean: the white noise the models add (plus quantisation).
@@ -97,7 +98,8 @@ Vector step_errors(const NpyArray& fixes, const Truth& truth, const Vector& cloc
   Vector errors;
   for (std::size_t i = 0; i + 1 < fixes.rows(); ++i) {
     if (fix_times[i] < clock.front() || fix_times[i + 1] > clock.back()) continue;  // no truth there
-    const double gnss_step = haversine_distance_m(fixes.at(i, 0), fixes.at(i, 1), fixes.at(i + 1, 0), fixes.at(i + 1, 1));
+    const double gnss_step =
+        haversine_distance_m(fixes.at(i, 0), fixes.at(i, 1), fixes.at(i + 1, 0), fixes.at(i + 1, 1));
     const Geodetic a = truth_at(truth, clock, fix_times[i]), b = truth_at(truth, clock, fix_times[i + 1]);
     errors.push_back(gnss_step - haversine_distance_m(a.lat_deg, a.lon_deg, b.lat_deg, b.lon_deg));
   }
@@ -108,13 +110,18 @@ void measure_gnss(const std::filesystem::path& dir, const Truth& truth, SegmentS
   const Vector t = load(dir, "processed_log/GNSS/live_gnss_ublox/t").values;
   const NpyArray fixes = load(dir, "processed_log/GNSS/live_gnss_ublox/value");
   s.gnss = timing_of(t);
-  const Vector utc_s = [&] { Vector u = column(fixes, 3); for (double& x : u) x /= 1000.0; return u; }();
+  const Vector utc_s = [&] {
+    Vector u = column(fixes, 3);
+    for (double& x : u) x /= 1000.0;
+    return u;
+  }();
   std::size_t dropped = 0;
   Vector steps;
   for (std::size_t i = 0; i + 1 < utc_s.size(); ++i) dropped += utc_s[i + 1] - utc_s[i] > 0.15 ? 1 : 0;
   s.dropped_epoch_fraction = static_cast<double>(dropped) / static_cast<double>(utc_s.size() - 1);
   Vector clock_offsets(truth.utc_s.size());
-  for (std::size_t i = 0; i < clock_offsets.size(); ++i) clock_offsets[i] = truth.utc_s[i] - truth.frame_t_s[i];
+  for (std::size_t i = 0; i < clock_offsets.size(); ++i)
+    clock_offsets[i] = truth.utc_s[i] - truth.frame_t_s[i];
   const double utc_minus_frame = mean(clock_offsets);
   Vector lags(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) lags[i] = t[i] - (utc_s[i] - utc_minus_frame);
@@ -124,10 +131,13 @@ void measure_gnss(const std::filesystem::path& dir, const Truth& truth, SegmentS
   s.step_error_log_time_m = summarise(step_errors(fixes, truth, truth.frame_t_s, t));
   Vector horizontal;
   for (std::size_t i = 0; i < fixes.rows(); ++i) {
-    if (i + 1 < fixes.rows()) steps.push_back(haversine_distance_m(fixes.at(i, 0), fixes.at(i, 1), fixes.at(i + 1, 0), fixes.at(i + 1, 1)));
+    if (i + 1 < fixes.rows())
+      steps.push_back(
+          haversine_distance_m(fixes.at(i, 0), fixes.at(i, 1), fixes.at(i + 1, 0), fixes.at(i + 1, 1)));
     if (utc_s[i] < truth.utc_s.front() || utc_s[i] > truth.utc_s.back()) continue;
     const EnuFrame frame(truth_at(truth, truth.utc_s, utc_s[i]));
-    const Eigen::Vector3d enu = frame.enu_from_geodetic(Geodetic{fixes.at(i, 0), fixes.at(i, 1), fixes.at(i, 4)});
+    const Eigen::Vector3d enu =
+        frame.enu_from_geodetic(Geodetic{fixes.at(i, 0), fixes.at(i, 1), fixes.at(i, 4)});
     horizontal.push_back(std::hypot(enu.x(), enu.y()));
   }
   s.horizontal_error_m = summarise(horizontal);
@@ -175,7 +185,8 @@ double yaw_rate_correlation(const std::filesystem::path& dir, const Truth& truth
   Vector truth_rate, gyro_rate;
   for (std::size_t i = 0; i + 20 < truth.frame_t_s.size(); i += 20) {
     auto yaw = [&](std::size_t k) {
-      const Eigen::Vector3d v = frame.enu_from_ecef_rotation() * Eigen::Vector3d(truth.vx[k], truth.vy[k], truth.vz[k]);
+      const Eigen::Vector3d v =
+          frame.enu_from_ecef_rotation() * Eigen::Vector3d(truth.vx[k], truth.vy[k], truth.vz[k]);
       return std::atan2(v.y(), v.x());
     };
     auto speed = [&](std::size_t k) { return std::hypot(truth.vx[k], std::hypot(truth.vy[k], truth.vz[k])); };
@@ -185,7 +196,8 @@ double yaw_rate_correlation(const std::filesystem::path& dir, const Truth& truth
     double sum = 0.0;
     int count = 0;
     for (std::size_t k = 0; k < gyro_t.size(); ++k) {
-      if (gyro_t[k] >= truth.frame_t_s[i] && gyro_t[k] < truth.frame_t_s[i + 20]) sum -= gyro_down[k], ++count;
+      if (gyro_t[k] >= truth.frame_t_s[i] && gyro_t[k] < truth.frame_t_s[i + 20])
+        sum -= gyro_down[k], ++count;
     }
     gyro_rate.push_back(count > 0 ? sum / count : 0.0);
   }

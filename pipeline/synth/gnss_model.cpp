@@ -2,7 +2,6 @@
 #include "synth/gnss_model.hpp"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -19,11 +18,14 @@ constexpr std::uint64_t kDropStream = 401;
 constexpr std::uint64_t kLogLagStream = 402;
 constexpr std::uint64_t kPoseTimingStream = 403;
 
-Eigen::Vector3d enu_of(const TrueState& state) { return {state.pose.east_m, state.pose.north_m, state.pose.up_m}; }
+Eigen::Vector3d enu_of(const TrueState& state) {
+  return {state.pose.east_m, state.pose.north_m, state.pose.up_m};
+}
 
 Eigen::Vector3d velocity_enu(const TrueState& s) {
   const double horizontal = s.speed_mps * std::cos(s.pitch_rad);
-  return {horizontal * std::cos(s.pose.yaw_rad), horizontal * std::sin(s.pose.yaw_rad), s.speed_mps * std::sin(s.pitch_rad)};
+  return {horizontal * std::cos(s.pose.yaw_rad), horizontal * std::sin(s.pose.yaw_rad),
+          s.speed_mps * std::sin(s.pitch_rad)};
 }
 
 // Body forward-right-down axes in ENU (no roll), as the columns of a rotation.
@@ -70,9 +72,12 @@ GnssAndPoseModel::GnssAndPoseModel(SensorParameters parameters, std::uint64_t se
       clock_(clock),
       rng_(seed, 501),
       timing_seed_(mix_seed(seed, 502)),
-      bias_east_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s, parameters.gnss_bias_smoothing_s, rng_),
-      bias_north_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s, parameters.gnss_bias_smoothing_s, rng_),
-      bias_up_m_(parameters.gnss_bias_vertical_sigma_m, parameters.gnss_bias_tau_s, parameters.gnss_bias_smoothing_s, rng_),
+      bias_east_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s,
+                   parameters.gnss_bias_smoothing_s, rng_),
+      bias_north_m_(parameters.gnss_bias_horizontal_sigma_m, parameters.gnss_bias_tau_s,
+                    parameters.gnss_bias_smoothing_s, rng_),
+      bias_up_m_(parameters.gnss_bias_vertical_sigma_m, parameters.gnss_bias_tau_s,
+                 parameters.gnss_bias_smoothing_s, rng_),
       first_fix_utc_ms_(std::ceil((start_time_s + clock.utc_minus_boot_s) * 10.0) * 100.0),
       pose_clock_{start_time_s + 0.5 * parameters.pose_period_s, parameters.pose_period_s, 0} {}
 
@@ -101,17 +106,20 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
     const double t = fix_boot_s + p.gnss_log_lag_s + jitter;
     if (t >= t_end_s) break;
     // The bias evolves every epoch, dropped or not.
-    const Eigen::Vector3d bias(bias_east_m_.step(p.gnss_period_s, rng_), bias_north_m_.step(p.gnss_period_s, rng_),
+    const Eigen::Vector3d bias(bias_east_m_.step(p.gnss_period_s, rng_),
+                               bias_north_m_.step(p.gnss_period_s, rng_),
                                bias_up_m_.step(p.gnss_period_s, rng_));
     if (fix_dropped(n)) continue;
     const TrueState s = truth.at(fix_boot_s);
-    const Eigen::Vector3d noise(p.gnss_noise_horizontal_m * rng_.normal(), p.gnss_noise_horizontal_m * rng_.normal(),
+    const Eigen::Vector3d noise(p.gnss_noise_horizontal_m * rng_.normal(),
+                                p.gnss_noise_horizontal_m * rng_.normal(),
                                 p.gnss_noise_vertical_m * rng_.normal());
     // A receiver in static hold (or a logger at 6 decimals) repeats the standing car's fix exactly.
     const bool hold = s.speed_mps < p.static_hold_speed_mps && held_fix_.has_value();
     const Geodetic fix = hold ? *held_fix_ : frame_.geodetic_from_enu(enu_of(s) + bias + noise);
     if (p.static_hold_speed_mps > 0.0) held_fix_ = fix;
-    const double speed = std::abs(s.speed_mps * std::cos(s.pitch_rad) + p.gnss_speed_noise_mps * rng_.normal());
+    const double speed =
+        std::abs(s.speed_mps * std::cos(s.pitch_rad) + p.gnss_speed_noise_mps * rng_.normal());
     const double bearing_noise = p.gnss_bearing_noise_deg * rng_.normal();
     if (s.speed_mps >= kMinMovingSpeedMps) {
       const double bearing = bearing_deg_of(s) + bearing_noise;
@@ -119,13 +127,14 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
     }
     // u-blox units: 1e-7 deg (position_decimals), mm, float32 speed and bearing, integer ms.
     const double position_scale = decimal_scale(p.position_decimals);
-    rows.insert(rows.end(), {std::round(fix.lat_deg * position_scale) / position_scale,
-                             std::round(fix.lon_deg * position_scale) / position_scale,
-                             round_to_float32(speed), utc_ms, std::round(fix.height_m * 1000.0) / 1000.0,
-                             round_to_float32(last_bearing_deg_)});
+    rows.insert(rows.end(),
+                {std::round(fix.lat_deg * position_scale) / position_scale,
+                 std::round(fix.lon_deg * position_scale) / position_scale, round_to_float32(speed), utc_ms,
+                 std::round(fix.height_m * 1000.0) / 1000.0, round_to_float32(last_bearing_deg_)});
     t_log.push_back(t);
   }
-  out.streams["processed_log/GNSS/live_gnss_ublox"] = {vector_array(std::move(t_log)), matrix_array(std::move(rows), 6)};
+  out.streams["processed_log/GNSS/live_gnss_ublox"] = {vector_array(std::move(t_log)),
+                                                       matrix_array(std::move(rows), 6)};
 }
 
 void GnssAndPoseModel::generate_pose(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out) {

@@ -52,23 +52,27 @@ const std::vector<std::string>& profile_names() {
 
 const std::vector<std::string>& profile_override_keys() {
   static const std::vector<std::string> keys = {
-      "position_decimals", "position_noise_m",  "static_hold_speed_mps", "dropped_epoch_probability",
-      "gyro_rate_hz",      "gyro_noise_radps",  "gyro_bias_radps",       "gyro_scale",
-      "gyro_scale_sigma",  "gyro_scale_tau_s",  "gyro_wobble_radps", "gyro_wobble_tau_s",  "can_speed_scale",       "can_latency_s",
-      "stop_duration_min_s", "stop_duration_max_s", "max_lateral_accel_mps2", "max_accel_mps2",
-      "max_brake_mps2"};
+      "position_decimals",      "position_noise_m", "static_hold_speed_mps", "dropped_epoch_probability",
+      "gyro_rate_hz",           "gyro_noise_radps", "gyro_bias_radps",       "gyro_scale",
+      "gyro_scale_sigma",       "gyro_scale_tau_s", "gyro_wobble_radps",     "gyro_wobble_tau_s",
+      "can_speed_scale",        "can_latency_s",    "stop_duration_min_s",   "stop_duration_max_s",
+      "max_lateral_accel_mps2", "max_accel_mps2",   "max_brake_mps2"};
   return keys;
 }
 
-SynthProfile named_profile(const std::string& name, const std::string& manifest_file, const std::string& key) {
+SynthProfile named_profile(const std::string& name, const std::string& manifest_file,
+                           const std::string& key) {
   if (name == "comma") return SynthProfile{};
   if (name == "phone-urban") return phone_urban_profile();
-  throw ConfigError(manifest_file, key, fmt::format("unknown profile \"{}\" (known: {})", name, fmt::join(profile_names(), ", ")));
+  throw ConfigError(
+      manifest_file, key,
+      fmt::format("unknown profile \"{}\" (known: {})", name, fmt::join(profile_names(), ", ")));
 }
 
 SynthProfile read_profile(ManifestSection& section, const SynthProfile& base) {
   SynthProfile p = section.has("profile")
-                       ? named_profile(section.string("profile", base.name, profile_names()), section.file(), section.key_name("profile"))
+                       ? named_profile(section.string("profile", base.name, profile_names()), section.file(),
+                                       section.key_name("profile"))
                        : base;
   SensorParameters& s = p.sensors;
   s.position_decimals = static_cast<int>(section.integer("position_decimals", s.position_decimals, 4, 9));
@@ -77,7 +81,8 @@ SynthProfile read_profile(ManifestSection& section, const SynthProfile& base) {
   s.gnss_drop_probability = section.number("dropped_epoch_probability", s.gnss_drop_probability, 0.0, 0.5);
   s.gyro_rate_hz = section.number("gyro_rate_hz", s.gyro_rate_hz, 0.0, 1000.0);
   if (s.gyro_rate_hz != 0.0 && s.gyro_rate_hz < 1.0) {
-    throw ConfigError(section.file(), section.key_name("gyro_rate_hz"), fmt::format("{} is below 1 Hz (0: with the accelerometer)", s.gyro_rate_hz));
+    throw ConfigError(section.file(), section.key_name("gyro_rate_hz"),
+                      fmt::format("{} is below 1 Hz (0: with the accelerometer)", s.gyro_rate_hz));
   }
   s.gyro_noise_radps[kDownAxis] = section.number("gyro_noise_radps", s.gyro_noise_radps[kDownAxis], 0.0, 1.0);
   s.gyro_bias_radps[kDownAxis] = section.number("gyro_bias_radps", s.gyro_bias_radps[kDownAxis], -0.1, 0.1);
@@ -92,8 +97,9 @@ SynthProfile read_profile(ManifestSection& section, const SynthProfile& base) {
   d.stop_duration_min_s = section.number("stop_duration_min_s", d.stop_duration_min_s, 0.0, 600.0);
   d.stop_duration_max_s = section.number("stop_duration_max_s", d.stop_duration_max_s, 0.0, 600.0);
   if (d.stop_duration_max_s < d.stop_duration_min_s) {
-    throw ConfigError(section.file(), section.key_name("stop_duration_max_s"),
-                      fmt::format("{} is below stop_duration_min_s {}", d.stop_duration_max_s, d.stop_duration_min_s));
+    throw ConfigError(
+        section.file(), section.key_name("stop_duration_max_s"),
+        fmt::format("{} is below stop_duration_min_s {}", d.stop_duration_max_s, d.stop_duration_min_s));
   }
   VehicleParameters& v = p.vehicle;
   v.max_lateral_accel_mps2 = section.number("max_lateral_accel_mps2", v.max_lateral_accel_mps2, 0.5, 8.0);

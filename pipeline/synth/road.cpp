@@ -19,7 +19,8 @@ constexpr double kMaxCurvature1pm = 0.2;  // radius 5 m: tighter than any drivab
 
 RoadPieceKind parse_kind(ManifestSection& section) {
   const std::string kind = section.string("kind", "", {"straight", "arc", "clothoid"});
-  if (kind.empty()) throw ConfigError(section.file(), section.key_name("kind"), "missing (straight, arc or clothoid)");
+  if (kind.empty())
+    throw ConfigError(section.file(), section.key_name("kind"), "missing (straight, arc or clothoid)");
   if (kind == "arc") return RoadPieceKind::kArc;
   if (kind == "clothoid") return RoadPieceKind::kClothoid;
   return RoadPieceKind::kStraight;
@@ -36,7 +37,8 @@ RoadPiece parse_piece(ManifestSection& section, double previous_curvature_1pm, d
   piece.kind = parse_kind(section);
   piece.length_m = required_number(section, "length_m", 0.1, 1e5);
   if (piece.kind == RoadPieceKind::kArc) {
-    piece.curvature_start_1pm = required_number(section, "curvature_1pm", -kMaxCurvature1pm, kMaxCurvature1pm);
+    piece.curvature_start_1pm =
+        required_number(section, "curvature_1pm", -kMaxCurvature1pm, kMaxCurvature1pm);
     piece.curvature_end_1pm = piece.curvature_start_1pm;
   } else if (piece.kind == RoadPieceKind::kClothoid) {
     piece.curvature_start_1pm = previous_curvature_1pm;
@@ -51,7 +53,8 @@ RoadPiece parse_piece(ManifestSection& section, double previous_curvature_1pm, d
 }
 
 std::vector<RoadPiece> parse_pieces(std::vector<ManifestSection> sections, double start_curvature_1pm,
-                                    double default_speed_mps, const std::string& file, const std::string& key) {
+                                    double default_speed_mps, const std::string& file,
+                                    const std::string& key) {
   if (sections.empty()) throw ConfigError(file, key, "expected at least one [[piece]]");
   std::vector<RoadPiece> pieces;
   double curvature = start_curvature_1pm;
@@ -187,7 +190,8 @@ Road load_road(const std::filesystem::path& path) {
     RoadBranch branch;
     branch.name = section.string("name", "");
     if (branch.name.empty()) throw ConfigError(file, section.key_name("name"), "missing");
-    const auto from_piece = section.integer("from_piece", 0, 0, static_cast<long long>(road.pieces.size()) - 1);
+    const auto from_piece =
+        section.integer("from_piece", 0, 0, static_cast<long long>(road.pieces.size()) - 1);
     branch.from_piece = static_cast<std::size_t>(from_piece);
     branch.offset_m = section.number("offset_m", 0.0, -20.0, 20.0);
     const double fork_curvature = road.pieces[branch.from_piece].curvature_start_1pm;

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "io/kml_route.hpp"
 #include "geo/enu.hpp"
+#include "io/kml_route.hpp"
 
 namespace gnssguard::synth {
 

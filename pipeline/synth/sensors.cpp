@@ -89,7 +89,8 @@ void VehicleSensors::generate_can(const TrajectoryWindow& truth, double t_end_s,
     for (std::size_t w = 0; w < 4; ++w) {
       const double wheel = state.speed_mps * p.can_speed_scale * p.wheel_scale[w] + side[w] * turn_mps +
                            p.wheel_speed_noise_mps * rng_.normal();
-      const double reading = state.speed_mps > 0.0 ? quantize(std::max(0.0, wheel), p.wheel_speed_quantum_mps) : 0.0;
+      const double reading =
+          state.speed_mps > 0.0 ? quantize(std::max(0.0, wheel), p.wheel_speed_quantum_mps) : 0.0;
       wheels.push_back(reading);
       sum += reading;
     }
@@ -105,8 +106,10 @@ void VehicleSensors::generate_can(const TrajectoryWindow& truth, double t_end_s,
   }
   std::vector<double> t_wheels = t_speed;
   out.streams["processed_log/CAN/speed"] = {column_vector(t_speed), matrix(speed, 1)};
-  out.streams["processed_log/CAN/wheel_speed"] = {column_vector(std::move(t_wheels)), matrix(std::move(wheels), 4)};
-  out.streams["processed_log/CAN/steering_angle"] = {column_vector(std::move(t_steer)), column_vector(std::move(steer))};
+  out.streams["processed_log/CAN/wheel_speed"] = {column_vector(std::move(t_wheels)),
+                                                  matrix(std::move(wheels), 4)};
+  out.streams["processed_log/CAN/steering_angle"] = {column_vector(std::move(t_steer)),
+                                                     column_vector(std::move(steer))};
 }
 
 void VehicleSensors::generate_imu(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out) {
@@ -116,41 +119,50 @@ void VehicleSensors::generate_imu(const TrajectoryWindow& truth, double t_end_s,
   std::vector<double> t_imu, accel, gyro;
   for (;; ++imu_clock_.next_index) {
     const std::uint64_t n = imu_clock_.next_index;
-    const double jitter = (2.0 * indexed_uniform(timing_seed, kImuTimingStream, n) - 1.0) * p.imu_period_jitter_s;
+    const double jitter =
+        (2.0 * indexed_uniform(timing_seed, kImuTimingStream, n) - 1.0) * p.imu_period_jitter_s;
     const double t = imu_clock_.first_s + static_cast<double>(n) * p.imu_period_s + jitter;
     if (t >= t_end_s) break;
     const TrueState s = truth.at(t);
     // Specific force in forward-right-down axes: f = a - g; gravity reads -g cos(pitch) on "down".
     const std::array<double, 3> force = {s.accel_forward_mps2 + kGravityMps2 * std::sin(s.pitch_rad),
-                                         -s.speed_mps * s.yaw_rate_radps, -kGravityMps2 * std::cos(s.pitch_rad)};
-    const std::array<double, 3> rate = {0.0, 0.0, gyro_with_accel ? gyro_down_rate(s.yaw_rate_radps, t) : 0.0};
+                                         -s.speed_mps * s.yaw_rate_radps,
+                                         -kGravityMps2 * std::cos(s.pitch_rad)};
+    const std::array<double, 3> rate = {0.0, 0.0,
+                                        gyro_with_accel ? gyro_down_rate(s.yaw_rate_radps, t) : 0.0};
     for (std::size_t axis = 0; axis < 3; ++axis) {
-      accel.push_back(quantize(force[axis] + p.accel_bias_mps2[axis] + p.accel_noise_mps2[axis] * rng_.normal(),
-                               p.accel_quantum_mps2));
-      if (gyro_with_accel) gyro.push_back(quantize(rate[axis] + p.gyro_bias_radps[axis] + p.gyro_noise_radps[axis] * rng_.normal(),
-                              p.gyro_quantum_radps));
+      accel.push_back(
+          quantize(force[axis] + p.accel_bias_mps2[axis] + p.accel_noise_mps2[axis] * rng_.normal(),
+                   p.accel_quantum_mps2));
+      if (gyro_with_accel)
+        gyro.push_back(
+            quantize(rate[axis] + p.gyro_bias_radps[axis] + p.gyro_noise_radps[axis] * rng_.normal(),
+                     p.gyro_quantum_radps));
     }
     t_imu.push_back(t);
   }
   out.streams["processed_log/IMU/accelerometer"] = {column_vector(t_imu), matrix(std::move(accel), 3)};
-  if (gyro_with_accel) out.streams["processed_log/IMU/gyro"] = {column_vector(std::move(t_imu)), matrix(std::move(gyro), 3)};
+  if (gyro_with_accel)
+    out.streams["processed_log/IMU/gyro"] = {column_vector(std::move(t_imu)), matrix(std::move(gyro), 3)};
 }
 
 // A gyro on its own clock (a phone's), with its own random stream; same axes, biases and quanta.
-void VehicleSensors::generate_own_clock_gyro(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out) {
+void VehicleSensors::generate_own_clock_gyro(const TrajectoryWindow& truth, double t_end_s,
+                                             SegmentArrays& out) {
   const SensorParameters& p = parameters_;
   std::vector<double> t_gyro, gyro;
   for (;; ++gyro_clock_.next_index) {
     const std::uint64_t n = gyro_clock_.next_index;
-    const double jitter = (2.0 * indexed_uniform(timing_seed_, kGyroTimingStream, n) - 1.0) * kGyroJitterFraction *
-                          gyro_clock_.period_s;
+    const double jitter = (2.0 * indexed_uniform(timing_seed_, kGyroTimingStream, n) - 1.0) *
+                          kGyroJitterFraction * gyro_clock_.period_s;
     const double t = gyro_clock_.first_s + static_cast<double>(n) * gyro_clock_.period_s + jitter;
     if (t >= t_end_s) break;
     const TrueState s = truth.at(t);
     const std::array<double, 3> rate = {0.0, 0.0, gyro_down_rate(s.yaw_rate_radps, t)};
     for (std::size_t axis = 0; axis < 3; ++axis) {
-      gyro.push_back(quantize(rate[axis] + p.gyro_bias_radps[axis] + p.gyro_noise_radps[axis] * gyro_rng_.normal(),
-                              p.gyro_quantum_radps));
+      gyro.push_back(
+          quantize(rate[axis] + p.gyro_bias_radps[axis] + p.gyro_noise_radps[axis] * gyro_rng_.normal(),
+                   p.gyro_quantum_radps));
     }
     t_gyro.push_back(t);
   }

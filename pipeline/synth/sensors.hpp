@@ -55,18 +55,18 @@ struct SensorParameters {
   double gyro_wobble_tau_s = 1.0;
   // u-blox: 10 Hz on the UTC grid, 3.3 % dropped epochs (19 of 578), never two in a row.
   double gnss_period_s = 0.1;
-  double gnss_drop_probability = 0.0342;  ///< raw draw; 0.033 after the no-two-in-a-row rule
+  double gnss_drop_probability = 0.0342;      ///< raw draw; 0.033 after the no-two-in-a-row rule
   double gnss_bias_horizontal_sigma_m = 1.5;  ///< per axis; about 2 m total as on the real segment
   double gnss_bias_vertical_sigma_m = 2.5;
   double gnss_bias_tau_s = 300.0;
-  double gnss_bias_smoothing_s = 30.0;       ///< low-pass on the bias: smooth fix-to-fix changes (mm)
-  double gnss_noise_horizontal_m = 0.010;     ///< white, per axis: sets the step error (~1 cm)
+  double gnss_bias_smoothing_s = 30.0;     ///< low-pass on the bias: smooth fix-to-fix changes (mm)
+  double gnss_noise_horizontal_m = 0.010;  ///< white, per axis: sets the step error (~1 cm)
   double gnss_noise_vertical_m = 0.02;
   double gnss_speed_noise_mps = 0.06;
   double gnss_bearing_noise_deg = 0.1;
-  int position_decimals = 7;                  ///< lat/lon written rounded to 10^-decimals deg (u-blox 1e-7)
-  double static_hold_speed_mps = 0.0;         ///< below this true speed the fix repeats the last one; 0 off
-  double gnss_log_lag_s = 0.2024;             ///< log time t minus the fix's time (frame clock)
+  int position_decimals = 7;           ///< lat/lon written rounded to 10^-decimals deg (u-blox 1e-7)
+  double static_hold_speed_mps = 0.0;  ///< below this true speed the fix repeats the last one; 0 off
+  double gnss_log_lag_s = 0.2024;      ///< log time t minus the fix's time (frame clock)
   double gnss_log_jitter_s = 0.009;
   double gnss_log_jitter_min_s = -0.015;
   double gnss_log_jitter_max_s = 0.015;
@@ -126,8 +126,8 @@ class VehicleSensors {
   std::uint64_t timing_seed_;
   StreamClock can_clock_;
   StreamClock imu_clock_;
-  StreamClock gyro_clock_;       ///< used when gyro_rate_hz > 0
-  RandomStream gyro_rng_;        ///< own stream, so the other sensors' draws do not depend on the gyro
+  StreamClock gyro_clock_;  ///< used when gyro_rate_hz > 0
+  RandomStream gyro_rng_;   ///< own stream, so the other sensors' draws do not depend on the gyro
   GaussMarkov gyro_scale_variation_;
   GaussMarkov gyro_wobble_;
   double gyro_error_time_s_;

@@ -18,8 +18,8 @@ namespace {
 
 constexpr double kFirstRouteUtcS = 1559577600.0;  // 2019-06-03T16:00:00Z
 constexpr double kRouteSpacingS = 7200.0;
-constexpr double kTruthTailS = 1.0;     // truth kept from the previous segment (the GNSS log lags its fix)
-constexpr double kTruthLeadS = 0.1;     // truth simulated past the segment end
+constexpr double kTruthTailS = 1.0;  // truth kept from the previous segment (the GNSS log lags its fix)
+constexpr double kTruthLeadS = 0.1;  // truth simulated past the segment end
 
 struct Route {
   double utc_start_s = 0.0;
@@ -47,8 +47,9 @@ void write_segment(const SegmentArrays& arrays, const std::filesystem::path& dir
 }
 
 // Drives one route segment by segment, writing each as soon as it is generated.
-double write_route(const SynthOptions& options, const SynthProfile& profile, const Road& road, int route_index, int first_segment,
-                   int segment_count, const std::filesystem::path& route_dir, SynthSummary& summary,
+double write_route(const SynthOptions& options, const SynthProfile& profile, const Road& road,
+                   int route_index, int first_segment, int segment_count,
+                   const std::filesystem::path& route_dir, SynthSummary& summary,
                    const std::filesystem::path& final_route_dir) {
   const Route route = plan_route(options.seed, route_index, road);
   const std::uint64_t route_seed = mix_seed(options.seed, 2000 + static_cast<std::uint64_t>(route_index));
@@ -56,8 +57,8 @@ double write_route(const SynthOptions& options, const SynthProfile& profile, con
   DriveSimulator car(road, profile.vehicle, profile.driver, route_seed, route.boot_start_s - kTruthTailS,
                      route.start_station_m);
   VehicleSensors vehicle_sensors(profile.sensors, route_seed, route.boot_start_s);
-  GnssAndPoseModel gnss(profile.sensors, route_seed, origin, RouteClock{route.utc_start_s - route.boot_start_s},
-                        route.boot_start_s);
+  GnssAndPoseModel gnss(profile.sensors, route_seed, origin,
+                        RouteClock{route.utc_start_s - route.boot_start_s}, route.boot_start_s);
   const double start_station_m = car.station_m();
   std::vector<TrueState> tail{car.state()};
   for (int k = 0; k < segment_count; ++k) {
@@ -87,7 +88,8 @@ void check_positive(long long value, const std::string& file, const std::string&
 }
 
 void check_dongle(const std::string& dongle, const std::string& file, const std::string& key) {
-  const bool hex = std::all_of(dongle.begin(), dongle.end(), [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
+  const bool hex = std::all_of(dongle.begin(), dongle.end(),
+                               [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; });
   if (!dongle.empty() && (dongle.size() != 16 || !hex)) {
     throw ConfigError(file, key, fmt::format("\"{}\" is not 16 hex digits (a comma2k19 dongle id)", dongle));
   }
@@ -97,7 +99,8 @@ SynthDrive read_drive(ManifestSection& table, const SynthOptions& defaults, std:
   SynthDrive drive;
   drive.name = table.string("name", fmt::format("drive{}", index));
   drive.road = table.string("road", defaults.road);
-  if (!table.has("segments")) throw ConfigError(table.file(), table.key_name("segments"), "required in every [[synth.drive]]");
+  if (!table.has("segments"))
+    throw ConfigError(table.file(), table.key_name("segments"), "required in every [[synth.drive]]");
   drive.segments = static_cast<int>(table.integer("segments", 1, 1, 100000));
   drive.dongle = table.string("dongle", "");
   check_dongle(drive.dongle, table.file(), table.key_name("dongle"));
@@ -135,15 +138,18 @@ SynthOptions SynthOptions::from_manifest(ManifestSection& section) {
   options.segments = static_cast<int>(section.integer("segments", options.segments, 1, 100000));
   options.segments_per_route =
       static_cast<int>(section.integer("segments_per_route", options.segments_per_route, 1, 10000));
-  options.routes_per_chunk = static_cast<int>(section.integer("routes_per_chunk", options.routes_per_chunk, 1, 100000));
+  options.routes_per_chunk =
+      static_cast<int>(section.integer("routes_per_chunk", options.routes_per_chunk, 1, 100000));
   options.seed = static_cast<std::uint64_t>(section.integer("seed", static_cast<long long>(options.seed), 0));
   options.duration_s = section.number("duration_s", options.duration_s, 5.0, 3600.0);
   options.overwrite = section.boolean("overwrite", options.overwrite);
   options.profile = read_profile(section, options.profile);
   std::vector<ManifestSection> drive_tables = section.tables("drive");
-  for (std::size_t d = 0; d < drive_tables.size(); ++d) options.drives.push_back(read_drive(drive_tables[d], options, d));
+  for (std::size_t d = 0; d < drive_tables.size(); ++d)
+    options.drives.push_back(read_drive(drive_tables[d], options, d));
   if (!options.drives.empty() && section.has("segments")) {
-    throw ConfigError(section.file(), section.key_name("segments"), "give segments in each [[synth.drive]], not in [synth]");
+    throw ConfigError(section.file(), section.key_name("segments"),
+                      "give segments in each [[synth.drive]], not in [synth]");
   }
   section.finish();
   options.validate();
@@ -189,13 +195,16 @@ SynthSummary write_synthetic_tree(const SynthOptions& options) {
   for (std::size_t d = 0; d < drives.size(); ++d) {
     const SynthDrive& drive = drives[d];
     const Road road = load_road(resolve_road_path(drive.road, options.roads_dir));
-    const std::string dongle = !drive.dongle.empty() || d == 0 ? drive.dongle : fmt::format("{:016x}", mix_seed(options.seed, 7 + d));
+    const std::string dongle = !drive.dongle.empty() || d == 0
+                                   ? drive.dongle
+                                   : fmt::format("{:016x}", mix_seed(options.seed, 7 + d));
     for (int first = 0; first < drive.segments; first += options.segments_per_route, ++route_index) {
       const int count = std::min(options.segments_per_route, drive.segments - first);
-      const std::filesystem::path relative = std::filesystem::path(fmt::format("Chunk_{}", route_index / options.routes_per_chunk + 1)) /
-                                             route_folder_name(options.seed, route_index, dongle);
-      summary.distance_driven_m += write_route(options, drive.profile, road, route_index, segments_done, count,
-                                               partial_dir / relative, summary, final_dir / relative);
+      const std::filesystem::path relative =
+          std::filesystem::path(fmt::format("Chunk_{}", route_index / options.routes_per_chunk + 1)) /
+          route_folder_name(options.seed, route_index, dongle);
+      summary.distance_driven_m += write_route(options, drive.profile, road, route_index, segments_done,
+                                               count, partial_dir / relative, summary, final_dir / relative);
       segments_done += count;
     }
   }

@@ -31,19 +31,19 @@ struct SynthDrive {
 };
 
 struct SynthOptions {
-  std::string road = "freeway";   ///< a name under roads_dir ("freeway", "urban") or a .toml path
+  std::string road = "freeway";  ///< a name under roads_dir ("freeway", "urban") or a .toml path
   std::filesystem::path roads_dir = default_roads_dir();
-  int segments = 6;               ///< segments in total
-  int segments_per_route = 3;     ///< consecutive segments of one drive (a route folder)
-  int routes_per_chunk = 10;      ///< route folders per Chunk_k folder
+  int segments = 6;            ///< segments in total
+  int segments_per_route = 3;  ///< consecutive segments of one drive (a route folder)
+  int routes_per_chunk = 10;   ///< route folders per Chunk_k folder
   std::uint64_t seed = 1;
-  double duration_s = 60.0;       ///< per segment; comma2k19 segments are one minute
+  double duration_s = 60.0;  ///< per segment; comma2k19 segments are one minute
   std::filesystem::path output_dir;
-  bool overwrite = false;         ///< replace an existing output_dir (only once the new tree is complete)
+  bool overwrite = false;          ///< replace an existing output_dir (only once the new tree is complete)
   SynthProfile profile;            ///< [synth] profile and its overrides ("comma": the real segment's car)
   std::vector<SynthDrive> drives;  ///< [[synth.drive]]; empty: one drive of road, profile, segments
   std::function<void(int segments_done, int segments_total)> progress;  ///< optional
-  std::string manifest_file;       ///< where the settings came from, named by validate's errors
+  std::string manifest_file;  ///< where the settings came from, named by validate's errors
 
   /// Reads [synth]: road, roads_dir, segments, segments_per_route, routes_per_chunk, seed,
   /// duration_s, overwrite, profile and its overrides (synth/profile.hpp), and [[synth.drive]]

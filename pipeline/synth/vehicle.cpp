@@ -61,7 +61,8 @@ DriveSimulator::DriveSimulator(const Road& road, VehicleParameters vehicle, Driv
       start_time_s_(start_time_s) {
   state_.t_s = start_time_s;
   state_.pose = cursor_.pose();
-  state_.speed_mps = std::min(cursor_.piece().speed_limit_mps, curve_speed_mps(cursor_.piece(), vehicle.max_lateral_accel_mps2));
+  state_.speed_mps = std::min(cursor_.piece().speed_limit_mps,
+                              curve_speed_mps(cursor_.piece(), vehicle.max_lateral_accel_mps2));
   state_.speed_mps = std::min(state_.speed_mps * speed_factor_mean_, allowed_speed_ahead_mps(1e9));
   lateral_offset_m_ = lane_offset_.value();
   state_.pose.east_m -= lateral_offset_m_ * std::sin(state_.pose.yaw_rad);
@@ -91,7 +92,8 @@ double DriveSimulator::allowed_speed_ahead_mps(double speed_mps) const {
   double allowed = 1e9;
   for (std::size_t visited = 0; visited <= pieces.size() && distance_m < horizon_m; ++visited) {
     const RoadPiece& piece = pieces[index];
-    const double limit = std::min(piece.speed_limit_mps, curve_speed_mps(piece, vehicle_.max_lateral_accel_mps2));
+    const double limit =
+        std::min(piece.speed_limit_mps, curve_speed_mps(piece, vehicle_.max_lateral_accel_mps2));
     const double to_start_m = std::max(0.0, distance_m);
     allowed = std::min(allowed, std::sqrt(limit * limit + 2.0 * decel * to_start_m));
     const double to_end_m = distance_m + piece.length_m;
@@ -109,7 +111,8 @@ double DriveSimulator::target_speed_mps() {
   if (stopped_for_s_ >= 0.0) return 0.0;
   const RoadPiece& piece = cursor_.piece();
   const double factor = speed_factor_mean_ + speed_factor_.value();
-  const double cruise = std::min(piece.speed_limit_mps, curve_speed_mps(piece, vehicle_.max_lateral_accel_mps2));
+  const double cruise =
+      std::min(piece.speed_limit_mps, curve_speed_mps(piece, vehicle_.max_lateral_accel_mps2));
   return std::min(cruise * factor, allowed_speed_ahead_mps(state_.speed_mps));
 }
 
@@ -138,11 +141,13 @@ void DriveSimulator::step(double dt_s) {
   // Longitudinal: proportional speed tracking, limited in acceleration and jerk.
   const double v_target = target_speed_mps();
   const double brake_limit = vehicle_.max_brake_mps2;
-  double accel_command =
-      std::clamp(driver_.speed_gain_1ps * (v_target - state_.speed_mps), -brake_limit, vehicle_.max_accel_mps2);
-  if (stopped_for_s_ >= 0.0 && state_.speed_mps > 0.0) accel_command = std::min(accel_command, -kStoppingDecelMps2);
+  double accel_command = std::clamp(driver_.speed_gain_1ps * (v_target - state_.speed_mps), -brake_limit,
+                                    vehicle_.max_accel_mps2);
+  if (stopped_for_s_ >= 0.0 && state_.speed_mps > 0.0)
+    accel_command = std::min(accel_command, -kStoppingDecelMps2);
   const double max_change = vehicle_.max_jerk_mps3 * dt_s;
-  double accel = state_.accel_forward_mps2 + std::clamp(accel_command - state_.accel_forward_mps2, -max_change, max_change);
+  double accel = state_.accel_forward_mps2 +
+                 std::clamp(accel_command - state_.accel_forward_mps2, -max_change, max_change);
   double speed = state_.speed_mps + accel * dt_s;
   if (speed <= 0.0) {
     speed = 0.0;
@@ -151,10 +156,12 @@ void DriveSimulator::step(double dt_s) {
 
   // Lateral: curvature feed-forward plus feedback on offset and heading, through a lagged steering.
   const double road_curvature = cursor_.curvature_1pm();
-  const double curvature_command = road_curvature + driver_.lane_gain_1pm2 * (lane_target_m - lateral_offset_m_) -
+  const double curvature_command = road_curvature +
+                                   driver_.lane_gain_1pm2 * (lane_target_m - lateral_offset_m_) -
                                    driver_.heading_gain_1pm * heading_error_rad_;
   const double wheel_command = std::atan(vehicle_.wheelbase_m * curvature_command);
-  double wheel = state_.road_wheel_angle_rad + (wheel_command - state_.road_wheel_angle_rad) * dt_s / vehicle_.steering_lag_s;
+  double wheel = state_.road_wheel_angle_rad +
+                 (wheel_command - state_.road_wheel_angle_rad) * dt_s / vehicle_.steering_lag_s;
   const double car_curvature = std::tan(wheel) / vehicle_.wheelbase_m;
   const double mean_speed = 0.5 * (speed + state_.speed_mps);
   const double yaw_rate = mean_speed * car_curvature;

@@ -16,23 +16,23 @@ namespace gnssguard::synth {
 struct VehicleParameters {
   double wheelbase_m = kWheelbaseM;
   double steering_ratio = kSteeringRatio;  ///< steering-wheel angle / road-wheel angle
-  double steering_lag_s = 0.15;          ///< first-order lag of the steering actuator (the driver's hands)
-  double max_accel_mps2 = 1.5;           ///< comfortable acceleration
-  double max_brake_mps2 = 3.0;           ///< firmest braking the driver uses
-  double planning_decel_mps2 = 1.2;      ///< deceleration the driver plans with before curves and stops
+  double steering_lag_s = 0.15;            ///< first-order lag of the steering actuator (the driver's hands)
+  double max_accel_mps2 = 1.5;             ///< comfortable acceleration
+  double max_brake_mps2 = 3.0;             ///< firmest braking the driver uses
+  double planning_decel_mps2 = 1.2;        ///< deceleration the driver plans with before curves and stops
   double max_jerk_mps3 = 2.0;
-  double max_lateral_accel_mps2 = 2.0;   ///< sets the speed in curves
+  double max_lateral_accel_mps2 = 2.0;  ///< sets the speed in curves
 };
 
 struct DriverParameters {
-  double speed_factor_mean_low = 0.92;   ///< each drive cruises at U(low, high) times the limit...
+  double speed_factor_mean_low = 0.92;  ///< each drive cruises at U(low, high) times the limit...
   double speed_factor_mean_high = 1.04;
-  double speed_factor_sigma = 0.03;      ///< ...with this Gauss-Markov variation
+  double speed_factor_sigma = 0.03;  ///< ...with this Gauss-Markov variation
   double speed_factor_tau_s = 30.0;
-  double speed_gain_1ps = 0.8;           ///< speed error to acceleration command
-  double lane_offset_sigma_m = 0.2;      ///< lateral wander around the lane centre
+  double speed_gain_1ps = 0.8;       ///< speed error to acceleration command
+  double lane_offset_sigma_m = 0.2;  ///< lateral wander around the lane centre
   double lane_offset_tau_s = 8.0;
-  double lane_gain_1pm2 = 0.01;          ///< lateral-offset feedback (settles over about 30 m)
+  double lane_gain_1pm2 = 0.01;  ///< lateral-offset feedback (settles over about 30 m)
   double heading_gain_1pm = 0.14;
   double stop_duration_min_s = 2.0;
   double stop_duration_max_s = 8.0;
@@ -42,13 +42,13 @@ struct DriverParameters {
 /// The true state of the car at one instant (boot-clock time), in the road origin's tangent plane.
 struct TrueState {
   double t_s = 0.0;
-  PlanePose pose;                    ///< rear-axle centre; yaw counter-clockwise from east
+  PlanePose pose;  ///< rear-axle centre; yaw counter-clockwise from east
   double speed_mps = 0.0;
   double accel_forward_mps2 = 0.0;
-  double yaw_rate_radps = 0.0;       ///< counter-clockwise positive
-  double road_wheel_angle_rad = 0.0; ///< left positive
-  double steering_wheel_angle_rad = 0.0; ///< road-wheel angle times the steering ratio
-  double pitch_rad = 0.0;            ///< nose up positive (road grade)
+  double yaw_rate_radps = 0.0;            ///< counter-clockwise positive
+  double road_wheel_angle_rad = 0.0;      ///< left positive
+  double steering_wheel_angle_rad = 0.0;  ///< road-wheel angle times the steering ratio
+  double pitch_rad = 0.0;                 ///< nose up positive (road grade)
 };
 
 /// Linear interpolation of the state at t_s (yaw interpolated on the shortest arc).

@@ -40,7 +40,8 @@ TEST(AlignSegment, CanSpeedAtAFixMatchesAHandInterpolation) {
   Eigen::Index j = 0;
   while (t[j + 1] < t_fix) ++j;
   const double weight = (t_fix - t[j]) / (t[j + 1] - t[j]);
-  const double expected = streams.can_speed.value(j, 0) * (1.0 - weight) + streams.can_speed.value(j + 1, 0) * weight;
+  const double expected =
+      streams.can_speed.value(j, 0) * (1.0 - weight) + streams.can_speed.value(j + 1, 0) * weight;
   EXPECT_NEAR(segment.can_speed_mps[fix], expected, 1e-12);
 }
 

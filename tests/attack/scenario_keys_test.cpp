@@ -21,7 +21,8 @@ using ::testing::StrEq;
 using ::testing::ThrowsMessage;
 
 std::vector<ScenarioPlan> plans_of(const std::string& scenario_lines) {
-  const Manifest manifest = Manifest::parse("[attack-inject]\n[[attack-inject.scenario]]\n" + scenario_lines, "m.toml");
+  const Manifest manifest =
+      Manifest::parse("[attack-inject]\n[[attack-inject.scenario]]\n" + scenario_lines, "m.toml");
   return read_scenarios(manifest.section("attack-inject"));
 }
 
@@ -51,12 +52,12 @@ TEST(ScenarioKeys, EveryTypeRejectsAKeyOfAnotherType) {
                                 : key == "anchor_route"                                     ? "true"
                                                                                             : "1.0";
       const std::string lines = type_lines(type) + fmt::format("{} = {}\n", key, value);
-      EXPECT_THAT([&] { plans_of(lines); },
-                  ThrowsMessage<ConfigError>(HasSubstr(fmt::format(
-                      "m.toml: attack-inject.scenario[0].{} (line ", key))))
+      EXPECT_THAT([&] { plans_of(lines); }, ThrowsMessage<ConfigError>(HasSubstr(fmt::format(
+                                                "m.toml: attack-inject.scenario[0].{} (line ", key))))
           << type << " with " << key;
-      EXPECT_THAT([&] { plans_of(lines); },
-                  ThrowsMessage<ConfigError>(HasSubstr(fmt::format("not a parameter of a {} scenario", type))))
+      EXPECT_THAT(
+          [&] { plans_of(lines); },
+          ThrowsMessage<ConfigError>(HasSubstr(fmt::format("not a parameter of a {} scenario", type))))
           << type << " with " << key;
       ++rejected;
     }
@@ -84,7 +85,8 @@ TEST(ScenarioKeys, ParametersGoToTheirType) {
   const auto& p = std::get<JumpParameters>(jump[0].spec.parameters);
   EXPECT_EQ(p.offset_m, 3.0);
   EXPECT_EQ(p.bearing_deg, 45.0);
-  const std::vector<ScenarioPlan> drift = plans_of("type = \"drift\"\ndirection = \"along\"\nrate_mps = [0.1, 0.2]\n");
+  const std::vector<ScenarioPlan> drift =
+      plans_of("type = \"drift\"\ndirection = \"along\"\nrate_mps = [0.1, 0.2]\n");
   ASSERT_EQ(drift.size(), 2u);
   EXPECT_EQ(std::get<DriftParameters>(drift[1].spec.parameters).rate_mps, 0.2);
   EXPECT_EQ(std::get<DriftParameters>(drift[1].spec.parameters).direction, DriftDirection::along);
@@ -92,14 +94,16 @@ TEST(ScenarioKeys, ParametersGoToTheirType) {
 }
 
 TEST(ScenarioKeys, AnUnknownKeyIsStillAnUnknownKey) {
-  EXPECT_THAT([] { plans_of("type = \"jump\"\nofset_m = 3.0\n"); },
-              ThrowsMessage<ConfigError>(StrEq("m.toml: attack-inject.scenario[0].ofset_m (line 4): unknown key")));
+  EXPECT_THAT(
+      [] { plans_of("type = \"jump\"\nofset_m = 3.0\n"); },
+      ThrowsMessage<ConfigError>(StrEq("m.toml: attack-inject.scenario[0].ofset_m (line 4): unknown key")));
 }
 
 TEST(ScenarioKeys, ARouteStartRuleWithoutARouteIsRejectedWhenParsed) {
-  EXPECT_THAT([] { plans_of("type = \"jump\"\nonset = \"route_start\"\n"); },
-              ThrowsMessage<ConfigError>(HasSubstr(
-                  "m.toml: attack-inject.scenario[0].onset (line 4): \"route_start\" rules need a route file")));
+  EXPECT_THAT(
+      [] { plans_of("type = \"jump\"\nonset = \"route_start\"\n"); },
+      ThrowsMessage<ConfigError>(HasSubstr(
+          "m.toml: attack-inject.scenario[0].onset (line 4): \"route_start\" rules need a route file")));
 }
 
 TEST(ScenarioKeys, SegmentIsAnIndexOrARuleParsedOnce) {
@@ -109,11 +113,13 @@ TEST(ScenarioKeys, SegmentIsAnIndexOrARuleParsedOnce) {
   EXPECT_EQ(given[0].spec.segment, 2u);
   EXPECT_EQ(plans_of(type_lines("route") + "segment = \"last_passing_route_start\"\n")[0].segment_rule,
             SegmentRule::last_passing_route_start);
-  EXPECT_THAT([] { plans_of("type = \"jump\"\nsegment = \"first\"\n"); },
-              ThrowsMessage<ConfigError>(StrEq("m.toml: attack-inject.scenario[0].segment (line 4): \"first\" is not "
-                                               "one of \"last\", \"last_passing_route_start\"")));
+  EXPECT_THAT(
+      [] { plans_of("type = \"jump\"\nsegment = \"first\"\n"); },
+      ThrowsMessage<ConfigError>(StrEq("m.toml: attack-inject.scenario[0].segment (line 4): \"first\" is not "
+                                       "one of \"last\", \"last_passing_route_start\"")));
   EXPECT_THAT([] { plans_of("type = \"jump\"\nsegment = -1\n"); },
-              ThrowsMessage<ConfigError>(HasSubstr("m.toml: attack-inject.scenario[0].segment (line 4): -1 is outside")));
+              ThrowsMessage<ConfigError>(
+                  HasSubstr("m.toml: attack-inject.scenario[0].segment (line 4): -1 is outside")));
 }
 
 TEST(ScenarioKeys, TypeNamesRoundTripThroughTheTable) {

@@ -13,7 +13,6 @@
 namespace gnssguard {
 namespace {
 
-
 double offset_m(const AlignedSegment& clean, const SpoofedTrack& fake, Eigen::Index i) {
   return haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], fake.lat_deg[i], fake.lon_deg[i]);
 }
@@ -63,7 +62,8 @@ TEST_F(Scenario, DurationEndsAttackAndRestoresCleanTrack) {
   Eigen::Index attacked = 0, expected = 0;
   for (auto flag : fake.attacked) attacked += flag;
   const double t0 = clean_.t_boot_s[fake.onset_fix];
-  for (Eigen::Index i = 0; i < clean_.fix_count(); ++i) expected += clean_.t_boot_s[i] >= t0 && clean_.t_boot_s[i] < t0 + 5.0;
+  for (Eigen::Index i = 0; i < clean_.fix_count(); ++i)
+    expected += clean_.t_boot_s[i] >= t0 && clean_.t_boot_s[i] < t0 + 5.0;
   EXPECT_EQ(attacked, expected);
   EXPECT_EQ(expected, 49);  // 50 epochs, one of them dropped
   const Eigen::Index after = fake.onset_fix + expected;
@@ -76,8 +76,8 @@ TEST_F(Scenario, JumpHasTheAskedOffsetAndBearing) {
   const SpoofedTrack fake = inject_attack(clean_, spec, nullptr);
   for (Eigen::Index i = fake.onset_fix; i < clean_.fix_count(); ++i) {
     ASSERT_NEAR(offset_m(clean_, fake, i), 7.5, 1e-6);
-    ASSERT_NEAR(initial_bearing_deg(clean_.lat_deg[i], clean_.lon_deg[i], fake.lat_deg[i], fake.lon_deg[i]), 250.0,
-                1e-4);
+    ASSERT_NEAR(initial_bearing_deg(clean_.lat_deg[i], clean_.lon_deg[i], fake.lat_deg[i], fake.lon_deg[i]),
+                250.0, 1e-4);
   }
 }
 
@@ -90,8 +90,9 @@ TEST_F(Scenario, DriftGrowsAtTheRate) {
   }
   // Across = to the right of the course.
   const Eigen::Index i = fake.onset_fix + 30;
-  const double side = wrap_deg(initial_bearing_deg(clean_.lat_deg[i], clean_.lon_deg[i], fake.lat_deg[i], fake.lon_deg[i]) -
-                               clean_.bearing_deg[i]);
+  const double side =
+      wrap_deg(initial_bearing_deg(clean_.lat_deg[i], clean_.lon_deg[i], fake.lat_deg[i], fake.lon_deg[i]) -
+               clean_.bearing_deg[i]);
   EXPECT_NEAR(side, 90.0, 1e-3);
 }
 
@@ -110,7 +111,8 @@ TEST_F(Scenario, RotateKeepsEveryStepLengthAndHeadingErrorGrowsAtRate) {
   const double t0 = clean_.t_boot_s[fake.onset_fix];
   for (Eigen::Index i = fake.onset_fix; i + 1 < clean_.fix_count(); ++i) {
     ASSERT_NEAR(step_m(fake.lat_deg, fake.lon_deg, i), step_m(clean_.lat_deg, clean_.lon_deg, i), 1e-3);
-    const double error = wrap_deg(course_deg(fake.lat_deg, fake.lon_deg, i) - course_deg(clean_.lat_deg, clean_.lon_deg, i));
+    const double error =
+        wrap_deg(course_deg(fake.lat_deg, fake.lon_deg, i) - course_deg(clean_.lat_deg, clean_.lon_deg, i));
     ASSERT_NEAR(wrap_deg(error - 4.0 * (clean_.t_boot_s[i] - t0)), 0.0, 1e-6) << i;
   }
   // Consistent spoofer: the reported speed is its own step length over dt.
@@ -122,14 +124,17 @@ TEST_F(Scenario, TurnByTurnSaturatesAtMaxAngleAndWrongTurnReachesItsAngle) {
   ScenarioSpec bend = spec_of(TurnByTurnParameters{.rate_degps = -10.0, .max_angle_deg = 25.0});
   const SpoofedTrack bent = inject_attack(clean_, bend, nullptr);
   const Eigen::Index late = bent.onset_fix + 60;
-  EXPECT_NEAR(wrap_deg(course_deg(bent.lat_deg, bent.lon_deg, late) - course_deg(clean_.lat_deg, clean_.lon_deg, late)),
+  EXPECT_NEAR(wrap_deg(course_deg(bent.lat_deg, bent.lon_deg, late) -
+                       course_deg(clean_.lat_deg, clean_.lon_deg, late)),
               -25.0, 1e-6);
   ScenarioSpec turn = spec_of(WrongTurnParameters{.angle_deg = 90.0, .turn_s = 4.0});
   const SpoofedTrack wrong = inject_attack(clean_, turn, nullptr);
   const Eigen::Index half = wrong.onset_fix + 20, done = wrong.onset_fix + 45;
-  EXPECT_NEAR(wrap_deg(course_deg(wrong.lat_deg, wrong.lon_deg, half) - course_deg(clean_.lat_deg, clean_.lon_deg, half)),
+  EXPECT_NEAR(wrap_deg(course_deg(wrong.lat_deg, wrong.lon_deg, half) -
+                       course_deg(clean_.lat_deg, clean_.lon_deg, half)),
               45.0, 1e-6);
-  EXPECT_NEAR(wrap_deg(course_deg(wrong.lat_deg, wrong.lon_deg, done) - course_deg(clean_.lat_deg, clean_.lon_deg, done)),
+  EXPECT_NEAR(wrap_deg(course_deg(wrong.lat_deg, wrong.lon_deg, done) -
+                       course_deg(clean_.lat_deg, clean_.lon_deg, done)),
               90.0, 1e-6);
 }
 
@@ -237,8 +242,9 @@ TEST_F(Scenario, RouteAttackWithoutRouteIsAnError) {
 TEST_F(Scenario, OnsetPastTheEndIsAnError) {
   ScenarioSpec spec = spec_of(JumpParameters{});
   spec.onset_s = 100.0;
-  EXPECT_THAT([&] { inject_attack(clean_, spec, nullptr); },
-              ::testing::ThrowsMessage<DataError>(::testing::HasSubstr("onset 100 s is past the last fix at 60 s")));
+  EXPECT_THAT(
+      [&] { inject_attack(clean_, spec, nullptr); },
+      ::testing::ThrowsMessage<DataError>(::testing::HasSubstr("onset 100 s is past the last fix at 60 s")));
 }
 
 ScenarioKeys manifest_keys() {
@@ -253,7 +259,8 @@ ScenarioKeys manifest_keys() {
 std::vector<LatLonDeg> straight_route(const AlignedSegment& clean, std::size_t vertices, double spacing_m) {
   std::vector<LatLonDeg> route;
   for (std::size_t k = 0; k < vertices; ++k) {
-    route.push_back(destination_point(clean.lat_deg[0], clean.lon_deg[0], 0.0, spacing_m * static_cast<double>(k)));
+    route.push_back(
+        destination_point(clean.lat_deg[0], clean.lon_deg[0], 0.0, spacing_m * static_cast<double>(k)));
   }
   return route;
 }
@@ -268,9 +275,11 @@ TEST_F(Scenario, OnsetPastTheLastFixIsAConfigErrorNamingTheManifestKey) {
   ScenarioSpec spec = spec_of(JumpParameters{});
   spec.onset_s = 100.0;
   EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 4, spec, nullptr, manifest_keys()); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
-                  "m.toml: attack-inject.scenario[2].onset_s (line 9): onset 100 s is past the last fix of segment 4 at 60.0 s")));
-  spec.onset_s = clean_.t_boot_s[clean_.fix_count() - 1] - clean_.t_boot_s[0];  // the last fix itself: one attacked fix
+              ::testing::ThrowsMessage<ConfigError>(
+                  ::testing::StrEq("m.toml: attack-inject.scenario[2].onset_s (line 9): onset 100 s is past "
+                                   "the last fix of segment 4 at 60.0 s")));
+  spec.onset_s =
+      clean_.t_boot_s[clean_.fix_count() - 1] - clean_.t_boot_s[0];  // the last fix itself: one attacked fix
   EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 4, spec, nullptr, manifest_keys()));
 }
 
@@ -281,9 +290,11 @@ TEST_F(Scenario, NaiveRouteWithMoreVerticesThanFixesLeftIsAConfigErrorNamingTheR
   EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 0, spec, &fits, manifest_keys()));
   const std::vector<LatLonDeg> too_long = straight_route(clean_, fixes_left + 1, 1.0);
   EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 0, spec, &too_long, manifest_keys()); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(fmt::format(
-                  "m.toml: attack-inject.scenario[2].route (line 8): the route has {} vertices (one per fix) but segment 0 "
-                  "has only {} fixes from the onset on", fixes_left + 1, fixes_left))));
+              ::testing::ThrowsMessage<ConfigError>(
+                  ::testing::HasSubstr(fmt::format("m.toml: attack-inject.scenario[2].route (line 8): the "
+                                                   "route has {} vertices (one per fix) but segment 0 "
+                                                   "has only {} fixes from the onset on",
+                                                   fixes_left + 1, fixes_left))));
 }
 
 TEST_F(Scenario, TrueSpeedRouteLongerThanTheDistanceDrivenIsAConfigError) {
@@ -292,26 +303,34 @@ TEST_F(Scenario, TrueSpeedRouteLongerThanTheDistanceDrivenIsAConfigError) {
   const std::vector<LatLonDeg> short_route = straight_route(clean_, 41, 10.0);  // 400 m
   EXPECT_NO_THROW(check_scenario_fits_segment(clean_, 0, spec, &short_route, manifest_keys()));
   const std::vector<LatLonDeg> long_route = straight_route(clean_, 101, 10.0);  // 1000 m
-  EXPECT_THAT([&] { check_scenario_fits_segment(clean_, 0, spec, &long_route, manifest_keys()); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
-                  "attack-inject.scenario[2].route (line 8): the route is 1000 m long but the car drives only")));
+  EXPECT_THAT(
+      [&] { check_scenario_fits_segment(clean_, 0, spec, &long_route, manifest_keys()); },
+      ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+          "attack-inject.scenario[2].route (line 8): the route is 1000 m long but the car drives only")));
 }
 
 TEST_F(Scenario, BadParametersNameTheManifestKeyWhenGivenOne) {
   ScenarioSpec spec = spec_of(StopParameters{.decel_mps2 = -2.0});
-  EXPECT_THAT([&] { spec.validate("m.toml", [](std::string_view key) { return fmt::format("attack-inject.scenario[0].{} (line 4)", key); }); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
-                  "m.toml: attack-inject.scenario[0].decel_mps2 (line 4): expected a finite value > 0, got -2")));
+  EXPECT_THAT(
+      [&] {
+        spec.validate("m.toml", [](std::string_view key) {
+          return fmt::format("attack-inject.scenario[0].{} (line 4)", key);
+        });
+      },
+      ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
+          "m.toml: attack-inject.scenario[0].decel_mps2 (line 4): expected a finite value > 0, got -2")));
   EXPECT_THAT([] { parse_attack_type("teleport", "attack-inject.scenario[0].type (line 2)", "m.toml"); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("m.toml: attack-inject.scenario[0].type (line 2): unknown attack type")));
+              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                  "m.toml: attack-inject.scenario[0].type (line 2): unknown attack type")));
 }
 
 TEST_F(Scenario, BadParametersAndNamesAreConfigErrors) {
   ScenarioSpec spec = spec_of(WrongTurnParameters{.turn_s = 0.0});
-  EXPECT_THAT([&] { spec.validate(); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("test.turn_s: expected a finite value > 0, got 0")));
+  EXPECT_THAT([&] { spec.validate(); }, ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr(
+                                            "test.turn_s: expected a finite value > 0, got 0")));
   EXPECT_THAT([] { parse_attack_type("teleport", "attack.type", "m.toml"); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("attack.type: unknown attack type 'teleport'")));
+              ::testing::ThrowsMessage<ConfigError>(
+                  ::testing::HasSubstr("attack.type: unknown attack type 'teleport'")));
   EXPECT_EQ(parse_attack_type("turn_by_turn", "type", "m.toml"), AttackType::turn_by_turn);
   EXPECT_EQ(to_string(AttackType::freeze), "freeze");
 }

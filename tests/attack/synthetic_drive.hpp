@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
 #include "core/vehicle_geometry.hpp"
 #include "geo/haversine.hpp"
+#include "schema/aligned_segment.hpp"
 
 namespace gnssguard::testing {
 
@@ -19,7 +19,7 @@ struct DriveOptions {
   double arc_end_s = 30.0;
   double arc_yaw_rate_radps = 0.1;  ///< clockwise heading rate on the arc
   double gyro_bias_radps = 0.0;
-  double position_noise_m = 0.0;  ///< white noise on each fix (east and north)
+  double position_noise_m = 0.0;                               ///< white noise on each fix (east and north)
   std::vector<int> dropped_epochs = {57, 123, 250, 290, 480};  ///< epoch numbers left out
   std::uint64_t seed = 7;
 };
@@ -39,7 +39,9 @@ inline AlignedSegment synthetic_drive(const DriveOptions& o = {}) {
     const double u2 = (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53;
     return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
   };
-  struct Fix { double t, lat, lon, heading; };
+  struct Fix {
+    double t, lat, lon, heading;
+  };
   std::vector<Fix> fixes;
   double lat = 37.72, lon = -122.47, heading_rad = 0.2;  // starts heading a little east of north
   const int epochs = static_cast<int>(std::lround(o.duration_s / kDt));
@@ -60,10 +62,10 @@ inline AlignedSegment synthetic_drive(const DriveOptions& o = {}) {
   const auto n = static_cast<Eigen::Index>(fixes.size());
   AlignedSegment seg;
   seg.source = "synthetic";
-  for (Eigen::VectorXd* v : {&seg.t_boot_s, &seg.t_utc_s, &seg.dt_s, &seg.lat_deg, &seg.lon_deg, &seg.gnss_speed_mps,
-                             &seg.bearing_deg, &seg.can_speed_mps, &seg.steering_deg, &seg.accel_forward_mps2,
-                             &seg.accel_right_mps2, &seg.accel_down_mps2, &seg.gyro_forward_radps,
-                             &seg.gyro_right_radps, &seg.gyro_down_radps}) {
+  for (Eigen::VectorXd* v : {&seg.t_boot_s, &seg.t_utc_s, &seg.dt_s, &seg.lat_deg, &seg.lon_deg,
+                             &seg.gnss_speed_mps, &seg.bearing_deg, &seg.can_speed_mps, &seg.steering_deg,
+                             &seg.accel_forward_mps2, &seg.accel_right_mps2, &seg.accel_down_mps2,
+                             &seg.gyro_forward_radps, &seg.gyro_right_radps, &seg.gyro_down_radps}) {
     v->setZero(n);
   }
   seg.gap.assign(n, 0);

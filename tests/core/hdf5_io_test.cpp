@@ -1,7 +1,6 @@
 // HDF5 writing and reading: round trips with units, atomic commit, and errors naming file and dataset.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -112,7 +111,8 @@ TEST(Hdf5Reader, MissingDatasetNamesFileAndPath) {
   const auto path = dir / "x.h5";
   {
     Hdf5Writer writer(path);
-    writer.write("/samples/features", Eigen::MatrixXd(Eigen::MatrixXd::Zero(2, 3)), {"1", {"a", "b", "c"}, ""});
+    writer.write("/samples/features", Eigen::MatrixXd(Eigen::MatrixXd::Zero(2, 3)),
+                 {"1", {"a", "b", "c"}, ""});
     writer.commit();
   }
   const Hdf5Reader reader(path);
@@ -126,7 +126,8 @@ TEST(Hdf5Reader, MissingDatasetNamesFileAndPath) {
     reader.read_matrix("/samples/features", 4);
     FAIL() << "no error";
   } catch (const DataError& error) {
-    EXPECT_EQ(std::string(error.what()), path.string() + ": /samples/features: expected 4 columns, found shape (2, 3)");
+    EXPECT_EQ(std::string(error.what()),
+              path.string() + ": /samples/features: expected 4 columns, found shape (2, 3)");
   }
 }
 

@@ -27,7 +27,8 @@ TEST(ManifestSection, ReturnsDefaultsForAbsentKeys) {
 }
 
 TEST(ManifestSection, ReadsGivenValuesAndAcceptsIntegersAsNumbers) {
-  const Manifest manifest = Manifest::parse("[train]\nlearning_rate = 0.01\nepochs = 100\ngamma = 2\nfeatures = [\"a\", \"b\"]\n", "m.toml");
+  const Manifest manifest = Manifest::parse(
+      "[train]\nlearning_rate = 0.01\nepochs = 100\ngamma = 2\nfeatures = [\"a\", \"b\"]\n", "m.toml");
   ManifestSection section = manifest.section("train");
   EXPECT_DOUBLE_EQ(section.number("learning_rate", 0.1), 0.01);
   EXPECT_EQ(section.integer("epochs", 1), 100);
@@ -36,10 +37,12 @@ TEST(ManifestSection, ReadsGivenValuesAndAcceptsIntegersAsNumbers) {
 }
 
 TEST(ManifestSection, UnknownKeyIsAnErrorNamingKeyAndLine) {
-  const Manifest manifest = Manifest::parse("[label]\nsplit = \"counts\"\ntrain_cuont = 4500\n", "paper.toml");
+  const Manifest manifest =
+      Manifest::parse("[label]\nsplit = \"counts\"\ntrain_cuont = 4500\n", "paper.toml");
   ManifestSection section = manifest.section("label");
   section.string("split", "counts");
-  EXPECT_EQ(config_error_text([&] { section.finish(); }), "paper.toml: label.train_cuont (line 3): unknown key");
+  EXPECT_EQ(config_error_text([&] { section.finish(); }),
+            "paper.toml: label.train_cuont (line 3): unknown key");
 }
 
 TEST(ManifestSection, WrongTypeNamesExpectedAndFound) {
@@ -59,7 +62,9 @@ TEST(ManifestSection, OutOfRangeNamesValueAndBounds) {
 TEST(ManifestSection, StringOutsideAllowedListsTheChoices) {
   const Manifest manifest = Manifest::parse("[ingest]\non_bad_segment = \"ignore\"\n", "m.toml");
   ManifestSection section = manifest.section("ingest");
-  EXPECT_EQ(config_error_text([&] { section.string("on_bad_segment", "fail", {"fail", "skip"}); }),
+  EXPECT_EQ(config_error_text([&] {
+              section.string("on_bad_segment", "fail", {"fail", "skip"});
+            }),
             "m.toml: ingest.on_bad_segment (line 2): \"ignore\" is not one of \"fail\", \"skip\"");
 }
 
@@ -69,7 +74,8 @@ TEST(Manifest, SyntaxErrorNamesLineAndColumn) {
 }
 
 TEST(Manifest, MissingFileIsAConfigErrorNamingIt) {
-  EXPECT_EQ(config_error_text([] { Manifest::load("/nonexistent/x.toml"); }), "/nonexistent/x.toml: cannot open manifest (no such file)");
+  EXPECT_EQ(config_error_text([] { Manifest::load("/nonexistent/x.toml"); }),
+            "/nonexistent/x.toml: cannot open manifest (no such file)");
 }
 
 TEST(ManifestSection, CanonicalTextIgnoresKeyOrderAndComments) {
@@ -81,7 +87,10 @@ TEST(ManifestSection, CanonicalTextIgnoresKeyOrderAndComments) {
 }
 
 TEST(ManifestSection, ArrayOfTablesGivesOneSectionEach) {
-  const Manifest manifest = Manifest::parse("[attack-inject]\n[[attack-inject.scenario]]\ntype = \"jump\"\n[[attack-inject.scenario]]\ntype = \"drift\"\n", "m.toml");
+  const Manifest manifest = Manifest::parse(
+      "[attack-inject]\n[[attack-inject.scenario]]\ntype = \"jump\"\n[[attack-inject.scenario]]\ntype = "
+      "\"drift\"\n",
+      "m.toml");
   ManifestSection section = manifest.section("attack-inject");
   auto scenarios = section.tables("scenario");
   ASSERT_EQ(scenarios.size(), 2u);

@@ -24,7 +24,8 @@ TEST(ParallelFor, RunsEveryIterationOnceAtTwoThreads) {
 TEST(ParallelFor, RethrowsAnExceptionThrownInsideTheLoopOnTheCallingThread) {
   omp_set_num_threads(2);
   const auto throw_at_seven = [](std::size_t i) {
-    if (i == 7) throw ConfigError("scenarios.toml", "attack-inject.scenario[7].onset_s", "past the end of the drive");
+    if (i == 7)
+      throw ConfigError("scenarios.toml", "attack-inject.scenario[7].onset_s", "past the end of the drive");
   };
   try {
     parallel_for(16, throw_at_seven);
@@ -56,7 +57,11 @@ TEST(ParallelForWithState, RunsEveryIterationOnceWithAStateOwnedByItsThread) {
   std::vector<int> runs(101, 0);
   std::atomic<int> states{0};
   parallel_for_with_state(
-      runs.size(), [&] { ++states; return Workspace{}; },
+      runs.size(),
+      [&] {
+        ++states;
+        return Workspace{};
+      },
       [&](Workspace& workspace, std::size_t i) {
         EXPECT_EQ(workspace.thread, omp_get_thread_num());
         runs[i] += 1;
@@ -72,7 +77,8 @@ TEST(ParallelForWithState, RethrowsAnExceptionThrownInsideTheLoopOnTheCallingThr
     if (i == 40) throw NumericError("model.h5", "/model/parameters", "prediction is NaN");
   };
   try {
-    parallel_for_with_state(64, [] { return Workspace{}; }, throw_at_forty);
+    parallel_for_with_state(
+        64, [] { return Workspace{}; }, throw_at_forty);
     FAIL() << "no exception reached the caller";
   } catch (const NumericError& error) {
     EXPECT_STREQ(error.what(), "model.h5: /model/parameters: prediction is NaN");
@@ -96,7 +102,11 @@ TEST(ParallelForWithState, InsideAParallelRegionRunsOnTheCallingThreadWithOneSta
   {
     const auto outer = static_cast<std::size_t>(omp_get_thread_num());
     parallel_for_with_state(
-        10, [&] { ++states[outer]; return Workspace{}; },
+        10,
+        [&] {
+          ++states[outer];
+          return Workspace{};
+        },
         [&](Workspace& workspace, std::size_t i) {
           EXPECT_EQ(workspace.thread, 0);  // the calling thread, alone in its own one-thread team
           runs[outer * 10 + i] += 1;

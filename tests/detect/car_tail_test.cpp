@@ -1,6 +1,8 @@
 // Thresholds that learn the car's tail: each route's factor comes from its own car's earlier routes
 // of the same kind, never lowers the design, and brings a car whose scores are heavier than the
 // design back to about the designed rate.
+#include "detection/thresholds/car_tail.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,11 +10,10 @@
 
 #include "core/error.hpp"
 #include "core/manifest.hpp"
-#include "detection/thresholds/car_tail.hpp"
-#include "detection/thresholds/designed_threshold.hpp"
-#include "detection/signals/detector_io.hpp"
 #include "detection/evaluation/detect_stage.hpp"
 #include "detection/evaluation/metrics.hpp"
+#include "detection/signals/detector_io.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
 
 namespace gnssguard {
 namespace {
@@ -28,10 +29,12 @@ DesignInputs one_per_hour() {
 }
 
 /// |N(0, 1)| x sigma at every fix: a score in sigmas whose null is `sigma` times too wide.
-ScoredSegment segment_of(const std::string& car, int route, int number, double sigma, std::mt19937& random, int kind = 0) {
+ScoredSegment segment_of(const std::string& car, int route, int number, double sigma, std::mt19937& random,
+                         int kind = 0) {
   std::normal_distribution<double> normal(0.0, 1.0);
   ScoredSegment segment;
-  segment.source = "/data/Chunk_1/" + car + "|2019-06-03--" + std::to_string(10 + route) + "-00-00/" + std::to_string(number);
+  segment.source = "/data/Chunk_1/" + car + "|2019-06-03--" + std::to_string(10 + route) + "-00-00/" +
+                   std::to_string(number);
   segment.kind = kind;
   segment.score.resize(kFixesPerSegment);
   for (Eigen::Index i = 0; i < kFixesPerSegment; ++i) segment.score[i] = std::abs(normal(random)) * sigma;
@@ -39,10 +42,12 @@ ScoredSegment segment_of(const std::string& car, int route, int number, double s
   return segment;
 }
 
-std::vector<ScoredSegment> car_routes(const std::string& car, int routes, double sigma, std::mt19937& random) {
+std::vector<ScoredSegment> car_routes(const std::string& car, int routes, double sigma,
+                                      std::mt19937& random) {
   std::vector<ScoredSegment> segments;
   for (int route = 0; route < routes; ++route) {
-    for (int number = 0; number < 10; ++number) segments.push_back(segment_of(car, route, number, sigma, random));
+    for (int number = 0; number < 10; ++number)
+      segments.push_back(segment_of(car, route, number, sigma, random));
   }
   return segments;
 }
@@ -64,8 +69,10 @@ double chi1_threshold() {
 }
 
 TEST(CarTail, TheCarIsTheDongleOfTheRouteFolder) {
-  EXPECT_EQ(car_of("/data/Chunk_1/0000000000000003|2019-06-03--20-10-18/5"), "/data/Chunk_1/0000000000000003");
-  EXPECT_EQ(car_of("/data/Chunk_1/0000000000000003|2019-06-04--00-22-45/0"), car_of("/data/Chunk_1/0000000000000003|2019-06-03--20-10-18/5"));
+  EXPECT_EQ(car_of("/data/Chunk_1/0000000000000003|2019-06-03--20-10-18/5"),
+            "/data/Chunk_1/0000000000000003");
+  EXPECT_EQ(car_of("/data/Chunk_1/0000000000000003|2019-06-04--00-22-45/0"),
+            car_of("/data/Chunk_1/0000000000000003|2019-06-03--20-10-18/5"));
   EXPECT_EQ(car_of("/data/drive/7"), "/data/drive");  // no dongle id: the route is the car
 }
 
@@ -95,15 +102,18 @@ TEST(CarTail, ACarThreeTimesNoisierThanTheDesignIsBroughtBackToAboutTheDesignedR
 TEST(CarTail, NeverLowersTheDesignForACarQuieterThanIt) {
   std::mt19937 random(8);
   const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 12, 0.5, random);
-  for (const CarTailScale& scale : car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test")) EXPECT_EQ(scale.scale, 1.0);
+  for (const CarTailScale& scale : car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test"))
+    EXPECT_EQ(scale.scale, 1.0);
 }
 
 TEST(CarTail, AnotherCarsHistoryIsNotUsed) {
   std::mt19937 random(9);
   std::vector<ScoredSegment> segments = car_routes("0000000000000001", 12, 3.0, random);
   const std::size_t second_car = segments.size();
-  for (const ScoredSegment& segment : car_routes("0000000000000002", 2, 1.0, random)) segments.push_back(segment);
-  const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+  for (const ScoredSegment& segment : car_routes("0000000000000002", 2, 1.0, random))
+    segments.push_back(segment);
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
   EXPECT_GT(scales[second_car - 1].scale, 2.0);
   EXPECT_EQ(scales[second_car].scale, 1.0);  // its own first route: no history of its own
   EXPECT_EQ(scales[second_car].history_hours, 0.0);
@@ -114,27 +124,31 @@ TEST(CarTail, EachKindOfLearningHasItsOwnHistory) {
   std::mt19937 random(10);
   std::vector<ScoredSegment> segments;
   for (int route = 0; route < 40; ++route) {
-    segments.push_back(segment_of("0000000000000003", route, 0, 3.0, random, 0));  // learnt on its own first stretch
-    for (int number = 1; number < 10; ++number) segments.push_back(segment_of("0000000000000003", route, number, 1.0, random, 2));
+    segments.push_back(
+        segment_of("0000000000000003", route, 0, 3.0, random, 0));  // learnt on its own first stretch
+    for (int number = 1; number < 10; ++number)
+      segments.push_back(segment_of("0000000000000003", route, number, 1.0, random, 2));
   }
-  const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
-  EXPECT_NEAR(scales[390].scale, 3.0, 0.9);  // route 39's first segment
-  EXPECT_LT(scales[391].scale, 1.3);         // and the rest of it
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+  EXPECT_NEAR(scales[390].scale, 3.0, 0.9);         // route 39's first segment
+  EXPECT_LT(scales[391].scale, 1.3);                // and the rest of it
   EXPECT_EQ(scales[391].scale, scales[399].scale);  // with over 2 h of history: one factor per route and kind
 }
 
 TEST(CarTail, AShortHistoryLearnsOnEverySegmentBeforeThisOne) {
   std::mt19937 random(11);
   const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 2, 3.0, random);
-  const std::vector<CarTailScale> scales = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
   EXPECT_EQ(scales[0].history_hours, 0.0);
   EXPECT_NEAR(scales[5].history_hours, 5.0 / 60.0, 1e-9);  // the first route's first five minutes
-  EXPECT_GT(scales[5].scale, 2.0);  // its largest score is already above the design
+  EXPECT_GT(scales[5].scale, 2.0);                         // its largest score is already above the design
 }
 
 TEST(CarTail, TheDesignedRateBoundsTheHistorysEventsAtNinetyFivePercent) {
-  EXPECT_EQ(events_bounded_by(1.0, 2.0), 0u);   // no event at all: 3.0 / 2 h is still above 1 per hour
-  EXPECT_EQ(events_bounded_by(1.0, 3.1), 0u);   // 4.74 / 3.1 h for one
+  EXPECT_EQ(events_bounded_by(1.0, 2.0), 0u);  // no event at all: 3.0 / 2 h is still above 1 per hour
+  EXPECT_EQ(events_bounded_by(1.0, 3.1), 0u);  // 4.74 / 3.1 h for one
   EXPECT_EQ(events_bounded_by(1.0, 4.8), 1u);
   const std::size_t twenty_hours = events_bounded_by(1.0, 20.0);
   EXPECT_GE(twenty_hours, 11u);
@@ -142,15 +156,21 @@ TEST(CarTail, TheDesignedRateBoundsTheHistorysEventsAtNinetyFivePercent) {
 }
 
 TEST(CarTail, TheManifestKeyNeedsADesignedRate) {
-  const DetectOptions defaults = DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
+  const DetectOptions defaults =
+      DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
   EXPECT_EQ(defaults.thresholds.threshold_learning, ThresholdLearning::none);
   const DetectOptions car = DetectOptions::from_manifest(
-      Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"car\"\n", "m.toml").section("detect"));
+      Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"car\"\n", "m.toml")
+          .section("detect"));
   EXPECT_EQ(car.thresholds.threshold_learning, ThresholdLearning::car);
-  EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\nthreshold_learning = \"car\"\n", "m.toml").section("detect")), ConfigError);
   EXPECT_THROW(DetectOptions::from_manifest(
-                   Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"drive\"\n", "m.toml").section("detect")),
+                   Manifest::parse("[detect]\nthreshold_learning = \"car\"\n", "m.toml").section("detect")),
                ConfigError);
+  EXPECT_THROW(
+      DetectOptions::from_manifest(
+          Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nthreshold_learning = \"drive\"\n", "m.toml")
+              .section("detect")),
+      ConfigError);
 }
 
 }  // namespace

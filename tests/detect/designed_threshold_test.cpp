@@ -39,7 +39,8 @@ DesignInputs validation(const Eigen::VectorXd& score, double rate_per_hour) {
 TEST(DesignedThreshold, TailDesignHoldsItsRateOnScoresItWasNotSetOn) {
   // |N(0,1)| at 10 Hz: 5 validation hours, rate 20 per hour; the exact threshold has
   // 36000 x 2 (1 - Phi(x)) = 20, x = 3.45. Then 20 fresh hours: events within their 95 % Poisson band.
-  const double designed = design_threshold(ThresholdDesign{}, validation(normal_scores(5.0, 1), 20.0), "half_normal");
+  const double designed =
+      design_threshold(ThresholdDesign{}, validation(normal_scores(5.0, 1), 20.0), "half_normal");
   EXPECT_NEAR(designed, normal_upper_quantile(20.0 / kFixesPerHour / 2.0), 0.12);
   const Eigen::VectorXd test = normal_scores(20.0, 2);
   std::vector<std::uint8_t> alarm(static_cast<std::size_t>(test.size()));
@@ -80,7 +81,8 @@ TEST(DesignedThreshold, ChiSquareDesignIsTheQuantileAtThePerFixTail) {
   DesignInputs inputs;
   inputs.false_alarms_per_hour = 1.0;
   inputs.fixes_per_hour = kFixesPerHour;
-  EXPECT_DOUBLE_EQ(design_threshold(design, inputs, "nis"), chi_square_upper_quantile(1.0 / kFixesPerHour, 20.0));
+  EXPECT_DOUBLE_EQ(design_threshold(design, inputs, "nis"),
+                   chi_square_upper_quantile(1.0 / kFixesPerHour, 20.0));
 }
 
 TEST(DesignedThreshold, CusumDesignGivesTheRunLengthOfTheRate) {

@@ -1,16 +1,17 @@
 // compute_detection on a synthetic drive: one result row per (scenario, detector), and an error
 // inside the parallel scenario loop reaches the caller as the stage's error.
+#include "detection/evaluation/detection.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "core/manifest.hpp"
 #include "detection/evaluation/detect_stage.hpp"
-#include "detection/evaluation/detection.hpp"
+#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "stats/distributions.hpp"
 #include "support/test_support.hpp"
 
@@ -53,7 +54,8 @@ TEST(ComputeDetection, GivesOneResultRowPerScenarioAndDetector) {
   ASSERT_EQ(result.detectors.size(), 2u);
   ASSERT_EQ(result.scenarios.size(), 2u);
   EXPECT_EQ(result.results.values.rows(), 4);
-  EXPECT_EQ(result.result_scenario, (std::vector<std::string>{"shifted", "shifted", "shifted_late", "shifted_late"}));
+  EXPECT_EQ(result.result_scenario,
+            (std::vector<std::string>{"shifted", "shifted", "shifted_late", "shifted_late"}));
   EXPECT_EQ(result.result_detector, (std::vector<std::string>{"paper", "cusum", "paper", "cusum"}));
   EXPECT_TRUE(result.detectors[1].drift_m.has_value());
   EXPECT_EQ(result.clean.size(), 2u);
@@ -89,11 +91,14 @@ TEST(ComputeDetection, ADesignedRateSetsAndRecordsEveryThresholdButThePapers) {
   EXPECT_TRUE(std::isnan(result.detectors[0].designed_false_alarms_per_hour));  // the paper's gamma
   for (std::size_t d = 1; d < result.detectors.size(); ++d) {
     EXPECT_EQ(result.detectors[d].designed_false_alarms_per_hour, 1.0) << result.detectors[d].id;
-    EXPECT_THAT(result.detectors[d].threshold_rule, ::testing::StartsWith("designed 1/h")) << result.detectors[d].id;
+    EXPECT_THAT(result.detectors[d].threshold_rule, ::testing::StartsWith("designed 1/h"))
+        << result.detectors[d].id;
     EXPECT_TRUE(std::isfinite(result.detectors[d].threshold)) << result.detectors[d].id;
   }
   for (const CleanFalseAlarms& clean : result.clean) {
-    EXPECT_NEAR(clean.false_alarms_per_hour_upper95, poisson_rate_upper_bound(static_cast<std::size_t>(clean.alarm_events), clean.clean_hours), 1e-9);
+    EXPECT_NEAR(clean.false_alarms_per_hour_upper95,
+                poisson_rate_upper_bound(static_cast<std::size_t>(clean.alarm_events), clean.clean_hours),
+                1e-9);
   }
 }
 
@@ -135,13 +140,16 @@ TEST(ComputeDetection, DesignedRateUpperBoundAndControlRoundTripThroughDetectH5)
   EXPECT_EQ(read.detectors[1].designed_false_alarms_per_hour, 5.0);
   EXPECT_EQ(read.clean[1].false_alarms_per_hour_upper95, result.clean[1].false_alarms_per_hour_upper95);
   EXPECT_TRUE(std::isfinite(read.clean[1].false_alarms_per_hour_upper95));
-  for (const ScenarioRecord& scenario : read.scenarios) EXPECT_EQ(scenario.control, scenario.id == "control") << scenario.id;  // member order
+  for (const ScenarioRecord& scenario : read.scenarios)
+    EXPECT_EQ(scenario.control, scenario.id == "control") << scenario.id;  // member order
 }
 
 TEST(DetectOptions, ADesignedRateAndAThresholdRuleTogetherAreAConfigError) {
-  const Manifest both = Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nmotion_threshold_rule = \"max\"\n", "m.toml");
+  const Manifest both =
+      Manifest::parse("[detect]\nfalse_alarms_per_hour = 1.0\nmotion_threshold_rule = \"max\"\n", "m.toml");
   EXPECT_THROW(DetectOptions::from_manifest(both.section("detect")), ConfigError);
-  const Manifest designed = Manifest::parse("[detect]\nfalse_alarms_per_hour = 2.0\ntail_base_percentile = 95.0\n", "m.toml");
+  const Manifest designed =
+      Manifest::parse("[detect]\nfalse_alarms_per_hour = 2.0\ntail_base_percentile = 95.0\n", "m.toml");
   const DetectOptions options = DetectOptions::from_manifest(designed.section("detect"));
   EXPECT_EQ(options.thresholds.false_alarms_per_hour, 2.0);
   EXPECT_EQ(options.thresholds.tail_base_percentile, 95.0);

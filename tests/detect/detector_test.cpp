@@ -6,9 +6,9 @@
 
 #include "attack/scenario.hpp"
 #include "attack/synthetic_drive.hpp"
-#include "detection/evaluation/metrics.hpp"
 #include "detection/detectors/motion/motion_detectors.hpp"
 #include "detection/detectors/step_distance/step_detectors.hpp"
+#include "detection/evaluation/metrics.hpp"
 #include "detection/thresholds/threshold_rule.hpp"
 
 namespace gnssguard {
@@ -31,7 +31,9 @@ DetectorInput spoofed_input(const AlignedSegment& s, const SpoofedTrack& fake) {
   return make_detector_input(s, fake.lat_deg, fake.lon_deg, nominal_step_prediction(s));
 }
 
-std::size_t alarm_count(const DetectorOutput& out) { return std::count(out.alarm.begin(), out.alarm.end(), 1); }
+std::size_t alarm_count(const DetectorOutput& out) {
+  return std::count(out.alarm.begin(), out.alarm.end(), 1);
+}
 
 testing::DriveOptions noisy(std::uint64_t seed) {
   testing::DriveOptions o;
@@ -78,8 +80,9 @@ TEST(StepDetector, DroppedEpochsNeverAlarmWhenSkippedOrScaledButDoWhenIgnored) {
   scale.gap_policy = GapPolicy::scale_prediction;
   as_is.gap_policy = GapPolicy::as_is;
   // Threshold from another clean drive, whose gap steps are skipped.
-  const double threshold = calibrate_threshold(step_residuals_m(clean_input(testing::synthetic_drive(noisy(2))), skip).cwiseAbs(),
-                                               parse_threshold_rule("max*1.5"));
+  const double threshold =
+      calibrate_threshold(step_residuals_m(clean_input(testing::synthetic_drive(noisy(2))), skip).cwiseAbs(),
+                          parse_threshold_rule("max*1.5"));
   EXPECT_LT(threshold, 0.2);
   EXPECT_EQ(alarm_count(run_calibrated_detector(input, skip, threshold)), 0u);
   EXPECT_EQ(alarm_count(run_calibrated_detector(input, scale, threshold)), 0u);
@@ -91,16 +94,17 @@ TEST(StepDetector, CusumCatchesSlowDriftTheStepThresholdMisses) {
   const AlignedSegment validation = testing::synthetic_drive(noisy(2));
   const AlignedSegment clean = testing::synthetic_drive(noisy(3));
   const StepResidualOptions steps;
-  const CusumOptions cusum = calibrate_cusum({clean_input(validation)}, steps, parse_threshold_rule("percentile:80"),
-                                             parse_threshold_rule("max*1.5"));
+  const CusumOptions cusum =
+      calibrate_cusum({clean_input(validation)}, steps, parse_threshold_rule("percentile:80"),
+                      parse_threshold_rule("max*1.5"));
   EXPECT_EQ(alarm_count(run_cusum_detector(clean_input(clean), cusum)), 0u);
 
   // 2 cm more per step
   ScenarioSpec spec = scenario(DriftParameters{.rate_mps = 0.2, .direction = DriftDirection::along}, 10.0);
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
   const DetectorInput input = spoofed_input(clean, fake);
-  const double step_threshold =
-      calibrate_threshold(step_residuals_m(clean_input(validation), steps).cwiseAbs(), parse_threshold_rule("max*1.5"));
+  const double step_threshold = calibrate_threshold(
+      step_residuals_m(clean_input(validation), steps).cwiseAbs(), parse_threshold_rule("max*1.5"));
   const AttackDetection step = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake,
                                             run_calibrated_detector(input, steps, step_threshold).alarm);
   const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake,
@@ -119,8 +123,10 @@ struct MotionThresholds {
 
 MotionThresholds calibrate_motion(const AlignedSegment& validation, const MotionOptions& options) {
   const DetectorInput input = clean_input(validation);
-  return {calibrate_threshold(run_displacement_detector(input, options, 0).score, parse_threshold_rule("max*1.5")),
-          calibrate_threshold(run_heading_detector(input, options, 0).score, parse_threshold_rule("max*1.5"))};
+  return {
+      calibrate_threshold(run_displacement_detector(input, options, 0).score,
+                          parse_threshold_rule("max*1.5")),
+      calibrate_threshold(run_heading_detector(input, options, 0).score, parse_threshold_rule("max*1.5"))};
 }
 
 TEST(MotionDetector, GyroBiasAndSpeedScaleAreRecoveredFromATrustedStretch) {
@@ -133,7 +139,8 @@ TEST(MotionDetector, GyroBiasAndSpeedScaleAreRecoveredFromATrustedStretch) {
 
 TEST(MotionDetector, CleanDriveWithArcAndGapsRaisesNoAlarm) {
   MotionOptions options;
-  options.gyro_bias_radps = estimate_gyro_bias_radps(clean_input(testing::synthetic_drive(noisy(2))), options, 0, 190);
+  options.gyro_bias_radps =
+      estimate_gyro_bias_radps(clean_input(testing::synthetic_drive(noisy(2))), options, 0, 190);
   const MotionThresholds thresholds = calibrate_motion(testing::synthetic_drive(noisy(2)), options);
   const DetectorInput input = clean_input(testing::synthetic_drive(noisy(5)));
   // Scores are in sigmas of the noise model: the clean maximum (x 1.5) stays within 4 sigma.
@@ -170,11 +177,12 @@ TEST(MotionDetector, SteeringModelReplacesAMissingGyro) {
   ASSERT_FALSE(clean_in.has_gyro());
   const double threshold = calibrate_threshold(run_heading_detector(clean_input(clean), options, 0).score,
                                                parse_threshold_rule("max"));
-  EXPECT_LT(threshold, 4.0);  // sigmas: the arc's 5.7 deg/s is followed
+  EXPECT_LT(threshold, 4.0);                                  // sigmas: the arc's 5.7 deg/s is followed
   ScenarioSpec spec = scenario(OvershootParameters{}, 19.5);  // straight on while the car takes the arc
   const SpoofedTrack fake = inject_attack(clean, spec, nullptr);
-  const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake,
-                                         run_heading_detector(spoofed_input(clean, fake), options, 1.5 * threshold).alarm);
+  const AttackDetection d =
+      score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake,
+                   run_heading_detector(spoofed_input(clean, fake), options, 1.5 * threshold).alarm);
   EXPECT_TRUE(d.detected);
   EXPECT_LT(d.time_to_detect_s, 2.0);
 }
@@ -186,10 +194,12 @@ TEST(MotionDetector, StopAttackIsCaughtByDisplacementOnceTheFakeHasSlowedAndWhil
   MotionOptions options;
   options.gyro_bias_radps = 5e-4;
   const MotionThresholds thresholds = calibrate_motion(testing::synthetic_drive(noisy(2)), options);
-  const DetectorOutput out = run_displacement_detector(spoofed_input(clean, fake), options, thresholds.displacement_m);
+  const DetectorOutput out =
+      run_displacement_detector(spoofed_input(clean, fake), options, thresholds.displacement_m);
   const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake, out.alarm);
   EXPECT_TRUE(d.detected);
-  EXPECT_LT(d.time_to_detect_s, 1.0);  // 0.5 s: by then the fake is about 0.4 m (3 m/s^2 x 0.5 s^2 / 2) behind
+  EXPECT_LT(d.time_to_detect_s,
+            1.0);  // 0.5 s: by then the fake is about 0.4 m (3 m/s^2 x 0.5 s^2 / 2) behind
   // The fake stands still from about 4 s after the onset (12-14 m/s at 3 m/s^2).
   EXPECT_EQ(fake.speed_mps[fake.onset_fix + 200], 0.0);
   EXPECT_EQ(out.alarm[fake.onset_fix + 200], 1);
@@ -202,7 +212,8 @@ TEST(MotionDetector, FreezeAttackIsCaughtByDisplacementAtOnceAndWhileTheFakeStan
   MotionOptions options;
   options.gyro_bias_radps = 5e-4;
   const MotionThresholds thresholds = calibrate_motion(testing::synthetic_drive(noisy(2)), options);
-  const DetectorOutput out = run_displacement_detector(spoofed_input(clean, fake), options, thresholds.displacement_m);
+  const DetectorOutput out =
+      run_displacement_detector(spoofed_input(clean, fake), options, thresholds.displacement_m);
   const AttackDetection d = score_attack(clean.t_boot_s, clean.lat_deg, clean.lon_deg, fake, out.alarm);
   EXPECT_TRUE(d.detected);
   EXPECT_LT(d.time_to_detect_s, 0.15);

@@ -27,7 +27,8 @@ SplitEvaluationRecord split_with_max(const std::string& name, double max_m) {
   return split;
 }
 
-std::filesystem::path evaluate_file_with(const testing::ScratchDir& dir, std::vector<SplitEvaluationRecord> splits) {
+std::filesystem::path evaluate_file_with(const testing::ScratchDir& dir,
+                                         std::vector<SplitEvaluationRecord> splits) {
   EvaluateResult result;
   result.splits = std::move(splits);
   result.primary_split = "test";
@@ -37,7 +38,8 @@ std::filesystem::path evaluate_file_with(const testing::ScratchDir& dir, std::ve
 
 TEST(EvaluateThresholdTerms, ComeFromTheValidationSplit) {
   const testing::ScratchDir dir("terms-validation");
-  const auto path = evaluate_file_with(dir, {split_with_max("validation", 0.04), split_with_max("test", 0.09)});
+  const auto path =
+      evaluate_file_with(dir, {split_with_max("validation", 0.04), split_with_max("test", 0.09)});
   EXPECT_EQ(read_evaluate_threshold_terms(path).term_m("max"), 0.04);
 }
 

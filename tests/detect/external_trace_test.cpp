@@ -9,8 +9,8 @@
 
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
-#include "io/kml_route.hpp"
 #include "io/hdf5_writer.hpp"
+#include "io/kml_route.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 std::vector<LatLonDeg> spoofed_from_onset(const SpoofedTrack& track) {
   std::vector<LatLonDeg> route;
-  for (Eigen::Index i = track.onset_fix; i < track.lat_deg.size(); ++i) route.push_back({track.lat_deg[i], track.lon_deg[i]});
+  for (Eigen::Index i = track.onset_fix; i < track.lat_deg.size(); ++i)
+    route.push_back({track.lat_deg[i], track.lon_deg[i]});
   return route;
 }
 
@@ -70,27 +71,32 @@ TEST(ExternalTrace, ShortRouteIsOneVertexPerFixThenTheReceiverIsCleanAgain) {
     }
   }
   // The reported speed is the fake's own step / dt: 0.0001 deg of latitude (11.1 m) per 0.1 s.
-  EXPECT_NEAR(track.speed_mps[100], haversine_distance_m(37.73, -122.46, 37.7301, -122.46) / drive.dt_s[100], 1e-9);
+  EXPECT_NEAR(track.speed_mps[100], haversine_distance_m(37.73, -122.46, 37.7301, -122.46) / drive.dt_s[100],
+              1e-9);
 }
 
 TEST(ExternalTrace, RouteLongerThanTheRestOfTheSegmentIsAnErrorNamingTheFile) {
   const AlignedSegment drive = testing::synthetic_drive();
   std::vector<LatLonDeg> route;
   for (int k = 0; k < 50; ++k) route.push_back({37.73 + 1e-5 * k, -122.46});
-  const std::string message = error_text([&] { route_trace_track(drive, route, drive.fix_count() - 20, "long.gpx"); });
+  const std::string message =
+      error_text([&] { route_trace_track(drive, route, drive.fix_count() - 20, "long.gpx"); });
   EXPECT_NE(message.find("long.gpx"), std::string::npos) << message;
   EXPECT_NE(message.find("50 vertices"), std::string::npos) << message;
   EXPECT_NE(message.find("20 fixes"), std::string::npos) << message;
-  EXPECT_THROW(route_trace_track(drive, {{37.73, -122.46}}, 10, "one.kml"), DataError);  // fewer than 2 vertices
+  EXPECT_THROW(route_trace_track(drive, {{37.73, -122.46}}, 10, "one.kml"),
+               DataError);  // fewer than 2 vertices
 }
 
 TEST(ExternalTrace, OnsetIsTheFixNearestTheFirstVertexUnlessGivenAndFarStartsAreRefused) {
   const AlignedSegment drive = testing::synthetic_drive();
-  const std::vector<LatLonDeg> on_road = {{drive.lat_deg[250], drive.lon_deg[250]}, {drive.lat_deg[251], drive.lon_deg[251]}};
+  const std::vector<LatLonDeg> on_road = {{drive.lat_deg[250], drive.lon_deg[250]},
+                                          {drive.lat_deg[251], drive.lon_deg[251]}};
   EXPECT_EQ(route_trace_onset_fix(drive, on_road, std::nullopt, "r.kml"), 250);
   EXPECT_EQ(route_trace_onset_fix(drive, on_road, 0.0, "r.kml"), 0);
   const std::vector<LatLonDeg> elsewhere = {{38.5, -121.0}, {38.5001, -121.0}};
-  const std::string message = error_text([&] { route_trace_onset_fix(drive, elsewhere, std::nullopt, "far.kml"); });
+  const std::string message =
+      error_text([&] { route_trace_onset_fix(drive, elsewhere, std::nullopt, "far.kml"); });
   EXPECT_NE(message.find("far.kml"), std::string::npos) << message;
   EXPECT_NE(message.find("--onset-s"), std::string::npos) << message;
   EXPECT_THROW(route_trace_onset_fix(drive, on_road, 1000.0, "r.kml"), DataError);  // past the last fix
@@ -100,10 +106,13 @@ TEST(ExternalTrace, RouteFileWithOutOfRangeCoordinatesIsAnErrorNamingTheFile) {
   const AlignedSegment drive = testing::synthetic_drive();
   testing::ScratchDir dir("trace");
   std::ofstream(dir / "bad.csv") << "lat,lon\n37.73,-122.46\n97.0,-122.46\n";
-  const std::string message = error_text([&] { read_external_trace({dir / "bad.csv", 0, 20.0, ""}, {drive}); });
+  const std::string message = error_text([&] {
+    read_external_trace({dir / "bad.csv", 0, 20.0, ""}, {drive});
+  });
   EXPECT_NE(message.find("bad.csv"), std::string::npos) << message;
-  EXPECT_THROW(read_external_trace({dir / "bad.csv", std::nullopt, 20.0, ""}, {drive}), ConfigError);  // no segment
-  EXPECT_THROW(read_external_trace({dir / "bad.csv", 3, 20.0, ""}, {drive}), ConfigError);             // no such segment
+  EXPECT_THROW(read_external_trace({dir / "bad.csv", std::nullopt, 20.0, ""}, {drive}),
+               ConfigError);                                                                // no segment
+  EXPECT_THROW(read_external_trace({dir / "bad.csv", 3, 20.0, ""}, {drive}), ConfigError);  // no such segment
   EXPECT_THROW(read_external_trace({dir / "missing.kml", 0, 20.0, ""}, {drive}), DataError);
 }
 
@@ -128,13 +137,14 @@ TEST(ExternalTrace, AttackLayoutFileReadsBackItsTrackWithoutTheOptionalDatasets)
   const AlignedSegment drive = testing::synthetic_drive();
   const SpoofedTrack injected = rotate_attack(drive);
   testing::ScratchDir dir("trace");
-  const std::vector<ScenarioTrack> traces =
-      read_external_trace({write_attack_layout(dir / "mine.h5", drive, injected), std::nullopt, std::nullopt, ""}, {drive});
+  const std::vector<ScenarioTrack> traces = read_external_trace(
+      {write_attack_layout(dir / "mine.h5", drive, injected), std::nullopt, std::nullopt, ""}, {drive});
   ASSERT_EQ(traces.size(), 1u);
   EXPECT_EQ(traces[0].name, "trace:mine/mine");
   EXPECT_EQ(traces[0].track.lat_deg, injected.lat_deg);
   EXPECT_EQ(traces[0].track.onset_fix, injected.onset_fix);
-  EXPECT_TRUE(traces[0].track.speed_mps.isApprox(injected.speed_mps, 1e-9));  // computed as inject_attack does
+  EXPECT_TRUE(
+      traces[0].track.speed_mps.isApprox(injected.speed_mps, 1e-9));  // computed as inject_attack does
   // Segment and onset belong to the file: giving them is a mistake, not silently ignored.
   EXPECT_THROW(read_external_trace({dir / "mine.h5", 0, std::nullopt, ""}, {drive}), ConfigError);
 }
@@ -143,17 +153,21 @@ TEST(ExternalTrace, AttackLayoutFilesWithTheWrongLayoutAreErrorsNamingFileAndDat
   const AlignedSegment drive = testing::synthetic_drive();
   const SpoofedTrack injected = rotate_attack(drive);
   testing::ScratchDir dir("trace");
-  auto message_for = [&](const std::string& name, const std::function<void(Hdf5Writer&, Eigen::VectorXd&)>& spoil) {
+  auto message_for = [&](const std::string& name,
+                         const std::function<void(Hdf5Writer&, Eigen::VectorXd&)>& spoil) {
     const fs::path file = write_attack_layout(dir / name, drive, injected, spoil);
     return error_text([&] { read_attack_tracks(file, {drive}); });
   };
-  const std::string short_trace = message_for("short.h5", [](Hdf5Writer&, Eigen::VectorXd& lat) { lat.conservativeResize(lat.size() - 5); });
+  const std::string short_trace = message_for(
+      "short.h5", [](Hdf5Writer&, Eigen::VectorXd& lat) { lat.conservativeResize(lat.size() - 5); });
   EXPECT_NE(short_trace.find("short.h5"), std::string::npos) << short_trace;
   EXPECT_NE(short_trace.find("/scenarios/0/spoofed_lat_deg"), std::string::npos) << short_trace;
-  const std::string out_of_range = message_for("range.h5", [](Hdf5Writer&, Eigen::VectorXd& lat) { lat[300] = 91.0; });
+  const std::string out_of_range =
+      message_for("range.h5", [](Hdf5Writer&, Eigen::VectorXd& lat) { lat[300] = 91.0; });
   EXPECT_NE(out_of_range.find("range.h5"), std::string::npos) << out_of_range;
   EXPECT_NE(out_of_range.find("fix 300"), std::string::npos) << out_of_range;
-  const std::string not_a_number = message_for("nan.h5", [](Hdf5Writer&, Eigen::VectorXd& lat) { lat[10] = NAN; });
+  const std::string not_a_number =
+      message_for("nan.h5", [](Hdf5Writer&, Eigen::VectorXd& lat) { lat[10] = NAN; });
   EXPECT_NE(not_a_number.find("fix 10"), std::string::npos) << not_a_number;
 
   AlignedSegment other_drive = drive;

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
+#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "stats/distributions.hpp"
 
 namespace gnssguard {
@@ -62,7 +62,8 @@ TEST(CleanFalseAlarms, RateComesWithItsExactPoissonUpperBound) {
 
 TEST(NoAttackControl, AZeroOffsetTrackIsAControlAndAHalfMetreJumpIsNot) {
   const AlignedSegment drive = testing::synthetic_drive();
-  SpoofedTrack track{drive.lat_deg, drive.lon_deg, drive.gnss_speed_mps, std::vector<std::uint8_t>(static_cast<std::size_t>(drive.fix_count()), 0), 10};
+  SpoofedTrack track{drive.lat_deg, drive.lon_deg, drive.gnss_speed_mps,
+                     std::vector<std::uint8_t>(static_cast<std::size_t>(drive.fix_count()), 0), 10};
   for (std::size_t i = 10; i < track.attacked.size(); ++i) track.attacked[i] = 1;
   EXPECT_TRUE(is_no_attack_control(track, drive));
   track.lat_deg[20] += 0.5 / 111320.0;  // half a metre north at one fix

@@ -27,23 +27,34 @@ ModelSettingsSource source(const std::string& key) { return {"m.toml", key, "run
 
 TEST(GapPolicyForModel, UnsetIsDerivedFromTheModelsFeatures) {
   EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kWithDt, source("")), GapPolicy::as_is);
-  EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kPaperFeatures, source("")), GapPolicy::scale_prediction);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kPaperFeatures, source("")),
+            GapPolicy::scale_prediction);
 }
 
 TEST(GapPolicyForModel, ASettingThatFitsTheModelIsKept) {
-  EXPECT_EQ(gap_policy_for_model(GapPolicy::as_is, kWithDt, source("detect.gap_policy (line 2)")), GapPolicy::as_is);
-  EXPECT_EQ(gap_policy_for_model(GapPolicy::skip, kWithDt, source("detect.gap_policy (line 2)")), GapPolicy::skip);
-  EXPECT_EQ(gap_policy_for_model(GapPolicy::scale_prediction, kPaperFeatures, source("detect.gap_policy (line 2)")), GapPolicy::scale_prediction);
-  EXPECT_EQ(gap_policy_for_model(GapPolicy::skip, kPaperFeatures, source("detect.gap_policy (line 2)")), GapPolicy::skip);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::as_is, kWithDt, source("detect.gap_policy (line 2)")),
+            GapPolicy::as_is);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::skip, kWithDt, source("detect.gap_policy (line 2)")),
+            GapPolicy::skip);
+  EXPECT_EQ(
+      gap_policy_for_model(GapPolicy::scale_prediction, kPaperFeatures, source("detect.gap_policy (line 2)")),
+      GapPolicy::scale_prediction);
+  EXPECT_EQ(gap_policy_for_model(GapPolicy::skip, kPaperFeatures, source("detect.gap_policy (line 2)")),
+            GapPolicy::skip);
 }
 
 TEST(GapPolicyForModel, AContradictorySettingIsAConfigErrorNamingTheKeyAndModel) {
-  EXPECT_THAT([] { gap_policy_for_model(GapPolicy::scale_prediction, kWithDt, source("detect.gap_policy (line 2)")); },
-              ThrowsMessage<ConfigError>(HasSubstr("m.toml: detect.gap_policy (line 2): \"scale_prediction\" contradicts "
-                                                   "model runs/x/model.h5, which has dt_s among its features")));
-  EXPECT_THAT([] { gap_policy_for_model(GapPolicy::as_is, kPaperFeatures, source("detect.gap_policy (line 2)")); },
-              ThrowsMessage<ConfigError>(HasSubstr("m.toml: detect.gap_policy (line 2): \"as_is\" contradicts model "
-                                                   "runs/x/model.h5, which has no dt_s feature")));
+  EXPECT_THAT(
+      [] {
+        gap_policy_for_model(GapPolicy::scale_prediction, kWithDt, source("detect.gap_policy (line 2)"));
+      },
+      ThrowsMessage<ConfigError>(
+          HasSubstr("m.toml: detect.gap_policy (line 2): \"scale_prediction\" contradicts "
+                    "model runs/x/model.h5, which has dt_s among its features")));
+  EXPECT_THAT(
+      [] { gap_policy_for_model(GapPolicy::as_is, kPaperFeatures, source("detect.gap_policy (line 2)")); },
+      ThrowsMessage<ConfigError>(HasSubstr("m.toml: detect.gap_policy (line 2): \"as_is\" contradicts model "
+                                           "runs/x/model.h5, which has no dt_s feature")));
 }
 
 // A model.h5 with these features; the other inputs of detect do not exist, so a test passes only
@@ -66,23 +77,26 @@ void run_detect_with(const std::filesystem::path& model, const std::string& dete
   const Manifest manifest = Manifest::parse(detect_section, "m.toml");
   const DetectOptions options = DetectOptions::from_manifest(manifest.section("detect"));
   const std::filesystem::path missing = model.parent_path() / "missing.h5";
-  run_detect({model, missing, missing, missing, missing}, model.parent_path() / "detect.h5", options, Provenance{}, "m.toml");
+  run_detect({model, missing, missing, missing, missing}, model.parent_path() / "detect.h5", options,
+             Provenance{}, "m.toml");
 }
 
 TEST(DetectModelCheck, RefusesAModelWithGnssSpeedAmongItsFeaturesNamingTheFeatureAndModel) {
   const testing::ScratchDir dir("detect-gnss-speed-feature");
   const auto model = write_model(dir, {"can_speed_mps", "gnss_speed_mps"});
   EXPECT_THAT([&] { run_detect_with(model, "[detect]\n"); },
-              ThrowsMessage<ConfigError>(HasSubstr(fmt::format("m.toml: label.features: model {} has gnss_speed_mps among "
-                                                               "its features, which the spoofer controls",
-                                                               model.string()))));
+              ThrowsMessage<ConfigError>(
+                  HasSubstr(fmt::format("m.toml: label.features: model {} has gnss_speed_mps among "
+                                        "its features, which the spoofer controls",
+                                        model.string()))));
 }
 
 TEST(DetectModelCheck, RefusesScalePredictionOnAModelWithDtAmongItsFeaturesNamingTheKey) {
   const testing::ScratchDir dir("detect-gap-policy-dt");
   const auto model = write_model(dir, kWithDt);
   EXPECT_THAT([&] { run_detect_with(model, "[detect]\ngap_policy = \"scale_prediction\"\n"); },
-              ThrowsMessage<ConfigError>(HasSubstr("m.toml: detect.gap_policy (line 2): \"scale_prediction\" contradicts model")));
+              ThrowsMessage<ConfigError>(
+                  HasSubstr("m.toml: detect.gap_policy (line 2): \"scale_prediction\" contradicts model")));
 }
 
 }  // namespace

@@ -96,7 +96,8 @@ TEST(Metrics, EqualFalseAlarmThresholdMeetsTheBudgetFromBelow) {
   EXPECT_DOUBLE_EQ(one.threshold, 4.0);  // 5 alarms alone; below 4 the run 4 4 adds a second event
   EXPECT_EQ(one.alarm_events, 1u);
   EXPECT_DOUBLE_EQ(one.false_alarms_per_hour, 1.0);
-  const FalseAlarmOperatingPoint two = threshold_for_false_alarm_rate(clean, 2.5);  // budgets between steps round down
+  const FalseAlarmOperatingPoint two =
+      threshold_for_false_alarm_rate(clean, 2.5);  // budgets between steps round down
   EXPECT_DOUBLE_EQ(two.threshold, 3.0);
   EXPECT_EQ(two.alarm_events, 2u);
   const FalseAlarmOperatingPoint all = threshold_for_false_alarm_rate(clean, 100.0);
@@ -114,7 +115,8 @@ TEST(Metrics, EqualFalseAlarmThresholdAgreesWithCountingEventsAtEveryThreshold) 
   std::vector<CleanScores> clean;
   for (int drive = 0; drive < 3; ++drive) {
     Eigen::VectorXd score(200);
-    for (Eigen::Index i = 0; i < score.size(); ++i) score[i] = i % 17 == 5 ? NAN : std::round(uniform(engine) * 50.0) / 10.0;
+    for (Eigen::Index i = 0; i < score.size(); ++i)
+      score[i] = i % 17 == 5 ? NAN : std::round(uniform(engine) * 50.0) / 10.0;
     clean.push_back({score, 600.0});
   }
   auto events_per_hour = [&](double threshold) {
@@ -130,10 +132,12 @@ TEST(Metrics, EqualFalseAlarmThresholdAgreesWithCountingEventsAtEveryThreshold) 
     const FalseAlarmOperatingPoint point = threshold_for_false_alarm_rate(clean, target);
     EXPECT_DOUBLE_EQ(point.false_alarms_per_hour, events_per_hour(point.threshold)) << target;
     EXPECT_LE(point.false_alarms_per_hour, target) << target;
-    for (double above = point.threshold; above <= 5.0; above += 0.05) EXPECT_LE(events_per_hour(above), target) << target;
+    for (double above = point.threshold; above <= 5.0; above += 0.05)
+      EXPECT_LE(events_per_hour(above), target) << target;
     // Letting the fixes at the threshold alarm too breaks the budget (unless everything already alarms).
     bool a_score_at_threshold = false;
-    for (const CleanScores& drive : clean) a_score_at_threshold = a_score_at_threshold || (drive.score.array() == point.threshold).any();
+    for (const CleanScores& drive : clean)
+      a_score_at_threshold = a_score_at_threshold || (drive.score.array() == point.threshold).any();
     if (a_score_at_threshold) {
       EXPECT_GT(events_per_hour(std::nextafter(point.threshold, -INFINITY)), target) << target;
     }

@@ -6,12 +6,12 @@
 
 #include "align/align.hpp"
 #include "attack/scenario.hpp"
-#include "detection/evaluation/metrics.hpp"
 #include "detection/detectors/motion/motion_detectors.hpp"
 #include "detection/detectors/step_distance/step_detectors.hpp"
+#include "detection/evaluation/metrics.hpp"
+#include "detection/noise/noise_fit.hpp"
 #include "detection/thresholds/threshold_rule.hpp"
 #include "ingest/segment_reader.hpp"
-#include "detection/noise/noise_fit.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -50,12 +50,14 @@ TEST(RealSegment, GyroDownAxisIsClockwiseHeadingRateWithSmallBias) {
   MotionOptions options = real_motion_options(clean);
   EXPECT_LT(std::abs(options.gyro_bias_radps), 1.5e-3);
   EXPECT_NEAR(options.speed_scale, 1.009, 0.005);  // CAN reads about 0.9% low
-  const double with_sign = finite_percentile(run_heading_detector(clean, options, 0).residual.cwiseAbs(), 100);
+  const double with_sign =
+      finite_percentile(run_heading_detector(clean, options, 0).residual.cwiseAbs(), 100);
   RecordProperty("gyro_bias_radps", std::to_string(options.gyro_bias_radps));
   RecordProperty("speed_scale", std::to_string(options.speed_scale));
   RecordProperty("max_heading_residual_deg", std::to_string(with_sign));
-  RecordProperty("max_displacement_residual_m",
-                 std::to_string(finite_percentile(run_displacement_detector(clean, options, 0).residual, 100)));
+  RecordProperty(
+      "max_displacement_residual_m",
+      std::to_string(finite_percentile(run_displacement_detector(clean, options, 0).residual, 100)));
   EXPECT_LT(with_sign, 2.6);  // DESIGN: under about 2.4 deg over 1 s
   // The opposite sign convention fits worse: the sign is checked, not assumed.
   DetectorInput flipped = clean;
@@ -73,7 +75,8 @@ TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHa
   const DetectorInput clean = make_detector_input(s, s.lat_deg, s.lon_deg, speed_times_dt(s));
   const MotionOptions options = real_motion_options(clean);
   const StepResidualOptions steps{GapPolicy::as_is, 0.1, {}, 1.0};  // speed x dt already knows dt
-  const double step_threshold = calibrate_threshold(step_residuals_m(clean, steps).cwiseAbs(), parse_threshold_rule("max*1.2"));
+  const double step_threshold =
+      calibrate_threshold(step_residuals_m(clean, steps).cwiseAbs(), parse_threshold_rule("max*1.2"));
   EXPECT_LT(step_threshold, 0.15);  // centimetres, not the paper's 1.565 m
   const DetectorOutput paper = run_paper_detector(clean, {});
   EXPECT_EQ(std::count(paper.alarm.begin(), paper.alarm.end(), 1), 0);
@@ -91,8 +94,9 @@ TEST(RealSegment, CleanDriveRaisesNoAlarmWithGapsAndRotateAttackIsCaughtWithinHa
   const AttackDetection by_step =
       score_attack(s.t_boot_s, s.lat_deg, s.lon_deg, fake, run_paper_detector(attacked, {}).alarm);
   EXPECT_FALSE(by_step.detected);  // step lengths are kept: the paper's detector is blind to it
-  const AttackDetection by_heading = score_attack(s.t_boot_s, s.lat_deg, s.lon_deg, fake,
-                                                  run_heading_detector(attacked, options, heading_threshold).alarm);
+  const AttackDetection by_heading =
+      score_attack(s.t_boot_s, s.lat_deg, s.lon_deg, fake,
+                   run_heading_detector(attacked, options, heading_threshold).alarm);
   RecordProperty("step_threshold_m", std::to_string(step_threshold));
   RecordProperty("rotate_heading_time_to_detect_s", std::to_string(by_heading.time_to_detect_s));
   RecordProperty("clean_heading_max_sigma", std::to_string(finite_percentile(clean_heading.score, 100)));

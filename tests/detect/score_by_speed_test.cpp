@@ -18,11 +18,14 @@ Eigen::Index bin_of(const NamedMatrix& table, double speed_low_mps) {
 }
 
 TEST(ScoreBySpeed, BinsEachFixByItsCanSpeedAsAMultipleOfTheThreshold) {
-  const std::vector<CleanScores> scores = {{(Eigen::VectorXd(3) << 1.0, 2.0, 3.0).finished(), 60.0}, {(Eigen::VectorXd(2) << 4.0, 5.0).finished(), 60.0}};
-  const std::vector<Eigen::VectorXd> speeds = {(Eigen::VectorXd(3) << 0.1, 1.0, 10.0).finished(), (Eigen::VectorXd(2) << 11.0, 55.0).finished()};
+  const std::vector<CleanScores> scores = {{(Eigen::VectorXd(3) << 1.0, 2.0, 3.0).finished(), 60.0},
+                                           {(Eigen::VectorXd(2) << 4.0, 5.0).finished(), 60.0}};
+  const std::vector<Eigen::VectorXd> speeds = {(Eigen::VectorXd(3) << 0.1, 1.0, 10.0).finished(),
+                                               (Eigen::VectorXd(2) << 11.0, 55.0).finished()};
   const NamedMatrix table = score_by_speed(scores, speeds, 2.0);
   ASSERT_EQ(table.values.rows(), static_cast<Eigen::Index>(score_by_speed_edges_mps().size() - 1));
-  const Eigen::Index standing = bin_of(table, 0.0), crawling = bin_of(table, 0.3), town = bin_of(table, 8.0), last = bin_of(table, 30.0);
+  const Eigen::Index standing = bin_of(table, 0.0), crawling = bin_of(table, 0.3), town = bin_of(table, 8.0),
+                     last = bin_of(table, 30.0);
   EXPECT_EQ(table.values(standing, table.column_index("fixes")), 1.0);
   EXPECT_EQ(table.values(standing, table.column_index("max_score_ratio")), 0.5);
   EXPECT_EQ(table.values(crawling, table.column_index("median_score_ratio")), 1.0);
@@ -31,7 +34,8 @@ TEST(ScoreBySpeed, BinsEachFixByItsCanSpeedAsAMultipleOfTheThreshold) {
   EXPECT_DOUBLE_EQ(table.values(town, table.column_index("median_score_ratio")), 1.75);
   EXPECT_DOUBLE_EQ(table.values(town, table.column_index("p99_score_ratio")), 1.5 + 0.99 * 0.5);
   EXPECT_EQ(table.values(town, table.column_index("max_score_ratio")), 2.0);
-  EXPECT_EQ(table.values(last, table.column_index("max_score_ratio")), 2.5) << "speeds above the last edge go to the last bin";
+  EXPECT_EQ(table.values(last, table.column_index("max_score_ratio")), 2.5)
+      << "speeds above the last edge go to the last bin";
   const Eigen::Index empty = bin_of(table, 16.0);
   EXPECT_EQ(table.values(empty, table.column_index("fixes")), 0.0);
   EXPECT_TRUE(std::isnan(table.values(empty, table.column_index("p99_score_ratio"))));

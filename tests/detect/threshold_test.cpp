@@ -1,10 +1,9 @@
 // Tests of threshold rules and their calibration on clean scores.
-#include "detection/thresholds/threshold_rule.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "detection/thresholds/threshold_rule.hpp"
 
 namespace gnssguard {
 namespace {
@@ -24,10 +23,12 @@ TEST(Threshold, MaxAndPercentileMatchHandComputedValuesAndSkipNan) {
 
 TEST(Threshold, BadRulesAreConfigErrorsNamingTheKey) {
   EXPECT_THAT([] { parse_threshold_rule("median", "detect.rule"); },
-              ThrowsMessage<ConfigError>(HasSubstr("detect.rule: unknown threshold rule 'median', expected max or percentile:<p>")));
+              ThrowsMessage<ConfigError>(
+                  HasSubstr("detect.rule: unknown threshold rule 'median', expected max or percentile:<p>")));
   EXPECT_THAT([] { parse_threshold_rule("percentile:101", "k"); },
               ThrowsMessage<ConfigError>(HasSubstr("k: expected a percentile in [0, 100], got 101")));
-  EXPECT_THAT([] { parse_threshold_rule("max*0", "k"); }, ThrowsMessage<ConfigError>(HasSubstr("expected a margin > 0, got 0")));
+  EXPECT_THAT([] { parse_threshold_rule("max*0", "k"); },
+              ThrowsMessage<ConfigError>(HasSubstr("expected a margin > 0, got 0")));
   EXPECT_THAT([] { parse_threshold_rule("percentile:x", "k"); },
               ThrowsMessage<ConfigError>(HasSubstr("expected a number for the percentile, got 'x'")));
 }

@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "core/manifest.hpp"
-#include "experiment/experiment.hpp"
 #include "durability/experiment_runs.hpp"
+#include "experiment/experiment.hpp"
 
 namespace gnssguard::testing {
 namespace {
@@ -88,7 +88,8 @@ class CrashSafety : public ::testing::Test {
     bool landed = false;
     for (int attempt = 1; attempt <= 5 && !landed; ++attempt) {
       out = dir_->path() / attempt_folder(stage_line, attempt);
-      killed = signal_during_stage(manifest_, out, stage_line, attempt == 5 ? std::chrono::milliseconds(0) : delay, SIGKILL);
+      killed = signal_during_stage(manifest_, out, stage_line,
+                                   attempt == 5 ? std::chrono::milliseconds(0) : delay, SIGKILL);
       landed = killed.exit_code == 128 + SIGKILL && stopped_inside_stage(killed.log, stage_line);
       delay /= 2;
     }
@@ -103,7 +104,8 @@ class CrashSafety : public ::testing::Test {
     }
     const CommandResult resumed = run_tool("gnssguard", run_arguments(manifest_, out, 2));
     ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-    for (const std::string& difference : run_differences(dir_->path() / "reference", out)) ADD_FAILURE() << difference;
+    for (const std::string& difference : run_differences(dir_->path() / "reference", out))
+      ADD_FAILURE() << difference;
   }
 
   /// "[5/9] train: running", attempt 2 -> "killed in stage 5, attempt 2".
@@ -152,19 +154,22 @@ TEST(KilledSynth, LeavesItsPartialTreeWhichTheNextSynthRemoves) {
   const fs::path out = dir / "tree";
   std::vector<fs::path> partials;
   {
-    ToolProcess synth("gnssguard-synth", {"--out", out.string(), "--segments", "400", "--seed", "1"}, dir / "synth.log");
+    ToolProcess synth("gnssguard-synth", {"--out", out.string(), "--segments", "400", "--seed", "1"},
+                      dir / "synth.log");
     ASSERT_TRUE(synth.started());
     const auto start = std::chrono::steady_clock::now();
     while ((partials = partial_trees(dir.path())).empty() && seconds_since(start) < 60.0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     synth.signal_group(SIGKILL);
-    ASSERT_EQ(synth.wait(), 128 + SIGKILL) << "synth finished before the kill: " << read_text(dir / "synth.log");
+    ASSERT_EQ(synth.wait(), 128 + SIGKILL)
+        << "synth finished before the kill: " << read_text(dir / "synth.log");
   }
   ASSERT_EQ(partials.size(), 1u) << "no tree.partial-<pid> while synth ran";
   EXPECT_TRUE(fs::is_directory(partials.front()));
   EXPECT_FALSE(fs::exists(out));
-  const CommandResult again = run_tool("gnssguard-synth", {"--out", out.string(), "--segments", "2", "--seed", "1"});
+  const CommandResult again =
+      run_tool("gnssguard-synth", {"--out", out.string(), "--segments", "2", "--seed", "1"});
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_TRUE(partial_trees(dir.path()).empty()) << "the killed synth's tree was left";
   EXPECT_TRUE(fs::exists(out / "synth.h5"));
@@ -183,7 +188,8 @@ TEST(Interrupt, SigintDuringARunStopsTheStageWithItsMessageAndLeavesNoOutput) {
     EXPECT_EQ(run.exit_code, 130);  // the driver dies of SIGINT (128 + 2) as the stage exits with 130
     EXPECT_NE(run.log.find("interrupted: stopped before writing any output"), std::string::npos) << run.log;
     for (const auto& entry : fs::directory_iterator(out / "runs/paper")) {
-      EXPECT_EQ(entry.path().filename().string().rfind("evaluate.h5", 0), std::string::npos) << "left behind: " << entry.path();
+      EXPECT_EQ(entry.path().filename().string().rfind("evaluate.h5", 0), std::string::npos)
+          << "left behind: " << entry.path();
     }
     return;
   }

@@ -32,16 +32,16 @@ inline fs::path paper_manifest(const fs::path& folder) {
   std::ifstream in(fs::path(GNSSGUARD_SOURCE_DIR) / "experiments/paper.toml");
   std::stringstream text;
   text << in.rdbuf();
-  const std::string manifest =
-      std::regex_replace(text.str(), std::regex("data/routes/"), (fs::path(GNSSGUARD_SOURCE_DIR) / "data/routes/").string());
+  const std::string manifest = std::regex_replace(text.str(), std::regex("data/routes/"),
+                                                  (fs::path(GNSSGUARD_SOURCE_DIR) / "data/routes/").string());
   const fs::path path = folder / "paper.toml";
   std::ofstream(path) << manifest;
   return path;
 }
 
 inline std::vector<std::string> run_arguments(const fs::path& manifest, const fs::path& out, int threads) {
-  return {"run", manifest.string(), "--out", (out / "runs").string(), "--reports", (out / "reports").string(),
-          "--threads", std::to_string(threads)};
+  return {"run",       manifest.string(),          "--out",     (out / "runs").string(),
+          "--reports", (out / "reports").string(), "--threads", std::to_string(threads)};
 }
 
 /// A gnssguard executable as a child process in its own process group (so that a kill of the
@@ -97,10 +97,12 @@ class ToolProcess {
 inline std::vector<fs::path> result_files(const fs::path& root) {
   std::vector<fs::path> files;
   std::error_code error;
-  for (auto it = fs::recursive_directory_iterator(root, error); !error && it != fs::recursive_directory_iterator(); it.increment(error)) {
+  for (auto it = fs::recursive_directory_iterator(root, error);
+       !error && it != fs::recursive_directory_iterator(); it.increment(error)) {
     const std::string extension = it->path().extension().string();
     const std::string name = it->path().filename().string();
-    if (it->is_regular_file() && name.find(".partial") == std::string::npos && (extension == ".h5" || name == "t" || name == "value")) {
+    if (it->is_regular_file() && name.find(".partial") == std::string::npos &&
+        (extension == ".h5" || name == "t" || name == "value")) {
       files.push_back(fs::relative(it->path(), root));
     }
   }
@@ -123,8 +125,10 @@ inline std::vector<std::string> run_differences(const fs::path& a, const fs::pat
   for (const fs::path& file : files_a) {
     if (!fs::exists(b / file)) continue;
     std::string difference;
-    const bool same = file.extension() == ".h5" ? same_datasets(a / file, b / file, &difference) : same_bytes(a / file, b / file);
-    if (!same) differences.push_back(file.string() + ": " + (difference.empty() ? "bytes differ" : difference));
+    const bool same = file.extension() == ".h5" ? same_datasets(a / file, b / file, &difference)
+                                                : same_bytes(a / file, b / file);
+    if (!same)
+      differences.push_back(file.string() + ": " + (difference.empty() ? "bytes differ" : difference));
   }
   return differences;
 }

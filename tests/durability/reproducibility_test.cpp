@@ -14,18 +14,22 @@ namespace {
 TEST(PaperReproducibility, TwoFreshRunsAndOneThreadGiveBitIdenticalResults) {
   ScratchDir dir("reproducibility");
   const fs::path manifest = paper_manifest(dir.path());
-  for (const auto& [name, threads] : std::vector<std::pair<std::string, int>>{{"first", 2}, {"second", 2}, {"one thread", 1}}) {
+  for (const auto& [name, threads] :
+       std::vector<std::pair<std::string, int>>{{"first", 2}, {"second", 2}, {"one thread", 1}}) {
     const CommandResult run = run_tool("gnssguard", run_arguments(manifest, dir / name, threads));
     ASSERT_EQ(run.exit_code, 0) << name << ": " << run.output;
   }
   const std::vector<fs::path> files = result_files(dir / "first");
-  for (const char* file : {"runs/paper/ingest.h5", "runs/paper/align.h5", "runs/paper/label.h5", "runs/paper/model.h5",
-                           "runs/paper/evaluate.h5", "runs/paper/attacks.h5", "runs/paper/detect.h5", "reports/paper/report.h5"}) {
+  for (const char* file : {"runs/paper/ingest.h5", "runs/paper/align.h5", "runs/paper/label.h5",
+                           "runs/paper/model.h5", "runs/paper/evaluate.h5", "runs/paper/attacks.h5",
+                           "runs/paper/detect.h5", "reports/paper/report.h5"}) {
     EXPECT_NE(std::find(files.begin(), files.end(), fs::path(file)), files.end()) << file;
   }
   EXPECT_GT(files.size(), 100u) << "the synthetic tree's .npy streams are compared too";
-  for (const std::string& difference : run_differences(dir / "first", dir / "second")) ADD_FAILURE() << "second run: " << difference;
-  for (const std::string& difference : run_differences(dir / "first", dir / "one thread")) ADD_FAILURE() << "one thread: " << difference;
+  for (const std::string& difference : run_differences(dir / "first", dir / "second"))
+    ADD_FAILURE() << "second run: " << difference;
+  for (const std::string& difference : run_differences(dir / "first", dir / "one thread"))
+    ADD_FAILURE() << "one thread: " << difference;
 }
 
 }  // namespace

@@ -27,7 +27,8 @@ TEST(ErrorMetrics, MatchHandComputedValuesAndSkipNonFinitePairs) {
   EXPECT_NEAR(metrics.min_m, 0.1, 1e-12);
   const std::vector<double> expected = {0.25, 0.37, 0.385, 0.397, 0.3997};
   ASSERT_EQ(metrics.percentiles_m.size(), expected.size());
-  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(metrics.percentiles_m[k], expected[k], 1e-12) << k;
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    EXPECT_NEAR(metrics.percentiles_m[k], expected[k], 1e-12) << k;
   const std::vector<double> row = metrics.as_row();
   ASSERT_EQ(row.size(), metric_names().size());
   EXPECT_EQ(row[0], metrics.mae_m);
@@ -52,7 +53,8 @@ LabelSet small_labels() {
   labels.features.col(0) = labels.can_speed_mps;
   labels.features.col(1) << 1.0, -2.0, 0.5, 3.0, -1.0, 2.0, 0.0, 1.5;
   labels.target_step_m = (Eigen::VectorXd(8) << 1.02, 1.21, 1.43, 1.12, 1.30, 0.95, 1.50, 1.07).finished();
-  labels.split = {kSplitTrain, kSplitTrain, kSplitTrain, kSplitTrain, kSplitValidation, kSplitValidation, kSplitTest, kSplitTest};
+  labels.split = {kSplitTrain,      kSplitTrain,      kSplitTrain, kSplitTrain,
+                  kSplitValidation, kSplitValidation, kSplitTest,  kSplitTest};
   labels.segment.assign(8, 0);
   labels.fix_index = {0, 1, 2, 3, 4, 5, 6, 7};
   labels.gap.assign(8, 0);

@@ -2,11 +2,11 @@
 // and only when that gives the same numbers; an error inside the parallel seed loop reaches the caller.
 #include <gtest/gtest.h>
 
-#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "core/sha256.hpp"
 #include "evaluate/evaluate_stage.hpp"
+#include "io/route_file.hpp"  // LatLonDeg, which synthetic_drive.hpp uses
 #include "predictor/predictor_data.hpp"
 #include "predictor/train_stage.hpp"
 #include "support/test_support.hpp"
@@ -51,7 +51,8 @@ TEST(EvaluateSeeds, RetrainWithTheModelsSeedAndOptionsGivesTheModelsNetwork) {
   scaled.normalization_max = trained.normalization_max;
   const int window = trained.model.config.window;
   const TrainResult retrained = train_lstm(make_split_sequences(scaled, kSplitTrain, window),
-                                           make_split_sequences(scaled, kSplitValidation, window), trained.model.config, trained.training);
+                                           make_split_sequences(scaled, kSplitValidation, window),
+                                           trained.model.config, trained.training);
   EXPECT_TRUE(retrained.model.parameters == trained.model.parameters);
 }
 
@@ -61,7 +62,8 @@ TEST(EvaluateSeeds, ReusingTheModelForItsSeedGivesTheSameSpreadAsRetraining) {
   write_model_file(dir / "model.h5", train_model(labels, small_training(7)), Provenance{});
   const TrainedModel trained = read_model_file(dir / "model.h5");
   const EvaluateResult reused = compute_evaluation(trained, labels, seed_options({7, 8}), true, "label.h5");
-  const EvaluateResult retrained = compute_evaluation(trained, labels, seed_options({7, 8}), false, "label.h5");
+  const EvaluateResult retrained =
+      compute_evaluation(trained, labels, seed_options({7, 8}), false, "label.h5");
   ASSERT_TRUE(reused.seed_spread && retrained.seed_spread);
   EXPECT_TRUE(reused.seed_spread->metrics.values == retrained.seed_spread->metrics.values);
   EXPECT_TRUE(reused.seed_spread->summary.values == retrained.seed_spread->summary.values);
@@ -76,7 +78,8 @@ TEST(EvaluateSeeds, TheModelsSeedIsReadNotTrainedAgain) {
   TrainedModel perturbed = read_model_file(dir / "model.h5");
   perturbed.model.parameters.array() += 0.05f;
   const EvaluateResult reused = compute_evaluation(perturbed, labels, seed_options({7, 8}), true, "label.h5");
-  const EvaluateResult retrained = compute_evaluation(perturbed, labels, seed_options({7, 8}), false, "label.h5");
+  const EvaluateResult retrained =
+      compute_evaluation(perturbed, labels, seed_options({7, 8}), false, "label.h5");
   const double primary_mae_m = *reused.splits.back().metrics.find("lstm", "mae_m");
   const Eigen::Index mae = reused.seed_spread->metrics.column_index("mae_m");
   EXPECT_EQ(reused.seed_spread->metrics.values(0, mae), primary_mae_m);
@@ -91,7 +94,8 @@ TEST(EvaluateSeeds, AModelIsTrainedOnTheLabelFileItsProvenanceHashes) {
   LabelSet other = labels;
   other.target_step_m.array() += 1.0;
   write_label_file(dir / "other.h5", other, LabelOptions{}.settings_record(), Provenance{});
-  write_model_file(dir / "model.h5", train_model(labels, small_training(7)), trained_on_provenance(dir / "label.h5"));
+  write_model_file(dir / "model.h5", train_model(labels, small_training(7)),
+                   trained_on_provenance(dir / "label.h5"));
   EXPECT_TRUE(model_trained_on(dir / "model.h5", dir / "label.h5"));
   EXPECT_FALSE(model_trained_on(dir / "model.h5", dir / "other.h5"));
 }

@@ -15,13 +15,16 @@ namespace fs = std::filesystem;
 
 fs::path write_manifest(const testing::ScratchDir& dir, const std::string& extra = "") {
   const fs::path path = dir / "foundation.toml";
-  std::ofstream(path) << "[experiment]\nname = \"foundation\"\nstages = [\"ingest\", \"align\", \"label\"]\n\n"
-                         "[label]\nsplit = \"fractions\"\n" << extra;
+  std::ofstream(path)
+      << "[experiment]\nname = \"foundation\"\nstages = [\"ingest\", \"align\", \"label\"]\n\n"
+         "[label]\nsplit = \"fractions\"\n"
+      << extra;
   return path;
 }
 
 testing::CommandResult run(const fs::path& manifest, const fs::path& runs, const fs::path& data_root) {
-  return testing::run_tool("gnssguard", {"run", manifest.string(), "--out", runs.string(), "--data-root", data_root.string()});
+  return testing::run_tool(
+      "gnssguard", {"run", manifest.string(), "--out", runs.string(), "--data-root", data_root.string()});
 }
 
 TEST(Driver, RunsIngestAlignLabelOnTheRealSegment) {
@@ -62,8 +65,11 @@ TEST(Driver, TwoFreshRunsGiveBitIdenticalDatasets) {
   testing::ScratchDir dir("driver");
   const fs::path manifest = write_manifest(dir);
   ASSERT_EQ(run(manifest, dir / "a", testing::real_data_root()).exit_code, 0);
-  ASSERT_EQ(testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "b").string(), "--data-root",
-                                            testing::real_data_root().string(), "--threads", "1"}).exit_code, 0);
+  ASSERT_EQ(
+      testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "b").string(), "--data-root",
+                                      testing::real_data_root().string(), "--threads", "1"})
+          .exit_code,
+      0);
   for (const char* file : {"ingest.h5", "align.h5", "label.h5"}) {
     std::string difference;
     EXPECT_TRUE(testing::same_datasets(dir / "a/foundation" / file, dir / "b/foundation" / file, &difference))
@@ -125,8 +131,8 @@ TEST(Driver, BadAttackScenarioValueStopsTheRunBeforeSynth) {
 // An offset belongs to a jump, not to a freeze: a key of another attack type is an error before synth.
 TEST(Driver, AttackKeyOfAnotherTypeStopsTheRunBeforeSynth) {
   testing::ScratchDir dir("driver");
-  const fs::path manifest = write_full_pipeline_manifest(
-      dir, "[[attack-inject.scenario]]\ntype = \"freeze\"\noffset_m = 3.0\n");
+  const fs::path manifest =
+      write_full_pipeline_manifest(dir, "[[attack-inject.scenario]]\ntype = \"freeze\"\noffset_m = 3.0\n");
   expect_stopped_before_any_stage(dir, manifest, "offset_m");
 }
 

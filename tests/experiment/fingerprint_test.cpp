@@ -46,14 +46,16 @@ TEST(Fingerprint, SameTreeWrittenInAnotherOrderHasTheSameFingerprint) {
   for (const char* name : {"b/1", "a/2", "a/10", "c"}) write_file(first / name, name);
   for (const char* name : {"c", "a/10", "b/1", "a/2"}) write_file(second / name, name);
   // Same names and sizes; align the modification times so only the order of creation differs.
-  for (const char* name : {"b/1", "a/2", "a/10", "c"}) fs::last_write_time(second / name, fs::last_write_time(first / name));
+  for (const char* name : {"b/1", "a/2", "a/10", "c"})
+    fs::last_write_time(second / name, fs::last_write_time(first / name));
   EXPECT_EQ(fingerprint_input(first.path()), fingerprint_input(second.path()));
 }
 
 TEST(Fingerprint, FileIsHashedByContentAndMissingPathSaysSo) {
   testing::ScratchDir dir("fingerprint");
   write_file(dir / "x.h5", "abc");
-  EXPECT_EQ(fingerprint_input(dir / "x.h5"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(fingerprint_input(dir / "x.h5"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   EXPECT_EQ(fingerprint_input(dir / "nothing.h5"), "missing");
 }
 

@@ -75,7 +75,8 @@ TEST(StagePlanFromRegistry, EachInputIsTheFileItsWriterStageIsPlannedToWrite) {
 }
 
 TEST(StagePlanFromRegistry, ASweepRunReadsSharedInputsFromTheSharedFolder) {
-  const std::vector<StagePlan> plans = plan_experiment(every_stage(), {"r1", {"train", "evaluate", "detect", "report"}});
+  const std::vector<StagePlan> plans =
+      plan_experiment(every_stage(), {"r1", {"train", "evaluate", "detect", "report"}});
   const StagePlan& detect = plans[position_of("detect")];
   EXPECT_EQ(detect.output, fs::path("runs/x/r1/detect.h5"));
   EXPECT_EQ(detect.inputs[0].path, fs::path("runs/x/r1/model.h5"));
@@ -94,8 +95,9 @@ TEST(StagePlanFromRegistry, IngestWithoutSynthReadsTheDataRootAndNeedsOne) {
 TEST(StageCommandLine, NamesEveryInputByItsRole) {
   const StagePlan evaluate = plan_experiment(every_stage())[position_of("evaluate")];
   EXPECT_EQ(stage_command_line(evaluate, "m.toml", 7, 2),
-            (std::vector<std::string>{"--manifest", "m.toml", "--seed", "7", "--threads", "2", "--out", "runs/x/evaluate.h5",
-                                      "--model", "runs/x/model.h5", "--label", "runs/x/label.h5"}));
+            (std::vector<std::string>{"--manifest", "m.toml", "--seed", "7", "--threads", "2", "--out",
+                                      "runs/x/evaluate.h5", "--model", "runs/x/model.h5", "--label",
+                                      "runs/x/label.h5"}));
 }
 
 // ---- The stages' command lines ------------------------------------------------------------------
@@ -103,23 +105,28 @@ TEST(StageCommandLine, NamesEveryInputByItsRole) {
 TEST(StageCommandLine, NamedRolesParse) {
   testing::ScratchDir dir("registry-cli");
   // Parsed as the ingest.h5 input: the error is about that file, not the command line.
-  const auto result = testing::run_tool("gnssguard-align", {"--ingest", (dir / "none.h5").string(), "--out", (dir / "a.h5").string()});
+  const auto result = testing::run_tool(
+      "gnssguard-align", {"--ingest", (dir / "none.h5").string(), "--out", (dir / "a.h5").string()});
   EXPECT_EQ(result.exit_code, 3) << result.output;
   EXPECT_NE(result.output.find("cannot open ingest.h5 (--ingest)"), std::string::npos) << result.output;
 }
 
 TEST(StageCommandLine, MissingRequiredRoleIsOneLineNamingItAndExitTwo) {
   testing::ScratchDir dir("registry-cli");
-  const auto result = testing::run_tool("gnssguard-evaluate", {"--model", (dir / "model.h5").string(), "--out", (dir / "e.h5").string()});
+  const auto result = testing::run_tool(
+      "gnssguard-evaluate", {"--model", (dir / "model.h5").string(), "--out", (dir / "e.h5").string()});
   EXPECT_EQ(result.exit_code, 2);
   const auto lines = testing::non_empty_lines(result.output);
   ASSERT_EQ(lines.size(), 1u) << result.output;
-  EXPECT_NE(lines[0].find("--label: missing required input label.h5 (the output of label)"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("--label: missing required input label.h5 (the output of label)"),
+            std::string::npos)
+      << lines[0];
 }
 
 TEST(StageCommandLine, UnknownRoleIsOneLineAndExitTwo) {
   testing::ScratchDir dir("registry-cli");
-  const auto result = testing::run_tool("gnssguard-align", {"--in", (dir / "ingest.h5").string(), "--out", (dir / "a.h5").string()});
+  const auto result = testing::run_tool(
+      "gnssguard-align", {"--in", (dir / "ingest.h5").string(), "--out", (dir / "a.h5").string()});
   EXPECT_EQ(result.exit_code, 2);
   const auto lines = testing::non_empty_lines(result.output);
   ASSERT_EQ(lines.size(), 1u) << result.output;
@@ -137,11 +144,15 @@ TEST(StageCommandLine, HelpListsTheRolesAndWhetherEachIsRequired) {
 TEST(StageCommandLine, DetectWithoutAttacksOrTraceIsExitTwo) {
   testing::ScratchDir dir("registry-cli");
   std::vector<std::string> arguments = {"--out", (dir / "d.h5").string()};
-  for (const std::string role : {"model", "evaluate", "align", "label"}) arguments.insert(arguments.end(), {"--" + role, (dir / role).string()});
+  for (const std::string role : {"model", "evaluate", "align", "label"})
+    arguments.insert(arguments.end(), {"--" + role, (dir / role).string()});
   const auto result = testing::run_tool("gnssguard-detect", arguments);
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_NE(result.output.find("--attacks: missing required input attacks.h5 (the output of attack-inject), or give --trace"),
-            std::string::npos) << result.output;
+  EXPECT_NE(
+      result.output.find(
+          "--attacks: missing required input attacks.h5 (the output of attack-inject), or give --trace"),
+      std::string::npos)
+      << result.output;
 }
 
 // ---- Exit codes through the driver ---------------------------------------------------------------
@@ -152,13 +163,16 @@ fs::path write_manifest(const testing::ScratchDir& dir, const std::string& text)
   return path;
 }
 
-testing::CommandResult run_driver(const testing::ScratchDir& dir, const fs::path& manifest, const fs::path& data_root) {
-  return testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(), "--data-root", data_root.string()});
+testing::CommandResult run_driver(const testing::ScratchDir& dir, const fs::path& manifest,
+                                  const fs::path& data_root) {
+  return testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (dir / "runs").string(),
+                                         "--data-root", data_root.string()});
 }
 
 TEST(DriverExitCode, AStageTableItsParserRejectsMakesTheRunExitTwoBeforeAnyStage) {
   testing::ScratchDir dir("registry-exit");
-  const fs::path manifest = write_manifest(dir, "stages = [\"ingest\", \"align\"]\n\n[align]\nno_such_key = 1\n");
+  const fs::path manifest =
+      write_manifest(dir, "stages = [\"ingest\", \"align\"]\n\n[align]\nno_such_key = 1\n");
   const auto result = run_driver(dir, manifest, testing::real_data_root());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("align.no_such_key"), std::string::npos) << result.output;
@@ -178,7 +192,8 @@ TEST(DriverExitCode, ACorruptInputMakesTheRunExitThree) {
 
 TEST(DriverExitCode, AWaitpidFailureOtherThanEintrThrowsInsteadOfSpinning) {
   // With SIGCHLD ignored the kernel reaps the child itself and waitpid fails with ECHILD for good.
-  struct sigaction ignore {}, previous {};
+  struct sigaction ignore {
+  }, previous{};
   ignore.sa_handler = SIG_IGN;
   sigaction(SIGCHLD, &ignore, &previous);
   EXPECT_THROW(run_program("/bin/true", {}), DataError);

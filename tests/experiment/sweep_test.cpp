@@ -3,6 +3,8 @@
 // small synthetic drive set: upstream stages run once, the table has one row per run with each
 // run's evaluate.h5 values, seeds give different rows, a re-run runs nothing, a failing run is
 // marked and the others finish, and --dry-run lists runs without writing.
+#include "experiment/sweep.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -11,7 +13,6 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "experiment/sweep.hpp"
 #include "experiment/sweep_layout.hpp"
 #include "experiment/sweep_summary.hpp"
 #include "io/hdf5_reader.hpp"
@@ -39,10 +40,12 @@ ConfigError expansion_error(const std::string& text) {
   return ConfigError("", "", "");
 }
 
-const std::string kTrainOnly = "[experiment]\nname = \"s\"\nstages = [\"train\", \"evaluate\"]\n\n[train]\nepochs = 5\n\n";
+const std::string kTrainOnly =
+    "[experiment]\nname = \"s\"\nstages = [\"train\", \"evaluate\"]\n\n[train]\nepochs = 5\n\n";
 
 TEST(SweepExpansion, GridGivesEveryCombinationWithTheFirstAxisSlowest) {
-  const auto runs = expand(kTrainOnly + "[sweep.axes]\n\"train.hidden_units\" = [[20], [50]]\n\"train.seed\" = [1, 2, 3]\n");
+  const auto runs = expand(
+      kTrainOnly + "[sweep.axes]\n\"train.hidden_units\" = [[20], [50]]\n\"train.seed\" = [1, 2, 3]\n");
   ASSERT_EQ(runs.size(), 6u);
   EXPECT_EQ(runs[0].id, "train.hidden_units=20,train.seed=1");
   EXPECT_EQ(runs[1].id, "train.hidden_units=20,train.seed=2");
@@ -60,8 +63,10 @@ TEST(SweepExpansion, GridGivesEveryCombinationWithTheFirstAxisSlowest) {
 }
 
 TEST(SweepExpansion, ZipTakesTheKthValueOfEveryAxis) {
-  const auto runs = expand(kTrainOnly + "[sweep]\nmode = \"zip\"\n[sweep.axes]\n\"train.learning_rate\" = [0.01, 0.001, 0.0001]\n"
-                                        "\"train.epochs\" = [10, 20, 40]\n");
+  const auto runs =
+      expand(kTrainOnly +
+             "[sweep]\nmode = \"zip\"\n[sweep.axes]\n\"train.learning_rate\" = [0.01, 0.001, 0.0001]\n"
+             "\"train.epochs\" = [10, 20, 40]\n");
   ASSERT_EQ(runs.size(), 3u);
   EXPECT_EQ(runs[1].id, "train.learning_rate=0.001,train.epochs=20");
   EXPECT_EQ(runs[2].value_numbers[0], 0.0001);
@@ -69,7 +74,9 @@ TEST(SweepExpansion, ZipTakesTheKthValueOfEveryAxis) {
 }
 
 TEST(SweepExpansion, AxesKeepTheManifestsOrderNotTheAlphabet) {
-  const auto runs = expand(kTrainOnly + "[sweep.axes]\n\"train.seed\" = [7]\n\"train.epochs\" = [3]\n\"evaluate.seeds\" = [[1]]\n");
+  const auto runs =
+      expand(kTrainOnly +
+             "[sweep.axes]\n\"train.seed\" = [7]\n\"train.epochs\" = [3]\n\"evaluate.seeds\" = [[1]]\n");
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].id, "train.seed=7,train.epochs=3,evaluate.seeds=1");
 }
@@ -89,14 +96,16 @@ TEST(SweepExpansion, NestedTablesAndLabelsNameTheRuns) {
 }
 
 TEST(SweepExpansion, UnknownAxisKeyNamesTheAxisItsLineAndTheStagesReason) {
-  const ConfigError error = expansion_error(kTrainOnly + "[sweep.axes]\n\"train.hiden_units\" = [[20], [50]]\n");
+  const ConfigError error =
+      expansion_error(kTrainOnly + "[sweep.axes]\n\"train.hiden_units\" = [[20], [50]]\n");
   EXPECT_EQ(error.file(), "sweep.toml");
   EXPECT_EQ(error.dataset(), "sweep.axes.\"train.hiden_units\" (line 9)");
   EXPECT_NE(error.reason().find("unknown key"), std::string::npos) << error.reason();
 }
 
 TEST(SweepExpansion, WrongTypeOrRangeIsTheStagesOwnMessageForThatValue) {
-  const ConfigError type = expansion_error(kTrainOnly + "[sweep.axes]\n\"train.learning_rate\" = [0.01, \"fast\"]\n");
+  const ConfigError type =
+      expansion_error(kTrainOnly + "[sweep.axes]\n\"train.learning_rate\" = [0.01, \"fast\"]\n");
   EXPECT_EQ(type.dataset(), "sweep.axes.\"train.learning_rate\" (line 9)");
   EXPECT_NE(type.reason().find("value fast"), std::string::npos) << type.reason();
   EXPECT_NE(type.reason().find("expected a number, found a string"), std::string::npos) << type.reason();
@@ -107,25 +116,44 @@ TEST(SweepExpansion, WrongTypeOrRangeIsTheStagesOwnMessageForThatValue) {
 }
 
 TEST(SweepExpansion, AxisOnATableThatIsNoStageOrOnAStageNotRunIsAnError) {
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"trian.epochs\" = [1]\n").reason().find("\"trian\" is not a stage"),
+  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"trian.epochs\" = [1]\n")
+                .reason()
+                .find("\"trian\" is not a stage"),
             std::string::npos);
-  const ConfigError unused = expansion_error(kTrainOnly + "[sweep.axes]\n\"detect.gnss_error_m\" = [1.0, 1.5]\n");
+  const ConfigError unused =
+      expansion_error(kTrainOnly + "[sweep.axes]\n\"detect.gnss_error_m\" = [1.0, 1.5]\n");
   EXPECT_EQ(unused.dataset(), "sweep.axes.\"detect.gnss_error_m\" (line 9)");
   EXPECT_NE(unused.reason().find("not among experiment.stages"), std::string::npos) << unused.reason();
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"experiment.name\" = [\"a\", \"b\"]\n").reason().find("only seed"),
+  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"experiment.name\" = [\"a\", \"b\"]\n")
+                .reason()
+                .find("only seed"),
             std::string::npos);
 }
 
 TEST(SweepExpansion, MalformedSweepTablesAreErrors) {
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep]\nmode = \"zip\"\n[sweep.axes]\n\"train.epochs\" = [1, 2]\n\"train.seed\" = [1]\n")
-                .reason().find("one length"), std::string::npos);
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"train.epochs\" = 5\n").reason().find("non-empty array"), std::string::npos);
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"train.epochs\" = [5, 5]\n").reason().find("distinct"), std::string::npos);
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep]\nmod = \"grid\"\n[sweep.axes]\n\"train.epochs\" = [5]\n").dataset().find("sweep.mod"),
+  EXPECT_NE(expansion_error(
+                kTrainOnly +
+                "[sweep]\nmode = \"zip\"\n[sweep.axes]\n\"train.epochs\" = [1, 2]\n\"train.seed\" = [1]\n")
+                .reason()
+                .find("one length"),
+            std::string::npos);
+  EXPECT_NE(
+      expansion_error(kTrainOnly + "[sweep.axes]\n\"train.epochs\" = 5\n").reason().find("non-empty array"),
+      std::string::npos);
+  EXPECT_NE(
+      expansion_error(kTrainOnly + "[sweep.axes]\n\"train.epochs\" = [5, 5]\n").reason().find("distinct"),
+      std::string::npos);
+  EXPECT_NE(expansion_error(kTrainOnly + "[sweep]\nmod = \"grid\"\n[sweep.axes]\n\"train.epochs\" = [5]\n")
+                .dataset()
+                .find("sweep.mod"),
             std::string::npos);
   EXPECT_NE(expansion_error(kTrainOnly + "[sweep]\n").reason().find("at least one axis"), std::string::npos);
-  EXPECT_NE(expansion_error(kTrainOnly + "[sweep.axes]\n\"train.epochs\" = [5, 6]\n[sweep.labels]\n\"train.epochs\" = [\"five\"]\n")
-                .reason().find("expected 2 strings"), std::string::npos);
+  EXPECT_NE(expansion_error(
+                kTrainOnly +
+                "[sweep.axes]\n\"train.epochs\" = [5, 6]\n[sweep.labels]\n\"train.epochs\" = [\"five\"]\n")
+                .reason()
+                .find("expected 2 strings"),
+            std::string::npos);
 }
 
 // A run's manifest is written to runs/<exp>/<run-id>/, where the sweep manifest's relative route
@@ -159,18 +187,22 @@ std::set<std::string> per_run_of(const std::string& text) {
   std::vector<Manifest> manifests;
   for (const auto& run : runs) manifests.push_back(Manifest::parse(run.manifest_text, "run.toml"));
   std::vector<RunStageSettings> settings;
-  for (const auto& run_manifest : manifests) settings.push_back({&run_manifest, read_experiment(run_manifest, {}).seed});
+  for (const auto& run_manifest : manifests)
+    settings.push_back({&run_manifest, read_experiment(run_manifest, {}).seed});
   return per_run_stages(read_experiment(manifests.front(), {}), settings);
 }
 
 const std::string kAllStages =
-    "[experiment]\nname = \"s\"\nstages = [\"synth\", \"ingest\", \"align\", \"label\", \"train\", \"evaluate\", \"attack-inject\", "
+    "[experiment]\nname = \"s\"\nstages = [\"synth\", \"ingest\", \"align\", \"label\", \"train\", "
+    "\"evaluate\", \"attack-inject\", "
     "\"detect\", \"report\"]\n\n";
 
 TEST(SweepLayout, OnlyTheSweptStageAndWhatReadsItRunPerRun) {
   using Stages = std::set<std::string>;
-  EXPECT_EQ(per_run_of(kAllStages + "[sweep.axes]\n\"train.seed\" = [1, 2]\n"), (Stages{"train", "evaluate", "detect", "report"}));
-  EXPECT_EQ(per_run_of(kAllStages + "[sweep.axes]\n\"detect.gnss_error_m\" = [1.0, 2.0]\n"), (Stages{"detect", "report"}));
+  EXPECT_EQ(per_run_of(kAllStages + "[sweep.axes]\n\"train.seed\" = [1, 2]\n"),
+            (Stages{"train", "evaluate", "detect", "report"}));
+  EXPECT_EQ(per_run_of(kAllStages + "[sweep.axes]\n\"detect.gnss_error_m\" = [1.0, 2.0]\n"),
+            (Stages{"detect", "report"}));
   // attack-inject reads align.h5 only, so a label axis leaves it shared.
   EXPECT_EQ(per_run_of(kAllStages + "[sweep.axes]\n\"label.gap_policy\" = [\"drop\", \"keep\"]\n"),
             (Stages{"label", "train", "evaluate", "detect", "report"}));
@@ -202,7 +234,8 @@ TEST(SweepSummary, CsvHasOneRowPerRunAndLeavesMissingResultsEmpty) {
 
 /// synth -> ingest -> align -> label -> train -> evaluate on two one-minute segments, a few epochs.
 std::string small_experiment(const std::string& name) {
-  return "[experiment]\nname = \"" + name + "\"\nseed = 1\nstages = [\"synth\", \"ingest\", \"align\", \"label\", \"train\", \"evaluate\"]\n\n"
+  return "[experiment]\nname = \"" + name +
+         "\"\nseed = 1\nstages = [\"synth\", \"ingest\", \"align\", \"label\", \"train\", \"evaluate\"]\n\n"
          "[synth]\nsegments = 2\nsegments_per_route = 2\nduration_s = 40\n\n"
          "[label]\nsplit = \"fractions\"\n\n"
          "[train]\nhidden_units = [4]\nepochs = 3\nbatch_size = 64\n\n"
@@ -214,7 +247,8 @@ fs::path write_file(const fs::path& path, const std::string& text) {
   return path;
 }
 
-testing::CommandResult run_sweep_tool(const fs::path& manifest, const fs::path& runs, const std::vector<std::string>& extra = {}) {
+testing::CommandResult run_sweep_tool(const fs::path& manifest, const fs::path& runs,
+                                      const std::vector<std::string>& extra = {}) {
   std::vector<std::string> arguments = {"run", manifest.string(), "--out", runs.string(), "--threads", "1"};
   arguments.insert(arguments.end(), extra.begin(), extra.end());
   return testing::run_tool("gnssguard", arguments);
@@ -222,7 +256,8 @@ testing::CommandResult run_sweep_tool(const fs::path& manifest, const fs::path& 
 
 std::size_t count_of(const std::string& text, const std::string& pattern) {
   const std::regex expression(pattern);
-  return static_cast<std::size_t>(std::distance(std::sregex_iterator(text.begin(), text.end(), expression), std::sregex_iterator()));
+  return static_cast<std::size_t>(
+      std::distance(std::sregex_iterator(text.begin(), text.end(), expression), std::sregex_iterator()));
 }
 
 /// Rows of a CSV file; a quoted field may hold commas and doubled quotes.
@@ -260,8 +295,10 @@ class TrainSweep : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::ScratchDir("sweep");
-    manifest_ = write_file(dir_->path() / "train-sweep.toml",
-                           small_experiment("train-sweep") + "[sweep.axes]\n\"train.hidden_units\" = [[4], [6]]\n\"train.seed\" = [1, 2]\n");
+    manifest_ =
+        write_file(dir_->path() / "train-sweep.toml",
+                   small_experiment("train-sweep") +
+                       "[sweep.axes]\n\"train.hidden_units\" = [[4], [6]]\n\"train.seed\" = [1, 2]\n");
     first_ = run_sweep_tool(manifest_, dir_->path() / "runs");
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -277,12 +314,14 @@ testing::CommandResult TrainSweep::first_;
 TEST_F(TrainSweep, UpstreamStagesRunOnceAndTrainAndEvaluateOncePerRun) {
   ASSERT_EQ(first_.exit_code, 0) << first_.output;
   for (const char* stage : {"synth", "ingest", "align", "label"}) {
-    EXPECT_EQ(count_of(first_.output, std::string("\\] ") + stage + ": running"), 1u) << stage << "\n" << first_.output;
+    EXPECT_EQ(count_of(first_.output, std::string("\\] ") + stage + ": running"), 1u) << stage << "\n"
+                                                                                      << first_.output;
     EXPECT_EQ(count_of(first_.output, std::string("shared \\[\\d/4\\] ") + stage + ": running"), 1u) << stage;
   }
   EXPECT_EQ(count_of(first_.output, "\\] train: running"), 4u) << first_.output;
   EXPECT_EQ(count_of(first_.output, "\\] evaluate: running"), 4u) << first_.output;
-  EXPECT_NE(first_.output.find("run 4/4 train.hidden_units=6,train.seed=2"), std::string::npos) << first_.output;
+  EXPECT_NE(first_.output.find("run 4/4 train.hidden_units=6,train.seed=2"), std::string::npos)
+      << first_.output;
   // Upstream outputs exist once, in the experiment folder; each run folder holds its own stages only.
   EXPECT_TRUE(fs::exists(run_dir() / "label.h5"));
   for (const char* id : {"train.hidden_units=4,train.seed=1", "train.hidden_units=6,train.seed=2"}) {
@@ -301,7 +340,9 @@ TEST_F(TrainSweep, EachRunFolderHoldsItsOwnManifestWithItsAxisValues) {
   ManifestSection train = run.section("train");
   EXPECT_EQ(train.numbers("hidden_units", {}), std::vector<double>{6.0});
   EXPECT_EQ(train.integer("seed", 0), 1);
-  EXPECT_EQ(Hdf5Reader(run_dir() / "train.hidden_units=6,train.seed=1/model.h5").string_attribute("/model", "hidden_units"), "6");
+  EXPECT_EQ(Hdf5Reader(run_dir() / "train.hidden_units=6,train.seed=1/model.h5")
+                .string_attribute("/model", "hidden_units"),
+            "6");
 }
 
 TEST_F(TrainSweep, SummaryHasOneRowPerRunWithThatRunsEvaluateValues) {
@@ -323,7 +364,8 @@ TEST_F(TrainSweep, SummaryHasOneRowPerRunWithThatRunsEvaluateValues) {
     EXPECT_DOUBLE_EQ(std::stod(csv[r][column(header, "test_mae_m")]), test(0, 0)) << id;
     EXPECT_DOUBLE_EQ(std::stod(csv[r][column(header, "test_max_m")]), test(0, 2)) << id;
     const Hdf5Reader model(run_dir() / id / "model.h5");
-    EXPECT_EQ(std::stod(csv[r][column(header, "best_epoch")]), static_cast<double>(model.integer_attribute("/training", "best_epoch")));
+    EXPECT_EQ(std::stod(csv[r][column(header, "best_epoch")]),
+              static_cast<double>(model.integer_attribute("/training", "best_epoch")));
   }
   const Hdf5Reader h5(run_dir() / "sweep.h5");
   EXPECT_EQ(h5.read_strings("/runs/id").size(), 4u);
@@ -332,7 +374,8 @@ TEST_F(TrainSweep, SummaryHasOneRowPerRunWithThatRunsEvaluateValues) {
   ASSERT_EQ(names[0], "train.seed");  // the one numeric axis (hidden_units values are arrays)
   const Eigen::MatrixXd table = h5.read_matrix("/table", static_cast<Eigen::Index>(names.size()));
   EXPECT_DOUBLE_EQ(table(3, 0), 2.0);
-  EXPECT_DOUBLE_EQ(table(3, static_cast<Eigen::Index>(column(names, "test_mae_m"))), std::stod(csv[4][column(header, "test_mae_m")]));
+  EXPECT_DOUBLE_EQ(table(3, static_cast<Eigen::Index>(column(names, "test_mae_m"))),
+                   std::stod(csv[4][column(header, "test_mae_m")]));
 }
 
 TEST_F(TrainSweep, TheSeedAxisGivesDifferentModelsAndRows) {
@@ -341,8 +384,10 @@ TEST_F(TrainSweep, TheSeedAxisGivesDifferentModelsAndRows) {
   const std::size_t mae = column(csv[0], "test_mae_m");
   EXPECT_NE(csv[1][mae], csv[2][mae]);  // hidden 4, seeds 1 and 2
   EXPECT_NE(csv[3][mae], csv[4][mae]);  // hidden 6, seeds 1 and 2
-  const Eigen::VectorXd seed1 = Hdf5Reader(run_dir() / "train.hidden_units=4,train.seed=1/model.h5").read_vector("/model/parameters");
-  const Eigen::VectorXd seed2 = Hdf5Reader(run_dir() / "train.hidden_units=4,train.seed=2/model.h5").read_vector("/model/parameters");
+  const Eigen::VectorXd seed1 =
+      Hdf5Reader(run_dir() / "train.hidden_units=4,train.seed=1/model.h5").read_vector("/model/parameters");
+  const Eigen::VectorXd seed2 =
+      Hdf5Reader(run_dir() / "train.hidden_units=4,train.seed=2/model.h5").read_vector("/model/parameters");
   ASSERT_EQ(seed1.size(), seed2.size());
   EXPECT_NE(seed1, seed2);
 }
@@ -362,10 +407,12 @@ TEST_F(TrainSweep, ReRunningTheFinishedSweepRunsNothingAndWritesTheSameTable) {
 
 TEST(SweepRun, DryRunListsEveryRunAndWritesNothing) {
   testing::ScratchDir dir("sweep-dry");
-  const fs::path manifest = write_file(dir / "dry.toml", small_experiment("dry") + "[sweep.axes]\n\"train.epochs\" = [1, 2, 3]\n");
+  const fs::path manifest =
+      write_file(dir / "dry.toml", small_experiment("dry") + "[sweep.axes]\n\"train.epochs\" = [1, 2, 3]\n");
   const auto result = run_sweep_tool(manifest, dir / "runs", {"--dry-run"});
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_NE(result.output.find("sweep dry: 3 runs (grid over train.epochs)"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("sweep dry: 3 runs (grid over train.epochs)"), std::string::npos)
+      << result.output;
   EXPECT_NE(result.output.find("run 3/3 train.epochs=3"), std::string::npos) << result.output;
   EXPECT_EQ(count_of(result.output, "run \\d/3 \\[1/2\\] train: would run"), 3u) << result.output;
   EXPECT_EQ(count_of(result.output, "shared \\[\\d/4\\] \\S+: would run"), 4u) << result.output;
@@ -375,14 +422,18 @@ TEST(SweepRun, DryRunListsEveryRunAndWritesNothing) {
 TEST(SweepRun, BadAxisStopsBeforeAnyStageWithOneLineAndExitTwo) {
   testing::ScratchDir dir("sweep-bad");
   const std::string base = small_experiment("bad");
-  const fs::path manifest = write_file(dir / "bad.toml", base + "[sweep.axes]\n\"train.batch_size\" = [32, 0]\n");
+  const fs::path manifest =
+      write_file(dir / "bad.toml", base + "[sweep.axes]\n\"train.batch_size\" = [32, 0]\n");
   const auto axis_line = std::count(base.begin(), base.end(), '\n') + 2;
   const auto result = run_sweep_tool(manifest, dir / "runs");
   EXPECT_EQ(result.exit_code, 2);
   const auto lines = testing::non_empty_lines(result.output);
   ASSERT_EQ(lines.size(), 1u) << result.output;
-  EXPECT_NE(lines[0].find(fmt::format("sweep.axes.\"train.batch_size\" (line {}): value 0 (run train.batch_size=0): train.batch_size: 0 is outside", axis_line)),
-            std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find(fmt::format("sweep.axes.\"train.batch_size\" (line {}): value 0 (run "
+                                      "train.batch_size=0): train.batch_size: 0 is outside",
+                                      axis_line)),
+            std::string::npos)
+      << lines[0];
   EXPECT_FALSE(fs::exists(dir / "runs"));
 }
 
@@ -391,13 +442,17 @@ TEST(SweepRun, AFailingRunIsMarkedFailedAndTheOthersStillFinish) {
   // label.train_count is checked against the data only when label runs: the second run fails there.
   const std::string text = std::regex_replace(small_experiment("fail"), std::regex("split = \"fractions\""),
                                               "split = \"counts\"\nvalidation_count = 100");
-  const fs::path manifest = write_file(dir / "fail.toml", text + "[sweep.axes]\n\"label.train_count\" = [200, 1000000, 300]\n");
+  const fs::path manifest =
+      write_file(dir / "fail.toml", text + "[sweep.axes]\n\"label.train_count\" = [200, 1000000, 300]\n");
   const auto result = run_sweep_tool(manifest, dir / "runs");
   // label rejects the count as a configuration error: the sweep exits with label's own code, 2.
   EXPECT_EQ(result.exit_code, 2) << result.output;
-  EXPECT_NE(result.output.find("run 2/3 label.train_count=1000000: failed at label (exit 2)"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("run 2/3 label.train_count=1000000: failed at label (exit 2)"),
+            std::string::npos)
+      << result.output;
   EXPECT_NE(result.output.find("run 3/3 [3/3] evaluate: done"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("1 of 3 runs failed (label.train_count=1000000)"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("1 of 3 runs failed (label.train_count=1000000)"), std::string::npos)
+      << result.output;
   const auto csv = read_csv(dir / "runs/fail/sweep.csv");
   ASSERT_EQ(csv.size(), 4u);
   EXPECT_EQ(csv[2][1], "failed");

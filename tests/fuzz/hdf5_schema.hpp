@@ -27,7 +27,16 @@ namespace gnssguard::fuzz {
 
 enum Reader : std::uint8_t { kReadLabel, kReadAligned, kReadIngest, kReadProvenance, kReaderCount };
 enum RecordKind : std::uint8_t { kGroup, kDataset, kAttribute };
-enum ElementType : std::uint8_t { kFloat64, kFloat32, kInt64, kInt32, kUint8, kVariableString, kFixedString, kTypeCount };
+enum ElementType : std::uint8_t {
+  kFloat64,
+  kFloat32,
+  kInt64,
+  kInt32,
+  kUint8,
+  kVariableString,
+  kFixedString,
+  kTypeCount
+};
 
 constexpr int kMaxExtent = 16;
 constexpr std::uint8_t kAscendingValueByte = 26;  ///< value_of(26, i) = i: a strictly increasing series
@@ -35,16 +44,71 @@ constexpr std::uint8_t kAscendingValueByte = 26;  ///< value_of(26, i) = i: a st
 /// Names of groups, datasets, attributes and string values in gnssguard's HDF5 schema
 /// (docs/hdf5-schema.md), so that random bytes mostly land on names the readers look for.
 inline const std::vector<std::string>& names() {
-  static const std::vector<std::string> vocabulary = {
-      "segments", "0", "1", "10", "samples", "features", "target_step_m", "dt_s", "can_speed_mps",
-      "gnss_speed_mps", "segment", "fix_index", "split", "gap", "normalization", "min", "max", "summary",
-      "gnss_ublox", "can_speed", "can_steering", "imu_accelerometer", "imu_gyro", "can_wheel_speed",
-      "global_pose", "t_boot_s", "value", "gps_time_s", "position_ecef_m", "velocity_ecef_mps", "t_utc_s",
-      "lat_deg", "lon_deg", "bearing_deg", "steering_deg", "accel_forward_mps2", "accel_right_mps2",
-      "accel_down_mps2", "gyro_forward_radps", "gyro_right_radps", "gyro_down_radps", "names", "units",
-      "source", "stage", "gnssguard_version", "git_commit", "settings", "settings_sha256", "seed",
-      "input_paths", "input_sha256", "created_utc", "gap_steps_dropped", "segments_ingested", "fixes_in",
-      "ingest", "align", "label", "m", "s", "1", "", "speed_mps", "steering_deg"};
+  static const std::vector<std::string> vocabulary = {"segments",
+                                                      "0",
+                                                      "1",
+                                                      "10",
+                                                      "samples",
+                                                      "features",
+                                                      "target_step_m",
+                                                      "dt_s",
+                                                      "can_speed_mps",
+                                                      "gnss_speed_mps",
+                                                      "segment",
+                                                      "fix_index",
+                                                      "split",
+                                                      "gap",
+                                                      "normalization",
+                                                      "min",
+                                                      "max",
+                                                      "summary",
+                                                      "gnss_ublox",
+                                                      "can_speed",
+                                                      "can_steering",
+                                                      "imu_accelerometer",
+                                                      "imu_gyro",
+                                                      "can_wheel_speed",
+                                                      "global_pose",
+                                                      "t_boot_s",
+                                                      "value",
+                                                      "gps_time_s",
+                                                      "position_ecef_m",
+                                                      "velocity_ecef_mps",
+                                                      "t_utc_s",
+                                                      "lat_deg",
+                                                      "lon_deg",
+                                                      "bearing_deg",
+                                                      "steering_deg",
+                                                      "accel_forward_mps2",
+                                                      "accel_right_mps2",
+                                                      "accel_down_mps2",
+                                                      "gyro_forward_radps",
+                                                      "gyro_right_radps",
+                                                      "gyro_down_radps",
+                                                      "names",
+                                                      "units",
+                                                      "source",
+                                                      "stage",
+                                                      "gnssguard_version",
+                                                      "git_commit",
+                                                      "settings",
+                                                      "settings_sha256",
+                                                      "seed",
+                                                      "input_paths",
+                                                      "input_sha256",
+                                                      "created_utc",
+                                                      "gap_steps_dropped",
+                                                      "segments_ingested",
+                                                      "fixes_in",
+                                                      "ingest",
+                                                      "align",
+                                                      "label",
+                                                      "m",
+                                                      "s",
+                                                      "1",
+                                                      "",
+                                                      "speed_mps",
+                                                      "steering_deg"};
   return vocabulary;
 }
 
@@ -52,9 +116,22 @@ inline const std::vector<std::string>& names() {
 /// value that breaks naive code (NaN, infinities, huge, -0, 2^53), the rest a linear series
 /// (byte 26 is the index itself: strictly increasing times).
 inline double value_of(std::uint8_t byte, std::size_t index) {
-  static const double specials[16] = {0.0, 1.0, -1.0, 0.5, std::numeric_limits<double>::quiet_NaN(),
-                                      std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                                      1e300, -1e300, 90.0, -90.0, 180.0, 1e-300, 9007199254740992.0, -0.0, 100.0};
+  static const double specials[16] = {0.0,
+                                      1.0,
+                                      -1.0,
+                                      0.5,
+                                      std::numeric_limits<double>::quiet_NaN(),
+                                      std::numeric_limits<double>::infinity(),
+                                      -std::numeric_limits<double>::infinity(),
+                                      1e300,
+                                      -1e300,
+                                      90.0,
+                                      -90.0,
+                                      180.0,
+                                      1e-300,
+                                      9007199254740992.0,
+                                      -0.0,
+                                      100.0};
   if (byte < 16) return specials[byte];
   return static_cast<double>(index) * (static_cast<double>(byte) - 16.0) * 0.1;
 }

@@ -50,11 +50,16 @@ std::string next_path(ByteStream& bytes) {
 
 hid_t memory_type(ElementType type) {
   switch (type) {
-    case kFloat64: return H5Tcopy(H5T_NATIVE_DOUBLE);
-    case kFloat32: return H5Tcopy(H5T_NATIVE_FLOAT);
-    case kInt64: return H5Tcopy(H5T_NATIVE_INT64);
-    case kInt32: return H5Tcopy(H5T_NATIVE_INT32);
-    case kUint8: return H5Tcopy(H5T_NATIVE_UINT8);
+    case kFloat64:
+      return H5Tcopy(H5T_NATIVE_DOUBLE);
+    case kFloat32:
+      return H5Tcopy(H5T_NATIVE_FLOAT);
+    case kInt64:
+      return H5Tcopy(H5T_NATIVE_INT64);
+    case kInt32:
+      return H5Tcopy(H5T_NATIVE_INT32);
+    case kUint8:
+      return H5Tcopy(H5T_NATIVE_UINT8);
     case kVariableString: {
       const hid_t string_type = H5Tcopy(H5T_C_S1);
       H5Tset_size(string_type, H5T_VARIABLE);
@@ -85,12 +90,24 @@ struct Elements {
       // Integers take the value when it fits, else the byte: converting NaN or 1e300 is undefined.
       const bool fits = value > -1e9 && value < 1e9;
       switch (type) {
-        case kFloat64: doubles.push_back(value); break;
-        case kFloat32: floats.push_back(static_cast<float>(fits ? value : byte)); break;
-        case kInt64: int64s.push_back(fits ? static_cast<std::int64_t>(value) : byte); break;
-        case kInt32: int32s.push_back(fits ? static_cast<std::int32_t>(value) : byte); break;
-        case kUint8: uint8s.push_back(byte); break;
-        case kVariableString: strings.push_back(names()[byte % names().size()].c_str()); break;
+        case kFloat64:
+          doubles.push_back(value);
+          break;
+        case kFloat32:
+          floats.push_back(static_cast<float>(fits ? value : byte));
+          break;
+        case kInt64:
+          int64s.push_back(fits ? static_cast<std::int64_t>(value) : byte);
+          break;
+        case kInt32:
+          int32s.push_back(fits ? static_cast<std::int32_t>(value) : byte);
+          break;
+        case kUint8:
+          uint8s.push_back(byte);
+          break;
+        case kVariableString:
+          strings.push_back(names()[byte % names().size()].c_str());
+          break;
         default: {
           const std::string& name = names()[byte % names().size()];
           for (std::size_t c = 0; c < 8; ++c) fixed.push_back(c < name.size() ? name[c] : '\0');
@@ -100,13 +117,20 @@ struct Elements {
   }
   const void* data(ElementType type) const {
     switch (type) {
-      case kFloat64: return doubles.data();
-      case kFloat32: return floats.data();
-      case kInt64: return int64s.data();
-      case kInt32: return int32s.data();
-      case kUint8: return uint8s.data();
-      case kVariableString: return strings.data();
-      default: return fixed.data();
+      case kFloat64:
+        return doubles.data();
+      case kFloat32:
+        return floats.data();
+      case kInt64:
+        return int64s.data();
+      case kInt32:
+        return int32s.data();
+      case kUint8:
+        return uint8s.data();
+      case kVariableString:
+        return strings.data();
+      default:
+        return fixed.data();
     }
   }
 };
@@ -122,7 +146,8 @@ hid_t create_space(ByteStream& bytes, bool attribute, std::size_t& count) {
   }
   count = 1;
   for (hsize_t extent : extents) count *= extent;
-  return extents.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(extents.size()), extents.data(), nullptr);
+  return extents.empty() ? H5Screate(H5S_SCALAR)
+                         : H5Screate_simple(static_cast<int>(extents.size()), extents.data(), nullptr);
 }
 
 void add_record(hid_t file, ByteStream& bytes) {
@@ -142,14 +167,15 @@ void add_record(hid_t file, ByteStream& bytes) {
     const Elements elements(type, count, bytes);
     const hid_t element_type = memory_type(type);
     if (kind == kDataset) {
-      const hid_t dataset = H5Dcreate2(file, path.c_str(), element_type, space, links, H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t dataset =
+          H5Dcreate2(file, path.c_str(), element_type, space, links, H5P_DEFAULT, H5P_DEFAULT);
       if (dataset >= 0) {
         if (count > 0) H5Dwrite(dataset, element_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, elements.data(type));
         H5Dclose(dataset);
       }
     } else if (path == "/" || H5Oexists_by_name(file, path.c_str(), H5P_DEFAULT) > 0) {
-      const hid_t attribute = H5Acreate_by_name(file, path.c_str(), name.empty() ? "_" : name.c_str(), element_type,
-                                                space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      const hid_t attribute = H5Acreate_by_name(file, path.c_str(), name.empty() ? "_" : name.c_str(),
+                                                element_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
       if (attribute >= 0) {
         if (count > 0) H5Awrite(attribute, element_type, elements.data(type));
         H5Aclose(attribute);
@@ -169,15 +195,20 @@ const fs::path& scratch_file() {
 
 void read_with_stage_reader(Reader reader, const fs::path& path) {
   switch (reader) {
-    case kReadLabel: (void)gnssguard::read_label_file(path); break;
-    case kReadAligned: (void)gnssguard::read_aligned_file(path); break;
+    case kReadLabel:
+      (void)gnssguard::read_label_file(path);
+      break;
+    case kReadAligned:
+      (void)gnssguard::read_aligned_file(path);
+      break;
     case kReadIngest: {
       // What gnssguard-align does with its input before aligning: every segment's streams.
       gnssguard::IngestFileReader file(path);
       for (const std::string& name : file.segment_names()) (void)file.read_segment(name);
       break;
     }
-    default: (void)gnssguard::read_provenance(path);
+    default:
+      (void)gnssguard::read_provenance(path);
   }
 }
 

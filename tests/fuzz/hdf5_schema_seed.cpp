@@ -6,12 +6,12 @@
 #include <hdf5.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <stdexcept>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,10 +54,14 @@ bool encode_path(const std::string& path, std::vector<std::uint8_t>& bytes) {
 int element_type(hid_t type) {
   const std::size_t size = H5Tget_size(type);
   switch (H5Tget_class(type)) {
-    case H5T_FLOAT: return size == 4 ? kFloat32 : kFloat64;
-    case H5T_INTEGER: return size == 1 ? kUint8 : size == 4 ? kInt32 : kInt64;
-    case H5T_STRING: return H5Tis_variable_str(type) > 0 ? kVariableString : kFixedString;
-    default: return -1;
+    case H5T_FLOAT:
+      return size == 4 ? kFloat32 : kFloat64;
+    case H5T_INTEGER:
+      return size == 1 ? kUint8 : size == 4 ? kInt32 : kInt64;
+    case H5T_STRING:
+      return H5Tis_variable_str(type) > 0 ? kVariableString : kFixedString;
+    default:
+      return -1;
   }
 }
 
@@ -105,7 +109,8 @@ herr_t encode_attribute(hid_t object, const char* name, const H5A_info_t*, void*
     bytes.push_back(static_cast<std::uint8_t>(name_byte));
     bytes.push_back(static_cast<std::uint8_t>(element));
     bytes.push_back(static_cast<std::uint8_t>(extents.empty() ? 0 : extents[0]));
-    const hid_t cut_space = extents.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, extents.data(), nullptr);
+    const hid_t cut_space =
+        extents.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, extents.data(), nullptr);
     if (extents.empty() || extents[0] == static_cast<hsize_t>(H5Sget_simple_extent_npoints(space))) {
       encode_values(attribute, true, space, element, bytes);
     } else {
@@ -146,8 +151,9 @@ herr_t encode_object(hid_t file, const char* name, const H5L_info_t*, void*) {
       bytes.push_back(static_cast<std::uint8_t>(element));
       bytes.push_back(static_cast<std::uint8_t>(extents.size()));
       for (hsize_t extent : extents) bytes.push_back(static_cast<std::uint8_t>(extent));
-      const hid_t cut_space = extents.empty() ? H5Screate(H5S_SCALAR)
-                                              : H5Screate_simple(static_cast<int>(extents.size()), extents.data(), nullptr);
+      const hid_t cut_space =
+          extents.empty() ? H5Screate(H5S_SCALAR)
+                          : H5Screate_simple(static_cast<int>(extents.size()), extents.data(), nullptr);
       encode_values(dataset, false, cut_space, element == kVariableString ? kFloat64 : element, bytes);
       H5Sclose(cut_space);
     }
@@ -175,8 +181,8 @@ std::vector<std::uint8_t> encode_file(Reader reader, const fs::path& path) {
 }
 
 void write_seed(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 }  // namespace

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <string>
 
+#include "core/error.hpp"
 #include "io/kml_route.hpp"
 #include "io/route_file.hpp"
-#include "core/error.hpp"
 #include "scratch_folder.hpp"
 
 namespace {

@@ -14,7 +14,7 @@ class ScratchFolder {
  public:
   explicit ScratchFolder(const std::string& target)
       : path_((std::filesystem::is_directory("/dev/shm") ? std::filesystem::path("/dev/shm")
-                                                           : std::filesystem::temp_directory_path()) /
+                                                         : std::filesystem::temp_directory_path()) /
               ("gnssguard-fuzz-" + target + "-" + std::to_string(getpid()))) {
     std::filesystem::create_directories(path_);
   }

@@ -56,8 +56,7 @@ TEST(Haversine, ResolvesCentimetreSteps) {
 TEST(Haversine, RealSegmentStepsSpanPublishedRange) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   // README of the segment: u-blox steps are 0.81 m to 3.99 m.
-  const auto fixes =
-      read_npy(testing::real_segment_dir() / "processed_log/GNSS/live_gnss_ublox/value");
+  const auto fixes = read_npy(testing::real_segment_dir() / "processed_log/GNSS/live_gnss_ublox/value");
   double min_step_m = INFINITY, max_step_m = 0.0;
   for (std::size_t i = 0; i + 1 < fixes.rows(); ++i) {
     const double step_m =

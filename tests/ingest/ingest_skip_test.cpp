@@ -47,10 +47,12 @@ TEST(IngestSkip, ABadSegmentIsSkippedAndTheNextTakesItsNumber) {
 TEST(IngestSkip, AnErrorWritingTheSegmentIsNotSkipped) {
   const testing::ScratchDir dir("ingest-skip-write");
   SegmentStreams unwritable = read_segment(testing::real_segment_dir());
-  unwritable.can_speed.columns = {"speed_mps", "extra"};  // one column of values: the writer refuses two names
+  unwritable.can_speed.columns = {"speed_mps",
+                                  "extra"};  // one column of values: the writer refuses two names
   IngestFileWriter writer(dir / "ingest.h5");
-  EXPECT_THROW(ingest_segments(writer, {"segment"}, [&](const fs::path&) { return unwritable; }, skip_options(), {}),
-               DataError);
+  EXPECT_THROW(
+      ingest_segments(writer, {"segment"}, [&](const fs::path&) { return unwritable; }, skip_options(), {}),
+      DataError);
 }
 
 }  // namespace

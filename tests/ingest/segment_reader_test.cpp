@@ -39,7 +39,8 @@ TEST(ReadSegment, RealSegmentHasItsKnownShape) {
 TEST(FindSegments, FindsTheSegmentFromRootChunkRouteAndSegment) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
   const fs::path segment = testing::real_segment_dir();
-  for (const fs::path& start : {testing::real_data_root(), testing::real_data_root() / "Example_1", segment.parent_path(), segment}) {
+  for (const fs::path& start :
+       {testing::real_data_root(), testing::real_data_root() / "Example_1", segment.parent_path(), segment}) {
     const auto found = find_segments(start);
     ASSERT_EQ(found.size(), 1u) << start;
     EXPECT_EQ(fs::canonical(found[0]), fs::canonical(segment));
@@ -48,7 +49,8 @@ TEST(FindSegments, FindsTheSegmentFromRootChunkRouteAndSegment) {
 
 TEST(FindSegments, OrdersSegmentNumbersAsIntegers) {
   testing::ScratchDir dir("ingest");
-  for (const char* number : {"10", "2", "1"}) fs::create_directories(dir / "route" / number / "processed_log/GNSS/live_gnss_ublox");
+  for (const char* number : {"10", "2", "1"})
+    fs::create_directories(dir / "route" / number / "processed_log/GNSS/live_gnss_ublox");
   const auto found = find_segments(dir.path());
   ASSERT_EQ(found.size(), 3u);
   EXPECT_EQ(found[0].filename(), "1");
@@ -141,7 +143,8 @@ TEST_F(CorruptedSegment, LatitudeOutOfRangeIsRejected) {
   NpyArray gnss = read_npy(value);
   gnss.values[3 * 6 + 0] = 123.0;
   write_npy(value, gnss);
-  EXPECT_EQ(data_error_text(segment_).rfind(value.string() + ": latitude/longitude out of range at row 3", 0), 0u);
+  EXPECT_EQ(data_error_text(segment_).rfind(value.string() + ": latitude/longitude out of range at row 3", 0),
+            0u);
 }
 
 }  // namespace

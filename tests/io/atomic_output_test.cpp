@@ -2,16 +2,14 @@
 // reader sees the whole output or the old one; an interrupt or a failure leaves no partial behind.
 #include "io/atomic_output.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <fstream>
 #include <memory>
 #include <sstream>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "support/test_support.hpp"
@@ -46,7 +44,8 @@ TEST(TextFileAtomically, AFailedWriteKeepsTheOldFileAndNamesIt) {
     ADD_FAILURE() << "no error for a write to /dev/full";
   } catch (const DataError& error) {
     EXPECT_EQ(error.file(), path.string());
-    EXPECT_NE(std::string(error.what()).find("cannot write the sweep table"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("cannot write the sweep table"), std::string::npos)
+        << error.what();
   }
   // Checked first: reading a path renamed from the /dev/full link would never end.
   ASSERT_FALSE(std::filesystem::is_symlink(path)) << "the failed partial was renamed into place";
@@ -54,7 +53,9 @@ TEST(TextFileAtomically, AFailedWriteKeepsTheOldFileAndNamesIt) {
   EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(partial_output_path(path))));
 }
 
-void write_file(const std::filesystem::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 TEST(PartialFile, DestroyedUncommittedRemovesItsPartialAndLeavesTheOutputAlone) {
   testing::ScratchDir dir("atomic output");
@@ -146,7 +147,8 @@ TEST(PartialFolder, DestroyedUncommittedRemovesItsFolderAndKeepsTheOldOne) {
   write_file(output / "t", "old");
   {
     PartialFolder partial(output);
-    EXPECT_EQ(partial.path(), std::filesystem::path(dir / "tree").string() + fmt::format(".partial-{}", getpid()));
+    EXPECT_EQ(partial.path(),
+              std::filesystem::path(dir / "tree").string() + fmt::format(".partial-{}", getpid()));
     write_file(partial.path() / "t", "half");
   }
   EXPECT_FALSE(std::filesystem::exists(partial_output_path(dir / "tree")));
@@ -164,7 +166,8 @@ TEST(BytesAtomically, AFailedFlushAtCloseNamesTheFileAndRenamesNothing) {
     ADD_FAILURE() << "no error for a write to /dev/full";
   } catch (const DataError& error) {
     EXPECT_EQ(error.file(), path.string());
-    EXPECT_NE(std::string(error.what()).find("cannot write the .npy file"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("cannot write the .npy file"), std::string::npos)
+        << error.what();
   }
   EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(path)));
   EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(partial_output_path(path))));

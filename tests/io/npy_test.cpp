@@ -398,7 +398,8 @@ TEST(NpyWrite, RoundTripsSpecialDoublesBitExactly) {
 }
 
 TEST(NpyWrite, WritesIdenticalFilesForIdenticalInput) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gnssguard_npy_test_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("gnssguard_npy_test_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const NpyArray array = make_npy_float64({0.1, 0.2, 0.3}, {3, 1});
   write_npy(dir / "a", array);
@@ -418,7 +419,8 @@ TEST(NpyWrite, WritesIdenticalFilesForIdenticalInput) {
 // The writer goes through `<path>.partial-<pid>` (the documented contract, not "<path>.tmp"): with
 // that name pointing at /dev/full, the write fails at the flush, names the file and renames nothing.
 TEST(NpyWrite, WritesThroughThePartialNameAndRenamesNothingWhenTheWriteFails) {
-  const auto dir = std::filesystem::temp_directory_path() / ("gnssguard_npy_partial_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("gnssguard_npy_partial_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto path = dir / "value";
   std::filesystem::create_symlink("/dev/full", partial_output_path(path));

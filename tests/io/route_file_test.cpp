@@ -1,5 +1,4 @@
 // Tests of reading and writing spoofed-route files (KML, GPX, CSV).
-#include "io/kml_route.hpp"
 #include "io/route_file.hpp"
 
 #include <gmock/gmock.h>
@@ -8,6 +7,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "io/kml_route.hpp"
 
 namespace gnssguard {
 namespace {
@@ -22,8 +22,9 @@ class RouteFile : public ::testing::Test {
     return path;
   }
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("gnssguard_route_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        std::filesystem::temp_directory_path() /
+        ("gnssguard_route_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
@@ -59,7 +60,8 @@ TEST_F(RouteFile, ReadsGpxTrackPointsAndFallsBackToRoutePoints) {
     <trkpt lat="37.2" lon="-122.2"/></trkseg></trk><rte><rtept lat="1" lon="1"/></rte></gpx>)"));
   ASSERT_EQ(track.size(), 2u);
   EXPECT_DOUBLE_EQ(track[1].lat_deg, 37.2);
-  const auto rte = read_route(write("r.gpx", R"(<gpx><rte><rtept lat="1.5" lon="2.5"/><rtept lat="3" lon="4"/></rte></gpx>)"));
+  const auto rte = read_route(
+      write("r.gpx", R"(<gpx><rte><rtept lat="1.5" lon="2.5"/><rtept lat="3" lon="4"/></rte></gpx>)"));
   ASSERT_EQ(rte.size(), 2u);
   EXPECT_DOUBLE_EQ(rte[0].lon_deg, 2.5);
 }
@@ -83,9 +85,11 @@ TEST_F(RouteFile, WrittenKmlReadsBackBitIdentical) {
 
 TEST_F(RouteFile, KmlTextNamesDocumentAndPlacemarkAndDescribesTheDocument) {
   const std::string text = kml_route_text({{37.5, -122.25}, {37.5001, -122.25}}, "exit-spoof", "the ramp");
-  EXPECT_NE(text.find("<Document>\n    <name>exit-spoof</name>\n    <description>the ramp</description>"), std::string::npos);
+  EXPECT_NE(text.find("<Document>\n    <name>exit-spoof</name>\n    <description>the ramp</description>"),
+            std::string::npos);
   EXPECT_NE(text.find("<Placemark>\n      <name>exit-spoof</name>"), std::string::npos);
-  EXPECT_NE(text.find("<coordinates>-122.25,37.5,0 -122.25,37.500100000000003,0</coordinates>"), std::string::npos);
+  EXPECT_NE(text.find("<coordinates>-122.25,37.5,0 -122.25,37.500100000000003,0</coordinates>"),
+            std::string::npos);
   EXPECT_EQ(kml_route_text({{1.0, 2.0}, {3.0, 4.0}}, "r").find("<description>"), std::string::npos);
 }
 
@@ -101,32 +105,37 @@ TEST_F(RouteFile, MissingLineStringIsAnError) {
 }
 
 TEST_F(RouteFile, FewerThanTwoPointsIsAnError) {
-  EXPECT_THAT(message_of(write("one.kml", "<kml><LineString><coordinates>1,2,0</coordinates></LineString></kml>")),
-              HasSubstr("route: expected at least 2 points, got 1"));
+  EXPECT_THAT(
+      message_of(write("one.kml", "<kml><LineString><coordinates>1,2,0</coordinates></LineString></kml>")),
+      HasSubstr("route: expected at least 2 points, got 1"));
 }
 
 TEST_F(RouteFile, OutOfRangeOrNanCoordinatesAreErrors) {
   EXPECT_THAT(message_of(write("far.csv", "lat,lon\n37,-122\n91,-122\n")),
               HasSubstr("point 1: lat 91 lon -122 out of range"));
-  EXPECT_THAT(message_of(write("nan.kml", "<kml><LineString><coordinates>1,2 nan,3</coordinates></LineString></kml>")),
+  EXPECT_THAT(message_of(write("nan.kml",
+                               "<kml><LineString><coordinates>1,2 nan,3</coordinates></LineString></kml>")),
               HasSubstr("point 1: lat 3 lon nan out of range"));
   EXPECT_THAT(message_of(write("txt.csv", "lat,lon\n37,-122\n37x,-122\n")),
               HasSubstr("line 3: expected a number, got '37x'"));
 }
 
 TEST_F(RouteFile, ReadsTheShippedExitRampRoute) {
-  const auto route = read_route(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "data/routes/freeway-exit-spoof.kml");
+  const auto route =
+      read_route(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "data/routes/freeway-exit-spoof.kml");
   ASSERT_GE(route.size(), 2u);
   EXPECT_NEAR(route[0].lat_deg, 37.3273299, 1e-7);
   EXPECT_NEAR(route[0].lon_deg, -122.0673631, 1e-7);
 }
 
 TEST_F(RouteFile, UnknownExtensionIsAnError) {
-  EXPECT_THAT(message_of(write("r.json", "{}")), HasSubstr("unknown route extension '.json', expected .kml, .gpx or .csv"));
+  EXPECT_THAT(message_of(write("r.json", "{}")),
+              HasSubstr("unknown route extension '.json', expected .kml, .gpx or .csv"));
 }
 
 TEST_F(RouteFile, CsvWithoutLatLonHeaderIsAnError) {
-  EXPECT_THAT(message_of(write("h.csv", "x,y\n1,2\n3,4\n")), HasSubstr("header: expected lat and lon columns, got 'x,y'"));
+  EXPECT_THAT(message_of(write("h.csv", "x,y\n1,2\n3,4\n")),
+              HasSubstr("header: expected lat and lon columns, got 'x,y'"));
 }
 
 }  // namespace

@@ -38,7 +38,8 @@ TEST(MakeLabels, DroppingGapsRemovesTheNineteenDoubleSteps) {
   EXPECT_EQ(labels.size(), 559);
   EXPECT_EQ(labels.gap_steps_dropped, 19u);
   EXPECT_LT(labels.target_step_m.maxCoeff(), 2.1);
-  EXPECT_EQ(labels.feature_names, (std::vector<std::string>{"can_speed_mps", "steering_deg", "accel_forward_mps2"}));
+  EXPECT_EQ(labels.feature_names,
+            (std::vector<std::string>{"can_speed_mps", "steering_deg", "accel_forward_mps2"}));
 }
 
 TEST(MakeLabels, TargetIsTheHaversineDistanceToTheNextFix) {
@@ -52,7 +53,8 @@ TEST(MakeLabels, TargetIsTheHaversineDistanceToTheNextFix) {
   const double radius_m = 6371008.8;
   const auto on_sphere = [&](Eigen::Index k) -> Eigen::Vector3d {
     const double lat = s.lat_deg[k] * M_PI / 180.0, lon = s.lon_deg[k] * M_PI / 180.0;
-    return Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)) * radius_m;
+    return Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat)) *
+           radius_m;
   };
   const double chord_m = (on_sphere(i + 1) - on_sphere(i)).norm();
   const double arc_m = 2.0 * radius_m * std::asin(chord_m / (2.0 * radius_m));
@@ -83,7 +85,9 @@ TEST(MakeLabels, AskingForMoreSamplesThanThereAreNamesTheKey) {
     make_labels(real_aligned(), options, "paper.toml");
     FAIL() << "no error";
   } catch (const ConfigError& error) {
-    EXPECT_EQ(std::string(error.what()), "paper.toml: label.train_count: train_count 4500 + validation_count 1487 exceeds the 559 samples available");
+    EXPECT_EQ(std::string(error.what()),
+              "paper.toml: label.train_count: train_count 4500 + validation_count 1487 exceeds the 559 "
+              "samples available");
   }
 }
 
@@ -117,15 +121,18 @@ TEST(MakeLabels, SegmentSplitNeverPutsASegmentInTwoSplits) {
 std::vector<AlignedSegment> segments_of_cars() {
   const AlignedSegment real = real_aligned()[0];
   std::vector<AlignedSegment> segments;
-  for (const std::string folder : {"data/Chunk_1/000000000000000c|2019-06-03--16-00-00/0", "data/Chunk_1/000000000000000a|2019-06-03--18-00-00/0",
-                                   "data/Chunk_1/000000000000000b|2019-06-03--20-00-00/0", "data/Chunk_1/000000000000000a|2019-06-03--22-00-00/1"}) {
+  for (const std::string folder : {"data/Chunk_1/000000000000000c|2019-06-03--16-00-00/0",
+                                   "data/Chunk_1/000000000000000a|2019-06-03--18-00-00/0",
+                                   "data/Chunk_1/000000000000000b|2019-06-03--20-00-00/0",
+                                   "data/Chunk_1/000000000000000a|2019-06-03--22-00-00/1"}) {
     segments.push_back(real);
     segments.back().source = folder;
   }
   return segments;
 }
 
-LabelOptions source_split(std::vector<std::string> train, std::vector<std::string> validation, std::vector<std::string> test) {
+LabelOptions source_split(std::vector<std::string> train, std::vector<std::string> validation,
+                          std::vector<std::string> test) {
   LabelOptions options;
   options.split = LabelSplit::sources;
   options.train_sources = std::move(train);
@@ -145,18 +152,23 @@ std::string config_error_of(const std::vector<AlignedSegment>& segments, const L
 
 TEST(MakeLabels, SourceSplitPutsEachCarsWholeSegmentsIntoItsSplit) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
-  const LabelSet labels = make_labels(segments_of_cars(), source_split({"/000000000000000a|"}, {"/000000000000000b|"}, {"/000000000000000c|"}), "m.toml");
+  const LabelSet labels = make_labels(
+      segments_of_cars(),
+      source_split({"/000000000000000a|"}, {"/000000000000000b|"}, {"/000000000000000c|"}), "m.toml");
   const std::vector<std::int64_t> split_of_segment = {kSplitTest, kSplitTrain, kSplitValidation, kSplitTrain};
-  for (Eigen::Index i = 0; i < labels.size(); ++i) EXPECT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
+  for (Eigen::Index i = 0; i < labels.size(); ++i)
+    EXPECT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
   EXPECT_EQ(labels.count(kSplitTrain), 2 * labels.count(kSplitTest));
 }
 
 TEST(MakeLabels, SourceSplitRefusesASegmentOfNoSplitOrOfTwo) {
   GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
-  const std::string none = config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|"}, {"does-not-occur"}));
+  const std::string none =
+      config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|"}, {"does-not-occur"}));
   EXPECT_NE(none.find("000000000000000c"), std::string::npos) << none;
   EXPECT_NE(none.find("matches none"), std::string::npos) << none;
-  const std::string two = config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|", "Chunk_1"}, {"000c|"}));
+  const std::string two =
+      config_error_of(segments_of_cars(), source_split({"000a|"}, {"000b|", "Chunk_1"}, {"000c|"}));
   EXPECT_NE(two.find("label.validation_sources"), std::string::npos) << two;
 }
 
@@ -170,12 +182,17 @@ TEST(MakeLabels, SourceSplitWithAnEmptySplitNamesItsKey) {
 }
 
 TEST(LabelOptions, SourceListsNeedTheSourcesSplitAndTheSplitNeedsEveryList) {
-  Manifest without = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\ntest_sources = [\"c\"]\n", "m.toml");
+  Manifest without = Manifest::parse(
+      "[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\ntest_sources = [\"c\"]\n", "m.toml");
   EXPECT_THROW(LabelOptions::from_manifest(without.section("label")), ConfigError);
   Manifest stray = Manifest::parse("[label]\nsplit = \"fractions\"\ntrain_sources = [\"a\"]\n", "m.toml");
   EXPECT_THROW(LabelOptions::from_manifest(stray.section("label")), ConfigError);
-  Manifest full = Manifest::parse("[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\nvalidation_sources = [\"b\"]\ntest_sources = [\"c\"]\n", "m.toml");
-  EXPECT_EQ(LabelOptions::from_manifest(full.section("label")).validation_sources, std::vector<std::string>{"b"});
+  Manifest full = Manifest::parse(
+      "[label]\nsplit = \"sources\"\ntrain_sources = [\"a\"]\nvalidation_sources = [\"b\"]\ntest_sources = "
+      "[\"c\"]\n",
+      "m.toml");
+  EXPECT_EQ(LabelOptions::from_manifest(full.section("label")).validation_sources,
+            std::vector<std::string>{"b"});
 }
 
 TEST(LabelOptions, ModesAreParsedOnceIntoEnumsAndAnUnknownNameListsTheAllowedOnes) {
@@ -190,8 +207,9 @@ TEST(LabelOptions, ModesAreParsedOnceIntoEnumsAndAnUnknownNameListsTheAllowedOne
     LabelOptions::from_manifest(unknown.section("label"));
     FAIL() << "no error";
   } catch (const ConfigError& error) {
-    EXPECT_STREQ(error.what(), "m.toml: label.split (line 2): \"random\" is not one of \"counts\", \"fractions\", "
-                               "\"segments\", \"sources\"");
+    EXPECT_STREQ(error.what(),
+                 "m.toml: label.split (line 2): \"random\" is not one of \"counts\", \"fractions\", "
+                 "\"segments\", \"sources\"");
   }
 }
 
@@ -203,15 +221,18 @@ TEST(LabelOptions, ValidateNamesTheManifestKeyInOneForm) {
     options.validate("m.toml");
     FAIL() << "no error";
   } catch (const ConfigError& error) {
-    EXPECT_STREQ(error.what(), "m.toml: label.validation_fraction: train_fraction + validation_fraction = 1.25 exceeds 1");
+    EXPECT_STREQ(error.what(),
+                 "m.toml: label.validation_fraction: train_fraction + validation_fraction = 1.25 exceeds 1");
   }
-  Manifest manifest = Manifest::parse("[label]\ntrain_fraction = 0.5\nvalidation_fraction = 0.75\n", "m.toml");
+  Manifest manifest =
+      Manifest::parse("[label]\ntrain_fraction = 0.5\nvalidation_fraction = 0.75\n", "m.toml");
   try {
     LabelOptions::from_manifest(manifest.section("label"));
     FAIL() << "no error";
   } catch (const ConfigError& error) {
-    EXPECT_STREQ(error.what(),
-                 "m.toml: label.validation_fraction (line 3): train_fraction + validation_fraction = 1.25 exceeds 1");
+    EXPECT_STREQ(
+        error.what(),
+        "m.toml: label.validation_fraction (line 3): train_fraction + validation_fraction = 1.25 exceeds 1");
   }
   options = LabelOptions{};
   options.features.clear();
@@ -221,7 +242,8 @@ TEST(LabelOptions, ValidateNamesTheManifestKeyInOneForm) {
 // tests/data/transfer-tiny.toml end to end through synth, ingest, align and label: each car's
 // segments land whole in its split, and the test car's fixes are the quantised phone-urban ones.
 TEST(MakeLabels, TinyTransferManifestPutsEachCarIntoItsSplit) {
-  const Manifest manifest = Manifest::load(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "tests/data/transfer-tiny.toml");
+  const Manifest manifest =
+      Manifest::load(std::filesystem::path(GNSSGUARD_SOURCE_DIR) / "tests/data/transfer-tiny.toml");
   ManifestSection synth_section = manifest.section("synth");
   synth::SynthOptions synth_options = synth::SynthOptions::from_manifest(synth_section);
   testing::ScratchDir scratch("label_transfer_tiny");
@@ -229,14 +251,19 @@ TEST(MakeLabels, TinyTransferManifestPutsEachCarIntoItsSplit) {
   synth::write_synthetic_tree(synth_options);
   std::vector<AlignedSegment> segments;
   AlignedSegmentSummary summary;
-  for (const auto& dir : find_segments(scratch / "tree")) segments.push_back(align_segment(read_segment(dir), AlignOptions{}, summary));
+  for (const auto& dir : find_segments(scratch / "tree"))
+    segments.push_back(align_segment(read_segment(dir), AlignOptions{}, summary));
   ASSERT_EQ(segments.size(), 6u);
-  const LabelSet labels = make_labels(segments, LabelOptions::from_manifest(manifest.section("label")), "transfer-tiny.toml");
-  const std::vector<std::int64_t> split_of_segment = {kSplitTrain, kSplitTrain, kSplitValidation, kSplitTest, kSplitTest, kSplitTest};
-  for (Eigen::Index i = 0; i < labels.size(); ++i) ASSERT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
+  const LabelSet labels =
+      make_labels(segments, LabelOptions::from_manifest(manifest.section("label")), "transfer-tiny.toml");
+  const std::vector<std::int64_t> split_of_segment = {kSplitTrain, kSplitTrain, kSplitValidation,
+                                                      kSplitTest,  kSplitTest,  kSplitTest};
+  for (Eigen::Index i = 0; i < labels.size(); ++i)
+    ASSERT_EQ(labels.split[i], split_of_segment[labels.segment[i]]) << i;
   for (std::size_t k = 0; k < segments.size(); ++k) {
     const double micro = segments[k].lat_deg[5] * 1e6;
-    EXPECT_EQ(std::abs(micro - std::round(micro)) < 1e-6, split_of_segment[k] == kSplitTest) << segments[k].source;
+    EXPECT_EQ(std::abs(micro - std::round(micro)) < 1e-6, split_of_segment[k] == kSplitTest)
+        << segments[k].source;
   }
 }
 

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include "core/random_numbers.hpp"
 #include "model/lstm_model.hpp"
 #include "model/lstm_network.hpp"
-#include "core/random_numbers.hpp"
 
 namespace gnssguard {
 namespace {
@@ -21,8 +21,8 @@ struct GradientCase {
 
 /// e.g. "layers2_window3_mae_keras": the test's name, and how gtest shows the case.
 std::string case_name(const GradientCase& c) {
-  return "layers" + std::to_string(c.hidden_units.size()) + "_window" + std::to_string(c.window) + "_" + to_string(c.loss) +
-         (c.init == Initialization::kKeras ? "_keras" : "_pytorch");
+  return "layers" + std::to_string(c.hidden_units.size()) + "_window" + std::to_string(c.window) + "_" +
+         to_string(c.loss) + (c.init == Initialization::kKeras ? "_keras" : "_pytorch");
 }
 void PrintTo(const GradientCase& c, std::ostream* out) { *out << case_name(c); }
 
@@ -47,7 +47,8 @@ TEST_P(LstmGradient, MatchesCentralFiniteDifferencesForEveryParameter) {
   LstmModelDouble model = initialise_lstm<double>(config, 7);
   // Non-zero biases everywhere so no gradient term hides behind a zero.
   std::mt19937_64 engine(11);
-  for (Eigen::Index k = 0; k < model.parameters.size(); ++k) model.parameters[k] += uniform_between(engine, -0.1, 0.1);
+  for (Eigen::Index k = 0; k < model.parameters.size(); ++k)
+    model.parameters[k] += uniform_between(engine, -0.1, 0.1);
 
   const Eigen::Index batch = 5;
   const Eigen::MatrixXd samples = random_samples(3 * param.window, batch, 3);

@@ -1,16 +1,17 @@
 // Initialisation statistics, parameter layout, a hand-computed forward pass and inference paths.
+#include "model/lstm_model.hpp"
+
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <omp.h>
 
 #include "core/error.hpp"
-#include "model/lstm_model.hpp"
+#include "core/random_numbers.hpp"
 #include "model/lstm_network.hpp"
 #include "model/lstm_predictor.hpp"
-#include "core/random_numbers.hpp"
 #include "model/sequence_set.hpp"
 
 // Counting malloc (glibc interposition): Eigen and operator new both allocate through malloc,
@@ -108,13 +109,16 @@ TEST(PyTorchInit, EveryLstmWeightAndBiasIsUniformWithinOneOverSqrtH) {
   const double limit = 1.0 / std::sqrt(50.0);
   EXPECT_LE(lstm.cwiseAbs().maxCoeff(), limit);
   EXPECT_NEAR(lstm.mean(), 0.0, 0.01);
-  EXPECT_NEAR(lstm.squaredNorm() / static_cast<double>(lstm.size()), limit * limit / 3.0, 0.05 * limit * limit / 3.0);
+  EXPECT_NEAR(lstm.squaredNorm() / static_cast<double>(lstm.size()), limit * limit / 3.0,
+              0.05 * limit * limit / 3.0);
   EXPECT_NE(model.parameters.segment(layout.layers[0].b_hh, 200), Eigen::VectorXd::Zero(200));
 }
 
 TEST(LstmInit, SameSeedSameWeightsOtherSeedOtherWeights) {
-  EXPECT_EQ(initialise_lstm<float>(paper_config(), 5).parameters, initialise_lstm<float>(paper_config(), 5).parameters);
-  EXPECT_NE(initialise_lstm<float>(paper_config(), 5).parameters, initialise_lstm<float>(paper_config(), 6).parameters);
+  EXPECT_EQ(initialise_lstm<float>(paper_config(), 5).parameters,
+            initialise_lstm<float>(paper_config(), 5).parameters);
+  EXPECT_NE(initialise_lstm<float>(paper_config(), 5).parameters,
+            initialise_lstm<float>(paper_config(), 6).parameters);
 }
 
 double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
@@ -127,11 +131,12 @@ TEST(LstmForward, MatchesHandComputedCellEquationsOverTwoSteps) {
   config.init = Initialization::kPyTorch;  // the layout with both bias vectors
   LstmModelDouble model{config, Eigen::VectorXd(lstm_layout(config).parameter_count)};
   // w_ih [i f g o], w_hh [i f g o], b_ih, b_hh, w_out, b_out
-  model.parameters << 0.5, -0.3, 0.8, 0.2, 0.1, 0.4, -0.6, 0.3, 0.05, 0.1, -0.2, 0.0, 0.01, 0.02, 0.03, -0.04, 1.5,
-      0.25;
+  model.parameters << 0.5, -0.3, 0.8, 0.2, 0.1, 0.4, -0.6, 0.3, 0.05, 0.1, -0.2, 0.0, 0.01, 0.02, 0.03, -0.04,
+      1.5, 0.25;
   const double x0 = 0.7, x1 = -0.4;
   auto gate = [&](int k, double x, double h) {
-    return model.parameters[k] * x + model.parameters[4 + k] * h + model.parameters[8 + k] + model.parameters[12 + k];
+    return model.parameters[k] * x + model.parameters[4 + k] * h + model.parameters[8 + k] +
+           model.parameters[12 + k];
   };
   double h = 0.0, c = 0.0;
   for (double x : {x0, x1}) {

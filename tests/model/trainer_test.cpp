@@ -1,14 +1,15 @@
 // Training behaviour: it learns a known smooth function, is bit-reproducible for a seed at any
 // thread count, and early stopping / keep_best return what they promise.
-#include <gtest/gtest.h>
+#include "model/trainer.hpp"
 
-#include <cmath>
+#include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
+
 #include "core/error.hpp"
-#include "model/lstm_predictor.hpp"
 #include "core/random_numbers.hpp"
-#include "model/trainer.hpp"
+#include "model/lstm_predictor.hpp"
 
 namespace gnssguard {
 namespace {
@@ -45,8 +46,7 @@ TEST(TrainLstm, DrivesMseOfSmoothFunctionBelowBound) {
   const TrainResult result = train_lstm(train, validation, small_config(), options);
   const Eigen::VectorXf predicted = predict(result.model, validation.inputs);
   const double mse = (predicted - validation.targets).squaredNorm() / static_cast<double>(validation.size());
-  const double target_variance =
-      (validation.targets.array() - validation.targets.mean()).square().mean();
+  const double target_variance = (validation.targets.array() - validation.targets.mean()).square().mean();
   EXPECT_LT(mse, 2e-3) << "target variance " << target_variance;
   EXPECT_LT(result.validation_loss.back(), 0.05 * target_variance);
   EXPECT_LT(result.train_loss.back(), result.train_loss.front());
@@ -83,8 +83,8 @@ TEST(TrainLstm, KeepBestReturnsTheBestValidationEpochAndPatienceStops) {
   options.patience = 3;
   options.seed = 1;
   std::vector<int> seen;
-  const TrainResult result =
-      train_lstm(train, validation, small_config(), options, [&](const EpochReport& report) { seen.push_back(report.epoch); });
+  const TrainResult result = train_lstm(train, validation, small_config(), options,
+                                        [&](const EpochReport& report) { seen.push_back(report.epoch); });
   ASSERT_TRUE(result.stopped_early);
   EXPECT_EQ(result.train_loss.size(), static_cast<std::size_t>(result.best_epoch + options.patience));
   EXPECT_EQ(seen.size(), result.train_loss.size());

@@ -8,16 +8,16 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "detection/evaluation/detect_stage.hpp"
-#include "detection/registry/detector_spec.hpp"
 #include "detection/detectors/monitor/consistency_monitor.hpp"
-#include "detection/detectors/monitor/monitor_detector.hpp"
 #include "detection/detectors/monitor/drive_monitor.hpp"
 #include "detection/detectors/monitor/drive_noise.hpp"
+#include "detection/detectors/monitor/monitor_detector.hpp"
+#include "detection/evaluation/detect_stage.hpp"
+#include "detection/registry/detector_spec.hpp"
 #include "detection/thresholds/monitor_thresholds.hpp"
+#include "monitor/simulated_drive.hpp"
 #include "stats/cusum_run_length.hpp"
 #include "stats/distributions.hpp"
-#include "monitor/simulated_drive.hpp"
 
 namespace gnssguard {
 namespace {
@@ -26,8 +26,8 @@ MonitorOptions matched_options(const testing::SimulatedDriveOptions& drive) {
   MonitorOptions options;
   options.noise.position_white_m = drive.position_white_m;
   options.noise.position_walk_m2ps = drive.position_walk_m2ps;
-  options.noise.speed_scale_error = 0.02;     // the initial scale (1) is 1 % off
-  options.noise.gyro_bias_error_radps = 3e-3; // the initial bias (0) is 2e-3 off
+  options.noise.speed_scale_error = 0.02;      // the initial scale (1) is 1 % off
+  options.noise.gyro_bias_error_radps = 3e-3;  // the initial bias (0) is 2e-3 off
   options.noise.gyro_noise_rad_per_sqrt_s = 1e-4;
   options.noise.gyro_scale_error = 0.0;
   options.thresholds = monitor_thresholds_for_rate(options, 1.0, 10.0);
@@ -54,7 +54,8 @@ Moments innovation_moments(const std::vector<MonitorScore>& scores) {
   return m;
 }
 
-/// Streams a drive into a monitor as run_monitor does: each fix's CAN speed and gyro at its time, then the fix.
+/// Streams a drive into a monitor as run_monitor does: each fix's CAN speed and gyro at its time, then the
+/// fix.
 template <class Monitor>
 void push_drive(Monitor& monitor, const DetectorInput& input) {
   double t = 0.0;
@@ -76,7 +77,8 @@ TEST(ConsistencyMonitor, NormalisedInnovationsHaveUnitVarianceOnStraightAndTurni
     options.gyro_scale_error_candidates.clear();
     const std::vector<MonitorScore> scores = run_monitor(testing::simulated_drive(drive), options, {});
     const Moments m = innovation_moments(scores);
-    ASSERT_GT(m.count, 5800u);  // all but the first 18 s: initial course, noise choice (150 fixes), warm-up, window
+    ASSERT_GT(m.count,
+              5800u);  // all but the first 18 s: initial course, noise choice (150 fixes), warm-up, window
     EXPECT_NEAR(m.along_variance, 1.0, 0.06) << "turning " << turning;
     EXPECT_NEAR(m.cross_variance, 1.0, 0.06) << "turning " << turning;
     EXPECT_NEAR(m.mean_nis, 2.0, 0.1) << "turning " << turning;
@@ -116,10 +118,12 @@ TEST(MonitorOptions, ValidateNamesTheFieldAndTheManifestKeyWhereItHasOne) {
   EXPECT_EQ(message(window), "MonitorOptions::nis_window_fixes: expected >= 1, got 0");
   MonitorOptions drift;
   drift.cusum_drift_k = 0.0;
-  EXPECT_EQ(message(drift), "MonitorOptions::cusum_drift_k (detect.monitor_cusum_drift_k): expected > 0, got 0");
+  EXPECT_EQ(message(drift),
+            "MonitorOptions::cusum_drift_k (detect.monitor_cusum_drift_k): expected > 0, got 0");
   MonitorOptions candidates;
   candidates.gyro_wobble_correlation_candidates_s = {0.5, -1.0};
-  EXPECT_EQ(message(candidates), "MonitorOptions::gyro_wobble_correlation_candidates_s: expected > 0, got -1");
+  EXPECT_EQ(message(candidates),
+            "MonitorOptions::gyro_wobble_correlation_candidates_s: expected > 0, got -1");
   EXPECT_EQ(message(MonitorOptions{}), "no error");
   EXPECT_THROW(ConsistencyMonitor{window}, std::logic_error);
 }
@@ -144,7 +148,8 @@ TEST(ConsistencyMonitor, CleanDrivesAtADesignedRateOfOnePerHourRaiseAtMostFourAl
   for (std::uint64_t seed = 31; seed < 37; ++seed) {
     testing::SimulatedDriveOptions drive;
     drive.seed = seed;
-    events += alarm_events(run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {}).alarm);
+    events +=
+        alarm_events(run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {}).alarm);
   }
   EXPECT_LE(events, 4);
   RecordProperty("alarm_events_per_hour", events);
@@ -156,7 +161,8 @@ TEST(ConsistencyMonitor, DriftOfTenCentimetresPerSecondIsCaughtBeforeTheFakeIsOn
   drive.seed = 41;
   drive.drift_mps = 0.1;
   drive.drift_onset_s = 60.0;
-  const DetectorOutput out = run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {});
+  const DetectorOutput out =
+      run_monitor_detector(testing::simulated_drive(drive), matched_options(drive), {});
   Eigen::Index first_alarm = -1;
   for (std::size_t i = 0; i < out.alarm.size() && first_alarm < 0; ++i) {
     if (out.alarm[i]) first_alarm = static_cast<Eigen::Index>(i);
@@ -213,7 +219,8 @@ TEST(DriveMonitor, AWobblingPhoneGyroIsGivenItsOwnWobbleAndRaisesAtMostOneAlarmI
   const Moments chosen = innovation_moments(run_monitor(input, options, {}));
   const Moments fitted = innovation_moments(run_monitor(input, fitted_only, {}));
   EXPECT_NEAR(chosen.mean_nis, 2.0, 0.5) << "its innovations are as large as its own covariance says";
-  EXPECT_GT(fitted.mean_nis, 20.0) << "with the training car's noise the filter is far off (in alarm throughout)";
+  EXPECT_GT(fitted.mean_nis, 20.0)
+      << "with the training car's noise the filter is far off (in alarm throughout)";
 }
 
 TEST(ConsistencyMonitor, ACarStandingStillDoesNotTurnWhateverTheGyroSays) {
@@ -238,7 +245,8 @@ TEST(ConsistencyMonitor, ACarStandingStillDoesNotTurnWhateverTheGyroSays) {
     const Geodetic fix = frame.geodetic_from_enu({0.0, north, 0.0});
     monitor.push_fix(t, fix.lat_deg, fix.lon_deg);
   }
-  EXPECT_NEAR(monitor.state()[2], heading_before, 0.006);  // 0.005 in the step the car stops in; 2 rad without the rule
+  EXPECT_NEAR(monitor.state()[2], heading_before,
+              0.006);  // 0.005 in the step the car stops in; 2 rad without the rule
 }
 
 TEST(ConsistencyMonitor, AFixThatStandsWhileTheWheelsDriveThreeMetresIsAnAlarmBeforeAnyCourse) {
@@ -345,12 +353,15 @@ TEST(DriveNoise, FixesWrittenWithSixDecimalsAddTheirQuantisationVariance) {
   EXPECT_NEAR(drive.quantisation_sigma_m, 0.11132 / std::sqrt(12.0), 1e-4);
   MonitorOptions options;
   options.noise.position_white_m = 0.002;
-  EXPECT_NEAR(options_for_drive(options, drive).noise.position_white_m, std::hypot(0.002, 0.11132 / std::sqrt(12.0)), 1e-6);
+  EXPECT_NEAR(options_for_drive(options, drive).noise.position_white_m,
+              std::hypot(0.002, 0.11132 / std::sqrt(12.0)), 1e-6);
 }
 
 TEST(DriveNoise, UnquantisedFixesKeepTheFittedNoise) {
   Eigen::VectorXd lat(200), lon(200);
-  for (Eigen::Index i = 0; i < lat.size(); ++i) lat[i] = 37.4 + 1.234567e-5 * static_cast<double>(i) + 3.1e-9, lon[i] = -122.1 + 7.654321e-6 * static_cast<double>(i);
+  for (Eigen::Index i = 0; i < lat.size(); ++i)
+    lat[i] = 37.4 + 1.234567e-5 * static_cast<double>(i) + 3.1e-9,
+    lon[i] = -122.1 + 7.654321e-6 * static_cast<double>(i);
   const DriveNoise drive = measure_drive_noise(fixes_on(lat, lon));
   EXPECT_EQ(drive.quantisation_step_deg, 0.0);
   MonitorOptions options;
@@ -366,8 +377,10 @@ TEST(DriveNoise, ASpooferLeavingOrCoarseningTheGridAfterTheFirstFixesChangesNoth
     if (i >= 150) lat[i] += 1.3e-7;  // the fake, off the grid
   }
   EXPECT_DOUBLE_EQ(measure_drive_noise(fixes_on(lat, lon)).quantisation_step_deg, 1e-6);
-  for (Eigen::Index i = 0; i < lat.size(); ++i) lat[i] = std::round(lat[i] * 1e4) / 1e4, lon[i] = std::round(lon[i] * 1e4) / 1e4;
-  EXPECT_DOUBLE_EQ(measure_drive_noise(fixes_on(lat, lon)).quantisation_step_deg, 1e-6);  // coarser grids are capped at 1e-6 deg
+  for (Eigen::Index i = 0; i < lat.size(); ++i)
+    lat[i] = std::round(lat[i] * 1e4) / 1e4, lon[i] = std::round(lon[i] * 1e4) / 1e4;
+  EXPECT_DOUBLE_EQ(measure_drive_noise(fixes_on(lat, lon)).quantisation_step_deg,
+                   1e-6);  // coarser grids are capped at 1e-6 deg
 }
 
 }  // namespace

@@ -15,15 +15,15 @@ struct SimulatedDriveOptions {
   double duration_s = 600.0;
   double position_white_m = 0.01;
   double position_walk_m2ps = 1e-5;
-  double can_reads = 0.99;        ///< CAN speed = true speed x this
+  double can_reads = 0.99;  ///< CAN speed = true speed x this
   double gyro_bias_radps = 2e-3;
-  double gyro_scale = 1.0;        ///< the gyro reads the true yaw rate x this
-  double gyro_noise_radps = 0.0;  ///< white noise of each gyro sample (one per fix)
-  double gyro_wobble_radps = 0.0; ///< first-order Gauss-Markov error of the gyro, this sigma ...
+  double gyro_scale = 1.0;                 ///< the gyro reads the true yaw rate x this
+  double gyro_noise_radps = 0.0;           ///< white noise of each gyro sample (one per fix)
+  double gyro_wobble_radps = 0.0;          ///< first-order Gauss-Markov error of the gyro, this sigma ...
   double gyro_wobble_correlation_s = 1.0;  ///< ... and correlation time
-  double can_latency_s = 0.0;     ///< CAN speed at t is the true speed at t - this
-  bool turning = true;            ///< yaw rate 0.15 rad/s x sin(2 pi t / 40 s), else straight
-  double drift_mps = 0.0;         ///< spoofer: fixes move away east at this rate from drift_onset_s
+  double can_latency_s = 0.0;              ///< CAN speed at t is the true speed at t - this
+  bool turning = true;                     ///< yaw rate 0.15 rad/s x sin(2 pi t / 40 s), else straight
+  double drift_mps = 0.0;                  ///< spoofer: fixes move away east at this rate from drift_onset_s
   double drift_onset_s = 1e300;
   std::uint64_t seed = 1;
 };
@@ -40,7 +40,8 @@ inline DetectorInput simulated_drive(const SimulatedDriveOptions& o = {}) {
   const EnuFrame frame(Geodetic{{37.4, -122.1}, 0.0});
   const auto n = static_cast<Eigen::Index>(std::lround(o.duration_s / kDt)) + 1;
   DetectorInput in;
-  for (Eigen::VectorXd* v : {&in.t_boot_s, &in.dt_s, &in.lat_deg, &in.lon_deg, &in.can_speed_mps, &in.gyro_down_radps, &in.steering_deg}) {
+  for (Eigen::VectorXd* v : {&in.t_boot_s, &in.dt_s, &in.lat_deg, &in.lon_deg, &in.can_speed_mps,
+                             &in.gyro_down_radps, &in.steering_deg}) {
     v->setZero(n);
   }
   in.gap.assign(static_cast<std::size_t>(n), 0);
@@ -57,8 +58,10 @@ inline DetectorInput simulated_drive(const SimulatedDriveOptions& o = {}) {
     in.lat_deg[i] = fix.lat_deg;
     in.lon_deg[i] = fix.lon_deg;
     in.can_speed_mps[i] = o.can_reads * simulated_speed_mps(t - o.can_latency_s);
-    in.gyro_down_radps[i] = o.gyro_scale * simulated_yaw_rate_radps(o, t) + o.gyro_bias_radps + o.gyro_noise_radps * normal(engine) + wobble;
-    wobble = wobble_decay * wobble + o.gyro_wobble_radps * std::sqrt(1.0 - wobble_decay * wobble_decay) * normal(engine);
+    in.gyro_down_radps[i] = o.gyro_scale * simulated_yaw_rate_radps(o, t) + o.gyro_bias_radps +
+                            o.gyro_noise_radps * normal(engine) + wobble;
+    wobble = wobble_decay * wobble +
+             o.gyro_wobble_radps * std::sqrt(1.0 - wobble_decay * wobble_decay) * normal(engine);
     for (int s = 0; s < 100; ++s) {  // midpoint integration of the true path to the next fix
       const double tm = t + (s + 0.5) * kSub;
       const double hm = heading + 0.5 * kSub * simulated_yaw_rate_radps(o, tm);

@@ -1,6 +1,8 @@
 // Per-drive learning of the motion and step detectors' constants: the CAN latency and scale it
 // finds, the null check, what a route's first segment leaves unscored, and that a car noisier than
 // the training car keeps a designed threshold only with it.
+#include "detection/noise/drive_calibration.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,12 +11,11 @@
 #include "core/manifest.hpp"
 #include "detection/detectors/motion/motion_detectors.hpp"
 #include "detection/evaluation/clean_drives.hpp"
-#include "detection/thresholds/designed_threshold.hpp"
 #include "detection/evaluation/detect_stage.hpp"
-#include "detection/registry/detector_spec.hpp"
-#include "monitor/simulated_drive.hpp"
-#include "detection/noise/drive_calibration.hpp"
 #include "detection/noise/noise_fit.hpp"
+#include "detection/registry/detector_spec.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
+#include "monitor/simulated_drive.hpp"
 
 namespace gnssguard {
 namespace {
@@ -61,14 +62,16 @@ TEST(DriveCalibration, TheNullCheckScalesUpADetectorWhoseLearningDrivingHasOutli
   const DriveCalibration gaussian = calibrate_on_segments({clean}, MotionOptions{}, {});
   EXPECT_LT(gaussian.sigma_scale.displacement, 1.3);
   DetectorInput outliers = clean;
-  for (Eigen::Index i = 200; i < outliers.fix_count(); i += 300) outliers.lat_deg[i] += 1.0 / 111'000.0;  // 1 m north
+  for (Eigen::Index i = 200; i < outliers.fix_count(); i += 300)
+    outliers.lat_deg[i] += 1.0 / 111'000.0;  // 1 m north
   outliers.gnss_step_m = gnss_step_distances_m(outliers.lat_deg, outliers.lon_deg);
   const DriveCalibration heavy = calibrate_on_segments({outliers}, MotionOptions{}, {});
   EXPECT_GT(heavy.sigma_scale.displacement, 2.0 * gaussian.sigma_scale.displacement);
 }
 
 TEST(DriveCalibration, ARoutesFirstSegmentScoresNothingOfItsLearningStretch) {
-  DetectOptions options = DetectOptions::from_manifest(Manifest::parse("[detect]\nnoise_learning = \"drive\"\n", "m.toml").section("detect"));
+  DetectOptions options = DetectOptions::from_manifest(
+      Manifest::parse("[detect]\nnoise_learning = \"drive\"\n", "m.toml").section("detect"));
   SimulatedDriveOptions car;
   car.duration_s = 60.0;
   const DetectorInput input = simulated_drive(car);
@@ -79,7 +82,8 @@ TEST(DriveCalibration, ARoutesFirstSegmentScoresNothingOfItsLearningStretch) {
   for (Eigen::Index i = 0; i < first.first_scored_fix; ++i) ASSERT_TRUE(std::isnan(first.score[i])) << i;
   EXPECT_TRUE(std::isfinite(first.score[first.first_scored_fix + 20]));
   // A later segment of the drive scores from its first window on, with what the earlier learnt.
-  const DriveCalibration learnt = calibrate_on_segments({input}, MotionOptions{}, drive_learning_options(options));
+  const DriveCalibration learnt =
+      calibrate_on_segments({input}, MotionOptions{}, drive_learning_options(options));
   const DetectorOutput later = run_detector(spec, input, options, MotionOptions{}, 0.0, &learnt);
   EXPECT_EQ(later.first_scored_fix, 0);
   EXPECT_TRUE(std::isfinite(later.score[20]));
@@ -95,17 +99,20 @@ TEST(DriveCalibration, ANoisierCarKeepsADesignedThresholdOnlyWithItsOwnNoise) {
   MotionOptions training;
   const DetectorInput training_drive = simulated_drive(quiet);
   training.speed_scale = fit_speed_scale(training_drive, 0, training_drive.fix_count() - 1);
-  training.gyro_bias_radps = estimate_gyro_bias_radps(training_drive, training, 0, training_drive.fix_count() - 1);
+  training.gyro_bias_radps =
+      estimate_gyro_bias_radps(training_drive, training, 0, training_drive.fix_count() - 1);
   training.noise = fit_noise_model({training_drive}, training).model;
   const double threshold = design_threshold({NullModel::chi, 2.0}, DesignInputs{}, "displacement");
   auto alarm_events = [](const DetectorOutput& out) {
     int events = 0;
-    for (std::size_t i = 0; i < out.alarm.size(); ++i) events += out.alarm[i] && (i == 0 || !out.alarm[i - 1]);
+    for (std::size_t i = 0; i < out.alarm.size(); ++i)
+      events += out.alarm[i] && (i == 0 || !out.alarm[i - 1]);
     return events;
   };
 
   int training_events = 0, own_events = 0;
-  for (std::uint64_t drive = 0; drive < 6; ++drive) {  // six ten-minute drives, each after ten minutes of learning
+  for (std::uint64_t drive = 0; drive < 6;
+       ++drive) {  // six ten-minute drives, each after ten minutes of learning
     SimulatedDriveOptions noisy = quiet;
     noisy.position_white_m = 0.05;
     noisy.can_latency_s = 0.06;
@@ -118,7 +125,8 @@ TEST(DriveCalibration, ANoisierCarKeepsADesignedThresholdOnlyWithItsOwnNoise) {
     const DriveCalibration learnt = calibrate_on_segments({earlier}, training, {});
     MotionOptions own = learnt.motion;
     own.noise = scaled_noise(own.noise, learnt.sigma_scale.displacement);
-    own_events += alarm_events(run_displacement_detector(with_can_latency_removed(test, learnt.can_latency_s), own, threshold));
+    own_events += alarm_events(
+        run_displacement_detector(with_can_latency_removed(test, learnt.can_latency_s), own, threshold));
   }
   EXPECT_GT(training_events, 50);
   EXPECT_LE(own_events, 3);
@@ -142,7 +150,8 @@ TEST(DriveCalibration, ScaledNoiseScalesEverySigma) {
   m.timing_error_s = 0.05;
   const NoiseModel twice = scaled_noise(m, 2.0);
   EXPECT_NEAR(step_residual_sigma_m(twice, 10.0, 0.1), 2.0 * step_residual_sigma_m(m, 10.0, 0.1), 1e-12);
-  EXPECT_NEAR(heading_residual_sigma_rad(twice, 8.0, 9.0, 0.3, 1.0, 0.2), 2.0 * heading_residual_sigma_rad(m, 8.0, 9.0, 0.3, 1.0, 0.2), 1e-12);
+  EXPECT_NEAR(heading_residual_sigma_rad(twice, 8.0, 9.0, 0.3, 1.0, 0.2),
+              2.0 * heading_residual_sigma_rad(m, 8.0, 9.0, 0.3, 1.0, 0.2), 1e-12);
   EXPECT_NEAR(displacement_residual_sigma_m(twice, 10.0, 1.0, 0.3, 0.1, 2.0).along_m,
               2.0 * displacement_residual_sigma_m(m, 10.0, 1.0, 0.3, 0.1, 2.0).along_m, 1e-12);
 }
@@ -156,15 +165,21 @@ TEST(DriveCalibration, TheTimingErrorWidensTheAlongTrackSigmaByItTimesTheSpeedCh
 }
 
 TEST(DriveCalibration, ARouteIsItsSegmentFolderWithoutTheNumber) {
-  EXPECT_EQ(route_of("/data/Chunk_1/b0c9d2329ad1606b|2018-08-02--08-34-47/12"), "/data/Chunk_1/b0c9d2329ad1606b|2018-08-02--08-34-47");
+  EXPECT_EQ(route_of("/data/Chunk_1/b0c9d2329ad1606b|2018-08-02--08-34-47/12"),
+            "/data/Chunk_1/b0c9d2329ad1606b|2018-08-02--08-34-47");
 }
 
 TEST(DriveCalibration, ManifestKeysAreCheckedAndDefaultToTheTrainingCar) {
-  const DetectOptions defaults = DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
+  const DetectOptions defaults =
+      DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"));
   EXPECT_EQ(defaults.learning.noise_learning, NoiseLearning::training);
   EXPECT_EQ(defaults.learning.drive_learning_segments, 10);
-  EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\nnoise_learning = \"often\"\n", "m.toml").section("detect")), ConfigError);
-  EXPECT_THROW(DetectOptions::from_manifest(Manifest::parse("[detect]\ndrive_learning_segments = 0\n", "m.toml").section("detect")), ConfigError);
+  EXPECT_THROW(DetectOptions::from_manifest(
+                   Manifest::parse("[detect]\nnoise_learning = \"often\"\n", "m.toml").section("detect")),
+               ConfigError);
+  EXPECT_THROW(DetectOptions::from_manifest(
+                   Manifest::parse("[detect]\ndrive_learning_segments = 0\n", "m.toml").section("detect")),
+               ConfigError);
 }
 
 }  // namespace

@@ -1,13 +1,14 @@
 // The noise-model sigmas against hand-computed values, and the fit recovering the noise of a
 // simulated drive it was generated with.
+#include "detection/signals/noise_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "detection/detectors/step_distance/step_detectors.hpp"
-#include "monitor/simulated_drive.hpp"
 #include "detection/noise/noise_fit.hpp"
-#include "detection/signals/noise_model.hpp"
+#include "monitor/simulated_drive.hpp"
 
 namespace gnssguard {
 namespace {
@@ -35,7 +36,8 @@ TEST(NoiseModel, SigmasAreTheDerivedSumsOfVariances) {
   // The scale term dominates a sharp turn: 0.1 x 0.5 rad.
   const double yaw = std::sqrt(0.002 * 0.002 * 1.0 + 0.001 * 0.001 + 0.05 * 0.05);
   EXPECT_NEAR(yaw_integral_sigma_rad(m, 1.0, 0.5), yaw, 1e-12);
-  EXPECT_NEAR(heading_residual_sigma_rad(m, 10.0, 10.0, 0.3, 1.0, 0.5), std::sqrt(2 * course * course + yaw * yaw), 1e-12);
+  EXPECT_NEAR(heading_residual_sigma_rad(m, 10.0, 10.0, 0.3, 1.0, 0.5),
+              std::sqrt(2 * course * course + yaw * yaw), 1e-12);
   const DisplacementSigma d = displacement_residual_sigma_m(m, 10.0, 1.0, 0.3, 0.0);
   EXPECT_NEAR(d.along_m, std::sqrt(position_difference_variance_m2(m, 1.0) + 0.01), 1e-12);
   EXPECT_GT(d.cross_m, d.along_m);  // the start course's error moves the end point sideways
@@ -72,7 +74,8 @@ TEST(NoiseFit, RecoversTheWhiteNoiseOfASimulatedDriveAndItsStepSigmaNormalisesTh
   DetectorInput with_prediction = input;
   with_prediction.predicted_step_m.resize(input.fix_count());
   for (Eigen::Index i = 0; i + 1 < input.fix_count(); ++i) {
-    with_prediction.predicted_step_m[i] = motion.speed_scale * 0.5 * (input.can_speed_mps[i] + input.can_speed_mps[i + 1]) * input.dt_s[i];
+    with_prediction.predicted_step_m[i] =
+        motion.speed_scale * 0.5 * (input.can_speed_mps[i] + input.can_speed_mps[i + 1]) * input.dt_s[i];
   }
   with_prediction.predicted_step_m[input.fix_count() - 1] = NAN;
   StepResidualOptions steps;

@@ -27,15 +27,17 @@ fs::path small_paper_manifest(const testing::ScratchDir& dir) {
   // 50 epochs: with Keras's one bias per gate the net converges a little slower than with two
   // (whose doubled bias step sped up the first epochs); at 30 gamma came out at 1.72 m.
   manifest = std::regex_replace(manifest, std::regex("epochs = 100"), "epochs = 50");
-  manifest = std::regex_replace(manifest, std::regex("data/routes/"), (fs::path(GNSSGUARD_SOURCE_DIR) / "data/routes/").string());
+  manifest = std::regex_replace(manifest, std::regex("data/routes/"),
+                                (fs::path(GNSSGUARD_SOURCE_DIR) / "data/routes/").string());
   const fs::path path = dir / "paper-small.toml";
   std::ofstream(path) << manifest;
   return path;
 }
 
 testing::CommandResult run(const fs::path& manifest, const fs::path& out, int threads) {
-  return testing::run_tool("gnssguard", {"run", manifest.string(), "--out", (out / "runs").string(), "--reports",
-                                         (out / "reports").string(), "--threads", std::to_string(threads)});
+  return testing::run_tool("gnssguard",
+                           {"run", manifest.string(), "--out", (out / "runs").string(), "--reports",
+                            (out / "reports").string(), "--threads", std::to_string(threads)});
 }
 
 class PaperExperiment : public ::testing::Test {
@@ -57,7 +59,8 @@ testing::CommandResult PaperExperiment::first_;
 
 TEST_F(PaperExperiment, EveryStageRunsAndTheReportIsWritten) {
   ASSERT_EQ(first_.exit_code, 0) << first_.output;
-  for (const char* file : {"ingest.h5", "align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
+  for (const char* file :
+       {"ingest.h5", "align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
     EXPECT_TRUE(fs::exists(run_file(file))) << file;
   }
   EXPECT_TRUE(fs::exists(dir_->path() / "a/reports/paper/index.html"));
@@ -106,11 +109,14 @@ TEST_F(PaperExperiment, OneAndTwoThreadsGiveBitIdenticalDatasets) {
   ASSERT_EQ(single.exit_code, 0) << single.output;
   for (const char* file : {"ingest.h5", "align.h5", "label.h5", "model.h5", "attacks.h5", "detect.h5"}) {
     std::string difference;
-    EXPECT_TRUE(testing::same_datasets(run_file(file), dir_->path() / "b/runs/paper" / file, &difference)) << file << ": " << difference;
+    EXPECT_TRUE(testing::same_datasets(run_file(file), dir_->path() / "b/runs/paper" / file, &difference))
+        << file << ": " << difference;
   }
   // evaluate.h5 holds a measured latency attribute, not a dataset: its datasets must match too.
   std::string difference;
-  EXPECT_TRUE(testing::same_datasets(run_file("evaluate.h5"), dir_->path() / "b/runs/paper/evaluate.h5", &difference)) << difference;
+  EXPECT_TRUE(
+      testing::same_datasets(run_file("evaluate.h5"), dir_->path() / "b/runs/paper/evaluate.h5", &difference))
+      << difference;
 }
 
 // Users read the outputs with other tools: every file must open in h5dump and in h5py, every dataset
@@ -126,10 +132,13 @@ TEST_F(PaperExperiment, EveryOutputOpensInH5dumpAndH5py) {
       "    [f.attrs[key] for key in f.attrs]\n"
       "    f.visititems(visit)\n"
       "    print('datasets', sum(1 for _ in f.values()))\n";
-  for (const char* file : {"ingest.h5", "align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
-    const auto dump = testing::run_command("h5dump", {"-o", (dir_->path() / "dump.txt").string(), run_file(file).string()});
+  for (const char* file :
+       {"ingest.h5", "align.h5", "label.h5", "model.h5", "evaluate.h5", "attacks.h5", "detect.h5"}) {
+    const auto dump =
+        testing::run_command("h5dump", {"-o", (dir_->path() / "dump.txt").string(), run_file(file).string()});
     EXPECT_EQ(dump.exit_code, 0) << file << ": " << dump.output;
-    const auto python = testing::run_command("/usr/bin/python3", {"-c", read_everything, run_file(file).string()});
+    const auto python =
+        testing::run_command("/usr/bin/python3", {"-c", read_everything, run_file(file).string()});
     EXPECT_EQ(python.exit_code, 0) << file << ": " << python.output;
   }
 }

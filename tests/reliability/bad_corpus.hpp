@@ -67,7 +67,8 @@ inline StageRun stage_run(const std::string& stage, const fs::path& input, const
                           const fs::path& manifest = {}) {
   // The stage's one input role, as its registry row names it (--ingest for align, --align for label).
   const std::string role_option = input_role_option(stage_row(stage).inputs.front());
-  StageRun run{"gnssguard-" + stage, {role_option, input.string(), "--out", (folder / "out" / (stage + ".h5")).string()},
+  StageRun run{"gnssguard-" + stage,
+               {role_option, input.string(), "--out", (folder / "out" / (stage + ".h5")).string()},
                folder / "out" / (stage + ".h5")};
   if (!manifest.empty()) run.arguments.insert(run.arguments.end(), {"--manifest", manifest.string()});
   return run;
@@ -86,12 +87,13 @@ inline void write_raw_npy(const fs::path& file, const std::string& header_dict, 
   while ((10 + header.size() + 1) % 64 != 0) header += ' ';
   header += '\n';
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out << "\x93NUMPY" << '\x01' << '\x00' << static_cast<char>(header.size() & 0xff) << static_cast<char>(header.size() >> 8)
-      << header << data;
+  out << "\x93NUMPY" << '\x01' << '\x00' << static_cast<char>(header.size() & 0xff)
+      << static_cast<char>(header.size() >> 8) << header << data;
 }
 
 inline void truncate_file(const fs::path& file, double keep_fraction) {
-  fs::resize_file(file, static_cast<std::uintmax_t>(static_cast<double>(fs::file_size(file)) * keep_fraction));
+  fs::resize_file(file,
+                  static_cast<std::uintmax_t>(static_cast<double>(fs::file_size(file)) * keep_fraction));
 }
 
 using PathOfFolder = std::function<fs::path(const fs::path& folder)>;
@@ -146,16 +148,15 @@ struct BadInputRow {
   CaseInput input;
   std::string stage;  ///< the stage that must reject it
   CaseSettings settings;
-  int exit_code;  ///< 2 config, 3 data
+  int exit_code;                   ///< 2 config, 3 data
   std::vector<std::string> words;  ///< besides the file: the dataset or key, and the problem
-  PathOfFolder file_of;  ///< the file the error must name; none: the settings file
+  PathOfFolder file_of;            ///< the file the error must name; none: the settings file
 };
 
 /// `stream/file` of the case folder's segment copy.
 inline PathOfFolder segment_file(std::string stream, std::string file) {
-  return [stream, file](const fs::path& folder) {
-    return stream_file(folder / kSegmentInCase, stream, file);
-  };
+  return
+      [stream, file](const fs::path& folder) { return stream_file(folder / kSegmentInCase, stream, file); };
 }
 inline PathOfFolder case_file(std::string relative) {
   return [relative](const fs::path& folder) { return folder / relative; };

@@ -19,7 +19,8 @@ class BadInput : public ::testing::TestWithParam<BadInputCase> {
     good_.ingest_h5 = good / "ingest.h5";
     good_.align_h5 = good / "align.h5";
     good_.label_h5 = good / "label.h5";
-    ingest_ = run_tool("gnssguard-ingest", {"--data", real_data_root().string(), "--out", good_.ingest_h5.string()});
+    ingest_ = run_tool("gnssguard-ingest",
+                       {"--data", real_data_root().string(), "--out", good_.ingest_h5.string()});
     run_tool("gnssguard-align", {"--ingest", good_.ingest_h5.string(), "--out", good_.align_h5.string()});
     run_tool("gnssguard-label", {"--align", good_.align_h5.string(), "--out", good_.label_h5.string()});
   }
@@ -61,7 +62,9 @@ TEST_P(BadInput, FailsWithOneLineNamingFileAndProblemAndLeavesNoOutput) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadInput, ::testing::ValuesIn(bad_input_cases()),
-                         [](const ::testing::TestParamInfo<BadInputCase>& case_info) { return case_info.param.name; });
+                         [](const ::testing::TestParamInfo<BadInputCase>& case_info) {
+                           return case_info.param.name;
+                         });
 
 // Odd inputs that are fine: the result must be the same as from the real segment as published.
 class OddInput : public ::testing::Test {
@@ -83,7 +86,9 @@ TEST_F(OddInput, RouteFolderRenamedWithUnderscoreForPipeIngestsTheSameStreams) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   std::string difference;
   EXPECT_TRUE(same_datasets(dir_ / "reference.h5", dir_ / "renamed.h5", &difference)) << difference;
-  EXPECT_NE(Hdf5Reader(dir_ / "renamed.h5").string_attribute("/segments/0", "source").find("b0c9d2329ad1606b_2018"), std::string::npos);
+  EXPECT_NE(
+      Hdf5Reader(dir_ / "renamed.h5").string_attribute("/segments/0", "source").find("b0c9d2329ad1606b_2018"),
+      std::string::npos);
 }
 
 TEST_F(OddInput, SegmentWithoutOptionalStreamsRunsIngestAlignAndLabel) {
@@ -99,10 +104,12 @@ TEST_F(OddInput, SegmentWithoutOptionalStreamsRunsIngestAlignAndLabel) {
   EXPECT_FALSE(streams.has("/segments/0/imu_gyro"));
   EXPECT_FALSE(streams.has("/segments/0/can_wheel_speed"));
   EXPECT_FALSE(streams.has("/segments/0/global_pose"));
-  const CommandResult aligned = run_tool("gnssguard-align", {"--ingest", (dir_ / "ingest.h5").string(), "--out", (dir_ / "align.h5").string()});
+  const CommandResult aligned = run_tool(
+      "gnssguard-align", {"--ingest", (dir_ / "ingest.h5").string(), "--out", (dir_ / "align.h5").string()});
   ASSERT_EQ(aligned.exit_code, 0) << aligned.output;
   EXPECT_FALSE(Hdf5Reader(dir_ / "align.h5").has("/segments/0/gyro_down_radps"));
-  const CommandResult labelled = run_tool("gnssguard-label", {"--align", (dir_ / "align.h5").string(), "--out", (dir_ / "label.h5").string()});
+  const CommandResult labelled = run_tool(
+      "gnssguard-label", {"--align", (dir_ / "align.h5").string(), "--out", (dir_ / "label.h5").string()});
   ASSERT_EQ(labelled.exit_code, 0) << labelled.output;
   EXPECT_EQ(Hdf5Reader(dir_ / "label.h5").integer_attribute("/summary", "samples"), 559);
 }
@@ -113,9 +120,11 @@ TEST_F(OddInput, PathsWithSpacesWorkThroughTheDriver) {
   copy_real_segment(data / "0");
   const fs::path manifest = dir_ / "my manifests/foundation run.toml";
   fs::create_directories(manifest.parent_path());
-  std::ofstream(manifest) << "[experiment]\nname = \"with spaces\"\nstages = [\"ingest\", \"align\", \"label\"]\n";
-  const CommandResult result = run_tool("gnssguard", {"run", manifest.string(), "--out", (dir_ / "my runs").string(),
-                                                      "--data-root", (dir_ / "my data").string()});
+  std::ofstream(manifest)
+      << "[experiment]\nname = \"with spaces\"\nstages = [\"ingest\", \"align\", \"label\"]\n";
+  const CommandResult result =
+      run_tool("gnssguard", {"run", manifest.string(), "--out", (dir_ / "my runs").string(), "--data-root",
+                             (dir_ / "my data").string()});
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_EQ(Hdf5Reader(dir_ / "my runs/with spaces/label.h5").integer_attribute("/summary", "samples"), 559);
 }

@@ -73,63 +73,92 @@ inline void write_straight_route(const fs::path& file, int points) {
 
 inline std::vector<BadValueCase> bad_value_cases() {
   std::vector<BadValueCase> cases;
-  const auto add = [&](std::string name, std::string stage, std::string manifest, std::vector<std::string> words) {
+  const auto add = [&](std::string name, std::string stage, std::string manifest,
+                       std::vector<std::string> words) {
     cases.push_back({std::move(name), std::move(stage), std::move(manifest), std::move(words)});
   };
   // synth
-  add("SynthSegmentsWrongType", "synth", "[synth]\nsegments = \"six\"\n", {"synth.segments (line 2)", "expected an integer"});
-  add("SynthDurationOutOfRange", "synth", "[synth]\nduration_s = 1.0\n", {"synth.duration_s (line 2)", "outside [5, 3600]"});
+  add("SynthSegmentsWrongType", "synth", "[synth]\nsegments = \"six\"\n",
+      {"synth.segments (line 2)", "expected an integer"});
+  add("SynthDurationOutOfRange", "synth", "[synth]\nduration_s = 1.0\n",
+      {"synth.duration_s (line 2)", "outside [5, 3600]"});
   // ingest
-  add("IngestOnBadSegmentWrongType", "ingest", "[ingest]\non_bad_segment = true\n", {"ingest.on_bad_segment (line 2)", "expected a string"});
+  add("IngestOnBadSegmentWrongType", "ingest", "[ingest]\non_bad_segment = true\n",
+      {"ingest.on_bad_segment (line 2)", "expected a string"});
   // align
-  add("AlignLatencyOutOfRange", "align", "[align]\nlatency_s = 5.0\n", {"align.latency_s (line 2)", "5 is outside [-1, 1]"});
-  add("AlignNominalStepWrongType", "align", "[align]\nnominal_step_s = \"0.1\"\n", {"align.nominal_step_s (line 2)", "expected a number"});
+  add("AlignLatencyOutOfRange", "align", "[align]\nlatency_s = 5.0\n",
+      {"align.latency_s (line 2)", "5 is outside [-1, 1]"});
+  add("AlignNominalStepWrongType", "align", "[align]\nnominal_step_s = \"0.1\"\n",
+      {"align.nominal_step_s (line 2)", "expected a number"});
   // label
-  add("LabelFeaturesWrongType", "label", "[label]\nfeatures = \"can_speed_mps\"\n", {"label.features (line 2)", "expected an array of strings"});
-  add("LabelEarthRadiusOutOfRange", "label", "[label]\nearth_radius_m = 1.0\n", {"label.earth_radius_m (line 2)", "outside"});
-  add("LabelTrainCountLargerThanTheSamples", "label", "[label]\nsplit = \"counts\"\ntrain_count = 5000\nvalidation_count = 10\n",
+  add("LabelFeaturesWrongType", "label", "[label]\nfeatures = \"can_speed_mps\"\n",
+      {"label.features (line 2)", "expected an array of strings"});
+  add("LabelEarthRadiusOutOfRange", "label", "[label]\nearth_radius_m = 1.0\n",
+      {"label.earth_radius_m (line 2)", "outside"});
+  add("LabelTrainCountLargerThanTheSamples", "label",
+      "[label]\nsplit = \"counts\"\ntrain_count = 5000\nvalidation_count = 10\n",
       {"label.train_count", "5000", "559"});
-  add("LabelSegmentSplitOnOneSegment", "label", "[label]\nsplit = \"segments\"\n", {"label.split", "1 segments"});
+  add("LabelSegmentSplitOnOneSegment", "label", "[label]\nsplit = \"segments\"\n",
+      {"label.split", "1 segments"});
   // train
-  add("TrainEpochsOutOfRange", "train", "[train]\nepochs = 0\n", {"train.epochs (line 2)", "0 is outside [1, 100000]"});
-  add("TrainHiddenUnitsWrongType", "train", "[train]\nhidden_units = \"fifty\"\n", {"train.hidden_units (line 2)", "expected an array of numbers"});
-  add("TrainLossNotAllowed", "train", "[train]\nloss = \"l3\"\n", {"train.loss (line 2)", "\"l3\" is not one of"});
-  add("TrainWindowLongerThanTheTrainingSplit", "train", "[train]\nwindow = 900\nepochs = 1\n", {"train.window (line 2)", "900"});
+  add("TrainEpochsOutOfRange", "train", "[train]\nepochs = 0\n",
+      {"train.epochs (line 2)", "0 is outside [1, 100000]"});
+  add("TrainHiddenUnitsWrongType", "train", "[train]\nhidden_units = \"fifty\"\n",
+      {"train.hidden_units (line 2)", "expected an array of numbers"});
+  add("TrainLossNotAllowed", "train", "[train]\nloss = \"l3\"\n",
+      {"train.loss (line 2)", "\"l3\" is not one of"});
+  add("TrainWindowLongerThanTheTrainingSplit", "train", "[train]\nwindow = 900\nepochs = 1\n",
+      {"train.window (line 2)", "900"});
   // evaluate
-  add("EvaluateSeedsOutOfRange", "evaluate", "[evaluate]\nseeds = [-1]\n", {"evaluate.seeds (line 2)", "-1 is outside"});
-  add("EvaluateHistogramBinsWrongType", "evaluate", "[evaluate]\nhistogram_bins = 2.5\n", {"evaluate.histogram_bins (line 2)", "expected an integer"});
+  add("EvaluateSeedsOutOfRange", "evaluate", "[evaluate]\nseeds = [-1]\n",
+      {"evaluate.seeds (line 2)", "-1 is outside"});
+  add("EvaluateHistogramBinsWrongType", "evaluate", "[evaluate]\nhistogram_bins = 2.5\n",
+      {"evaluate.histogram_bins (line 2)", "expected an integer"});
   // attack-inject
-  add("AttackOnsetAfterTheLastFix", "attack-inject", "[[attack-inject.scenario]]\ntype = \"jump\"\nonset_s = 500.0\n",
+  add("AttackOnsetAfterTheLastFix", "attack-inject",
+      "[[attack-inject.scenario]]\ntype = \"jump\"\nonset_s = 500.0\n",
       {"attack-inject.scenario[0].onset_s (line 3)", "onset 500 s is past the last fix of segment 0"});
   add("AttackOnsetListWithOneValueAfterTheLastFix", "attack-inject",
-      "[[attack-inject.scenario]]\ntype = \"jump\"\nonset_s = 20.0\n\n[[attack-inject.scenario]]\ntype = \"drift\"\nonset_s = [10.0, 90.0]\n",
+      "[[attack-inject.scenario]]\ntype = \"jump\"\nonset_s = 20.0\n\n[[attack-inject.scenario]]\ntype = "
+      "\"drift\"\nonset_s = [10.0, 90.0]\n",
       {"attack-inject.scenario[1].onset_s (line 7)", "onset 90 s is past the last fix"});
-  add("AttackSegmentPastTheDrive", "attack-inject", "[[attack-inject.scenario]]\ntype = \"jump\"\nsegment = 3\n",
+  add("AttackSegmentPastTheDrive", "attack-inject",
+      "[[attack-inject.scenario]]\ntype = \"jump\"\nsegment = 3\n",
       {"attack-inject.scenario[0].segment (line 3)", "segment 3 does not exist (align.h5 has 1)"});
   add("AttackNegativeOnset", "attack-inject", "[[attack-inject.scenario]]\ntype = \"jump\"\nonset_s = -1.0\n",
       {"attack-inject.scenario[0].onset_s (line 3)", "expected a finite value >= 0, got -1"});
-  add("AttackTurnTimeZero", "attack-inject", "[[attack-inject.scenario]]\ntype = \"wrong_turn\"\nturn_s = 0.0\n",
+  add("AttackTurnTimeZero", "attack-inject",
+      "[[attack-inject.scenario]]\ntype = \"wrong_turn\"\nturn_s = 0.0\n",
       {"attack-inject.scenario[0].turn_s (line 3)", "expected a finite value > 0, got 0"});
   add("AttackUnknownType", "attack-inject", "[[attack-inject.scenario]]\ntype = \"teleport\"\n",
       {"attack-inject.scenario[0].type (line 2)", "unknown attack type 'teleport'"});
-  add("AttackOffsetWrongType", "attack-inject", "[[attack-inject.scenario]]\ntype = \"jump\"\noffset_m = \"ten\"\n",
+  add("AttackOffsetWrongType", "attack-inject",
+      "[[attack-inject.scenario]]\ntype = \"jump\"\noffset_m = \"ten\"\n",
       {"attack-inject.scenario[0].offset_m (line 3)", "expected a number"});
-  cases.push_back({"AttackNaiveRouteLongerThanTheDrive", "attack-inject",
-                   "[[attack-inject.scenario]]\ntype = \"route\"\nroute = \"{folder}/long route.csv\"\nroute_mode = \"naive\"\nonset_s = 30.0\n",
+  cases.push_back({"AttackNaiveRouteLongerThanTheDrive",
+                   "attack-inject",
+                   "[[attack-inject.scenario]]\ntype = \"route\"\nroute = \"{folder}/long "
+                   "route.csv\"\nroute_mode = \"naive\"\nonset_s = 30.0\n",
                    {"attack-inject.scenario[0].route (line 3)", "the route has 800 vertices (one per fix)"},
                    [](const fs::path& folder) { write_straight_route(folder / "long route.csv", 800); }});
-  cases.push_back({"AttackTrueSpeedRouteLongerThanTheDrive", "attack-inject",
-                   "[[attack-inject.scenario]]\ntype = \"route\"\nroute = \"{folder}/long route.csv\"\nroute_mode = \"true_speed\"\nonset_s = 30.0\n",
+  cases.push_back({"AttackTrueSpeedRouteLongerThanTheDrive",
+                   "attack-inject",
+                   "[[attack-inject.scenario]]\ntype = \"route\"\nroute = \"{folder}/long "
+                   "route.csv\"\nroute_mode = \"true_speed\"\nonset_s = 30.0\n",
                    {"attack-inject.scenario[0].route (line 3)", "m long but the car drives only"},
                    [](const fs::path& folder) { write_straight_route(folder / "long route.csv", 5000); }});
   // detect
-  add("DetectWindowOutOfRange", "detect", "[detect]\nwindow_s = 0.0\n", {"detect.window_s (line 2)", "0 is outside [0.1, 60]"});
-  add("DetectUnknownDetector", "detect", "[detect]\ndetectors = [\"oracle\"]\n", {"detect.detectors (line 2)", "\"oracle\" is not one of"});
-  add("DetectRocPointsWrongType", "detect", "[detect]\nroc_points = \"many\"\n", {"detect.roc_points (line 2)", "expected an integer"});
+  add("DetectWindowOutOfRange", "detect", "[detect]\nwindow_s = 0.0\n",
+      {"detect.window_s (line 2)", "0 is outside [0.1, 60]"});
+  add("DetectUnknownDetector", "detect", "[detect]\ndetectors = [\"oracle\"]\n",
+      {"detect.detectors (line 2)", "\"oracle\" is not one of"});
+  add("DetectRocPointsWrongType", "detect", "[detect]\nroc_points = \"many\"\n",
+      {"detect.roc_points (line 2)", "expected an integer"});
   add("DetectNegativeFalseAlarmBudget", "detect", "[detect]\nequal_false_alarm_per_hour = [-1.0]\n",
       {"detect.equal_false_alarm_per_hour (line 2)", "-1 is outside"});
   // report
-  add("ReportPngWrongType", "report", "[report]\npng = \"yes\"\n", {"report.png (line 2)", "expected true or false"});
+  add("ReportPngWrongType", "report", "[report]\npng = \"yes\"\n",
+      {"report.png (line 2)", "expected true or false"});
   return cases;
 }
 

@@ -45,8 +45,9 @@ class BadValue : public ::testing::TestWithParam<BadValueCase> {
     scratch_ = new ScratchDir("bad values");
     const fs::path manifest = scratch_->path() / "good.toml";
     std::ofstream(manifest) << kGoodManifest;
-    good_run_ = run_tool("gnssguard", {"run", manifest.string(), "--out", (scratch_->path() / "runs").string(),
-                                       "--data-root", real_data_root().string()});
+    good_run_ =
+        run_tool("gnssguard", {"run", manifest.string(), "--out", (scratch_->path() / "runs").string(),
+                               "--data-root", real_data_root().string()});
     good_.folder = scratch_->path() / "runs/good";
   }
   static void TearDownTestSuite() { delete scratch_; }
@@ -81,11 +82,14 @@ TEST_P(BadValue, ExitsTwoWithOneLineNamingManifestKeyAndProblemAndLeavesNoOutput
     EXPECT_NE(lines[0].find(word), std::string::npos) << "missing '" << word << "' in: " << lines[0];
   }
   EXPECT_FALSE(fs::exists(run.output)) << run.output;
-  for (const auto& entry : fs::directory_iterator(folder / "out")) ADD_FAILURE() << "left behind: " << entry.path();
+  for (const auto& entry : fs::directory_iterator(folder / "out"))
+    ADD_FAILURE() << "left behind: " << entry.path();
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BadValue, ::testing::ValuesIn(bad_value_cases()),
-                         [](const ::testing::TestParamInfo<BadValueCase>& case_info) { return case_info.param.name; });
+                         [](const ::testing::TestParamInfo<BadValueCase>& case_info) {
+                           return case_info.param.name;
+                         });
 
 }  // namespace
 }  // namespace gnssguard::testing

@@ -1,6 +1,5 @@
 // Regression tests for what the fuzzers (tests/fuzz/) found, each with the input that triggered it.
 #include <gtest/gtest.h>
-
 #include <hdf5.h>
 
 #include "align/align.hpp"
@@ -17,7 +16,8 @@ namespace gnssguard::testing {
 namespace {
 
 long open_file_objects() {
-  return static_cast<long>(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE | H5F_OBJ_DATASET | H5F_OBJ_GROUP | H5F_OBJ_ATTR));
+  return static_cast<long>(
+      H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE | H5F_OBJ_DATASET | H5F_OBJ_GROUP | H5F_OBJ_ATTR));
 }
 
 // fuzz_hdf5_schema, first run on its seeds: every attribute Hdf5Reader opened stayed open (the C++
@@ -62,7 +62,8 @@ TEST(FuzzRegression, GroupThatIsADatasetIsADataErrorNamingFileAndPath) {
     read_aligned_file(dir / "align.h5");
     ADD_FAILURE() << "no error";
   } catch (const DataError& error) {
-    EXPECT_EQ(std::string(error.what()), (dir / "align.h5").string() + ": /segments: expected a group, found a dataset");
+    EXPECT_EQ(std::string(error.what()),
+              (dir / "align.h5").string() + ": /segments: expected a group, found a dataset");
   }
 }
 
@@ -84,7 +85,8 @@ TEST(FuzzRegression, AttributeListWhereOneValueBelongsIsADataError) {
     reader.string_attribute("/", "stage");
     ADD_FAILURE() << "no error";
   } catch (const DataError& error) {
-    EXPECT_EQ(std::string(error.what()), (dir / "label.h5").string() + ": /: attribute 'stage' holds 2 values, expected one");
+    EXPECT_EQ(std::string(error.what()),
+              (dir / "label.h5").string() + ": /: attribute 'stage' holds 2 values, expected one");
   }
   EXPECT_THROW(read_provenance(dir / "label.h5"), DataError);
   EXPECT_THROW(reader.integer_attribute("/summary", "samples"), DataError);
@@ -124,14 +126,19 @@ TEST(FuzzRegression, TwoDimensionalStringsReadAsAMatrixAreADataErrorNamingFileAn
 // no double for an integer a double cannot hold exactly, and ManifestSection::number took .value()
 // of the empty optional: std::bad_optional_access, exit 1, no key named. Now the range check names it.
 TEST(FuzzRegression, IntegerBeyondDoublePrecisionIsOutOfRangeNamingTheKey) {
-  const Manifest manifest = Manifest::parse("[label]\ntrain_fraction = 9223372036854775807\n"
-                                            "values = [0.5, 9007199254740993]\n", "huge.toml");
+  const Manifest manifest = Manifest::parse(
+      "[label]\ntrain_fraction = 9223372036854775807\n"
+      "values = [0.5, 9007199254740993]\n",
+      "huge.toml");
   ManifestSection label = manifest.section("label");
   try {
     label.number("train_fraction", 0.6, 0.0, 1.0);
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& error) {
-    EXPECT_EQ(std::string(error.what()).rfind("huge.toml: label.train_fraction (line 2): 9.223372036854776e+18 is outside [0, 1]", 0), 0u)
+    EXPECT_EQ(
+        std::string(error.what())
+            .rfind("huge.toml: label.train_fraction (line 2): 9.223372036854776e+18 is outside [0, 1]", 0),
+        0u)
         << error.what();
   }
   EXPECT_THROW(label.numbers("values", {}, 0.0, 1.0), ConfigError);
@@ -148,7 +155,9 @@ TEST(FuzzRegression, SearchAlgorithmNloptDoesNotKnowIsAConfigErrorNamingTheKey) 
     check_stage_settings(manifest, "train", 1);
     FAIL() << "MN_SBPLX was taken as an algorithm";
   } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("search.algorithm: unknown algorithm \"MN_SBPLX\""), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("search.algorithm: unknown algorithm \"MN_SBPLX\""),
+              std::string::npos)
+        << error.what();
   }
 }
 

@@ -22,19 +22,23 @@ TEST(Interrupt, SigintWhileAStageWritesRemovesItsTemporaryFile) {
   }
   const fs::path output = dir / "out/ingest.h5";
   fs::create_directories(output.parent_path());
-  ToolProcess ingest("gnssguard-ingest", {"--data", (dir / "data").string(), "--out", output.string()}, dir / "ingest.log");
+  ToolProcess ingest("gnssguard-ingest", {"--data", (dir / "data").string(), "--out", output.string()},
+                     dir / "ingest.log");
   ASSERT_TRUE(ingest.started());
   const auto start = std::chrono::steady_clock::now();
   bool writing = false;
   while (!writing && seconds_since(start) < 60.0) {
-    for (const auto& entry : fs::directory_iterator(output.parent_path())) writing |= entry.path().string().find(".partial") != std::string::npos;
+    for (const auto& entry : fs::directory_iterator(output.parent_path()))
+      writing |= entry.path().string().find(".partial") != std::string::npos;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ASSERT_TRUE(writing) << read_text(dir / "ingest.log");
   ingest.signal_group(SIGINT);
   EXPECT_EQ(ingest.wait(), 130) << read_text(dir / "ingest.log");
-  EXPECT_NE(read_text(dir / "ingest.log").find("interrupted"), std::string::npos) << read_text(dir / "ingest.log");
-  for (const auto& entry : fs::directory_iterator(output.parent_path())) ADD_FAILURE() << "left behind: " << entry.path();
+  EXPECT_NE(read_text(dir / "ingest.log").find("interrupted"), std::string::npos)
+      << read_text(dir / "ingest.log");
+  for (const auto& entry : fs::directory_iterator(output.parent_path()))
+    ADD_FAILURE() << "left behind: " << entry.path();
 }
 
 }  // namespace

@@ -18,7 +18,8 @@ TEST(MinMaxRows, ShortSeriesComeBackWhole) {
 }
 
 TEST(MinMaxRows, EachRunKeepsItsSmallestAndLargestInOrder) {
-  // 12 samples, 4 points: two runs of 6. Run 0 peaks at 2 (9) and dips at 4 (-3); run 1 dips at 7, peaks at 11.
+  // 12 samples, 4 points: two runs of 6. Run 0 peaks at 2 (9) and dips at 4 (-3); run 1 dips at 7, peaks
+  // at 11.
   Eigen::VectorXd y(12);
   y << 0, 1, 9, 2, -3, 0, 5, 4, 6, 6, 7, 8;
   const Eigen::VectorX<Eigen::Index> rows = min_max_rows(y, 4);

@@ -3,9 +3,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <pugixml.hpp>
 
 #include <fstream>
+#include <pugixml.hpp>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -39,7 +39,8 @@ std::vector<pugi::xml_node> plot_groups(const pugi::xml_document& svg) {
   std::vector<pugi::xml_node> groups;
   for (const pugi::xpath_node& node : svg.select_nodes("//g[starts-with(@id, 'gnuplot_plot_')]")) {
     const std::string number = std::string(node.node().attribute("id").value()).substr(13);
-    if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos) groups.push_back(node.node());
+    if (!number.empty() && number.find_first_not_of("0123456789") == std::string::npos)
+      groups.push_back(node.node());
   }
   return groups;
 }
@@ -104,7 +105,9 @@ TEST(GnuplotFigure, MissingGnuplotIsAConfigErrorNamingTheKey) {
     find_gnuplot("/nonexistent/bin/gnuplot", "report.gnuplot");
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& error) {
-    EXPECT_STREQ(error.what(), "report.gnuplot: gnuplot not found at /nonexistent/bin/gnuplot (install gnuplot or set report.gnuplot)");
+    EXPECT_STREQ(error.what(),
+                 "report.gnuplot: gnuplot not found at /nonexistent/bin/gnuplot (install gnuplot or set "
+                 "report.gnuplot)");
   }
   EXPECT_THROW(find_gnuplot("gnuplot-that-does-not-exist", "report.gnuplot"), ConfigError);
 }
@@ -113,7 +116,8 @@ TEST(GnuplotFigure, FigureWithoutFiniteDataIsRefused) {
   Figure figure = two_series_figure();
   for (Series& series : figure.series) series.columns.col(1).setConstant(NAN);
   EXPECT_FALSE(has_plottable_data(figure));
-  EXPECT_THROW(draw_figure(figure, std::filesystem::temp_directory_path(), "/usr/bin/gnuplot", false), DataError);
+  EXPECT_THROW(draw_figure(figure, std::filesystem::temp_directory_path(), "/usr/bin/gnuplot", false),
+               DataError);
 }
 
 }  // namespace

@@ -25,7 +25,8 @@ DetectData two_scenarios_one_control() {
   info.clean_hours = 0.0879;
   detect.detectors = {info};
   detect.results.values = (Eigen::MatrixXd(2, 5) << 1, 0.3, 2.0, 1.0, 0, 1, 22.0, 0.0, 0.0, 0).finished();
-  detect.results.column_names = {"detected", "time_to_detect_s", "offset_at_detection_m", "max_undetected_offset_m", "false_alarms_before_onset"};
+  detect.results.column_names = {"detected", "time_to_detect_s", "offset_at_detection_m",
+                                 "max_undetected_offset_m", "false_alarms_before_onset"};
   detect.result_scenarios = {"rotate", "no_attack_control"};
   detect.result_detectors = {"heading", "heading"};
   detect.control_scenarios = {"no_attack_control"};

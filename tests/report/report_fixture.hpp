@@ -36,7 +36,8 @@ struct FixtureValues {
 };
 
 inline std::filesystem::path fresh_folder(const std::string& name) {
-  const auto folder = std::filesystem::temp_directory_path() / fmt::format("gnssguard-report-test-{}-{}", name, getpid());
+  const auto folder =
+      std::filesystem::temp_directory_path() / fmt::format("gnssguard-report-test-{}-{}", name, getpid());
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
   return folder;
@@ -79,7 +80,8 @@ inline void write_align(const std::filesystem::path& path, const FixtureValues& 
   writer.write(g + "/dt_s", dt, units("s"));
   writer.write(g + "/lat_deg", track_lat_deg(n), units("deg"));
   writer.write(g + "/lon_deg", constant(n, -122.1), units("deg"));
-  for (const char* name : {"gnss_speed_mps", "can_speed_mps"}) writer.write(g + "/" + name, constant(n, 25.0), units("m/s"));
+  for (const char* name : {"gnss_speed_mps", "can_speed_mps"})
+    writer.write(g + "/" + name, constant(n, 25.0), units("m/s"));
   writer.write(g + "/bearing_deg", constant(n, 0.0), units("deg"));
   writer.write(g + "/steering_deg", constant(n, 0.0), units("deg"));
   for (const char* name : {"accel_forward_mps2", "accel_right_mps2", "accel_down_mps2"}) {
@@ -90,7 +92,10 @@ inline void write_align(const std::filesystem::path& path, const FixtureValues& 
   writer.write(g + "/gap", gap, units("1"));
   writer.create_group("/summary");
   for (const char* name : {"segments", "fixes_in", "fixes_dropped_outside_span", "gaps"}) {
-    writer.set_attribute("/summary", name, std::int64_t{std::string(name) == "segments" ? 1 : std::string(name) == "gaps" ? 1 : 0});
+    writer.set_attribute("/summary", name,
+                         std::int64_t{std::string(name) == "segments" ? 1
+                                      : std::string(name) == "gaps"   ? 1
+                                                                      : 0});
   }
   writer.set_attribute("/summary", "latency_s", 0.0);
   writer.set_attribute("/summary", "gap_threshold_s", 0.15);
@@ -105,12 +110,14 @@ inline void write_label(const std::filesystem::path& path, const FixtureValues& 
   features.col(0).setConstant(25.0);
   features.col(1).setZero();
   features.col(2) = ramp(n, -0.5, 1.0 / n);
-  writer.write("/samples/features", features, units("1", {"can_speed_mps", "steering_deg", "accel_forward_mps2"}));
+  writer.write("/samples/features", features,
+               units("1", {"can_speed_mps", "steering_deg", "accel_forward_mps2"}));
   writer.write("/samples/target_step_m", Eigen::VectorXd(ramp(n, 2.4, 0.2 / n)), units("m"));
   writer.write("/samples/dt_s", constant(n, 0.1), units("s"));
   writer.write("/samples/can_speed_mps", constant(n, 25.0), units("m/s"));
   writer.write("/samples/gnss_speed_mps", constant(n, 25.0), units("m/s"));
-  std::vector<std::int64_t> zeros(static_cast<std::size_t>(n), 0), index(static_cast<std::size_t>(n)), split(static_cast<std::size_t>(n));
+  std::vector<std::int64_t> zeros(static_cast<std::size_t>(n), 0), index(static_cast<std::size_t>(n)),
+      split(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     index[static_cast<std::size_t>(i)] = i;
     split[static_cast<std::size_t>(i)] = i < n * 6 / 10 ? 0 : (i < n * 8 / 10 ? 1 : 2);
@@ -134,7 +141,8 @@ inline void write_model(const std::filesystem::path& path, bool with_search) {
   stamp(writer, "train");
   writer.write("/model/parameters", constant(10, 0.1), units("1"));
   writer.set_attribute("/model", "hidden_units", std::string("50"));
-  writer.write("/model/feature_names", std::vector<std::string>{"can_speed_mps", "steering_deg", "accel_forward_mps2"}, units("1"));
+  writer.write("/model/feature_names",
+               std::vector<std::string>{"can_speed_mps", "steering_deg", "accel_forward_mps2"}, units("1"));
   const int epochs = 20;
   Eigen::VectorXd train(epochs), validation(epochs);
   for (int e = 0; e < epochs; ++e) {
@@ -163,12 +171,15 @@ inline void write_model(const std::filesystem::path& path, bool with_search) {
 }
 
 inline const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names = {"mae_m", "rmse_m", "max_m", "min_m", "p50_m", "p90_m", "p95_m", "p99_m", "p99_9_m"};
+  static const std::vector<std::string> names = {"mae_m", "rmse_m", "max_m", "min_m",  "p50_m",
+                                                 "p90_m", "p95_m",  "p99_m", "p99_9_m"};
   return names;
 }
 
-inline void write_metrics(Hdf5Writer& writer, const std::string& split, const FixtureValues& v, double scale) {
-  const std::vector<std::string> methods = {"lstm", "can_speed_dt", "can_speed_dt_scaled", "linear_regression", "gnss_speed_dt"};
+inline void write_metrics(Hdf5Writer& writer, const std::string& split, const FixtureValues& v,
+                          double scale) {
+  const std::vector<std::string> methods = {"lstm", "can_speed_dt", "can_speed_dt_scaled",
+                                            "linear_regression", "gnss_speed_dt"};
   Eigen::MatrixXd metrics(5, 9);
   for (int m = 0; m < 5; ++m) {
     metrics.row(m) << v.lstm_mae_m, v.lstm_rmse_m, v.lstm_max_m, v.lstm_min_m, 0.02, 0.04, 0.05, 0.07, 0.08;
@@ -196,7 +207,8 @@ inline void write_evaluate(const std::filesystem::path& path, const FixtureValue
     write_metrics(writer, split, v, split == "test" ? 1.0 : 0.9);
     writer.write("/histogram/" + split + "/bin_edges_m", ramp(11, 0.0, v.lstm_max_m / 10), units("m"));
     writer.write("/histogram/" + split + "/counts", Eigen::VectorXd(ramp(10, 9, -1)), units("1"));
-    writer.write("/threshold_terms/" + split, (Eigen::VectorXd(6) << v.lstm_max_m, 0.02, 0.04, 0.05, 0.07, 0.08).finished(),
+    writer.write("/threshold_terms/" + split,
+                 (Eigen::VectorXd(6) << v.lstm_max_m, 0.02, 0.04, 0.05, 0.07, 0.08).finished(),
                  units("m", {"max", "p50", "p90", "p95", "p99", "p99_9"}));
   }
   writer.write("/seeds/seed", std::vector<std::int64_t>{1, 2, 3}, units("1"));
@@ -205,7 +217,8 @@ inline void write_evaluate(const std::filesystem::path& path, const FixtureValue
   writer.write("/seeds/summary_rows", std::vector<std::string>{"mean", "sd", "min", "max"}, units("1"));
   writer.set_attribute("/", "can_speed_scale", 1.009);
   writer.set_attribute("/", "primary_split", std::string("test"));
-  writer.set_attribute("/", "rmse_formula", std::string("sqrt(mean(e^2)) (the paper prints (1/N)·sqrt(Σe²), a typo)"));
+  writer.set_attribute("/", "rmse_formula",
+                       std::string("sqrt(mean(e^2)) (the paper prints (1/N)·sqrt(Σe²), a typo)"));
   writer.set_attribute("/", "step_latency_us_median", 45.0);
   writer.commit();
 }
@@ -235,7 +248,8 @@ inline void write_attacks(const std::filesystem::path& path, const FixtureValues
     }
     const Eigen::VectorXd lat = track_lat_deg(n);
     const Eigen::VectorXd lon = constant(n, -122.1);
-    const Eigen::VectorXd spoofed_lon = lon.array() + offset.array() / (111195.0 * std::cos(37.4 * M_PI / 180.0));
+    const Eigen::VectorXd spoofed_lon =
+        lon.array() + offset.array() / (111195.0 * std::cos(37.4 * M_PI / 180.0));
     writer.write(g + "/t_boot_s", ramp(n, 100.0, 0.1), units("s"));
     writer.write(g + "/true_lat_deg", lat, units("deg"));
     writer.write(g + "/true_lon_deg", lon, units("deg"));

@@ -4,9 +4,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <pugixml.hpp>
 
 #include <fstream>
+#include <pugixml.hpp>
 #include <regex>
 #include <sstream>
 
@@ -58,7 +58,8 @@ TEST_F(ReportStage, WritesTheWholeFolderForASmallExperiment) {
   EXPECT_TRUE(summary.missing_inputs.empty());
   // Figures 3, 4, search, 5, 8, ROC, scores by speed, and per scenario 9a, 9b, track.
   EXPECT_EQ(summary.figures, 7u + 2u * 3u);
-  for (const char* file : {"index.html", "report.md", "report.h5"}) EXPECT_TRUE(std::filesystem::exists(output_ / file)) << file;
+  for (const char* file : {"index.html", "report.md", "report.h5"})
+    EXPECT_TRUE(std::filesystem::exists(output_ / file)) << file;
   for (const auto& entry : std::filesystem::directory_iterator(output_)) {
     if (entry.path().extension() != ".svg") continue;
     const auto stem = entry.path().parent_path() / entry.path().stem();
@@ -96,13 +97,15 @@ TEST_F(ReportStage, EverySvgIsWellFormedAndHoldsItsSeries) {
     ASSERT_TRUE(parsed) << entry.path() << ": " << parsed.description();
     const std::string data = read_text(entry.path().parent_path() / (entry.path().stem().string() + ".dat"));
     const std::regex block_header("\n# index [0-9]+: ");
-    const auto blocks = std::distance(std::sregex_iterator(data.begin(), data.end(), block_header), std::sregex_iterator());
+    const auto blocks =
+        std::distance(std::sregex_iterator(data.begin(), data.end(), block_header), std::sregex_iterator());
     std::size_t groups = 0;
     for (const auto& node : svg.select_nodes("//g[starts-with(@id, 'gnuplot_plot_')]")) {
       const std::string number = std::string(node.node().attribute("id").value()).substr(13);
       if (number.find_first_not_of("0123456789") != std::string::npos) continue;
       ++groups;
-      EXPECT_TRUE(node.node().select_node(".//path") || node.node().select_node(".//use")) << entry.path() << " group " << number;
+      EXPECT_TRUE(node.node().select_node(".//path") || node.node().select_node(".//use"))
+          << entry.path() << " group " << number;
     }
     EXPECT_EQ(groups, static_cast<std::size_t>(blocks)) << entry.path();
     ++checked;
@@ -117,7 +120,8 @@ TEST_F(ReportStage, EverySvgIsWellFormedAndHoldsItsSeries) {
   }
   EXPECT_EQ(points, 119u + 3u);
   // Names with underscores are drawn literally (no gnuplot enhanced-text subscripts).
-  EXPECT_THAT(read_text(output_ / "fig9b_residual_0.svg"), HasSubstr("Scenario exit_ramp: paper detector score"));
+  EXPECT_THAT(read_text(output_ / "fig9b_residual_0.svg"),
+              HasSubstr("Scenario exit_ramp: paper detector score"));
 }
 
 TEST_F(ReportStage, PaperVersusOursTableFollowsTheHdf5Inputs) {
@@ -128,8 +132,10 @@ TEST_F(ReportStage, PaperVersusOursTableFollowsTheHdf5Inputs) {
   EXPECT_THAT(markdown_row(before, "MAE (m)"), HasSubstr("| 0.0203 | 0.0222 | +0.0019 |"));
   EXPECT_THAT(markdown_row(before, "max absolute error (m)"), HasSubstr("| 0.065 | 0.0844 | +0.0194 |"));
   EXPECT_THAT(markdown_row(before, "min absolute error (m)"), HasSubstr("| 4.6e-05 | 7.1e-05 | +2.5e-05 |"));
-  EXPECT_THAT(markdown_row(before, "gamma, detection threshold (m)"), HasSubstr("| 1.565 | 1.584 | +0.0194 |"));
-  EXPECT_THAT(markdown_row(before, "exit-ramp attack: time to detect (s)"), HasSubstr("| at onset (0) | 0.2 | +0.2 |"));
+  EXPECT_THAT(markdown_row(before, "gamma, detection threshold (m)"),
+              HasSubstr("| 1.565 | 1.584 | +0.0194 |"));
+  EXPECT_THAT(markdown_row(before, "exit-ramp attack: time to detect (s)"),
+              HasSubstr("| at onset (0) | 0.2 | +0.2 |"));
   EXPECT_THAT(markdown_row(before, "latency per detection step (ms)"), HasSubstr("| 5 | 0.123 | -4.877 |"));
 
   values.lstm_rmse_m = 0.0777;
@@ -162,7 +168,8 @@ TEST_F(ReportStage, DataSourceComesFromAlignSegmentSources) {
   std::ofstream(synth_tree / "synth.h5") << "marker";
   values.segment_source = (synth_tree / "Chunk_1" / "route" / "0").string();
   run_report(testing::write_experiment(folder_, values), output_, ReportOptions{}, report_provenance());
-  EXPECT_THAT(read_text(output_ / "report.md"), HasSubstr("Data: ours synthetic (gnssguard synth, 1 segments)"));
+  EXPECT_THAT(read_text(output_ / "report.md"),
+              HasSubstr("Data: ours synthetic (gnssguard synth, 1 segments)"));
   EXPECT_THAT(read_text(output_ / "report.md"), HasSubstr("Not like for like"));
 }
 
@@ -178,9 +185,13 @@ TEST_F(ReportStage, MissingOptionalInputsAreNotedInsteadOfFailing) {
   EXPECT_EQ(summary.figures, 1u);  // Figure 3 only
   EXPECT_THAT(summary.missing_inputs, ::testing::ElementsAre("train", "evaluate", "attack-inject", "detect"));
   const std::string markdown = read_text(output_ / "report.md");
-  EXPECT_THAT(markdown, HasSubstr("> **Missing:** model.h5 (train stage) not found at " + (folder_ / "model.h5").string() +
-                                  ": the loss curves and the search trace need it."));
-  EXPECT_THAT(markdown, HasSubstr("> **Missing:** evaluate.h5 (evaluate stage) was not given (--in): the error metrics need it."));
+  EXPECT_THAT(markdown,
+              HasSubstr("> **Missing:** model.h5 (train stage) not found at " +
+                        (folder_ / "model.h5").string() + ": the loss curves and the search trace need it."));
+  EXPECT_THAT(
+      markdown,
+      HasSubstr(
+          "> **Missing:** evaluate.h5 (evaluate stage) was not given (--in): the error metrics need it."));
   EXPECT_THAT(markdown, HasSubstr("detect.h5 (detect stage) was not given (--in)"));
   EXPECT_THAT(markdown_row(markdown, "RMSE (m)"), HasSubstr("| 0.0242 | — | — |"));
   EXPECT_THAT(read_text(output_ / "index.html"), HasSubstr("<p class=\"missing\"><b>Missing:</b> model.h5"));
@@ -227,14 +238,16 @@ TEST_F(ReportStage, AReRunReplacesTheOldFolderWhole) {
 TEST_F(ReportStage, MissingGnuplotFailsBeforeWritingAnything) {
   ReportOptions options;
   options.gnuplot = "/nonexistent/gnuplot";
-  EXPECT_THROW(run_report(testing::write_experiment(folder_), output_, options, report_provenance()), ConfigError);
+  EXPECT_THROW(run_report(testing::write_experiment(folder_), output_, options, report_provenance()),
+               ConfigError);
   EXPECT_FALSE(std::filesystem::exists(output_));
 }
 
 TEST_F(ReportStage, UnknownManifestKeyIsAConfigError) {
   const Manifest manifest = Manifest::parse("[report]\ntitle = \"x\"\ncolour = \"red\"\n", "m.toml");
   EXPECT_THROW(ReportOptions::from_manifest(manifest.section("report")), ConfigError);
-  const Manifest good = Manifest::parse("[report]\ntitle = \"x\"\npng = false\ndetector = \"cusum\"\n", "m.toml");
+  const Manifest good =
+      Manifest::parse("[report]\ntitle = \"x\"\npng = false\ndetector = \"cusum\"\n", "m.toml");
   const ReportOptions options = ReportOptions::from_manifest(good.section("report"));
   EXPECT_EQ(options.detector, "cusum");
   EXPECT_FALSE(options.png);

@@ -10,11 +10,11 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "detection/evaluation/score_by_speed.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
 #include "io/provenance_attributes.hpp"
 #include "model/lstm_predictor.hpp"
-#include "detection/evaluation/score_by_speed.hpp"
 #include "schema/align_file.hpp"
 #include "schema/attacks_file.hpp"
 #include "schema/detect_file.hpp"
@@ -45,7 +45,8 @@ bool same_values(const Matrix& a, const Matrix& b) {
   return true;
 }
 
-NamedMatrix named(Eigen::MatrixXd values, std::vector<std::string> columns, std::vector<std::string> rows = {}) {
+NamedMatrix named(Eigen::MatrixXd values, std::vector<std::string> columns,
+                  std::vector<std::string> rows = {}) {
   NamedMatrix matrix;
   matrix.values = std::move(values);
   matrix.column_names = std::move(columns);
@@ -54,7 +55,8 @@ NamedMatrix named(Eigen::MatrixXd values, std::vector<std::string> columns, std:
 }
 
 TEST(NamedMatrix, FindsAColumnByName) {
-  const NamedMatrix table = named((Eigen::MatrixXd(2, 2) << 1, 2, 3, 4).finished(), {"a_m", "b_m"}, {"x", "y"});
+  const NamedMatrix table =
+      named((Eigen::MatrixXd(2, 2) << 1, 2, 3, 4).finished(), {"a_m", "b_m"}, {"x", "y"});
   EXPECT_EQ(table.column_index("b_m"), 1);
   EXPECT_EQ(table.column("b_m"), (Eigen::VectorXd(2) << 2, 4).finished());
   EXPECT_EQ(table.find("y", "a_m"), 3.0);
@@ -66,7 +68,8 @@ TEST(NamedMatrix, AMissingColumnIsADataErrorNamingTheFileAndDataset) {
   const testing::ScratchDir dir("schema-named-matrix");
   {
     Hdf5Writer writer(dir / "table.h5");
-    writer.write("/results/table", Eigen::MatrixXd(Eigen::MatrixXd::Zero(2, 2)), {"1", {"detected", "offset_m"}, ""});
+    writer.write("/results/table", Eigen::MatrixXd(Eigen::MatrixXd::Zero(2, 2)),
+                 {"1", {"detected", "offset_m"}, ""});
     writer.commit();
   }
   const NamedMatrix table = read_named_matrix(Hdf5Reader(dir / "table.h5"), "/results/table");
@@ -229,8 +232,9 @@ TEST(ModelFile, AnOlderTwoBiasKerasModelReadsWithItsBiasesFoldedIntoOne) {
   const TrainedModel read = read_model_file(dir / "model.h5");
   EXPECT_EQ(read.model.config.init, Initialization::kKeras);
   ASSERT_EQ(read.model.parameters.size(), 123);  // one bias per gate: 143 - 12 - 8
-  const Eigen::MatrixXf inputs = (Eigen::MatrixXf(3, 4) << 0.1f, 0.9f, 0.4f, 0.2f, 0.7f, 0.3f, 0.5f, 0.5f, 0.0f, 1.0f,
-                                  0.8f, 0.6f).finished();
+  const Eigen::MatrixXf inputs =
+      (Eigen::MatrixXf(3, 4) << 0.1f, 0.9f, 0.4f, 0.2f, 0.7f, 0.3f, 0.5f, 0.5f, 0.0f, 1.0f, 0.8f, 0.6f)
+          .finished();
   const Eigen::VectorXf expected = predict(old_network, inputs);
   const Eigen::VectorXf got = predict(read.model, inputs);
   for (Eigen::Index k = 0; k < expected.size(); ++k) EXPECT_NEAR(got[k], expected[k], 1e-6f) << k;
@@ -250,9 +254,11 @@ TEST(ModelFile, AParameterCountOfNeitherLayoutIsADataErrorNamingBoth) {
   model.validation_loss = {1.0};
   write_model_file(dir / "model.h5", model, Provenance{});
   EXPECT_THAT([&] { read_model_file(dir / "model.h5"); },
-              ::testing::ThrowsMessage<DataError>(::testing::StrEq(fmt::format(
-                  "{}: /model/parameters: expected 123 parameters (keras layout, one bias per gate) or 143 (the two-bias "
-                  "layout of model files written before issue 12), got 100", (dir / "model.h5").string()))));
+              ::testing::ThrowsMessage<DataError>(
+                  ::testing::StrEq(fmt::format("{}: /model/parameters: expected 123 parameters (keras "
+                                               "layout, one bias per gate) or 143 (the two-bias "
+                                               "layout of model files written before issue 12), got 100",
+                                               (dir / "model.h5").string()))));
 }
 
 SplitEvaluationRecord split_record(const std::string& name, double offset) {
@@ -262,10 +268,12 @@ SplitEvaluationRecord split_record(const std::string& name, double offset) {
   split.target_step_m = (Eigen::VectorXd(3) << 1.0, 1.1, 1.2).finished();
   split.predicted_step_m = split.target_step_m.array() + offset;
   split.abs_error_m = (split.predicted_step_m - split.target_step_m).cwiseAbs();
-  split.metrics = named(Eigen::MatrixXd::Constant(2, 3, offset), {"mae_m", "rmse_m", "max_m"}, {"lstm", "can_speed_dt"});
+  split.metrics =
+      named(Eigen::MatrixXd::Constant(2, 3, offset), {"mae_m", "rmse_m", "max_m"}, {"lstm", "can_speed_dt"});
   split.histogram_bin_edges_m = (Eigen::VectorXd(3) << 0.0, 0.5, 1.0).finished();
   split.histogram_counts = (Eigen::VectorXd(2) << 3.0, 0.0).finished();
-  split.threshold_terms = named((Eigen::MatrixXd(1, 6) << offset, 0.1, 0.2, 0.3, 0.4, 0.5).finished(), threshold_term_names());
+  split.threshold_terms =
+      named((Eigen::MatrixXd(1, 6) << offset, 0.1, 0.2, 0.3, 0.4, 0.5).finished(), threshold_term_names());
   return split;
 }
 
@@ -276,7 +284,8 @@ TEST(EvaluateFile, WhatIsWrittenIsReadBack) {
   SeedSpread spread;
   spread.seeds = {1, 2};
   spread.metrics = named((Eigen::MatrixXd(2, 2) << 0.1, 0.2, 0.3, 0.4).finished(), {"mae_m", "max_m"});
-  spread.summary = named(Eigen::MatrixXd::Constant(4, 2, 0.25), {"mae_m", "max_m"}, {"mean", "sd", "min", "max"});
+  spread.summary =
+      named(Eigen::MatrixXd::Constant(4, 2, 0.25), {"mae_m", "max_m"}, {"mean", "sd", "min", "max"});
   spread.split = "test";
   result.seed_spread = spread;
   result.can_speed_scale = 1.02;
@@ -320,7 +329,8 @@ DetectResult detect_result() {
   for (ScenarioRecord* scenario : {&attack, &trace}) {
     scenario->predicted_step_m = (Eigen::VectorXd(3) << kNaN, 1.0, 1.1).finished();
     scenario->gnss_step_m = (Eigen::VectorXd(3) << kNaN, 1.2, 5.0).finished();
-    scenario->detectors = {{(Eigen::VectorXd(3) << kNaN, 0.2, 3.9).finished(), {0, 0, 1}}, {Eigen::VectorXd::Constant(3, 0.5), {0, 0, 0}}};
+    scenario->detectors = {{(Eigen::VectorXd(3) << kNaN, 0.2, 3.9).finished(), {0, 0, 1}},
+                           {Eigen::VectorXd::Constant(3, 0.5), {0, 0, 0}}};
   }
   trace.spoofed_lat_deg = Eigen::VectorXd::Constant(3, 37.0);
   trace.spoofed_lon_deg = Eigen::VectorXd::Constant(3, -122.0);
@@ -331,15 +341,18 @@ DetectResult detect_result() {
   result.result_detector = {"paper", "cusum", "paper", "cusum"};
   result.clean = {{0.5, 1, 2.0, kNaN, {}}, {0.5, 0, 0.0, kNaN, {}}};
   result.clean[0].by_speed = named(Eigen::MatrixXd::Constant(10, 6, 0.25), score_by_speed_columns());
-  RocRecord roc{Eigen::VectorXd::LinSpaced(3, 0.0, 1.0), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3), 0.9};
+  RocRecord roc{Eigen::VectorXd::LinSpaced(3, 0.0, 1.0), Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(3),
+                Eigen::VectorXd::Ones(3), 0.9};
   result.roc = {roc, std::nullopt};
   EqualFalseAlarmRecord equal;
   equal.clean_hours = 0.5;
   equal.resolution_per_hour = 2.0;
   equal.threshold_source = "clean test fixes";
   equal.targets_per_hour = Eigen::VectorXd::Zero(1);
-  equal.summary = named(Eigen::MatrixXd::Constant(2, 8, 0.5), equal_false_alarm_summary_columns(), {"paper", "cusum"});
-  equal.table = named(Eigen::MatrixXd::Constant(4, 7, kNaN), equal_false_alarm_table_columns(), {"paper", "paper", "cusum", "cusum"});
+  equal.summary =
+      named(Eigen::MatrixXd::Constant(2, 8, 0.5), equal_false_alarm_summary_columns(), {"paper", "cusum"});
+  equal.table = named(Eigen::MatrixXd::Constant(4, 7, kNaN), equal_false_alarm_table_columns(),
+                      {"paper", "paper", "cusum", "cusum"});
   equal.table_scenario = {"drift", "trace:route", "drift", "trace:route"};
   result.equal_false_alarm = equal;
   result.step_us_median = {1.5, 2.5};
@@ -436,7 +449,8 @@ TEST(ReportFile, HoldsItsFiguresMissingInputsAndProvenance) {
   const Hdf5Reader reader(dir / "report.h5");
   EXPECT_EQ(reader.integer_attribute(report_file::kSummary, "figures"), 2);
   EXPECT_EQ(reader.string_attribute(report_file::kSummary, "missing_inputs"), "train, detect");
-  EXPECT_EQ(reader.read_strings(report_file::kFigureNames), (std::vector<std::string>{"fig3_steps", "fig4_loss"}));
+  EXPECT_EQ(reader.read_strings(report_file::kFigureNames),
+            (std::vector<std::string>{"fig3_steps", "fig4_loss"}));
   EXPECT_EQ(read_provenance(dir / "report.h5").stage, "report");
 }
 
@@ -449,21 +463,69 @@ TEST(SchemaPaths, EveryDatasetPathConstantIsInTheSchemaDocument) {
   using namespace evaluate_file;
   using namespace detect_file;
   EXPECT_NE(doc.find("## attacks.h5"), std::string::npos);
-  for (const char* dataset : {attacks_file::kTBootS, attacks_file::kTrueLatDeg, attacks_file::kTrueLonDeg, attacks_file::kSpoofedLatDeg,
-                              attacks_file::kSpoofedLonDeg, attacks_file::kSpoofedSpeedMps, attacks_file::kAttacked, attacks_file::kOffsetM}) {
+  for (const char* dataset :
+       {attacks_file::kTBootS, attacks_file::kTrueLatDeg, attacks_file::kTrueLonDeg,
+        attacks_file::kSpoofedLatDeg, attacks_file::kSpoofedLonDeg, attacks_file::kSpoofedSpeedMps,
+        attacks_file::kAttacked, attacks_file::kOffsetM}) {
     EXPECT_NE(doc.find(std::string("`") + dataset + "`"), std::string::npos) << dataset;
   }
-  for (const char* path : {kParameters, kFeatureNames, kNormalizationMin, kNormalizationMax, kTrainLoss, kValidationLoss, kSearchValues,
-                           kSearchObjective, kSearchSeconds, kSearchFromCache, kPredictions, kMetrics, kHistogram, kThresholdTerms,
-                           kSeedSeed, kSeedMetrics, kSeedSummary, kSeedSummaryRows, kDetectors, kScenarios, kResultsTable,
-                           kResultsScenario, kResultsDetector, kClean, kRoc, kEqualFar, kEqualFarTargets, kEqualFarSummary,
-                           kEqualFarSummaryDetector, kEqualFarTable, kEqualFarScenario, kEqualFarDetector, kLatency,
-                           ingest_file::kSegments, ingest_file::kSummary, ingest_file::kSkippedSegments, align_file::kSegments,
-                           align_file::kSummary, label_file::kFeatures, label_file::kTargetStepM, label_file::kDtS, label_file::kCanSpeedMps,
-                           label_file::kGnssSpeedMps, label_file::kSegment, label_file::kFixIndex, label_file::kSplit, label_file::kGap,
-                           label_file::kNormalizationMin, label_file::kNormalizationMax, label_file::kSummary,
-                           sweep_file::kRunsId, sweep_file::kRunsStatus, sweep_file::kRunsFailedStage, sweep_file::kAxes, sweep_file::kTable,
-                           report_file::kSummary, report_file::kFigureNames}) {
+  for (const char* path : {kParameters,
+                           kFeatureNames,
+                           kNormalizationMin,
+                           kNormalizationMax,
+                           kTrainLoss,
+                           kValidationLoss,
+                           kSearchValues,
+                           kSearchObjective,
+                           kSearchSeconds,
+                           kSearchFromCache,
+                           kPredictions,
+                           kMetrics,
+                           kHistogram,
+                           kThresholdTerms,
+                           kSeedSeed,
+                           kSeedMetrics,
+                           kSeedSummary,
+                           kSeedSummaryRows,
+                           kDetectors,
+                           kScenarios,
+                           kResultsTable,
+                           kResultsScenario,
+                           kResultsDetector,
+                           kClean,
+                           kRoc,
+                           kEqualFar,
+                           kEqualFarTargets,
+                           kEqualFarSummary,
+                           kEqualFarSummaryDetector,
+                           kEqualFarTable,
+                           kEqualFarScenario,
+                           kEqualFarDetector,
+                           kLatency,
+                           ingest_file::kSegments,
+                           ingest_file::kSummary,
+                           ingest_file::kSkippedSegments,
+                           align_file::kSegments,
+                           align_file::kSummary,
+                           label_file::kFeatures,
+                           label_file::kTargetStepM,
+                           label_file::kDtS,
+                           label_file::kCanSpeedMps,
+                           label_file::kGnssSpeedMps,
+                           label_file::kSegment,
+                           label_file::kFixIndex,
+                           label_file::kSplit,
+                           label_file::kGap,
+                           label_file::kNormalizationMin,
+                           label_file::kNormalizationMax,
+                           label_file::kSummary,
+                           sweep_file::kRunsId,
+                           sweep_file::kRunsStatus,
+                           sweep_file::kRunsFailedStage,
+                           sweep_file::kAxes,
+                           sweep_file::kTable,
+                           report_file::kSummary,
+                           report_file::kFigureNames}) {
     EXPECT_NE(doc.find(std::string("`") + path), std::string::npos) << path;
   }
 }

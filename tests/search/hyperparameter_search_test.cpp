@@ -1,12 +1,13 @@
 // NLopt hyperparameter search: finds known optima, records every evaluation, answers repeated
 // rounded points from the cache, honours budgets and names bad algorithms.
+#include "search/hyperparameter_search.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
 #include "core/error.hpp"
-#include "search/hyperparameter_search.hpp"
 
 namespace gnssguard {
 namespace {
@@ -17,7 +18,9 @@ double bowl(const std::vector<double>& v) {
 }
 
 std::vector<SearchParameter> bowl_parameters() {
-  return {{"units", 1, 10, true, false}, {"dropout", 0.0, 1.0, false, false}, {"learning_rate", 1e-4, 1.0, false, true}};
+  return {{"units", 1, 10, true, false},
+          {"dropout", 0.0, 1.0, false, false},
+          {"learning_rate", 1e-4, 1.0, false, true}};
 }
 
 TEST(Minimise, FindsQuadraticOptimumWithIntegerCoordinate) {
@@ -73,10 +76,11 @@ TEST(Minimise, RepeatedRoundedPointsComeFromTheCache) {
   options.algorithm = "LN_NELDERMEAD";
   options.max_trials = 50;
   int calls = 0;
-  const SearchResult result = minimise({{"layers", 0, 4, true, false}}, options, [&](const std::vector<double>& v) {
-    ++calls;
-    return std::abs(v[0] - 2.0);
-  });
+  const SearchResult result =
+      minimise({{"layers", 0, 4, true, false}}, options, [&](const std::vector<double>& v) {
+        ++calls;
+        return std::abs(v[0] - 2.0);
+      });
   EXPECT_LE(calls, 5);
   EXPECT_GT(result.trials.size(), static_cast<std::size_t>(calls));
   EXPECT_EQ(result.trials[result.best_trial].values[0], 2.0);
@@ -93,7 +97,8 @@ TEST(Minimise, GlobalAlgorithmIsReproducibleForASeed) {
   const SearchResult first = minimise(bowl_parameters(), options, bowl);
   const SearchResult second = minimise(bowl_parameters(), options, bowl);
   ASSERT_EQ(first.trials.size(), second.trials.size());
-  for (std::size_t k = 0; k < first.trials.size(); ++k) EXPECT_EQ(first.trials[k].values, second.trials[k].values);
+  for (std::size_t k = 0; k < first.trials.size(); ++k)
+    EXPECT_EQ(first.trials[k].values, second.trials[k].values);
 }
 
 TEST(Minimise, StartsFromTheInitialPoint) {
@@ -126,7 +131,8 @@ TEST(Minimise, UnknownAlgorithmListsTheValidChoices) {
     FAIL();
   } catch (const ConfigError& error) {
     const std::string message = error.what();
-    EXPECT_EQ(message.rfind("search.algorithm: unknown algorithm \"LN_MAGIC\"; expected one of ", 0), 0u) << message;
+    EXPECT_EQ(message.rfind("search.algorithm: unknown algorithm \"LN_MAGIC\"; expected one of ", 0), 0u)
+        << message;
     EXPECT_NE(message.find("LN_SBPLX"), std::string::npos);
     EXPECT_NE(message.find("GN_DIRECT_L"), std::string::npos);
     EXPECT_EQ(message.find("LD_"), std::string::npos);
@@ -140,7 +146,9 @@ TEST(Minimise, GradientBasedAlgorithmIsRejected) {
     minimise(bowl_parameters(), options, bowl);
     FAIL();
   } catch (const ConfigError& error) {
-    EXPECT_EQ(std::string(error.what()).rfind("search.algorithm: not a derivative-free algorithm \"LD_LBFGS\"", 0), 0u)
+    EXPECT_EQ(
+        std::string(error.what()).rfind("search.algorithm: not a derivative-free algorithm \"LD_LBFGS\"", 0),
+        0u)
         << error.what();
   }
 }

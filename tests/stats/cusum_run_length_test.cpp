@@ -17,7 +17,9 @@ TEST(CusumRunLength, InControlRunLengthMatchesTheClosedForm) {
   EXPECT_NEAR(cusum_average_run_length(0.5, 4.0), (std::exp(b) - b - 1.0) / 0.5, 1e-9);
 }
 
-TEST(CusumRunLength, ZeroDeltaIsBSquared) { EXPECT_NEAR(cusum_average_run_length(0.5, 2.0, 0.5), 3.166 * 3.166, 1e-12); }
+TEST(CusumRunLength, ZeroDeltaIsBSquared) {
+  EXPECT_NEAR(cusum_average_run_length(0.5, 2.0, 0.5), 3.166 * 3.166, 1e-12);
+}
 
 TEST(CusumRunLength, ThresholdForRunLengthInvertsTheApproximation) {
   const double h = cusum_threshold_for_run_length(0.5, 1e6);

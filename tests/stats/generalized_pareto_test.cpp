@@ -25,7 +25,8 @@ Eigen::VectorXd gpd_sample(double shape, double scale, int n, unsigned seed) {
 TEST(GeneralizedPareto, QuantileInvertsTheSurvivalFunction) {
   for (const double shape : {-0.3, 0.0, 0.25}) {
     const GeneralizedPareto gpd{shape, 0.7};
-    for (const double p : {0.5, 1e-2, 1e-5}) EXPECT_NEAR(gpd.survival(gpd.upper_quantile(p)), p, 1e-12 * (1.0 + 1.0 / p) * p) << shape;
+    for (const double p : {0.5, 1e-2, 1e-5})
+      EXPECT_NEAR(gpd.survival(gpd.upper_quantile(p)), p, 1e-12 * (1.0 + 1.0 / p) * p) << shape;
   }
 }
 
@@ -42,7 +43,8 @@ TEST(GeneralizedPareto, BoundedTailHasNoMassBeyondItsEnd) {
 }
 
 TEST(GeneralizedParetoFit, RecoversTheParametersOfAKnownGpdSample) {
-  // 20000 draws: PWM standard errors are about 0.01 in shape and 1 % in scale (Hosking and Wallis 1987, table 2).
+  // 20000 draws: PWM standard errors are about 0.01 in shape and 1 % in scale (Hosking and Wallis 1987, table
+  // 2).
   for (const double shape : {-0.2, 0.0, 0.2}) {
     const GeneralizedPareto fit = fit_generalized_pareto_pwm(gpd_sample(shape, 0.5, 20000, 11));
     EXPECT_NEAR(fit.shape, shape, 0.04) << shape;

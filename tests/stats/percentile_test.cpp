@@ -14,8 +14,8 @@ TEST(Percentile, InterpolatesLinearlyBetweenOrderStatistics) {
   const std::vector<double> values = {8.0, 1.0, 4.0, 2.0};
   EXPECT_DOUBLE_EQ(finite_percentile(values, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(finite_percentile(values, 25.0), 1.75);
-  EXPECT_DOUBLE_EQ(finite_percentile(values, 50.0), 3.0);   // h = 1.5: midpoint of 2 and 4
-  EXPECT_DOUBLE_EQ(finite_percentile(values, 90.0), 6.8);   // h = 2.7: 4 + 0.7 * 4
+  EXPECT_DOUBLE_EQ(finite_percentile(values, 50.0), 3.0);  // h = 1.5: midpoint of 2 and 4
+  EXPECT_DOUBLE_EQ(finite_percentile(values, 90.0), 6.8);  // h = 2.7: 4 + 0.7 * 4
   EXPECT_DOUBLE_EQ(finite_percentile(values, 100.0), 8.0);
 }
 

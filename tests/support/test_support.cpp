@@ -69,7 +69,8 @@ CommandResult run_command(const std::string& program, const std::vector<std::str
   if (!pipe) return {127, "popen failed"};
   std::array<char, 4096> buffer{};
   std::size_t count = 0;
-  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), count);
+  while ((count = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.output.append(buffer.data(), count);
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
   return result;
@@ -77,7 +78,8 @@ CommandResult run_command(const std::string& program, const std::vector<std::str
 
 namespace {
 herr_t collect_dataset(hid_t, const char* name, const H5O_info_t* info, void* data) {
-  if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
+  if (info->type == H5O_TYPE_DATASET)
+    static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
   return 0;
 }
 
@@ -94,7 +96,8 @@ std::vector<char> raw_bytes(const H5::H5File& file, const std::string& path) {
       bytes.insert(bytes.end(), s, s + std::char_traits<char>::length(s));
       bytes.push_back('\0');
     }
-    if (count > 0) H5Dvlen_reclaim(string_type.getId(), dataset.getSpace().getId(), H5P_DEFAULT, strings.data());
+    if (count > 0)
+      H5Dvlen_reclaim(string_type.getId(), dataset.getSpace().getId(), H5P_DEFAULT, strings.data());
     return bytes;
   }
   std::vector<char> bytes(static_cast<std::size_t>(count) * type.getSize());

@@ -9,11 +9,11 @@
 /// First line of every test (or SetUpTestSuite) that reads the real segment: skips it with one clear
 /// message when the segment is missing (a checkout without data/comma2k19-example), instead of
 /// failing on a missing file.
-#define GNSSGUARD_SKIP_WITHOUT_REAL_DATA()                                                      \
-  do {                                                                                          \
-    if (const std::string why = ::gnssguard::testing::real_data_missing(); !why.empty()) {      \
-      GTEST_SKIP() << why;                                                                      \
-    }                                                                                           \
+#define GNSSGUARD_SKIP_WITHOUT_REAL_DATA()                                                 \
+  do {                                                                                     \
+    if (const std::string why = ::gnssguard::testing::real_data_missing(); !why.empty()) { \
+      GTEST_SKIP() << why;                                                                 \
+    }                                                                                      \
   } while (false)
 
 namespace gnssguard::testing {
@@ -55,7 +55,8 @@ CommandResult run_command(const std::string& program, const std::vector<std::str
 /// Every dataset path in an HDF5 file, sorted.
 std::vector<std::string> dataset_paths(const std::filesystem::path& file);
 /// True when both files hold the same datasets with the same raw bytes (attributes aside).
-bool same_datasets(const std::filesystem::path& a, const std::filesystem::path& b, std::string* difference = nullptr);
+bool same_datasets(const std::filesystem::path& a, const std::filesystem::path& b,
+                   std::string* difference = nullptr);
 
 /// Lines of `text` that are not empty.
 std::vector<std::string> non_empty_lines(const std::string& text);

@@ -50,7 +50,7 @@ TEST_F(Calibration, RealSegmentStatisticsMatchTheDocumentedFacts) {
   EXPECT_NEAR(real_->dropped_epoch_fraction, 19.0 / 578.0, 1e-9);
   EXPECT_NEAR(real_->can_gnss_speed_ratio, 0.9915, 0.001);
   EXPECT_NEAR(real_->accel_mean_mps2[2], -9.66, 0.01);  // gravity on the down axis, negative
-  EXPECT_GT(real_->yaw_rate_gyro_correlation, 0.7);      // yaw = minus gyro down
+  EXPECT_GT(real_->yaw_rate_gyro_correlation, 0.7);     // yaw = minus gyro down
   // The UTC clock aligns fixes with truth far better than the jittery log time.
   EXPECT_LT(real_->step_error_utc_m.abs_mean, 0.2 * real_->step_error_log_time_m.abs_mean);
 }

@@ -46,7 +46,9 @@ std::vector<double> column(const NpyArray& array, std::size_t col) {
   return values;
 }
 
-double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
+double mean(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
 
 TEST(SynthProfile, CommaProfileIsTheDefaultParameters) {
   const SynthProfile comma = named_profile("comma", "m.toml", "synth.profile");
@@ -67,7 +69,8 @@ TEST(SynthProfile, PhoneGyroSamplesAtTenHertzOnItsOwnClockAndTheAccelerometerSta
   const NpyArray& accel_t = out.streams.at("processed_log/IMU/accelerometer").t;
   EXPECT_NEAR(static_cast<double>(gyro_t.shape[0]), 290.0, 1.0);
   EXPECT_NEAR(static_cast<double>(accel_t.shape[0]), 29.0 / 0.0096, 2.0);
-  EXPECT_EQ(out.streams.at("processed_log/IMU/gyro").value.shape, (std::vector<std::size_t>{gyro_t.shape[0], 3}));
+  EXPECT_EQ(out.streams.at("processed_log/IMU/gyro").value.shape,
+            (std::vector<std::size_t>{gyro_t.shape[0], 3}));
 }
 
 TEST(SynthProfile, GyroReadsTheYawRateTimesItsScalePlusItsBias) {
@@ -143,7 +146,8 @@ class ProfileTree : public ::testing::Test {
 gnssguard::testing::ScratchDir* ProfileTree::scratch_ = nullptr;
 std::map<std::string, std::vector<fs::path>> ProfileTree::segments_;
 
-// Fixes while the truth stands (|v| < 0.01 m/s on the nearest frame) and how many repeat the previous fix exactly.
+// Fixes while the truth stands (|v| < 0.01 m/s on the nearest frame) and how many repeat the previous fix
+// exactly.
 struct StandingFixes {
   std::size_t fixes = 0, standing = 0, standing_repeats = 0, standing_pairs = 0;
 };
@@ -169,7 +173,8 @@ StandingFixes standing_fixes(const std::vector<fs::path>& segments) {
       if (standing) ++result.standing;
       if (standing && previous_standing) {
         ++result.standing_pairs;
-        if (fixes.value(i, 0) == fixes.value(i - 1, 0) && fixes.value(i, 1) == fixes.value(i - 1, 1)) ++result.standing_repeats;
+        if (fixes.value(i, 0) == fixes.value(i - 1, 0) && fixes.value(i, 1) == fixes.value(i - 1, 1))
+          ++result.standing_repeats;
       }
       previous_standing = standing;
     }
@@ -212,7 +217,8 @@ TEST_F(ProfileTree, PhoneUrbanDriveStandsAboutAQuarterOfTheTime) {
   EXPECT_GT(fraction, 0.15);
   EXPECT_LT(fraction, 0.38);
   const StandingFixes comma_fixes = standing_fixes(segments_["comma"]);
-  EXPECT_LT(static_cast<double>(comma_fixes.standing) / static_cast<double>(comma_fixes.fixes), fraction * 0.6);
+  EXPECT_LT(static_cast<double>(comma_fixes.standing) / static_cast<double>(comma_fixes.fixes),
+            fraction * 0.6);
 }
 
 TEST_F(ProfileTree, PhoneGyroCorrelatesWithTheYawRateAsAPhoneDoes) {
@@ -232,7 +238,8 @@ TEST_F(ProfileTree, PhoneCanSpeedReadsOnePointFivePercentLow) {
 }
 
 TEST(SynthProfileManifest, ProfileAndOverridesAreReadFromSynth) {
-  Manifest manifest = Manifest::parse("[synth]\nprofile = \"phone-urban\"\ngyro_scale = 0.9\ncan_latency_s = 0.02\n", "m.toml");
+  Manifest manifest = Manifest::parse(
+      "[synth]\nprofile = \"phone-urban\"\ngyro_scale = 0.9\ncan_latency_s = 0.02\n", "m.toml");
   ManifestSection section = manifest.section("synth");
   const SynthOptions options = SynthOptions::from_manifest(section);
   EXPECT_EQ(options.profile.name, "phone-urban");
@@ -254,15 +261,17 @@ TEST(SynthProfileManifest, UnknownProfileAndDriveWithoutSegmentsNameTheirKeys) {
   } catch (const ConfigError& error) {
     EXPECT_NE(std::string(error.what()).find("segments"), std::string::npos) << error.what();
   }
-  Manifest bad_dongle = Manifest::parse("[synth]\n[[synth.drive]]\nsegments = 1\ndongle = \"xyz\"\n", "m.toml");
+  Manifest bad_dongle =
+      Manifest::parse("[synth]\n[[synth.drive]]\nsegments = 1\ndongle = \"xyz\"\n", "m.toml");
   ManifestSection c = bad_dongle.section("synth");
   EXPECT_THROW(SynthOptions::from_manifest(c), ConfigError);
 }
 
 TEST(SynthProfileManifest, ValidateNamesTheManifestAndTheDriveOfADongleGivenTwice) {
-  Manifest twice = Manifest::parse("[synth]\n[[synth.drive]]\nsegments = 1\ndongle = \"00000000000000aa\"\n"
-                                   "[[synth.drive]]\nsegments = 1\ndongle = \"00000000000000aa\"\n",
-                                   "m.toml");
+  Manifest twice = Manifest::parse(
+      "[synth]\n[[synth.drive]]\nsegments = 1\ndongle = \"00000000000000aa\"\n"
+      "[[synth.drive]]\nsegments = 1\ndongle = \"00000000000000aa\"\n",
+      "m.toml");
   ManifestSection section = twice.section("synth");
   EXPECT_THAT([&] { SynthOptions::from_manifest(section); },
               ::testing::ThrowsMessage<ConfigError>(::testing::StrEq(
@@ -279,7 +288,8 @@ TEST(SynthProfileManifest, DrivesWriteTheirCarsRoutesOneAfterAnother) {
   Manifest manifest = Manifest::parse(
       "[synth]\nsegments_per_route = 2\nduration_s = 10\n"
       "[[synth.drive]]\nsegments = 3\ndongle = \"00000000000000aa\"\n"
-      "[[synth.drive]]\nroad = \"urban\"\nprofile = \"phone-urban\"\nsegments = 2\ndongle = \"00000000000000bb\"\n",
+      "[[synth.drive]]\nroad = \"urban\"\nprofile = \"phone-urban\"\nsegments = 2\ndongle = "
+      "\"00000000000000bb\"\n",
       "m.toml");
   ManifestSection section = manifest.section("synth");
   SynthOptions options = SynthOptions::from_manifest(section);

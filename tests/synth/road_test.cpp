@@ -20,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path write_road(const std::string& name, const std::string& text) {
-  const fs::path path = fs::temp_directory_path() / ("gnssguard_road_" + name + "_" + std::to_string(getpid()) + ".toml");
+  const fs::path path =
+      fs::temp_directory_path() / ("gnssguard_road_" + name + "_" + std::to_string(getpid()) + ".toml");
   std::ofstream(path) << text;
   return path;
 }
@@ -37,8 +38,9 @@ std::string config_error_text(const fs::path& path) {
 }
 
 TEST(Road, QuarterCircleArcTurnsNinetyDegreesAndEndsAtItsRadius) {
-  const fs::path path = write_road("arc", kHeader + "start_bearing_deg = 90\n[[piece]]\nkind = \"arc\"\n"
-                                                    "length_m = 157.07963267948966\ncurvature_1pm = 0.01\n");
+  const fs::path path = write_road("arc", kHeader +
+                                              "start_bearing_deg = 90\n[[piece]]\nkind = \"arc\"\n"
+                                              "length_m = 157.07963267948966\ncurvature_1pm = 0.01\n");
   const Road road = load_road(path);
   CenterlineCursor cursor = main_road_cursor(road);
   cursor.advance(road.length_m() - 1e-9);
@@ -48,9 +50,9 @@ TEST(Road, QuarterCircleArcTurnsNinetyDegreesAndEndsAtItsRadius) {
 }
 
 TEST(Road, ClothoidStartsAtThePreviousCurvatureAndTurnsByItsMeanCurvature) {
-  const Road road = load_road(write_road("clothoid", kHeader +
-      "[[piece]]\nkind = \"arc\"\nlength_m = 10\ncurvature_1pm = 0.002\n"
-      "[[piece]]\nkind = \"clothoid\"\nlength_m = 100\ncurvature_end_1pm = 0.006\n"));
+  const Road road = load_road(write_road(
+      "clothoid", kHeader + "[[piece]]\nkind = \"arc\"\nlength_m = 10\ncurvature_1pm = 0.002\n"
+                            "[[piece]]\nkind = \"clothoid\"\nlength_m = 100\ncurvature_end_1pm = 0.006\n"));
   EXPECT_DOUBLE_EQ(road.pieces[1].curvature_start_1pm, 0.002);
   EXPECT_DOUBLE_EQ(road.pieces[1].curvature_at(50.0), 0.004);
   CenterlineCursor cursor = main_road_cursor(road);
@@ -60,14 +62,17 @@ TEST(Road, ClothoidStartsAtThePreviousCurvatureAndTurnsByItsMeanCurvature) {
 }
 
 TEST(Road, UnknownKeyAndBadValueAreConfigErrorsNamingFileAndKey) {
-  const fs::path unknown = write_road("unknown", kHeader + "[[piece]]\nkind = \"straight\"\nlength_m = 5\nlenght = 3\n");
+  const fs::path unknown =
+      write_road("unknown", kHeader + "[[piece]]\nkind = \"straight\"\nlength_m = 5\nlenght = 3\n");
   EXPECT_NE(config_error_text(unknown).find(unknown.string() + ": road.piece[0].lenght"), std::string::npos)
       << config_error_text(unknown);
   EXPECT_NE(config_error_text(unknown).find("unknown key"), std::string::npos);
   const fs::path bad = write_road("bad", kHeader + "[[piece]]\nkind = \"spiral\"\nlength_m = 5\n");
   EXPECT_NE(config_error_text(bad).find("piece[0].kind"), std::string::npos) << config_error_text(bad);
-  const fs::path negative = write_road("negative", kHeader + "[[piece]]\nkind = \"straight\"\nlength_m = -5\n");
-  EXPECT_NE(config_error_text(negative).find("piece[0].length_m"), std::string::npos) << config_error_text(negative);
+  const fs::path negative =
+      write_road("negative", kHeader + "[[piece]]\nkind = \"straight\"\nlength_m = -5\n");
+  EXPECT_NE(config_error_text(negative).find("piece[0].length_m"), std::string::npos)
+      << config_error_text(negative);
   const fs::path missing = write_road("missing", kHeader + "[[piece]]\nkind = \"arc\"\nlength_m = 5\n");
   EXPECT_NE(config_error_text(missing).find("piece[0].curvature_1pm"), std::string::npos);
   EXPECT_NE(config_error_text(missing).find("missing"), std::string::npos);
@@ -75,7 +80,8 @@ TEST(Road, UnknownKeyAndBadValueAreConfigErrorsNamingFileAndKey) {
 
 TEST(Road, ShippedRoadsLoadAndFreewayHasAnExitThatLeavesToTheRight) {
   const Road urban = load_road(resolve_road_path("urban", default_roads_dir()));
-  EXPECT_TRUE(std::any_of(urban.pieces.begin(), urban.pieces.end(), [](const RoadPiece& p) { return p.stop_at_end; }));
+  EXPECT_TRUE(std::any_of(urban.pieces.begin(), urban.pieces.end(),
+                          [](const RoadPiece& p) { return p.stop_at_end; }));
   const Road freeway = load_road(resolve_road_path("freeway", default_roads_dir()));
   const auto ramp = sample_branch(freeway, freeway.branch("exit"), 10.0);
   ASSERT_GT(ramp.size(), 50u);
@@ -110,9 +116,9 @@ TEST(Vehicle, UrbanDriverStopsAtJunctionsAndStaysNearTheLaneCentre) {
     max_speed = std::max(max_speed, s.speed_mps);
     max_accel = std::max(max_accel, std::abs(s.accel_forward_mps2));
   }
-  EXPECT_GT(stopped_s, 4.0);               // at least two stops of 2..8 s in four minutes
-  EXPECT_LT(max_speed, 15.6 * 1.15);       // never far above the highest limit
-  EXPECT_LE(max_accel, 3.0 + 1e-9);        // braking limit
+  EXPECT_GT(stopped_s, 4.0);          // at least two stops of 2..8 s in four minutes
+  EXPECT_LT(max_speed, 15.6 * 1.15);  // never far above the highest limit
+  EXPECT_LE(max_accel, 3.0 + 1e-9);   // braking limit
   EXPECT_GT(car.station_m(), 1500.0);
 }
 

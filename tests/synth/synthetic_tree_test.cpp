@@ -20,19 +20,27 @@ namespace fs = std::filesystem;
 
 const fs::path kRealSegment = gnssguard::testing::real_segment_dir();
 
-const std::vector<std::string> kFiles = {
-    "processed_log/GNSS/live_gnss_ublox/t", "processed_log/GNSS/live_gnss_ublox/value",
-    "processed_log/CAN/speed/t",            "processed_log/CAN/speed/value",
-    "processed_log/CAN/steering_angle/t",   "processed_log/CAN/steering_angle/value",
-    "processed_log/CAN/wheel_speed/t",      "processed_log/CAN/wheel_speed/value",
-    "processed_log/IMU/accelerometer/t",    "processed_log/IMU/accelerometer/value",
-    "processed_log/IMU/gyro/t",             "processed_log/IMU/gyro/value",
-    "global_pose/frame_times",              "global_pose/frame_gps_times",
-    "global_pose/frame_positions",          "global_pose/frame_velocities",
-    "global_pose/frame_orientations"};
+const std::vector<std::string> kFiles = {"processed_log/GNSS/live_gnss_ublox/t",
+                                         "processed_log/GNSS/live_gnss_ublox/value",
+                                         "processed_log/CAN/speed/t",
+                                         "processed_log/CAN/speed/value",
+                                         "processed_log/CAN/steering_angle/t",
+                                         "processed_log/CAN/steering_angle/value",
+                                         "processed_log/CAN/wheel_speed/t",
+                                         "processed_log/CAN/wheel_speed/value",
+                                         "processed_log/IMU/accelerometer/t",
+                                         "processed_log/IMU/accelerometer/value",
+                                         "processed_log/IMU/gyro/t",
+                                         "processed_log/IMU/gyro/value",
+                                         "global_pose/frame_times",
+                                         "global_pose/frame_gps_times",
+                                         "global_pose/frame_positions",
+                                         "global_pose/frame_velocities",
+                                         "global_pose/frame_orientations"};
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("gnssguard_synth_test_" + name + "_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("gnssguard_synth_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   return dir;
 }

@@ -17,10 +17,13 @@
 
 namespace gnssguard {
 
-void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
+void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives,
+                     const DetectOptions& options) {
   const DesignInputs design = validation_design_inputs(drives, options);
   for (DetectorSpec& spec : specs) {
-    if (spec.row->threshold_setting == ThresholdSetting::published || std::isnan(spec.design.designed_false_alarms_per_hour)) continue;
+    if (spec.row->threshold_setting == ThresholdSetting::published ||
+        std::isnan(spec.design.designed_false_alarms_per_hour))
+      continue;
     spec.score_scale_of_segment.clear();
     std::vector<ScoredSegment> segments(drives.segments.size());
     parallel_for(drives.segments.size(), [&](std::size_t s) {
@@ -30,9 +33,11 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
       // the others on two or more, and their tails differ (docs/detection.md, "Thresholds that
       // learn the car's tail").
       std::size_t position = 0;
-      while (position < s && route_of(drives.segments[s - position - 1].source) == route_of(segment.source)) ++position;
+      while (position < s && route_of(drives.segments[s - position - 1].source) == route_of(segment.source))
+        ++position;
       const int kind = static_cast<int>(std::min<std::size_t>(position, 2));
-      segments[s] = {segment.source, kind, output.score, scored_seconds(segment, {0, segment.fix_count()}, output.first_scored_fix) / 3600.0};
+      segments[s] = {segment.source, kind, output.score,
+                     scored_seconds(segment, {0, segment.fix_count()}, output.first_scored_fix) / 3600.0};
     });
     const std::vector<CarTailScale> scales = car_tail_scales(segments, spec.threshold, design, spec.id);
     std::vector<double> factors;
@@ -46,9 +51,11 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
     }
     std::sort(factors.begin(), factors.end());
     if (!factors.empty()) {
-      spec.rule_text += fmt::format("; each route's scores / its car's earlier routes' tail over it (per kind of learning): median {:.3g}, "
-                                    "max {:.3g}; {} of {} with too little history for a GPD (their history's own events only)",
-                                    factors[factors.size() / 2], factors.back(), unfitted, factors.size());
+      spec.rule_text += fmt::format(
+          "; each route's scores / its car's earlier routes' tail over it (per kind of learning): median "
+          "{:.3g}, "
+          "max {:.3g}; {} of {} with too little history for a GPD (their history's own events only)",
+          factors[factors.size() / 2], factors.back(), unfitted, factors.size());
     }
   }
 }

@@ -4,19 +4,19 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "core/concatenate.hpp"
 #include "core/parallel_for.hpp"
+#include "detection/detectors/monitor/monitor_fit.hpp"
+#include "detection/noise/noise_fit.hpp"
+#include "detection/registry/detect_options.hpp"
 #include "detection/thresholds/car_tail.hpp"
 #include "detection/thresholds/designed_threshold.hpp"
-#include "detection/registry/detect_options.hpp"
-#include "model/lstm_predictor.hpp"
-#include "detection/detectors/monitor/monitor_fit.hpp"
 #include "detection/thresholds/monitor_thresholds.hpp"
-#include "detection/noise/noise_fit.hpp"
+#include "model/lstm_predictor.hpp"
 #include "predictor/predictor_data.hpp"
 
 namespace gnssguard {
@@ -24,9 +24,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const AlignedSegment& segment, const std::string& manifest_file) {
-  const Eigen::MatrixXf scaled = normalize_features(feature_matrix(segment, trained.feature_names, manifest_file),
-                                                    trained.normalization_min, trained.normalization_max);
+Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const AlignedSegment& segment,
+                                      const std::string& manifest_file) {
+  const Eigen::MatrixXf scaled =
+      normalize_features(feature_matrix(segment, trained.feature_names, manifest_file),
+                         trained.normalization_min, trained.normalization_max);
   const int window = trained.model.config.window;
   const auto features = static_cast<Eigen::Index>(scaled.cols());
   Eigen::VectorXd predicted = Eigen::VectorXd::Constant(segment.fix_count(), kNaN);
@@ -34,7 +36,8 @@ Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const Aligned
   if (samples <= 0) return predicted;
   Eigen::MatrixXf inputs(samples, window * features);
   for (Eigen::Index k = 0; k < samples; ++k) {
-    for (int step = 0; step < window; ++step) inputs.row(k).segment(step * features, features) = scaled.row(k + step);
+    for (int step = 0; step < window; ++step)
+      inputs.row(k).segment(step * features, features) = scaled.row(k + step);
   }
   const Eigen::VectorXf output = predict(trained.model, inputs);
   for (Eigen::Index k = 0; k < samples; ++k) predicted[k + window - 1] = static_cast<double>(output[k]);
@@ -43,7 +46,8 @@ Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const Aligned
 
 Eigen::VectorXd scores_in(const Eigen::VectorXd& score, const FixRange& range) {
   const Eigen::Index end = std::min(range.end, score.size());
-  return range.empty() || end <= range.begin ? Eigen::VectorXd() : Eigen::VectorXd(score.segment(range.begin, end - range.begin));
+  return range.empty() || end <= range.begin ? Eigen::VectorXd()
+                                             : Eigen::VectorXd(score.segment(range.begin, end - range.begin));
 }
 
 std::vector<DetectorInput> training_stretches(const CleanDrives& drives) {
@@ -76,7 +80,8 @@ MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& o
     if (train.empty()) continue;
     const Eigen::Index last = std::min(train.end, drives.segments[s].fix_count()) - 1;
     motion.speed_scale = fit_speed_scale(drives.inputs[s], train.begin, last);
-    if (drives.inputs[s].has_gyro()) motion.gyro_bias_radps = estimate_gyro_bias_radps(drives.inputs[s], motion, train.begin, last);
+    if (drives.inputs[s].has_gyro())
+      motion.gyro_bias_radps = estimate_gyro_bias_radps(drives.inputs[s], motion, train.begin, last);
     break;
   }
   const std::vector<DetectorInput> training = training_stretches(drives);  // the noise model pools them
@@ -108,8 +113,9 @@ double CleanTestRun::hours() const {
   return total;
 }
 
-CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
-                              double gamma_term_m, const DetectOptions& options, const std::string& manifest_file) {
+CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments,
+                              const LabelSet& labels, double gamma_term_m, const DetectOptions& options,
+                              const std::string& manifest_file) {
   CleanDrives drives;
   drives.segments = std::move(segments);
   drives.ranges = split_ranges(labels, drives.segments.size());
@@ -119,7 +125,8 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
   drives.inputs.resize(drives.segments.size());
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     drives.predicted[s] = predict_segment_steps(trained, drives.segments[s], manifest_file);
-    drives.inputs[s] = make_detector_input(drives.segments[s], drives.segments[s].lat_deg, drives.segments[s].lon_deg, drives.predicted[s]);
+    drives.inputs[s] = make_detector_input(drives.segments[s], drives.segments[s].lat_deg,
+                                           drives.segments[s].lon_deg, drives.predicted[s]);
   }
   drives.motion = fit_motion_model(drives, options);
   drives.route_calibration_of.assign(drives.segments.size(), -1);
@@ -144,7 +151,8 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
       }
       const std::vector<DetectorInput> earlier(drives.inputs.begin() + static_cast<std::ptrdiff_t>(first),
                                                drives.inputs.begin() + static_cast<std::ptrdiff_t>(s));
-      drives.route_calibrations[k] = calibrate_on_segments(earlier, drives.motion, drive_learning_options(options));
+      drives.route_calibrations[k] =
+          calibrate_on_segments(earlier, drives.motion, drive_learning_options(options));
     });
   }
   return drives;
@@ -162,7 +170,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// The time the steps of `range` cover: from the fix before its first residual to its last.
 double range_seconds(const AlignedSegment& segment, const FixRange& range) {
   const Eigen::Index end = std::min(range.end, segment.fix_count());
-  return end <= range.begin ? 0.0 : segment.t_boot_s[end - 1] - segment.t_boot_s[std::max<Eigen::Index>(range.begin - 1, 0)];
+  return end <= range.begin
+             ? 0.0
+             : segment.t_boot_s[end - 1] - segment.t_boot_s[std::max<Eigen::Index>(range.begin - 1, 0)];
 }
 
 /// The part of `range` a detector scored: none of the drive's learning stretch before `first_scored_fix`.
@@ -181,7 +191,8 @@ namespace {
 /// `visit(segment, range, output)` for every segment with fixes in `split`: the detector run on the
 /// whole segment with what its drive learnt before it.
 template <typename Visit>
-void for_each_run_on_split(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options, std::size_t split, Visit visit) {
+void for_each_run_on_split(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options,
+                           std::size_t split, Visit visit) {
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     const FixRange& range = drives.ranges[s][split];
     if (range.empty()) continue;
@@ -194,12 +205,15 @@ struct ValidationScores {
   std::vector<Eigen::VectorXd> parts;
   double hours = 0.0;
 };
-ValidationScores validation_scores(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
+ValidationScores validation_scores(const DetectorSpec& spec, const CleanDrives& drives,
+                                   const DetectOptions& options) {
   ValidationScores scores;
-  for_each_run_on_split(spec, drives, options, kSplitValidation, [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
-    scores.parts.push_back(scores_in(out.score, range));
-    scores.hours += scored_seconds(drives.segments[s], range, out.first_scored_fix) / 3600.0;
-  });
+  for_each_run_on_split(spec, drives, options, kSplitValidation,
+                        [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
+                          scores.parts.push_back(scores_in(out.score, range));
+                          scores.hours +=
+                              scored_seconds(drives.segments[s], range, out.first_scored_fix) / 3600.0;
+                        });
   return scores;
 }
 
@@ -217,7 +231,11 @@ DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOpt
     const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
     for (Eigen::Index i = range.begin; i < end; ++i) dt_s.push_back(drives.segments[s].dt_s[i - 1]);
   }
-  const double median_dt_s = dt_s.empty() ? NAN : finite_percentile(Eigen::Map<const Eigen::VectorXd>(dt_s.data(), static_cast<Eigen::Index>(dt_s.size())), 50.0);
+  const double median_dt_s =
+      dt_s.empty()
+          ? NAN
+          : finite_percentile(
+                Eigen::Map<const Eigen::VectorXd>(dt_s.data(), static_cast<Eigen::Index>(dt_s.size())), 50.0);
   if (std::isfinite(median_dt_s) && median_dt_s > 0.0) design.fixes_per_hour = 3600.0 / median_dt_s;
   return design;
 }
@@ -225,32 +243,40 @@ DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOpt
 namespace {
 
 /// The threshold for the designed rate, and the rule text that says how it was designed.
-void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options, DesignInputs design) {
+void design_on_validation(DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options,
+                          DesignInputs design) {
   if (spec.design.null_model == NullModel::empirical_tail) {
     ValidationScores validation = validation_scores(spec, drives, options);
     design.validation_scores = std::move(validation.parts);
     design.validation_hours = validation.hours;  // a detector learning per drive scores less than all of it
     const TailFit fit = fit_score_tail(design, spec.id);
     spec.threshold = design_threshold(spec.design, design, spec.id);
-    spec.rule_text = fmt::format("designed {}/h: GPD (PWM) over {} runs above p{} = {:.4g} in {:.3g} validation h, xi {:.3f} (fitted {:.3f}), sigma {:.4g}",
-                                 design.false_alarms_per_hour, fit.cluster_count, design.tail_base_percentile, fit.base_level,
-                                 design.validation_hours, fit.shape, fit.fitted_shape, fit.scale);
+    spec.rule_text = fmt::format(
+        "designed {}/h: GPD (PWM) over {} runs above p{} = {:.4g} in {:.3g} validation h, xi {:.3f} (fitted "
+        "{:.3f}), sigma {:.4g}",
+        design.false_alarms_per_hour, fit.cluster_count, design.tail_base_percentile, fit.base_level,
+        design.validation_hours, fit.shape, fit.fitted_shape, fit.scale);
   } else {
     spec.threshold = design_threshold(spec.design, design, spec.id);
-    spec.rule_text = fmt::format("designed {}/h: {} at {:.0f} fixes/h", design.false_alarms_per_hour,
-                                 spec.design.null_model == NullModel::chi_square ? fmt::format("chi-square({})", spec.design.degrees_of_freedom)
-                                 : spec.design.null_model == NullModel::chi      ? fmt::format("chi({}) after the drive's null check", spec.design.degrees_of_freedom)
-                                                                                 : fmt::format("CUSUM ARL, k {}", spec.design.cusum_drift),
-                                 design.fixes_per_hour);
+    spec.rule_text =
+        fmt::format("designed {}/h: {} at {:.0f} fixes/h", design.false_alarms_per_hour,
+                    spec.design.null_model == NullModel::chi_square
+                        ? fmt::format("chi-square({})", spec.design.degrees_of_freedom)
+                    : spec.design.null_model == NullModel::chi
+                        ? fmt::format("chi({}) after the drive's null check", spec.design.degrees_of_freedom)
+                        : fmt::format("CUSUM ARL, k {}", spec.design.cusum_drift),
+                    design.fixes_per_hour);
   }
   spec.design.designed_false_alarms_per_hour = design.false_alarms_per_hour;
 }
 
 }  // namespace
 
-void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
+void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives,
+                             const DetectOptions& options) {
   for (DetectorSpec& spec : specs) {
-    if (spec.row->threshold_setting == ThresholdSetting::published) continue;  // the paper's gamma, as published
+    if (spec.row->threshold_setting == ThresholdSetting::published)
+      continue;  // the paper's gamma, as published
     if (spec.row->threshold_setting == ThresholdSetting::closed_form_fit) {
       // Its two statistics have closed-form nulls (chi-square window, Siegmund CUSUM): the fit sets
       // both thresholds for the rate and scores their ratio, so the alarm threshold is 1.
@@ -258,14 +284,15 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
       if (options.thresholds.false_alarms_per_hour) {
         spec.design.designed_false_alarms_per_hour = *options.thresholds.false_alarms_per_hour;
       } else {
-        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts), *spec.threshold_rule);
+        spec.threshold = calibrate_threshold(concatenate(validation_scores(spec, drives, options).parts),
+                                             *spec.threshold_rule);
       }
       continue;
     }
     if (spec.drift_rule) {
       // k: the part of |residual| clean steps produce anyway, from its rule in both modes.
-      spec.cusum.drift_m = calibrate_threshold(concatenate(validation_scores(step_residual_spec(), drives, options).parts),
-                                               *spec.drift_rule);
+      spec.cusum.drift_m = calibrate_threshold(
+          concatenate(validation_scores(step_residual_spec(), drives, options).parts), *spec.drift_rule);
       spec.threshold = kInfinity;
     }
     if (options.thresholds.false_alarms_per_hour) {
@@ -278,9 +305,10 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
   }
 }
 
-DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment, const DetectorInput& input,
-                              const DetectOptions& options) {
-  DetectorOutput output = run_detector(spec, input, options, drives.motion, drives.gamma_term_m, drives.learnt_before(segment));
+DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment,
+                              const DetectorInput& input, const DetectOptions& options) {
+  DetectorOutput output =
+      run_detector(spec, input, options, drives.motion, drives.gamma_term_m, drives.learnt_before(segment));
   if (segment < spec.score_scale_of_segment.size() && spec.score_scale_of_segment[segment] != 1.0) {
     output.score /= spec.score_scale_of_segment[segment];
     output.alarm = alarms_above(output.score, spec.threshold);
@@ -288,18 +316,23 @@ DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drive
   return output;
 }
 
-CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options) {
+CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives,
+                               const DetectOptions& options) {
   CleanTestRun test;
-  for_each_run_on_split(spec, drives, options, kSplitTest, [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
-    const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
-    test.alarms.emplace_back(out.alarm.begin() + range.begin, out.alarm.begin() + end);
-    test.scores.push_back({scores_in(out.score, range), scored_seconds(drives.segments[s], range, out.first_scored_fix)});
-    test.speeds_mps.push_back(scores_in(drives.segments[s].can_speed_mps, range));
-  });
+  for_each_run_on_split(
+      spec, drives, options, kSplitTest,
+      [&](std::size_t s, const FixRange& range, const DetectorOutput& out) {
+        const Eigen::Index end = std::min(range.end, drives.segments[s].fix_count());
+        test.alarms.emplace_back(out.alarm.begin() + range.begin, out.alarm.begin() + end);
+        test.scores.push_back(
+            {scores_in(out.score, range), scored_seconds(drives.segments[s], range, out.first_scored_fix)});
+        test.speeds_mps.push_back(scores_in(drives.segments[s].can_speed_mps, range));
+      });
   return test;
 }
 
-std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options) {
+std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& specs,
+                                             const CleanDrives& drives, const DetectOptions& options) {
   std::vector<double> seconds_per_fix;
   for (const DetectorSpec& spec : specs) {
     double seconds = 0.0, fixes = 0.0;

@@ -3,18 +3,17 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
-#include "detection/thresholds/designed_threshold.hpp"
+#include "detection/evaluation/metrics.hpp"
+#include "detection/noise/drive_calibration.hpp"
 #include "detection/registry/detector_spec.hpp"
 #include "detection/thresholds/car_tail.hpp"  // route_of
-#include "detection/evaluation/metrics.hpp"
+#include "detection/thresholds/designed_threshold.hpp"
 #include "label/label.hpp"
-#include "detection/noise/drive_calibration.hpp"
+#include "schema/aligned_segment.hpp"
 #include "schema/model_file.hpp"
 
 namespace gnssguard {
@@ -49,7 +48,7 @@ struct CleanDrives {
 /// A detector's scores on the clean test fixes of every segment that has some.
 struct CleanTestRun {
   std::vector<std::vector<std::uint8_t>> alarms;
-  std::vector<CleanScores> scores;  ///< with each stretch's duration
+  std::vector<CleanScores> scores;          ///< with each stretch's duration
   std::vector<Eigen::VectorXd> speeds_mps;  ///< CAN speed at each of those fixes
   double hours() const;
 };
@@ -60,8 +59,9 @@ struct CleanTestRun {
 std::vector<std::vector<FixRange>> split_ranges(const LabelSet& labels, std::size_t segment_count);
 
 /// The clean drives with predictions from `trained`; `manifest_file` names the feature settings in errors.
-CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments, const LabelSet& labels,
-                              double gamma_term_m, const DetectOptions& options, const std::string& manifest_file);
+CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSegment> segments,
+                              const LabelSet& labels, double gamma_term_m, const DetectOptions& options,
+                              const std::string& manifest_file);
 
 /// The seconds of `range` of `segment` a detector scored: from the fix before its first scored
 /// residual to its last, none of the learning stretch before `first_scored_fix`.
@@ -72,17 +72,20 @@ double scored_seconds(const AlignedSegment& segment, const FixRange& range, Eige
 DesignInputs validation_design_inputs(const CleanDrives& drives, const DetectOptions& options);
 
 /// Sets every threshold (and CUSUM's drift k) from the detector's scores on the clean validation fixes.
-void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options);
+void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives& drives,
+                             const DetectOptions& options);
 
 /// Runs one detector on clean drive segment `segment` with `input` (its clean or spoofed fixes): with
 /// what its drive learnt before it, and its scores divided by DetectorSpec::score_scale_of_segment.
-DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment, const DetectorInput& input,
-                              const DetectOptions& options);
+DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment,
+                              const DetectorInput& input, const DetectOptions& options);
 
-CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options);
+CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives,
+                               const DetectOptions& options);
 
 /// Seconds per fix of each detector: its total time over all clean drives / their fixes, measured
 /// serially so the two threads do not disturb each other.
-std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options);
+std::vector<double> detector_seconds_per_fix(const std::vector<DetectorSpec>& specs,
+                                             const CleanDrives& drives, const DetectOptions& options);
 
 }  // namespace gnssguard

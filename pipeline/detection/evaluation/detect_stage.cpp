@@ -20,8 +20,10 @@ namespace gnssguard {
 namespace {
 
 /// attacks.h5's scenarios (keeping their group names), then every external trace ("trace_<n>").
-std::vector<DetectionTrack> read_tracks(const std::filesystem::path& attacks_file, const std::vector<ExternalTrace>& traces,
-                                        const std::vector<AlignedSegment>& segments, const std::string& manifest_file) {
+std::vector<DetectionTrack> read_tracks(const std::filesystem::path& attacks_file,
+                                        const std::vector<ExternalTrace>& traces,
+                                        const std::vector<AlignedSegment>& segments,
+                                        const std::string& manifest_file) {
   std::vector<DetectionTrack> tracks;
   if (!attacks_file.empty()) {
     for (ScenarioTrack& scenario : read_attack_tracks(attacks_file, segments)) {
@@ -36,13 +38,14 @@ std::vector<DetectionTrack> read_tracks(const std::filesystem::path& attacks_fil
     }
   }
   if (tracks.empty()) {
-    throw ConfigError(manifest_file, "detect --in attacks.h5 / --trace", "nothing to score: give attacks.h5 or an external trace");
+    throw ConfigError(manifest_file, "detect --in attacks.h5 / --trace",
+                      "nothing to score: give attacks.h5 or an external trace");
   }
   return tracks;
 }
 
-DetectionInputs read_detection_inputs(const DetectInputs& inputs, TrainedModel trained, const DetectOptions& options,
-                                      const std::string& manifest_file) {
+DetectionInputs read_detection_inputs(const DetectInputs& inputs, TrainedModel trained,
+                                      const DetectOptions& options, const std::string& manifest_file) {
   const EvaluateThresholdTerms evaluation = read_evaluate_threshold_terms(inputs.evaluate);
   DetectionInputs data;
   data.trained = std::move(trained);
@@ -65,8 +68,9 @@ void print_detections(const DetectResult& result) {
     for (std::size_t d = 0; d < detectors; ++d) {
       const auto row = static_cast<Eigen::Index>(k * detectors + d);
       const std::string& id = result.detectors[d].id;
-      line += result.results.values(row, detected) > 0.5 ? fmt::format(" {}:{:.1f}s", id, result.results.values(row, time_s))
-                                                         : fmt::format(" {}:miss", id);
+      line += result.results.values(row, detected) > 0.5
+                  ? fmt::format(" {}:{:.1f}s", id, result.results.values(row, time_s))
+                  : fmt::format(" {}:miss", id);
     }
     if (result.scenarios[k].control) line += "  (no-attack control: its alarms are false alarms)";
     std::cout << line << "\n";
@@ -84,7 +88,8 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   DetectOptions resolved = options;
   resolved.residuals.gap_policy =
       gap_policy_for_model(options.residuals.gap_policy, trained.feature_names, source);
-  DetectionInputs detection_inputs = read_detection_inputs(inputs, std::move(trained), resolved, manifest_file);
+  DetectionInputs detection_inputs =
+      read_detection_inputs(inputs, std::move(trained), resolved, manifest_file);
   // The computation knows no file: a setting it rejects is the manifest's, anything else is about
   // the clean drives of align.h5 it calibrates and scores on.
   const DetectResult result = naming_file(inputs.align.string(), [&] {

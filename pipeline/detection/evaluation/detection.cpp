@@ -13,7 +13,8 @@
 namespace gnssguard {
 namespace {
 
-std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks, const std::string& manifest_file) {
+std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks,
+                                       const std::string& manifest_file) {
   std::vector<ScenarioRun> runs;
   for (const DetectionTrack& track : tracks) {
     ScenarioRun run;
@@ -26,7 +27,8 @@ std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks
     runs.push_back(std::move(run));
   }
   if (runs.empty()) {
-    throw ConfigError(manifest_file, "detect --in attacks.h5 / --trace", "nothing to score: give attacks.h5 or an external trace");
+    throw ConfigError(manifest_file, "detect --in attacks.h5 / --trace",
+                      "nothing to score: give attacks.h5 or an external trace");
   }
   return runs;
 }
@@ -42,8 +44,8 @@ std::vector<DetectorRecord> detector_records(const std::vector<DetectorSpec>& sp
 }
 
 /// The scenarios as detect.h5 holds them, and the per (scenario, detector) results table.
-void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& runs, const std::vector<DetectorSpec>& specs,
-                          const CleanDrives& drives) {
+void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& runs,
+                          const std::vector<DetectorSpec>& specs, const CleanDrives& drives) {
   result.results.values.resize(static_cast<Eigen::Index>(runs.size() * specs.size()), 5);
   result.results.column_names = detect_result_columns();
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -64,7 +66,8 @@ void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& 
     for (std::size_t d = 0; d < specs.size(); ++d) {
       record.detectors.push_back({run.outputs[d].score, run.outputs[d].alarm});
       const AttackDetection& detection = run.detections[d];
-      result.results.values.row(static_cast<Eigen::Index>(k * specs.size() + d)) << (detection.detected ? 1.0 : 0.0),
+      result.results.values.row(static_cast<Eigen::Index>(k * specs.size() + d))
+          << (detection.detected ? 1.0 : 0.0),
           detection.time_to_detect_s, detection.offset_at_detection_m, detection.max_undetected_offset_m,
           static_cast<double>(detection.false_alarms_before_onset);
       result.result_scenario.push_back(run.name);
@@ -77,8 +80,8 @@ void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& 
 }  // namespace
 
 DetectResult compute_detection(const DetectionInputs& inputs, const DetectOptions& options) {
-  const CleanDrives drives = make_clean_drives(inputs.trained, inputs.segments, inputs.labels, inputs.prediction_error_term_m,
-                                               options, inputs.manifest_file);
+  const CleanDrives drives = make_clean_drives(inputs.trained, inputs.segments, inputs.labels,
+                                               inputs.prediction_error_term_m, options, inputs.manifest_file);
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
   if (options.thresholds.threshold_learning == ThresholdLearning::car) {
@@ -98,11 +101,14 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
   for (std::size_t d = 0; d < specs.size(); ++d) {
     tests.push_back(run_on_clean_test(specs[d], drives, options));
     result.clean.push_back(clean_false_alarms(tests.back(), specs[d].threshold));
-    const bool has_roc = !tests.back().scores.empty() && std::any_of(runs.begin(), runs.end(), [](const ScenarioRun& run) { return !run.control; });
+    const bool has_roc =
+        !tests.back().scores.empty() &&
+        std::any_of(runs.begin(), runs.end(), [](const ScenarioRun& run) { return !run.control; });
     result.roc.push_back(
         has_roc ? std::optional<RocRecord>(roc_record(tests.back(), runs, d, options.evaluation.roc_points))
                 : std::nullopt);
-    result.step_us_median.push_back(seconds_per_fix[d] * 1e6 + (specs[d].uses_lstm() ? inputs.lstm_step_us_median : 0.0));
+    result.step_us_median.push_back(seconds_per_fix[d] * 1e6 +
+                                    (specs[d].uses_lstm() ? inputs.lstm_step_us_median : 0.0));
   }
   result.equal_false_alarm =
       equal_false_alarm(specs, tests, runs, drives, options.evaluation.equal_false_alarm_per_hour);

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
 #include "detection/tracks/external_trace.hpp"
 #include "label/label.hpp"
+#include "schema/aligned_segment.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/model_file.hpp"
 

@@ -16,13 +16,16 @@ namespace gnssguard {
 CleanFalseAlarms clean_false_alarms(const CleanTestRun& test, double threshold);
 
 /// The ROC of detector `detector_index` over roc_points thresholds: clean test fixes against the attacks.
-RocRecord roc_record(const CleanTestRun& test, const std::vector<ScenarioRun>& runs, std::size_t detector_index, int roc_points);
+RocRecord roc_record(const CleanTestRun& test, const std::vector<ScenarioRun>& runs,
+                     std::size_t detector_index, int roc_points);
 
 /// Each detector at each common false-alarm budget: its threshold on the clean test fixes (the
 /// ROC's operating point; in-sample by design, so the rates are equal), and every scenario scored
 /// again at that threshold. Absent without budgets, scenarios or clean test fixes.
-std::optional<EqualFalseAlarmRecord> equal_false_alarm(const std::vector<DetectorSpec>& specs, const std::vector<CleanTestRun>& tests,
-                                                       const std::vector<ScenarioRun>& runs, const CleanDrives& drives,
+std::optional<EqualFalseAlarmRecord> equal_false_alarm(const std::vector<DetectorSpec>& specs,
+                                                       const std::vector<CleanTestRun>& tests,
+                                                       const std::vector<ScenarioRun>& runs,
+                                                       const CleanDrives& drives,
                                                        const std::vector<double>& targets_per_hour);
 
 }  // namespace gnssguard

@@ -12,7 +12,8 @@ namespace gnssguard {
 /// Where the settings and the model came from, for the one-line errors.
 struct ModelSettingsSource {
   std::string manifest_file;
-  std::string gap_policy_key;  ///< the manifest key that set the policy ("detect.gap_policy (line 9)"); empty: not set
+  std::string gap_policy_key;  ///< the manifest key that set the policy ("detect.gap_policy (line 9)");
+                               ///< empty: not set
   std::string model_file;
 };
 

@@ -17,9 +17,11 @@ AttackDetection score_attack(const Eigen::VectorXd& t_boot_s, const Eigen::Vecto
                              const Eigen::VectorXd& true_lon_deg, const SpoofedTrack& spoofed,
                              const std::vector<std::uint8_t>& alarm) {
   const auto n = static_cast<std::size_t>(t_boot_s.size());
-  if (alarm.size() != n || spoofed.attacked.size() != n || static_cast<std::size_t>(true_lat_deg.size()) != n) {
-    throw DataError("", "alarm", fmt::format("expected {} fixes in alarms, attacked flags and true track, got {}, {}, {}",
-                                             n, alarm.size(), spoofed.attacked.size(), true_lat_deg.size()));
+  if (alarm.size() != n || spoofed.attacked.size() != n ||
+      static_cast<std::size_t>(true_lat_deg.size()) != n) {
+    throw DataError("", "alarm",
+                    fmt::format("expected {} fixes in alarms, attacked flags and true track, got {}, {}, {}",
+                                n, alarm.size(), spoofed.attacked.size(), true_lat_deg.size()));
   }
   AttackDetection result;
   const auto onset = static_cast<std::size_t>(spoofed.onset_fix);
@@ -43,15 +45,17 @@ AttackDetection score_attack(const Eigen::VectorXd& t_boot_s, const Eigen::Vecto
 double false_alarms_per_hour(const std::vector<std::vector<std::uint8_t>>& clean_alarms,
                              const std::vector<double>& durations_s) {
   if (clean_alarms.size() != durations_s.size()) {
-    throw DataError("", "clean drives", fmt::format("expected one duration per drive ({}), got {}",
-                                                    clean_alarms.size(), durations_s.size()));
+    throw DataError(
+        "", "clean drives",
+        fmt::format("expected one duration per drive ({}), got {}", clean_alarms.size(), durations_s.size()));
   }
   double events = 0.0, hours = 0.0;
   for (std::size_t d = 0; d < clean_alarms.size(); ++d) {
     events += static_cast<double>(alarm_event_count(clean_alarms[d], 0, clean_alarms[d].size()));
     hours += durations_s[d] / 3600.0;
   }
-  if (!(hours > 0)) throw DataError("", "clean drives", fmt::format("expected driving time > 0, got {} h", hours));
+  if (!(hours > 0))
+    throw DataError("", "clean drives", fmt::format("expected driving time > 0, got {} h", hours));
   return events / hours;
 }
 
@@ -63,8 +67,9 @@ RocCurve roc_curve(const std::vector<CleanScores>& clean, const std::vector<Atta
     clean_hours += drive.duration_s / 3600.0;
   }
   if (!(clean_fixes > 0) || !(clean_hours > 0) || attacks.empty()) {
-    throw DataError("", "roc", fmt::format("expected clean fixes, clean hours and attacks, got {}, {}, {}",
-                                           clean_fixes, clean_hours, attacks.size()));
+    throw DataError("", "roc",
+                    fmt::format("expected clean fixes, clean hours and attacks, got {}, {}, {}", clean_fixes,
+                                clean_hours, attacks.size()));
   }
   // An attack is detected at threshold t when its largest attacked-fix score exceeds t.
   std::vector<double> attack_peak;
@@ -87,7 +92,8 @@ RocCurve roc_curve(const std::vector<CleanScores>& clean, const std::vector<Atta
     point.false_alarm_rate = above / clean_fixes;
     point.false_alarms_per_hour = events / clean_hours;
     point.detection_probability =
-        static_cast<double>(std::count_if(attack_peak.begin(), attack_peak.end(), [&](double p) { return p > threshold; })) /
+        static_cast<double>(
+            std::count_if(attack_peak.begin(), attack_peak.end(), [&](double p) { return p > threshold; })) /
         static_cast<double>(attack_peak.size());
     curve.points.push_back(point);
   }
@@ -100,8 +106,8 @@ RocCurve roc_curve(const std::vector<CleanScores>& clean, const std::vector<Atta
   return curve;
 }
 
-std::vector<double> roc_thresholds(const std::vector<CleanScores>& clean, const std::vector<AttackScores>& attacks,
-                                   std::size_t count) {
+std::vector<double> roc_thresholds(const std::vector<CleanScores>& clean,
+                                   const std::vector<AttackScores>& attacks, std::size_t count) {
   Eigen::Index total = 0;
   for (const auto& d : clean) total += d.score.size();
   for (const auto& a : attacks) total += a.score.size();
@@ -117,7 +123,8 @@ std::vector<double> roc_thresholds(const std::vector<CleanScores>& clean, const 
   if (std::isnan(lowest)) throw DataError("", "roc", "expected finite scores to sweep, got none");
   std::vector<double> thresholds{std::nextafter(lowest, -INFINITY)};
   for (std::size_t k = 0; k < count; ++k) {
-    thresholds.push_back(finite_percentile(pooled, 100.0 * static_cast<double>(k + 1) / static_cast<double>(count)));
+    thresholds.push_back(
+        finite_percentile(pooled, 100.0 * static_cast<double>(k + 1) / static_cast<double>(count)));
   }
   std::sort(thresholds.begin(), thresholds.end());
   thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());

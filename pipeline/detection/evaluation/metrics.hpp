@@ -12,11 +12,11 @@
 namespace gnssguard {
 
 struct AttackDetection {
-  bool detected = false;                 ///< any alarm at or after onset while attacked
+  bool detected = false;  ///< any alarm at or after onset while attacked
   Eigen::Index first_detection_fix = -1;
-  double time_to_detect_s = NAN;         ///< t of the first such alarm minus t of the onset fix
-  double offset_at_detection_m = NAN;    ///< spoofed-to-true distance at that alarm
-  double max_undetected_offset_m = 0.0;  ///< largest spoofed-to-true distance before it (or ever)
+  double time_to_detect_s = NAN;              ///< t of the first such alarm minus t of the onset fix
+  double offset_at_detection_m = NAN;         ///< spoofed-to-true distance at that alarm
+  double max_undetected_offset_m = 0.0;       ///< largest spoofed-to-true distance before it (or ever)
   std::size_t false_alarms_before_onset = 0;  ///< alarm events (runs) before the onset fix
 };
 
@@ -38,7 +38,7 @@ struct AttackScores {
 
 struct RocPoint {
   double threshold = 0.0;
-  double false_alarm_rate = 0.0;       ///< fraction of evaluated (finite-score) clean fixes above the threshold
+  double false_alarm_rate = 0.0;  ///< fraction of evaluated (finite-score) clean fixes above the threshold
   double false_alarms_per_hour = 0.0;  ///< alarm events per hour of clean driving
   double detection_probability = 0.0;  ///< fraction of attacks with an attacked fix above the threshold
 };
@@ -55,7 +55,7 @@ RocCurve roc_curve(const std::vector<CleanScores>& clean, const std::vector<Atta
 
 /// `count` thresholds at evenly spaced quantiles of all finite scores, plus one below the smallest
 /// (everything alarms) and one at the largest (nothing alarms), ascending and unique.
-std::vector<double> roc_thresholds(const std::vector<CleanScores>& clean, const std::vector<AttackScores>& attacks,
-                                   std::size_t count);
+std::vector<double> roc_thresholds(const std::vector<CleanScores>& clean,
+                                   const std::vector<AttackScores>& attacks, std::size_t count);
 
 }  // namespace gnssguard

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "detection/evaluation/clean_drives.hpp"
-#include "detection/tracks/external_trace.hpp"
 #include "detection/evaluation/metrics.hpp"
+#include "detection/tracks/external_trace.hpp"
 
 namespace gnssguard {
 
@@ -30,7 +30,7 @@ bool is_no_attack_control(const SpoofedTrack& track, const AlignedSegment& segme
 
 /// Runs every detector on every scenario, in parallel; each result lands in its own slot, so any
 /// thread count gives the same result. An exception in any scenario reaches the caller.
-void score_scenarios(std::vector<ScenarioRun>& runs, const std::vector<DetectorSpec>& specs, const CleanDrives& drives,
-                     const DetectOptions& options);
+void score_scenarios(std::vector<ScenarioRun>& runs, const std::vector<DetectorSpec>& specs,
+                     const CleanDrives& drives, const DetectOptions& options);
 
 }  // namespace gnssguard

@@ -18,13 +18,17 @@ const std::vector<double>& score_by_speed_edges_mps() {
 }
 
 const std::vector<std::string>& score_by_speed_columns() {
-  static const std::vector<std::string> names = {"speed_low_mps", "speed_high_mps", "fixes", "median_score_ratio", "p99_score_ratio", "max_score_ratio"};
+  static const std::vector<std::string> names = {"speed_low_mps",      "speed_high_mps",  "fixes",
+                                                 "median_score_ratio", "p99_score_ratio", "max_score_ratio"};
   return names;
 }
 
-NamedMatrix score_by_speed(const std::vector<CleanScores>& stretches, const std::vector<Eigen::VectorXd>& speeds_mps, double threshold) {
+NamedMatrix score_by_speed(const std::vector<CleanScores>& stretches,
+                           const std::vector<Eigen::VectorXd>& speeds_mps, double threshold) {
   if (stretches.size() != speeds_mps.size()) {
-    throw DataError("", "clean test scores", fmt::format("{} score stretches but {} speed stretches", stretches.size(), speeds_mps.size()));
+    throw DataError(
+        "", "clean test scores",
+        fmt::format("{} score stretches but {} speed stretches", stretches.size(), speeds_mps.size()));
   }
   const std::vector<double>& edges = score_by_speed_edges_mps();
   const std::size_t bins = edges.size() - 1;
@@ -33,7 +37,9 @@ NamedMatrix score_by_speed(const std::vector<CleanScores>& stretches, const std:
   for (std::size_t s = 0; s < stretches.size(); ++s) {
     const Eigen::VectorXd& scores = stretches[s].score;
     if (scores.size() != speeds_mps[s].size()) {
-      throw DataError("", "clean test scores", fmt::format("stretch {}: {} scores but {} speeds", s, scores.size(), speeds_mps[s].size()));
+      throw DataError(
+          "", "clean test scores",
+          fmt::format("stretch {}: {} scores but {} speeds", s, scores.size(), speeds_mps[s].size()));
     }
     for (Eigen::Index i = 0; i < scores.size(); ++i) {
       const double speed = speeds_mps[s][i];

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <string>
 #include <vector>
 
@@ -22,6 +21,7 @@ const std::vector<std::string>& score_by_speed_columns();
 /// One row per speed bin over every finite score of the clean `stretches` with its CAN speed in
 /// `speeds_mps` (one vector per stretch, of its length, else DataError). A speed at or above the
 /// last edge goes to the last bin. A threshold that is not finite and > 0 gives the raw scores.
-NamedMatrix score_by_speed(const std::vector<CleanScores>& stretches, const std::vector<Eigen::VectorXd>& speeds_mps, double threshold);
+NamedMatrix score_by_speed(const std::vector<CleanScores>& stretches,
+                           const std::vector<Eigen::VectorXd>& speeds_mps, double threshold);
 
 }  // namespace gnssguard

@@ -19,10 +19,12 @@ constexpr double kNoThreshold = std::numeric_limits<double>::infinity();
 
 // The last fix of the learning stretch: where the moving time of the steps before it reaches
 // learning_moving_s; -1 when the drive never does.
-Eigen::Index learning_stretch_end(const DetectorInput& input, double standstill_speed_mps, double learning_moving_s) {
+Eigen::Index learning_stretch_end(const DetectorInput& input, double standstill_speed_mps,
+                                  double learning_moving_s) {
   double moving_s = 0.0;
   for (Eigen::Index k = 0; k + 1 < input.fix_count(); ++k) {
-    if (0.5 * (input.can_speed_mps[k] + input.can_speed_mps[k + 1]) >= standstill_speed_mps) moving_s += input.dt_s[k];
+    if (0.5 * (input.can_speed_mps[k] + input.can_speed_mps[k + 1]) >= standstill_speed_mps)
+      moving_s += input.dt_s[k];
     if (moving_s >= learning_moving_s) return k + 1;
   }
   return -1;
@@ -32,7 +34,9 @@ double predicted_distance_scale(const DetectorInput& input, Eigen::Index last) {
   if (input.predicted_step_m.size() != input.fix_count()) return 1.0;
   double gnss_m = 0.0, predicted_m = 0.0;
   for (Eigen::Index k = 0; k < last; ++k) {
-    if (input.gap[static_cast<std::size_t>(k)] || !std::isfinite(input.predicted_step_m[k]) || !std::isfinite(input.gnss_step_m[k])) continue;
+    if (input.gap[static_cast<std::size_t>(k)] || !std::isfinite(input.predicted_step_m[k]) ||
+        !std::isfinite(input.gnss_step_m[k]))
+      continue;
     gnss_m += input.gnss_step_m[k];
     predicted_m += input.predicted_step_m[k];
   }
@@ -61,7 +65,8 @@ struct AlongResiduals {
     return sum;
   }
 };
-AlongResiduals along_residuals(const DetectorInput& input, const MotionOptions& training, Eigen::Index last, double latency_s) {
+AlongResiduals along_residuals(const DetectorInput& input, const MotionOptions& training, Eigen::Index last,
+                               double latency_s) {
   const DetectorInput stretch = fix_stretch(with_can_latency_removed(input, latency_s), 0, last);
   MotionOptions motion = training;
   motion.speed_scale = fit_speed_scale(stretch, 0, last);
@@ -103,7 +108,8 @@ LatencyFit fit_can_latency(const DetectorInput& input, const MotionOptions& trai
     if (!(best_cost < 0.95 * none.cost())) fit.latency_s = 0.0, best = none;
     const AlongResiduals& r = best;
     double xx = 0.0, xy = 0.0;
-    for (std::size_t i = 0; i < r.along_m.size(); ++i) xx += r.speed_change_mps[i] * r.speed_change_mps[i], xy += r.speed_change_mps[i] * r.along_m[i];
+    for (std::size_t i = 0; i < r.along_m.size(); ++i)
+      xx += r.speed_change_mps[i] * r.speed_change_mps[i], xy += r.speed_change_mps[i] * r.along_m[i];
     if (r.along_m.size() < 3 || !(xx > 0.0)) return fit;
     const double slope_s = xy / xx;
     double residual_m2 = 0.0;
@@ -113,7 +119,8 @@ LatencyFit fit_can_latency(const DetectorInput& input, const MotionOptions& trai
     }
     const double epoch_s = input.dt_s.head(last).mean();
     const double independent = std::max(epoch_s / training.window_s, 1e-3);
-    const double standard_error_s = std::sqrt(residual_m2 / static_cast<double>(r.along_m.size() - 1) / (xx * independent));
+    const double standard_error_s =
+        std::sqrt(residual_m2 / static_cast<double>(r.along_m.size() - 1) / (xx * independent));
     fit.timing_error_s = std::min(std::hypot(slope_s, 2.0 * standard_error_s), options.max_latency_s);
   } catch (const DataError&) {
   }
@@ -138,15 +145,16 @@ double sigma_scale_for(const std::vector<Eigen::VectorXd>& scores, double dof) {
   return std::max(1.0, largest / null_largest);
 }
 
-SigmaScales sigma_scales(const std::vector<DetectorInput>& learning, const MotionOptions& motion, double prediction_scale,
-                         const DriveLearningOptions& options) {
+SigmaScales sigma_scales(const std::vector<DetectorInput>& learning, const MotionOptions& motion,
+                         double prediction_scale, const DriveLearningOptions& options) {
   std::vector<Eigen::VectorXd> step, displacement, heading;
   StepResidualOptions steps = options.steps;
   steps.noise = motion.noise;
   steps.prediction_scale = prediction_scale;
   for (const DetectorInput& input : learning) {
     if (input.fix_count() < 2) continue;
-    if (input.predicted_step_m.size() == input.fix_count()) step.push_back(scored_step_residuals(input, steps));
+    if (input.predicted_step_m.size() == input.fix_count())
+      step.push_back(scored_step_residuals(input, steps));
     displacement.push_back(run_displacement_detector(input, motion, kNoThreshold).score);
     heading.push_back(run_heading_detector(input, motion, kNoThreshold).score);
   }
@@ -170,8 +178,10 @@ DetectorInput with_can_latency_removed(const DetectorInput& input, double latenc
   return out;
 }
 
-DriveCalibration calibrate_on_drive(const DetectorInput& input, const MotionOptions& training, const DriveLearningOptions& options) {
-  const Eigen::Index last = learning_stretch_end(input, training.noise.standstill_speed_mps, options.learning_moving_s);
+DriveCalibration calibrate_on_drive(const DetectorInput& input, const MotionOptions& training,
+                                    const DriveLearningOptions& options) {
+  const Eigen::Index last =
+      learning_stretch_end(input, training.noise.standstill_speed_mps, options.learning_moving_s);
   if (last < 0) {
     DriveCalibration never;
     never.input = input;
@@ -185,8 +195,8 @@ DriveCalibration calibrate_on_drive(const DetectorInput& input, const MotionOpti
   return drive;
 }
 
-DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier, const MotionOptions& training,
-                                       const DriveLearningOptions& options) {
+DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier,
+                                       const MotionOptions& training, const DriveLearningOptions& options) {
   if (earlier.empty()) throw DataError("", "learning stretch", "expected at least one segment to learn on");
   const DetectorInput& latest = earlier.back();
   const Eigen::Index last = latest.fix_count() - 1;
@@ -195,7 +205,8 @@ DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier
   const LatencyFit can = fit_can_latency(latest, training, last, options);
   drive.can_latency_s = can.latency_s;
   std::vector<DetectorInput> corrected;
-  for (const DetectorInput& segment : earlier) corrected.push_back(with_can_latency_removed(segment, drive.can_latency_s));
+  for (const DetectorInput& segment : earlier)
+    corrected.push_back(with_can_latency_removed(segment, drive.can_latency_s));
   drive.prediction_scale = predicted_distance_scale(corrected.back(), last);
   // Each piece is fitted where the stretch allows and keeps the training value where it does not
   // (a DataError here says the stretch is too short for that piece, not that the input is bad).
@@ -210,7 +221,8 @@ DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier
     }
   }
   try {
-    drive.motion.noise = at_least(fit_noise_model(corrected, drive.motion, {}, training.noise).model, training.noise);
+    drive.motion.noise =
+        at_least(fit_noise_model(corrected, drive.motion, {}, training.noise).model, training.noise);
   } catch (const DataError&) {
   }
   drive.motion.noise.timing_error_s = can.timing_error_s;

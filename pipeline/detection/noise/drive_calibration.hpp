@@ -46,7 +46,8 @@ struct SigmaScales {
 struct DriveCalibration {
   /// The drive's input with its CAN latency removed (calibrate_on_drive only).
   DetectorInput input;
-  double can_latency_s = 0.0;  ///< how late CAN speed is against the fixes, s (negative: the fixes are the later)
+  double can_latency_s =
+      0.0;  ///< how late CAN speed is against the fixes, s (negative: the fixes are the later)
   /// The training constants, with the drive's own CAN speed scale, gyro bias and noise model where
   /// its learning stretch could fit them. No noise parameter is set below the training car's.
   MotionOptions motion;
@@ -75,7 +76,7 @@ DriveCalibration calibrate_on_drive(const DetectorInput& input, const MotionOpti
 /// speed scale and gyro bias on the latest, which is closest to what follows, the noise model on
 /// all of them, which a minute of urban driving fits unsteadily. Scoring may start at the next
 /// segment's first fix (first_scored_fix 0; `input` is left empty).
-DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier, const MotionOptions& training,
-                                       const DriveLearningOptions& options);
+DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier,
+                                       const MotionOptions& training, const DriveLearningOptions& options);
 
 }  // namespace gnssguard

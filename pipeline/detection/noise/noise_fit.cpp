@@ -37,14 +37,18 @@ struct Samples {
   }
   Eigen::VectorXd fit(const std::string& what) const {
     if (target.size() < 20) {
-      throw DataError("", "trusted stretch", fmt::format("expected at least 20 {} samples to fit the noise model, got {}", what, target.size()));
+      throw DataError(
+          "", "trusted stretch",
+          fmt::format("expected at least 20 {} samples to fit the noise model, got {}", what, target.size()));
     }
     const std::vector<double> w = weights();
-    Eigen::MatrixXd x(static_cast<Eigen::Index>(target.size()), static_cast<Eigen::Index>(features.front().size()));
+    Eigen::MatrixXd x(static_cast<Eigen::Index>(target.size()),
+                      static_cast<Eigen::Index>(features.front().size()));
     Eigen::VectorXd y(static_cast<Eigen::Index>(target.size()));
     for (std::size_t i = 0; i < target.size(); ++i) {
       const auto row = static_cast<Eigen::Index>(i);
-      for (std::size_t c = 0; c < features[i].size(); ++c) x(row, static_cast<Eigen::Index>(c)) = w[i] * features[i][c];
+      for (std::size_t c = 0; c < features[i].size(); ++c)
+        x(row, static_cast<Eigen::Index>(c)) = w[i] * features[i][c];
       y[row] = w[i] * target[i];
     }
     return non_negative_least_squares(x, y);
@@ -52,7 +56,8 @@ struct Samples {
 };
 
 // Along-track residual^2 = 2 white^2 + walk x lag + (drift x lag)^2 + (scale error x distance)^2.
-Samples displacement_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseFitOptions& options) {
+Samples displacement_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion,
+                             const NoiseFitOptions& options) {
   Samples samples;
   for (std::size_t g = 0; g < options.displacement_lags_s.size(); ++g) {
     const double lag_s = options.displacement_lags_s[g];
@@ -62,16 +67,18 @@ Samples displacement_samples(const std::vector<DetectorInput>& trusted, const Mo
       const DisplacementResiduals r = displacement_residuals(input, at_lag);
       for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
         if (!std::isfinite(r.along_m[i]) || !(r.distance_m[i] >= options.min_distance_m)) continue;
-        samples.add(g, r.along_m[i] * r.along_m[i], {2.0, lag_s, lag_s * lag_s, r.distance_m[i] * r.distance_m[i]});
+        samples.add(g, r.along_m[i] * r.along_m[i],
+                    {2.0, lag_s, lag_s * lag_s, r.distance_m[i] * r.distance_m[i]});
       }
     }
   }
   return samples;
 }
 
-// Heading residual^2 - both courses' variance = gyro walk^2 x T + (bias error x T)^2 + (scale error x turn)^2.
-Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseModel& position,
-                        const NoiseFitOptions& options) {
+// Heading residual^2 - both courses' variance = gyro walk^2 x T + (bias error x T)^2 + (scale error x
+// turn)^2.
+Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionOptions& motion,
+                        const NoiseModel& position, const NoiseFitOptions& options) {
   Samples samples;
   for (std::size_t g = 0; g < options.heading_windows_s.size(); ++g) {
     const double window_s = options.heading_windows_s[g];
@@ -97,16 +104,25 @@ DetectorInput fix_stretch(const DetectorInput& input, Eigen::Index first, Eigen:
   first = std::max<Eigen::Index>(first, 0);
   last = std::min(last, input.fix_count() - 1);
   const Eigen::Index n = std::max<Eigen::Index>(last - first + 1, 0);
-  auto part = [&](const Eigen::VectorXd& v) { return v.size() == 0 ? Eigen::VectorXd() : Eigen::VectorXd(v.segment(first, n)); };
-  DetectorInput out{part(input.t_boot_s), part(input.dt_s), part(input.lat_deg), part(input.lon_deg), part(input.gnss_step_m),
-                    part(input.predicted_step_m), part(input.can_speed_mps), part(input.gyro_down_radps), part(input.steering_deg),
+  auto part = [&](const Eigen::VectorXd& v) {
+    return v.size() == 0 ? Eigen::VectorXd() : Eigen::VectorXd(v.segment(first, n));
+  };
+  DetectorInput out{part(input.t_boot_s),
+                    part(input.dt_s),
+                    part(input.lat_deg),
+                    part(input.lon_deg),
+                    part(input.gnss_step_m),
+                    part(input.predicted_step_m),
+                    part(input.can_speed_mps),
+                    part(input.gyro_down_radps),
+                    part(input.steering_deg),
                     std::vector<std::uint8_t>(input.gap.begin() + first, input.gap.begin() + first + n)};
   if (n > 0) out.dt_s[n - 1] = out.gnss_step_m[n - 1] = NAN;  // the stretch's last fix has no step in it
   return out;
 }
 
-NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const MotionOptions& motion, const NoiseFitOptions& options,
-                         const NoiseModel& prior) {
+NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const MotionOptions& motion,
+                         const NoiseFitOptions& options, const NoiseModel& prior) {
   NoiseFit fit;
   fit.model = prior;
   const Samples displacement = displacement_samples(trusted, motion, options);

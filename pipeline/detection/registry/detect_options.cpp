@@ -137,7 +137,8 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
     // threshold. Whether a key was set is the manifest's to tell, so this check stays here.
     for (const char* rule_key : {"calibrated_rules", "cusum_threshold_rule", "motion_threshold_rule"}) {
       if (section.has(rule_key)) {
-        throw ConfigError(section.file(), section.key_name(rule_key), "a threshold rule and false_alarms_per_hour exclude each other: remove one");
+        throw ConfigError(section.file(), section.key_name(rule_key),
+                          "a threshold rule and false_alarms_per_hour exclude each other: remove one");
       }
     }
   }
@@ -158,7 +159,9 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
       section.numbers("equal_false_alarm_per_hour", evaluation.equal_false_alarm_per_hour, -kAny, kAny);
   for (ManifestSection table : section.tables("trace")) {
     ExternalTrace trace;
-    if (!table.has("file")) throw ConfigError(table.file(), table.key_name("file"), "a [[detect.trace]] needs file = \"<route .kml/.gpx/.csv or attacks-layout .h5>\"");
+    if (!table.has("file"))
+      throw ConfigError(table.file(), table.key_name("file"),
+                        "a [[detect.trace]] needs file = \"<route .kml/.gpx/.csv or attacks-layout .h5>\"");
     trace.file = resolve_manifest_path(table.string("file", ""), table.file());
     if (table.has("segment")) trace.segment = static_cast<std::size_t>(table.integer("segment", 0, 0));
     if (table.has("onset_s")) trace.onset_s = table.number("onset_s", 0.0, 0.0);

@@ -4,9 +4,9 @@
 
 #include <array>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <utility>
-#include <string>
 #include <vector>
 
 #include "core/manifest.hpp"
@@ -34,8 +34,8 @@ inline constexpr std::array<std::pair<std::string_view, ThresholdLearning>, 2> k
 
 /// How the step residuals are formed (signals/step_residuals.hpp).
 struct ResidualOptions {
-  double gnss_error_m = 1.5;                 ///< paper: u-blox M8 2.5 m, 40% better with Laika
-  double window_s = 1.0;                     ///< displacement/heading window
+  double gnss_error_m = 1.5;  ///< paper: u-blox M8 2.5 m, 40% better with Laika
+  double window_s = 1.0;      ///< displacement/heading window
   /// scale_prediction: predicted step x dt / 0.1 s, so a spoofer cannot hide a jump in a dropped
   /// epoch, which "skip" would leave unchecked; as_is for a model with dt as a feature. Unless the
   /// manifest sets it, run_detect derives it from the model's features (gap_policy_for_model.hpp).
@@ -46,12 +46,12 @@ struct ResidualOptions {
 };
 
 /// [detect] prediction_error: evaluate's threshold term.
-inline constexpr std::array<std::string_view, 6> kPredictionErrorNames{"max", "p50", "p90", "p95", "p99",
-                                                                       "p99_9"};
+inline constexpr std::array<std::string_view, 6> kPredictionErrorNames{"max", "p50", "p90",
+                                                                       "p95", "p99", "p99_9"};
 
 /// How each detector's threshold is set.
 struct ThresholdOptions {
-  std::string prediction_error = "max";      ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
+  std::string prediction_error = "max";  ///< evaluate's threshold term: max, p50, p90, p95, p99, p99_9
   /// One calibrated detector each.
   std::vector<ThresholdRule> calibrated_rules = {parse_threshold_rule("max"),
                                                  parse_threshold_rule("percentile:99")};

@@ -56,15 +56,18 @@ DriveLearningOptions drive_learning_options(const DetectOptions& options) {
   return learning;
 }
 
-DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
-                            const MotionOptions& motion, double gamma_term_m, const DriveCalibration* learnt_before) {
-  if (!learns_noise_per_drive(spec, options)) return run_with(spec, input, options, motion, 1.0, gamma_term_m);
+DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input,
+                            const DetectOptions& options, const MotionOptions& motion, double gamma_term_m,
+                            const DriveCalibration* learnt_before) {
+  if (!learns_noise_per_drive(spec, options))
+    return run_with(spec, input, options, motion, 1.0, gamma_term_m);
   if (learnt_before) {
-    return run_with(spec, with_can_latency_removed(input, learnt_before->can_latency_s), options, for_detector(*learnt_before, spec),
-                    learnt_before->prediction_scale, gamma_term_m);
+    return run_with(spec, with_can_latency_removed(input, learnt_before->can_latency_s), options,
+                    for_detector(*learnt_before, spec), learnt_before->prediction_scale, gamma_term_m);
   }
   const DriveCalibration drive = calibrate_on_drive(input, motion, drive_learning_options(options));
-  DetectorOutput output = run_with(spec, drive.input, options, for_detector(drive, spec), drive.prediction_scale, gamma_term_m);
+  DetectorOutput output =
+      run_with(spec, drive.input, options, for_detector(drive, spec), drive.prediction_scale, gamma_term_m);
   output.first_scored_fix = drive.first_scored_fix;
   for (Eigen::Index i = 0; i < std::min(drive.first_scored_fix, output.score.size()); ++i) {
     output.score[i] = NAN;

@@ -47,7 +47,8 @@ struct DetectorSpec {
 /// threshold is gnss_error_m + the prediction-error term; the others are set by calibration.
 std::vector<DetectorSpec> detector_specs(const DetectOptions& options, double gamma_term_m);
 
-/// Whether `spec` learns its speed scale, gyro bias and noise on each drive ([detect] noise_learning = "drive").
+/// Whether `spec` learns its speed scale, gyro bias and noise on each drive ([detect] noise_learning =
+/// "drive").
 bool learns_noise_per_drive(const DetectorSpec& spec, const DetectOptions& options);
 
 /// The drive learning options of [detect].
@@ -57,7 +58,8 @@ DriveLearningOptions drive_learning_options(const DetectOptions& options);
 /// stretch (NaN, no alarm) and says where scoring starts (DetectorOutput::first_scored_fix), unless
 /// its drive learnt before this segment (`learnt_before`): then it scores every fix with those
 /// constants.
-DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input, const DetectOptions& options,
-                            const MotionOptions& motion, double gamma_term_m, const DriveCalibration* learnt_before = nullptr);
+DetectorOutput run_detector(const DetectorSpec& spec, const DetectorInput& input,
+                            const DetectOptions& options, const MotionOptions& motion, double gamma_term_m,
+                            const DriveCalibration* learnt_before = nullptr);
 
 }  // namespace gnssguard

@@ -13,19 +13,24 @@ namespace gnssguard {
 
 void DetectorInput::validate(const std::string& source) const {
   const Eigen::Index n = fix_count();
-  const std::pair<const char*, Eigen::Index> columns[] = {
-      {"t_boot_s", t_boot_s.size()},         {"dt_s", dt_s.size()},
-      {"lon_deg", lon_deg.size()},           {"gnss_step_m", gnss_step_m.size()},
-      {"can_speed_mps", can_speed_mps.size()}, {"steering_deg", steering_deg.size()},
-      {"gap", static_cast<Eigen::Index>(gap.size())}};
+  const std::pair<const char*, Eigen::Index> columns[] = {{"t_boot_s", t_boot_s.size()},
+                                                          {"dt_s", dt_s.size()},
+                                                          {"lon_deg", lon_deg.size()},
+                                                          {"gnss_step_m", gnss_step_m.size()},
+                                                          {"can_speed_mps", can_speed_mps.size()},
+                                                          {"steering_deg", steering_deg.size()},
+                                                          {"gap", static_cast<Eigen::Index>(gap.size())}};
   for (const auto& [name, size] : columns) {
-    if (size != n) throw DataError(source, name, fmt::format("expected {} values (one per fix), got {}", n, size));
+    if (size != n)
+      throw DataError(source, name, fmt::format("expected {} values (one per fix), got {}", n, size));
   }
   if (predicted_step_m.size() != 0 && predicted_step_m.size() != n) {
-    throw DataError(source, "predicted_step_m", fmt::format("expected {} values or none, got {}", n, predicted_step_m.size()));
+    throw DataError(source, "predicted_step_m",
+                    fmt::format("expected {} values or none, got {}", n, predicted_step_m.size()));
   }
   if (gyro_down_radps.size() != 0 && gyro_down_radps.size() != n) {
-    throw DataError(source, "gyro_down_radps", fmt::format("expected {} values or none, got {}", n, gyro_down_radps.size()));
+    throw DataError(source, "gyro_down_radps",
+                    fmt::format("expected {} values or none, got {}", n, gyro_down_radps.size()));
   }
 }
 

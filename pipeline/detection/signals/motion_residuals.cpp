@@ -27,7 +27,8 @@ struct Timeline {
   double heading_at(double t) const {  // linear interpolation; t within [time_s[0], time_s[n-1]]
     const double* begin = time_s.data();
     const Eigen::Index k = std::max<Eigen::Index>(
-        0, std::min<Eigen::Index>(std::upper_bound(begin, begin + time_s.size(), t) - begin - 1, time_s.size() - 2));
+        0, std::min<Eigen::Index>(std::upper_bound(begin, begin + time_s.size(), t) - begin - 1,
+                                  time_s.size() - 2));
     const double w = (t - time_s[k]) / (time_s[k + 1] - time_s[k]);
     return heading_rad[k] + w * (heading_rad[k + 1] - heading_rad[k]);
   }
@@ -63,29 +64,36 @@ struct Course {
   double speed_mps = 0.0;   // over the baseline: sets the course's noise
 };
 
-Course gnss_course(const DetectorInput& input, const Timeline& line, const MotionOptions& options, Eigen::Index k) {
+Course gnss_course(const DetectorInput& input, const Timeline& line, const MotionOptions& options,
+                   Eigen::Index k) {
   const Eigen::Index b = fix_before(line, k, options.course_baseline_s);
   if (b < 0) return {};
   const double span_s = line.time_s[k] - line.time_s[b];
-  const double distance_m = haversine_distance_m(input.lat_deg[b], input.lon_deg[b], input.lat_deg[k], input.lon_deg[k]);
+  const double distance_m =
+      haversine_distance_m(input.lat_deg[b], input.lon_deg[b], input.lat_deg[k], input.lon_deg[k]);
   if (distance_m < options.min_speed_mps * span_s) return {};
   return {true, initial_bearing_deg(input.lat_deg[b], input.lon_deg[b], input.lat_deg[k], input.lon_deg[k]),
           0.5 * (line.time_s[b] + line.time_s[k]), distance_m / span_s};
 }
 
 Eigen::Vector2d gnss_displacement_en(const DetectorInput& input, Eigen::Index j, Eigen::Index i) {
-  const double d = haversine_distance_m(input.lat_deg[j], input.lon_deg[j], input.lat_deg[i], input.lon_deg[i]);
-  const double b = initial_bearing_deg(input.lat_deg[j], input.lon_deg[j], input.lat_deg[i], input.lon_deg[i]) / kDegPerRad;
+  const double d =
+      haversine_distance_m(input.lat_deg[j], input.lon_deg[j], input.lat_deg[i], input.lon_deg[i]);
+  const double b =
+      initial_bearing_deg(input.lat_deg[j], input.lon_deg[j], input.lat_deg[i], input.lon_deg[i]) /
+      kDegPerRad;
   return {d * std::sin(b), d * std::cos(b)};
 }
 
 // Dead-reckoned east/north displacement from fix j to i with heading start_rad at time start_time_s.
-Eigen::Vector2d dead_reckoned_en(const DetectorInput& input, const Timeline& line, const MotionOptions& options,
-                                 Eigen::Index j, Eigen::Index i, double start_rad, double start_time_s) {
+Eigen::Vector2d dead_reckoned_en(const DetectorInput& input, const Timeline& line,
+                                 const MotionOptions& options, Eigen::Index j, Eigen::Index i,
+                                 double start_rad, double start_time_s) {
   const double offset_rad = start_rad - line.heading_at(start_time_s);
   Eigen::Vector2d en = Eigen::Vector2d::Zero();
   for (Eigen::Index k = j; k < i; ++k) {
-    const double length_m = options.speed_scale * 0.5 * (input.can_speed_mps[k] + input.can_speed_mps[k + 1]) * input.dt_s[k];
+    const double length_m =
+        options.speed_scale * 0.5 * (input.can_speed_mps[k] + input.can_speed_mps[k + 1]) * input.dt_s[k];
     const double heading = offset_rad + 0.5 * (line.heading_rad[k] + line.heading_rad[k + 1]);
     en += length_m * Eigen::Vector2d(std::sin(heading), std::cos(heading));
   }
@@ -101,8 +109,10 @@ Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptio
   const SteeringModel& model = options.steering;
   Eigen::VectorXd rate(input.fix_count());
   for (Eigen::Index k = 0; k < rate.size(); ++k) {
-    const double road_wheel_rad = (input.steering_deg[k] - model.offset_deg) / model.steering_ratio / kDegPerRad;
-    rate[k] = -model.gain * options.speed_scale * input.can_speed_mps[k] * std::tan(road_wheel_rad) / model.wheelbase_m;
+    const double road_wheel_rad =
+        (input.steering_deg[k] - model.offset_deg) / model.steering_ratio / kDegPerRad;
+    rate[k] = -model.gain * options.speed_scale * input.can_speed_mps[k] * std::tan(road_wheel_rad) /
+              model.wheelbase_m;
   }
   return rate;
 }
@@ -110,9 +120,10 @@ Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptio
 DisplacementResiduals displacement_residuals(const DetectorInput& input, const MotionOptions& options) {
   const Timeline line = make_timeline(input, options);
   const Eigen::Index n = input.fix_count();
-  DisplacementResiduals out{Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
-                            Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
-                            Eigen::VectorXd::Constant(n, NAN), std::vector<std::uint8_t>(static_cast<std::size_t>(n), 0)};
+  DisplacementResiduals out{
+      Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
+      Eigen::VectorXd::Constant(n, NAN), Eigen::VectorXd::Constant(n, NAN),
+      Eigen::VectorXd::Constant(n, NAN), std::vector<std::uint8_t>(static_cast<std::size_t>(n), 0)};
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index j = fix_before(line, i, options.window_s);
     if (j < 0) continue;
@@ -149,7 +160,8 @@ HeadingResiduals heading_residuals(const DetectorInput& input, const MotionOptio
     const Course start = gnss_course(input, line, options, j), end = gnss_course(input, line, options, i);
     if (!start.valid || !end.valid) continue;
     const double yaw_rad = line.heading_at(end.mid_time_s) - line.heading_at(start.mid_time_s);
-    out.residual_rad[i] = wrap_deg(wrap_deg(end.course_deg - start.course_deg) - yaw_rad * kDegPerRad) / kDegPerRad;
+    out.residual_rad[i] =
+        wrap_deg(wrap_deg(end.course_deg - start.course_deg) - yaw_rad * kDegPerRad) / kDegPerRad;
     out.turn_rad[i] = yaw_rad;
     out.start_speed_mps[i] = start.speed_mps;
     out.end_speed_mps[i] = end.speed_mps;
@@ -171,16 +183,18 @@ double estimate_gyro_bias_radps(const DetectorInput& input, const MotionOptions&
   for (Eigen::Index k = std::max<Eigen::Index>(first, 0); k <= std::min(last, input.fix_count() - 1); ++k) {
     const Course c = gnss_course(input, line, unbiased, k);
     if (!c.valid) continue;
-    course_rad += previous.valid ? wrap_deg(c.course_deg - previous.course_deg) / kDegPerRad : c.course_deg / kDegPerRad;
+    course_rad += previous.valid ? wrap_deg(c.course_deg - previous.course_deg) / kDegPerRad
+                                 : c.course_deg / kDegPerRad;
     previous = c;
     const double e = line.heading_at(c.mid_time_s) - course_rad;
-    sum_t += c.mid_time_s, sum_e += e, sum_tt += c.mid_time_s * c.mid_time_s, sum_te += c.mid_time_s * e, ++count;
+    sum_t += c.mid_time_s, sum_e += e, sum_tt += c.mid_time_s * c.mid_time_s, sum_te += c.mid_time_s * e,
+        ++count;
   }
   const double spread = count * sum_tt - sum_t * sum_t;
   if (count < 10 || !(spread > count * count * 1.0 / 12.0)) {  // below the spread of 1 s of courses
     throw DataError("", "trusted stretch",
-                    fmt::format("fixes {} to {}: expected at least 1 s of moving GNSS course, got {} courses", first,
-                                last, count));
+                    fmt::format("fixes {} to {}: expected at least 1 s of moving GNSS course, got {} courses",
+                                first, last, count));
   }
   return (count * sum_te - sum_t * sum_e) / spread;
 }
@@ -192,7 +206,8 @@ double fit_speed_scale(const DetectorInput& input, Eigen::Index first, Eigen::In
     can_m += 0.5 * (input.can_speed_mps[k] + input.can_speed_mps[k + 1]) * input.dt_s[k];
   }
   if (!(can_m > 0)) {
-    throw DataError("", "can_speed_mps", fmt::format("fixes {} to {}: expected CAN movement, got {} m", first, last, can_m));
+    throw DataError("", "can_speed_mps",
+                    fmt::format("fixes {} to {}: expected CAN movement, got {} m", first, last, can_m));
   }
   return gnss_m / can_m;
 }

@@ -1,10 +1,10 @@
 // The residuals of the motion detectors (detectors/motion/), which check the *direction* of GNSS
-// motion against the vehicle's own sensors over a short window (about 1 s): the GNSS displacement vector against the one dead-reckoned from CAN
-// speed and yaw rate, and the GNSS course change against the integrated yaw. A spoofer that keeps
-// the true step length (which the paper's step-distance detector cannot see) must still turn the
-// track, and the gyro says it did not. Yaw rate: IMU down-axis gyro (clockwise heading rate on
-// comma2k19, checked on the real segment), or a kinematic bicycle model from the steering angle
-// (Rajamani, "Vehicle Dynamics and Control", 2012, section 2.2) when there is no gyro.
+// motion against the vehicle's own sensors over a short window (about 1 s): the GNSS displacement vector
+// against the one dead-reckoned from CAN speed and yaw rate, and the GNSS course change against the
+// integrated yaw. A spoofer that keeps the true step length (which the paper's step-distance detector cannot
+// see) must still turn the track, and the gyro says it did not. Yaw rate: IMU down-axis gyro (clockwise
+// heading rate on comma2k19, checked on the real segment), or a kinematic bicycle model from the steering
+// angle (Rajamani, "Vehicle Dynamics and Control", 2012, section 2.2) when there is no gyro.
 #pragma once
 
 #include "core/vehicle_geometry.hpp"
@@ -18,19 +18,19 @@ namespace gnssguard {
 struct SteeringModel {
   double steering_ratio = kSteeringRatio;  ///< steering-wheel angle / road-wheel angle
   double wheelbase_m = kWheelbaseM;
-  double offset_deg = 0.0;    ///< steering wheel angle that drives straight
-  double gain = 1.0;          ///< fitted correction (tyre slip, understeer); 1 = pure kinematics
+  double offset_deg = 0.0;  ///< steering wheel angle that drives straight
+  double gain = 1.0;        ///< fitted correction (tyre slip, understeer); 1 = pure kinematics
 };
 
 struct MotionOptions {
-  double window_s = 1.0;            ///< the window over which displacement and course change are compared
-  double course_baseline_s = 0.3;   ///< the GNSS course at fix k is the bearing from the fix this long before
-  double min_speed_mps = 3.0;       ///< below it the GNSS course is too noisy to use
-  double gyro_bias_radps = 0.0;     ///< subtracted from the gyro (estimate_gyro_bias_radps)
-  double speed_scale = 1.0;         ///< CAN speed x scale = true speed (fit_speed_scale)
-  bool use_gyro = true;             ///< false, or no gyro in the input: the steering model
+  double window_s = 1.0;           ///< the window over which displacement and course change are compared
+  double course_baseline_s = 0.3;  ///< the GNSS course at fix k is the bearing from the fix this long before
+  double min_speed_mps = 3.0;      ///< below it the GNSS course is too noisy to use
+  double gyro_bias_radps = 0.0;    ///< subtracted from the gyro (estimate_gyro_bias_radps)
+  double speed_scale = 1.0;        ///< CAN speed x scale = true speed (fit_speed_scale)
+  bool use_gyro = true;            ///< false, or no gyro in the input: the steering model
   SteeringModel steering;
-  NoiseModel noise;                 ///< divides the residuals (fit_noise_model on the training split)
+  NoiseModel noise;  ///< divides the residuals (fit_noise_model on the training split)
 };
 
 /// Heading rate clockwise from north, rad/s, per fix, from the gyro (minus bias) or the steering model.
@@ -44,9 +44,9 @@ Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptio
 /// integrates over their true dt.
 struct DisplacementResiduals {
   Eigen::VectorXd along_m, cross_m;
-  Eigen::VectorXd distance_m;  ///< dead-reckoned distance over the window
-  Eigen::VectorXd turn_rad;    ///< integrated heading rate over the window
-  Eigen::VectorXd speed_change_mps;  ///< CAN speed at the window's end minus at its start
+  Eigen::VectorXd distance_m;         ///< dead-reckoned distance over the window
+  Eigen::VectorXd turn_rad;           ///< integrated heading rate over the window
+  Eigen::VectorXd speed_change_mps;   ///< CAN speed at the window's end minus at its start
   std::vector<std::uint8_t> aligned;  ///< 1 where the start course existed
 };
 DisplacementResiduals displacement_residuals(const DetectorInput& input, const MotionOptions& options);
@@ -55,8 +55,8 @@ DisplacementResiduals displacement_residuals(const DetectorInput& input, const M
 /// depends on; NaN where either course is undefined (slow or standing: no course exists).
 struct HeadingResiduals {
   Eigen::VectorXd residual_rad;
-  Eigen::VectorXd turn_rad;          ///< integrated heading rate between the two courses
-  Eigen::VectorXd start_speed_mps;   ///< GNSS speed over each course's baseline
+  Eigen::VectorXd turn_rad;         ///< integrated heading rate between the two courses
+  Eigen::VectorXd start_speed_mps;  ///< GNSS speed over each course's baseline
   Eigen::VectorXd end_speed_mps;
 };
 HeadingResiduals heading_residuals(const DetectorInput& input, const MotionOptions& options);

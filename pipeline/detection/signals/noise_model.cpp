@@ -7,8 +7,9 @@
 namespace gnssguard {
 
 NoiseModel scaled_noise(NoiseModel model, double factor) {
-  for (double* sigma : {&model.position_white_m, &model.position_drift_mps, &model.speed_scale_error, &model.gyro_noise_rad_per_sqrt_s,
-                        &model.gyro_bias_error_radps, &model.gyro_scale_error, &model.timing_error_s, &model.hold_release_m}) {
+  for (double* sigma : {&model.position_white_m, &model.position_drift_mps, &model.speed_scale_error,
+                        &model.gyro_noise_rad_per_sqrt_s, &model.gyro_bias_error_radps,
+                        &model.gyro_scale_error, &model.timing_error_s, &model.hold_release_m}) {
     *sigma *= factor;
   }
   model.position_walk_m2ps *= factor * factor;
@@ -17,7 +18,8 @@ NoiseModel scaled_noise(NoiseModel model, double factor) {
 
 double position_difference_variance_m2(const NoiseModel& model, double span_s) {
   const double span = std::max(span_s, 0.0), drift_m = model.position_drift_mps * span;
-  return 2.0 * model.position_white_m * model.position_white_m + model.position_walk_m2ps * span + drift_m * drift_m;
+  return 2.0 * model.position_white_m * model.position_white_m + model.position_walk_m2ps * span +
+         drift_m * drift_m;
 }
 
 double step_residual_sigma_m(const NoiseModel& model, double speed_mps, double dt_s) {
@@ -59,7 +61,8 @@ DisplacementSigma displacement_residual_sigma_m(const NoiseModel& model, double 
   const double bias = 0.5 * model.gyro_bias_error_radps * window_s;
   const double scale = 0.5 * model.gyro_scale_error * turn_rad;
   const double heading_var = course * course + walk + bias * bias + scale * scale;
-  return {std::sqrt(position + scale_m * scale_m + timing_m * timing_m), std::sqrt(position + distance_m * distance_m * heading_var)};
+  return {std::sqrt(position + scale_m * scale_m + timing_m * timing_m),
+          std::sqrt(position + distance_m * distance_m * heading_var)};
 }
 
 }  // namespace gnssguard

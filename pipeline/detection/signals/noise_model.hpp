@@ -8,20 +8,20 @@ namespace gnssguard {
 /// Sensor noise parameters (1 sigma). GNSS position error = white part + a slowly varying part
 /// modelled as a random walk (comma's u-blox: about 2 m of bias that moves by centimetres per second).
 struct NoiseModel {
-  double position_white_m = 0.01;       ///< white part of each fix's error, per axis
-  double position_walk_m2ps = 1e-3;     ///< random-walk density of the slow part, m^2/s per axis
-  double position_drift_mps = 0.0;      ///< rate of change of the slow part (comma's u-blox: cm/s), per axis
-  double speed_scale_error = 0.003;     ///< relative CAN speed error left after the scale fit
+  double position_white_m = 0.01;    ///< white part of each fix's error, per axis
+  double position_walk_m2ps = 1e-3;  ///< random-walk density of the slow part, m^2/s per axis
+  double position_drift_mps = 0.0;   ///< rate of change of the slow part (comma's u-blox: cm/s), per axis
+  double speed_scale_error = 0.003;  ///< relative CAN speed error left after the scale fit
   double gyro_noise_rad_per_sqrt_s = 1e-3;  ///< angle random walk of the (bias-corrected) heading rate
-  double gyro_bias_error_radps = 1e-3;  ///< bias error left after the fit (or its drift within a drive)
-  double gyro_scale_error = 0.01;       ///< relative error of the heading rate: phone gyros 0.1-0.2
+  double gyro_bias_error_radps = 1e-3;      ///< bias error left after the fit (or its drift within a drive)
+  double gyro_scale_error = 0.01;           ///< relative error of the heading rate: phone gyros 0.1-0.2
   /// CAN-to-fix timing error left after a drive's latency fit (noise/drive_calibration.hpp), s:
   /// a displacement over a window is then off along track by it x the speed change. 0: training's model.
   double timing_error_s = 0.0;
   /// Sigma of the jump a receiver's static hold releases when the car pulls away (held fixes repeat
   /// exactly at standstill, then catch up), m; 0: the training receiver has none.
   double hold_release_m = 0.0;
-  double standstill_speed_mps = 0.3;    ///< CAN speed below it: the car stands, no course exists
+  double standstill_speed_mps = 0.3;  ///< CAN speed below it: the car stands, no course exists
 };
 
 /// `model` with every sigma multiplied by `factor` (the walk's density by factor^2), so every
@@ -55,6 +55,7 @@ struct DisplacementSigma {
   double cross_m = 0.0;
 };
 DisplacementSigma displacement_residual_sigma_m(const NoiseModel& model, double distance_m, double window_s,
-                                                double baseline_s, double turn_rad, double speed_change_mps = 0.0);
+                                                double baseline_s, double turn_rad,
+                                                double speed_change_mps = 0.0);
 
 }  // namespace gnssguard

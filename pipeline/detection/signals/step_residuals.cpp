@@ -28,7 +28,8 @@ Eigen::VectorXd step_residuals_m(const DetectorInput& input, const StepResidualO
     double predicted = options.prediction_scale * input.predicted_step_m[i];
     if (input.gap[i]) {
       if (options.gap_policy == GapPolicy::skip) continue;
-      if (options.gap_policy == GapPolicy::scale_prediction) predicted *= input.dt_s[i] / options.nominal_dt_s;
+      if (options.gap_policy == GapPolicy::scale_prediction)
+        predicted *= input.dt_s[i] / options.nominal_dt_s;
     }
     residual[i + 1] = input.gnss_step_m[i] - predicted;  // known when fix i+1 arrives
   }

@@ -23,7 +23,9 @@ enum class GapPolicy {
 
 /// The manifest names of the gap policies ([detect] gap_policy).
 inline constexpr std::array<std::pair<std::string_view, GapPolicy>, 3> kGapPolicyNames{
-    {{"skip", GapPolicy::skip}, {"scale_prediction", GapPolicy::scale_prediction}, {"as_is", GapPolicy::as_is}}};
+    {{"skip", GapPolicy::skip},
+     {"scale_prediction", GapPolicy::scale_prediction},
+     {"as_is", GapPolicy::as_is}}};
 
 /// Its manifest name.
 std::string_view gap_policy_name(GapPolicy policy);

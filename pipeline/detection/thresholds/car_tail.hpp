@@ -12,7 +12,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -54,7 +53,7 @@ struct CarTailScale {
 /// factor, from the car's segments of its kind in earlier routes (one factor per route and kind),
 /// or while those hold under 2 h, from all its car's segments of its kind before it. `design`
 /// gives the rate, the fix rate and the tail's base percentile; `threshold` is the designed one.
-std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold, const DesignInputs& design,
-                                          const std::string& detector);
+std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segments, double threshold,
+                                          const DesignInputs& design, const std::string& detector);
 
 }  // namespace gnssguard

@@ -16,7 +16,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <limits>
 #include <string>
 #include <vector>
@@ -27,8 +26,8 @@ namespace gnssguard {
 enum class NullModel {
   empirical_tail,  ///< no closed form: a GPD tail fitted to the clean validation scores
   chi_square,      ///< chi-square with ThresholdDesign::degrees_of_freedom
-  chi,             ///< the length of that many independent N(0, 1): |z| for one, a Mahalanobis length for more
-  cusum_arl,       ///< CUSUM of N(0, 1) increments with drift ThresholdDesign::cusum_drift
+  chi,        ///< the length of that many independent N(0, 1): |z| for one, a Mahalanobis length for more
+  cusum_arl,  ///< CUSUM of N(0, 1) increments with drift ThresholdDesign::cusum_drift
 };
 
 /// A detector's declaration of its null model, and (after design) the rate its threshold was set for.
@@ -56,10 +55,10 @@ inline constexpr std::size_t kMinTailClusters = 10;
 
 /// The peaks-over-threshold model of one score's tail.
 struct TailFit {
-  double base_level = 0.0;              ///< u
-  std::size_t cluster_count = 0;        ///< runs of consecutive finite scores > u
-  double cluster_rate_per_hour = 0.0;   ///< cluster_count / validation_hours
-  double fitted_shape = 0.0;            ///< the PWM estimate of xi
+  double base_level = 0.0;             ///< u
+  std::size_t cluster_count = 0;       ///< runs of consecutive finite scores > u
+  double cluster_rate_per_hour = 0.0;  ///< cluster_count / validation_hours
+  double fitted_shape = 0.0;           ///< the PWM estimate of xi
   /// The tail used: the PWM fit, or for a fitted shape < 0 the exponential (shape 0, scale = mean
   /// excess): a bounded tail fitted to a few dozen maxima is not extrapolated.
   double shape = 0.0, scale = 0.0;
@@ -74,6 +73,7 @@ TailFit fit_score_tail(const DesignInputs& inputs, const std::string& detector);
 /// The threshold of `design`'s null model for inputs.false_alarms_per_hour. ConfigError naming
 /// `detector` for a model without its parameter (degrees of freedom, drift), a rate that is not
 /// > 0, or one at or above the base level's own cluster rate (lower tail_base_percentile).
-double design_threshold(const ThresholdDesign& design, const DesignInputs& inputs, const std::string& detector);
+double design_threshold(const ThresholdDesign& design, const DesignInputs& inputs,
+                        const std::string& detector);
 
 }  // namespace gnssguard

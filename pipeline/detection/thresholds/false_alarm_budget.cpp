@@ -19,11 +19,16 @@ std::size_t alarm_event_count(const std::vector<std::uint8_t>& alarm, std::size_
   return events;
 }
 
-FalseAlarmOperatingPoint threshold_for_false_alarm_rate(const std::vector<CleanScores>& clean, double target_per_hour) {
-  if (!(target_per_hour >= 0.0)) throw DataError("", "false-alarm target", fmt::format("expected a rate >= 0 per hour, got {}", target_per_hour));
+FalseAlarmOperatingPoint threshold_for_false_alarm_rate(const std::vector<CleanScores>& clean,
+                                                        double target_per_hour) {
+  if (!(target_per_hour >= 0.0))
+    throw DataError("", "false-alarm target",
+                    fmt::format("expected a rate >= 0 per hour, got {}", target_per_hour));
   FalseAlarmOperatingPoint point;
   for (const CleanScores& drive : clean) point.clean_hours += drive.duration_s / 3600.0;
-  if (!(point.clean_hours > 0.0)) throw DataError("", "clean drives", fmt::format("expected driving time > 0, got {} h", point.clean_hours));
+  if (!(point.clean_hours > 0.0))
+    throw DataError("", "clean drives",
+                    fmt::format("expected driving time > 0, got {} h", point.clean_hours));
   // Lowering the threshold past a score value alarms every fix with that value at once; each newly
   // alarmed fix adds one event, minus one per alarmed neighbour it joins (same drive).
   struct Fix {

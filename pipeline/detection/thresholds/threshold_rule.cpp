@@ -10,7 +10,8 @@
 namespace gnssguard {
 namespace {
 
-double parse_positive(const std::string& text, const std::string& file, const std::string& key, const std::string& what) {
+double parse_positive(const std::string& text, const std::string& file, const std::string& key,
+                      const std::string& what) {
   std::size_t used = 0;
   double value = NAN;
   try {
@@ -33,7 +34,8 @@ ThresholdRule parse_threshold_rule(const std::string& text, const std::string& k
   if (const auto star = text.find('*'); star != std::string::npos) {
     head = text.substr(0, star);
     rule.margin = parse_positive(text.substr(star + 1), file, key, "margin");
-    if (!(rule.margin > 0)) throw ConfigError(file, key, fmt::format("expected a margin > 0, got {}", rule.margin));
+    if (!(rule.margin > 0))
+      throw ConfigError(file, key, fmt::format("expected a margin > 0, got {}", rule.margin));
   }
   if (head == "max") return rule;
   const std::string prefix = "percentile:";
@@ -45,15 +47,17 @@ ThresholdRule parse_threshold_rule(const std::string& text, const std::string& k
     }
     return rule;
   }
-  throw ConfigError(file, key, fmt::format("unknown threshold rule '{}', expected max or percentile:<p>", text));
+  throw ConfigError(file, key,
+                    fmt::format("unknown threshold rule '{}', expected max or percentile:<p>", text));
 }
 
 double calibrate_threshold(const Eigen::VectorXd& clean_scores, const ThresholdRule& rule) {
   const double p = rule.kind == ThresholdRule::Kind::max ? 100.0 : rule.percentile;
   const double value = finite_percentile(clean_scores, p);
   if (std::isnan(value)) {
-    throw DataError("", "clean scores", fmt::format("expected finite scores to calibrate on, got none of {}",
-                                                    clean_scores.size()));
+    throw DataError(
+        "", "clean scores",
+        fmt::format("expected finite scores to calibrate on, got none of {}", clean_scores.size()));
   }
   return rule.margin * value;
 }

@@ -14,7 +14,7 @@ struct ThresholdRule {
   Kind kind = Kind::max;
   double percentile = 100.0;  ///< in [0, 100], for Kind::percentile
   double margin = 1.0;        ///< the threshold is margin x the rule's value (> 0)
-  std::string text = "max";  ///< as written: detect.h5 records it and detector ids derive from it
+  std::string text = "max";   ///< as written: detect.h5 records it and detector ids derive from it
 };
 
 /// Parses "max" or "percentile:<p>" (p in [0, 100]), optionally followed by "*<margin>", e.g.

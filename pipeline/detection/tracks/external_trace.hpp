@@ -9,17 +9,17 @@
 #include <string>
 #include <vector>
 
-#include "schema/aligned_segment.hpp"
-#include "io/route_file.hpp"
 #include "attack/scenario.hpp"
+#include "io/route_file.hpp"
+#include "schema/aligned_segment.hpp"
 
 namespace gnssguard {
 
 /// A spoofed track on one segment, with where it came from.
 struct ScenarioTrack {
-  std::string name;       ///< row label in detect.h5 /results
-  std::string source;     ///< the file it was read from
-  std::string id;         ///< its group name under /scenarios there ("" for a route file)
+  std::string name;    ///< row label in detect.h5 /results
+  std::string source;  ///< the file it was read from
+  std::string id;      ///< its group name under /scenarios there ("" for a route file)
   std::size_t segment = 0;
   SpoofedTrack track;
 };
@@ -27,9 +27,11 @@ struct ScenarioTrack {
 /// An external trace as given on the command line (--trace) or in [[detect.trace]].
 struct ExternalTrace {
   std::filesystem::path file;
-  std::optional<std::size_t> segment;  ///< route files: required; attacks.h5 layout: each scenario names its own
-  std::optional<double> onset_s;       ///< route files: onset after the segment's first fix; else the fix nearest the first vertex
-  std::string name;                    ///< "": "trace:<file stem>"
+  std::optional<std::size_t>
+      segment;  ///< route files: required; attacks.h5 layout: each scenario names its own
+  std::optional<double>
+      onset_s;  ///< route files: onset after the segment's first fix; else the fix nearest the first vertex
+  std::string name;  ///< "": "trace:<file stem>"
 };
 
 /// Reads every /scenarios/<k> group of an attacks.h5-layout file (attack-inject's output or a
@@ -40,7 +42,8 @@ struct ExternalTrace {
 /// `name_prefix`. Throws DataError naming the file and group: no /scenarios, a missing or
 /// mis-sized dataset, a segment not in align.h5, an onset outside the segment or on an unattacked
 /// fix, coordinates out of range or NaN on an attacked fix.
-std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file, const std::vector<AlignedSegment>& segments,
+std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file,
+                                              const std::vector<AlignedSegment>& segments,
                                               const std::string& name_prefix = "");
 
 /// A route as a spoofed track, one vertex per fix from `onset_fix` on (the paper's naive spoofer;
@@ -49,8 +52,8 @@ std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file,
 /// vertices; later fixes are clean again (attacked = 0). Reported speed: the fake's step / dt, as
 /// inject_attack does. Throws DataError naming `file` when the route has fewer than 2 vertices
 /// or does not fit in the segment after the onset fix.
-SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<LatLonDeg>& route, Eigen::Index onset_fix,
-                               const std::string& file);
+SpoofedTrack route_trace_track(const AlignedSegment& segment, const std::vector<LatLonDeg>& route,
+                               Eigen::Index onset_fix, const std::string& file);
 
 /// The onset fix of a route trace: the first fix at or after t_boot_s[0] + onset_s, or, without
 /// onset_s, the fix nearest the route's first vertex (DataError naming `file` beyond
@@ -61,6 +64,7 @@ Eigen::Index route_trace_onset_fix(const AlignedSegment& segment, const std::vec
 /// Reads one external trace: .h5/.hdf5 as the attacks.h5 layout (names "<name>/<scenario name>"),
 /// anything else as a route file (.kml/.gpx/.csv). ConfigError for settings that do not apply
 /// (segment/onset on an HDF5 trace, no segment for a route file), DataError for bad contents.
-std::vector<ScenarioTrack> read_external_trace(const ExternalTrace& trace, const std::vector<AlignedSegment>& segments);
+std::vector<ScenarioTrack> read_external_trace(const ExternalTrace& trace,
+                                               const std::vector<AlignedSegment>& segments);
 
 }  // namespace gnssguard

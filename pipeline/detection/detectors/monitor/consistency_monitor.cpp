@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 
 #include <Eigen/LU>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,7 +17,18 @@ namespace gnssguard {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-enum StateIndex { kEast = 0, kNorth = 1, kHeading = 2, kScale = 3, kBias = 4, kErrorRateEast = 5, kErrorRateNorth = 6, kGyroScale = 7, kLatency = 8, kWobble = 9 };
+enum StateIndex {
+  kEast = 0,
+  kNorth = 1,
+  kHeading = 2,
+  kScale = 3,
+  kBias = 4,
+  kErrorRateEast = 5,
+  kErrorRateNorth = 6,
+  kGyroScale = 7,
+  kLatency = 8,
+  kWobble = 9
+};
 constexpr double kLogTwoPi = 1.8378770664093453;
 
 /// What one propagation step moves by: the turn over it, the distance driven along its mid
@@ -131,7 +141,9 @@ void add_process_noise(ConsistencyMonitor::Covariance& covariance, const Monitor
 
 void ConsistencyMonitor::Signal::push(double t_s, double value, double now_s) {
   if (!samples.empty() && t_s < samples.back().t_s) {
-    throw DataError("", "monitor samples", fmt::format("expected samples in time order, got t = {} s after {} s", t_s, samples.back().t_s));
+    throw DataError(
+        "", "monitor samples",
+        fmt::format("expected samples in time order, got t = {} s after {} s", t_s, samples.back().t_s));
   }
   if (!samples.empty() && t_s == samples.back().t_s) {
     samples.back().value = value;
@@ -143,7 +155,8 @@ void ConsistencyMonitor::Signal::push(double t_s, double value, double now_s) {
 
 double ConsistencyMonitor::Signal::at(double t_s) const {
   if (samples.empty()) return 0.0;  // nothing measured yet: the car is taken to stand and not turn
-  const auto after = std::lower_bound(samples.begin(), samples.end(), t_s, [](const Sample& s, double t) { return s.t_s < t; });
+  const auto after = std::lower_bound(samples.begin(), samples.end(), t_s,
+                                      [](const Sample& s, double t) { return s.t_s < t; });
   if (after == samples.begin()) return samples.front().value;
   if (after == samples.end()) return samples.back().value;  // held until the next sample
   const Sample& before = *(after - 1);
@@ -210,7 +223,9 @@ ConsistencyMonitor::ConsistencyMonitor(MonitorOptions options) : options_(std::m
   nis_ring_.assign(static_cast<std::size_t>(options_.nis_window_fixes), 0.0);
 }
 
-void ConsistencyMonitor::push_speed(double t_s, double can_speed_mps) { speed_.push(t_s, can_speed_mps, time_s_); }
+void ConsistencyMonitor::push_speed(double t_s, double can_speed_mps) {
+  speed_.push(t_s, can_speed_mps, time_s_);
+}
 
 void ConsistencyMonitor::push_heading_rate(double t_s, double heading_rate_radps) {
   rate_.push(t_s, heading_rate_radps, time_s_);
@@ -241,14 +256,19 @@ bool ConsistencyMonitor::try_initialise(double t_s, const Eigen::Vector2d& en) {
   const Eigen::Vector2d moved = en - first_en_;
   if (moved.norm() < options_.course_baseline_m) return false;  // standing or barely moving: no course yet
   const NoiseModel& noise = options_.noise;
-  state_ << en.x(), en.y(), std::atan2(moved.x(), moved.y()), options_.initial_speed_scale, options_.initial_gyro_bias_radps, 0.0, 0.0, 0.0, 0.0, 0.0;
+  state_ << en.x(), en.y(), std::atan2(moved.x(), moved.y()), options_.initial_speed_scale,
+      options_.initial_gyro_bias_radps, 0.0, 0.0, 0.0, 0.0, 0.0;
   const double position_var = noise.position_white_m * noise.position_white_m;
   covariance_.setZero();
-  covariance_.diagonal() << position_var, position_var, options_.initial_heading_sigma_rad * options_.initial_heading_sigma_rad,
+  covariance_.diagonal() << position_var, position_var,
+      options_.initial_heading_sigma_rad * options_.initial_heading_sigma_rad,
       options_.speed_scale_prior_sigma * options_.speed_scale_prior_sigma,
-      options_.gyro_bias_prior_sigma_radps * options_.gyro_bias_prior_sigma_radps, noise.position_drift_mps * noise.position_drift_mps,
-      noise.position_drift_mps * noise.position_drift_mps, options_.gyro_scale_prior_sigma * options_.gyro_scale_prior_sigma,
-      options_.can_latency_prior_sigma_s * options_.can_latency_prior_sigma_s, options_.gyro_wobble_radps * options_.gyro_wobble_radps;
+      options_.gyro_bias_prior_sigma_radps * options_.gyro_bias_prior_sigma_radps,
+      noise.position_drift_mps * noise.position_drift_mps,
+      noise.position_drift_mps * noise.position_drift_mps,
+      options_.gyro_scale_prior_sigma * options_.gyro_scale_prior_sigma,
+      options_.can_latency_prior_sigma_s * options_.can_latency_prior_sigma_s,
+      options_.gyro_wobble_radps * options_.gyro_wobble_radps;
   initialised_ = true;
   time_s_ = t_s;
   return true;
@@ -262,7 +282,8 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   const double hold_var = options_.standstill_position_sigma_m * options_.standstill_position_sigma_m;
   if (was_standing_ && !standing) covariance_.topLeftCorner<2, 2>() += hold_var * Eigen::Matrix2d::Identity();
   was_standing_ = standing;
-  const double r = options_.noise.position_white_m * options_.noise.position_white_m + (standing ? hold_var : 0.0);
+  const double r =
+      options_.noise.position_white_m * options_.noise.position_white_m + (standing ? hold_var : 0.0);
   const Eigen::Vector2d innovation = en - state_.head<2>();
   const Eigen::Matrix2d s = covariance_.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
   const Eigen::Matrix<double, kStates, 2> gain = covariance_.leftCols<2>() * s.inverse();
@@ -289,16 +310,19 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   ring_at_ = (ring_at_ + 1) % options_.nis_window_fixes;
   ring_count_ = std::min(ring_count_ + 1, options_.nis_window_fixes);
   const double k = options_.cusum_drift_k;
-  const std::array<double, 4> signed_components{score.whitened.x(), -score.whitened.x(), score.whitened.y(), -score.whitened.y()};
+  const std::array<double, 4> signed_components{score.whitened.x(), -score.whitened.x(), score.whitened.y(),
+                                                -score.whitened.y()};
   if (!standing) {  // a standing car's innovations are checked by the window, not accumulated
-    for (std::size_t c = 0; c < cusum_.size(); ++c) cusum_[c] = std::max(0.0, cusum_[c] + signed_components[c] - k);
+    for (std::size_t c = 0; c < cusum_.size(); ++c)
+      cusum_[c] = std::max(0.0, cusum_[c] + signed_components[c] - k);
   }
   if (ring_count_ < options_.nis_window_fixes) return score;
   score.evaluated = true;
   score.windowed_nis = 0.0;
   for (double value : nis_ring_) score.windowed_nis += value;  // summed afresh: no drift from running sums
   score.cusum = *std::max_element(cusum_.begin(), cusum_.end());
-  score.score = std::max(score.windowed_nis / options_.thresholds.windowed_nis, score.cusum / options_.thresholds.cusum);
+  score.score = std::max(score.windowed_nis / options_.thresholds.windowed_nis,
+                         score.cusum / options_.thresholds.cusum);
   score.alarm = score.score > 1.0;
   return score;
 }
@@ -312,7 +336,8 @@ MonitorScore ConsistencyMonitor::push_fix(double t_s, double lat_deg, double lon
   const Eigen::Vector3d enu = frame_->enu_from_geodetic(Geodetic{{lat_deg, lon_deg}, 0.0});
   const Eigen::Vector2d en = enu.head<2>();
   if (!initialised_) {
-    if (t_s > time_s_) uninitialised_distance_m_ += 0.5 * (speed_.at(time_s_) + speed_.at(t_s)) * (t_s - time_s_);
+    if (t_s > time_s_)
+      uninitialised_distance_m_ += 0.5 * (speed_.at(time_s_) + speed_.at(t_s)) * (t_s - time_s_);
     time_s_ = std::max(time_s_, t_s);
     speed_.drop_before(time_s_);
     rate_.drop_before(time_s_);

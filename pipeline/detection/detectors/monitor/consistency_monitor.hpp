@@ -9,14 +9,13 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <array>
 #include <deque>
 #include <optional>
 #include <vector>
 
-#include "geo/enu.hpp"
 #include "detection/signals/noise_model.hpp"
+#include "geo/enu.hpp"
 
 namespace gnssguard {
 
@@ -26,9 +25,9 @@ struct MonitorThresholds {
 };
 
 struct MonitorOptions {
-  NoiseModel noise;                         ///< GNSS white noise (R), position walk, gyro noise (Q)
-  double initial_speed_scale = 1.0;         ///< training fit; the state tracks it per drive
-  double initial_gyro_bias_radps = 0.0;     ///< training fit; the state tracks it per drive
+  NoiseModel noise;                      ///< GNSS white noise (R), position walk, gyro noise (Q)
+  double initial_speed_scale = 1.0;      ///< training fit; the state tracks it per drive
+  double initial_gyro_bias_radps = 0.0;  ///< training fit; the state tracks it per drive
   double initial_heading_sigma_rad = 0.05;
   // Priors of the car's own constants: how much cars differ, not how well the training car was
   // fitted (CAN 1-2 % low by tyre, phone gyros 10-20 % off in scale and 0.1 deg/s in bias). The
@@ -38,29 +37,32 @@ struct MonitorOptions {
   /// Small on purpose: a scale state learns a wobbling gyro's dilution as scale (docs/noise-models.md);
   /// a phone's 10-20 % is the turn-proportional noise.gyro_scale_error instead.
   double gyro_scale_prior_sigma = 0.05;
-  double can_latency_prior_sigma_s = 0.1;     ///< CAN speed's delay against GNSS time ("within 0.1 s")
-  double speed_scale_walk_per_sqrt_s = 2e-4;     ///< how fast the CAN scale may change (tyres, load)
-  double gyro_bias_walk_radps_per_sqrt_s = 2e-5; ///< how fast the gyro bias may change
-  double gyro_scale_walk_per_sqrt_s = 2e-3;      ///< how fast the gyro scale may change (a phone moving in its mount)
+  double can_latency_prior_sigma_s = 0.1;         ///< CAN speed's delay against GNSS time ("within 0.1 s")
+  double speed_scale_walk_per_sqrt_s = 2e-4;      ///< how fast the CAN scale may change (tyres, load)
+  double gyro_bias_walk_radps_per_sqrt_s = 2e-5;  ///< how fast the gyro bias may change
+  double gyro_scale_walk_per_sqrt_s =
+      2e-3;  ///< how fast the gyro scale may change (a phone moving in its mount)
   /// The heading rate's wobble: a first-order Gauss-Markov error of this sigma and correlation (a
   /// phone vibrating in its mount; 0 for a car's own IMU). Without it a filter explains a wobbling
   /// gyro by its scale state, learns "the gyro reads nothing" on the straight (the scale state goes
   /// to -1) and then misses every turn. Chosen per drive (gyro_wobble_candidates_radps).
   double gyro_wobble_radps = 0.0;
   double gyro_wobble_correlation_s = 1.0;
-  double gyro_scale_correlation_s = 1.0;    ///< the turn-proportional heading-rate error, as white noise of this correlation
-  double gnss_error_rate_correlation_s = 20.0;  ///< correlation time of the GNSS error's rate (noise.position_drift_mps its sigma)
-  double course_baseline_m = 2.0;           ///< the first course (initial heading) is taken over this distance
+  double gyro_scale_correlation_s =
+      1.0;  ///< the turn-proportional heading-rate error, as white noise of this correlation
+  double gnss_error_rate_correlation_s =
+      20.0;  ///< correlation time of the GNSS error's rate (noise.position_drift_mps its sigma)
+  double course_baseline_m = 2.0;  ///< the first course (initial heading) is taken over this distance
   /// Before the first course: an alarm when CAN says the car has driven course_baseline_m + this
   /// while the fix has not moved course_baseline_m (a receiver's static hold releases within a metre).
   double unmoved_fix_slack_m = 1.0;
-  int nis_window_fixes = 10;                ///< fixes summed in the windowed NIS (dof = 2 x this)
-  double cusum_drift_k = 1.0;               ///< CUSUM reference value, in sigmas of the whitened innovation
+  int nis_window_fixes = 10;   ///< fixes summed in the windowed NIS (dof = 2 x this)
+  double cusum_drift_k = 1.0;  ///< CUSUM reference value, in sigmas of the whitened innovation
   /// Below noise.standstill_speed_mps (CAN) the car cannot turn, so the heading ignores the gyro (a
   /// phone's wobbles by degrees per second); the fixes are only checked, with this much more noise,
   /// and the receiver may release a held fix as a jump of this size when the car pulls away.
   double standstill_position_sigma_m = 0.3;
-  int warmup_fixes = 20;                    ///< updates after initialisation before any statistic is scored
+  int warmup_fixes = 20;  ///< updates after initialisation before any statistic is scored
   // The heading-rate error of this drive's gyro (a phone's wobbles by degrees per second, comma's
   // IMU does not) is chosen per drive by likelihood among these candidates over the first
   // noise_selection_fixes updates while moving (DriveMonitor); the given values (gyro_wobble_radps,
@@ -82,13 +84,14 @@ struct MonitorOptions {
 /// the same time as the previous one.
 struct MonitorScore {
   bool evaluated = false;
-  double nis = 0.0;                  ///< this fix's normalised innovation squared (chi-square, 2 dof)
-  double log_likelihood = 0.0;       ///< ln of the innovation's Gaussian density under the filter (0 before the first update)
-  Eigen::Vector2d whitened{0, 0};    ///< along- and cross-track innovation, whitened (N(0, I) clean)
-  double windowed_nis = 0.0;         ///< sum of nis over the last nis_window_fixes evaluated fixes
-  double cusum = 0.0;                ///< the largest of the four one-sided CUSUMs
-  double score = 0.0;                ///< max(windowed_nis / its threshold, cusum / its threshold)
-  bool alarm = false;                ///< score > 1
+  double nis = 0.0;  ///< this fix's normalised innovation squared (chi-square, 2 dof)
+  double log_likelihood =
+      0.0;  ///< ln of the innovation's Gaussian density under the filter (0 before the first update)
+  Eigen::Vector2d whitened{0, 0};  ///< along- and cross-track innovation, whitened (N(0, I) clean)
+  double windowed_nis = 0.0;       ///< sum of nis over the last nis_window_fixes evaluated fixes
+  double cusum = 0.0;              ///< the largest of the four one-sided CUSUMs
+  double score = 0.0;              ///< max(windowed_nis / its threshold, cusum / its threshold)
+  bool alarm = false;              ///< score > 1
 };
 
 class ConsistencyMonitor {
@@ -107,7 +110,8 @@ class ConsistencyMonitor {
 
   /// CAN speed at time t (s, any clock shared with the fixes), m/s. Interpolated linearly between samples.
   void push_speed(double t_s, double can_speed_mps);
-  /// Heading rate at time t, rad/s clockwise from north: the gyro's down axis, or steering_heading_rate_radps.
+  /// Heading rate at time t, rad/s clockwise from north: the gyro's down axis, or
+  /// steering_heading_rate_radps.
   void push_heading_rate(double t_s, double heading_rate_radps);
   /// A GNSS fix at time t: propagates the filter to t with the samples so far, updates it, scores the fix.
   MonitorScore push_fix(double t_s, double lat_deg, double lon_deg);

@@ -38,13 +38,15 @@ std::vector<MonitorOptions> heading_noise_candidates(const MonitorOptions& optio
 }
 
 DriveMonitor::DriveMonitor(const MonitorOptions& options)
-    : candidate_options_(heading_noise_candidates(options)), selection_fixes_(options.noise_selection_fixes),
+    : candidate_options_(heading_noise_candidates(options)),
+      selection_fixes_(options.noise_selection_fixes),
       warmup_fixes_(options.warmup_fixes),
       standstill_speed_mps_(options.noise.standstill_speed_mps) {
   // The candidates sharing the first wobble level: the stride from one level to the next.
   const double first_wobble = candidate_options_.front().gyro_wobble_radps;
-  candidates_per_wobble_ = static_cast<std::size_t>(std::count_if(candidate_options_.begin(), candidate_options_.end(),
-                                                                  [&](const MonitorOptions& c) { return c.gyro_wobble_radps == first_wobble; }));
+  candidates_per_wobble_ = static_cast<std::size_t>(
+      std::count_if(candidate_options_.begin(), candidate_options_.end(),
+                    [&](const MonitorOptions& c) { return c.gyro_wobble_radps == first_wobble; }));
   bank_.reserve(candidate_options_.size());
   for (const MonitorOptions& candidate : candidate_options_) bank_.emplace_back(candidate);
   log_likelihood_.assign(bank_.size(), 0.0);
@@ -81,7 +83,8 @@ MonitorScore DriveMonitor::push_fix(double t_s, double lat_deg, double lon_deg) 
     if (k + 1 == bank_.size()) noisiest = s;
   }
   if (updated && last_speed_mps_ >= standstill_speed_mps_ && ++moving_updates_ >= selection_fixes_) {
-    chosen_ = static_cast<std::size_t>(std::distance(log_likelihood_.begin(), std::max_element(log_likelihood_.begin(), log_likelihood_.end())));
+    chosen_ = static_cast<std::size_t>(std::distance(
+        log_likelihood_.begin(), std::max_element(log_likelihood_.begin(), log_likelihood_.end())));
     // Overbound, as integrity monitors do: the next larger wobble than the most likely one, since
     // 15 s of driving leaves the choice uncertain by a grid step either way.
     if (chosen_ + candidates_per_wobble_ < bank_.size()) chosen_ += candidates_per_wobble_;

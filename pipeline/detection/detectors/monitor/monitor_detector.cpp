@@ -11,18 +11,22 @@
 
 namespace gnssguard {
 
-std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorOptions& options, const MotionOptions& motion) {
+std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorOptions& options,
+                                      const MotionOptions& motion) {
   input.validate("");
   MotionOptions raw = motion;
   raw.gyro_bias_radps = 0.0;  // the filter's bias state starts at options.initial_gyro_bias_radps
   const Eigen::VectorXd rate = heading_rate_radps(input, raw);
-  DriveMonitor monitor(options_for_drive(options, measure_drive_noise(input)));  // the receiver's grid, per drive
+  DriveMonitor monitor(
+      options_for_drive(options, measure_drive_noise(input)));  // the receiver's grid, per drive
   std::vector<MonitorScore> scores;
   scores.reserve(static_cast<std::size_t>(input.fix_count()));
   double t_s = 0.0;
   for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
     if (i > 0) {
-      if (!(input.dt_s[i - 1] > 0)) throw DataError("", "dt_s", fmt::format("step {}: expected dt > 0, got {}", i - 1, input.dt_s[i - 1]));
+      if (!(input.dt_s[i - 1] > 0))
+        throw DataError("", "dt_s",
+                        fmt::format("step {}: expected dt > 0, got {}", i - 1, input.dt_s[i - 1]));
       t_s += input.dt_s[i - 1];
     }
     monitor.push_speed(t_s, input.can_speed_mps[i]);
@@ -32,8 +36,8 @@ std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorO
   return scores;
 }
 
-DetectorOutput run_monitor_detector(const DetectorInput& input, const MonitorOptions& options, const MotionOptions& motion,
-                                    double threshold) {
+DetectorOutput run_monitor_detector(const DetectorInput& input, const MonitorOptions& options,
+                                    const MotionOptions& motion, double threshold) {
   const std::vector<MonitorScore> scores = run_monitor(input, options, motion);
   DetectorOutput output;
   output.residual = Eigen::VectorXd::Constant(input.fix_count(), NAN);

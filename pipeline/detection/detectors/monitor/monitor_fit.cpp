@@ -25,7 +25,8 @@ struct Largest {
   std::size_t count = 0;
 };
 
-Largest largest_whitened(const std::vector<DetectorInput>& training, const MonitorOptions& options, const MotionOptions& motion) {
+Largest largest_whitened(const std::vector<DetectorInput>& training, const MonitorOptions& options,
+                         const MotionOptions& motion) {
   Largest largest;
   for (const DetectorInput& input : training) {
     for (const MonitorScore& s : run_monitor(input, options, motion)) {
@@ -39,7 +40,8 @@ Largest largest_whitened(const std::vector<DetectorInput>& training, const Monit
 
 }  // namespace
 
-MonitorFit fit_monitor(const std::vector<DetectorInput>& training, const MotionOptions& motion, MonitorOptions base) {
+MonitorFit fit_monitor(const std::vector<DetectorInput>& training, const MotionOptions& motion,
+                       MonitorOptions base) {
   base.noise = motion.noise;
   base.initial_speed_scale = motion.speed_scale;
   base.initial_gyro_bias_radps = motion.gyro_bias_radps;
@@ -48,7 +50,9 @@ MonitorFit fit_monitor(const std::vector<DetectorInput>& training, const MotionO
     fit.options.noise = inflated(base.noise, fit.inflation);
     const Largest largest = largest_whitened(training, fit.options, motion);
     if (largest.count < 50) {
-      throw DataError("", "training split", fmt::format("expected at least 50 whitened innovations to fit the monitor, got {}", largest.count));
+      throw DataError(
+          "", "training split",
+          fmt::format("expected at least 50 whitened innovations to fit the monitor, got {}", largest.count));
     }
     fit.innovations = largest.count;
     fit.largest_whitened = largest.value;

@@ -8,16 +8,16 @@
 
 #include <vector>
 
+#include "detection/detectors/monitor/consistency_monitor.hpp"
 #include "detection/signals/detector_io.hpp"
 #include "detection/signals/motion_residuals.hpp"
-#include "detection/detectors/monitor/consistency_monitor.hpp"
 
 namespace gnssguard {
 
 struct MonitorFit {
-  MonitorOptions options;         ///< the base options with the inflated noise and the training scale and bias
-  double inflation = 1.0;         ///< factor on the GNSS sigmas (white, walk^0.5, drift); >= 1
-  std::size_t innovations = 0;    ///< whitened components it was judged on
+  MonitorOptions options;       ///< the base options with the inflated noise and the training scale and bias
+  double inflation = 1.0;       ///< factor on the GNSS sigmas (white, walk^0.5, drift); >= 1
+  std::size_t innovations = 0;  ///< whitened components it was judged on
   double largest_whitened = 0.0;  ///< their largest |value| after the inflation
 };
 
@@ -25,7 +25,8 @@ struct MonitorFit {
 /// the GNSS terms (a few fixed-point steps) until the largest training |whitened innovation|
 /// reaches the normal quantile 1 - 0.5 / n. Throws DataError when the drives give fewer than 50
 /// whitened components.
-MonitorFit fit_monitor(const std::vector<DetectorInput>& training, const MotionOptions& motion, MonitorOptions base = {});
+MonitorFit fit_monitor(const std::vector<DetectorInput>& training, const MotionOptions& motion,
+                       MonitorOptions base = {});
 
 /// The fix rate of `inputs`, fixes per second of GNSS time (for monitor_thresholds_for_rate).
 double fix_rate_hz(const std::vector<DetectorInput>& inputs);

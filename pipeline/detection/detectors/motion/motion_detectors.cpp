@@ -18,7 +18,8 @@ DetectorOutput finish(Eigen::VectorXd residual, Eigen::VectorXd score, double th
 
 }  // namespace
 
-DetectorOutput run_displacement_detector(const DetectorInput& input, const MotionOptions& options, double threshold) {
+DetectorOutput run_displacement_detector(const DetectorInput& input, const MotionOptions& options,
+                                         double threshold) {
   const DisplacementResiduals r = displacement_residuals(input, options);
   const NoiseModel& noise = options.noise;
   Eigen::VectorXd residual = Eigen::VectorXd::Constant(input.fix_count(), NAN), score = residual;
@@ -30,24 +31,28 @@ DetectorOutput run_displacement_detector(const DetectorInput& input, const Motio
     const double release_m2 = starts_standing ? noise.hold_release_m * noise.hold_release_m : 0.0;
     if (r.distance_m[i] < noise.standstill_speed_mps * options.window_s) {
       // Standing: the GNSS displacement itself (along = |gnss| - ~0) against the fixes' own noise.
-      score[i] = std::abs(r.along_m[i]) / std::sqrt(position_difference_variance_m2(noise, options.window_s) + release_m2);
+      score[i] = std::abs(r.along_m[i]) /
+                 std::sqrt(position_difference_variance_m2(noise, options.window_s) + release_m2);
       continue;
     }
     const DisplacementSigma sigma =
-        displacement_residual_sigma_m(noise, r.distance_m[i], options.window_s, options.course_baseline_s, r.turn_rad[i],
-                                      r.speed_change_mps[i]);
-    score[i] = std::hypot(r.along_m[i] / std::sqrt(sigma.along_m * sigma.along_m + release_m2), r.cross_m[i] / sigma.cross_m);
+        displacement_residual_sigma_m(noise, r.distance_m[i], options.window_s, options.course_baseline_s,
+                                      r.turn_rad[i], r.speed_change_mps[i]);
+    score[i] = std::hypot(r.along_m[i] / std::sqrt(sigma.along_m * sigma.along_m + release_m2),
+                          r.cross_m[i] / sigma.cross_m);
   }
   return finish(residual, score, threshold);
 }
 
-DetectorOutput run_heading_detector(const DetectorInput& input, const MotionOptions& options, double threshold) {
+DetectorOutput run_heading_detector(const DetectorInput& input, const MotionOptions& options,
+                                    double threshold) {
   const HeadingResiduals r = heading_residuals(input, options);
   Eigen::VectorXd residual = r.residual_rad * kDegPerRad, score = residual;
   for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
     if (!std::isfinite(r.residual_rad[i])) continue;
-    score[i] = std::abs(r.residual_rad[i]) / heading_residual_sigma_rad(options.noise, r.start_speed_mps[i], r.end_speed_mps[i],
-                                                                        options.course_baseline_s, options.window_s, r.turn_rad[i]);
+    score[i] = std::abs(r.residual_rad[i]) /
+               heading_residual_sigma_rad(options.noise, r.start_speed_mps[i], r.end_speed_mps[i],
+                                          options.course_baseline_s, options.window_s, r.turn_rad[i]);
   }
   return finish(residual, score, threshold);
 }

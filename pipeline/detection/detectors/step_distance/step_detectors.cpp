@@ -10,7 +10,8 @@ DetectorOutput run_calibrated_detector(const DetectorInput& input, const StepRes
                                        double threshold_m) {
   DetectorOutput output;
   output.residual = step_residuals_m(input, options);
-  output.score = options.noise ? Eigen::VectorXd(scored_step_residuals(input, options).cwiseAbs()) : Eigen::VectorXd(output.residual.cwiseAbs());
+  output.score = options.noise ? Eigen::VectorXd(scored_step_residuals(input, options).cwiseAbs())
+                               : Eigen::VectorXd(output.residual.cwiseAbs());
   output.threshold = threshold_m;
   output.alarm = alarms_above(output.score, threshold_m);
   return output;
