@@ -2,7 +2,7 @@
 // detector input.
 #pragma once
 
-#include "align/aligned_segment.hpp"
+#include "schema/aligned_segment.hpp"
 #include "detection/signals/detector_io.hpp"
 #include "gnssguard/drive.hpp"
 
