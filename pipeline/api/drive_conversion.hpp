@@ -2,9 +2,9 @@
 // detector input.
 #pragma once
 
-#include "schema/aligned_segment.hpp"
 #include "detection/signals/detector_io.hpp"
 #include "gnssguard/drive.hpp"
+#include "schema/aligned_segment.hpp"
 
 namespace gnssguard::api {
 
