@@ -57,6 +57,7 @@ if(GNSSGUARD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+add_subdirectory(python)  # the Python module over the public API (skipped without pybind11), its tests
 if(GNSSGUARD_BUILD_FUZZ)
   add_subdirectory(tests/fuzz)  # the sanitised build (cmake/sanitized.cmake); tests/fuzz/run.sh runs them
 endif()

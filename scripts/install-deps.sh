@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libssl-dev
   libtomlplusplus-dev libcli11-dev libpugixml-dev libboost-math-dev
   gnuplot-nox python3 python3-numpy python3-h5py chromium
+  pybind11-dev python3-dev python3-pytest python3-matplotlib
   clang-format
 )
 clang_packages=(clang libclang-rt-14-dev libomp-dev clang-tidy)
