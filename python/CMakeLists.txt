@@ -11,7 +11,8 @@ endif()
 # The interpreter: the first python3 on PATH that has NumPy and pytest, which the tests need (an
 # interpreter ahead of Debian's, pyenv's say, may lack them); -DPython_EXECUTABLE=... overrides.
 function(gnssguard_python_with_test_modules result candidate)
-  execute_process(COMMAND ${candidate} -c "import numpy, pytest" RESULT_VARIABLE status OUTPUT_QUIET ERROR_QUIET)
+  execute_process(COMMAND ${candidate} -c "import numpy, pytest" RESULT_VARIABLE status
+                  OUTPUT_QUIET ERROR_QUIET)
   if(NOT status EQUAL 0)
     set(${result} FALSE PARENT_SCOPE)
   endif()

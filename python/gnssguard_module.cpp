@@ -115,7 +115,8 @@ PYBIND11_MODULE(gnssguard, m) {
       "registry (score_drive, detector_names). See docs/python.md.";
 
   py::object bases = py::make_tuple(py::handle(PyExc_RuntimeError), py::handle(PyExc_ValueError));
-  py::object error = py::reinterpret_steal<py::object>(PyErr_NewException("gnssguard.Error", bases.ptr(), nullptr));
+  py::object error =
+      py::reinterpret_steal<py::object>(PyErr_NewException("gnssguard.Error", bases.ptr(), nullptr));
   error.attr("__doc__") = "An error of gnssguard's C++ API; its message is the C++ exception's one line.";
   m.attr("Error") = error;
   error_type = error.ptr();
@@ -149,7 +150,9 @@ PYBIND11_MODULE(gnssguard, m) {
       .def_readwrite("standstill_speed_mps", &api::NoiseModel::standstill_speed_mps);
 
   py::class_<api::MonitorThresholds>(m, "MonitorThresholds", "The monitor's two alarm thresholds.")
-      .def(py::init([](double windowed_nis, double cusum) { return api::MonitorThresholds{windowed_nis, cusum}; }),
+      .def(py::init([](double windowed_nis, double cusum) {
+             return api::MonitorThresholds{windowed_nis, cusum};
+           }),
            py::arg("windowed_nis") = 1e300, py::arg("cusum") = 1e300)
       .def_readwrite("windowed_nis", &api::MonitorThresholds::windowed_nis)
       .def_readwrite("cusum", &api::MonitorThresholds::cusum)
@@ -158,8 +161,8 @@ PYBIND11_MODULE(gnssguard, m) {
                ", cusum=" + std::to_string(t.cusum) + ")";
       });
 
-  py::class_<api::MonitorOptions>(m, "MonitorOptions",
-                                  "Every setting of the monitor; MonitorOptions() holds the library's defaults.")
+  py::class_<api::MonitorOptions>(
+      m, "MonitorOptions", "Every setting of the monitor; MonitorOptions() holds the library's defaults.")
       .def(py::init<>())
       .def_readwrite("noise", &api::MonitorOptions::noise)
       .def_readwrite("initial_speed_scale", &api::MonitorOptions::initial_speed_scale)
@@ -213,10 +216,12 @@ PYBIND11_MODULE(gnssguard, m) {
            "CAN speed at time t_s, m/s.")
       .def("push_heading_rate", &api::StreamingMonitor::push_heading_rate, py::arg("t_s"),
            py::arg("heading_rate_radps"), "Heading rate at time t_s, rad/s clockwise from north.")
-      .def("push_fix", &api::StreamingMonitor::push_fix, py::arg("t_s"), py::arg("lat_deg"), py::arg("lon_deg"),
+      .def("push_fix", &api::StreamingMonitor::push_fix, py::arg("t_s"), py::arg("lat_deg"),
+           py::arg("lon_deg"),
            "A GNSS fix at time t_s: updates the filter and returns its MonitorScore (score, alarm, ...).");
 
-  py::class_<api::Drive>(m, "Drive", "One drive's sensors at each GNSS fix (NumPy arrays, one value per fix).")
+  py::class_<api::Drive>(m, "Drive",
+                         "One drive's sensors at each GNSS fix (NumPy arrays, one value per fix).")
       .def(py::init(&make_drive), py::kw_only(), py::arg("t_boot_s"), py::arg("dt_s"), py::arg("lat_deg"),
            py::arg("lon_deg"), py::arg("can_speed_mps"), py::arg("steering_deg"),
            py::arg("gyro_down_radps") = py::none(), py::arg("gap") = py::none(), py::arg("source") = "python")
@@ -227,22 +232,28 @@ PYBIND11_MODULE(gnssguard, m) {
       .def_property_readonly("lon_deg", [](const api::Drive& d) { return to_numpy(d.lon_deg); })
       .def_property_readonly("can_speed_mps", [](const api::Drive& d) { return to_numpy(d.can_speed_mps); })
       .def_property_readonly("steering_deg", [](const api::Drive& d) { return to_numpy(d.steering_deg); })
-      .def_property_readonly("gyro_down_radps", [](const api::Drive& d) { return to_numpy(d.gyro_down_radps); })
+      .def_property_readonly("gyro_down_radps",
+                             [](const api::Drive& d) { return to_numpy(d.gyro_down_radps); })
       .def_property_readonly("gap", [](const api::Drive& d) { return to_bool_numpy(d.gap); })
       .def_property_readonly("fix_count", &api::Drive::fix_count)
       .def("__len__", &api::Drive::fix_count);
 
-  m.def("read_segment_drive", [](const std::string& segment_dir) { return api::read_segment_drive(segment_dir); },
-        py::arg("segment_dir"), "The drive of one comma2k19 segment folder, read and aligned as ingest and align do.");
-  m.def("read_align_file", [](const std::string& align_h5) { return api::read_align_file(align_h5); },
-        py::arg("align_h5"), "Every segment of an align.h5, in file order.");
+  m.def(
+      "read_segment_drive",
+      [](const std::string& segment_dir) { return api::read_segment_drive(segment_dir); },
+      py::arg("segment_dir"),
+      "The drive of one comma2k19 segment folder, read and aligned as ingest and align do.");
+  m.def(
+      "read_align_file", [](const std::string& align_h5) { return api::read_align_file(align_h5); },
+      py::arg("align_h5"), "Every segment of an align.h5, in file order.");
 
-  m.def("monitor_scores",
-        [](const api::Drive& drive, const api::MonitorOptions& options) {
-          return monitor_score_arrays(api::score_drive(drive, options));
-        },
-        py::arg("drive"), py::arg("options") = api::MonitorOptions(),
-        "The monitor's score at every fix of a drive (every MonitorScore field as a NumPy array, in a dict).");
+  m.def(
+      "monitor_scores",
+      [](const api::Drive& drive, const api::MonitorOptions& options) {
+        return monitor_score_arrays(api::score_drive(drive, options));
+      },
+      py::arg("drive"), py::arg("options") = api::MonitorOptions(),
+      "The monitor's score at every fix of a drive (every MonitorScore field as a NumPy array, in a dict).");
 
   m.def("detector_names", &api::detector_names, "The detectors of the registry, in detect.h5's order.");
 
@@ -255,20 +266,21 @@ PYBIND11_MODULE(gnssguard, m) {
       .def_readonly("units", &api::DetectorScores::units)
       .def_readonly("first_scored_fix", &api::DetectorScores::first_scored_fix);
 
-  m.def("score_drive",
-        [](const api::Drive& drive, const std::string& detector, double false_alarms_per_hour,
-           const std::optional<DoubleArray>& predicted_step_m, std::optional<double> threshold,
-           std::optional<double> cusum_drift, const std::optional<api::MonitorOptions>& monitor) {
-          api::DetectorScoringOptions options;
-          options.false_alarms_per_hour = false_alarms_per_hour;
-          options.predicted_step_m = to_vector(predicted_step_m, "predicted_step_m");
-          options.threshold = threshold.value_or(std::numeric_limits<double>::quiet_NaN());
-          options.cusum_drift = cusum_drift.value_or(std::numeric_limits<double>::quiet_NaN());
-          if (monitor) options.monitor = *monitor;
-          return api::score_drive_with(drive, detector, options);
-        },
-        py::arg("drive"), py::arg("detector"), py::kw_only(), py::arg("false_alarms_per_hour") = 1.0,
-        py::arg("predicted_step_m") = py::none(), py::arg("threshold") = py::none(),
-        py::arg("cusum_drift") = py::none(), py::arg("monitor") = py::none(),
-        "The drive scored by a registry detector at a designed false-alarm rate (DetectorScores).");
+  m.def(
+      "score_drive",
+      [](const api::Drive& drive, const std::string& detector, double false_alarms_per_hour,
+         const std::optional<DoubleArray>& predicted_step_m, std::optional<double> threshold,
+         std::optional<double> cusum_drift, const std::optional<api::MonitorOptions>& monitor) {
+        api::DetectorScoringOptions options;
+        options.false_alarms_per_hour = false_alarms_per_hour;
+        options.predicted_step_m = to_vector(predicted_step_m, "predicted_step_m");
+        options.threshold = threshold.value_or(std::numeric_limits<double>::quiet_NaN());
+        options.cusum_drift = cusum_drift.value_or(std::numeric_limits<double>::quiet_NaN());
+        if (monitor) options.monitor = *monitor;
+        return api::score_drive_with(drive, detector, options);
+      },
+      py::arg("drive"), py::arg("detector"), py::kw_only(), py::arg("false_alarms_per_hour") = 1.0,
+      py::arg("predicted_step_m") = py::none(), py::arg("threshold") = py::none(),
+      py::arg("cusum_drift") = py::none(), py::arg("monitor") = py::none(),
+      "The drive scored by a registry detector at a designed false-alarm rate (DetectorScores).");
 }

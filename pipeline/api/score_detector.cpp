@@ -27,13 +27,14 @@ namespace {
 void check_options(const std::string& detector, const DetectorScoringOptions& options) {
   const std::vector<std::string> names = gnssguard::detector_names();
   if (std::find(names.begin(), names.end(), detector) == names.end()) {
-    throw ConfigError("", "detector",
-                      fmt::format("'{}' is not a detector of the registry ({})", detector,
-                                  fmt::join(names, ", ")));
+    throw ConfigError(
+        "", "detector",
+        fmt::format("'{}' is not a detector of the registry ({})", detector, fmt::join(names, ", ")));
   }
   if (!(options.false_alarms_per_hour > 0.0) || !std::isfinite(options.false_alarms_per_hour)) {
-    throw ConfigError("", "false_alarms_per_hour",
-                      fmt::format("must be a finite rate > 0 per hour, got {}", options.false_alarms_per_hour));
+    throw ConfigError(
+        "", "false_alarms_per_hour",
+        fmt::format("must be a finite rate > 0 per hour, got {}", options.false_alarms_per_hour));
   }
   if (std::isnan(options.threshold) ? false : !std::isfinite(options.threshold)) {
     throw ConfigError("", "threshold", fmt::format("must be finite (or unset), got {}", options.threshold));
@@ -70,7 +71,8 @@ DetectorScores score_drive_with(const Drive& drive, const std::string& detector,
   if (row.threshold_setting == ThresholdSetting::closed_form_fit) {
     // Both of the monitor's statistics have closed-form nulls; it scores their ratio, alarm at 1.
     spec.monitor = to_library(options.monitor);
-    spec.monitor.thresholds = monitor_thresholds_for_rate(spec.monitor, options.false_alarms_per_hour, fix_rate);
+    spec.monitor.thresholds =
+        monitor_thresholds_for_rate(spec.monitor, options.false_alarms_per_hour, fix_rate);
     spec.threshold = 1.0;
     spec.rule_text = fmt::format("designed {}/h: chi-square window NIS and Siegmund CUSUMs at {:.4g} fixes/s",
                                  options.false_alarms_per_hour, fix_rate);
