@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <optional>
 
 #include "core/error.hpp"
@@ -19,6 +20,11 @@ IngestOptions IngestOptions::from_manifest(ManifestSection section) {
   const std::string policy =
       section.string("on_bad_segment", to_string(options.on_bad_segment), {"fail", "skip"});
   options.on_bad_segment = policy == "skip" ? BadSegmentPolicy::skip : BadSegmentPolicy::fail;
+  const std::string format = section.string("format", "comma2k19", {"comma2k19", "csv"});
+  if (format == "csv") {
+    options.format = IngestFormat::csv;
+    options.csv = CsvDriveSettings::from_manifest(section);
+  }
   section.finish();
   return options;
 }
@@ -48,9 +54,38 @@ IngestSummary ingest_segments(IngestFileWriter& writer, const std::vector<std::f
   return summary;
 }
 
+namespace {
+
+/// format = "csv": the whole drive is read first (a bad file fails whatever on_bad_segment says,
+/// since it spoils every segment), then each segment is checked as the .npy reader checks one.
+IngestSummary run_csv_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,
+                             const IngestOptions& options, const Provenance& provenance,
+                             const std::function<void(const std::string&)>& warn) {
+  const std::vector<SegmentStreams> cut =
+      cut_csv_drive(read_csv_drive_streams(data_root, options.csv), options.csv, data_root.string());
+  std::vector<std::filesystem::path> names;
+  for (const SegmentStreams& segment : cut) names.emplace_back(segment.source);
+  const SegmentReadFunction read = [&](const std::filesystem::path& name) {
+    const auto k = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+    check_csv_segment(cut.at(k));
+    return cut.at(k);
+  };
+  IngestFileWriter writer(output);
+  const IngestSummary summary = ingest_segments(writer, names, read, options, warn);
+  if (summary.segments_ingested == 0)
+    throw DataError(data_root.string(), "",
+                    fmt::format("all {} segments were bad; nothing to ingest", names.size()));
+  writer.finish(summary, provenance);
+  return summary;
+}
+
+}  // namespace
+
 IngestSummary run_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,
                          const IngestOptions& options, const Provenance& provenance,
                          const std::function<void(const std::string&)>& warn) {
+  if (options.format == IngestFormat::csv)
+    return run_csv_ingest(data_root, output, options, provenance, warn);
   const std::vector<std::filesystem::path> segments = find_segments(data_root);
   if (segments.empty())
     throw DataError(data_root.string(), "",

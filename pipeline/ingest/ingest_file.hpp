@@ -9,6 +9,7 @@
 
 #include "core/manifest.hpp"
 #include "core/provenance.hpp"
+#include "ingest/csv/csv_drive.hpp"
 #include "schema/ingest_file.hpp"
 #include "schema/segment_streams.hpp"
 
@@ -23,10 +24,18 @@ enum class BadSegmentPolicy {
 /// The manifest name ("fail", "skip").
 std::string to_string(BadSegmentPolicy policy);
 
-/// Settings of the ingest stage ([ingest] in the manifest). Its one setting is a name parsed into an
-/// enum, so there is nothing left for a validate() to check once it is read.
+/// What the data root holds (ingest.format).
+enum class IngestFormat {
+  comma2k19,  ///< a comma2k19 tree of .npy files
+  csv,        ///< CSV files described by [[ingest.stream]] tables (ingest/csv/csv_drive.hpp)
+};
+
+/// Settings of the ingest stage ([ingest] in the manifest), checked as they are read: a bad stream
+/// table is a ConfigError before any stage runs.
 struct IngestOptions {
   BadSegmentPolicy on_bad_segment = BadSegmentPolicy::fail;
+  IngestFormat format = IngestFormat::comma2k19;
+  CsvDriveSettings csv;  ///< for format = "csv"
 
   static IngestOptions from_manifest(ManifestSection section);
 };
@@ -41,7 +50,8 @@ IngestSummary ingest_segments(IngestFileWriter& writer, const std::vector<std::f
                               const SegmentReadFunction& read, const IngestOptions& options,
                               const std::function<void(const std::string&)>& warn);
 
-/// Reads every segment under `data_root` and writes `output` (atomically) with the provenance.
+/// Reads every segment under `data_root` (a comma2k19 tree, or the CSV files of format = "csv", cut
+/// into segments) and writes `output` (atomically) with the provenance.
 /// `warn` receives one line per skipped segment.
 IngestSummary run_ingest(const std::filesystem::path& data_root, const std::filesystem::path& output,
                          const IngestOptions& options, const Provenance& provenance,

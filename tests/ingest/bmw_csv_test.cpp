@@ -1,0 +1,115 @@
+// The BMW M235i drive read from its two CSV files (experiments/bmw-m235i-csv.toml) aligns as the
+// comma2k19 tree made from them by hand does (experiments/bmw-m235i-comma2k19.toml): the same
+// values on every fix both hold, within 1e-6 deg, 1e-3 m/s, 1e-3 m/s^2 and 1e-3 rad/s. The drive is
+// not in the repository: the test skips without ../shared/data/bmw-m235i (or GNSSGUARD_BMW_DATA).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+#include "align/align.hpp"
+#include "core/manifest.hpp"
+#include "ingest/csv/csv_drive.hpp"
+#include "ingest/ingest_file.hpp"
+#include "ingest/segment_reader.hpp"
+
+namespace gnssguard {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path bmw_data() {
+  if (const char* env = std::getenv("GNSSGUARD_BMW_DATA"); env && *env) return env;
+  return fs::path(GNSSGUARD_SOURCE_DIR) / ".." / "shared" / "data" / "bmw-m235i";
+}
+
+/// Every aligned fix of a drive, by its UTC time in ms.
+std::map<long long, std::pair<const AlignedSegment*, Eigen::Index>> by_utc_ms(
+    const std::vector<AlignedSegment>& segments) {
+  std::map<long long, std::pair<const AlignedSegment*, Eigen::Index>> fixes;
+  for (const AlignedSegment& segment : segments)
+    for (Eigen::Index i = 0; i < segment.fix_count(); ++i)
+      fixes[std::llround(segment.t_utc_s[i] * 1000.0)] = {&segment, i};
+  return fixes;
+}
+
+std::vector<AlignedSegment> align_all(const std::vector<SegmentStreams>& segments,
+                                      const AlignOptions& options) {
+  std::vector<AlignedSegment> aligned;
+  for (const SegmentStreams& streams : segments) {
+    AlignedSegmentSummary summary;
+    aligned.push_back(align_segment(streams, options, summary));
+  }
+  return aligned;
+}
+
+TEST(BmwCsv, TheCsvDriveAlignsAsItsComma2k19TreeDoes) {
+  const fs::path root = bmw_data();
+  if (!fs::is_regular_file(root / "raw" / "dataset1_car.csv") || !fs::is_directory(root / "comma2k19"))
+    GTEST_SKIP() << "the BMW drive is missing: no " << (root / "raw" / "dataset1_car.csv").string() << " or "
+                 << (root / "comma2k19").string() << " (set GNSSGUARD_BMW_DATA)";
+  const Manifest csv_manifest =
+      Manifest::load(fs::path(GNSSGUARD_SOURCE_DIR) / "experiments/bmw-m235i-csv.toml");
+  const Manifest tree_manifest =
+      Manifest::load(fs::path(GNSSGUARD_SOURCE_DIR) / "experiments/bmw-m235i-comma2k19.toml");
+  const IngestOptions csv_options = IngestOptions::from_manifest(csv_manifest.section("ingest"));
+  ASSERT_EQ(csv_options.format, IngestFormat::csv);
+  const AlignOptions align_options = AlignOptions::from_manifest(csv_manifest.section("align"));
+  ASSERT_EQ(tree_manifest.section("align").canonical_text(), csv_manifest.section("align").canonical_text());
+
+  const std::vector<SegmentStreams> csv_segments =
+      cut_csv_drive(read_csv_drive_streams(root / "raw", csv_options.csv), csv_options.csv, "bmw");
+  std::vector<SegmentStreams> tree_segments;
+  for (const fs::path& segment : find_segments(root / "comma2k19"))
+    tree_segments.push_back(read_segment(segment));
+  ASSERT_EQ(csv_segments.size(), tree_segments.size());
+  for (std::size_t k = 0; k < csv_segments.size(); ++k)
+    EXPECT_EQ(csv_segments[k].gnss_ublox.size(), tree_segments[k].gnss_ublox.size()) << "segment " << k;
+
+  const std::vector<AlignedSegment> csv_aligned = align_all(csv_segments, align_options);
+  const std::vector<AlignedSegment> tree_aligned = align_all(tree_segments, align_options);
+  const auto csv_fixes = by_utc_ms(csv_aligned);
+  const auto tree_fixes = by_utc_ms(tree_aligned);
+  std::size_t compared = 0;
+  struct Field {
+    const char* name;
+    Eigen::VectorXd AlignedSegment::*values;
+    double tolerance;
+  };
+  const std::vector<Field> fields = {
+      {"lat_deg", &AlignedSegment::lat_deg, 1e-6},
+      {"lon_deg", &AlignedSegment::lon_deg, 1e-6},
+      {"bearing_deg", &AlignedSegment::bearing_deg, 1e-6},
+      {"steering_deg", &AlignedSegment::steering_deg, 1e-6},
+      {"gnss_speed_mps", &AlignedSegment::gnss_speed_mps, 1e-3},
+      {"can_speed_mps", &AlignedSegment::can_speed_mps, 1e-3},
+      {"accel_forward_mps2", &AlignedSegment::accel_forward_mps2, 1e-3},
+      {"accel_right_mps2", &AlignedSegment::accel_right_mps2, 1e-3},
+      {"accel_down_mps2", &AlignedSegment::accel_down_mps2, 1e-3},
+      {"gyro_forward_radps", &AlignedSegment::gyro_forward_radps, 1e-3},
+      {"gyro_right_radps", &AlignedSegment::gyro_right_radps, 1e-3},
+      {"gyro_down_radps", &AlignedSegment::gyro_down_radps, 1e-3},
+  };
+  std::map<std::string, double> worst;
+  for (const auto& [utc_ms, tree_fix] : tree_fixes) {
+    const auto csv_fix = csv_fixes.find(utc_ms);
+    if (csv_fix == csv_fixes.end()) continue;
+    ++compared;
+    for (const Field& field : fields) {
+      const double a = (tree_fix.first->*field.values)[tree_fix.second];
+      const double b = (csv_fix->second.first->*field.values)[csv_fix->second.second];
+      if (std::isnan(a) && std::isnan(b)) continue;
+      const double difference = std::abs(a - b);
+      worst[field.name] = std::max(worst[field.name], std::isnan(difference) ? INFINITY : difference);
+      EXPECT_LE(difference, field.tolerance)
+          << field.name << " at utc " << utc_ms << " ms: tree " << a << ", csv " << b;
+    }
+  }
+  EXPECT_GE(compared, 3400u);  // of the tree's 3421 fixes
+  EXPECT_EQ(csv_fixes.size(), tree_fixes.size());
+  for (const auto& [name, difference] : worst)
+    std::cout << "largest difference in " << name << ": " << difference << "\n";
+}
+
+}  // namespace
+}  // namespace gnssguard
