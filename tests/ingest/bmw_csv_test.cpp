@@ -1,5 +1,5 @@
-// The BMW M235i drive read from its two CSV files (experiments/bmw-m235i-csv.toml) aligns as the
-// comma2k19 tree made from them by hand does (experiments/bmw-m235i-comma2k19.toml): the same
+// The BMW M235i drive read from its two CSV files (experiments/bmw-m235i-csv.toml) gives the align.h5
+// that the comma2k19 tree made from them by hand does (experiments/bmw-m235i-comma2k19.toml): the same
 // values on every fix both hold, within 1e-6 deg, 1e-3 m/s, 1e-3 m/s^2 and 1e-3 rad/s. The drive is
 // not in the repository: the test skips without ../shared/data/bmw-m235i (or GNSSGUARD_BMW_DATA).
 #include <gtest/gtest.h>
@@ -13,6 +13,8 @@
 #include "ingest/csv/csv_drive.hpp"
 #include "ingest/ingest_file.hpp"
 #include "ingest/segment_reader.hpp"
+#include "schema/align_file.hpp"
+#include "support/test_support.hpp"
 
 namespace gnssguard {
 namespace {
@@ -57,17 +59,23 @@ TEST(BmwCsv, TheCsvDriveAlignsAsItsComma2k19TreeDoes) {
   const AlignOptions align_options = AlignOptions::from_manifest(csv_manifest.section("align"));
   ASSERT_EQ(tree_manifest.section("align").canonical_text(), csv_manifest.section("align").canonical_text());
 
+  // In memory: the same segments, cut as the tree was.
   const std::vector<SegmentStreams> csv_segments =
       cut_csv_drive(read_csv_drive_streams(root / "raw", csv_options.csv), csv_options.csv, "bmw");
-  std::vector<SegmentStreams> tree_segments;
-  for (const fs::path& segment : find_segments(root / "comma2k19"))
-    tree_segments.push_back(read_segment(segment));
-  ASSERT_EQ(csv_segments.size(), tree_segments.size());
+  const std::vector<fs::path> tree_folders = find_segments(root / "comma2k19");
+  ASSERT_EQ(csv_segments.size(), tree_folders.size());
   for (std::size_t k = 0; k < csv_segments.size(); ++k)
-    EXPECT_EQ(csv_segments[k].gnss_ublox.size(), tree_segments[k].gnss_ublox.size()) << "segment " << k;
+    EXPECT_EQ(csv_segments[k].gnss_ublox.size(), read_segment(tree_folders[k]).gnss_ublox.size()) << k;
 
-  const std::vector<AlignedSegment> csv_aligned = align_all(csv_segments, align_options);
-  const std::vector<AlignedSegment> tree_aligned = align_all(tree_segments, align_options);
+  // Through the files, as the stages go: ingest.h5, then align.h5, from each.
+  const testing::ScratchDir dir("bmw-csv");
+  const IngestOptions tree_options = IngestOptions::from_manifest(tree_manifest.section("ingest"));
+  run_ingest(root / "raw", dir / "csv-ingest.h5", csv_options, Provenance{}, {});
+  run_ingest(root / "comma2k19", dir / "tree-ingest.h5", tree_options, Provenance{}, {});
+  run_align(dir / "csv-ingest.h5", dir / "csv-align.h5", align_options, Provenance{});
+  run_align(dir / "tree-ingest.h5", dir / "tree-align.h5", align_options, Provenance{});
+  const std::vector<AlignedSegment> csv_aligned = read_aligned_file(dir / "csv-align.h5");
+  const std::vector<AlignedSegment> tree_aligned = read_aligned_file(dir / "tree-align.h5");
   const auto csv_fixes = by_utc_ms(csv_aligned);
   const auto tree_fixes = by_utc_ms(tree_aligned);
   std::size_t compared = 0;
