@@ -52,7 +52,7 @@ ASAN_LABELS  = core|io|ingest|align|label|experiment|attack|pipeline|reliability
 ASAN_TARGETS = test_core test_io test_ingest test_align test_label test_experiment test_attack test_pipeline test_reliability \
                gnssguard gnssguard-synth gnssguard-ingest gnssguard-align gnssguard-label gnssguard-train \
                gnssguard-evaluate gnssguard-attack-inject gnssguard-detect gnssguard-report
-FUZZ_TARGETS = fuzz_npy fuzz_manifest fuzz_route fuzz_hdf5_schema fuzz_hdf5_schema_seed
+FUZZ_TARGETS = fuzz_npy fuzz_manifest fuzz_route fuzz_hdf5_schema fuzz_csv fuzz_hdf5_schema_seed
 test-asan: deps
 	@bash scripts/install-deps.sh --clang
 	@cmake -C cmake/sanitized.cmake -S . -B $(ASAN_BUILD) > $(ASAN_BUILD).configure.log 2>&1 || \

@@ -3,12 +3,13 @@
 #   fuzz_manifest     TOML manifest validation: [experiment] and the resolved settings of every stage
 #   fuzz_route        spoofed-route files (KML, GPX, CSV) and the KML writer round trip
 #   fuzz_hdf5_schema  stage readers given HDF5 files of the wrong schema (see hdf5_schema.hpp)
+#   fuzz_csv          the CSV drive reader: table, numbers, times, sample selection (seeds: csv_seeds/)
 # Part of the one sanitised build (cmake -C cmake/sanitized.cmake; tests/fuzz/run.sh configures it,
 # seeds the corpora and runs each target for FUZZ_SECONDS): the targets link the same sanitised
 # pipeline archive as the sanitised tests, whose parser sources carry libFuzzer's coverage
 # (cmake/fuzz_coverage.cmake), so nothing of the library compiles twice, and the linker takes from
 # the archive only what each target's parser reaches.
-foreach(target npy manifest route hdf5_schema)
+foreach(target npy manifest route hdf5_schema csv)
   add_executable(fuzz_${target} ${target}_fuzz.cpp)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets in the sanitised clang build (build-asan), seeds each corpus from real
 # files (the comma2k19 example segment in data/comma2k19-example, experiments/*.toml, data/routes,
-# tests/data/bad) and runs every target for FUZZ_SECONDS. Fails when a target reports a crash, a
+# tests/data/bad, tests/fuzz/csv_seeds) and runs every target for FUZZ_SECONDS. Fails when a target reports a crash, a
 # timeout (hang), a leak or a sanitizer error; the reproducer is left in
 # $FUZZ_BUILD/findings/<target>/ and becomes a regression test (tests/reliability/fuzz_regression_test.cpp).
 #   FUZZ_SECONDS=60 tests/fuzz/run.sh      every target, 60 s each (make fuzz)
@@ -16,7 +16,7 @@ repo_dir=$(pwd)
 seconds=${FUZZ_SECONDS:-60}
 build_dir=${FUZZ_BUILD:-build-asan}
 jobs=${JOBS:-2}
-targets=${FUZZ_TARGETS:-"npy manifest route hdf5_schema"}
+targets=${FUZZ_TARGETS:-"npy manifest route hdf5_schema csv"}
 seed_option=()
 if [[ -n ${FUZZ_SEED:-} ]]; then seed_option=(-seed="$FUZZ_SEED"); fi
 data_dir=${GNSSGUARD_EXAMPLE_DATA:-$repo_dir/data/comma2k19-example}
@@ -47,6 +47,7 @@ seed_corpus() {
       { printf '\x01'; printf '<gpx><trk><trkseg><trkpt lat="37.4" lon="-122.1"/><trkpt lat="37.5" lon="-122.2"/></trkseg></trk></gpx>'; } > "$dir/track.gpx"
       { printf '\x02'; printf 'name,latitude,longitude\na,37.4,-122.1\nb,37.5,-122.2\n'; } > "$dir/route.csv" ;;
     hdf5_schema) "$build_dir/fuzz_hdf5_schema_seed" "$data_dir" "$dir" ;;
+    csv) cp tests/fuzz/csv_seeds/*.csv "$dir/" ;;
   esac
 }
 

@@ -179,6 +179,48 @@ inline Spoil edit_npy(std::function<void(NpyArray&)> edit) {
   };
 }
 
+/// The small CSV drive of tests/data/bad/manifests/csv_drive.toml in `root`: car.csv, 70 s of a
+/// logger at 20 Hz with its fixes on the 0.1 s grid, and phone.csv at 10 Hz; `spoil` edits their
+/// lines (line 0 is the header, row 1) before they are written.
+using CsvSpoil = std::function<void(std::vector<std::string>& car, std::vector<std::string>& phone)>;
+inline Spoil csv_drive(CsvSpoil spoil) {
+  return [spoil](const fs::path& root) {
+    std::vector<std::string> car = {"t,lat,lon,Speed (km/h),steer,ax"};
+    for (int i = 0; i < 1400; ++i) {
+      car.push_back(std::to_string(1000.0 + i * 0.05) + "," + std::to_string(48.0 + i * 1e-5) + ",11.0," +
+                    std::to_string(36 + i % 3) + ",2.5,0.1");
+    }
+    std::vector<std::string> phone = {"time,yaw rate (deg/s)"};
+    for (int ms = 0; ms < 70000; ms += 100) {
+      const int s = 1000 + ms / 1000;  // 1970-01-01 00:16:40 is 1000 s
+      phone.push_back("1970-01-01T00:" + std::to_string(s / 60) + ":" + (s % 60 < 10 ? "0" : "") +
+                      std::to_string(s % 60) + "." + std::to_string(1000 + ms % 1000).substr(1) + "Z,1.5");
+    }
+    spoil(car, phone);
+    fs::create_directories(root);
+    std::ofstream car_file(root / "car.csv");
+    for (const std::string& line : car) car_file << line << "\n";
+    std::ofstream phone_file(root / "phone.csv");
+    for (const std::string& line : phone) phone_file << line << "\n";
+  };
+}
+/// Replaces the `cell`-th cell of line `line`.
+inline void set_csv_cell(std::vector<std::string>& lines, std::size_t line, std::size_t cell,
+                         const std::string& to) {
+  std::vector<std::string> cells(1);
+  for (char c : lines.at(line)) {
+    if (c == ',') {
+      cells.emplace_back();
+    } else {
+      cells.back() += c;
+    }
+  }
+  cells.at(cell) = to;
+  std::string joined;
+  for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+  lines[line] = joined;
+}
+
 inline const std::vector<BadInputRow>& bad_input_rows() {
   const std::string gnss = "GNSS/live_gnss_ublox";
   const double nan = std::nan("");
@@ -264,6 +306,27 @@ inline const std::vector<BadInputRow>& bad_input_rows() {
      {}, 3, {"cannot open"}, segment_file("CAN/steering_angle", "value")},
     {"BrokenOptionalStream", segment(in_stream("IMU/gyro", "value", truncated(0.3))), "ingest",
      {}, 3, {"truncated"}, segment_file("IMU/gyro", "value")},
+    // CSV drives (ingest format = "csv"): the file, the row and the column, exit 3 and no output.
+    {"CsvMissingColumn", written("csv drive", csv_drive([](auto& car, auto&) {
+       set_csv_cell(car, 0, 4, "steering"); })), "ingest", manifest("csv_drive.toml"), 3,
+     {"row 1: no column \"steer\""}, case_file("csv drive/car.csv")},
+    {"CsvUnknownUnitInHeader", written("csv drive", csv_drive([](auto& car, auto&) {
+       set_csv_cell(car, 0, 3, "Speed (kn)"); })), "ingest", manifest("csv_unknown_header_unit.toml"), 3,
+     {"row 1, column \"Speed (kn)\"", "unknown unit \"kn\""}, case_file("csv drive/car.csv")},
+    {"CsvTimeGoesBackwards", written("csv drive", csv_drive([](auto& car, auto&) {
+       set_csv_cell(car, 299, 0, "1000.5"); })), "ingest", manifest("csv_drive.toml"), 3,
+     {"row 300, column \"t\"", "time goes backwards"}, case_file("csv drive/car.csv")},
+    {"CsvNotANumber", written("csv drive", csv_drive([](auto& car, auto&) {
+       set_csv_cell(car, 199, 3, "fast"); })), "ingest", manifest("csv_drive.toml"), 3,
+     {"row 200, column \"Speed (km/h)\"", "\"fast\" is not a finite number"}, case_file("csv drive/car.csv")},
+    {"CsvPhoneTimeNotIso8601", written("csv drive", csv_drive([](auto&, auto& phone) {
+       set_csv_cell(phone, 12, 0, "1970-01-01 00:16:41.100"); })), "ingest", manifest("csv_drive.toml"), 3,
+     {"row 13, column \"time\"", "is not a time in the iso8601 format"}, case_file("csv drive/phone.csv")},
+    {"CsvManifestUnknownUnit", written("csv drive", csv_drive([](auto&, auto&) {})), "ingest",
+     manifest("csv_unknown_unit.toml"), 2,
+     {"ingest.stream[1].speed.unit (line 21)", "unknown unit \"knots\""}, {}},
+    {"CsvManifestMissingStream", written("csv drive", csv_drive([](auto&, auto&) {})), "ingest",
+     manifest("csv_missing_stream.toml"), 2, {"ingest.stream", "of kind \"steering\", found 0"}, {}},
     // HDF5 inputs: cut short, not HDF5 at all, or the output of another stage.
     {"TruncatedHdf5", copy_of(align_h5, "align.h5", truncated(0.5)), "label",
      {}, 3, {"truncated or corrupted HDF5 file"}, case_file("align.h5")},
