@@ -14,6 +14,7 @@
 #include "ingest/ingest_file.hpp"
 #include "ingest/segment_reader.hpp"
 #include "schema/align_file.hpp"
+#include "signal/interpolate.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -33,16 +34,6 @@ std::map<long long, std::pair<const AlignedSegment*, Eigen::Index>> by_utc_ms(
     for (Eigen::Index i = 0; i < segment.fix_count(); ++i)
       fixes[std::llround(segment.t_utc_s[i] * 1000.0)] = {&segment, i};
   return fixes;
-}
-
-std::vector<AlignedSegment> align_all(const std::vector<SegmentStreams>& segments,
-                                      const AlignOptions& options) {
-  std::vector<AlignedSegment> aligned;
-  for (const SegmentStreams& streams : segments) {
-    AlignedSegmentSummary summary;
-    aligned.push_back(align_segment(streams, options, summary));
-  }
-  return aligned;
 }
 
 TEST(BmwCsv, TheCsvDriveAlignsAsItsComma2k19TreeDoes) {
@@ -117,6 +108,57 @@ TEST(BmwCsv, TheCsvDriveAlignsAsItsComma2k19TreeDoes) {
   EXPECT_EQ(csv_fixes.size(), tree_fixes.size());
   for (const auto& [name, difference] : worst)
     std::cout << "largest difference in " << name << ": " << difference << "\n";
+}
+
+/// The BMW drive's phone stood upright in the dash (its x axis down): its accelerometer, turned by
+/// the mounting estimated from the drive itself, must see the car's forward acceleration that the
+/// logger measured.
+TEST(BmwCsv, ThePhonesEstimatedMountingTurnsItsAccelerometerIntoTheCarsAxes) {
+  const fs::path root = bmw_data();
+  if (!fs::is_regular_file(root / "raw" / "dataset1_phone.csv"))
+    GTEST_SKIP() << "the BMW drive is missing: no " << (root / "raw" / "dataset1_phone.csv").string()
+                 << " (set GNSSGUARD_BMW_DATA)";
+  const Manifest manifest = Manifest::load(fs::path(GNSSGUARD_SOURCE_DIR) / "experiments/bmw-m235i-csv.toml");
+  const IngestOptions logger = IngestOptions::from_manifest(manifest.section("ingest"));
+  const std::string text = R"toml([ingest]
+format = "csv"
+[[ingest.stream]]
+kind = "accelerometer"
+file = "dataset1_phone.csv"
+time = "loggingTime(txt)"
+time_format = "wall_clock"
+mounting = "estimate"
+x = { column = "accelerometerAccelerationX(G)", scale = -1.0 }
+y = { column = "accelerometerAccelerationY(G)", scale = -1.0 }
+z = { column = "accelerometerAccelerationZ(G)", scale = -1.0 }
+)toml";
+  const Manifest phone_manifest = Manifest::parse(text, "phone.toml");
+  ManifestSection phone_section = phone_manifest.section("ingest");
+  CsvDriveSettings phone = logger.csv;
+  for (CsvStreamDefinition& stream : phone.streams) {
+    if (stream.kind == CsvStreamKind::accelerometer)
+      stream = CsvStreamDefinition::from_manifest(phone_section.tables("stream").front());
+  }
+  const auto accelerometer = [](const std::vector<CsvDriveStream>& streams) {
+    for (const CsvDriveStream& stream : streams)
+      if (stream.kind == CsvStreamKind::accelerometer) return stream;
+    return CsvDriveStream{};
+  };
+  const CsvDriveStream car = accelerometer(read_csv_drive_streams(root / "raw", logger.csv));
+  const CsvDriveStream turned = accelerometer(read_csv_drive_streams(root / "raw", phone));
+  // Forward acceleration of both, the logger's at the phone's times; their correlation.
+  const Eigen::VectorXd car_forward =
+      interpolate_linear_sorted(car.t_s, car.value.col(0), turned.t_s).unaryExpr([](double v) {
+        return std::isnan(v) ? 0.0 : v;
+      });
+  const Eigen::VectorXd phone_forward = turned.value.col(0);
+  const auto centred = [](const Eigen::VectorXd& v) { return (v.array() - v.mean()).matrix(); };
+  const double correlation = centred(car_forward).dot(centred(phone_forward)) /
+                             (centred(car_forward).norm() * centred(phone_forward).norm());
+  std::cout << "phone forward against the logger's: correlation " << correlation << ", mean down "
+            << turned.value.col(2).mean() << " m/s^2\n";
+  EXPECT_GT(correlation, 0.8);
+  EXPECT_NEAR(turned.value.col(2).mean(), -9.8, 0.2);  // gravity on the car's down axis
 }
 
 }  // namespace
