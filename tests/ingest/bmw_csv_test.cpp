@@ -1,7 +1,8 @@
 // The BMW M235i drive read from its two CSV files (experiments/bmw-m235i-csv.toml) gives the align.h5
 // that the comma2k19 tree made from them by hand does (experiments/bmw-m235i-comma2k19.toml): the same
 // values on every fix both hold, within 1e-6 deg, 1e-3 m/s, 1e-3 m/s^2 and 1e-3 rad/s. The drive is
-// not in the repository: the test skips without ../shared/data/bmw-m235i (or GNSSGUARD_BMW_DATA).
+// not in the repository: the test skips, saying what is missing, without it beside the source tree
+// (or where GNSSGUARD_BMW_DATA says).
 #include <gtest/gtest.h>
 
 #include <cmath>
