@@ -300,6 +300,76 @@ TEST(CsvDrive, APhoneGyroIsTurnedAndItsDownRateIsTheProjectionOnGravity) {
   EXPECT_NEAR(gyro.value(0, 2), z_radps, 1e-12);  // gravity along the phone's z
 }
 
+/// `old` replaced by `with` in `text` (the first time), for manifest variants.
+std::string replaced(std::string text, const std::string& old, const std::string& with) {
+  const std::size_t at = text.find(old);
+  EXPECT_NE(at, std::string::npos) << old;
+  return at == std::string::npos ? text : text.replace(at, old.size(), with);
+}
+
+TEST(CsvDrive, AGyroOnTheAccelerometersDeviceTakesItsMountingAndWheelSpeedsAreRead) {
+  const SmallDrive drive;
+  std::string text = replaced(drive.manifest, R"(forward = { column = "ax", unit = "g" }
+right = { value = 0.0, unit = "g" }
+down = { value = -1.0, unit = "g" })",
+                              R"(mounting = "given"
+mounting_matrix = [0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+x = { column = "ax", unit = "g" }
+y = { value = 0.0, unit = "g" }
+z = { value = -1.0, unit = "g" })");
+  text = replaced(text,
+                  "mounting = \"given\"\nmounting_rpy_deg = [0.0, 0.0, 90.0]\ngravity = { x = \"gx\", y = "
+                  "\"gy\", z = \"gz\" }",
+                  "mounting = \"accelerometer\"");
+  text += R"toml([[ingest.stream]]
+kind = "wheel_speed"
+file = "car.csv"
+time = "time_s"
+front_left = { column = "Speed (km/h)" }
+front_right = { column = "Speed (km/h)" }
+rear_left = { column = "Speed (km/h)", scale = 1.01 }
+rear_right = { value = 10.0, unit = "m/s" }
+)toml";
+  const std::vector<SegmentStreams> segments = drive.segments(text);
+  // The matrix is yaw 90: the device's x is the car's right, its y the car's backward.
+  EXPECT_NEAR(segments[0].accelerometer.value(0, 0), 0.0, 1e-12);
+  EXPECT_NEAR(segments[0].accelerometer.value(0, 1), 0.980665, 1e-12);
+  EXPECT_NEAR(segments[0].accelerometer.value(0, 2), -9.80665, 1e-12);
+  ASSERT_TRUE(segments[0].gyro.has_value());
+  EXPECT_NEAR(segments[0].gyro->value(0, 0), -0.2, 1e-12);
+  EXPECT_NEAR(segments[0].gyro->value(0, 1), 0.1, 1e-12);
+  EXPECT_NEAR(segments[0].gyro->value(0, 2), 0.3 * std::numbers::pi / 180.0, 1e-12);
+  ASSERT_TRUE(segments[0].wheel_speed.has_value());
+  EXPECT_NEAR(segments[0].wheel_speed->value(0, 2), 1.01 * 36.0 / 3.6, 1e-12);
+  EXPECT_EQ(segments[0].wheel_speed->value(0, 3), 10.0);
+  EXPECT_THROW(drive.options(replaced(text, "[0.0, -1.0, 0.0, 1.0", "[0.0, -1.0, 0.0, 0.5")), ConfigError);
+}
+
+TEST(CsvDrive, MillisecondTimesGiveTheSameSegments) {
+  const SmallDrive drive;
+  const std::vector<SegmentStreams> in_seconds = drive.segments(drive.manifest);
+  {
+    std::ifstream in(drive.dir / "car.csv");
+    std::string line;
+    std::getline(in, line);
+    std::string rewritten = line + "\n";
+    while (std::getline(in, line)) {
+      const std::size_t comma = line.find(',');
+      rewritten += fmt::format("{}", std::llround(std::stod(line.substr(0, comma)) * 1000.0)) +
+                   line.substr(comma) + "\n";
+    }
+    std::ofstream(drive.dir / "car.csv") << rewritten;
+  }
+  std::string text = drive.manifest;
+  for (std::size_t at = text.find("time = \"time_s\"\n"); at != std::string::npos;
+       at = text.find("time = \"time_s\"\n", at + 1))
+    text.insert(at + 16, "time_format = \"milliseconds\"\n");
+  const std::vector<SegmentStreams> in_milliseconds = drive.segments(text);
+  ASSERT_EQ(in_milliseconds.size(), in_seconds.size());
+  EXPECT_EQ(in_milliseconds[1].gnss_ublox.value, in_seconds[1].gnss_ublox.value);
+  EXPECT_EQ(in_milliseconds[1].can_speed.size(), in_seconds[1].can_speed.size());
+}
+
 TEST(CsvDrive, TimeGoingBackwardsNamesTheFileRowAndColumn) {
   const SmallDrive drive;
   {
