@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets in the sanitised clang build (build-asan), seeds each corpus from real
 # files (the comma2k19 example segment in data/comma2k19-example, experiments/*.toml, data/routes,
-# tests/data/bad, tests/fuzz/csv_seeds) and runs every target for FUZZ_SECONDS. Fails when a target reports a crash, a
-# timeout (hang), a leak or a sanitizer error; the reproducer is left in
+# tests/data/bad, tests/fuzz/csv_seeds) and runs every target for FUZZ_SECONDS. Fails when a target
+# reports a crash, a timeout (hang), a leak or a sanitizer error; the reproducer is left in
 # $FUZZ_BUILD/findings/<target>/ and becomes a regression test (tests/reliability/fuzz_regression_test.cpp).
 #   FUZZ_SECONDS=60 tests/fuzz/run.sh      every target, 60 s each (make fuzz)
 #   FUZZ_SECONDS=15 tests/fuzz/run.sh      the CI pass (make test-fuzz)
