@@ -100,7 +100,6 @@ struct FileRows {
   Eigen::VectorXd t_s;
   Eigen::MatrixXd value;    ///< stored units; track-derived columns left 0
   Eigen::MatrixXd gravity;  ///< gyro with gravity columns: the gravity direction, else empty
-  std::vector<std::size_t> rows;
 };
 
 FileRows read_file_rows(const CsvTable& table, const CsvStreamDefinition& stream) {
@@ -142,7 +141,6 @@ FileRows read_file_rows(const CsvTable& table, const CsvStreamDefinition& stream
     }
     for (std::size_t c = 0; c < gravity_cols.size(); ++c)
       out.gravity(i, static_cast<Eigen::Index>(c)) = table.number(row, gravity_cols[c]);
-    out.rows.push_back(row);
   }
   return out;
 }

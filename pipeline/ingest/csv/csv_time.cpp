@@ -3,8 +3,6 @@
 
 #include <cctype>
 
-#include "core/error.hpp"
-
 namespace gnssguard {
 namespace {
 
@@ -47,13 +45,6 @@ int days_in_month(int year, int month) {
 const std::vector<std::string>& time_format_names() {
   static const std::vector<std::string> kNames = {"seconds", "milliseconds", "iso8601", "wall_clock"};
   return kNames;
-}
-
-TimeFormat time_format_from_name(const std::string& name) {
-  const auto& names = time_format_names();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<TimeFormat>(i);
-  throw ConfigError("", "time format", "unknown time format \"" + name + "\"");
 }
 
 std::optional<double> parse_utc_seconds(std::string_view cell, TimeFormat format) {

@@ -18,7 +18,6 @@ enum class TimeFormat {
 
 /// The manifest names, in TimeFormat order: "seconds", "milliseconds", "iso8601", "wall_clock".
 const std::vector<std::string>& time_format_names();
-TimeFormat time_format_from_name(const std::string& name);
 
 /// Seconds since 1970-01-01 UTC of a wall-clock or ISO-8601 cell; nullopt when the cell is not one.
 /// Fractions of a second to any number of digits; the calendar is checked (no 31 April).
