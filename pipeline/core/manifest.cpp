@@ -228,7 +228,16 @@ std::string ManifestSection::canonical_text() const {
 
 Manifest Manifest::load(const std::filesystem::path& path) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::directory) {
+    throw ConfigError(path.string(), "", "cannot read manifest: it is a folder, not a TOML file");
+  }
+  if (std::filesystem::exists(status) && status.type() != std::filesystem::file_type::regular) {
+    // A pipe would be read once and gone (a re-run could not compare settings); a device may never end.
+    throw ConfigError(path.string(), "",
+                      "cannot read manifest: not a regular file (a pipe, socket or device)");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
     throw ConfigError(path.string(), "", "cannot open manifest (no such file)");
   }
   try {

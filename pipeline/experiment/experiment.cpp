@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <functional>
 
+#include "core/content_listing.hpp"
 #include "core/error.hpp"
+#include "core/path_within.hpp"
 #include "io/provenance_attributes.hpp"
 
 namespace gnssguard {
@@ -47,10 +49,18 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
 
 void ExperimentSettings::validate() const {
   const std::string manifest = manifest_path.string();
-  if (name.empty() || name.find('/') != std::string::npos) {
-    throw ConfigError(manifest, "experiment.name", "must be a non-empty name without '/'");
+  // The name is a folder under --out: "." or ".." would put the outputs in <out>/ itself or above it.
+  if (name.empty() || name == "." || name == ".." || name.find_first_of("/\\") != std::string::npos ||
+      name.find('\0') != std::string::npos) {
+    throw ConfigError(
+        manifest, "experiment.name",
+        fmt::format("\"{}\" is not a plain folder name (non-empty, not . or .., no '/')", name));
   }
   const auto& names = all_stage_names();
+  if (stages.empty()) {
+    throw ConfigError(manifest, "experiment.stages",
+                      fmt::format("lists no stage; give at least one of {}", fmt::join(names, ", ")));
+  }
   for (std::size_t i = 1; i < stages.size(); ++i) {
     if (std::find(names.begin(), names.end(), stages[i]) <=
         std::find(names.begin(), names.end(), stages[i - 1])) {
@@ -117,6 +127,24 @@ std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const
   return plans;
 }
 
+void check_outputs_outside_data(const ExperimentSettings& settings, const std::vector<StagePlan>& plans) {
+  for (const StagePlan& reader : plans) {
+    const StageRow& row = stage_row(reader.stage);
+    for (std::size_t i = 0; i < row.inputs.size() && i < reader.inputs.size(); ++i) {
+      if (!row.inputs[i].from_data_root) continue;
+      const std::filesystem::path& data = reader.inputs[i].path;
+      for (const StagePlan& writer : plans) {
+        if (writer.output == data || !path_within(writer.output, data)) continue;
+        throw ConfigError(
+            settings.manifest_path.string(), "--out",
+            fmt::format("{}'s output {} lies inside the data folder {} that {} reads: each run would change "
+                        "the data and nothing would stay up to date; put --out and --reports outside it",
+                        writer.stage, writer.output.string(), data.string(), reader.stage));
+      }
+    }
+  }
+}
+
 std::vector<std::string> stage_command_line(const StagePlan& plan, const std::filesystem::path& manifest_path,
                                             std::uint64_t seed, int threads) {
   std::vector<std::string> arguments = {
@@ -137,7 +165,10 @@ bool stage_up_to_date(const StagePlan& plan, const Manifest& manifest, std::uint
   if (!std::filesystem::exists(plan.provenance_file(), error)) return false;
   try {
     const Provenance recorded = read_provenance(plan.provenance_file());
-    return recorded.same_origin(expected_provenance(plan.stage, &manifest, seed, plan.input_paths()));
+    if (!recorded.same_origin(expected_provenance(plan.stage, &manifest, seed, plan.input_paths())))
+      return false;
+    // The provenance says how the output was made; the content record says it still holds that.
+    return content_record_matches(plan.output, stage_row(plan.stage).output_is_folder);
   } catch (const Error&) {
     return false;  // unreadable or foreign: not up to date, the stage will overwrite it
   }
