@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 
+#include "core/content_listing.hpp"
 #include "core/error.hpp"
 #include "core/manifest.hpp"
 #include "core/manifest_paths.hpp"
@@ -52,43 +53,10 @@ Provenance make_provenance(const std::string& stage, const std::string& settings
   return provenance;
 }
 
-namespace {
-
-// One folder at a time, its entries sorted by name, so memory stays at the largest folder's listing
-// however many segments lie below (a whole listing of comma2k19 is 40 000 files). Paths are hashed
-// relative to the root, built up on the way down (std::filesystem::relative would canonicalise
-// both paths, with system calls, for every file).
-void hash_folder_listing(const std::filesystem::path& folder, const std::filesystem::path& relative_folder,
-                         Sha256& hash) {
-  std::error_code error;
-  std::vector<std::filesystem::directory_entry> entries;
-  for (auto it = std::filesystem::directory_iterator(folder, error);
-       !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
-    entries.push_back(*it);
-  }
-  std::sort(entries.begin(), entries.end(),
-            [](const auto& a, const auto& b) { return a.path().filename() < b.path().filename(); });
-  for (const auto& entry : entries) {
-    const std::filesystem::path relative_path = relative_folder / entry.path().filename();
-    if (entry.is_directory(error) && !entry.is_symlink(error)) {  // as before: no loops through links
-      hash_folder_listing(entry.path(), relative_path, hash);
-    } else if (entry.is_regular_file(error)) {
-      const auto modified = std::filesystem::last_write_time(entry.path(), error).time_since_epoch();
-      hash.update(fmt::format("{}\t{}\t{}\n", relative_path.string(), entry.file_size(error),
-                              std::chrono::duration_cast<std::chrono::nanoseconds>(modified).count()));
-    }
-  }
-}
-
-}  // namespace
-
 std::string fingerprint_input(const std::filesystem::path& path) {
   std::error_code error;
-  if (std::filesystem::is_directory(path, error)) {
-    Sha256 hash;
-    hash_folder_listing(path, {}, hash);
-    return hash.hex();
-  }
+  // By content, not mtime: an edit that keeps size and modification time must still count.
+  if (std::filesystem::is_directory(path, error)) return sha256_hex(content_listing(path));
   if (!std::filesystem::exists(path, error)) return "missing";
   return sha256_file(path);
 }

@@ -41,9 +41,9 @@ Provenance make_provenance(const std::string& stage, const std::string& settings
 std::string tool_version();
 std::string tool_git_commit();
 
-/// SHA-256 of a file's bytes; for a folder, of its listing (relative path, size and modification
-/// time of every file below it), so a 100 GB dataset is fingerprinted without reading it; "missing"
-/// for a path that does not exist.
+/// SHA-256 of a file's bytes; for a folder, of its content listing (relative path, size and SHA-256
+/// of every file below it, core/content_listing.hpp), which reads every byte (docs/reliability.md
+/// gives the cost at comma2k19 size); "missing" for a path that does not exist.
 std::string fingerprint_input(const std::filesystem::path& path);
 
 /// The settings a stage's output depends on: its own manifest table (canonical TOML), plus the

@@ -74,13 +74,18 @@ struct RunLayout {
 /// stage that writes it (a file no listed stage writes is expected in <run_dir>/).
 std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const RunLayout& layout = {});
 
+/// A ConfigError (exit 2) when a stage's output would land inside a data folder another stage reads
+/// (--out or --reports inside the data root): the data's fingerprint would change with every run.
+void check_outputs_outside_data(const ExperimentSettings& settings, const std::vector<StagePlan>& plans);
+
 /// The stage's command line for `plan` (without the program): --manifest, --seed, --threads, --out
 /// and --<role> PATH per input. The driver, the sweep driver and any other executor call stages
 /// with it, so a stage runs the same wherever it runs.
 std::vector<std::string> stage_command_line(const StagePlan& plan, const std::filesystem::path& manifest_path,
                                             std::uint64_t seed, int threads);
 
-/// True when `plan`'s output exists and its recorded provenance equals the expected one.
+/// True when `plan`'s output exists, its recorded provenance equals the expected one and its content
+/// record (core/content_listing.hpp) still matches what it holds.
 bool stage_up_to_date(const StagePlan& plan, const Manifest& manifest, std::uint64_t seed);
 
 }  // namespace gnssguard

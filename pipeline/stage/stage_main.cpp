@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "core/content_listing.hpp"
 #include "core/error.hpp"
 #include "io/atomic_output.hpp"
 #include "stage/stage_commands.hpp"
@@ -74,6 +75,19 @@ void settle_inputs(const StageRow& row, const CLI::App& app, StageArguments& arg
   }
 }
 
+/// After a stage's run ends well: the listing of what its output holds, beside it (or inside a folder
+/// output), so the driver can tell an output edited, truncated or emptied since from one it may reuse.
+/// Only where the stage wrote its provenance file (not for synth --calibrate, say).
+void record_output_contents(const StageRow& row, const StageArguments& arguments) {
+  if (arguments.output.empty()) return;
+  const std::filesystem::path provenance_file =
+      row.output_is_folder ? arguments.output / (row.name + ".h5") : arguments.output;
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(provenance_file, error)) return;
+  write_text_file_atomically(content_record_path(arguments.output, row.output_is_folder),
+                             content_listing(arguments.output), "the output's content record");
+}
+
 }  // namespace
 
 int report_current_exception(const std::string& program) {
@@ -131,6 +145,7 @@ int stage_main(const std::string& stage, int argc, char** argv) {
   try {
     settle_inputs(row, app, arguments);
     const std::string summary = row.run(arguments, app);
+    record_output_contents(row, arguments);
     if (!summary.empty()) std::cout << summary << "\n";
     return kExitOk;
   } catch (...) {
