@@ -85,6 +85,8 @@ int run_command(int argc, char** argv) {
   app.add_flag("--dry-run", options.dry_run,
                "Print what would run (for a sweep: every run, its id and stages)");
   app.add_option("--threads,-j", options.threads, "OpenMP threads per stage")->check(CLI::Range(1, 64));
+  app.add_flag("--wait-lock", options.wait_lock,
+               "If another run holds <out>/<experiment>/ (its lock file), wait for it instead of refusing");
   add_slurm_options(app, options);
   if (const std::optional<int> exit_code = parse(app, argc, argv, options, seed, seed_option))
     return *exit_code;

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,9 +12,11 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 
 #include "core/error.hpp"
+#include "experiment/run_lock.hpp"
 #include "experiment/slurm_executor.hpp"
 #include "experiment/stage_settings_check.hpp"
 #include "experiment/sweep.hpp"
@@ -29,27 +32,76 @@ std::filesystem::path executable_dir() {
   return error ? std::filesystem::current_path() : self.parent_path();
 }
 
-int run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments) {
+namespace {
+
+/// Blocks SIGINT and SIGTERM (unless the driver ignores them, as a shell's background job does)
+/// and SIGCHLD for the life of the object, so they wait to be taken by sigtimedwait rather than
+/// kill the driver or run a handler: no handler, so no global state.
+class BlockedSignals {
+ public:
+  BlockedSignals() {
+    sigemptyset(&watched_);
+    for (int signal_number : {SIGINT, SIGTERM}) {
+      struct sigaction current {};
+      if (sigaction(signal_number, nullptr, &current) == 0 && current.sa_handler != SIG_IGN)
+        sigaddset(&watched_, signal_number);
+    }
+    sigaddset(&watched_, SIGCHLD);
+    pthread_sigmask(SIG_BLOCK, &watched_, &previous_);
+  }
+  ~BlockedSignals() { pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  BlockedSignals(const BlockedSignals&) = delete;
+  BlockedSignals& operator=(const BlockedSignals&) = delete;
+
+  const sigset_t& watched() const { return watched_; }
+  const sigset_t& previous() const { return previous_; }
+
+ private:
+  sigset_t watched_;
+  sigset_t previous_;
+};
+
+}  // namespace
+
+ProgramExit run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments) {
   std::vector<std::string> storage = {program.string()};
   storage.insert(storage.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
   for (auto& argument : storage) argv.push_back(argument.data());
   argv.push_back(nullptr);
+  const BlockedSignals signals;
+  // The stage gets the signal mask the driver had before, so it is interruptible as when run by
+  // hand. It stays in the driver's process group: a signal to the group (Ctrl-C, a CI job's
+  // SIGKILL) still reaches it directly, and one to the driver alone is passed on below.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+  posix_spawnattr_setsigmask(&attributes, &signals.previous());
   pid_t pid = 0;
-  if (posix_spawn(&pid, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-    throw DataError(program.string(), "", "cannot start the stage executable");
-  }
+  const int spawned = posix_spawn(&pid, program.c_str(), nullptr, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
+  if (spawned != 0) throw DataError(program.string(), "", "cannot start the stage executable");
+  ProgramExit result;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    // A signal arriving while we wait is the one reason to wait again; anything else (ECHILD when
-    // SIGCHLD is ignored, say) will fail the same way forever.
-    if (errno != EINTR) {
+  for (;;) {
+    const pid_t ended = waitpid(pid, &status, WNOHANG);
+    if (ended == pid) break;
+    // ECHILD when SIGCHLD is ignored (the kernel reaps the child itself) fails the same way forever.
+    if (ended < 0 && errno != EINTR) {
       throw DataError(program.string(), "",
                       fmt::format("cannot wait for the stage: {}", std::strerror(errno)));
     }
+    // SIGCHLD wakes this at once when the stage ends; the timeout is a safety net only.
+    const timespec timeout{0, 200'000'000};
+    const int signal_number = sigtimedwait(&signals.watched(), nullptr, &timeout);
+    if (signal_number == SIGINT || signal_number == SIGTERM) {
+      if (result.forwarded_signal == 0) result.forwarded_signal = signal_number;
+      kill(pid, signal_number);  // a stage starts no processes of its own
+    }
   }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  result.exit_code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return result;
 }
 
 const std::map<std::string, Executor>& executor_names() {
@@ -67,6 +119,15 @@ std::size_t stage_position(const std::vector<std::string>& stages, const std::st
   throw ConfigError(
       manifest, flag,
       fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
+}
+
+/// The line a run writes into its lock file, for the message of a second run into the same folder.
+std::string run_holder(const DriverOptions& options, const ExperimentSettings& settings) {
+  const std::time_t now = std::time(nullptr);
+  char started[32] = {};
+  std::strftime(started, sizeof(started), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return fmt::format("pid {}, seed {}, gnssguard run {}, started {}", getpid(), settings.seed,
+                     options.manifest.string(), started);
 }
 
 }  // namespace
@@ -102,8 +163,13 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest,
   }
   std::cout << fmt::format("{}: running\n", tag) << std::flush;
   const auto start = std::chrono::steady_clock::now();
-  const int exit_code = run_program(program, arguments);
+  const ProgramExit ended = run_program(program, arguments);
+  const int exit_code = ended.exit_code;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (ended.forwarded_signal != 0) {
+    throw RunInterrupted(manifest_path.string(), fmt::format("{} (output {})", tag, plan.output.string()),
+                         ended.forwarded_signal, exit_code);
+  }
   if (exit_code != 0) {
     throw StageFailed(manifest_path.string(), plan.stage, exit_code, seconds);
   }
@@ -121,15 +187,20 @@ std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
     write_sweep_table_from_records(options, manifest, *sweep);
     return {};
   }
+  const ExperimentSettings settings = read_experiment(manifest, options.overrides);
+  const std::vector<StagePlan> plans = plan_experiment(settings);
+  check_outputs_outside_data(settings, plans);
   if (options.executor == Executor::slurm) {
     submit_to_slurm(options, manifest);
     return {};
   }
+  // A dry run writes nothing, so it needs no lock (and may look at a folder a run is using).
+  std::optional<RunLock> lock;
+  if (!options.dry_run) lock.emplace(settings.run_dir(), run_holder(options, settings), options.wait_lock,
+                                     options.manifest.string());
   if (const std::optional<SweepSpec> sweep = read_sweep(manifest))
     return run_sweep(options, manifest, *sweep);
-  const ExperimentSettings settings = read_experiment(manifest, options.overrides);
   check_experiment_settings(manifest, settings);  // every stage's settings before the first stage runs
-  const std::vector<StagePlan> plans = plan_experiment(settings);
   const auto [first, last] = stage_window(settings.stages, options);
 
   std::cout << fmt::format("experiment {} (seed {}): {} -> {}\n", settings.name, settings.seed,

@@ -39,6 +39,7 @@ struct DriverOptions {
   SlurmOverrides slurm;     ///< --slurm-* and --max-parallel, over [experiment.slurm]
   bool wait = false;        ///< slurm: block until the jobs end, print progress, fail on a failed job
   bool table_only = false;  ///< sweep: only write sweep.csv/.h5 from the runs' outputs (the Slurm table job)
+  bool wait_lock = false;   ///< another run holds the experiment folder: wait for it instead of refusing
 };
 
 struct StageOutcome {
@@ -64,9 +65,16 @@ StageOutcome run_stage(const StagePlan& plan, const Manifest& manifest,
                        const std::filesystem::path& manifest_path, std::uint64_t seed,
                        const DriverOptions& options, const std::string& tag);
 
-/// Runs `program` with `arguments`, inheriting stdout/stderr; returns its exit code (128+signal if
-/// killed). Waiting is retried after EINTR only; any other waitpid failure is a DataError.
-int run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments);
+/// How a stage program ended.
+struct ProgramExit {
+  int exit_code = 0;         ///< its own, or 128 + signal if killed
+  int forwarded_signal = 0;  ///< SIGINT or SIGTERM the driver received and passed on to it, else 0
+};
+
+/// Runs `program` with `arguments`, inheriting stdout/stderr and the process group, and waits for
+/// it. SIGINT and SIGTERM to the driver meanwhile are passed on to it (and recorded), so the stage
+/// never outlives the driver. A waitpid failure other than EINTR is a DataError.
+ProgramExit run_program(const std::filesystem::path& program, const std::vector<std::string>& arguments);
 
 /// The folder holding the running executable (to find sibling stage executables).
 std::filesystem::path executable_dir();

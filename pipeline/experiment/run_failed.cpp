@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <string.h>
+
 #include <utility>
 
 namespace gnssguard {
@@ -14,6 +16,18 @@ StageFailed::StageFailed(const std::string& manifest, const std::string& stage, 
     : RunFailed(manifest, stage,
                 fmt::format("stage failed (exit {}) after {:.1f} s; its error is above", exit_code, seconds),
                 exit_code) {}
+
+RunInterrupted::RunInterrupted(const std::string& manifest, const std::string& running, int signal_number,
+                               int stage_exit_code)
+    : RunFailed(manifest, running,
+                stage_exit_code == 0
+                    ? fmt::format("interrupted by SIG{} as this stage finished (its output is complete); "
+                                  "no further stage was started",
+                                  sigabbrev_np(signal_number))
+                    : fmt::format("interrupted by SIG{} while this stage ran; passed on to it, it stopped "
+                                  "(exit {}) and committed nothing",
+                                  sigabbrev_np(signal_number), stage_exit_code),
+                128 + signal_number) {}
 
 JobsFailed::JobsFailed(const std::string& manifest, std::size_t failed, std::size_t total, int exit_code)
     : RunFailed(manifest, "--wait",

@@ -26,6 +26,16 @@ class StageFailed : public RunFailed {
   StageFailed(const std::string& manifest, const std::string& stage, int exit_code, double seconds);
 };
 
+/// SIGINT or SIGTERM reached the driver while a stage ran: it was passed on to the stage, which
+/// stopped without committing, and the run ends with 128 + the signal (130, 143). Not a StageFailed,
+/// so a sweep stops here instead of going on with its next run.
+class RunInterrupted : public RunFailed {
+ public:
+  /// `running` says which stage of which run ("[6/9] evaluate of experiment paper (seed 2)").
+  RunInterrupted(const std::string& manifest, const std::string& running, int signal_number,
+                 int stage_exit_code);
+};
+
 /// Jobs that failed under --wait; the exit code is the first failed stage's.
 class JobsFailed : public RunFailed {
  public:
