@@ -2,6 +2,7 @@
 // against a real segment, and writes a road branch as KML.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -57,6 +58,33 @@ synth::SynthOptions synth_options(const StageArguments& arguments, const CLI::Ap
   return options;
 }
 
+// Measured on experiments/paper.toml's tree: 15.5 MB for 16 one-minute segments, 0.97 MB a minute;
+// a quarter more as margin for profiles with more sensors (docs/reliability.md, fault battery).
+constexpr double kSynthBytesPerSegmentMinute = 1.25e6;
+
+/// Refuses, before writing anything, a tree larger than the free space of the filesystem it goes on
+/// (`segments = 100000` is about 100 GB): a DataError naming the folder, the bytes needed and free.
+void check_free_space(const synth::SynthOptions& options) {
+  const double needed_bytes =
+      kSynthBytesPerSegmentMinute * options.total_segments() * (options.duration_s / 60.0);
+  std::filesystem::path existing = std::filesystem::absolute(options.output_dir);
+  std::error_code error;
+  while (!std::filesystem::exists(existing, error) && existing.has_parent_path() &&
+         existing.parent_path() != existing) {
+    existing = existing.parent_path();
+  }
+  struct statvfs filesystem {};
+  if (statvfs(existing.c_str(), &filesystem) != 0) return;  // no answer: the writers still fail cleanly
+  const double free_bytes =
+      static_cast<double>(filesystem.f_bavail) * static_cast<double>(filesystem.f_frsize);
+  if (needed_bytes > free_bytes) {
+    throw DataError(options.output_dir.string(), "synth.segments",
+                    fmt::format("{} segments need about {:.1f} MB, but {} has {:.1f} MB free",
+                                options.total_segments(), needed_bytes / 1e6, existing.string(),
+                                free_bytes / 1e6));
+  }
+}
+
 }  // namespace
 
 void check_synth_settings(ManifestSection& section, std::uint64_t) {
@@ -82,6 +110,7 @@ std::string run_synth_stage(const StageArguments& arguments, const CLI::App& app
   const std::filesystem::path provenance_file = options.output_dir / "synth.h5";
   if (std::filesystem::exists(provenance_file)) options.overwrite = true;
   const StageContext context = make_stage_context(arguments);
+  check_free_space(options);
   if (isatty(STDERR_FILENO)) {
     options.progress = [](int done, int total) {
       std::cerr << fmt::format("\rsynth: {}/{} segments", done, total) << (done == total ? "\n" : "")

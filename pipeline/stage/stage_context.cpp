@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/path_within.hpp"
 #include "stage/stage_registry.hpp"
 
 namespace gnssguard {
@@ -53,6 +54,16 @@ StageContext make_stage_context(const StageArguments& arguments,
     fingerprinted.push_back(path);
   }
   if (context.output.empty()) throw ConfigError("", "--out", "no output given");
+  // Writing over an input destroys it; writing inside a data folder changes the folder's fingerprint,
+  // so the output could never be up to date.
+  for (const auto& [role, path] : context.inputs) {
+    if (path_within(context.output, path)) {
+      throw ConfigError(context.output.string(), "--out",
+                        fmt::format("is {} the input --{} ({}); give an output outside the inputs",
+                                    std::filesystem::is_directory(path) ? "inside" : "the same file as", role,
+                                    path.string()));
+    }
+  }
   if (!arguments.manifest.empty()) {
     context.manifest = Manifest::load(arguments.manifest);
     context.seed = static_cast<std::uint64_t>(context.manifest->section("experiment").integer("seed", 1, 0));
