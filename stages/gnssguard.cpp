@@ -129,7 +129,7 @@ void print_usage() {
          "beyond)\n\n"
          "Usage:\n"
          "  gnssguard run MANIFEST [--data-root DIR] [--out DIR] [--reports DIR] [--from S] [--until S] "
-         "[--force] [--dry-run] [--threads N]\n"
+         "[--force] [--dry-run] [--threads N] [--wait-lock]\n"
          "      [--executor slurm [--slurm-partition P] [--slurm-time T] [--slurm-cpus N] [--slurm-mem M] "
          "[--slurm-account A]\n"
          "       [--max-parallel N] [--wait]]    an experiment, or every run of a sweep ([sweep] in the "
