@@ -12,7 +12,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <ctime>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -121,15 +120,6 @@ std::size_t stage_position(const std::vector<std::string>& stages, const std::st
       fmt::format("\"{}\" is not a stage of this experiment ({})", stage, fmt::join(stages, ", ")));
 }
 
-/// The line a run writes into its lock file, for the message of a second run into the same folder.
-std::string run_holder(const DriverOptions& options, const ExperimentSettings& settings) {
-  const std::time_t now = std::time(nullptr);
-  char started[32] = {};
-  std::strftime(started, sizeof(started), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return fmt::format("pid {}, seed {}, gnssguard run {}, started {}", getpid(), settings.seed,
-                     options.manifest.string(), started);
-}
-
 }  // namespace
 
 std::pair<std::size_t, std::size_t> stage_window(const std::vector<std::string>& stages,
@@ -194,13 +184,14 @@ std::vector<StageOutcome> run_experiment(const DriverOptions& options) {
     submit_to_slurm(options, manifest);
     return {};
   }
-  // A dry run writes nothing, so it needs no lock (and may look at a folder a run is using).
-  std::optional<RunLock> lock;
-  if (!options.dry_run) lock.emplace(settings.run_dir(), run_holder(options, settings), options.wait_lock,
-                                     options.manifest.string());
   if (const std::optional<SweepSpec> sweep = read_sweep(manifest))
-    return run_sweep(options, manifest, *sweep);
+    return run_sweep(options, manifest, *sweep);  // which takes the lock once its plan is checked
   check_experiment_settings(manifest, settings);  // every stage's settings before the first stage runs
+  // After the checks, so a refused manifest leaves no folder behind; a dry run writes nothing, so it
+  // needs no lock (and may look at a folder a run is using).
+  std::optional<RunLock> lock;
+  if (!options.dry_run)
+    lock.emplace(settings.run_dir(), options.manifest.string(), settings.seed, options.wait_lock);
   const auto [first, last] = stage_window(settings.stages, options);
 
   std::cout << fmt::format("experiment {} (seed {}): {} -> {}\n", settings.name, settings.seed,

@@ -8,6 +8,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -29,8 +30,8 @@ std::filesystem::path RunLock::lock_file(const std::filesystem::path& run_dir) {
   return run_dir / ".gnssguard-run.lock";
 }
 
-RunLock::RunLock(const std::filesystem::path& run_dir, const std::string& holder, bool wait,
-                 const std::string& manifest) {
+RunLock::RunLock(const std::filesystem::path& run_dir, const std::string& manifest, std::uint64_t seed,
+                 bool wait) {
   const std::filesystem::path file = lock_file(run_dir);
   std::error_code error;
   std::filesystem::create_directories(run_dir, error);
@@ -63,7 +64,11 @@ RunLock::RunLock(const std::filesystem::path& run_dir, const std::string& holder
     fd_ = -1;
     throw DataError(file.string(), "", fmt::format("cannot lock the run folder: {}", std::strerror(reason)));
   }
-  const std::string line = holder + "\n";
+  const std::time_t now = std::time(nullptr);
+  char started[32] = {};
+  std::strftime(started, sizeof(started), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  const std::string line =
+      fmt::format("pid {}, seed {}, gnssguard run {}, started {}\n", getpid(), seed, manifest, started);
   // Best effort: without the line the lock still holds; a second run's message cannot name this one.
   if (ftruncate(fd_, 0) == 0) (void)!pwrite(fd_, line.data(), line.size(), 0);
 }

@@ -2,6 +2,7 @@
 // the same outputs (the later files winning, the earlier run reporting results that are gone).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -14,10 +15,10 @@ namespace gnssguard {
 /// the old one.
 class RunLock {
  public:
-  /// Takes the lock. When another run holds it: with `wait`, blocks until it is released; without,
-  /// a ConfigError (exit 2) naming the lock file and the holder's line.
-  RunLock(const std::filesystem::path& run_dir, const std::string& holder, bool wait,
-          const std::string& manifest);
+  /// Takes the lock for a `gnssguard run` of `manifest` with `seed` (both written into the holder's
+  /// line with the pid and the time). When another run holds it: with `wait`, blocks until it is
+  /// released; without, a ConfigError (exit 2) naming the folder and the holder's line.
+  RunLock(const std::filesystem::path& run_dir, const std::string& manifest, std::uint64_t seed, bool wait);
   ~RunLock();
   RunLock(const RunLock&) = delete;
   RunLock& operator=(const RunLock&) = delete;

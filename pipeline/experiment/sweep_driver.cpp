@@ -6,8 +6,10 @@
 
 #include <algorithm>
 #include <iostream>
+#include <optional>
 
 #include "core/error.hpp"
+#include "experiment/run_lock.hpp"
 #include "experiment/sweep_plan.hpp"
 #include "experiment/sweep_summary.hpp"
 #include "io/atomic_output.hpp"
@@ -117,6 +119,12 @@ std::vector<std::string> write_sweep_table(const SweepPlan& sweep, const SweepSp
 std::vector<StageOutcome> run_sweep(const DriverOptions& options, const Manifest& manifest,
                                     const SweepSpec& spec) {
   const SweepPlan sweep = plan_sweep(options, manifest, spec);
+  // Once the plan (every run's settings) is checked, so a refused sweep leaves no folder behind. Each
+  // stage is checked for being up to date again when its turn comes, so a plan made before waiting
+  // for the lock is not trusted.
+  std::optional<RunLock> lock;
+  if (!options.dry_run)
+    lock.emplace(sweep.settings.run_dir(), options.manifest.string(), sweep.settings.seed, options.wait_lock);
   print_sweep_header(sweep, spec, options);
   std::vector<StageOutcome> outcomes;
   run_shared_stages(sweep, options, outcomes);

@@ -327,6 +327,7 @@ inline StageRun make_bad_input_run(const BadInputRow& row, const fs::path& folde
     if (row.stage == "ingest") return ingest;
     if (run_tool(ingest.tool, ingest.arguments).exit_code != 0) return ingest;  // fails the case
     fs::rename(ingest.output, folder / input.name);
+    fs::remove(ingest.output.string() + ".sha256");  // its content record stays where it was written
     return stage_run(row.stage, folder / input.name, folder, manifest);
   }
   if (input.name.empty()) return stage_run(row.stage, good.*input.good, folder, manifest);
