@@ -2,7 +2,6 @@
 #include "experiment/run_failed.hpp"
 
 #include <fmt/format.h>
-
 #include <string.h>
 
 #include <utility>

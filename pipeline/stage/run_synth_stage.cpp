@@ -78,10 +78,10 @@ void check_free_space(const synth::SynthOptions& options) {
   const double free_bytes =
       static_cast<double>(filesystem.f_bavail) * static_cast<double>(filesystem.f_frsize);
   if (needed_bytes > free_bytes) {
-    throw DataError(options.output_dir.string(), "synth.segments",
-                    fmt::format("{} segments need about {:.1f} MB, but {} has {:.1f} MB free",
-                                options.total_segments(), needed_bytes / 1e6, existing.string(),
-                                free_bytes / 1e6));
+    throw DataError(
+        options.output_dir.string(), "synth.segments",
+        fmt::format("{} segments need about {:.1f} MB, but {} has {:.1f} MB free", options.total_segments(),
+                    needed_bytes / 1e6, existing.string(), free_bytes / 1e6));
   }
 }
 

@@ -93,16 +93,16 @@ TEST(DriverFaults, StageOutputOnOrInsideItsInputIsRefused) {
   ScratchDir dir("driver-faults");
   copy_real_segment(dir / "data/route/0");
   // Inside the data folder it reads: ingest.h5 would change the folder's own fingerprint.
-  CommandResult result = run_tool("gnssguard-ingest", {"--data", (dir / "data").string(), "--out",
-                                                       (dir / "data/ingest.h5").string()});
+  CommandResult result = run_tool(
+      "gnssguard-ingest", {"--data", (dir / "data").string(), "--out", (dir / "data/ingest.h5").string()});
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("--out"), std::string::npos) << result.output;
   EXPECT_FALSE(fs::exists(dir / "data/ingest.h5"));
   // The very file it reads.
-  ASSERT_EQ(run_tool("gnssguard-ingest", {"--data", (dir / "data").string(), "--out",
-                                          (dir / "ingest.h5").string()})
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_tool("gnssguard-ingest", {"--data", (dir / "data").string(), "--out", (dir / "ingest.h5").string()})
+          .exit_code,
+      0);
   const std::string before = content_listing(dir / "ingest.h5");
   result = run_tool("gnssguard-align",
                     {"--ingest", (dir / "ingest.h5").string(), "--out", (dir / "ingest.h5").string()});
@@ -234,16 +234,16 @@ void signal_to_the_driver_stops_its_stage(int signal_number, int expected_exit, 
   const fs::path manifest =
       write_manifest(dir.path(), "[experiment]\nname = \"sig\"\nstages = [\"ingest\"]\n");
   const fs::path log = dir / "driver.log";
-  DriverAlone driver({"run", manifest.string(), "--data-root", (dir / "data").string(), "--out",
-                      (dir / "runs").string()},
-                     log);
+  DriverAlone driver(
+      {"run", manifest.string(), "--data-root", (dir / "data").string(), "--out", (dir / "runs").string()},
+      log);
   ASSERT_GT(driver.pid(), 0);
   const auto start = std::chrono::steady_clock::now();
   bool writing = false;
   while (!writing && seconds_since(start) < 60.0) {
     std::error_code error;
-    for (auto it = fs::directory_iterator(dir / "runs/sig", error);
-         !error && it != fs::directory_iterator(); it.increment(error))
+    for (auto it = fs::directory_iterator(dir / "runs/sig", error); !error && it != fs::directory_iterator();
+         it.increment(error))
       writing |= it->path().string().find(".partial") != std::string::npos;
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -283,8 +283,8 @@ TEST(DriverFaults, FolderFingerprintSeesASameSizeEditWithItsMtimeRestored) {
 
 /// Runs `manifest` into dir/runs and dir/reports; returns the driver's output.
 std::string run_into(const ScratchDir& dir, const fs::path& manifest) {
-  const CommandResult result = gnssguard({"run", manifest.string(), "--out", (dir / "runs").string(),
-                                          "--reports", (dir / "reports").string()});
+  const CommandResult result = gnssguard(
+      {"run", manifest.string(), "--out", (dir / "runs").string(), "--reports", (dir / "reports").string()});
   EXPECT_EQ(result.exit_code, 0) << result.output;
   return result.output;
 }
