@@ -1,14 +1,14 @@
 // Writing gnssguard's HDF5 outputs: datasets with units and column names, written at the output's
 // partial name (io/atomic_output.hpp) and renamed into place by commit(), so an interrupted stage
-// never leaves a finished-looking file.
+// never leaves a finished-looking file. A failed write (a full disk, a file-size limit) is one
+// DataError naming the output and the dataset, and the partial file goes.
 #pragma once
 
-#include <H5Cpp.h>
+#include <hdf5.h>
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,7 +28,9 @@ class Hdf5Writer {
   /// Creates the partial file of `final_path` (and its folder); nothing appears at final_path until
   /// commit(). The partial files of killed writers of the same output are removed.
   explicit Hdf5Writer(std::filesystem::path final_path);
-  ~Hdf5Writer();  ///< without commit(): removes the temporary file
+  /// Without commit(): the file is closed without writing anything more to disk (a full disk cannot
+  /// make that fail), and the temporary file is removed. Never throws.
+  ~Hdf5Writer();
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
 
@@ -60,17 +62,30 @@ class Hdf5Writer {
   /// Closes the file and renames it to the final path (atomic on one file system).
   void commit();
 
+  // Every write, attribute, release_cached_metadata() and commit() that fails is a DataError naming
+  // the output and the object, with the system's reason ("No space left on device"); HDF5's own
+  // error printing is off for the writer's calls. After a failure the file is already discarded:
+  // the writer takes no more calls (each is a DataError) and its destructor only removes the file.
+
   const std::filesystem::path& final_path() const { return partial_.output(); }
 
  private:
-  H5::DataSet create_dataset(const std::string& path, const H5::DataType& type,
-                             const std::vector<hsize_t>& dims);
-  void write_dataset_attributes(H5::DataSet& dataset, const DatasetAttributes& attributes);
-  void write_attribute(const std::string& object_path, const std::string& name, const H5::DataType& file_type,
-                       const H5::DataSpace& space, const H5::DataType& memory_type, const void* data);
+  /// Creates the dataset and writes `data` (none when empty), then its attributes.
+  void write_dataset(const std::string& path, hid_t file_type, const std::vector<hsize_t>& dims,
+                     hid_t memory_type, const void* data, const DatasetAttributes& attributes);
+  void write_dataset_attributes(hid_t dataset, const std::string& path, const DatasetAttributes& attributes);
+  void write_attribute(const std::string& object_path, const std::string& name, hid_t file_type, hid_t space,
+                       hid_t memory_type, const void* data);
+  /// The open file, or a DataError when an earlier failure discarded it.
+  hid_t file() const;
+  /// The DataError for a failed HDF5 call on `object`: HDF5's reason is taken, the file is
+  /// discarded (discard_file), and the error is thrown.
+  [[noreturn]] void fail(const std::string& object, const std::string& what);
+  /// Closes the file and every object open in it without writing to disk. Never throws.
+  void discard_file() noexcept;
 
   PartialFile partial_;  ///< declared before file_: the file is closed before the partial is removed
-  std::unique_ptr<H5::H5File> file_;
+  hid_t file_ = H5I_INVALID_HID;
 };
 
 }  // namespace gnssguard
