@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <signal.h>
 #include <stdio.h>  // renameat2 (glibc)
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -48,16 +49,59 @@ void unregister_open_temporary(int slot) {
   if (slot >= 0) registry_slots[slot].state.store(kFree);
 }
 
-// The pid of `name` = "<prefix><digits>", or -1 when it is not one.
+// The pid in `name` = "<prefix><digits>": -1 when the rest is not a number (no writer names its
+// partial so), 0 when `name` does not start with `prefix`.
 pid_t partial_owner(const std::string& name, const std::string& prefix) {
-  if (name.rfind(prefix, 0) != 0) return -1;
+  if (name.rfind(prefix, 0) != 0) return 0;
   const std::string pid_text = name.substr(prefix.size());
   if (pid_text.empty() || pid_text.size() > 10 ||
       pid_text.find_first_not_of("0123456789") != std::string::npos)
     return -1;
   const long long pid_value = std::stoll(pid_text);
-  if (pid_value > std::numeric_limits<pid_t>::max()) return -1;
+  if (pid_value <= 0 || pid_value > std::numeric_limits<pid_t>::max()) return -1;
   return static_cast<pid_t>(pid_value);
+}
+
+enum class Holding { kYes, kNo, kCannotTell };
+
+// Whether process `pid` has `partial` open: every writer holds its partial file or folder open
+// from creating it to committing it (PartialFile, PartialFolder), so a live process that does not
+// is not its writer (its pid was reused, or it is another program, as pid 1 is).
+Holding process_holds(pid_t pid, const std::filesystem::path& partial) {
+  struct stat target {};
+  if (stat(partial.c_str(), &target) != 0) return Holding::kCannotTell;
+  const std::filesystem::path descriptors = fmt::format("/proc/{}/fd", pid);
+  std::error_code error;
+  std::filesystem::directory_iterator it(descriptors, error);
+  if (error) return Holding::kCannotTell;  // no /proc, or another user's process
+  for (; !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
+    struct stat open_file {};
+    if (stat(it->path().c_str(), &open_file) == 0 && open_file.st_dev == target.st_dev &&
+        open_file.st_ino == target.st_ino)
+      return Holding::kYes;
+  }
+  return error ? Holding::kCannotTell : Holding::kNo;
+}
+
+// A partial no writer can still be writing: its name holds no pid, its process is gone, or its
+// process does not have it open.
+bool abandoned(pid_t pid, const std::filesystem::path& partial) {
+  if (pid < 0) return true;
+  if (pid == getpid()) return false;
+  // kill(pid, 0) fails with ESRCH only when no such process exists.
+  if (kill(pid, 0) != 0 && errno == ESRCH) return true;
+  return process_holds(pid, partial) == Holding::kNo;
+}
+
+// The descriptor a writer holds its partial by (see process_holds): -1 when it cannot be opened,
+// and the writer then fails with its own error when it creates the file.
+int hold_open(const std::filesystem::path& partial, int flags) {
+  return open(partial.c_str(), flags | O_CLOEXEC, 0666);
+}
+
+void release_hold(int& descriptor) {
+  if (descriptor >= 0) close(descriptor);
+  descriptor = -1;
 }
 
 [[noreturn]] void fail_folder_commit(const std::filesystem::path& output, const std::error_code& error) {
@@ -101,8 +145,7 @@ void remove_abandoned_partial_outputs(const std::filesystem::path& named_output)
   for (auto it = std::filesystem::directory_iterator(folder, error);
        !error && it != std::filesystem::directory_iterator(); it.increment(error)) {
     const pid_t pid = partial_owner(it->path().filename().string(), prefix);
-    // kill(pid, 0) fails with ESRCH only when no such process exists.
-    if (pid >= 0 && pid != getpid() && kill(pid, 0) != 0 && errno == ESRCH) {
+    if (pid != 0 && abandoned(pid, it->path())) {
       std::error_code ignored;
       std::filesystem::remove_all(it->path(), ignored);
     }
@@ -123,6 +166,7 @@ PartialFile::PartialFile(std::filesystem::path output)
   // Registered before the writer creates the file: an interrupt between creating and registering it
   // would otherwise leave it behind (unlinking a path not yet created is harmless).
   registry_slot_ = register_open_temporary(partial_path_);
+  holder_ = hold_open(partial_path_, O_RDONLY | O_CREAT);
 }
 
 PartialFile::~PartialFile() {
@@ -130,6 +174,7 @@ PartialFile::~PartialFile() {
     std::error_code error;
     std::filesystem::remove(partial_path_, error);
   }
+  release_hold(holder_);
   unregister_open_temporary(registry_slot_);  // after the removal: an interrupt before it unlinks too
 }
 
@@ -141,6 +186,7 @@ void PartialFile::commit() {
                     fmt::format("cannot rename the finished output into place: {}", error.message()));
   }
   committed_ = true;
+  release_hold(holder_);
   unregister_open_temporary(registry_slot_);  // after the rename: an interrupt now keeps the output
   registry_slot_ = -1;
 }
@@ -157,11 +203,13 @@ PartialFolder::PartialFolder(std::filesystem::path output)
     throw DataError(output_.string(), "",
                     fmt::format("cannot create the folder {}: {}", partial_path_.string(), error.message()));
   }
+  holder_ = hold_open(partial_path_, O_RDONLY | O_DIRECTORY);
 }
 
 PartialFolder::~PartialFolder() {
   std::error_code error;
   if (!committed_) std::filesystem::remove_all(partial_path_, error);
+  release_hold(holder_);
 }
 
 void PartialFolder::commit() {
@@ -173,6 +221,7 @@ void PartialFolder::commit() {
     replace_folder_by_renames(partial_path_, output_);
   }
   committed_ = true;
+  release_hold(holder_);
   std::filesystem::remove_all(partial_path_, error);  // after a swap, the old folder is here
 }
 

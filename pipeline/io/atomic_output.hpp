@@ -3,7 +3,8 @@
 // old output or the whole new one, never a cut-off one. This is the only code that knows the
 // partial names. A SIGINT/SIGTERM removes the open partial files (remove_open_temporary_files); a
 // SIGKILL leaves them, they never pass the up-to-date check, and the next writer of the same output
-// removes them (remove_abandoned_partial_outputs).
+// removes them (remove_abandoned_partial_outputs). A writer holds its partial open from creating it
+// to committing it, which is how a live writer's partial is told from an abandoned one.
 #pragma once
 
 #include <cstddef>
@@ -18,8 +19,10 @@ namespace gnssguard {
 /// `<output>.partial-<pid of this process>`.
 std::filesystem::path partial_output_path(const std::filesystem::path& output);
 
-/// Removes every `<output>.partial-<pid>` (file or folder) whose process is gone. A live writer's
-/// partial output, and this process's own, are kept.
+/// Removes every `<output>.partial-<suffix>` (file or folder) that no writer is writing: the suffix
+/// is not a pid, the pid's process is gone, or that process does not hold it open (a reused pid, or
+/// another program such as pid 1). A live writer's partial output, and this process's own, are
+/// kept, as is one whose process cannot be looked into (another user's, or no /proc).
 void remove_abandoned_partial_outputs(const std::filesystem::path& output);
 
 /// How many partial files one process can have open for remove_open_temporary_files(); a stage
@@ -33,9 +36,9 @@ inline constexpr std::size_t kMaxOpenTemporaryFiles = 64;
 void remove_open_temporary_files() noexcept;
 
 /// The partial file of one output, for a writer that writes the file itself (HDF5, a stream): it
-/// names the partial path and registers it for remove_open_temporary_files() before anything is
-/// created; commit() renames it into place; destroyed uncommitted, it removes the partial file.
-/// It removes the partial files of killed writers of the same output. Creates no folder.
+/// names the partial path and registers it for remove_open_temporary_files(), then creates it empty
+/// and holds it open until commit() renames it into place; destroyed uncommitted, it removes the
+/// partial file. It removes the partial files of killed writers of the same output. Creates no folder.
 class PartialFile {
  public:
   explicit PartialFile(std::filesystem::path output);
@@ -55,12 +58,13 @@ class PartialFile {
   std::filesystem::path output_;
   std::filesystem::path partial_path_;
   int registry_slot_ = -1;
+  int holder_ = -1;  ///< the partial held open (remove_abandoned_partial_outputs)
   bool committed_ = false;
 };
 
 /// The partial folder of one output folder (the synth tree, a report): created empty (after the
-/// folders of killed writers are removed), filled by the caller, put in place by commit();
-/// destroyed uncommitted, it is removed with what it holds.
+/// folders of killed writers are removed) and held open, filled by the caller, put in place by
+/// commit(); destroyed uncommitted, it is removed with what it holds.
 class PartialFolder {
  public:
   explicit PartialFolder(std::filesystem::path output);
@@ -79,6 +83,7 @@ class PartialFolder {
  private:
   std::filesystem::path output_;
   std::filesystem::path partial_path_;
+  int holder_ = -1;  ///< the partial folder held open (remove_abandoned_partial_outputs)
   bool committed_ = false;
 };
 

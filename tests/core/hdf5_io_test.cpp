@@ -76,11 +76,12 @@ TEST(Hdf5Reader, ClosesEveryAttributeItReads) {
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 1);
 }
 
-// pid 2^30 cannot exist (Linux pid_max is at most 2^22); the test's own pid is alive.
+// pid 2^30 cannot exist (Linux pid_max is at most 2^22); a live writer holds its partial open.
 TEST(Hdf5Writer, RemovesTemporariesOfKilledWritersAndKeepsLiveOnes) {
   testing::ScratchDir dir("hdf5");
   const auto abandoned = dir / "x.h5.partial-1073741824";
-  const auto live = dir / fmt::format("x.h5.partial-{}", getppid());
+  const testing::LivePartialWriter live_writer(dir / "x.h5", false);
+  const auto live = live_writer.partial();
   const auto other_output = dir / "y.h5.partial-1073741824";
   for (const auto& path : {abandoned, live, other_output}) std::ofstream(path) << "half a file";
   {

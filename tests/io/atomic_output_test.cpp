@@ -119,20 +119,19 @@ TEST(OpenTemporaryFiles, RemovesEveryOpenPartialUpToTheRegistrySizeAndNoCommitte
   EXPECT_EQ(read_text(dir / "done.h5"), "whole");
 }
 
-// pid 2^30 cannot exist (Linux pid_max is at most 2^22); the test's parent is alive.
+// pid 2^30 cannot exist (Linux pid_max is at most 2^22); a live writer holds its folder open.
 TEST(PartialFolder, CommitSwapsWithTheOldFolderAndRemovesKilledWritersFolders) {
   testing::ScratchDir dir("atomic output");
   const auto output = dir / "report";
   std::filesystem::create_directories(output);
   write_file(output / "index.html", "old");
   const auto abandoned = output.string() + ".partial-1073741824";
-  const auto live = output.string() + fmt::format(".partial-{}", getppid());
   std::filesystem::create_directories(abandoned);
-  std::filesystem::create_directories(live);
+  const testing::LivePartialWriter live(output, true);
   {
     PartialFolder partial(output);
     EXPECT_FALSE(std::filesystem::exists(abandoned));
-    EXPECT_TRUE(std::filesystem::exists(live));
+    EXPECT_TRUE(std::filesystem::exists(live.partial()));
     write_text_file_atomically(partial.path() / "index.html", "new", "the HTML report");
     partial.commit();
   }

@@ -77,14 +77,14 @@ TEST_F(ReportStage, WritesTheWholeFolderForASmallExperiment) {
 // (its process is gone) and keeps a live writer's.
 TEST_F(ReportStage, RemovesThePartialFoldersOfKilledReportsAndKeepsALiveOnes) {
   const auto abandoned = output_.string() + ".partial-1073741824";  // above Linux's pid_max
-  const auto live = output_.string() + fmt::format(".partial-{}", getppid());
-  for (const auto& folder : {abandoned, live}) {
+  const gnssguard::testing::LivePartialWriter live(output_, true);  // holds its folder open as a writer
+  for (const auto& folder : {abandoned, live.partial().string()}) {
     std::filesystem::create_directories(folder);
     std::ofstream(folder + "/figure.svg") << "half a figure";
   }
   run_report(testing::write_experiment(folder_), output_, ReportOptions{}, report_provenance());
   EXPECT_FALSE(std::filesystem::exists(abandoned));
-  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(live.partial()));
 }
 
 TEST_F(ReportStage, EverySvgIsWellFormedAndHoldsItsSeries) {

@@ -2,7 +2,11 @@
 #include "support/test_support.hpp"
 
 #include <H5Cpp.h>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +14,7 @@
 #include <cstdio>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 namespace gnssguard::testing {
 namespace fs = std::filesystem;
@@ -46,6 +51,46 @@ void copy_real_segment(const fs::path& destination) {
     fs::permissions(entry.path(), fs::perms::owner_write, fs::perm_options::add);
   }
   fs::permissions(destination, fs::perms::owner_write, fs::perm_options::add);
+}
+
+LivePartialWriter::LivePartialWriter(const fs::path& output, bool folder) {
+  fs::create_directories(output.parent_path());
+  int ready[2];
+  if (pipe(ready) != 0) throw std::runtime_error("pipe failed");
+  const std::string prefix = output.string() + ".partial-";
+  const pid_t child = fork();
+  if (child == 0) {  // only async-signal-safe calls: the test process may have threads
+    close(ready[0]);
+    char path[4096];
+    snprintf(path, sizeof path, "%s%d", prefix.c_str(), static_cast<int>(getpid()));
+    if (folder) mkdir(path, 0777);
+    const int held = folder ? open(path, O_RDONLY | O_DIRECTORY) : open(path, O_RDONLY | O_CREAT, 0666);
+    const char state = held >= 0 ? '1' : '0';
+    if (write(ready[1], &state, 1) != 1) _exit(1);
+    for (;;) pause();
+  }
+  close(ready[1]);
+  char state = '0';
+  const bool told = child > 0 && read(ready[0], &state, 1) == 1;
+  close(ready[0]);
+  if (!told || state != '1') {
+    if (child > 0) {
+      kill(child, SIGKILL);
+      waitpid(child, nullptr, 0);
+    }
+    throw std::runtime_error("the live partial writer did not start: cannot create " + prefix + "<pid>");
+  }
+  pid_ = child;
+  partial_ = prefix + std::to_string(child);
+}
+
+LivePartialWriter::~LivePartialWriter() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  std::error_code error;
+  if (!partial_.empty()) fs::remove_all(partial_, error);
 }
 
 namespace {

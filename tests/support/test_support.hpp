@@ -58,6 +58,22 @@ std::vector<std::string> dataset_paths(const std::filesystem::path& file);
 bool same_datasets(const std::filesystem::path& a, const std::filesystem::path& b,
                    std::string* difference = nullptr);
 
+/// A child process that holds `<output>.partial-<its pid>` open from creating it, as a live writer
+/// does (io/atomic_output.hpp): a folder when `folder`, else an empty file. The child is killed and
+/// the partial removed when the object goes.
+class LivePartialWriter {
+ public:
+  LivePartialWriter(const std::filesystem::path& output, bool folder);
+  ~LivePartialWriter();
+  LivePartialWriter(const LivePartialWriter&) = delete;
+  LivePartialWriter& operator=(const LivePartialWriter&) = delete;
+  const std::filesystem::path& partial() const { return partial_; }
+
+ private:
+  int pid_ = -1;
+  std::filesystem::path partial_;
+};
+
 /// Lines of `text` that are not empty.
 std::vector<std::string> non_empty_lines(const std::string& text);
 
