@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <type_traits>
 
 #include "core/error.hpp"
 
@@ -22,6 +23,45 @@ std::string shape_text(const std::vector<hsize_t>& dims) {
   return fmt::format("({})", fmt::join(dims, ", "));
 }
 
+/// "8-bit signed integers", "32-bit floats", "strings": what a dataset holds, for an error.
+std::string stored_type_text(const H5::DataSet& dataset) {
+  const H5T_class_t type_class = dataset.getTypeClass();
+  const std::size_t bits = 8 * dataset.getDataType().getSize();
+  if (type_class == H5T_INTEGER) {
+    const bool is_signed = dataset.getIntType().getSign() != H5T_SGN_NONE;
+    return fmt::format("{}-bit {} integers", bits, is_signed ? "signed" : "unsigned");
+  }
+  if (type_class == H5T_FLOAT) return fmt::format("{}-bit floats", bits);
+  if (type_class == H5T_STRING) return "strings";
+  return fmt::format("values of HDF5 type class {}", static_cast<int>(type_class));
+}
+
+/// Real numbers are stored as 64-bit floats: integers there (truncated values) or narrower floats
+/// (lost digits; a 32-bit latitude is off by up to a metre) are a wrong file, not a conversion.
+void check_float64(const std::filesystem::path& file, const std::string& path, const H5::DataSet& dataset) {
+  if (dataset.getTypeClass() != H5T_FLOAT || dataset.getDataType().getSize() != sizeof(double)) {
+    throw DataError(file.string(), path,
+                    fmt::format("expected 64-bit floats, found {}", stored_type_text(dataset)));
+  }
+}
+
+/// Integers are read only from integer datasets whose every value fits the type read into.
+void check_integers(const std::filesystem::path& file, const std::string& path, const H5::DataSet& dataset,
+                    std::size_t bytes, bool is_signed) {
+  bool fits = dataset.getTypeClass() == H5T_INTEGER;
+  if (fits) {
+    const std::size_t stored_bytes = dataset.getDataType().getSize();
+    const bool stored_signed = dataset.getIntType().getSign() != H5T_SGN_NONE;
+    fits = is_signed ? (stored_signed ? stored_bytes <= bytes : stored_bytes < bytes)
+                     : !stored_signed && stored_bytes <= bytes;
+  }
+  if (!fits) {
+    throw DataError(file.string(), path,
+                    fmt::format("expected {}-bit {} integers, found {}", 8 * bytes,
+                                is_signed ? "signed" : "unsigned", stored_type_text(dataset)));
+  }
+}
+
 /// Runs one HDF5 read: the library's own errors (a type it cannot convert, a corrupt chunk or
 /// heap) become one DataError naming the file and the object, like every other bad input.
 template <typename Read>
@@ -37,8 +77,11 @@ void read_or_throw(const std::filesystem::path& file, const std::string& object,
 
 Hdf5Reader::Hdf5Reader(std::filesystem::path path) : path_(std::move(path)) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(path_, error)) {
-    throw DataError(path_.string(), "", "cannot open: no such file");
+  const std::filesystem::file_status status = std::filesystem::status(path_, error);
+  if (!std::filesystem::exists(status)) throw DataError(path_.string(), "", "cannot open: no such file");
+  // A device, pipe or folder is refused before anything reads it: /dev/zero would be read forever.
+  if (!std::filesystem::is_regular_file(status)) {
+    throw DataError(path_.string(), "", "cannot open: not a regular file (a folder, device or pipe)");
   }
   H5::Exception::dontPrint();
   if (H5Fis_hdf5(path_.c_str()) <= 0)
@@ -117,9 +160,7 @@ H5::DataSet Hdf5Reader::open_dataset(const std::string& path, int expected_rank)
 Eigen::VectorXd Hdf5Reader::read_vector(const std::string& path,
                                         std::optional<Eigen::Index> expected_size) const {
   H5::DataSet dataset = open_dataset(path, 1);
-  if (dataset.getTypeClass() != H5T_FLOAT && dataset.getTypeClass() != H5T_INTEGER) {
-    throw DataError(path_.string(), path, "expected numbers");
-  }
+  check_float64(path_, path, dataset);
   Eigen::VectorXd values(static_cast<Eigen::Index>(dims(dataset)[0]));
   if (expected_size && values.size() != *expected_size) {
     throw DataError(path_.string(), path,
@@ -133,9 +174,7 @@ Eigen::VectorXd Hdf5Reader::read_vector(const std::string& path,
 Eigen::MatrixXd Hdf5Reader::read_matrix(const std::string& path,
                                         std::optional<Eigen::Index> expected_cols) const {
   H5::DataSet dataset = open_dataset(path, 2);
-  if (dataset.getTypeClass() != H5T_FLOAT && dataset.getTypeClass() != H5T_INTEGER) {
-    throw DataError(path_.string(), path, "expected numbers");
-  }
+  check_float64(path_, path, dataset);
   const std::vector<hsize_t> shape = dims(dataset);
   if (expected_cols && static_cast<Eigen::Index>(shape[1]) != *expected_cols) {
     throw DataError(path_.string(), path,
@@ -152,7 +191,7 @@ template <typename Integer>
 std::vector<Integer> Hdf5Reader::read_integers(const std::string& path, const H5::PredType& memory_type,
                                                std::optional<Eigen::Index> expected_size) const {
   H5::DataSet dataset = open_dataset(path, 1);
-  if (dataset.getTypeClass() != H5T_INTEGER) throw DataError(path_.string(), path, "expected integers");
+  check_integers(path_, path, dataset, sizeof(Integer), std::is_signed_v<Integer>);
   std::vector<Integer> values(dims(dataset)[0]);
   if (expected_size && static_cast<Eigen::Index>(values.size()) != *expected_size) {
     throw DataError(path_.string(), path,

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -47,6 +48,36 @@ void write_label_file(const std::filesystem::path& output, const LabelSet& label
   writer.commit();
 }
 
+namespace {
+
+// What train, evaluate and detect rely on, checked when the file is read so that the error names
+// label.h5 and the dataset rather than the stage setting or computation that would trip over it.
+void check_label_values(const std::filesystem::path& path, const LabelSet& labels) {
+  for (Eigen::Index r = 0; r < labels.features.rows(); ++r) {
+    for (Eigen::Index c = 0; c < labels.features.cols(); ++c) {
+      if (!std::isfinite(labels.features(r, c))) {
+        throw DataError(
+            path.string(), kFeatures,
+            fmt::format("row {}, column {} ({}) is not finite: {}", r, c,
+                        labels.feature_names[static_cast<std::size_t>(c)], labels.features(r, c)));
+      }
+    }
+  }
+  for (Eigen::Index r = 0; r < labels.target_step_m.size(); ++r) {
+    if (!std::isfinite(labels.target_step_m[r]))
+      throw DataError(path.string(), kTargetStepM,
+                      fmt::format("row {} is not finite: {}", r, labels.target_step_m[r]));
+  }
+  for (std::size_t r = 0; r < labels.split.size(); ++r) {
+    const std::int64_t split = labels.split[r];
+    if (split != kSplitTrain && split != kSplitValidation && split != kSplitTest)
+      throw DataError(path.string(), kSplit,
+                      fmt::format("row {} holds {}, not a split (0 train, 1 validation, 2 test)", r, split));
+  }
+}
+
+}  // namespace
+
 LabelSet read_label_file(const std::filesystem::path& path) {
   const Hdf5Reader reader(path);
   LabelSet labels;
@@ -70,6 +101,7 @@ LabelSet read_label_file(const std::filesystem::path& path) {
   labels.normalization_max = reader.read_vector(kNormalizationMax, labels.features.cols());
   labels.gap_steps_dropped =
       static_cast<std::size_t>(reader.integer_attribute(kSummary, "gap_steps_dropped"));
+  check_label_values(path, labels);
   return labels;
 }
 

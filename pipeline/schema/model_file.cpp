@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cmath>
+
 #include "core/error.hpp"
 #include "io/hdf5_reader.hpp"
 #include "io/hdf5_writer.hpp"
@@ -112,6 +114,34 @@ std::string optional_string(const Hdf5Reader& reader, const std::string& object,
   return reader.optional_string_attribute(object, name).value_or("");
 }
 
+// What evaluate and detect rely on, checked when the file is read so that the error names model.h5
+// and the dataset, not a prediction error that came out NaN or a scaling that maps every input to 0.
+void check_model_values(const std::filesystem::path& path, const TrainedModel& trained) {
+  const Eigen::VectorXf& parameters = trained.model.parameters;
+  for (Eigen::Index i = 0; i < parameters.size(); ++i) {
+    if (!std::isfinite(parameters[i]))
+      throw DataError(path.string(), kParameters,
+                      fmt::format("parameter {} is not finite: {}", i, parameters[i]));
+  }
+  const Eigen::VectorXd& min = trained.normalization_min;
+  const Eigen::VectorXd& max = trained.normalization_max;
+  for (Eigen::Index f = 0; f < min.size(); ++f) {
+    const std::string feature = static_cast<std::size_t>(f) < trained.feature_names.size()
+                                    ? trained.feature_names[static_cast<std::size_t>(f)]
+                                    : std::to_string(f);
+    if (!std::isfinite(min[f]))
+      throw DataError(path.string(), kNormalizationMin,
+                      fmt::format("feature {} ({}) is not finite: {}", f, feature, min[f]));
+    if (!std::isfinite(max[f]))
+      throw DataError(path.string(), kNormalizationMax,
+                      fmt::format("feature {} ({}) is not finite: {}", f, feature, max[f]));
+    if (!(max[f] > min[f]))
+      throw DataError(path.string(), kNormalizationMax,
+                      fmt::format("feature {} ({}): max {} is not above min {} (an empty scaling range)", f,
+                                  feature, max[f], min[f]));
+  }
+}
+
 }  // namespace
 
 std::string hidden_units_text(const std::vector<int>& hidden_units) {
@@ -191,6 +221,7 @@ TrainedModel read_model_file(const std::filesystem::path& path) {
   t.keep_best = reader.integer_attribute(kTraining, "keep_best") != 0;
   t.shuffle = reader.integer_attribute(kTraining, "shuffle") != 0;
   t.seed = static_cast<std::uint64_t>(reader.integer_attribute(kTraining, "seed"));
+  check_model_values(path, trained);
   return trained;
 }
 

@@ -118,7 +118,7 @@ TEST(FuzzRegression, TwoDimensionalStringsReadAsAMatrixAreADataErrorNamingFileAn
     reader.read_matrix("/value");
     ADD_FAILURE() << "no error";
   } catch (const DataError& error) {
-    EXPECT_EQ(std::string(error.what()), path + ": /value: expected numbers");
+    EXPECT_EQ(std::string(error.what()), path + ": /value: expected 64-bit floats, found strings");
   }
 }
 
