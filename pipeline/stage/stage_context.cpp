@@ -44,6 +44,14 @@ StageContext make_stage_context(const StageArguments& arguments,
           it->second.string(), "",
           fmt::format("cannot open {} (--{}): no such file or folder", role.file_name, role.role));
     }
+    // Fingerprinting reads the whole input: a device or pipe (/dev/zero) would never end.
+    const std::filesystem::file_status status = std::filesystem::status(it->second, error);
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+        !std::filesystem::is_directory(status)) {
+      throw DataError(it->second.string(), "",
+                      fmt::format("cannot open {} (--{}): not a regular file or folder (a device or pipe)",
+                                  role.file_name, role.role));
+    }
     fingerprinted.push_back(it->second);
   }
   for (const std::filesystem::path& path : also_fingerprinted) {
