@@ -44,6 +44,7 @@ endif()
 # output still names every test. module:suite (a parameterised suite with its prefix).
 set(gnssguard_one_process_suites pipeline:PaperExperiment experiment:TrainSweep detect:DetectStage
     reliability:OddInput reliability:Corpus/BadValue synth:Calibration synth:ProfileTree)
+list(APPEND gnssguard_one_process_suites reliability:FullDisk reliability:ReadableButWrong)
 
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
