@@ -12,6 +12,7 @@
 #include "schema/align_file.hpp"
 #include "schema/ingest_file.hpp"
 #include "signal/interpolate.hpp"
+#include "stats/percentile.hpp"
 
 namespace gnssguard {
 namespace {
@@ -24,14 +25,35 @@ Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column,
   return interpolate_column_sorted(stream.t_boot_s, stream.value, column, queries);
 }
 
+/// The fixes left when each fix less than duplicate_ms after the last one left replaces it: the later
+/// report of an epoch is the receiver's newer solution (on the BMW drive it is also the one on the
+/// 100 ms grid, the earlier one 1 ms off it).
+std::vector<Eigen::Index> merge_duplicate_fixes(const Eigen::VectorXd& utc_ms, double duplicate_ms) {
+  std::vector<Eigen::Index> merged;
+  for (Eigen::Index i = 0; i < utc_ms.size(); ++i) {
+    if (!merged.empty() && utc_ms[i] - utc_ms[merged.back()] < duplicate_ms)
+      merged.back() = i;
+    else
+      merged.push_back(i);
+  }
+  return merged;
+}
+
+double median_step_ms(const Eigen::VectorXd& utc_ms, const std::vector<Eigen::Index>& fixes) {
+  std::vector<double> steps_ms;
+  for (std::size_t k = 0; k + 1 < fixes.size(); ++k)
+    steps_ms.push_back(utc_ms[fixes[k + 1]] - utc_ms[fixes[k]]);
+  return finite_percentile(steps_ms, 50.0);
+}
+
 /// dt_s from fix to fix on the UTC clock (NaN for the last fix), and the gap flag where a step is
-/// longer than gap_factor x nominal_step_s (a dropped epoch).
-void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options,
+/// longer than gap_factor x epoch_s (a dropped epoch).
+void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options, double epoch_s,
                         AlignedSegmentSummary& summary) {
   const Eigen::Index count = segment.t_utc_s.size();
   segment.dt_s = Eigen::VectorXd::Constant(count, kNaN);
   segment.gap.assign(static_cast<std::size_t>(count), 0);
-  const double gap_threshold_s = options.gap_factor * options.nominal_step_s;
+  const double gap_threshold_s = options.gap_factor * epoch_s;
   for (Eigen::Index k = 0; k + 1 < count; ++k) {
     segment.dt_s[k] = segment.t_utc_s[k + 1] - segment.t_utc_s[k];
     if (segment.dt_s[k] > gap_threshold_s) {
@@ -43,10 +65,21 @@ void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options,
 
 }  // namespace
 
+double measured_epoch_s(const Eigen::VectorXd& utc_ms) {
+  std::vector<Eigen::Index> all(static_cast<std::size_t>(utc_ms.size()));
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<Eigen::Index>(i);
+  const double raw_median_ms = median_step_ms(utc_ms, all);
+  if (std::isnan(raw_median_ms)) return kNaN;
+  // In ms until the end: utc_timestamp steps are whole milliseconds, so a 100 ms epoch is exactly 0.1 s.
+  const double duplicate_ms = kDuplicateFixFraction * raw_median_ms;
+  return median_step_ms(utc_ms, merge_duplicate_fixes(utc_ms, duplicate_ms)) / 1000.0;
+}
+
 AlignOptions AlignOptions::from_manifest(ManifestSection section) {
   AlignOptions options;
   options.latency_s = section.number("latency_s", options.latency_s, -1.0, 1.0);
-  options.nominal_step_s = section.number("nominal_step_s", options.nominal_step_s, 1e-3, 10.0);
+  if (section.has("nominal_step_s"))
+    options.nominal_step_s = section.number("nominal_step_s", 0.1, 1e-3, 10.0);
   options.gap_factor = section.number("gap_factor", options.gap_factor, 1.0, 100.0);
   section.finish();
   return options;
@@ -66,16 +99,22 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
 
   const SensorStream& gnss = streams.gnss_ublox;
   summary.fixes_in = static_cast<std::size_t>(gnss.size());
+  const Eigen::VectorXd utc_ms = gnss.value.col(kGnssUtcMs);
+  const double epoch_s = options.nominal_step_s ? *options.nominal_step_s : measured_epoch_s(utc_ms);
+  summary.epoch_s = epoch_s;
+  // NaN (a single fix) merges nothing: the comparison is false.
+  const std::vector<Eigen::Index> merged =
+      merge_duplicate_fixes(utc_ms, kDuplicateFixFraction * epoch_s * 1000.0);
   std::vector<Eigen::Index> kept;
   std::vector<double> query_s;
-  for (Eigen::Index i = 0; i < gnss.size(); ++i) {
+  for (const Eigen::Index i : merged) {
     const double t_query_s = gnss.t_boot_s[i] + options.latency_s;
     if (t_query_s >= span_begin_s && t_query_s <= span_end_s) {
       kept.push_back(i);
       query_s.push_back(t_query_s);
     }
   }
-  summary.fixes_dropped_outside_span = summary.fixes_in - kept.size();
+  summary.fixes_dropped_outside_span = merged.size() - kept.size();
   if (kept.empty()) {
     throw DataError(
         streams.source, "",
@@ -109,7 +148,7 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
     segment.gyro_right_radps = interpolate_at(*streams.gyro, 1, query_s);
     segment.gyro_down_radps = interpolate_at(*streams.gyro, 2, query_s);
   }
-  set_steps_and_gaps(segment, options, summary);
+  set_steps_and_gaps(segment, options, epoch_s, summary);
   return segment;
 }
 
@@ -121,6 +160,8 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
   Progress progress("align", "segments", names.size());
   AlignFileSummary file_summary;
   file_summary.segments = names.size();
+  std::vector<double> epochs_s, measured_epochs_s;
+  std::size_t steps = 0;
   for (std::size_t i = 0; i < names.size(); ++i) {
     // align.h5 keeps ingest.h5's segment numbering: /segments/<k> in one is /segments/<k> in the other.
     AlignedSegmentSummary summary;
@@ -135,6 +176,10 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
                       fmt::format("segment {}: {}", error.file(), error.reason()));
     }
     writer.write_segment(names[i], segment, summary);
+    epochs_s.push_back(summary.epoch_s);
+    if (options.nominal_step_s)
+      measured_epochs_s.push_back(measured_epoch_s(streams.gnss_ublox.value.col(kGnssUtcMs)));
+    steps += static_cast<std::size_t>(segment.fix_count() - 1);
     file_summary.fixes_in += summary.fixes_in;
     file_summary.fixes_dropped_outside_span += summary.fixes_dropped_outside_span;
     file_summary.gaps += summary.gaps;
@@ -142,7 +187,20 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
   }
   progress.finish();
   file_summary.latency_s = options.latency_s;
-  file_summary.gap_threshold_s = options.gap_factor * options.nominal_step_s;
+  // Each segment's own epoch is in its group; the summary gives the typical one (the set one when set).
+  const double typical_epoch_s = options.nominal_step_s ? *options.nominal_step_s
+                                                        : finite_percentile(epochs_s, 50.0);
+  file_summary.gap_threshold_s = options.gap_factor * typical_epoch_s;
+  if (options.nominal_step_s && steps > 0 && file_summary.gaps == steps) {
+    // Otherwise label would stop with an empty split that does not say why.
+    throw ConfigError(
+        ingest_file.string(), "align.nominal_step_s",
+        fmt::format("every step is {:g} s (the median) against nominal_step_s {:g} s, so every step is a gap "
+                    "(dropped epoch) and no sample is left: set [align] nominal_step_s to the receiver's "
+                    "epoch or leave it out (then each segment's is measured)",
+                    finite_percentile(measured_epochs_s, 50.0),
+                    *options.nominal_step_s));
+  }
   writer.finish(file_summary, provenance);
 }
 

@@ -92,6 +92,7 @@ void AlignFileWriter::write_segment(const std::string& name, const AlignedSegmen
   writer_.set_attribute(group, "fixes_dropped_outside_span",
                         static_cast<std::int64_t>(summary.fixes_dropped_outside_span));
   writer_.set_attribute(group, "gaps", static_cast<std::int64_t>(summary.gaps));
+  writer_.set_attribute(group, "epoch_s", summary.epoch_s);
   writer_.release_cached_metadata();
 }
 

@@ -29,6 +29,7 @@ struct AlignedSegmentSummary {
   std::size_t fixes_in = 0;
   std::size_t fixes_dropped_outside_span = 0;  ///< fixes outside the CAN/IMU time span: never extrapolated
   std::size_t gaps = 0;
+  double epoch_s = 0.0;  ///< the GNSS epoch its gaps were judged against (set or measured)
 };
 
 /// /summary: the counts over every segment and the settings they were aligned with.

@@ -94,7 +94,7 @@ const std::vector<StageRow>& stage_rows() {
       does(row("align", {input("ingest", "ingest.h5", "ingest")}, "align.h5"),
            "Interpolate CAN speed, steering and IMU (and gyro) linearly at each u-blox fix's boot time (+ "
            "latency_s);\n"
-           "dt_s from utc_timestamp; steps longer than gap_factor x nominal_step_s marked as gaps; fixes "
+           "dt_s from utc_timestamp; steps longer than gap_factor x the epoch marked as gaps; fixes "
            "outside the\n"
            "CAN/IMU span dropped (counted), never extrapolated. Manifest table: [align].",
            check_align_settings, nullptr, run_align_stage),
