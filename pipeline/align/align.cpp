@@ -39,11 +39,13 @@ std::vector<Eigen::Index> merge_duplicate_fixes(const Eigen::VectorXd& utc_ms, d
   return merged;
 }
 
-double median_step_ms(const Eigen::VectorXd& utc_ms, const std::vector<Eigen::Index>& fixes) {
+/// The p-th percentile of the utc steps between consecutive `fixes`, ms.
+double step_percentile_ms(const Eigen::VectorXd& utc_ms, const std::vector<Eigen::Index>& fixes,
+                          double p) {
   std::vector<double> steps_ms;
   for (std::size_t k = 0; k + 1 < fixes.size(); ++k)
     steps_ms.push_back(utc_ms[fixes[k + 1]] - utc_ms[fixes[k]]);
-  return finite_percentile(steps_ms, 50.0);
+  return finite_percentile(steps_ms, p);
 }
 
 /// dt_s from fix to fix on the UTC clock (NaN for the last fix), and the gap flag where a step is
@@ -68,11 +70,14 @@ void set_steps_and_gaps(AlignedSegment& segment, const AlignOptions& options, do
 double measured_epoch_s(const Eigen::VectorXd& utc_ms) {
   std::vector<Eigen::Index> all(static_cast<std::size_t>(utc_ms.size()));
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<Eigen::Index>(i);
-  const double raw_median_ms = median_step_ms(utc_ms, all);
-  if (std::isnan(raw_median_ms)) return kNaN;
+  // Duplicates are told against the raw steps' upper quartile, not their median: a logger that
+  // reports every epoch twice makes half the steps 1 ms, and the quartile stays near the epoch
+  // unless three fixes in four are duplicates (or a quarter of the steps are 4 epochs long).
+  const double upper_quartile_ms = step_percentile_ms(utc_ms, all, 75.0);
+  if (std::isnan(upper_quartile_ms)) return kNaN;
   // In ms until the end: utc_timestamp steps are whole milliseconds, so a 100 ms epoch is exactly 0.1 s.
-  const double duplicate_ms = kDuplicateFixFraction * raw_median_ms;
-  return median_step_ms(utc_ms, merge_duplicate_fixes(utc_ms, duplicate_ms)) / 1000.0;
+  const double duplicate_ms = kDuplicateFixFraction * upper_quartile_ms;
+  return step_percentile_ms(utc_ms, merge_duplicate_fixes(utc_ms, duplicate_ms), 50.0) / 1000.0;
 }
 
 AlignOptions AlignOptions::from_manifest(ManifestSection section) {

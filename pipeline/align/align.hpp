@@ -30,7 +30,7 @@ struct AlignOptions {
 inline constexpr double kDuplicateFixFraction = 0.25;
 
 /// A segment's GNSS epoch, s: the median of its utc_timestamp steps (utc_ms, one per fix, in ms),
-/// measured after merging fixes closer than kDuplicateFixFraction x the median of the raw steps, so
+/// measured after merging fixes closer than kDuplicateFixFraction x the raw steps' upper quartile, so
 /// duplicates do not pull it down. NaN when the segment has no step.
 double measured_epoch_s(const Eigen::VectorXd& utc_ms);
 
