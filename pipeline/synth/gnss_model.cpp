@@ -78,7 +78,10 @@ GnssAndPoseModel::GnssAndPoseModel(SensorParameters parameters, std::uint64_t se
                     parameters.gnss_bias_smoothing_s, rng_),
       bias_up_m_(parameters.gnss_bias_vertical_sigma_m, parameters.gnss_bias_tau_s,
                  parameters.gnss_bias_smoothing_s, rng_),
-      first_fix_utc_ms_(std::ceil((start_time_s + clock.utc_minus_boot_s) * 10.0) * 100.0),
+      // The first fix on the receiver's UTC grid (whole ms): for 10 Hz ceil(t x 10) x 100 ms.
+      period_ms_(std::round(parameters.gnss_period_s * 1000.0)),
+      first_fix_utc_ms_(std::ceil((start_time_s + clock.utc_minus_boot_s) * (1000.0 / period_ms_)) *
+                        period_ms_),
       pose_clock_{start_time_s + 0.5 * parameters.pose_period_s, parameters.pose_period_s, 0} {}
 
 void GnssAndPoseModel::generate(const TrajectoryWindow& truth, double t_end_s, SegmentArrays& out) {
@@ -99,7 +102,7 @@ void GnssAndPoseModel::generate_gnss(const TrajectoryWindow& truth, double t_end
   std::vector<double> t_log, rows;
   for (;; ++next_fix_) {
     const std::uint64_t n = next_fix_;
-    const double utc_ms = first_fix_utc_ms_ + 100.0 * static_cast<double>(n);
+    const double utc_ms = first_fix_utc_ms_ + period_ms_ * static_cast<double>(n);
     const double fix_boot_s = utc_ms / 1000.0 - clock_.utc_minus_boot_s;
     const double jitter = std::clamp(p.gnss_log_jitter_s * indexed_normal(timing_seed_, kLogLagStream, n),
                                      p.gnss_log_jitter_min_s, p.gnss_log_jitter_max_s);

@@ -21,7 +21,8 @@ struct RouteClock {
 inline constexpr double kGpsMinusUtcS = 18.0;
 inline constexpr double kGpsEpochUnixS = 315964800.0;  // 1980-01-06T00:00:00Z
 
-/// u-blox fixes on the 100 ms UTC grid and global_pose frames at 20 Hz; state carries on across segments.
+/// u-blox fixes on the receiver's UTC grid (gnss_period_s) and global_pose frames at 20 Hz; state
+/// carries on across segments.
 class GnssAndPoseModel {
  public:
   GnssAndPoseModel(SensorParameters parameters, std::uint64_t seed, const Geodetic& origin, RouteClock clock,
@@ -43,6 +44,7 @@ class GnssAndPoseModel {
   SmoothGaussMarkov bias_east_m_;
   SmoothGaussMarkov bias_north_m_;
   SmoothGaussMarkov bias_up_m_;
+  double period_ms_;  ///< the epoch, whole ms (gnss_period_s)
   double first_fix_utc_ms_;
   std::uint64_t next_fix_ = 0;
   double last_bearing_deg_ = 0.0;

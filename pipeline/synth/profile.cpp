@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -56,7 +57,8 @@ const std::vector<std::string>& profile_override_keys() {
       "gyro_rate_hz",           "gyro_noise_radps", "gyro_bias_radps",       "gyro_scale",
       "gyro_scale_sigma",       "gyro_scale_tau_s", "gyro_wobble_radps",     "gyro_wobble_tau_s",
       "can_speed_scale",        "can_latency_s",    "stop_duration_min_s",   "stop_duration_max_s",
-      "max_lateral_accel_mps2", "max_accel_mps2",   "max_brake_mps2"};
+      "max_lateral_accel_mps2", "max_accel_mps2",   "max_brake_mps2",
+      "gnss_rate_hz"};
   return keys;
 }
 
@@ -79,6 +81,18 @@ SynthProfile read_profile(ManifestSection& section, const SynthProfile& base) {
   s.gnss_noise_horizontal_m = section.number("position_noise_m", s.gnss_noise_horizontal_m, 0.0, 10.0);
   s.static_hold_speed_mps = section.number("static_hold_speed_mps", s.static_hold_speed_mps, 0.0, 2.0);
   s.gnss_drop_probability = section.number("dropped_epoch_probability", s.gnss_drop_probability, 0.0, 0.5);
+  if (section.has("gnss_rate_hz")) {
+    // A receiver's epoch is whole milliseconds on the UTC clock (5 Hz: 200 ms, 20 Hz: 50 ms).
+    const double rate_hz = section.number("gnss_rate_hz", 10.0, 1.0, 50.0);
+    const double period_ms = 1000.0 / rate_hz;
+    if (std::abs(period_ms - std::round(period_ms)) > 1e-9) {
+      throw ConfigError(section.file(), section.key_name("gnss_rate_hz"),
+                        fmt::format("{} Hz has no whole-millisecond epoch (utc_timestamp is in ms); e.g. 5, "
+                                    "10 or 20",
+                                    rate_hz));
+    }
+    s.gnss_period_s = std::round(period_ms) / 1000.0;
+  }
   s.gyro_rate_hz = section.number("gyro_rate_hz", s.gyro_rate_hz, 0.0, 1000.0);
   if (s.gyro_rate_hz != 0.0 && s.gyro_rate_hz < 1.0) {
     throw ConfigError(section.file(), section.key_name("gyro_rate_hz"),

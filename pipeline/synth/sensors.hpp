@@ -54,7 +54,7 @@ struct SensorParameters {
   double gyro_wobble_radps = 0.0;
   double gyro_wobble_tau_s = 1.0;
   // u-blox: 10 Hz on the UTC grid, 3.3 % dropped epochs (19 of 578), never two in a row.
-  double gnss_period_s = 0.1;
+  double gnss_period_s = 0.1;  ///< whole milliseconds (utc_timestamp is in ms); profile key gnss_rate_hz
   double gnss_drop_probability = 0.0342;      ///< raw draw; 0.033 after the no-two-in-a-row rule
   double gnss_bias_horizontal_sigma_m = 1.5;  ///< per axis; about 2 m total as on the real segment
   double gnss_bias_vertical_sigma_m = 2.5;
