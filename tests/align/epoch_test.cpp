@@ -2,6 +2,8 @@
 // a set epoch that makes every step a gap stopping align with the reason instead of an empty split.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -132,6 +134,26 @@ TEST(GnssEpoch, TheRealTenHertzSegmentIsMeasuredAtExactly100Ms) {
   align_segment(streams, {}, summary);
   EXPECT_EQ(summary.epoch_s, 0.1);  // bit for bit the old fixed epoch, so the gaps are the same
   EXPECT_EQ(summary.gaps, 19u);
+}
+
+TEST(GnssEpoch, TheBmwDrivesFixOneMsAfterTheOneBeforeIsMerged) {
+  const char* env = std::getenv("GNSSGUARD_BMW_DATA");
+  const std::filesystem::path source_dir = GNSSGUARD_SOURCE_DIR;
+  const std::filesystem::path root =
+      env ? std::filesystem::path(env) : source_dir / "../shared/data/bmw-m235i";
+  const std::filesystem::path segment_dir =
+      root / "comma2k19/bmw_m235i/a0b1c2d3e4f5a6b7|2018-04-08--10-31-37/4";
+  if (!std::filesystem::is_directory(segment_dir))
+    GTEST_SKIP() << "needs the BMW M235i drive (../shared/data/bmw-m235i or GNSSGUARD_BMW_DATA); not at "
+                 << segment_dir;
+  const SegmentStreams streams = read_segment(segment_dir);
+  AlignedSegmentSummary summary;
+  const AlignedSegment segment = align_segment(streams, {}, summary);
+  EXPECT_EQ(summary.epoch_s, 0.1);
+  const std::size_t merged = summary.fixes_in - summary.fixes_dropped_outside_span -
+                             static_cast<std::size_t>(segment.fix_count());
+  EXPECT_EQ(merged, 1u);
+  EXPECT_GT(segment.dt_s.head(segment.fix_count() - 1).minCoeff(), 0.05);  // the 1 ms step is gone
 }
 
 }  // namespace
