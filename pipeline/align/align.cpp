@@ -40,8 +40,7 @@ std::vector<Eigen::Index> merge_duplicate_fixes(const Eigen::VectorXd& utc_ms, d
 }
 
 /// The p-th percentile of the utc steps between consecutive `fixes`, ms.
-double step_percentile_ms(const Eigen::VectorXd& utc_ms, const std::vector<Eigen::Index>& fixes,
-                          double p) {
+double step_percentile_ms(const Eigen::VectorXd& utc_ms, const std::vector<Eigen::Index>& fixes, double p) {
   std::vector<double> steps_ms;
   for (std::size_t k = 0; k + 1 < fixes.size(); ++k)
     steps_ms.push_back(utc_ms[fixes[k + 1]] - utc_ms[fixes[k]]);
@@ -193,8 +192,8 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
   progress.finish();
   file_summary.latency_s = options.latency_s;
   // Each segment's own epoch is in its group; the summary gives the typical one (the set one when set).
-  const double typical_epoch_s = options.nominal_step_s ? *options.nominal_step_s
-                                                        : finite_percentile(epochs_s, 50.0);
+  const double typical_epoch_s =
+      options.nominal_step_s ? *options.nominal_step_s : finite_percentile(epochs_s, 50.0);
   file_summary.gap_threshold_s = options.gap_factor * typical_epoch_s;
   if (options.nominal_step_s && steps > 0 && file_summary.gaps == steps) {
     // Otherwise label would stop with an empty split that does not say why.
@@ -203,8 +202,7 @@ void run_align(const std::filesystem::path& ingest_file, const std::filesystem::
         fmt::format("every step is {:g} s (the median) against nominal_step_s {:g} s, so every step is a gap "
                     "(dropped epoch) and no sample is left: set [align] nominal_step_s to the receiver's "
                     "epoch or leave it out (then each segment's is measured)",
-                    finite_percentile(measured_epochs_s, 50.0),
-                    *options.nominal_step_s));
+                    finite_percentile(measured_epochs_s, 50.0), *options.nominal_step_s));
   }
   writer.finish(file_summary, provenance);
 }

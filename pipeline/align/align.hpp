@@ -17,7 +17,7 @@ namespace gnssguard {
 
 /// Settings of the align stage ([align]).
 struct AlignOptions {
-  double latency_s = 0.0;       ///< added to each fix's boot time before interpolating CAN/IMU
+  double latency_s = 0.0;  ///< added to each fix's boot time before interpolating CAN/IMU
   /// The GNSS epoch; unset, each segment's own (measured_epoch_s), so 5, 10 and 20 Hz receivers all work.
   std::optional<double> nominal_step_s;
   double gap_factor = 1.5;  ///< a step longer than gap_factor x the epoch is a gap (dropped epoch)

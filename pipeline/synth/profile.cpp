@@ -57,8 +57,7 @@ const std::vector<std::string>& profile_override_keys() {
       "gyro_rate_hz",           "gyro_noise_radps", "gyro_bias_radps",       "gyro_scale",
       "gyro_scale_sigma",       "gyro_scale_tau_s", "gyro_wobble_radps",     "gyro_wobble_tau_s",
       "can_speed_scale",        "can_latency_s",    "stop_duration_min_s",   "stop_duration_max_s",
-      "max_lateral_accel_mps2", "max_accel_mps2",   "max_brake_mps2",
-      "gnss_rate_hz"};
+      "max_lateral_accel_mps2", "max_accel_mps2",   "max_brake_mps2",        "gnss_rate_hz"};
   return keys;
 }
 

@@ -150,8 +150,8 @@ TEST(GnssEpoch, TheBmwDrivesFixOneMsAfterTheOneBeforeIsMerged) {
   AlignedSegmentSummary summary;
   const AlignedSegment segment = align_segment(streams, {}, summary);
   EXPECT_EQ(summary.epoch_s, 0.1);
-  const std::size_t merged = summary.fixes_in - summary.fixes_dropped_outside_span -
-                             static_cast<std::size_t>(segment.fix_count());
+  const std::size_t merged =
+      summary.fixes_in - summary.fixes_dropped_outside_span - static_cast<std::size_t>(segment.fix_count());
   EXPECT_EQ(merged, 1u);
   EXPECT_GT(segment.dt_s.head(segment.fix_count() - 1).minCoeff(), 0.05);  // the 1 ms step is gone
 }

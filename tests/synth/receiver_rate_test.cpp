@@ -1,8 +1,7 @@
 // Receivers at 5, 10 and 20 Hz: synth writes their fixes on their own UTC grid (gnss_rate_hz), and
 // ingest -> align -> label runs on such a tree with no receiver setting, the epoch measured.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
