@@ -5,6 +5,8 @@
 // the words its one error line must hold besides the manifest path: the key and the problem.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -29,6 +31,47 @@ struct BadValueRun {
   std::string tool;
   std::vector<std::string> arguments;
   fs::path output;
+};
+
+/// The smallest manifest that gives each of `stages` its inputs on the real segment: two epochs, one
+/// evaluation seed, one jump.
+inline std::string good_run_manifest(const std::vector<std::string>& stages) {
+  std::string listed;
+  for (const std::string& stage : stages) listed += (listed.empty() ? "\"" : ", \"") + stage + "\"";
+  return "[experiment]\nname = \"good\"\nstages = [" + listed +
+         "]\n\n[label]\nsplit = \"fractions\"\n\n[train]\nepochs = 2\n\n[evaluate]\nseeds = [1]\n"
+         "latency_steps = 10\n\n[[attack-inject.scenario]]\ntype = \"jump\"\nonset_s = 20.0\n";
+}
+
+/// A suite whose cases all start from one good run of `Suite::good_run_stages()` on the real segment,
+/// made once per process (these suites run as one process each: tests/CMakeLists.txt). `Base` is
+/// ::testing::Test or a ::testing::TestWithParam.
+template <class Suite, class Base = ::testing::Test>
+class GoodRunSuite : public Base {
+ protected:
+  static void SetUpTestSuite() {
+    if (!real_data_missing().empty()) return;
+    scratch_ = new ScratchDir(Suite::scratch_label());
+    manifest_ = scratch_->path() / "good.toml";
+    std::ofstream(manifest_) << good_run_manifest(Suite::good_run_stages());
+    good_run_ =
+        run_tool("gnssguard", {"run", manifest_.string(), "--out", (scratch_->path() / "runs").string(),
+                               "--data-root", real_data_root().string()});
+    good_.folder = scratch_->path() / "runs/good";
+  }
+  static void TearDownTestSuite() {
+    delete scratch_;
+    scratch_ = nullptr;
+  }
+  void SetUp() override {
+    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+    ASSERT_EQ(good_run_.exit_code, 0) << "the good outputs were not made: " << good_run_.output;
+  }
+
+  static inline ScratchDir* scratch_ = nullptr;
+  static inline fs::path manifest_;
+  static inline GoodRun good_;
+  static inline CommandResult good_run_;
 };
 
 /// How each stage's executable is called on the good outputs with `manifest`, writing into `out`:

@@ -9,28 +9,6 @@
 namespace gnssguard::testing {
 namespace {
 
-// The smallest run that gives every stage its inputs: two epochs, one evaluation seed, and no
-// detect.h5 (report takes a missing input as a note, and each case process makes this run again).
-constexpr const char* kGoodManifest = R"(
-[experiment]
-name = "good"
-stages = ["ingest", "align", "label", "train", "evaluate", "attack-inject"]
-
-[label]
-split = "fractions"
-
-[train]
-epochs = 2
-
-[evaluate]
-seeds = [1]
-latency_steps = 10
-
-[[attack-inject.scenario]]
-type = "jump"
-onset_s = 20.0
-)";
-
 std::string replace_all(std::string text, const std::string& from, const std::string& to) {
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
     text.replace(at, from.size(), to);
@@ -38,31 +16,16 @@ std::string replace_all(std::string text, const std::string& from, const std::st
   return text;
 }
 
-class BadValue : public ::testing::TestWithParam<BadValueCase> {
- protected:
-  static void SetUpTestSuite() {
-    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
-    scratch_ = new ScratchDir("bad values");
-    const fs::path manifest = scratch_->path() / "good.toml";
-    std::ofstream(manifest) << kGoodManifest;
-    good_run_ =
-        run_tool("gnssguard", {"run", manifest.string(), "--out", (scratch_->path() / "runs").string(),
-                               "--data-root", real_data_root().string()});
-    good_.folder = scratch_->path() / "runs/good";
+// Every stage its inputs but detect (report takes a missing detect.h5 as a note).
+class BadValue : public GoodRunSuite<BadValue, ::testing::TestWithParam<BadValueCase>> {
+ public:
+  static std::string scratch_label() { return "bad values"; }
+  static std::vector<std::string> good_run_stages() {
+    return {"ingest", "align", "label", "train", "evaluate", "attack-inject"};
   }
-  static void TearDownTestSuite() { delete scratch_; }
-
-  static ScratchDir* scratch_;
-  static GoodRun good_;
-  static CommandResult good_run_;
 };
-ScratchDir* BadValue::scratch_ = nullptr;
-GoodRun BadValue::good_;
-CommandResult BadValue::good_run_;
 
 TEST_P(BadValue, ExitsTwoWithOneLineNamingManifestKeyAndProblemAndLeavesNoOutput) {
-  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
-  ASSERT_EQ(good_run_.exit_code, 0) << "the good outputs were not made: " << good_run_.output;
   const BadValueCase& bad = GetParam();
   const fs::path folder = scratch_->path() / ("case " + bad.name);
   fs::create_directories(folder / "out");

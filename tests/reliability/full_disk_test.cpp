@@ -17,27 +17,6 @@
 namespace gnssguard::testing {
 namespace {
 
-// Every stage that writes an HDF5 file, on the real segment, one evaluation seed, two epochs.
-constexpr const char* kManifest = R"(
-[experiment]
-name = "good"
-stages = ["ingest", "align", "label", "train", "evaluate", "attack-inject", "detect"]
-
-[label]
-split = "fractions"
-
-[train]
-epochs = 2
-
-[evaluate]
-seeds = [1]
-latency_steps = 10
-
-[[attack-inject.scenario]]
-type = "jump"
-onset_s = 20.0
-)";
-
 const std::vector<std::string>& hdf5_stages() {
   static const std::vector<std::string> stages = {"ingest",   "align",         "label", "train",
                                                   "evaluate", "attack-inject", "detect"};
@@ -97,39 +76,19 @@ void expect_one_clean_failure(const BadValueRun& run, const CommandResult& resul
   }
 }
 
-class FullDisk : public ::testing::Test {
+class FullDisk : public GoodRunSuite<FullDisk> {
+ public:
+  static std::string scratch_label() { return "full disk"; }
+  /// Every stage that writes an HDF5 file.
+  static std::vector<std::string> good_run_stages() {
+    return {"ingest", "align", "label", "train", "evaluate", "attack-inject", "detect"};
+  }
+
  protected:
-  static void SetUpTestSuite() {
-    if (!real_data_missing().empty()) return;
-    scratch_ = new ScratchDir("full disk");
-    manifest_ = scratch_->path() / "good.toml";
-    std::ofstream(manifest_) << kManifest;
-    good_run_ =
-        run_tool("gnssguard", {"run", manifest_.string(), "--out", (scratch_->path() / "runs").string(),
-                               "--data-root", real_data_root().string()});
-    good_.folder = scratch_->path() / "runs/good";
-  }
-  static void TearDownTestSuite() {
-    delete scratch_;
-    scratch_ = nullptr;
-  }
-  void SetUp() override {
-    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
-    ASSERT_EQ(good_run_.exit_code, 0) << "the good outputs were not made: " << good_run_.output;
-  }
   static std::uintmax_t good_size(const std::string& stage) {
     return fs::file_size(good_.file(stage_row(stage).output_name));
   }
-
-  static ScratchDir* scratch_;
-  static fs::path manifest_;
-  static GoodRun good_;
-  static CommandResult good_run_;
 };
-ScratchDir* FullDisk::scratch_ = nullptr;
-fs::path FullDisk::manifest_;
-GoodRun FullDisk::good_;
-CommandResult FullDisk::good_run_;
 
 // Room for the first few kB (the first dataset's data fails) and for half the output (a later
 // dataset, or the flush at commit, fails).

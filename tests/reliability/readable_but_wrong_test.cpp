@@ -20,18 +20,6 @@
 namespace gnssguard::testing {
 namespace {
 
-constexpr const char* kManifest = R"(
-[experiment]
-name = "good"
-stages = ["ingest", "align", "label", "train"]
-
-[label]
-split = "fractions"
-
-[train]
-epochs = 2
-)";
-
 /// Rewrites dataset `path` of `file` with `file_type` (its values converted by HDF5).
 void store_as(const fs::path& file, const std::string& path, hid_t file_type) {
   const hid_t h5 = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -68,27 +56,12 @@ std::vector<double> read_values(const fs::path& file, const std::string& path) {
   return std::vector<double>(values.data(), values.data() + values.size());
 }
 
-class ReadableButWrong : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    if (!real_data_missing().empty()) return;
-    scratch_ = new ScratchDir("readable but wrong");
-    manifest_ = scratch_->path() / "good.toml";
-    std::ofstream(manifest_) << kManifest;
-    good_run_ =
-        run_tool("gnssguard", {"run", manifest_.string(), "--out", (scratch_->path() / "runs").string(),
-                               "--data-root", real_data_root().string()});
-    good_.folder = scratch_->path() / "runs/good";
-  }
-  static void TearDownTestSuite() {
-    delete scratch_;
-    scratch_ = nullptr;
-  }
-  void SetUp() override {
-    GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
-    ASSERT_EQ(good_run_.exit_code, 0) << "the good outputs were not made: " << good_run_.output;
-  }
+class ReadableButWrong : public GoodRunSuite<ReadableButWrong> {
+ public:
+  static std::string scratch_label() { return "readable but wrong"; }
+  static std::vector<std::string> good_run_stages() { return {"ingest", "align", "label", "train"}; }
 
+ protected:
   /// A copy of the good run's `name` in a case folder, for `spoil` to edit.
   fs::path spoilt_copy(const std::string& name, const std::function<void(const fs::path&)>& spoil) {
     const fs::path folder =
@@ -117,16 +90,7 @@ class ReadableButWrong : public ::testing::Test {
     }
     EXPECT_FALSE(fs::exists(run.output));
   }
-
-  static ScratchDir* scratch_;
-  static fs::path manifest_;
-  static GoodRun good_;
-  static CommandResult good_run_;
 };
-ScratchDir* ReadableButWrong::scratch_ = nullptr;
-fs::path ReadableButWrong::manifest_;
-GoodRun ReadableButWrong::good_;
-CommandResult ReadableButWrong::good_run_;
 
 // Before: label took the truncated latitudes and made targets up to 2 m off, exit 0.
 TEST_F(ReadableButWrong, LatitudeStoredAsInt8IsRefusedNamingAlignFileAndDataset) {
