@@ -322,8 +322,7 @@ void Hdf5Writer::set_attribute(const std::string& object_path, const std::string
   write_attribute(object_path, name, H5T_STD_I64LE, scalar.get(), H5T_NATIVE_INT64, &value);
 }
 
-void Hdf5Writer::release_cached_metadata() {
-  const SilencedHdf5Errors silenced;
+void Hdf5Writer::flush_and_close() {
   // Flushed first: a write that fails there still leaves a file HDF5 can discard; a failed close
   // would not.
   if (H5Fflush(file(), H5F_SCOPE_LOCAL) < 0) fail("", "cannot write the output file");
@@ -332,6 +331,11 @@ void Hdf5Writer::release_cached_metadata() {
   if (closed < 0)
     throw DataError(final_path().string(), "",
                     fmt::format("cannot close the output file: {}", hdf5_error_reason()));
+}
+
+void Hdf5Writer::release_cached_metadata() {
+  const SilencedHdf5Errors silenced;
+  flush_and_close();
   file_ = H5Fopen(partial_.path().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file_ < 0)
     throw DataError(final_path().string(), "",
@@ -340,12 +344,7 @@ void Hdf5Writer::release_cached_metadata() {
 
 void Hdf5Writer::commit() {
   const SilencedHdf5Errors silenced;
-  if (H5Fflush(file(), H5F_SCOPE_LOCAL) < 0) fail("", "cannot write the output file");
-  const herr_t closed = H5Fclose(file_);
-  file_ = H5I_INVALID_HID;
-  if (closed < 0)
-    throw DataError(final_path().string(), "",
-                    fmt::format("cannot close the output file: {}", hdf5_error_reason()));
+  flush_and_close();
   partial_.commit();
 }
 

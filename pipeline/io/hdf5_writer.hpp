@@ -70,6 +70,8 @@ class Hdf5Writer {
   const std::filesystem::path& final_path() const { return partial_.output(); }
 
  private:
+  /// Flushes and closes the file, each failure one DataError naming the output.
+  void flush_and_close();
   /// Creates the dataset and writes `data` (none when empty), then its attributes.
   void write_dataset(const std::string& path, hid_t file_type, const std::vector<hsize_t>& dims,
                      hid_t memory_type, const void* data, const DatasetAttributes& attributes);
