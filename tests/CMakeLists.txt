@@ -12,7 +12,8 @@ target_link_libraries(gnssguard_test_support PUBLIC pipeline ${internal_header_l
 target_include_directories(gnssguard_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(gnssguard_test_support PRIVATE $<$<CONFIG:Release>:-O1>)
 target_compile_definitions(gnssguard_test_support PRIVATE
-  GNSSGUARD_EXAMPLE_DATA="${GNSSGUARD_EXAMPLE_DATA}" GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  GNSSGUARD_EXAMPLE_DATA="${GNSSGUARD_EXAMPLE_DATA}" GNSSGUARD_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  GNSSGUARD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Every test executable has the same flags, so they share one precompiled header (GNSSGUARD_PCH,
 # cmake/precompiled_headers.cmake), built by a target of their flags that has no test of its own.
@@ -45,6 +46,7 @@ endif()
 set(gnssguard_one_process_suites pipeline:PaperExperiment experiment:TrainSweep detect:DetectStage
     reliability:OddInput reliability:Corpus/BadValue synth:Calibration synth:ProfileTree)
 list(APPEND gnssguard_one_process_suites reliability:FullDisk reliability:ReadableButWrong)
+list(APPEND gnssguard_one_process_suites detect:BmwM235iSuite)
 
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})

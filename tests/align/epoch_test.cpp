@@ -2,7 +2,6 @@
 // a set epoch that makes every step a gap stopping align with the reason instead of an empty split.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -137,10 +136,7 @@ TEST(GnssEpoch, TheRealTenHertzSegmentIsMeasuredAtExactly100Ms) {
 }
 
 TEST(GnssEpoch, TheBmwDrivesFixOneMsAfterTheOneBeforeIsMerged) {
-  const char* env = std::getenv("GNSSGUARD_BMW_DATA");
-  const std::filesystem::path source_dir = GNSSGUARD_SOURCE_DIR;
-  const std::filesystem::path root =
-      env ? std::filesystem::path(env) : source_dir / "../shared/data/bmw-m235i";
+  const std::filesystem::path root = testing::bmw_data_root();
   const std::filesystem::path segment_dir =
       root / "comma2k19/bmw_m235i/a0b1c2d3e4f5a6b7|2018-04-08--10-31-37/4";
   if (!std::filesystem::is_directory(segment_dir))

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <map>
 
 #include "align/align.hpp"
@@ -22,11 +21,6 @@ namespace gnssguard {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path bmw_data() {
-  if (const char* env = std::getenv("GNSSGUARD_BMW_DATA"); env && *env) return env;
-  return fs::path(GNSSGUARD_SOURCE_DIR) / ".." / "shared" / "data" / "bmw-m235i";
-}
-
 /// Every aligned fix of a drive, by its UTC time in ms.
 std::map<long long, std::pair<const AlignedSegment*, Eigen::Index>> by_utc_ms(
     const std::vector<AlignedSegment>& segments) {
@@ -38,7 +32,7 @@ std::map<long long, std::pair<const AlignedSegment*, Eigen::Index>> by_utc_ms(
 }
 
 TEST(BmwCsv, TheCsvDriveAlignsAsItsComma2k19TreeDoes) {
-  const fs::path root = bmw_data();
+  const fs::path root = testing::bmw_data_root();
   if (!fs::is_regular_file(root / "raw" / "dataset1_car.csv") || !fs::is_directory(root / "comma2k19"))
     GTEST_SKIP() << "the BMW drive is missing: no " << (root / "raw" / "dataset1_car.csv").string() << " or "
                  << (root / "comma2k19").string() << " (set GNSSGUARD_BMW_DATA)";
@@ -115,7 +109,7 @@ TEST(BmwCsv, TheCsvDriveAlignsAsItsComma2k19TreeDoes) {
 /// the mounting estimated from the drive itself, must see the car's forward acceleration that the
 /// logger measured.
 TEST(BmwCsv, ThePhonesEstimatedMountingTurnsItsAccelerometerIntoTheCarsAxes) {
-  const fs::path root = bmw_data();
+  const fs::path root = testing::bmw_data_root();
   if (!fs::is_regular_file(root / "raw" / "dataset1_phone.csv"))
     GTEST_SKIP() << "the BMW drive is missing: no " << (root / "raw" / "dataset1_phone.csv").string()
                  << " (set GNSSGUARD_BMW_DATA)";

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -51,6 +52,11 @@ void copy_real_segment(const fs::path& destination) {
     fs::permissions(entry.path(), fs::perms::owner_write, fs::perm_options::add);
   }
   fs::permissions(destination, fs::perms::owner_write, fs::perm_options::add);
+}
+
+fs::path bmw_data_root() {
+  if (const char* env = std::getenv("GNSSGUARD_BMW_DATA"); env && *env) return env;
+  return fs::path(GNSSGUARD_SOURCE_DIR) / ".." / "shared" / "data" / "bmw-m235i";
 }
 
 LivePartialWriter::LivePartialWriter(const fs::path& output, bool folder) {

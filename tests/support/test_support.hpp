@@ -43,6 +43,11 @@ std::filesystem::path real_segment_dir();
 /// Copies the real segment to `destination` (a segment folder path, created with its parents).
 void copy_real_segment(const std::filesystem::path& destination);
 
+/// The BMW M235i drive, which the repository does not hold: GNSSGUARD_BMW_DATA when set, else
+/// shared/data/bmw-m235i in the folder above the source tree. Tests that read it skip, naming the
+/// folder they miss, when it is not there.
+std::filesystem::path bmw_data_root();
+
 struct CommandResult {
   int exit_code = 0;
   std::string output;  ///< stdout and stderr together
