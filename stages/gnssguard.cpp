@@ -21,8 +21,9 @@ using namespace gnssguard;
 /// The options that say which experiment and which of its outputs: run, status and cancel share them.
 CLI::Option* add_experiment_options(CLI::App& app, DriverOptions& options, std::uint64_t& seed) {
   app.add_option("manifest", options.manifest, "Experiment manifest (TOML)")->required();
-  app.add_option("--data-root", options.overrides.data_root,
-                 "comma2k19-shaped data folder (else GNSSGUARD_DATA, else [experiment].data_root)");
+  app.add_option(
+      "--data-root", options.overrides.data_root,
+      "data folder, comma2k19-shaped or a CSV drive's (else GNSSGUARD_DATA, else [experiment].data_root)");
   app.add_option("--out", options.overrides.runs_dir,
                  "Folder for run outputs (default runs/); files go to <out>/<experiment>/");
   app.add_option("--reports", options.overrides.reports_dir,

@@ -4,8 +4,8 @@
 // Push samples as they come (one clock shared by all three streams, seconds), read the score at each
 // fix. The first noise_selection_fixes updates choose the drive's heading-rate noise among
 // candidates (a phone's gyro is far noisier than a car's IMU); docs/noise-models.md derives it all.
-// Value types and the standard library only; errors are std::runtime_error whose message names
-// the setting or file at fault.
+// Value types and the standard library only; errors are std::runtime_error (a bad file) or
+// std::logic_error (an option out of its range), whose message names the setting or file at fault.
 #pragma once
 
 #include <memory>

@@ -54,8 +54,9 @@ void add_common_options(CLI::App& app, const StageRow& row, StageArguments& argu
                      " (written under a temporary name, renamed when complete)");
   app.add_option("--threads,-j", arguments.threads, "OpenMP threads (results are identical at any count)")
       ->check(CLI::Range(1, 64));
-  app.add_option("--data-root", arguments.data_root,
-                 "comma2k19-shaped data folder; overrides GNSSGUARD_DATA and the manifest");
+  app.add_option(
+      "--data-root", arguments.data_root,
+      "data folder (comma2k19-shaped, or a CSV drive's); overrides GNSSGUARD_DATA and the manifest");
 }
 
 /// Drops the roles not given, applies the data-root fallback and rejects a missing required role.

@@ -85,8 +85,8 @@ const std::vector<StageRow>& stage_rows() {
            "KML: --write-kml FILE writes the road's first branch (the freeway exit ramp) as a LineString.",
            check_synth_settings, add_synth_options, run_synth_stage),
       does(row("ingest", {data_folder()}, "ingest.h5"),
-           "Read every comma2k19 segment below a folder (dataset root, chunk, route or segment) into "
-           "ingest.h5:\n"
+           "Read every comma2k19 segment below a folder (dataset root, chunk, route or segment), or with "
+           "[ingest] format = \"csv\" a drive's CSV logs, into ingest.h5:\n"
            "u-blox GNSS, CAN speed and steering, IMU accelerometer, and gyro, wheel speed and global_pose "
            "when present.\n"
            "Manifest table: [ingest].",
