@@ -77,6 +77,8 @@ class ToolProcess {
 
   bool started() const { return pid_ > 0; }
   void signal_group(int signal_number) const { kill(-pid_, signal_number); }
+  /// To the process alone (a driver, say), not the stages in its group.
+  void signal_process(int signal_number) const { kill(pid_, signal_number); }
   /// Waits for the process; returns its exit code, or 128 + the signal that ended it.
   int wait() {
     int status = 0;

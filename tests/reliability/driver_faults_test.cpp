@@ -127,7 +127,8 @@ TEST(DriverFaults, SynthRefusesATreeLargerThanTheFreeSpace) {
   ScratchDir dir("driver-faults");
   struct statvfs filesystem {};
   ASSERT_EQ(statvfs(dir.path().c_str(), &filesystem), 0);
-  const double free_bytes = static_cast<double>(filesystem.f_bavail) * filesystem.f_frsize;
+  const double free_bytes =
+      static_cast<double>(filesystem.f_bavail) * static_cast<double>(filesystem.f_frsize);
   if (free_bytes > 100e9) GTEST_SKIP() << "the scratch filesystem has more than 100 GB free";
   const auto start = std::chrono::steady_clock::now();
   // Under `timeout`: a synth that did start would write until the disk is full.
@@ -189,41 +190,6 @@ TEST(DriverFaults, WaitLockRunsOnceTheHolderIsDone) {
   EXPECT_TRUE(fs::exists(dir / "runs/small/ingest.h5")) << read_text(dir / "driver.log");
 }
 
-/// The driver alone (in the test's process group, so a signal to its pid reaches only it).
-class DriverAlone {
- public:
-  DriverAlone(const std::vector<std::string>& arguments, const fs::path& log) {
-    std::vector<std::string> storage = {(fs::path(GNSSGUARD_BIN_DIR) / "gnssguard").string()};
-    storage.insert(storage.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (auto& argument : storage) argv.push_back(argument.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
-    if (posix_spawn(&pid_, argv[0], &files, nullptr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&files);
-  }
-  ~DriverAlone() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-  pid_t pid() const { return pid_; }
-  int wait() {
-    int status = 0;
-    while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-
- private:
-  pid_t pid_ = -1;
-};
-
 void signal_to_the_driver_stops_its_stage(int signal_number, int expected_exit, const std::string& name) {
   ScratchDir dir("driver-faults");
   // Ingest of 400 links to the real segment writes for about a second: long enough to be caught.
@@ -234,10 +200,11 @@ void signal_to_the_driver_stops_its_stage(int signal_number, int expected_exit, 
   const fs::path manifest =
       write_manifest(dir.path(), "[experiment]\nname = \"sig\"\nstages = [\"ingest\"]\n");
   const fs::path log = dir / "driver.log";
-  DriverAlone driver(
+  ToolProcess driver(
+      "gnssguard",
       {"run", manifest.string(), "--data-root", (dir / "data").string(), "--out", (dir / "runs").string()},
       log);
-  ASSERT_GT(driver.pid(), 0);
+  ASSERT_TRUE(driver.started());
   const auto start = std::chrono::steady_clock::now();
   bool writing = false;
   while (!writing && seconds_since(start) < 60.0) {
@@ -248,7 +215,7 @@ void signal_to_the_driver_stops_its_stage(int signal_number, int expected_exit, 
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   ASSERT_TRUE(writing) << read_text(log);
-  kill(driver.pid(), signal_number);
+  driver.signal_process(signal_number);  // the driver alone, not its stage
   EXPECT_EQ(driver.wait(), expected_exit) << read_text(log);
   const std::string output = read_text(log);
   EXPECT_NE(output.find("interrupted by " + name), std::string::npos) << output;
