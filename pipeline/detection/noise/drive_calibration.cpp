@@ -16,6 +16,9 @@ namespace gnssguard {
 namespace {
 
 constexpr double kNoThreshold = std::numeric_limits<double>::infinity();
+// The floor of the fitted CAN-to-fix timing error, s: CAN speed comes every 12 ms and the fixes'
+// times are whole milliseconds, so no fit knows the latency better than a few milliseconds.
+constexpr double kTimingErrorFloorS = 0.005;
 
 // The last fix of the learning stretch: where the moving time of the steps before it reaches
 // learning_moving_s; -1 when the drive never does.
@@ -121,7 +124,8 @@ LatencyFit fit_can_latency(const DetectorInput& input, const MotionOptions& trai
     const double independent = std::max(epoch_s / training.window_s, 1e-3);
     const double standard_error_s =
         std::sqrt(residual_m2 / static_cast<double>(r.along_m.size() - 1) / (xx * independent));
-    fit.timing_error_s = std::min(std::hypot(slope_s, 2.0 * standard_error_s), options.max_latency_s);
+    fit.timing_error_s = std::clamp(std::hypot(slope_s, 2.0 * standard_error_s), kTimingErrorFloorS,
+                                    std::max(options.max_latency_s, kTimingErrorFloorS));
   } catch (const DataError&) {
   }
   return fit;

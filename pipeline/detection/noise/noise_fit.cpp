@@ -138,6 +138,8 @@ NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const Motion
   fit.model.gyro_bias_error_radps = std::sqrt(gyro[1]);
   fit.model.gyro_scale_error = std::sqrt(gyro[2]);
   fit.heading_samples = heading.target.size();
+  // Fitted on centimetre-clean fixes the position terms would be millimetres: the floors.
+  fit.model = at_noise_floor(fit.model);
   return fit;
 }
 

@@ -28,8 +28,9 @@ struct NoiseFit {
 /// Fixes [first, last] of `input` as a drive of their own (clamped to the input).
 DetectorInput fix_stretch(const DetectorInput& input, Eigen::Index first, Eigen::Index last);
 
-/// The model on `trusted` drives with `motion`'s speed scale, gyro bias and steering; `prior`
-/// supplies standstill_speed_mps. Throws DataError when fewer than 20 samples of either kind exist.
+/// The model on `trusted` drives with `motion`'s speed scale, gyro bias and steering, the position
+/// and gyro noise at or above their floors (at_noise_floor); `prior` supplies standstill_speed_mps.
+/// Throws DataError when fewer than 20 samples of either kind exist.
 NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const MotionOptions& motion,
                          const NoiseFitOptions& options = {}, const NoiseModel& prior = {});
 

@@ -6,6 +6,14 @@
 
 namespace gnssguard {
 
+NoiseModel at_noise_floor(NoiseModel model) {
+  model.position_white_m = std::max(model.position_white_m, kPositionWhiteFloorM);
+  model.position_walk_m2ps = std::max(model.position_walk_m2ps, kPositionWalkFloorM2ps);
+  model.position_drift_mps = std::max(model.position_drift_mps, kPositionDriftFloorMps);
+  model.gyro_noise_rad_per_sqrt_s = std::max(model.gyro_noise_rad_per_sqrt_s, kGyroNoiseFloorRadPerSqrtS);
+  return model;
+}
+
 NoiseModel scaled_noise(NoiseModel model, double factor) {
   for (double* sigma : {&model.position_white_m, &model.position_drift_mps, &model.speed_scale_error,
                         &model.gyro_noise_rad_per_sqrt_s, &model.gyro_bias_error_radps,

@@ -24,6 +24,23 @@ struct NoiseModel {
   double standstill_speed_mps = 0.3;  ///< CAN speed below it: the car stands, no course exists
 };
 
+// The least noise a car's receiver and gyro have: a fit on centimetre-clean fixes (a reference-grade
+// receiver) returns these, not a tiny sigma that makes every detector overconfident. They bound
+// every residual's sigma from below; the terms left after fitting a constant (speed scale, gyro
+// bias and scale error) have none. Why each: docs/noise-models.md, "Floors".
+/// 1e-7 deg fixes carry 3.2 mm of rounding per axis; a moving antenna's carrier-phase multipath a
+/// few mm more.
+inline constexpr double kPositionWhiteFloorM = 0.005;
+/// A reference solution still wanders by about a centimetre over 100 s as the satellites move.
+inline constexpr double kPositionWalkFloorM2ps = 1e-6;
+/// The same wander as a rate: a centimetre per 100 s.
+inline constexpr double kPositionDriftFloorMps = 1e-4;
+/// A car-grade MEMS gyro's angle random walk, about 0.2 deg per sqrt(hour).
+inline constexpr double kGyroNoiseFloorRadPerSqrtS = 5e-5;
+
+/// `model` with the position and gyro noise raised to at least their floors above.
+NoiseModel at_noise_floor(NoiseModel model);
+
 /// `model` with every sigma multiplied by `factor` (the walk's density by factor^2), so every
 /// residual sigma below scales by it.
 NoiseModel scaled_noise(NoiseModel model, double factor);

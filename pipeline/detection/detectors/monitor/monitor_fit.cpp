@@ -42,7 +42,7 @@ Largest largest_whitened(const std::vector<DetectorInput>& training, const Monit
 
 MonitorFit fit_monitor(const std::vector<DetectorInput>& training, const MotionOptions& motion,
                        MonitorOptions base) {
-  base.noise = motion.noise;
+  base.noise = at_noise_floor(motion.noise);  // motion.noise need not come from a fit
   base.initial_speed_scale = motion.speed_scale;
   base.initial_gyro_bias_radps = motion.gyro_bias_radps;
   MonitorFit fit{base, 1.0, 0, 0.0};
