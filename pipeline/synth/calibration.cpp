@@ -213,6 +213,26 @@ double yaw_rate_correlation(const std::filesystem::path& dir, const Truth& truth
 
 }  // namespace
 
+SteeringYawSamples read_steering_yaw_samples(const std::filesystem::path& segment_dir) {
+  const NpyArray gyro = load(segment_dir, "processed_log/IMU/gyro/value");
+  if (gyro.rows() == 0 || gyro.cols() != 3) {
+    throw DataError((segment_dir / "processed_log/IMU/gyro/value").string(), "",
+                    fmt::format("expected (N, 3) gyro samples, found {} x {}", gyro.rows(), gyro.cols()));
+  }
+  auto vector = [](const Vector& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), std::ssize(v)); };
+  const Vector t_gyro = load(segment_dir, "processed_log/IMU/gyro/t").values;
+  Vector yaw = column(gyro, 2);
+  for (double& x : yaw) x = -x;  // the down axis is clockwise positive
+  const Vector t_speed = load(segment_dir, "processed_log/CAN/speed/t").values;
+  const Vector speed = load(segment_dir, "processed_log/CAN/speed/value").values;
+  const Vector t_steer = load(segment_dir, "processed_log/CAN/steering_angle/t").values;
+  const Vector steer = load(segment_dir, "processed_log/CAN/steering_angle/value").values;
+  return naming_file(segment_dir.string(), [&] {
+    return steering_yaw_samples(vector(t_gyro), vector(yaw), vector(t_speed), vector(speed), vector(t_steer),
+                                vector(steer));
+  });
+}
+
 SegmentStatistics measure_segment_statistics(const std::filesystem::path& segment_dir) {
   SegmentStatistics statistics;
   const Truth truth = load_truth(segment_dir);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "signal/steering_residual.hpp"
+
 namespace gnssguard::synth {
 
 /// Sample-time statistics of one stream's `t`.
@@ -48,6 +50,10 @@ struct SegmentStatistics {
 /// Reads the segment's u-blox, CAN, IMU and global_pose files. Throws DataError naming a missing or
 /// malformed file.
 SegmentStatistics measure_segment_statistics(const std::filesystem::path& segment_dir);
+
+/// The segment's gyro down axis (sign flipped: counter-clockwise) with CAN speed and steering at its
+/// times, for fit_steering_residual. Throws DataError naming a missing or malformed file.
+SteeringYawSamples read_steering_yaw_samples(const std::filesystem::path& segment_dir);
 
 /// A Markdown table of the statistics, one column per segment (e.g. real and synthetic).
 std::string format_statistics_table(const std::vector<std::string>& names,

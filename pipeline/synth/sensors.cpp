@@ -99,7 +99,7 @@ void VehicleSensors::generate_can(const TrajectoryWindow& truth, double t_end_s,
     const double steer_jitter =
         (2.0 * indexed_uniform(timing_seed, kSteeringTimingStream, n) - 1.0) * p.steering_time_jitter_s;
     t_steer.push_back(t + p.steering_time_offset_s + steer_jitter);
-    const TrueState steer_state = truth.at(t_steer.back() - p.can_latency_s);
+    const TrueState steer_state = truth.at(t_steer.back() - p.can_latency_s - p.steering_latency_s);
     const double wheel_deg = steer_state.steering_wheel_angle_rad * kRadToDeg;
     steer.push_back(quantize(wheel_deg + p.steering_offset_deg + p.steering_noise_deg * rng_.normal(),
                              p.steering_quantum_deg));

@@ -47,12 +47,13 @@ void write_segment(const SegmentArrays& arrays, const std::filesystem::path& dir
 }
 
 // Drives one route segment by segment, writing each as soon as it is generated.
-double write_route(const SynthOptions& options, const SynthProfile& profile, const Road& road,
+double write_route(const SynthOptions& options, const SynthProfile& drive_profile, const Road& road,
                    int route_index, int first_segment, int segment_count,
                    const std::filesystem::path& route_dir, SynthSummary& summary,
                    const std::filesystem::path& final_route_dir) {
   const Route route = plan_route(options.seed, route_index, road);
   const std::uint64_t route_seed = mix_seed(options.seed, 2000 + static_cast<std::uint64_t>(route_index));
+  const SynthProfile profile = drawn_for_route(drive_profile, route_seed);  // this route's car
   const Geodetic origin{road.origin_lat_deg, road.origin_lon_deg, road.origin_alt_m};
   DriveSimulator car(road, profile.vehicle, profile.driver, route_seed, route.boot_start_s - kTruthTailS,
                      route.start_station_m);

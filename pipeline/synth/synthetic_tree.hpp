@@ -25,7 +25,7 @@ namespace gnssguard::synth {
 struct SynthDrive {
   std::string name;
   std::string road = "freeway";
-  SynthProfile profile;
+  SynthProfile profile = comma_profile();
   int segments = 6;
   std::string dongle;  ///< the route folders' 16 hex digits; empty: derived from the seed (drive 0: today's)
 };
@@ -40,7 +40,7 @@ struct SynthOptions {
   double duration_s = 60.0;  ///< per segment; comma2k19 segments are one minute
   std::filesystem::path output_dir;
   bool overwrite = false;          ///< replace an existing output_dir (only once the new tree is complete)
-  SynthProfile profile;            ///< [synth] profile and its overrides ("comma": the real segment's car)
+  SynthProfile profile = comma_profile();  ///< [synth] profile and overrides (comma: the real segment's car)
   std::vector<SynthDrive> drives;  ///< [[synth.drive]]; empty: one drive of road, profile, segments
   std::function<void(int segments_done, int segments_total)> progress;  ///< optional
   std::string manifest_file;  ///< where the settings came from, named by validate's errors

@@ -184,7 +184,9 @@ void DriveSimulator::step(double dt_s) {
   state_.accel_forward_mps2 = accel;
   state_.yaw_rate_radps = yaw_rate;
   state_.road_wheel_angle_rad = wheel;
-  state_.steering_wheel_angle_rad = wheel * vehicle_.steering_ratio;
+  const double lateral_accel_mps2 = speed * yaw_rate;  // left positive, as the wheel angle
+  state_.steering_wheel_angle_rad =
+      (wheel + vehicle_.understeer_gradient_rad_per_mps2 * lateral_accel_mps2) * vehicle_.steering_ratio;
   state_.pitch_rad = std::atan(cursor_.grade_percent() / 100.0);
 }
 

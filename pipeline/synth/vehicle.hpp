@@ -15,7 +15,13 @@ namespace gnssguard::synth {
 
 struct VehicleParameters {
   double wheelbase_m = kWheelbaseM;
-  double steering_ratio = kSteeringRatio;  ///< steering-wheel angle / road-wheel angle
+  /// Steering-wheel angle / road-wheel angle of this car (each route draws its own around the
+  /// profile's: synth/profile.hpp); the detectors' bicycle model assumes kSteeringRatio.
+  double steering_ratio = kSteeringRatio;
+  /// Understeer gradient: the driver holds the road wheels this much further than the kinematic
+  /// angle per m/s^2 of lateral acceleration (passenger cars 0.0035-0.007 rad per m/s^2, 2-4 deg/g).
+  /// Only the steering angle it reports changes: the path is the same.
+  double understeer_gradient_rad_per_mps2 = 0.0;
   double steering_lag_s = 0.15;            ///< first-order lag of the steering actuator (the driver's hands)
   double max_accel_mps2 = 1.5;             ///< comfortable acceleration
   double max_brake_mps2 = 3.0;             ///< firmest braking the driver uses
@@ -47,7 +53,8 @@ struct TrueState {
   double accel_forward_mps2 = 0.0;
   double yaw_rate_radps = 0.0;            ///< counter-clockwise positive
   double road_wheel_angle_rad = 0.0;      ///< left positive
-  double steering_wheel_angle_rad = 0.0;  ///< road-wheel angle times the steering ratio
+  /// (road-wheel angle + understeer gradient x lateral acceleration) x the steering ratio
+  double steering_wheel_angle_rad = 0.0;
   double pitch_rad = 0.0;                 ///< nose up positive (road grade)
 };
 

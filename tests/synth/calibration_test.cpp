@@ -103,7 +103,12 @@ TEST_F(Calibration, SyntheticSensorScaleNoiseAndConventionsMatchTheRealSegment) 
 // gently as the real segment (steering within a few degrees).
 TEST_F(Calibration, FreewaySteeringAndGyroNoiseMatchTheRealSegment) {
   const SegmentStatistics& freeway = synthetic_[0];
-  EXPECT_NEAR(freeway.steering_noise_deg / real_->steering_noise_deg, 1.0, 0.2);
+  // The driver's corrections reach the steering wheel amplified by understeer, 1 + K v^2 / L: about
+  // 2.1 at the freeway's 28 m/s and 1.5 on the real minute's 17 m/s (docs/synthetic-data.md, "Steering").
+  const VehicleParameters car = comma_profile().vehicle;
+  const double amplification = 1.0 + car.understeer_gradient_rad_per_mps2 * 28.0 * 28.0 / car.wheelbase_m;
+  EXPECT_GT(freeway.steering_noise_deg / real_->steering_noise_deg, 0.8);
+  EXPECT_LT(freeway.steering_noise_deg / real_->steering_noise_deg, 1.2 * amplification);
   for (std::size_t axis = 0; axis < 3; ++axis) {
     EXPECT_NEAR(freeway.gyro_noise_radps[axis] / real_->gyro_noise_radps[axis], 1.0, 0.2) << axis;
   }
