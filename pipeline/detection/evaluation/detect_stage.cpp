@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <utility>
 
 #include "align/align.hpp"
 #include "core/error.hpp"
@@ -94,7 +95,7 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   // the clean drives of align.h5 it calibrates and scores on.
   const DetectResult result = naming_file(inputs.align.string(), [&] {
     try {
-      return compute_detection(detection_inputs, resolved);
+      return compute_detection(std::move(detection_inputs), resolved);
     } catch (const ConfigError& error) {
       if (!error.file().empty()) throw;
       throw ConfigError(manifest_file, error.dataset(), error.reason());

@@ -2,6 +2,7 @@
 #include "detection/evaluation/detection.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "core/error.hpp"
 #include "detection/evaluation/car_tail_learning.hpp"
@@ -79,9 +80,10 @@ void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& 
 
 }  // namespace
 
-DetectResult compute_detection(const DetectionInputs& inputs, const DetectOptions& options) {
-  const CleanDrives drives = make_clean_drives(inputs.trained, inputs.segments, inputs.labels,
+DetectResult compute_detection(DetectionInputs inputs, const DetectOptions& options) {
+  const CleanDrives drives = make_clean_drives(inputs.trained, std::move(inputs.segments), inputs.labels,
                                                inputs.prediction_error_term_m, options, inputs.manifest_file);
+  inputs.labels = LabelSet();  // the drives hold the split ranges: the whole label table is not needed
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
   if (options.thresholds.threshold_learning == ThresholdLearning::car) {

@@ -35,7 +35,8 @@ struct DetectionInputs {
 
 /// Calibrates every detector on the clean validation fixes, scores every track, counts false
 /// alarms on the clean test fixes, and compares the detectors at equal false-alarm budgets.
-/// ConfigError when there is no track.
-DetectResult compute_detection(const DetectionInputs& inputs, const DetectOptions& options);
+/// ConfigError when there is no track. Takes the inputs by value: the clean drives take over their
+/// segments instead of copying them (move them in when they are not needed afterwards).
+DetectResult compute_detection(DetectionInputs inputs, const DetectOptions& options);
 
 }  // namespace gnssguard

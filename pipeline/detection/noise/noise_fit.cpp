@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "core/error.hpp"
@@ -16,42 +17,52 @@ namespace {
 // Squared residuals with the terms of their variance, in groups (one per lag or window). Each
 // group is weighted by 1 / (its mean square)^2, so the fit matches every lag's variance in
 // relative terms instead of letting the long lags, whose variance is largest, decide alone.
+// A sample's terms are its group's constants and one term of its own (distance^2 or turn^2), so
+// a sample is stored as 17 bytes instead of a vector of its own: a training split of comma2k19's
+// size has 5.4 million displacement samples, which took 512 MB as vectors (docs/performance.md).
 struct Samples {
+  std::vector<std::vector<double>> group_terms;  ///< [group]: the terms before the sample's own
   std::vector<double> target;
-  std::vector<std::vector<double>> features;
-  std::vector<std::size_t> group;
-  void add(std::size_t g, double y, std::vector<double> x) {
-    group.push_back(g);
+  std::vector<double> own_term;
+  std::vector<std::uint8_t> group;
+  void add(std::size_t g, double y, double term) {
+    group.push_back(static_cast<std::uint8_t>(g));
     target.push_back(y);
-    features.push_back(std::move(x));
+    own_term.push_back(term);
   }
-  std::vector<double> weights() const {
-    std::vector<double> sum(*std::max_element(group.begin(), group.end()) + 1, 0.0), count(sum.size(), 0.0);
+  std::size_t size() const { return target.size(); }
+  /// sqrt of each group's weight 1 / mean^2.
+  std::vector<double> group_weights() const {
+    std::vector<double> sum(group_terms.size(), 0.0), count(sum.size(), 0.0);
     for (std::size_t i = 0; i < target.size(); ++i) sum[group[i]] += target[i], ++count[group[i]];
-    std::vector<double> w(target.size());
-    for (std::size_t i = 0; i < target.size(); ++i) {
-      const double mean = sum[group[i]] / count[group[i]];
-      w[i] = mean > 0 ? 1.0 / mean : 0.0;  // sqrt of the weight 1 / mean^2
+    std::vector<double> w(sum.size());
+    for (std::size_t g = 0; g < w.size(); ++g) {
+      const double mean = sum[g] / count[g];
+      w[g] = mean > 0 ? 1.0 / mean : 0.0;
     }
     return w;
   }
-  Eigen::VectorXd fit(const std::string& what) const {
+  /// Fits and releases the samples: the targets once weighted, the rest after the fit.
+  Eigen::VectorXd fit(const std::string& what) && {
     if (target.size() < 20) {
       throw DataError(
           "", "trusted stretch",
           fmt::format("expected at least 20 {} samples to fit the noise model, got {}", what, target.size()));
     }
-    const std::vector<double> w = weights();
-    Eigen::MatrixXd x(static_cast<Eigen::Index>(target.size()),
-                      static_cast<Eigen::Index>(features.front().size()));
+    const std::vector<double> w = group_weights();
     Eigen::VectorXd y(static_cast<Eigen::Index>(target.size()));
-    for (std::size_t i = 0; i < target.size(); ++i) {
-      const auto row = static_cast<Eigen::Index>(i);
-      for (std::size_t c = 0; c < features[i].size(); ++c)
-        x(row, static_cast<Eigen::Index>(c)) = w[i] * features[i][c];
-      y[row] = w[i] * target[i];
-    }
-    return non_negative_least_squares(x, y);
+    for (std::size_t i = 0; i < target.size(); ++i) y[static_cast<Eigen::Index>(i)] = w[group[i]] * target[i];
+    std::vector<double>().swap(target);
+    const std::size_t own = group_terms.front().size();
+    // Column c of the weighted design matrix, written where the fit wants it.
+    const auto column = [&](Eigen::Index c, Eigen::Ref<Eigen::VectorXd> out) {
+      const auto term = static_cast<std::size_t>(c);
+      for (std::size_t i = 0; i < group.size(); ++i) {
+        out[static_cast<Eigen::Index>(i)] =
+            w[group[i]] * (term == own ? own_term[i] : group_terms[group[i]][term]);
+      }
+    };
+    return non_negative_least_squares_by_columns(static_cast<Eigen::Index>(own + 1), y, column);
   }
 };
 
@@ -61,14 +72,14 @@ Samples displacement_samples(const std::vector<DetectorInput>& trusted, const Mo
   Samples samples;
   for (std::size_t g = 0; g < options.displacement_lags_s.size(); ++g) {
     const double lag_s = options.displacement_lags_s[g];
+    samples.group_terms.push_back({2.0, lag_s, lag_s * lag_s});
     MotionOptions at_lag = motion;
     at_lag.window_s = lag_s;
     for (const DetectorInput& input : trusted) {
       const DisplacementResiduals r = displacement_residuals(input, at_lag);
       for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
         if (!std::isfinite(r.along_m[i]) || !(r.distance_m[i] >= options.min_distance_m)) continue;
-        samples.add(g, r.along_m[i] * r.along_m[i],
-                    {2.0, lag_s, lag_s * lag_s, r.distance_m[i] * r.distance_m[i]});
+        samples.add(g, r.along_m[i] * r.along_m[i], r.distance_m[i] * r.distance_m[i]);
       }
     }
   }
@@ -82,6 +93,7 @@ Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionO
   Samples samples;
   for (std::size_t g = 0; g < options.heading_windows_s.size(); ++g) {
     const double window_s = options.heading_windows_s[g];
+    samples.group_terms.push_back({window_s, window_s * window_s});
     MotionOptions at_window = motion;
     at_window.window_s = window_s;
     for (const DetectorInput& input : trusted) {
@@ -91,7 +103,7 @@ Samples heading_samples(const std::vector<DetectorInput>& trusted, const MotionO
         const double start = course_sigma_rad(position, r.start_speed_mps[i], motion.course_baseline_s);
         const double end = course_sigma_rad(position, r.end_speed_mps[i], motion.course_baseline_s);
         samples.add(g, r.residual_rad[i] * r.residual_rad[i] - start * start - end * end,
-                    {window_s, window_s * window_s, r.turn_rad[i] * r.turn_rad[i]});
+                    r.turn_rad[i] * r.turn_rad[i]);
       }
     }
   }
@@ -125,36 +137,46 @@ NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const Motion
                          const NoiseFitOptions& options, const NoiseModel& prior) {
   NoiseFit fit;
   fit.model = prior;
-  const Samples displacement = displacement_samples(trusted, motion, options);
-  const Eigen::VectorXd position = displacement.fit("displacement");
+  Samples displacement = displacement_samples(trusted, motion, options);
+  fit.displacement_samples = displacement.size();
+  const Eigen::VectorXd position = std::move(displacement).fit("displacement");
   fit.model.position_white_m = std::sqrt(position[0]);
   fit.model.position_walk_m2ps = position[1];
   fit.model.position_drift_mps = std::sqrt(position[2]);
   fit.model.speed_scale_error = std::sqrt(position[3]);
-  fit.displacement_samples = displacement.target.size();
-  const Samples heading = heading_samples(trusted, motion, fit.model, options);
-  const Eigen::VectorXd gyro = heading.fit("heading");
+  displacement = Samples();  // released before the heading samples are collected
+  Samples heading = heading_samples(trusted, motion, fit.model, options);
+  fit.heading_samples = heading.size();
+  const Eigen::VectorXd gyro = std::move(heading).fit("heading");
   fit.model.gyro_noise_rad_per_sqrt_s = std::sqrt(gyro[0]);
   fit.model.gyro_bias_error_radps = std::sqrt(gyro[1]);
   fit.model.gyro_scale_error = std::sqrt(gyro[2]);
-  fit.heading_samples = heading.target.size();
   return fit;
 }
 
-Eigen::VectorXd non_negative_least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
-  const Eigen::Index columns = x.cols();
+Eigen::VectorXd non_negative_least_squares_by_columns(
+    Eigen::Index columns, const Eigen::VectorXd& y,
+    const std::function<void(Eigen::Index, Eigen::Ref<Eigen::VectorXd>)>& column) {
   Eigen::VectorXd best = Eigen::VectorXd::Zero(columns);
   double best_cost = y.squaredNorm();
+  // One matrix for every active set, decomposed in place and filled again for its cost: the
+  // columns of a tall matrix are held once, not three times (the matrix, the set's copy and the
+  // decomposition's), with the same arithmetic on the same values.
+  Eigen::MatrixXd sub(y.size(), columns);
+  const auto fill = [&](const std::vector<Eigen::Index>& active) {
+    for (std::size_t a = 0; a < active.size(); ++a) column(active[a], sub.col(static_cast<Eigen::Index>(a)));
+  };
   for (unsigned mask = 1; mask < (1u << columns); ++mask) {
     std::vector<Eigen::Index> active;
     for (Eigen::Index c = 0; c < columns; ++c) {
       if (mask & (1u << c)) active.push_back(c);
     }
-    Eigen::MatrixXd sub(x.rows(), static_cast<Eigen::Index>(active.size()));
-    for (std::size_t a = 0; a < active.size(); ++a) sub.col(static_cast<Eigen::Index>(a)) = x.col(active[a]);
-    const Eigen::VectorXd b = sub.colPivHouseholderQr().solve(y);
+    Eigen::Ref<Eigen::MatrixXd> set = sub.leftCols(static_cast<Eigen::Index>(active.size()));
+    fill(active);
+    const Eigen::VectorXd b = Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>>(set).solve(y);
     if ((b.array() < 0).any() || !b.allFinite()) continue;
-    const double cost = (sub * b - y).squaredNorm();
+    fill(active);
+    const double cost = (set * b - y).squaredNorm();
     if (cost < best_cost) {
       best_cost = cost;
       best.setZero();
@@ -162,6 +184,11 @@ Eigen::VectorXd non_negative_least_squares(const Eigen::MatrixXd& x, const Eigen
     }
   }
   return best;
+}
+
+Eigen::VectorXd non_negative_least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
+  return non_negative_least_squares_by_columns(
+      x.cols(), y, [&](Eigen::Index c, Eigen::Ref<Eigen::VectorXd> out) { out = x.col(c); });
 }
 
 }  // namespace gnssguard

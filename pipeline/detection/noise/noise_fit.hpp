@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "detection/signals/detector_io.hpp"
@@ -35,5 +36,11 @@ NoiseFit fit_noise_model(const std::vector<DetectorInput>& trusted, const Motion
 
 /// Non-negative least squares min |X b - y| with b >= 0, exactly, for a few columns (every active set).
 Eigen::VectorXd non_negative_least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y);
+
+/// The same with X given column by column: `column(c, out)` writes column c of X (y.size() rows)
+/// into `out`, so that a tall X need not be held besides the one matrix the fit decomposes.
+Eigen::VectorXd non_negative_least_squares_by_columns(
+    Eigen::Index columns, const Eigen::VectorXd& y,
+    const std::function<void(Eigen::Index, Eigen::Ref<Eigen::VectorXd>)>& column);
 
 }  // namespace gnssguard
