@@ -34,7 +34,8 @@ for value in "$segments" "$scenarios" "$limit_mb"; do
 done
 (( segments >= 20 )) || { echo "full_scale.sh: --segments must be at least 20" >&2; exit 2; }
 bin=$root/build/bin
-[[ -x $bin/gnssguard ]] || { echo "full_scale.sh: build first (make build): $bin/gnssguard missing" >&2; exit 2; }
+[[ -x $bin/gnssguard ]] ||
+  { echo "full_scale.sh: build first (make build): $bin/gnssguard missing" >&2; exit 2; }
 
 needed_kb=$(( segments * 2600 ))
 mkdir -p "$work"
@@ -54,8 +55,8 @@ first_test=$(( segments * 82 / 100 ))
 for (( k = 0; k < scenarios; ++k )); do
   segment=$(( first_test + (k * 7919) % (segments - first_test) ))
   onset_s=$(( 5 + (k * 13) % 45 ))
-  printf '\n[[attack-inject.scenario]]\nname = "drift_%d"\ntype = "drift"\nrate_mps = %s\nsegment = %d\nonset_s = %d.0\n' \
-    "$k" "$(( k % 2 )).5" "$segment" "$onset_s" >> "$manifest"
+  printf '\n[[attack-inject.scenario]]\nname = "drift_%d"\ntype = "drift"\n' "$k" >> "$manifest"
+  printf 'rate_mps = %s\nsegment = %d\nonset_s = %d.0\n' "$(( k % 2 )).5" "$segment" "$onset_s" >> "$manifest"
 done
 
 results=$work/results.tsv
@@ -73,12 +74,14 @@ for stage in $stages; do
 done
 
 echo
-echo "$segments segments, $(grep -c '^\[\[attack-inject.scenario\]\]' "$manifest") scenario tables; limit $limit_mb MB per stage"
+tables=$(grep -c '^\[\[attack-inject.scenario\]\]' "$manifest")
+echo "$segments segments, $tables scenario tables; limit $limit_mb MB per stage"
 echo "| stage | wall s | CPU s | peak RSS MB |"
 echo "|---|---|---|---|"
 awk -F'\t' '{ printf "| %s | %.1f | %.1f | %.0f |\n", $1, $2, $3, $4 / 1024; wall += $2; cpu += $3 }
   END { printf "| all | %.1f | %.1f | |\n", wall, cpu }' "$results"
-over=$(awk -F'\t' -v limit="$limit_mb" '$4 / 1024 > limit { printf "%s (%.0f MB) ", $1, $4 / 1024 }' "$results")
+over=$(awk -F'\t' -v limit="$limit_mb" '$4 / 1024 > limit { printf "%s (%.0f MB) ", $1, $4 / 1024 }' \
+  "$results")
 if [[ -n $over ]]; then
   echo "full_scale.sh: over the $limit_mb MB limit: $over" >&2
   exit 1
