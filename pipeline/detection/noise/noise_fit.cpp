@@ -54,12 +54,17 @@ struct Samples {
     for (std::size_t i = 0; i < target.size(); ++i) y[static_cast<Eigen::Index>(i)] = w[group[i]] * target[i];
     std::vector<double>().swap(target);
     const std::size_t own = group_terms.front().size();
+    // A group's weighted constant terms: the same products the design matrix held in every row.
+    std::vector<std::vector<double>> weighted_terms = group_terms;
+    for (std::size_t g = 0; g < weighted_terms.size(); ++g) {
+      for (double& term : weighted_terms[g]) term = w[g] * term;
+    }
     // Column c of the weighted design matrix, written where the fit wants it.
     const auto column = [&](Eigen::Index c, Eigen::Ref<Eigen::VectorXd> out) {
       const auto term = static_cast<std::size_t>(c);
       for (std::size_t i = 0; i < group.size(); ++i) {
         out[static_cast<Eigen::Index>(i)] =
-            w[group[i]] * (term == own ? own_term[i] : group_terms[group[i]][term]);
+            term == own ? w[group[i]] * own_term[i] : weighted_terms[group[i]][term];
       }
     };
     return non_negative_least_squares_by_columns(static_cast<Eigen::Index>(own + 1), y, column);
