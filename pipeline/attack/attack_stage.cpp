@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "align/align.hpp"
+#include "attack/drawn_scenarios.hpp"
 #include "core/error.hpp"
 #include "core/manifest_paths.hpp"
 #include "core/parallel_for.hpp"
@@ -79,6 +80,12 @@ AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, c
   record.onset_fix = static_cast<std::int64_t>(track.onset_fix);
   record.parameters = plan.parameters_text;
   record.seed = static_cast<std::int64_t>(spec.seed);
+  if (plan.drawn) {
+    record.base_name = plan.drawn->base_name;
+    record.draw = static_cast<std::int64_t>(plan.drawn->draw);
+    record.condition = plan.drawn->condition;
+    record.cross_track_rate_mps = cross_track_rate_mps(spec);
+  }
   record.t_boot_s = clean.t_boot_s;
   record.true_lat_deg = clean.lat_deg;
   record.true_lon_deg = clean.lon_deg;
@@ -92,6 +99,24 @@ AttackScenarioRecord scenario_record(std::string id, const ScenarioSpec& spec, c
         haversine_distance_m(clean.lat_deg[i], clean.lon_deg[i], track.lat_deg[i], track.lon_deg[i]);
   }
   return record;
+}
+
+/// onsets = N and onset_room_s: many onsets drawn over the test drives instead of one given onset.
+void read_onset_keys(ManifestSection& table, ScenarioPlan& plan) {
+  plan.keys.onsets = table.key_name("onsets");
+  plan.onset_name = plan.spec.name;
+  if (!table.has("onsets")) {
+    if (table.has("onset_room_s"))
+      throw ConfigError(table.file(), table.key_name("onset_room_s"), "only with onsets = N");
+    return;
+  }
+  plan.onsets = static_cast<std::size_t>(table.integer("onsets", 0, 1, 100000));
+  plan.onset_room_s = table.number("onset_room_s", plan.onset_room_s, 0.0);
+  if (table.has("segment") || table.has("onset")) {
+    throw ConfigError(table.file(), table.key_name("onsets"),
+                      fmt::format("drawn onsets choose the segment and onset themselves; leave out {}",
+                                  table.has("segment") ? "segment" : "onset"));
+  }
 }
 
 }  // namespace
@@ -132,6 +157,7 @@ std::vector<ScenarioPlan> read_scenarios(ManifestSection section) {
                                                table.key_name("direction"), table.file());
     }
     spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, 0));
+    read_onset_keys(table, base);
     const bool needs_route_start =
         base.segment_rule == SegmentRule::last_passing_route_start || base.onset_at_route_start;
     if (needs_route_start && base.route_file.empty()) {
@@ -238,8 +264,11 @@ ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
 }
 
 void run_attack_inject(const fs::path& align_file, const fs::path& output,
-                       const std::vector<ScenarioPlan>& plans, const Provenance& provenance) {
+                       const std::vector<ScenarioPlan>& configured, const Provenance& provenance,
+                       const fs::path& label_file, std::uint64_t experiment_seed) {
   const std::vector<AlignedSegment> segments = read_aligned_file(align_file);
+  const std::vector<ScenarioPlan> plans =
+      expand_drawn_scenarios(configured, segments, label_file, experiment_seed);
   const ResolvedScenarios resolved = resolve_scenarios(plans, segments);
   const std::vector<ScenarioSpec>& specs = resolved.specs;
   const std::vector<std::vector<LatLonDeg>>& routes = resolved.routes;

@@ -2,7 +2,9 @@
 // scenario parameter given as a list expands into one scenario per value (attack strengths).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,13 @@ enum class SegmentRule {
   last_passing_route_start,  ///< the last segment passing within kRouteStartToleranceM of the route's start
 };
 
+/// Where a scenario drawn at one of many onsets came from (attack/drawn_scenarios.hpp).
+struct DrawnScenario {
+  std::string base_name;  ///< the scenario's name with its strength, without the draw
+  std::size_t draw = 0;
+  std::string condition;  ///< to_string(DriveCondition) at the onset
+};
+
 /// One scenario as configured: the spec plus how its segment and onset are chosen.
 struct ScenarioPlan {
   ScenarioSpec spec;
@@ -30,6 +39,12 @@ struct ScenarioPlan {
   std::filesystem::path route_file;   ///< for type "route"
   std::string parameters_text;        ///< the scenario table, for the record
   ScenarioKeys keys;                  ///< where it was configured, for errors about the data
+  /// onsets = N: injected at N onsets drawn over the test drives (onset_s then is the earliest
+  /// onset in a segment, onset_room_s the drive needed after it); 0: one onset, as configured.
+  std::size_t onsets = 0;
+  double onset_room_s = 30.0;
+  std::string onset_name;              ///< the table's name, which seeds its draws (strengths share them)
+  std::optional<DrawnScenario> drawn;  ///< set on each drawn copy
 };
 
 /// Reads [[attack-inject.scenario]]; relative route paths are taken from the working directory,
@@ -51,9 +66,12 @@ struct ResolvedScenarios {
 ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
                                     const std::vector<AlignedSegment>& segments);
 
-/// Injects every plan into its resolved segment and writes attacks.h5.
+/// Injects every plan into its resolved segment and writes attacks.h5; a plan with onsets is first
+/// drawn at its onsets over label_file's test fixes (expand_drawn_scenarios, seeded by
+/// experiment_seed; a ConfigError when no label file is given).
 /// An error a scenario's injection throws without a file names the plan's manifest.
 void run_attack_inject(const std::filesystem::path& align_file, const std::filesystem::path& output,
-                       const std::vector<ScenarioPlan>& plans, const Provenance& provenance);
+                       const std::vector<ScenarioPlan>& plans, const Provenance& provenance,
+                       const std::filesystem::path& label_file = {}, std::uint64_t experiment_seed = 1);
 
 }  // namespace gnssguard

@@ -44,6 +44,7 @@ struct ScenarioKeys {
   std::string onset = "onset";
   std::string segment = "segment";
   std::string route = "route";
+  std::string onsets = "onsets";
 };
 
 struct SpoofedTrack {

@@ -109,6 +109,8 @@ std::string style_clause(const Block& block, int line_style) {
       return fmt::format("using 1:2 with steps ls {}", line_style);
     case SeriesStyle::kBoxes:
       return fmt::format("using 1:2:3 with boxes ls {} fs solid 0.5", line_style);
+    case SeriesStyle::kErrorBars:
+      return fmt::format("using 1:2:3:4 with yerrorbars ls {} pt 7 ps 0.5", line_style);
     case SeriesStyle::kLines:
       break;
   }

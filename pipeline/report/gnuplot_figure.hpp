@@ -10,7 +10,8 @@
 namespace gnssguard::report {
 
 /// How gnuplot draws a series.
-enum class SeriesStyle { kLines, kPoints, kLinesPoints, kSteps, kBoxes };
+/// kErrorBars: columns x, y, y low, y high (a point with its interval).
+enum class SeriesStyle { kLines, kPoints, kLinesPoints, kSteps, kBoxes, kErrorBars };
 
 /// One plotted series: rows are points, columns are x, y (and for kBoxes the box width).
 struct Series {

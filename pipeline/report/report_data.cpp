@@ -97,7 +97,7 @@ AttacksData read_attacks_data(const std::filesystem::path& path) {
                               record.onset_fix, std::move(record.t_boot_s), std::move(record.true_lat_deg),
                               std::move(record.true_lon_deg), std::move(record.spoofed_lat_deg),
                               std::move(record.spoofed_lon_deg), std::move(record.attacked),
-                              std::move(record.offset_m)});
+                              std::move(record.offset_m), record.draw});
   }
   return data;
 }
@@ -158,6 +158,10 @@ DetectData read_detect_data(const std::filesystem::path& path) {
     data.detectors.push_back(detector_info(result, d));
   }
   for (const ScenarioRecord& scenario : result.scenarios) {
+    if (scenario.draw >= 0) {  // shown in the many-onset table, not one by one
+      data.drawn_scenarios.insert(scenario.name);
+      continue;
+    }
     for (std::size_t d = 0; d < result.detectors.size(); ++d) {
       data.traces[scenario.id][result.detectors[d].id] = {scenario.detectors[d].score,
                                                           scenario.detectors[d].alarm};
@@ -179,6 +183,7 @@ DetectData read_detect_data(const std::filesystem::path& path) {
   }
   data.result_scenarios = result.result_scenario;
   data.result_detectors = result.result_detector;
+  data.onsets = result.onsets;
   return data;
 }
 

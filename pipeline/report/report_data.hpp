@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core/provenance.hpp"
+#include "schema/detect_file.hpp"
 #include "schema/model_file.hpp"
 #include "schema/named_matrix.hpp"
 
@@ -71,6 +73,7 @@ struct AttackScenario {
   Eigen::VectorXd spoofed_lat_deg, spoofed_lon_deg;
   std::vector<std::uint8_t> attacked;
   Eigen::VectorXd offset_m;
+  std::int64_t draw = -1;  ///< a draw of a scenario with many onsets (the many-onset table shows it)
 };
 
 struct AttacksData {
@@ -130,6 +133,9 @@ struct DetectData {
   std::vector<std::string> result_detectors;
   /// Names of the no-attack controls (/scenarios/<id> control = 1): their alarms are false alarms.
   std::vector<std::string> control_scenarios;
+  /// Names of the drawn scenarios (/scenarios/<id> draw): summarised in /onsets, not one by one.
+  std::set<std::string> drawn_scenarios;
+  std::optional<OnsetSummaryRecord> onsets;  ///< /onsets
 
   const DetectorInfo* detector(const std::string& name) const;
   /// The results row of (scenario name, detector name), or -1.

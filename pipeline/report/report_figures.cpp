@@ -8,6 +8,7 @@
 
 #include "geo/enu.hpp"
 #include "report/decimate.hpp"
+#include "report/report_tables.hpp"
 
 namespace gnssguard::report {
 namespace {
@@ -338,6 +339,49 @@ std::optional<Figure> score_by_speed_figure(const DetectData& detect) {
                                       info.by_speed_p99_ratio, SeriesStyle::kLinesPoints));
   }
   if (figure.series.empty()) return std::nullopt;
+  return figure;
+}
+
+std::optional<Figure> onset_figure(const DetectData& detect) {
+  if (!detect.onsets) return std::nullopt;
+  const OnsetSummaryRecord& onsets = *detect.onsets;
+  const NamedMatrix& table = onsets.table;
+  const Eigen::MatrixXd& values = table.values;
+  const std::vector<std::string> attacks = onset_attacks(onsets);
+  Figure figure{"onsets_caught_early",
+                fmt::format("Caught before {} m over many onsets", format_number(onsets.caught_before_offset_m)),
+                fmt::format("Probability that each attack (numbered as in the many-onset table) is caught "
+                            "before the fake is {} m off, over all its onsets, with its {} interval; one "
+                            "colour per detector.",
+                            format_number(onsets.caught_before_offset_m), onsets.interval),
+                "attack (# of the many-onset table)",
+                "probability caught early",
+                {},
+                {{Marker::Axis::kHorizontal, 0.5, "half"}},
+                false,
+                false};
+  std::vector<std::string> detectors;
+  for (const std::string& id : onsets.detector)
+    if (std::find(detectors.begin(), detectors.end(), id) == detectors.end()) detectors.push_back(id);
+  for (std::size_t d = 0; d < detectors.size(); ++d) {
+    std::vector<Eigen::Index> rows;
+    for (Eigen::Index r = 0; r < values.rows(); ++r)
+      if (onsets.detector[r] == detectors[d] && onsets.condition[r] == "all") rows.push_back(r);
+    Eigen::MatrixXd columns(static_cast<Eigen::Index>(rows.size()), 4);
+    // Side by side within an attack's slot, so the intervals do not hide each other.
+    const double shift = (static_cast<double>(d) - 0.5 * static_cast<double>(detectors.size() - 1)) * 0.1;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const Eigen::Index r = rows[k];
+      const auto index = std::find(attacks.begin(), attacks.end(), onsets.attack[r]) - attacks.begin();
+      columns.row(static_cast<Eigen::Index>(k)) << static_cast<double>(index + 1) + shift,
+          values(r, table.column_index("caught_early_probability")),
+          values(r, table.column_index("caught_early_lower95")),
+          values(r, table.column_index("caught_early_upper95"));
+    }
+    figure.series.push_back({detectors[d], {"attack", "probability", "lower95", "upper95"}, columns,
+                             SeriesStyle::kErrorBars});
+  }
+  if (!has_plottable_data(figure)) return std::nullopt;
   return figure;
 }
 

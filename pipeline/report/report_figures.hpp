@@ -42,6 +42,11 @@ std::optional<Figure> roc_figure(const DetectData& detect);
 /// threshold (1 = alarm), log scale: a normalisation that holds is flat and below 1.
 std::optional<Figure> score_by_speed_figure(const DetectData& detect);
 
+/// detect.h5 /onsets: each attack's probability of being caught before caught_before_offset_m, with
+/// its 95 % interval, one series per detector (attacks numbered as in the many-onset table, the
+/// detectors side by side); nullopt without /onsets.
+std::optional<Figure> onset_figure(const DetectData& detect);
+
 /// Index of the first alarm at or after `onset_fix`, or -1.
 Eigen::Index first_alarm_at_or_after(const std::vector<std::uint8_t>& alarm, std::int64_t onset_fix);
 

@@ -104,6 +104,7 @@ void add_scenario_figures(Section& section, const ReportData& data, const Report
   for (std::size_t i = 0; i < data.attacks->scenarios.size(); ++i) {
     const std::string& id = data.attacks->scenario_ids[i];
     const AttackScenario& scenario = data.attacks->scenarios[i];
+    if (scenario.draw >= 0) continue;  // drawn onsets: the many-onset table and figure
     section.figures.push_back(offset_figure(id, scenario));
     if (shown) {
       const auto by_scenario = data.detect->traces.find(id);
@@ -136,6 +137,9 @@ Section attack_section(const ReportData& data, const ReportOptions& options) {
         threshold_ablation_table(*data.detect, data.attacks ? data.attacks->scenarios.size() : 0));
     if (auto equal = equal_false_alarm_table(*data.detect)) section.tables.push_back(std::move(*equal));
     if (auto external = external_trace_table(*data.detect)) section.tables.push_back(std::move(*external));
+    if (auto onsets = onset_table(*data.detect)) section.tables.push_back(std::move(*onsets));
+    if (auto rates = smallest_drift_rate_table(*data.detect)) section.tables.push_back(std::move(*rates));
+    if (auto onsets = onset_figure(*data.detect)) section.figures.push_back(std::move(*onsets));
     if (auto roc = roc_figure(*data.detect)) section.figures.push_back(std::move(*roc));
     if (auto by_speed = score_by_speed_figure(*data.detect)) section.figures.push_back(std::move(*by_speed));
   }

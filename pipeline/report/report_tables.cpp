@@ -244,6 +244,7 @@ Table threshold_ablation_table(const DetectData& detect, std::size_t scenario_co
     double largest_undetected_m = -INFINITY;
     for (std::size_t row = 0; row < detect.result_detectors.size(); ++row) {
       if (detect.result_detectors[row] != info.name) continue;
+      if (detect.drawn_scenarios.contains(detect.result_scenarios[row])) continue;  // the many-onset table
       if (is_control(detect, detect.result_scenarios[row]))
         continue;  // no attack: its alarms are false alarms
       ++rows;
@@ -295,8 +296,13 @@ Table attack_suite_table(const AttacksData& attacks, const DetectData* detect) {
     for (const DetectorInfo& info : detect->detectors)
       table.header.push_back(info.name + ": time to detect (s)");
   }
+  std::size_t drawn = 0;
   for (std::size_t i = 0; i < attacks.scenarios.size(); ++i) {
     const AttackScenario& scenario = attacks.scenarios[i];
+    if (scenario.draw >= 0) {  // one row per draw would bury the table: the many-onset table has them
+      ++drawn;
+      continue;
+    }
     const double largest_offset_m = scenario.offset_m.size() > 0 ? scenario.offset_m.maxCoeff() : NAN;
     std::vector<std::string> cells = {attacks.scenario_ids[i],
                                       scenario.name,
@@ -318,6 +324,95 @@ Table attack_suite_table(const AttacksData& attacks, const DetectData* detect) {
     table.rows.push_back(std::move(cells));
   }
   if (!detect) table.notes.push_back("No detect.h5: times to detect are missing.");
+  if (drawn > 0)
+    table.notes.push_back(fmt::format("{} scenarios drawn at many onsets are summarised in the many-onset "
+                                      "table, not listed here.",
+                                      drawn));
+  return table;
+}
+
+namespace {
+std::string interval_cell(const NamedMatrix& table, Eigen::Index row, const std::string& prefix) {
+  const double p = table.values(row, table.column_index(prefix + "_probability"));
+  const double lower = table.values(row, table.column_index(prefix + "_lower95"));
+  const double upper = table.values(row, table.column_index(prefix + "_upper95"));
+  return fmt::format("{:.2f} [{:.2f}, {:.2f}]", p, lower, upper);
+}
+
+std::string count_cell(const NamedMatrix& table, Eigen::Index row, const std::string& column) {
+  return fmt::format("{:.0f} of {:.0f}", table.values(row, table.column_index(column)),
+                     table.values(row, table.column_index("onsets")));
+}
+}  // namespace
+
+std::vector<std::string> onset_attacks(const OnsetSummaryRecord& onsets) {
+  std::vector<std::string> attacks;
+  for (const std::string& attack : onsets.attack)
+    if (std::find(attacks.begin(), attacks.end(), attack) == attacks.end()) attacks.push_back(attack);
+  return attacks;
+}
+
+std::optional<Table> onset_table(const DetectData& detect) {
+  if (!detect.onsets) return std::nullopt;
+  const OnsetSummaryRecord& onsets = *detect.onsets;
+  const NamedMatrix& named = onsets.table;
+  const std::string early = fmt::format("caught before {} m", format_number(onsets.caught_before_offset_m));
+  Table table{"Many onsets: detection probability per attack and detector",
+              {"#", "attack", "detector", "condition", "onsets", early, early + ": p [95 %]", "detected",
+               "detected: p [95 %]", "offset at detection (m): median / p90",
+               "time to detect (s): median / p90"},
+              {},
+              {}};
+  const std::vector<std::string> attacks = onset_attacks(onsets);
+  for (Eigen::Index r = 0; r < named.values.rows(); ++r) {
+    const auto index = std::find(attacks.begin(), attacks.end(), onsets.attack[r]) - attacks.begin();
+    auto at = [&](const char* column) { return named.values(r, named.column_index(column)); };
+    const bool control = at("control") > 0.5;
+    auto pair = [&](const char* median, const char* p90) {
+      return fmt::format("{} / {}", format_number(at(median)), format_number(at(p90)));
+    };
+    table.rows.push_back({std::to_string(index + 1), onsets.attack[r] + (control ? " (control)" : ""),
+                          onsets.detector[r], onsets.condition[r],
+                          format_number(at("onsets")), count_cell(named, r, "caught_early"),
+                          interval_cell(named, r, "caught_early"), count_cell(named, r, "detected"),
+                          interval_cell(named, r, "detection"),
+                          pair("offset_at_detection_median_m", "offset_at_detection_p90_m"),
+                          pair("time_to_detect_median_s", "time_to_detect_p90_s")});
+  }
+  table.notes.push_back(fmt::format(
+      "Each attack injected at many onsets drawn over the test drives, stratified by what the car does at "
+      "the onset (standing, straight, turning); intervals: {}. Caught before {} m: the first alarm after "
+      "the onset comes while the fake is less than that far from the truth. For the no-attack control, "
+      "\"detected\" is the probability of a false alarm after an onset. Offsets and times over the "
+      "detected onsets (detect.h5 /onsets).",
+      onsets.interval, format_number(onsets.caught_before_offset_m)));
+  return table;
+}
+
+std::optional<Table> smallest_drift_rate_table(const DetectData& detect) {
+  if (!detect.onsets || detect.onsets->smallest_drift_rate.values.rows() == 0) return std::nullopt;
+  const OnsetSummaryRecord& onsets = *detect.onsets;
+  const NamedMatrix& named = onsets.smallest_drift_rate;
+  Table table{fmt::format("Smallest cross-track drift rate caught at least half the time before {} m",
+                          format_number(onsets.caught_before_offset_m)),
+              {"detector", "test car", "rate, estimate >= 0.5 (m/s)", "p [95 %] at that rate",
+               "rate, lower 95 % bound >= 0.5 (m/s)", "rates tried"},
+              {},
+              {}};
+  for (Eigen::Index r = 0; r < named.values.rows(); ++r) {
+    auto at = [&](const char* column) { return named.values(r, named.column_index(column)); };
+    const double rate = at("rate_point_mps");
+    const double lower_rate = at("rate_lower95_mps");
+    table.rows.push_back({onsets.drift_rate_detector[r], onsets.drift_rate_car[r],
+                          std::isfinite(rate) ? format_number(rate) : "none",
+                          std::isfinite(rate) ? interval_cell(named, r, "caught_early") : kAbsent,
+                          std::isfinite(lower_rate) ? format_number(lower_rate) : "none",
+                          format_number(at("rates_tried"))});
+  }
+  table.notes.push_back(
+      "Over the drift scenarios with a constant rate across the course: the smallest listed rate whose "
+      "caught-early estimate reaches 0.5, and the smallest whose Clopper-Pearson lower bound does "
+      "(\"none\": no listed rate).");
   return table;
 }
 

@@ -52,6 +52,16 @@ std::optional<Table> equal_false_alarm_table(const DetectData& detect);
 /// detect; nullopt when there were none.
 std::optional<Table> external_trace_table(const DetectData& detect);
 
+/// The base attacks of /onsets in the order of their first row (numbered from 1 in the table and figure).
+std::vector<std::string> onset_attacks(const OnsetSummaryRecord& onsets);
+
+/// detect.h5 /onsets: per attack, detector and condition, caught early and detected with their
+/// intervals, offsets and times at detection; nullopt without /onsets.
+std::optional<Table> onset_table(const DetectData& detect);
+
+/// detect.h5 /onsets/smallest_drift_rate per detector and test car; nullopt without it.
+std::optional<Table> smallest_drift_rate_table(const DetectData& detect);
+
 /// One row per input: stage, commit, seed, settings hash, creation time.
 Table provenance_table(const ReportData& data);
 

@@ -31,6 +31,12 @@ void write_scenario(Hdf5Writer& writer, const AttackScenarioRecord& scenario) {
   writer.set_attribute(group, "onset_fix", scenario.onset_fix);
   writer.set_attribute(group, "parameters", scenario.parameters);
   writer.set_attribute(group, "seed", scenario.seed);
+  if (scenario.draw >= 0) {  // only drawn scenarios, so a file without them is as it always was
+    writer.set_attribute(group, "base_name", scenario.base_name);
+    writer.set_attribute(group, "draw", scenario.draw);
+    writer.set_attribute(group, "condition", scenario.condition);
+    writer.set_attribute(group, "cross_track_rate_mps", scenario.cross_track_rate_mps);
+  }
 }
 
 AttackScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id) {
@@ -46,6 +52,12 @@ AttackScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& 
   scenario.onset_fix = reader.integer_attribute(group, "onset_fix");
   scenario.parameters = reader.string_attribute(group, "parameters");
   scenario.seed = reader.integer_attribute(group, "seed");
+  if (const std::optional<std::string> base_name = reader.optional_string_attribute(group, "base_name")) {
+    scenario.base_name = *base_name;
+    scenario.draw = reader.integer_attribute(group, "draw");
+    scenario.condition = reader.string_attribute(group, "condition");
+    scenario.cross_track_rate_mps = reader.number_attribute(group, "cross_track_rate_mps");
+  }
   scenario.t_boot_s = reader.read_vector(path(kTBootS));
   const Eigen::Index fixes = scenario.t_boot_s.size();
   scenario.true_lat_deg = reader.read_vector(path(kTrueLatDeg), fixes);

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,14 @@ struct AttackScenarioRecord {
   std::int64_t onset_fix = 0;
   std::string parameters;  ///< TOML text of the scenario table
   std::int64_t seed = 0;
+  /// A scenario drawn at one of many onsets (`onsets = N`): its scenario's name, draw index (0..N-1)
+  /// and what the car does at the onset (standing, straight, turning). draw = -1 (and the attributes
+  /// left out) for a scenario of one onset.
+  std::string base_name;
+  std::int64_t draw = -1;
+  std::string condition;
+  /// A drift across the course at a constant rate: the rate, m/s; NaN for every other scenario.
+  double cross_track_rate_mps = std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd t_boot_s;
   Eigen::VectorXd true_lat_deg, true_lon_deg;
   Eigen::VectorXd spoofed_lat_deg, spoofed_lon_deg, spoofed_speed_mps;

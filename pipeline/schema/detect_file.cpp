@@ -46,6 +46,7 @@ void write_scenario(Hdf5Writer& writer, const ScenarioRecord& scenario,
   writer.set_attribute(group, "source", scenario.source);
   writer.set_attribute(group, "external", static_cast<std::int64_t>(scenario.external ? 1 : 0));
   writer.set_attribute(group, "control", static_cast<std::int64_t>(scenario.control ? 1 : 0));
+  if (scenario.draw >= 0) writer.set_attribute(group, "draw", scenario.draw);
   if (scenario.external) {  // attacks.h5 does not hold these tracks, so detect.h5 keeps them
     writer.set_attribute(group, "segment", scenario.segment);
     writer.set_attribute(group, "onset_fix", scenario.onset_fix);
@@ -109,6 +110,46 @@ void write_equal_false_alarm(Hdf5Writer& writer, const EqualFalseAlarmRecord& eq
   writer.write(kEqualFarDetector, equal.table.row_names, {"1", {}, "row labels of table"});
 }
 
+void write_onsets(Hdf5Writer& writer, const OnsetSummaryRecord& onsets) {
+  writer.create_group(kOnsets);
+  writer.set_attribute(kOnsets, "caught_before_offset_m", onsets.caught_before_offset_m);
+  writer.set_attribute(kOnsets, "interval", onsets.interval);
+  writer.write(kOnsetsTable, onsets.table.values,
+               {"1,1,1,1,1,1,1,1,1,1,m,m,s,s,m/s", onset_summary_columns(),
+                "per (attack, detector, condition) over the drawn onsets"});
+  writer.write(kOnsetsAttack, onsets.attack, {"1", {}, "row labels of table: the base attack"});
+  writer.write(kOnsetsDetector, onsets.detector, {"1", {}, "row labels of table"});
+  writer.write(kOnsetsCondition, onsets.condition, {"1", {}, "row labels of table: all or a class"});
+  if (onsets.smallest_drift_rate.values.rows() == 0) return;  // no cross-track drift was drawn
+  writer.write(kOnsetsDriftRate, onsets.smallest_drift_rate.values,
+               {"m/s,1,1,1,m/s,1", smallest_drift_rate_columns(),
+                "per (detector, test car): the smallest cross-track drift rate caught before the offset"});
+  writer.write(kOnsetsDriftRateDetector, onsets.drift_rate_detector, {"1", {}, "row labels"});
+  writer.write(kOnsetsDriftRateCar, onsets.drift_rate_car, {"1", {}, "row labels"});
+}
+
+OnsetSummaryRecord read_onsets(const Hdf5Reader& reader) {
+  OnsetSummaryRecord onsets;
+  onsets.caught_before_offset_m = reader.number_attribute(kOnsets, "caught_before_offset_m");
+  onsets.interval = reader.string_attribute(kOnsets, "interval");
+  onsets.table = read_named_matrix(reader, kOnsetsTable);
+  onsets.attack = reader.read_strings(kOnsetsAttack);
+  onsets.detector = reader.read_strings(kOnsetsDetector);
+  onsets.condition = reader.read_strings(kOnsetsCondition);
+  const auto rows = static_cast<std::size_t>(onsets.table.values.rows());
+  if (onsets.attack.size() != rows || onsets.detector.size() != rows || onsets.condition.size() != rows)
+    throw DataError(reader.path().string(), kOnsets, fmt::format("{} rows but other label counts", rows));
+  if (!reader.has(kOnsetsDriftRate)) return onsets;
+  onsets.smallest_drift_rate = read_named_matrix(reader, kOnsetsDriftRate);
+  onsets.drift_rate_detector = reader.read_strings(kOnsetsDriftRateDetector);
+  onsets.drift_rate_car = reader.read_strings(kOnsetsDriftRateCar);
+  const auto drift_rows = static_cast<std::size_t>(onsets.smallest_drift_rate.values.rows());
+  if (onsets.drift_rate_detector.size() != drift_rows || onsets.drift_rate_car.size() != drift_rows)
+    throw DataError(reader.path().string(), kOnsetsDriftRate,
+                    fmt::format("{} rows but other label counts", drift_rows));
+  return onsets;
+}
+
 std::optional<double> optional_number(const Hdf5Reader& reader, const std::string& object,
                                       const std::string& name) {
   try {
@@ -139,6 +180,7 @@ ScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id,
   scenario.source = reader.string_attribute(group, "source");
   scenario.external = reader.integer_attribute(group, "external") != 0;
   scenario.control = optional_number(reader, group, "control").value_or(0.0) != 0.0;
+  scenario.draw = static_cast<std::int64_t>(optional_number(reader, group, "draw").value_or(-1.0));
   scenario.predicted_step_m = reader.read_vector(group + "/predicted_step_m");
   const Eigen::Index fixes = scenario.predicted_step_m.size();
   scenario.gnss_step_m = reader.read_vector(group + "/gnss_step_m", fixes);
@@ -212,6 +254,32 @@ const std::vector<std::string>& equal_false_alarm_table_columns() {
   return names;
 }
 
+const std::vector<std::string>& onset_summary_columns() {
+  static const std::vector<std::string> names = {"control",
+                                                 "onsets",
+                                                 "detected",
+                                                 "detection_probability",
+                                                 "detection_lower95",
+                                                 "detection_upper95",
+                                                 "caught_early",
+                                                 "caught_early_probability",
+                                                 "caught_early_lower95",
+                                                 "caught_early_upper95",
+                                                 "offset_at_detection_median_m",
+                                                 "offset_at_detection_p90_m",
+                                                 "time_to_detect_median_s",
+                                                 "time_to_detect_p90_s",
+                                                 "cross_track_rate_mps"};
+  return names;
+}
+
+const std::vector<std::string>& smallest_drift_rate_columns() {
+  static const std::vector<std::string> names = {"rate_point_mps",       "caught_early_probability",
+                                                 "caught_early_lower95", "caught_early_upper95",
+                                                 "rate_lower95_mps",     "rates_tried"};
+  return names;
+}
+
 void write_detect_file(const std::filesystem::path& output, const DetectResult& result,
                        const Provenance& provenance) {
   Hdf5Writer writer(output);
@@ -227,6 +295,7 @@ void write_detect_file(const std::filesystem::path& output, const DetectResult& 
   for (std::size_t d = 0; d < result.detectors.size(); ++d) {
     writer.set_attribute(kLatency, result.detectors[d].id + "_step_us_median", result.step_us_median[d]);
   }
+  if (result.onsets) write_onsets(writer, *result.onsets);
   write_provenance(writer, provenance);
   writer.commit();
 }
@@ -263,6 +332,7 @@ DetectResult read_detect_file(const std::filesystem::path& path) {
     result.step_us_median.push_back(reader.number_attribute(kLatency, detector.id + "_step_us_median"));
   }
   if (reader.has(kEqualFar)) result.equal_false_alarm = read_equal_false_alarm(reader);
+  if (reader.has(kOnsets)) result.onsets = read_onsets(reader);
   return result;
 }
 

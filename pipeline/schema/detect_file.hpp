@@ -31,6 +31,14 @@ inline constexpr const char* kEqualFarTable = "/equal_far/table";
 inline constexpr const char* kEqualFarScenario = "/equal_far/scenario";
 inline constexpr const char* kEqualFarDetector = "/equal_far/detector";
 inline constexpr const char* kLatency = "/latency";
+inline constexpr const char* kOnsets = "/onsets";
+inline constexpr const char* kOnsetsTable = "/onsets/table";
+inline constexpr const char* kOnsetsAttack = "/onsets/attack";
+inline constexpr const char* kOnsetsDetector = "/onsets/detector";
+inline constexpr const char* kOnsetsCondition = "/onsets/condition";
+inline constexpr const char* kOnsetsDriftRate = "/onsets/smallest_drift_rate";
+inline constexpr const char* kOnsetsDriftRateDetector = "/onsets/smallest_drift_rate_detector";
+inline constexpr const char* kOnsetsDriftRateCar = "/onsets/smallest_drift_rate_car";
 }  // namespace gnssguard::detect_file
 
 namespace gnssguard {
@@ -70,6 +78,18 @@ struct ScenarioRecord {
   /// A no-attack control: its spoofed fixes are the true ones, so an alarm on it is a false alarm
   /// and the ROC and detection rates leave it out.
   bool control = false;
+  /// A drawn scenario (attacks.h5 `onsets`): its draw index, written as the attribute `draw`; -1 else.
+  std::int64_t draw = -1;
+};
+
+/// /onsets: the scenarios drawn at many onsets, summarised per base attack, detector and condition.
+struct OnsetSummaryRecord {
+  double caught_before_offset_m = 3.5;  ///< [detect] caught_before_offset_m
+  std::string interval;                 ///< how the 95 % intervals are computed
+  NamedMatrix table;                    ///< columns onset_summary_columns()
+  std::vector<std::string> attack, detector, condition;  ///< row labels of table
+  NamedMatrix smallest_drift_rate;      ///< columns smallest_drift_rate_columns(); may have no rows
+  std::vector<std::string> drift_rate_detector, drift_rate_car;  ///< row labels of smallest_drift_rate
 };
 
 /// /clean/<id>: false alarms on the held-out clean drives.
@@ -113,12 +133,16 @@ struct DetectResult {
   std::vector<std::optional<RocRecord>> roc;  ///< one per detector; absent without clean test fixes
   std::optional<EqualFalseAlarmRecord> equal_false_alarm;
   std::vector<double> step_us_median;  ///< /latency, one per detector
+  std::optional<OnsetSummaryRecord> onsets;  ///< /onsets, only when attacks.h5 has drawn scenarios
 };
 
 /// The column names of /results/table and /equal_far/{summary,table}.
 const std::vector<std::string>& detect_result_columns();
 const std::vector<std::string>& equal_false_alarm_summary_columns();
 const std::vector<std::string>& equal_false_alarm_table_columns();
+/// The column names of /onsets/table and /onsets/smallest_drift_rate.
+const std::vector<std::string>& onset_summary_columns();
+const std::vector<std::string>& smallest_drift_rate_columns();
 
 void write_detect_file(const std::filesystem::path& output, const DetectResult& result,
                        const Provenance& provenance);

@@ -17,7 +17,11 @@ std::string run_attack_inject_stage(const StageArguments& arguments, const CLI::
     throw ConfigError(context.manifest_source(), "attack-inject.scenario",
                       "no scenario: add [[attack-inject.scenario]] tables");
   }
-  run_attack_inject(context.input("align"), context.output, plans, context.provenance);
+  // label.h5 may be missing (a run without label): only drawn onsets need it, and they say so.
+  std::filesystem::path label = context.optional_input("label");
+  std::error_code error;
+  if (!label.empty() && !std::filesystem::exists(label, error)) label.clear();
+  run_attack_inject(context.input("align"), context.output, plans, context.provenance, label, context.seed);
   return fmt::format("attack-inject: {} scenarios -> {}", plans.size(), context.output.string());
 }
 

@@ -39,6 +39,15 @@ InputRole noted_if_missing(std::string role, std::string file_name, std::string 
   return input_role;
 }
 
+/// attack-inject's label.h5: read only for scenarios with onsets = N (their test drives), so it may be
+/// left out or not exist (a run without label); the driver passes it, so its changes re-run the stage.
+InputRole drawn_onsets_label() {
+  InputRole input_role = input("label", "label.h5", "label");
+  input_role.required = false;
+  input_role.may_be_missing = true;
+  return input_role;
+}
+
 /// ingest's data folder: synth's tree, or --data-root / GNSSGUARD_DATA when not given.
 InputRole data_folder() {
   InputRole input_role = input("data", "synth", "synth");
@@ -121,12 +130,13 @@ const std::vector<StageRow>& stage_rows() {
            "GNSS speed x dt for reference); the LSTM retrained over [evaluate].seeds; per-step latency.\n"
            "Manifest table: [evaluate].",
            check_evaluate_settings, nullptr, run_evaluate_stage),
-      does(row("attack-inject", {input("align", "align.h5", "align")}, "attacks.h5"),
+      does(row("attack-inject", {input("align", "align.h5", "align"), drawn_onsets_label()}, "attacks.h5"),
            "Inject spoofing attacks into aligned drives: route (KML/GPX/CSV; naive or at true speed), "
            "turn_by_turn,\n"
            "overshoot, stop, start, wrong_turn, jump, drift, rotate, replay, freeze. Scenarios are\n"
            "[[attack-inject.scenario]] tables; a numeric parameter given as a list expands into one scenario "
-           "per value.",
+           "per value;\n"
+           "onsets = N draws N onsets over label.h5's test drives (--label), each its own scenario.",
            check_attack_inject_settings, nullptr, run_attack_inject_stage),
       does(row("detect",
                {input("model", "model.h5", "train"), input("evaluate", "evaluate.h5", "evaluate"),

@@ -12,6 +12,7 @@
 #include "detection/evaluation/detection.hpp"
 #include "detection/evaluation/false_alarm_console.hpp"
 #include "detection/evaluation/gap_policy_for_model.hpp"
+#include "detection/evaluation/onset_summary.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
@@ -64,6 +65,7 @@ void print_detections(const DetectResult& result) {
   const Eigen::Index time_s = result.results.column_index("time_to_detect_s");
   const std::size_t detectors = result.detectors.size();
   for (std::size_t k = 0; k < result.scenarios.size(); ++k) {
+    if (result.scenarios[k].draw >= 0) continue;  // drawn onsets: onset_summary_lines
     std::string line = fmt::format("detect: {:<28}", result.scenarios[k].name);
     for (std::size_t d = 0; d < detectors; ++d) {
       const auto row = static_cast<Eigen::Index>(k * detectors + d);
@@ -102,7 +104,7 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   });
   write_detect_file(output, result, provenance);
   print_detections(result);
-  std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result);
+  std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result) << onset_summary_lines(result);
 }
 
 }  // namespace gnssguard

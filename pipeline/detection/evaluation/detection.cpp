@@ -8,6 +8,7 @@
 #include "detection/evaluation/clean_drives.hpp"
 #include "detection/evaluation/detect_stage.hpp"
 #include "detection/evaluation/false_alarm_comparison.hpp"
+#include "detection/evaluation/onset_summary.hpp"
 #include "detection/evaluation/scenario_scoring.hpp"
 
 namespace gnssguard {
@@ -24,6 +25,7 @@ std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks
     run.external = track.external;
     run.segment = track.track.segment;
     run.track = track.track.track;
+    run.drawn = track.track.drawn;
     runs.push_back(std::move(run));
   }
   if (runs.empty()) {
@@ -31,6 +33,12 @@ std::vector<ScenarioRun> scenario_runs(const std::vector<DetectionTrack>& tracks
                       "nothing to score: give attacks.h5 or an external trace");
   }
   return runs;
+}
+
+std::vector<std::string> detector_ids(const std::vector<DetectorSpec>& specs) {
+  std::vector<std::string> ids;
+  for (const DetectorSpec& spec : specs) ids.push_back(spec.id);
+  return ids;
 }
 
 std::vector<DetectorRecord> detector_records(const std::vector<DetectorSpec>& specs) {
@@ -56,6 +64,7 @@ void add_scenario_results(DetectResult& result, const std::vector<ScenarioRun>& 
     record.source = run.source;
     record.external = run.external;
     record.control = run.control;
+    record.draw = run.drawn ? run.drawn->draw : -1;
     record.segment = static_cast<std::int64_t>(run.segment);
     record.onset_fix = static_cast<std::int64_t>(run.track.onset_fix);
     record.spoofed_lat_deg = run.track.lat_deg;
@@ -112,6 +121,9 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
   }
   result.equal_false_alarm =
       equal_false_alarm(specs, tests, runs, drives, options.evaluation.equal_false_alarm_per_hour);
+  std::vector<std::string> sources;
+  for (const AlignedSegment& segment : drives.segments) sources.push_back(segment.source);
+  result.onsets = summarise_onsets(runs, detector_ids(specs), sources, options.evaluation.caught_before_offset_m);
   return result;
 }
 

@@ -1,6 +1,7 @@
 // Scoring spoofed tracks: every detector on every scenario, and what each made of the attack.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct ScenarioRun {
   std::vector<DetectorOutput> outputs;  ///< one per detector spec
   std::vector<AttackDetection> detections;
   Eigen::VectorXd gnss_step_m;
+  std::optional<OnsetDrawInfo> drawn;  ///< a draw of a scenario with many onsets
 };
 
 /// Whether a track is a no-attack control: every attacked fix within 1 mm of the true fix (a jump of

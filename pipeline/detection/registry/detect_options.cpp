@@ -83,6 +83,7 @@ void MonitorSettings::validate(const std::string& manifest_file) const {
 
 void EvaluationOptions::validate(const std::string& manifest_file) const {
   check_range(manifest_file, "roc_points", roc_points, 2, 10000);
+  check_range(manifest_file, "caught_before_offset_m", caught_before_offset_m, 0.0, 1e6);
   for (const double budget : equal_false_alarm_per_hour) {
     check_range(manifest_file, "equal_false_alarm_per_hour", budget, 0.0, 1e9);
   }
@@ -157,6 +158,8 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
       static_cast<int>(section.integer("roc_points", evaluation.roc_points, kIntMin, kIntMax));
   evaluation.equal_false_alarm_per_hour =
       section.numbers("equal_false_alarm_per_hour", evaluation.equal_false_alarm_per_hour, -kAny, kAny);
+  evaluation.caught_before_offset_m =
+      section.number("caught_before_offset_m", evaluation.caught_before_offset_m, -kAny, kAny);
   for (ManifestSection table : section.tables("trace")) {
     ExternalTrace trace;
     if (!table.has("file"))

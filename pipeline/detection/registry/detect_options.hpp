@@ -99,6 +99,9 @@ struct EvaluationOptions {
   /// also set to the lowest one meeting each budget on the clean test fixes, and the attacks are
   /// scored again there, so detectors are compared at equal false-alarm rates (/equal_far).
   std::vector<double> equal_false_alarm_per_hour = {0.0};
+  /// Drawn onsets count as caught early when the alarm comes while the fake is still closer than
+  /// this to the truth (about a lane width: the criterion) (/onsets).
+  double caught_before_offset_m = 3.5;
   /// [[detect.trace]]: external spoofed tracks, scored next to attacks.h5's scenarios.
   std::vector<ExternalTrace> traces;
 

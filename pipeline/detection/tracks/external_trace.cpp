@@ -71,6 +71,11 @@ std::vector<ScenarioTrack> read_attack_tracks(const std::filesystem::path& file,
                       fmt::format("segment {} not in align.h5 (it has {})", segment, segments.size()));
     }
     scenario.segment = static_cast<std::size_t>(segment);
+    if (const auto base_name = reader.optional_string_attribute(group, "base_name")) {
+      scenario.drawn = OnsetDrawInfo{*base_name, reader.integer_attribute(group, "draw"),
+                                     reader.string_attribute(group, "condition"),
+                                     reader.number_attribute(group, "cross_track_rate_mps")};
+    }
     const AlignedSegment& clean = segments[scenario.segment];
     const Eigen::Index fixes = clean.fix_count();
     // read_vector checks the size: a trace shorter or longer than its segment is refused there.

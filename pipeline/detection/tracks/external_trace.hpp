@@ -4,6 +4,8 @@
 // SpoofedTrack, so they go through the same detectors, thresholds and metrics.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -15,6 +17,15 @@
 
 namespace gnssguard {
 
+/// A scenario attack-inject drew at one of many onsets (attacks.h5's base_name, draw, condition and
+/// cross_track_rate_mps attributes).
+struct OnsetDrawInfo {
+  std::string base_name;  ///< the attack with its strength: what the draws are summarised by
+  std::int64_t draw = 0;
+  std::string condition;              ///< standing, straight or turning at the onset
+  double cross_track_rate_mps = NAN;  ///< a constant drift across the course; NaN otherwise
+};
+
 /// A spoofed track on one segment, with where it came from.
 struct ScenarioTrack {
   std::string name;    ///< row label in detect.h5 /results
@@ -22,6 +33,7 @@ struct ScenarioTrack {
   std::string id;      ///< its group name under /scenarios there ("" for a route file)
   std::size_t segment = 0;
   SpoofedTrack track;
+  std::optional<OnsetDrawInfo> drawn = std::nullopt;  ///< set for a drawn scenario of attacks.h5
 };
 
 /// An external trace as given on the command line (--trace) or in [[detect.trace]].
