@@ -352,7 +352,7 @@ std::optional<Figure> onset_figure(const DetectData& detect) {
                 fmt::format("Caught before {} m over many onsets", format_number(onsets.caught_before_offset_m)),
                 fmt::format("Probability that each attack (numbered as in the many-onset table) is caught "
                             "before the fake is {} m off, over all its onsets, with its {} interval; one "
-                            "colour per detector.",
+                            "colour per detector (no-attack controls: in the table).",
                             format_number(onsets.caught_before_offset_m), onsets.interval),
                 "attack (# of the many-onset table)",
                 "probability caught early",
@@ -366,7 +366,9 @@ std::optional<Figure> onset_figure(const DetectData& detect) {
   for (std::size_t d = 0; d < detectors.size(); ++d) {
     std::vector<Eigen::Index> rows;
     for (Eigen::Index r = 0; r < values.rows(); ++r)
-      if (onsets.detector[r] == detectors[d] && onsets.condition[r] == "all") rows.push_back(r);
+      if (onsets.detector[r] == detectors[d] && onsets.condition[r] == "all" &&
+          values(r, table.column_index("control")) < 0.5)  // a control's alarms are in the table
+        rows.push_back(r);
     Eigen::MatrixXd columns(static_cast<Eigen::Index>(rows.size()), 4);
     // Side by side within an attack's slot, so the intervals do not hide each other.
     const double shift = (static_cast<double>(d) - 0.5 * static_cast<double>(detectors.size() - 1)) * 0.1;

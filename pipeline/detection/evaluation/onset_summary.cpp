@@ -158,7 +158,8 @@ std::string onset_summary_lines(const DetectResult& result) {
   const OnsetSummaryRecord& onsets = *result.onsets;
   const NamedMatrix& table = onsets.table;
   std::string text = fmt::format(
-      "detect: many onsets: caught before {} m off (95 % {}), then detected at all; control: false alarms\n",
+      "detect: many onsets: caught before {} m off of n [{} interval] (detected at all); "
+      "a control: onsets with a false alarm after the onset\n",
       onsets.caught_before_offset_m, onsets.interval);
   const Eigen::Index n = table.column_index("onsets"), early = table.column_index("caught_early"),
                      low = table.column_index("caught_early_lower95"),
@@ -182,10 +183,14 @@ std::string onset_summary_lines(const DetectResult& result) {
   if (!line.empty()) text += line + "\n";
   const NamedMatrix& rates = onsets.smallest_drift_rate;
   for (Eigen::Index r = 0; r < rates.values.rows(); ++r) {
+    auto rate = [&](const char* column) {
+      const double value = rates.values(r, rates.column_index(column));
+      return std::isfinite(value) ? fmt::format("{} m/s", value) : std::string("none");
+    };
     text += fmt::format("detect: smallest cross-track drift caught >= half the time before {} m, {} on {}: "
-                        "{} m/s (estimate), {} m/s (lower 95 % bound)\n",
+                        "{} (estimate), {} (lower 95 % bound)\n",
                         onsets.caught_before_offset_m, onsets.drift_rate_detector[r], onsets.drift_rate_car[r],
-                        rates.values(r, 0), rates.values(r, 4));
+                        rate("rate_point_mps"), rate("rate_lower95_mps"));
   }
   return text;
 }
