@@ -263,9 +263,9 @@ ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
   return resolved;
 }
 
-void run_attack_inject(const fs::path& align_file, const fs::path& output,
-                       const std::vector<ScenarioPlan>& configured, const Provenance& provenance,
-                       const fs::path& label_file, std::uint64_t experiment_seed) {
+std::size_t run_attack_inject(const fs::path& align_file, const fs::path& output,
+                              const std::vector<ScenarioPlan>& configured, const Provenance& provenance,
+                              const fs::path& label_file, std::uint64_t experiment_seed) {
   const std::vector<AlignedSegment> segments = read_aligned_file(align_file);
   const std::vector<ScenarioPlan> plans =
       expand_drawn_scenarios(configured, segments, label_file, experiment_seed);
@@ -284,6 +284,7 @@ void run_attack_inject(const fs::path& align_file, const fs::path& output,
     attacks.scenarios.push_back(
         scenario_record(fmt::format("{}", k), specs[k], plans[k], segments[specs[k].segment], tracks[k]));
   write_attacks_file(output, attacks, provenance);
+  return attacks.scenarios.size();
 }
 
 }  // namespace gnssguard

@@ -69,8 +69,9 @@ ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
 /// Injects every plan into its resolved segment and writes attacks.h5; a plan with onsets is first
 /// drawn at its onsets over label_file's test fixes (expand_drawn_scenarios, seeded by
 /// experiment_seed; a ConfigError when no label file is given).
-/// An error a scenario's injection throws without a file names the plan's manifest.
-void run_attack_inject(const std::filesystem::path& align_file, const std::filesystem::path& output,
+/// An error a scenario's injection throws without a file names the plan's manifest. Returns how
+/// many scenarios attacks.h5 holds.
+std::size_t run_attack_inject(const std::filesystem::path& align_file, const std::filesystem::path& output,
                        const std::vector<ScenarioPlan>& plans, const Provenance& provenance,
                        const std::filesystem::path& label_file = {}, std::uint64_t experiment_seed = 1);
 

@@ -11,6 +11,8 @@ using namespace attacks_file;  // this file is the schema: its paths read unqual
 
 namespace {
 
+constexpr std::size_t kScenariosPerCacheRelease = 100;
+
 void write_scenario(Hdf5Writer& writer, const AttackScenarioRecord& scenario) {
   auto path = [&](const char* dataset) { return attack_scenario_path(scenario.id, dataset); };
   const std::string group = attack_scenario_path(scenario.id);
@@ -80,7 +82,12 @@ std::string attack_scenario_path(const std::string& id, const std::string& datas
 void write_attacks_file(const std::filesystem::path& output, const AttacksContent& attacks,
                         const Provenance& provenance) {
   Hdf5Writer writer(output);
-  for (const AttackScenarioRecord& scenario : attacks.scenarios) write_scenario(writer, scenario);
+  for (std::size_t k = 0; k < attacks.scenarios.size(); ++k) {
+    // HDF5's metadata cache grows with every object and each dataset's flush walks all of it: with
+    // the thousand scenarios of many onsets, writing went quadratic (40 s for 40 MB) without this.
+    if (k > 0 && k % kScenariosPerCacheRelease == 0) writer.release_cached_metadata();
+    write_scenario(writer, attacks.scenarios[k]);
+  }
   writer.create_group(kSummary);
   writer.set_attribute(kSummary, "scenarios", static_cast<std::int64_t>(attacks.scenarios.size()));
   write_provenance(writer, provenance);

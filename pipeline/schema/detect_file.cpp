@@ -15,6 +15,8 @@ using namespace detect_file;  // this file is the schema: its paths read unquali
 
 namespace {
 
+constexpr std::size_t kScenariosPerCacheRelease = 100;  // scenarios written between metadata releases
+
 void write_detectors(Hdf5Writer& writer, const DetectResult& result) {
   std::vector<std::string> ids;
   for (const DetectorRecord& detector : result.detectors) ids.push_back(detector.id);
@@ -284,7 +286,11 @@ void write_detect_file(const std::filesystem::path& output, const DetectResult& 
                        const Provenance& provenance) {
   Hdf5Writer writer(output);
   write_detectors(writer, result);
-  for (const ScenarioRecord& scenario : result.scenarios) write_scenario(writer, scenario, result.detectors);
+  for (std::size_t k = 0; k < result.scenarios.size(); ++k) {
+    // As in attacks.h5: HDF5's metadata cache, walked by each dataset's flush, kept small.
+    if (k > 0 && k % kScenariosPerCacheRelease == 0) writer.release_cached_metadata();
+    write_scenario(writer, result.scenarios[k], result.detectors);
+  }
   writer.write(kResultsTable, result.results.values,
                {"1,s,m,m,1", detect_result_columns(), "per (scenario, detector)"});
   writer.write(kResultsScenario, result.result_scenario, {"1", {}, "row labels"});
