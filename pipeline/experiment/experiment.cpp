@@ -14,6 +14,23 @@
 
 namespace gnssguard {
 
+namespace {
+
+bool has_drawn_onsets(const Manifest& manifest) {
+  if (!manifest.has_section("attack-inject")) return false;
+  ManifestSection section = manifest.section("attack-inject");
+  if (!section.has("scenario")) return false;
+  try {
+    for (const ManifestSection& table : section.tables("scenario"))
+      if (table.has("onsets")) return true;
+  } catch (const ConfigError&) {
+    return false;  // a malformed table is attack-inject's own check to report
+  }
+  return false;
+}
+
+}  // namespace
+
 ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOverrides& overrides) {
   for (const auto& [key, node] : manifest.root()) {
     const std::string name(key.str());
@@ -35,6 +52,7 @@ ExperimentSettings read_experiment(const Manifest& manifest, const ExperimentOve
   settings.reports_dir = section.string("reports_dir", "reports");
   settings.slurm = read_slurm_settings(section.table("slurm"));
   section.finish();
+  settings.drawn_onsets = has_drawn_onsets(manifest);
   settings.validate();
 
   if (overrides.seed) settings.seed = *overrides.seed;
@@ -114,8 +132,10 @@ std::vector<StagePlan> plan_experiment(const ExperimentSettings& settings, const
   for (const std::string& stage : settings.stages) {
     const StageRow& row = stage_row(stage);
     StagePlan plan{stage, {}, {}};
-    for (const InputRole& role : row.inputs)
+    for (const InputRole& role : row.inputs) {
+      if (role.only_for_drawn_onsets && !settings.drawn_onsets) continue;
       plan.inputs.push_back({role.role, input_path(settings, role, folder_of)});
+    }
     if (row.output_place == OutputPlace::report_folder) {
       plan.output = settings.reports_dir / settings.name;
       if (layout.per_run_stages.contains(stage)) plan.output /= layout.run_id;

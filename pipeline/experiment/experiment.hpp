@@ -25,6 +25,9 @@ struct ExperimentSettings {
   std::filesystem::path reports_dir = "reports";
   std::filesystem::path manifest_path;
   SlurmSettings slurm;  ///< [experiment.slurm]: resources of the jobs under --executor slurm
+  /// Some [[attack-inject.scenario]] draws its onsets (`onsets = N`): only then does attack-inject
+  /// read label.h5, so only then is it planned as its input (a label sweep leaves it shared).
+  bool drawn_onsets = false;
 
   std::filesystem::path run_dir() const { return runs_dir / name; }
   /// Every setting checked; the first bad one is a ConfigError naming manifest_path and its key

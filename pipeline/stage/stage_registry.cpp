@@ -40,11 +40,13 @@ InputRole noted_if_missing(std::string role, std::string file_name, std::string 
 }
 
 /// attack-inject's label.h5: read only for scenarios with onsets = N (their test drives), so it may be
-/// left out or not exist (a run without label); the driver passes it, so its changes re-run the stage.
+/// left out or not exist; the driver passes it only then (a run without drawn onsets, and its
+/// provenance, stay as they were, and a label sweep leaves attack-inject shared).
 InputRole drawn_onsets_label() {
   InputRole input_role = input("label", "label.h5", "label");
   input_role.required = false;
   input_role.may_be_missing = true;
+  input_role.only_for_drawn_onsets = true;
   return input_role;
 }
 

@@ -36,6 +36,7 @@ struct InputRole {
   std::string optional_with;    ///< an option ("--trace") whose presence makes a required role optional
   bool may_be_missing = false;  ///< a given path that does not exist is noted, not an error (report)
   bool from_data_root = false;  ///< when not given: --data-root / GNSSGUARD_DATA (ingest's data folder)
+  bool only_for_drawn_onsets = false;  ///< planned only when a scenario draws onsets (attack-inject's label)
 };
 
 /// Where a stage's output goes in an experiment.
