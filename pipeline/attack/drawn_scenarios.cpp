@@ -27,7 +27,8 @@ std::vector<ScenarioPlan> expand_drawn_scenarios(const std::vector<ScenarioPlan>
                                                  const std::vector<AlignedSegment>& segments,
                                                  const std::filesystem::path& label_file,
                                                  std::uint64_t experiment_seed) {
-  const auto drawn = std::find_if(plans.begin(), plans.end(), [](const ScenarioPlan& p) { return p.onsets > 0; });
+  const auto drawn =
+      std::find_if(plans.begin(), plans.end(), [](const ScenarioPlan& p) { return p.onsets > 0; });
   if (drawn == plans.end()) return plans;
   if (label_file.empty()) {
     throw ConfigError(drawn->keys.manifest, drawn->keys.onsets,

@@ -82,8 +82,9 @@ std::vector<std::vector<std::uint8_t>> read_test_fixes(const std::filesystem::pa
     const bool inside = segment[k] >= 0 && static_cast<std::size_t>(segment[k]) < segments.size() &&
                         fix[k] >= 0 && fix[k] < segments[segment[k]].fix_count();
     if (!inside) {
-      throw DataError(label_file.string(), label_file::kFixIndex,
-                      fmt::format("sample {} names fix {} of segment {}, not in align.h5", k, fix[k], segment[k]));
+      throw DataError(
+          label_file.string(), label_file::kFixIndex,
+          fmt::format("sample {} names fix {} of segment {}, not in align.h5", k, fix[k], segment[k]));
     }
     test[segment[k]][fix[k]] = 1;
   }
@@ -135,7 +136,8 @@ std::vector<DrawnOnset> draw_onsets(const std::vector<AlignedSegment>& segments,
       const AlignedSegment& segment = segments[chosen.segment];
       // The injection starts at the first fix with t >= t0 + onset_s: keep rounding from moving it on.
       double onset_s = segment.t_boot_s[chosen.fix] - segment.t_boot_s[0];
-      while (segment.t_boot_s[0] + onset_s > segment.t_boot_s[chosen.fix]) onset_s = std::nextafter(onset_s, 0.0);
+      while (segment.t_boot_s[0] + onset_s > segment.t_boot_s[chosen.fix])
+        onset_s = std::nextafter(onset_s, 0.0);
       onsets.push_back({onsets.size(), chosen.segment, chosen.fix, onset_s, kDriveConditions[c]});
     }
   }

@@ -349,7 +349,8 @@ std::optional<Figure> onset_figure(const DetectData& detect) {
   const Eigen::MatrixXd& values = table.values;
   const std::vector<std::string> attacks = onset_attacks(onsets);
   Figure figure{"onsets_caught_early",
-                fmt::format("Caught before {} m over many onsets", format_number(onsets.caught_before_offset_m)),
+                fmt::format("Caught before {} m over many onsets",
+                            format_number(onsets.caught_before_offset_m)),
                 fmt::format("Probability that each attack (numbered as in the many-onset table) is caught "
                             "before the fake is {} m off, over all its onsets, with its {} interval; one "
                             "colour per detector (no-attack controls: in the table).",

@@ -21,8 +21,8 @@ std::string run_attack_inject_stage(const StageArguments& arguments, const CLI::
   std::filesystem::path label = context.optional_input("label");
   std::error_code error;
   if (!label.empty() && !std::filesystem::exists(label, error)) label.clear();
-  const std::size_t scenarios =
-      run_attack_inject(context.input("align"), context.output, plans, context.provenance, label, context.seed);
+  const std::size_t scenarios = run_attack_inject(context.input("align"), context.output, plans,
+                                                  context.provenance, label, context.seed);
   return fmt::format("attack-inject: {} scenarios -> {}", scenarios, context.output.string());
 }
 

@@ -20,12 +20,12 @@ ProportionInterval proportion_interval(std::size_t successes, std::size_t trials
   const auto n = static_cast<double>(trials);
   const double tail = 0.5 * (1.0 - confidence);
   interval.estimate = k / n;
-  interval.lower =
-      successes == 0 ? 0.0 : boost::math::quantile(boost::math::beta_distribution<double>(k, n - k + 1.0), tail);
+  interval.lower = successes == 0
+                       ? 0.0
+                       : boost::math::quantile(boost::math::beta_distribution<double>(k, n - k + 1.0), tail);
   interval.upper = successes == trials ? 1.0
-                                       : boost::math::quantile(
-                                             boost::math::complement(
-                                                 boost::math::beta_distribution<double>(k + 1.0, n - k), tail));
+                                       : boost::math::quantile(boost::math::complement(
+                                             boost::math::beta_distribution<double>(k + 1.0, n - k), tail));
   return interval;
 }
 

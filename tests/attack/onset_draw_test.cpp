@@ -12,6 +12,7 @@
 #include "attack/synthetic_drive.hpp"
 #include "core/error.hpp"
 #include "core/manifest.hpp"
+#include "experiment/experiment.hpp"
 
 namespace gnssguard {
 namespace {
@@ -114,7 +115,8 @@ TEST(DrawnScenarios, EveryStrengthSharesItsTablesOnsetsAndRecordsItsDraw) {
   const Drives drives = three_drives();
   const std::vector<ScenarioPlan> plans =
       plans_of("type = \"drift\"\nrate_mps = [0.1, 0.5]\nonsets = 6\nonset_room_s = 5.0\n");
-  const std::vector<ScenarioPlan> expanded = expand_drawn_scenarios(plans, drives.segments, drives.test, 1, "l");
+  const std::vector<ScenarioPlan> expanded =
+      expand_drawn_scenarios(plans, drives.segments, drives.test, 1, "l");
   ASSERT_EQ(expanded.size(), 12U);
   for (std::size_t k = 0; k < 6; ++k) {
     const ScenarioPlan& slow = expanded[k];
@@ -144,17 +146,40 @@ TEST(DrawnScenarios, ABadOnsetsValueIsAConfigErrorNamingTheKey) {
   EXPECT_THAT([] { plans_of("type = \"drift\"\nonsets = 0\n"); },
               ThrowsMessage<ConfigError>(HasSubstr("m.toml: attack-inject.scenario[0].onsets (line 4)")));
   EXPECT_THAT([] { plans_of("type = \"drift\"\nonsets = 2.5\n"); },
-              ThrowsMessage<ConfigError>(HasSubstr("attack-inject.scenario[0].onsets (line 4): expected an integer")));
+              ThrowsMessage<ConfigError>(
+                  HasSubstr("attack-inject.scenario[0].onsets (line 4): expected an integer")));
   EXPECT_THAT([] { plans_of("type = \"drift\"\nonsets = 5\nsegment = 2\n"); },
               ThrowsMessage<ConfigError>(HasSubstr("attack-inject.scenario[0].onsets (line 4)")));
-  EXPECT_THAT([] { plans_of("type = \"drift\"\nonset_room_s = 5.0\n"); },
-              ThrowsMessage<ConfigError>(HasSubstr("attack-inject.scenario[0].onset_room_s (line 4): only with")));
+  EXPECT_THAT(
+      [] { plans_of("type = \"drift\"\nonset_room_s = 5.0\n"); },
+      ThrowsMessage<ConfigError>(HasSubstr("attack-inject.scenario[0].onset_room_s (line 4): only with")));
 }
 
 TEST(DrawnScenarios, OnsetsWithoutALabelFileNameTheKey) {
   const std::vector<ScenarioPlan> plans = plans_of("type = \"drift\"\nonsets = 5\n");
-  EXPECT_THAT([&] { expand_drawn_scenarios(plans, {}, std::filesystem::path(), 1); },
-              ThrowsMessage<ConfigError>(HasSubstr("attack-inject.scenario[0].onsets (line 4): drawn onsets need")));
+  EXPECT_THAT(
+      [&] { expand_drawn_scenarios(plans, {}, std::filesystem::path(), 1); },
+      ThrowsMessage<ConfigError>(HasSubstr("attack-inject.scenario[0].onsets (line 4): drawn onsets need")));
+}
+
+std::vector<std::string> attack_inject_roles(const std::string& scenario_lines) {
+  const Manifest manifest = Manifest::parse(
+      "[experiment]\nstages = [\"align\", \"label\", \"attack-inject\"]\n[[attack-inject.scenario]]\n" +
+          scenario_lines,
+      "m.toml");
+  ExperimentOverrides overrides;
+  overrides.data_root = "data";
+  std::vector<std::string> roles;
+  for (const StagePlan& plan : plan_experiment(read_experiment(manifest, overrides)))
+    if (plan.stage == "attack-inject")
+      for (const PlannedInput& input : plan.inputs) roles.push_back(input.role);
+  return roles;
+}
+
+TEST(DrawnScenarios, TheDriverPassesLabelToAttackInjectOnlyForDrawnOnsets) {
+  EXPECT_EQ(attack_inject_roles("type = \"drift\"\n"), std::vector<std::string>{"align"});
+  EXPECT_EQ(attack_inject_roles("type = \"drift\"\nonsets = 5\n"),
+            (std::vector<std::string>{"align", "label"}));
 }
 
 }  // namespace

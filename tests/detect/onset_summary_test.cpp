@@ -37,8 +37,8 @@ double value(const OnsetSummaryRecord& record, const std::string& attack, const 
 
 TEST(OnsetSummary, CountsCaughtBeforeTheOffsetOnlyForAlarmsBelowIt) {
   const std::vector<ScenarioRun> runs = {
-      drawn_run("jump", 0, "straight", true, 1.0),  drawn_run("jump", 1, "straight", true, 5.0),
-      drawn_run("jump", 2, "turning", false, 0.0),  drawn_run("jump", 3, "turning", true, 3.4),
+      drawn_run("jump", 0, "straight", true, 1.0), drawn_run("jump", 1, "straight", true, 5.0),
+      drawn_run("jump", 2, "turning", false, 0.0), drawn_run("jump", 3, "turning", true, 3.4),
       drawn_run("jump", 4, "standing", true, 3.5),  // at 3.5 m: not before it
   };
   ScenarioRun single;  // a scenario of one onset is left out

@@ -104,7 +104,8 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   });
   write_detect_file(output, result, provenance);
   print_detections(result);
-  std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result) << onset_summary_lines(result);
+  std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result)
+            << onset_summary_lines(result);
 }
 
 }  // namespace gnssguard

@@ -123,7 +123,8 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
       equal_false_alarm(specs, tests, runs, drives, options.evaluation.equal_false_alarm_per_hour);
   std::vector<std::string> sources;
   for (const AlignedSegment& segment : drives.segments) sources.push_back(segment.source);
-  result.onsets = summarise_onsets(runs, detector_ids(specs), sources, options.evaluation.caught_before_offset_m);
+  result.onsets =
+      summarise_onsets(runs, detector_ids(specs), sources, options.evaluation.caught_before_offset_m);
   return result;
 }
 

@@ -70,7 +70,8 @@ NamedMatrix matrix_of(const std::vector<std::vector<double>>& rows, const std::v
 /// Per (detector, car): each cross-track rate's tally, then the smallest rates that reach half.
 void add_smallest_drift_rates(OnsetSummaryRecord& record, const std::vector<ScenarioRun>& runs,
                               const std::vector<std::string>& detector_ids,
-                              const std::vector<std::string>& segment_sources, double caught_before_offset_m) {
+                              const std::vector<std::string>& segment_sources,
+                              double caught_before_offset_m) {
   std::vector<std::string> cars;
   for (const ScenarioRun& run : runs) {
     if (!run.drawn || !std::isfinite(run.drawn->cross_track_rate_mps) || run.control) continue;
@@ -89,8 +90,8 @@ void add_smallest_drift_rates(OnsetSummaryRecord& record, const std::vector<Scen
       std::vector<double> row = {kNan, kNan, kNan, kNan, kNan, static_cast<double>(by_rate.size())};
       for (const auto& [rate_mps, tally] : by_rate) {
         const ProportionInterval early = proportion_interval(tally.caught_early, tally.onsets);
-        if (std::isnan(row[0]) && early.estimate >= kHalf) row = {rate_mps, early.estimate, early.lower,
-                                                                  early.upper, row[4], row[5]};
+        if (std::isnan(row[0]) && early.estimate >= kHalf)
+          row = {rate_mps, early.estimate, early.lower, early.upper, row[4], row[5]};
         if (std::isnan(row[4]) && early.lower >= kHalf) row[4] = rate_mps;
       }
       rows.push_back(row);
@@ -173,7 +174,8 @@ std::string onset_summary_lines(const DetectResult& result) {
       line = fmt::format("detect: {:<26}", onsets.attack[r]);
     }
     if (table.values(r, control) > 0.5) {
-      line += fmt::format(" {}:{}/{} alarmed", onsets.detector[r], table.values(r, detected), table.values(r, n));
+      line +=
+          fmt::format(" {}:{}/{} alarmed", onsets.detector[r], table.values(r, detected), table.values(r, n));
     } else {
       line += fmt::format(" {}:{}/{} [{:.2f},{:.2f}] ({})", onsets.detector[r], table.values(r, early),
                           table.values(r, n), table.values(r, low), table.values(r, high),
@@ -187,10 +189,11 @@ std::string onset_summary_lines(const DetectResult& result) {
       const double value = rates.values(r, rates.column_index(column));
       return std::isfinite(value) ? fmt::format("{} m/s", value) : std::string("none");
     };
-    text += fmt::format("detect: smallest cross-track drift caught >= half the time before {} m, {} on {}: "
-                        "{} (estimate), {} (lower 95 % bound)\n",
-                        onsets.caught_before_offset_m, onsets.drift_rate_detector[r], onsets.drift_rate_car[r],
-                        rate("rate_point_mps"), rate("rate_lower95_mps"));
+    text += fmt::format(
+        "detect: smallest cross-track drift caught >= half the time before {} m, {} on {}: "
+        "{} (estimate), {} (lower 95 % bound)\n",
+        onsets.caught_before_offset_m, onsets.drift_rate_detector[r], onsets.drift_rate_car[r],
+        rate("rate_point_mps"), rate("rate_lower95_mps"));
   }
   return text;
 }
