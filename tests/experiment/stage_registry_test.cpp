@@ -55,6 +55,7 @@ ExperimentSettings every_stage() {
   settings.stages = all_stage_names();
   settings.runs_dir = "runs";
   settings.data_root = settings.run_dir() / "synth";
+  settings.drawn_onsets = true;  // so every role is planned, attack-inject's label.h5 too
   return settings;
 }
 
