@@ -11,6 +11,8 @@ using namespace attacks_file;  // this file is the schema: its paths read unqual
 
 namespace {
 
+constexpr std::size_t kScenariosPerCacheRelease = 100;
+
 void write_scenario(Hdf5Writer& writer, const AttackScenarioRecord& scenario) {
   auto path = [&](const char* dataset) { return attack_scenario_path(scenario.id, dataset); };
   const std::string group = attack_scenario_path(scenario.id);
@@ -31,6 +33,12 @@ void write_scenario(Hdf5Writer& writer, const AttackScenarioRecord& scenario) {
   writer.set_attribute(group, "onset_fix", scenario.onset_fix);
   writer.set_attribute(group, "parameters", scenario.parameters);
   writer.set_attribute(group, "seed", scenario.seed);
+  if (scenario.draw >= 0) {  // only drawn scenarios, so a file without them is as it always was
+    writer.set_attribute(group, "base_name", scenario.base_name);
+    writer.set_attribute(group, "draw", scenario.draw);
+    writer.set_attribute(group, "condition", scenario.condition);
+    writer.set_attribute(group, "cross_track_rate_mps", scenario.cross_track_rate_mps);
+  }
 }
 
 AttackScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& id) {
@@ -46,6 +54,12 @@ AttackScenarioRecord read_scenario(const Hdf5Reader& reader, const std::string& 
   scenario.onset_fix = reader.integer_attribute(group, "onset_fix");
   scenario.parameters = reader.string_attribute(group, "parameters");
   scenario.seed = reader.integer_attribute(group, "seed");
+  if (const std::optional<std::string> base_name = reader.optional_string_attribute(group, "base_name")) {
+    scenario.base_name = *base_name;
+    scenario.draw = reader.integer_attribute(group, "draw");
+    scenario.condition = reader.string_attribute(group, "condition");
+    scenario.cross_track_rate_mps = reader.number_attribute(group, "cross_track_rate_mps");
+  }
   scenario.t_boot_s = reader.read_vector(path(kTBootS));
   const Eigen::Index fixes = scenario.t_boot_s.size();
   scenario.true_lat_deg = reader.read_vector(path(kTrueLatDeg), fixes);
@@ -68,7 +82,12 @@ std::string attack_scenario_path(const std::string& id, const std::string& datas
 void write_attacks_file(const std::filesystem::path& output, const AttacksContent& attacks,
                         const Provenance& provenance) {
   Hdf5Writer writer(output);
-  for (const AttackScenarioRecord& scenario : attacks.scenarios) write_scenario(writer, scenario);
+  for (std::size_t k = 0; k < attacks.scenarios.size(); ++k) {
+    // HDF5's metadata cache grows with every object and each dataset's flush walks all of it: with
+    // the thousand scenarios of many onsets, writing went quadratic (40 s for 40 MB) without this.
+    if (k > 0 && k % kScenariosPerCacheRelease == 0) writer.release_cached_metadata();
+    write_scenario(writer, attacks.scenarios[k]);
+  }
   writer.create_group(kSummary);
   writer.set_attribute(kSummary, "scenarios", static_cast<std::int64_t>(attacks.scenarios.size()));
   write_provenance(writer, provenance);
