@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/manifest.hpp"
+#include "detection/evaluation/car_tail_learning.hpp"
 #include "detection/evaluation/detect_stage.hpp"
 #include "detection/evaluation/metrics.hpp"
 #include "detection/signals/detector_io.hpp"
@@ -61,6 +62,9 @@ std::size_t alarm_events(const std::vector<CleanScores>& clean, double threshold
   return events;
 }
 
+/// No cap, no step limit, no vetting: what the tail alone learns.
+constexpr CarTailLimits kUnlimited{1e9, 1e9, false};
+
 double chi1_threshold() {
   ThresholdDesign chi;
   chi.null_model = NullModel::chi;
@@ -80,7 +84,7 @@ TEST(CarTail, ACarThreeTimesNoisierThanTheDesignIsBroughtBackToAboutTheDesignedR
   std::mt19937 random(7);
   const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 24, 3.0, random);
   const double threshold = chi1_threshold();
-  const std::vector<CarTailScale> scales = car_tail_scales(segments, threshold, one_per_hour(), "test");
+  const std::vector<CarTailScale> scales = car_tail_scales(segments, threshold, one_per_hour(), "test", kUnlimited);
   ASSERT_EQ(scales.size(), segments.size());
   EXPECT_EQ(scales.front().scale, 1.0);  // the first route has no history
   EXPECT_FALSE(scales.front().fitted);
@@ -113,7 +117,7 @@ TEST(CarTail, AnotherCarsHistoryIsNotUsed) {
   for (const ScoredSegment& segment : car_routes("0000000000000002", 2, 1.0, random))
     segments.push_back(segment);
   const std::vector<CarTailScale> scales =
-      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
   EXPECT_GT(scales[second_car - 1].scale, 2.0);
   EXPECT_EQ(scales[second_car].scale, 1.0);  // its own first route: no history of its own
   EXPECT_EQ(scales[second_car].history_hours, 0.0);
@@ -130,7 +134,7 @@ TEST(CarTail, EachKindOfLearningHasItsOwnHistory) {
       segments.push_back(segment_of("0000000000000003", route, number, 1.0, random, 2));
   }
   const std::vector<CarTailScale> scales =
-      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
   EXPECT_NEAR(scales[390].scale, 3.0, 0.9);         // route 39's first segment
   EXPECT_LT(scales[391].scale, 1.3);                // and the rest of it
   EXPECT_EQ(scales[391].scale, scales[399].scale);  // with over 2 h of history: one factor per route and kind
@@ -140,19 +144,102 @@ TEST(CarTail, AShortHistoryLearnsOnEverySegmentBeforeThisOne) {
   std::mt19937 random(11);
   const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 2, 3.0, random);
   const std::vector<CarTailScale> scales =
-      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test");
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
   EXPECT_EQ(scales[0].history_hours, 0.0);
   EXPECT_NEAR(scales[5].history_hours, 5.0 / 60.0, 1e-9);  // the first route's first five minutes
   EXPECT_GT(scales[5].scale, 2.0);                         // its largest score is already above the design
 }
 
-TEST(CarTail, TheDesignedRateBoundsTheHistorysEventsAtNinetyFivePercent) {
-  EXPECT_EQ(events_bounded_by(1.0, 2.0), 0u);  // no event at all: 3.0 / 2 h is still above 1 per hour
-  EXPECT_EQ(events_bounded_by(1.0, 3.1), 0u);  // 4.74 / 3.1 h for one
-  EXPECT_EQ(events_bounded_by(1.0, 4.8), 1u);
-  const std::size_t twenty_hours = events_bounded_by(1.0, 20.0);
-  EXPECT_GE(twenty_hours, 11u);
-  EXPECT_LE(twenty_hours, 13u);
+TEST(CarTail, TheHistoryIsHeldToTheDesignedRateItself) {
+  EXPECT_EQ(events_held_to(1.0, 0.9), 0u);  // under an hour: not one event, its maximum
+  EXPECT_EQ(events_held_to(1.0, 1.0), 1u);
+  EXPECT_EQ(events_held_to(1.0, 4.8), 4u);
+  EXPECT_EQ(events_held_to(1.0, 20.0), 20u);  // the rule before allowed 12: about 0.6 of the rate
+  EXPECT_EQ(events_held_to(0.5, 20.0), 10u);
+}
+
+TEST(CarTail, TheLearntThresholdLeavesTheDesignedRatesEventsInTheHistory) {
+  // 6 h of history whose scores are 0 but for nine one-fix events of heights 20 to 28 (too few runs
+  // for a GPD): at 1 per hour it may hold 6 events, so its threshold is 22; the rule before let
+  // its upper 95 % bound reach 1 per hour, 1 event, and set 27.
+  std::vector<ScoredSegment> segments;
+  for (int route = 0; route < 37; ++route) {
+    for (int number = 0; number < 10; ++number) {
+      ScoredSegment segment;
+      segment.source = "/data/Chunk_1/0000000000000003|2019-06-03--" + std::to_string(10 + route) +
+                       "-00-00/" + std::to_string(number);
+      segment.score = Eigen::VectorXd::Zero(kFixesPerSegment);
+      segment.hours = static_cast<double>(kFixesPerSegment) / kFixesPerHour;
+      if (number == 3 && route < 9) segment.score[100] = 20.0 + route;
+      segments.push_back(std::move(segment));
+    }
+  }
+  const std::vector<CarTailScale> scales = car_tail_scales(segments, 10.0, one_per_hour(), "test", kUnlimited);
+  const CarTailScale& last_route = scales[360];
+  EXPECT_NEAR(last_route.history_hours, 6.0, 1e-9);
+  EXPECT_FALSE(last_route.fitted);
+  EXPECT_FALSE(last_route.from_maximum);
+  EXPECT_DOUBLE_EQ(last_route.scale, 2.2);
+}
+
+TEST(CarTail, VettingLeavesASegmentThatAlarmedOutOfLaterHistories) {
+  std::mt19937 random(12);
+  std::vector<ScoredSegment> segments = car_routes("0000000000000003", 2, 1.0, random);
+  segments[4].score[300] = 100.0;  // an alarm (an attack, perhaps) on the first route
+  CarTailLimits vetted = kUnlimited;
+  vetted.vet = true;
+  const std::vector<CarTailScale> with = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", vetted);
+  const std::vector<CarTailScale> without =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
+  EXPECT_TRUE(with[4].alarmed);
+  EXPECT_EQ(with[15].vetted_out, 1u);
+  EXPECT_NEAR(with[15].history_hours, 14.0 / 60.0, 1e-9);  // 15 segments before it, less the one
+  EXPECT_LT(with[15].scale, 1.5);     // the rest of its history is the design's own noise
+  EXPECT_GT(without[15].scale, 10.0);  // unvetted, the alarm itself sets its threshold
+}
+
+TEST(CarTail, TheFactorNeverExceedsItsCap) {
+  std::mt19937 random(13);
+  const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 3, 5.0, random);
+  CarTailLimits capped = kUnlimited;
+  capped.max_factor = 2.0;
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", capped);
+  for (const CarTailScale& scale : scales) EXPECT_LE(scale.scale, 2.0);
+  EXPECT_EQ(scales.back().scale, 2.0);
+  EXPECT_TRUE(scales.back().capped);
+}
+
+TEST(CarTail, TheFactorMovesByAtMostItsStepFromOneRouteToTheNext) {
+  std::mt19937 random(14);
+  const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 6, 3.0, random);
+  CarTailLimits stepped = kUnlimited;
+  stepped.max_step_per_route = 1.1;
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", stepped);
+  double previous_route = 1.0;
+  for (int route = 0; route < 6; ++route) {
+    for (int number = 0; number < 10; ++number) {
+      const double scale = scales[static_cast<std::size_t>(route * 10 + number)].scale;
+      EXPECT_LE(scale, previous_route * 1.1 + 1e-12) << route << "/" << number;
+      EXPECT_GE(scale, previous_route / 1.1 - 1e-12) << route << "/" << number;
+    }
+    previous_route = scales[static_cast<std::size_t>(route * 10 + 9)].scale;
+  }
+  EXPECT_NEAR(scales.back().scale, std::pow(1.1, 6), 1e-9);  // a 3x car, held to 1.1 a route
+  EXPECT_TRUE(scales.back().step_limited);
+}
+
+TEST(CarTail, AHistoryTooShortForTheRateSaysItFellBackToItsMaximum) {
+  std::mt19937 random(15);
+  const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 2, 3.0, random);
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
+  EXPECT_TRUE(scales[5].from_maximum);  // 5 minutes: not one event at 1 per hour
+  EXPECT_FALSE(scales[0].from_maximum);  // no history at all: the design itself
+  const std::string summary = car_tail_summary(segments, scales, kUnlimited, 0);
+  EXPECT_NE(summary.find("too short for the designed rate"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("2 of 2 routes had a history too short"), std::string::npos) << summary;  // both routes, each per segment
 }
 
 TEST(CarTail, TheManifestKeyNeedsADesignedRate) {

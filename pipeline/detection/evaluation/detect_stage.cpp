@@ -102,6 +102,10 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
   });
   write_detect_file(output, result, provenance);
   print_detections(result);
+  if (options.thresholds.threshold_learning == ThresholdLearning::car) {
+    for (const DetectorRecord& detector : result.detectors)  // the car tail's factors, its fallbacks
+      std::cout << fmt::format("detect: threshold of {}: {}\n", detector.id, detector.threshold_rule);
+  }
   std::cout << clean_false_alarm_lines(result) << equal_false_alarm_lines(result);
 }
 

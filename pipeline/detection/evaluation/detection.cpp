@@ -85,7 +85,11 @@ DetectResult compute_detection(const DetectionInputs& inputs, const DetectOption
   std::vector<DetectorSpec> specs = detector_specs(options, drives.gamma_term_m);
   calibrate_on_validation(specs, drives, options);
   if (options.thresholds.threshold_learning == ThresholdLearning::car) {
-    learn_car_tails(specs, drives, options);
+    std::vector<std::size_t> attacked_segments;  // whose cars' earlier drives [detect.poisoning] spoofs
+    for (const DetectionTrack& track : inputs.tracks) {
+      if (!track.external) attacked_segments.push_back(track.track.segment);
+    }
+    learn_car_tails(specs, drives, options, attacked_segments);
   }
   std::vector<ScenarioRun> runs = scenario_runs(inputs.tracks, inputs.manifest_file);
   score_scenarios(runs, specs, drives, options);

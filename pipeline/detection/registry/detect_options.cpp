@@ -70,6 +70,16 @@ void ThresholdOptions::validate(const std::string& manifest_file) const {
     throw ConfigError(manifest_file, "detect.threshold_learning",
                       "\"car\" learns each car's tail at the designed rate: set false_alarms_per_hour");
   }
+  check_range(manifest_file, "car_tail_max_factor", car_tail_max_factor, 1.0, 1e9);
+  check_range(manifest_file, "car_tail_max_step", car_tail_max_step, 1.0, 1e9);
+}
+
+void PoisoningOptions::validate(const std::string& manifest_file) const {
+  if (!enabled) return;
+  check_range(manifest_file, "poisoning.drift_rate_mps", drift_min_mps, 0.0, 100.0);
+  check_range(manifest_file, "poisoning.drift_rate_mps", drift_max_mps, drift_min_mps, 100.0);
+  check_range(manifest_file, "poisoning.fraction", fraction, 1e-9, 1.0);
+  check_range(manifest_file, "poisoning.onset_s", onset_s, 0.0, 3600.0);
 }
 
 void NoiseLearningOptions::validate(const std::string& manifest_file) const {
@@ -86,6 +96,7 @@ void EvaluationOptions::validate(const std::string& manifest_file) const {
   for (const double budget : equal_false_alarm_per_hour) {
     check_range(manifest_file, "equal_false_alarm_per_hour", budget, 0.0, 1e9);
   }
+  poisoning.validate(manifest_file);
 }
 
 void DetectOptions::validate(const std::string& manifest_file) const {
@@ -101,7 +112,37 @@ void DetectOptions::validate(const std::string& manifest_file) const {
   learning.validate(manifest_file);
   monitor.validate(manifest_file);
   evaluation.validate(manifest_file);
+  if (evaluation.poisoning.enabled && thresholds.threshold_learning != ThresholdLearning::car) {
+    throw ConfigError(manifest_file, "detect.poisoning",
+                      "it poisons the history the car tail learns from: set threshold_learning = \"car\"");
+  }
 }
+
+namespace {
+
+/// [detect.poisoning], each key checked as it is read (its ranges name "detect.poisoning.<key> (line N)").
+PoisoningOptions read_poisoning(ManifestSection table) {
+  PoisoningOptions poisoning;
+  poisoning.enabled = true;
+  if (table.has("drift_rate_mps")) {
+    const std::vector<double> rates = table.is_array("drift_rate_mps")
+                                          ? table.numbers("drift_rate_mps", {}, 0.0, 100.0)
+                                          : std::vector<double>(1, table.number("drift_rate_mps", 0.0, 0.0, 100.0));
+    if (rates.empty() || rates.size() > 2 || rates.front() > rates.back()) {
+      throw ConfigError(table.file(), table.key_name("drift_rate_mps"),
+                        "give one rate or [min, max] with min <= max, m/s");
+    }
+    poisoning.drift_min_mps = rates.front();
+    poisoning.drift_max_mps = rates.back();
+  }
+  poisoning.fraction = table.number("fraction", poisoning.fraction, 1e-9, 1.0);
+  poisoning.onset_s = table.number("onset_s", poisoning.onset_s, 0.0, 3600.0);
+  poisoning.seed = static_cast<std::uint64_t>(table.integer("seed", 1, 0));
+  table.finish();
+  return poisoning;
+}
+
+}  // namespace
 
 DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   DetectOptions options;
@@ -150,6 +191,15 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
       section.integer("drive_learning_segments", learning.drive_learning_segments, kIntMin, kIntMax));
   thresholds.threshold_learning =
       choice(section, "threshold_learning", thresholds.threshold_learning, kThresholdLearningNames);
+  thresholds.car_tail_max_factor = section.number("car_tail_max_factor", thresholds.car_tail_max_factor);
+  thresholds.car_tail_max_step = section.number("car_tail_max_step", thresholds.car_tail_max_step);
+  thresholds.car_tail_vetting = section.boolean("car_tail_vetting", thresholds.car_tail_vetting);
+  for (const char* key : {"car_tail_max_factor", "car_tail_max_step", "car_tail_vetting"}) {
+    if (section.has(key) && thresholds.threshold_learning != ThresholdLearning::car) {
+      throw ConfigError(section.file(), section.key_name(key),
+                        "it limits the car tail, which is off: set threshold_learning = \"car\" or remove it");
+    }
+  }
   options.monitor.monitor_cusum_drift_k =
       section.number("monitor_cusum_drift_k", options.monitor.monitor_cusum_drift_k);
   if (section.has("gap_policy")) residuals.gap_policy_key = section.key_name("gap_policy");
@@ -157,6 +207,7 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
       static_cast<int>(section.integer("roc_points", evaluation.roc_points, kIntMin, kIntMax));
   evaluation.equal_false_alarm_per_hour =
       section.numbers("equal_false_alarm_per_hour", evaluation.equal_false_alarm_per_hour, -kAny, kAny);
+  if (section.has("poisoning")) evaluation.poisoning = read_poisoning(section.table("poisoning"));
   for (ManifestSection table : section.tables("trace")) {
     ExternalTrace trace;
     if (!table.has("file"))

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -68,6 +69,12 @@ struct ThresholdOptions {
   /// "none", or "car": each route's scores are divided by how far its car's earlier routes' tail
   /// exceeds the designed threshold (thresholds/car_tail.hpp); needs false_alarms_per_hour.
   ThresholdLearning threshold_learning = ThresholdLearning::none;
+  /// With "car": the largest factor (car_tail_max_factor), the largest ratio by which it moves from
+  /// one route to the next (car_tail_max_step), and whether a segment that alarmed is left out of
+  /// later histories (car_tail_vetting); thresholds/car_tail.hpp.
+  double car_tail_max_factor = 2.0;
+  double car_tail_max_step = 1.1;
+  bool car_tail_vetting = true;
 
   void validate(const std::string& manifest_file) const;
 };
@@ -92,6 +99,22 @@ struct MonitorSettings {
   void validate(const std::string& manifest_file) const;
 };
 
+/// [detect.poisoning]: an attacker who spoofs small cross-track drifts on some of the attacked car's
+/// earlier drives, so that the car tail learns a higher threshold (evaluation/history_poisoning.hpp).
+/// Only the histories the car tail learns from see them; the clean false alarms and the attacks are
+/// scored as without it.
+struct PoisoningOptions {
+  bool enabled = false;  ///< the table is present
+  /// Each poisoned segment drifts at a rate drawn uniformly in [min, max] (one value: that rate).
+  double drift_min_mps = 0.1;
+  double drift_max_mps = 0.5;
+  double fraction = 0.25;  ///< of the attacked cars' segments before their last attacked one
+  double onset_s = 10.0;   ///< into each poisoned segment
+  std::uint64_t seed = 1;  ///< which segments, and their rates
+
+  void validate(const std::string& manifest_file) const;
+};
+
 /// What is scored and written besides each detector's alarms.
 struct EvaluationOptions {
   int roc_points = 40;
@@ -101,6 +124,7 @@ struct EvaluationOptions {
   std::vector<double> equal_false_alarm_per_hour = {0.0};
   /// [[detect.trace]]: external spoofed tracks, scored next to attacks.h5's scenarios.
   std::vector<ExternalTrace> traces;
+  PoisoningOptions poisoning;
 
   void validate(const std::string& manifest_file) const;
 };
