@@ -84,7 +84,8 @@ TEST(CarTail, ACarThreeTimesNoisierThanTheDesignIsBroughtBackToAboutTheDesignedR
   std::mt19937 random(7);
   const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 24, 3.0, random);
   const double threshold = chi1_threshold();
-  const std::vector<CarTailScale> scales = car_tail_scales(segments, threshold, one_per_hour(), "test", kUnlimited);
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, threshold, one_per_hour(), "test", kUnlimited);
   ASSERT_EQ(scales.size(), segments.size());
   EXPECT_EQ(scales.front().scale, 1.0);  // the first route has no history
   EXPECT_FALSE(scales.front().fitted);
@@ -174,7 +175,8 @@ TEST(CarTail, TheLearntThresholdLeavesTheDesignedRatesEventsInTheHistory) {
       segments.push_back(std::move(segment));
     }
   }
-  const std::vector<CarTailScale> scales = car_tail_scales(segments, 10.0, one_per_hour(), "test", kUnlimited);
+  const std::vector<CarTailScale> scales =
+      car_tail_scales(segments, 10.0, one_per_hour(), "test", kUnlimited);
   const CarTailScale& last_route = scales[360];
   EXPECT_NEAR(last_route.history_hours, 6.0, 1e-9);
   EXPECT_FALSE(last_route.fitted);
@@ -188,13 +190,14 @@ TEST(CarTail, VettingLeavesASegmentThatAlarmedOutOfLaterHistories) {
   segments[4].score[300] = 100.0;  // an alarm (an attack, perhaps) on the first route
   CarTailLimits vetted = kUnlimited;
   vetted.vet = true;
-  const std::vector<CarTailScale> with = car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", vetted);
+  const std::vector<CarTailScale> with =
+      car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", vetted);
   const std::vector<CarTailScale> without =
       car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
   EXPECT_TRUE(with[4].alarmed);
   EXPECT_EQ(with[15].vetted_out, 1u);
   EXPECT_NEAR(with[15].history_hours, 14.0 / 60.0, 1e-9);  // 15 segments before it, less the one
-  EXPECT_LT(with[15].scale, 1.5);     // the rest of its history is the design's own noise
+  EXPECT_LT(with[15].scale, 1.5);      // the rest of its history is the design's own noise
   EXPECT_GT(without[15].scale, 10.0);  // unvetted, the alarm itself sets its threshold
 }
 
@@ -235,11 +238,12 @@ TEST(CarTail, AHistoryTooShortForTheRateSaysItFellBackToItsMaximum) {
   const std::vector<ScoredSegment> segments = car_routes("0000000000000003", 2, 3.0, random);
   const std::vector<CarTailScale> scales =
       car_tail_scales(segments, chi1_threshold(), one_per_hour(), "test", kUnlimited);
-  EXPECT_TRUE(scales[5].from_maximum);  // 5 minutes: not one event at 1 per hour
+  EXPECT_TRUE(scales[5].from_maximum);   // 5 minutes: not one event at 1 per hour
   EXPECT_FALSE(scales[0].from_maximum);  // no history at all: the design itself
   const std::string summary = car_tail_summary(segments, scales, kUnlimited, 0);
   EXPECT_NE(summary.find("too short for the designed rate"), std::string::npos) << summary;
-  EXPECT_NE(summary.find("2 of 2 routes had a history too short"), std::string::npos) << summary;  // both routes, each per segment
+  EXPECT_NE(summary.find("2 of 2 routes had a history too short"), std::string::npos)
+      << summary;  // both routes, each per segment
 }
 
 TEST(CarTail, TheManifestKeyNeedsADesignedRate) {

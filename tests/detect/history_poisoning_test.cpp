@@ -37,7 +37,8 @@ std::string error_key(const std::string& text) {
 TEST(HistoryPoisoning, TheTableIsReadWithItsKeys) {
   EXPECT_FALSE(parsed(kCarTail).evaluation.poisoning.enabled);
   const PoisoningOptions poisoning =
-      parsed(kCarTail + "[detect.poisoning]\ndrift_rate_mps = [0.2, 0.4]\nfraction = 0.3\nseed = 4\nonset_s = 5.0\n")
+      parsed(kCarTail +
+             "[detect.poisoning]\ndrift_rate_mps = [0.2, 0.4]\nfraction = 0.3\nseed = 4\nonset_s = 5.0\n")
           .evaluation.poisoning;
   EXPECT_TRUE(poisoning.enabled);
   EXPECT_EQ(poisoning.drift_min_mps, 0.2);
@@ -45,13 +46,15 @@ TEST(HistoryPoisoning, TheTableIsReadWithItsKeys) {
   EXPECT_EQ(poisoning.fraction, 0.3);
   EXPECT_EQ(poisoning.seed, 4u);
   EXPECT_EQ(poisoning.onset_s, 5.0);
-  const PoisoningOptions one_rate = parsed(kCarTail + "[detect.poisoning]\ndrift_rate_mps = 0.3\n").evaluation.poisoning;
+  const PoisoningOptions one_rate =
+      parsed(kCarTail + "[detect.poisoning]\ndrift_rate_mps = 0.3\n").evaluation.poisoning;
   EXPECT_EQ(one_rate.drift_min_mps, 0.3);
   EXPECT_EQ(one_rate.drift_max_mps, 0.3);
 }
 
 TEST(HistoryPoisoning, ABadValueNamesItsKey) {
-  EXPECT_EQ(error_key(kCarTail + "[detect.poisoning]\nfraction = 2.0\n"), "detect.poisoning.fraction (line 5)");
+  EXPECT_EQ(error_key(kCarTail + "[detect.poisoning]\nfraction = 2.0\n"),
+            "detect.poisoning.fraction (line 5)");
   EXPECT_EQ(error_key(kCarTail + "[detect.poisoning]\ndrift_rate_mps = [0.5, 0.1]\n"),
             "detect.poisoning.drift_rate_mps (line 5)");
   EXPECT_EQ(error_key(kCarTail + "[detect.poisoning]\ndrift_rate_mps = -0.1\n"),
@@ -91,7 +94,8 @@ TEST(HistoryPoisoning, OnlyTheAttackedCarsEarlierDrivesArePoisoned) {
   std::vector<AlignedSegment> segments;
   for (const char* car : {"0000000000000001", "0000000000000003"}) {
     for (int number = 0; number < 10; ++number)
-      segments.push_back(segment_at(std::string("/d/Chunk_1/") + car + "|2019-06-03--10-00-00/" + std::to_string(number)));
+      segments.push_back(
+          segment_at(std::string("/d/Chunk_1/") + car + "|2019-06-03--10-00-00/" + std::to_string(number)));
   }
   PoisoningOptions poisoning;
   poisoning.enabled = true;

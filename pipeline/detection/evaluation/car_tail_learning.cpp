@@ -33,7 +33,8 @@ std::string car_tail_summary(const std::vector<ScoredSegment>& segments,
   std::size_t alarmed = 0;
   for (std::size_t s = 0; s < scales.size(); ++s) {
     alarmed += scales[s].alarmed ? 1 : 0;
-    const auto [found, first] = routes.try_emplace({route_of(segments[s].source), segments[s].kind}, scales[s]);
+    const auto [found, first] =
+        routes.try_emplace({route_of(segments[s].source), segments[s].kind}, scales[s]);
     if (first) factors.push_back(scales[s].scale);
     CarTailScale& route = found->second;
     route.from_maximum = route.from_maximum || scales[s].from_maximum;
@@ -64,8 +65,8 @@ std::string car_tail_summary(const std::vector<ScoredSegment>& segments,
   return text;
 }
 
-void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options,
-                     const std::vector<std::size_t>& attacked_segments) {
+void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives,
+                     const DetectOptions& options, const std::vector<std::size_t>& attacked_segments) {
   const DesignInputs design = validation_design_inputs(drives, options);
   const CarTailLimits limits = car_tail_limits(options);
   const PoisoningOptions& poisoning = options.evaluation.poisoning;
@@ -82,10 +83,11 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
     parallel_for(drives.segments.size(), [&](std::size_t s) {
       const int poison = poison_of[s];
       const DetectorOutput output =
-          poison < 0 ? run_on_segment(spec, drives, s, drives.inputs[s], options)
-                     : run_on_segment(spec, drives, s,
-                                      poisoned_input(drives, poisoned[static_cast<std::size_t>(poison)], poisoning),
-                                      options);
+          poison < 0
+              ? run_on_segment(spec, drives, s, drives.inputs[s], options)
+              : run_on_segment(spec, drives, s,
+                               poisoned_input(drives, poisoned[static_cast<std::size_t>(poison)], poisoning),
+                               options);
       const AlignedSegment& segment = drives.segments[s];
       // A route's first segment learns its noise on its own first 30 s, its second on one segment,
       // the others on two or more, and their tails differ (docs/detection.md, "Thresholds that
@@ -97,7 +99,8 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
       segments[s] = {segment.source, kind, output.score,
                      scored_seconds(segment, {0, segment.fix_count()}, output.first_scored_fix) / 3600.0};
     });
-    const std::vector<CarTailScale> scales = car_tail_scales(segments, spec.threshold, design, spec.id, limits);
+    const std::vector<CarTailScale> scales =
+        car_tail_scales(segments, spec.threshold, design, spec.id, limits);
     for (const CarTailScale& scale : scales) spec.score_scale_of_segment.push_back(scale.scale);
     spec.rule_text += car_tail_summary(segments, scales, limits, poisoned.size());
   }

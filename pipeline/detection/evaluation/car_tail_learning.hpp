@@ -29,7 +29,7 @@ std::string car_tail_summary(const std::vector<ScoredSegment>& segments,
 /// paper's, from its scores on every clean drive, and says so in its rule text. With
 /// [detect.poisoning], the history segments it draws (before each attacked car's last segment in
 /// `attacked_segments`) are scored spoofed.
-void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives, const DetectOptions& options,
-                     const std::vector<std::size_t>& attacked_segments = {});
+void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives,
+                     const DetectOptions& options, const std::vector<std::size_t>& attacked_segments = {});
 
 }  // namespace gnssguard

@@ -30,17 +30,19 @@ std::vector<PoisonedSegment> poisoned_segments(const std::vector<AlignedSegment>
   for (std::size_t s = 0; s < segments.size(); ++s) {
     const auto car = last_attacked.find(car_of(segments[s].source));
     const AlignedSegment& segment = segments[s];
-    const bool long_enough = segment.fix_count() >= 2 &&
-                             segment.t_boot_s[segment.fix_count() - 1] - segment.t_boot_s[0] > poisoning.onset_s;
+    const bool long_enough =
+        segment.fix_count() >= 2 &&
+        segment.t_boot_s[segment.fix_count() - 1] - segment.t_boot_s[0] > poisoning.onset_s;
     if (car != last_attacked.end() && s < car->second && !attacked.contains(s) && long_enough)
       candidates.push_back(s);
   }
   std::mt19937_64 random(poisoning.seed);
   std::shuffle(candidates.begin(), candidates.end(), random);
-  const auto count = candidates.empty() ? std::size_t{0}
-                                        : std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(
-                                                                       poisoning.fraction *
-                                                                       static_cast<double>(candidates.size()))));
+  const auto count =
+      candidates.empty()
+          ? std::size_t{0}
+          : std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(
+                                         poisoning.fraction * static_cast<double>(candidates.size()))));
   candidates.resize(std::min(count, candidates.size()));
   std::sort(candidates.begin(), candidates.end());
   std::uniform_real_distribution<double> rate(poisoning.drift_min_mps, poisoning.drift_max_mps);

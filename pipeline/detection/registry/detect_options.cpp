@@ -125,9 +125,10 @@ PoisoningOptions read_poisoning(ManifestSection table) {
   PoisoningOptions poisoning;
   poisoning.enabled = true;
   if (table.has("drift_rate_mps")) {
-    const std::vector<double> rates = table.is_array("drift_rate_mps")
-                                          ? table.numbers("drift_rate_mps", {}, 0.0, 100.0)
-                                          : std::vector<double>(1, table.number("drift_rate_mps", 0.0, 0.0, 100.0));
+    const std::vector<double> rates =
+        table.is_array("drift_rate_mps")
+            ? table.numbers("drift_rate_mps", {}, 0.0, 100.0)
+            : std::vector<double>(1, table.number("drift_rate_mps", 0.0, 0.0, 100.0));
     if (rates.empty() || rates.size() > 2 || rates.front() > rates.back()) {
       throw ConfigError(table.file(), table.key_name("drift_rate_mps"),
                         "give one rate or [min, max] with min <= max, m/s");
@@ -196,8 +197,9 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   thresholds.car_tail_vetting = section.boolean("car_tail_vetting", thresholds.car_tail_vetting);
   for (const char* key : {"car_tail_max_factor", "car_tail_max_step", "car_tail_vetting"}) {
     if (section.has(key) && thresholds.threshold_learning != ThresholdLearning::car) {
-      throw ConfigError(section.file(), section.key_name(key),
-                        "it limits the car tail, which is off: set threshold_learning = \"car\" or remove it");
+      throw ConfigError(
+          section.file(), section.key_name(key),
+          "it limits the car tail, which is off: set threshold_learning = \"car\" or remove it");
     }
   }
   options.monitor.monitor_cusum_drift_k =

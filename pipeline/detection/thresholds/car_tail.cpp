@@ -75,7 +75,8 @@ std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segm
     if (s > 0 && routes[s] != routes[s - 1]) route_begin = s;
     const int kind = segments[s].kind;
     const auto car_kind = std::make_pair(cars[s], kind);
-    if (const auto last = last_factor.find(car_kind); last != last_factor.end() && last->second.first != routes[s])
+    if (const auto last = last_factor.find(car_kind);
+        last != last_factor.end() && last->second.first != routes[s])
       factor_before_route[car_kind] = last->second.second;
     const auto same_kind = [&](std::size_t e) { return cars[e] == cars[s] && segments[e].kind == kind; };
     // Vetting: a segment the detector alarmed on at the threshold it was scored with is no clean
@@ -109,13 +110,14 @@ std::vector<CarTailScale> car_tail_scales(const std::vector<ScoredSegment>& segm
         // counts one event per run above the base level, while a smooth statistic (a CUSUM, a
         // windowed NIS) can rise above a high threshold more than once within one such run.
         const std::size_t allowed = events_held_to(design.false_alarms_per_hour, history.validation_hours);
-        const double empirical = threshold_for_false_alarm_rate(
-                                     clean, static_cast<double>(allowed) / history.validation_hours)
-                                     .threshold;
+        const double empirical =
+            threshold_for_false_alarm_rate(clean, static_cast<double>(allowed) / history.validation_hours)
+                .threshold;
         double learnt_threshold = empirical;
         try {
-          learnt_threshold = std::max(
-              learnt_threshold, fit_score_tail(history, detector).threshold_for_rate(design.false_alarms_per_hour));
+          learnt_threshold =
+              std::max(learnt_threshold,
+                       fit_score_tail(history, detector).threshold_for_rate(design.false_alarms_per_hour));
           scales[s].fitted = true;
         } catch (const DataError&) {
           // Fewer than kMinTailClusters runs above the base level: too little history for a tail yet.

@@ -64,7 +64,8 @@ struct CarTailScale {
   bool from_maximum = false;
   bool capped = false;        ///< the learnt factor was above CarTailLimits::max_factor
   bool step_limited = false;  ///< it moved further than max_step_per_route allowed from the route before
-  /// This segment alarmed at the threshold it was scored with (designed x scale): vetted out of later histories.
+  /// This segment alarmed at the threshold it was scored with (designed x scale): vetted out of later
+  /// histories.
   bool alarmed = false;
   std::size_t vetted_out = 0;  ///< the car's segments of its kind left out of this history for alarming
 };
