@@ -183,7 +183,8 @@ TEST(NoiseFit, EqualsTheFitOnPerSampleVectorsToTheBit) {
   motion.speed_scale = fit_speed_scale(drives[0], 0, drives[0].fix_count() - 1);
   motion.gyro_bias_radps = estimate_gyro_bias_radps(drives[0], motion, 0, drives[0].fix_count() - 1);
   const NoiseModel lean = fit_noise_model(drives, motion).model;
-  const NoiseModel reference = reference_noise_fit(drives, motion);
+  // The old fit had no floors; fit_noise_model applies them to what it fitted.
+  const NoiseModel reference = at_noise_floor(reference_noise_fit(drives, motion));
   EXPECT_GT(lean.position_white_m, 0.0);
   EXPECT_EQ(lean.position_white_m, reference.position_white_m);
   EXPECT_EQ(lean.position_walk_m2ps, reference.position_walk_m2ps);
