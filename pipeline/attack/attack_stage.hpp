@@ -72,7 +72,8 @@ ResolvedScenarios resolve_scenarios(const std::vector<ScenarioPlan>& plans,
 /// An error a scenario's injection throws without a file names the plan's manifest. Returns how
 /// many scenarios attacks.h5 holds.
 std::size_t run_attack_inject(const std::filesystem::path& align_file, const std::filesystem::path& output,
-                       const std::vector<ScenarioPlan>& plans, const Provenance& provenance,
-                       const std::filesystem::path& label_file = {}, std::uint64_t experiment_seed = 1);
+                              const std::vector<ScenarioPlan>& plans, const Provenance& provenance,
+                              const std::filesystem::path& label_file = {},
+                              std::uint64_t experiment_seed = 1);
 
 }  // namespace gnssguard

@@ -348,19 +348,19 @@ std::optional<Figure> onset_figure(const DetectData& detect) {
   const NamedMatrix& table = onsets.table;
   const Eigen::MatrixXd& values = table.values;
   const std::vector<std::string> attacks = onset_attacks(onsets);
-  Figure figure{"onsets_caught_early",
-                fmt::format("Caught before {} m over many onsets",
-                            format_number(onsets.caught_before_offset_m)),
-                fmt::format("Probability that each attack (numbered as in the many-onset table) is caught "
-                            "before the fake is {} m off, over all its onsets, with its {} interval; one "
-                            "colour per detector (no-attack controls: in the table).",
-                            format_number(onsets.caught_before_offset_m), onsets.interval),
-                "attack (# of the many-onset table)",
-                "probability caught early",
-                {},
-                {{Marker::Axis::kHorizontal, 0.5, "half"}},
-                false,
-                false};
+  Figure figure{
+      "onsets_caught_early",
+      fmt::format("Caught before {} m over many onsets", format_number(onsets.caught_before_offset_m)),
+      fmt::format("Probability that each attack (numbered as in the many-onset table) is caught "
+                  "before the fake is {} m off, over all its onsets, with its {} interval; one "
+                  "colour per detector (no-attack controls: in the table).",
+                  format_number(onsets.caught_before_offset_m), onsets.interval),
+      "attack (# of the many-onset table)",
+      "probability caught early",
+      {},
+      {{Marker::Axis::kHorizontal, 0.5, "half"}},
+      false,
+      false};
   std::vector<std::string> detectors;
   for (const std::string& id : onsets.detector)
     if (std::find(detectors.begin(), detectors.end(), id) == detectors.end()) detectors.push_back(id);
@@ -381,8 +381,8 @@ std::optional<Figure> onset_figure(const DetectData& detect) {
           values(r, table.column_index("caught_early_lower95")),
           values(r, table.column_index("caught_early_upper95"));
     }
-    figure.series.push_back({detectors[d], {"attack", "probability", "lower95", "upper95"}, columns,
-                             SeriesStyle::kErrorBars});
+    figure.series.push_back(
+        {detectors[d], {"attack", "probability", "lower95", "upper95"}, columns, SeriesStyle::kErrorBars});
   }
   if (!has_plottable_data(figure)) return std::nullopt;
   return figure;

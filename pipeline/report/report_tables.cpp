@@ -325,9 +325,10 @@ Table attack_suite_table(const AttacksData& attacks, const DetectData* detect) {
   }
   if (!detect) table.notes.push_back("No detect.h5: times to detect are missing.");
   if (drawn > 0)
-    table.notes.push_back(fmt::format("{} scenarios drawn at many onsets are summarised in the many-onset "
-                                      "table, not listed here.",
-                                      drawn));
+    table.notes.push_back(
+        fmt::format("{} scenarios drawn at many onsets are summarised in the many-onset "
+                    "table, not listed here.",
+                    drawn));
   return table;
 }
 
@@ -357,12 +358,12 @@ std::optional<Table> onset_table(const DetectData& detect) {
   const OnsetSummaryRecord& onsets = *detect.onsets;
   const NamedMatrix& named = onsets.table;
   const std::string early = fmt::format("caught before {} m", format_number(onsets.caught_before_offset_m));
-  Table table{"Many onsets: detection probability per attack and detector",
-              {"#", "attack", "detector", "condition", "onsets", early, early + ": p [95 %]", "detected",
-               "detected: p [95 %]", "offset at detection (m): median / p90",
-               "time to detect (s): median / p90"},
-              {},
-              {}};
+  Table table{
+      "Many onsets: detection probability per attack and detector",
+      {"#", "attack", "detector", "condition", "onsets", early, early + ": p [95 %]", "detected",
+       "detected: p [95 %]", "offset at detection (m): median / p90", "time to detect (s): median / p90"},
+      {},
+      {}};
   const std::vector<std::string> attacks = onset_attacks(onsets);
   for (Eigen::Index r = 0; r < named.values.rows(); ++r) {
     const auto index = std::find(attacks.begin(), attacks.end(), onsets.attack[r]) - attacks.begin();
@@ -372,10 +373,9 @@ std::optional<Table> onset_table(const DetectData& detect) {
       return fmt::format("{} / {}", format_number(at(median)), format_number(at(p90)));
     };
     table.rows.push_back({std::to_string(index + 1), onsets.attack[r] + (control ? " (control)" : ""),
-                          onsets.detector[r], onsets.condition[r],
-                          format_number(at("onsets")), count_cell(named, r, "caught_early"),
-                          interval_cell(named, r, "caught_early"), count_cell(named, r, "detected"),
-                          interval_cell(named, r, "detection"),
+                          onsets.detector[r], onsets.condition[r], format_number(at("onsets")),
+                          count_cell(named, r, "caught_early"), interval_cell(named, r, "caught_early"),
+                          count_cell(named, r, "detected"), interval_cell(named, r, "detection"),
                           pair("offset_at_detection_median_m", "offset_at_detection_p90_m"),
                           pair("time_to_detect_median_s", "time_to_detect_p90_s")});
   }

@@ -84,11 +84,11 @@ struct ScenarioRecord {
 
 /// /onsets: the scenarios drawn at many onsets, summarised per base attack, detector and condition.
 struct OnsetSummaryRecord {
-  double caught_before_offset_m = 3.5;  ///< [detect] caught_before_offset_m
-  std::string interval;                 ///< how the 95 % intervals are computed
-  NamedMatrix table;                    ///< columns onset_summary_columns()
+  double caught_before_offset_m = 3.5;                   ///< [detect] caught_before_offset_m
+  std::string interval;                                  ///< how the 95 % intervals are computed
+  NamedMatrix table;                                     ///< columns onset_summary_columns()
   std::vector<std::string> attack, detector, condition;  ///< row labels of table
-  NamedMatrix smallest_drift_rate;      ///< columns smallest_drift_rate_columns(); may have no rows
+  NamedMatrix smallest_drift_rate;  ///< columns smallest_drift_rate_columns(); may have no rows
   std::vector<std::string> drift_rate_detector, drift_rate_car;  ///< row labels of smallest_drift_rate
 };
 
@@ -132,7 +132,7 @@ struct DetectResult {
   std::vector<CleanFalseAlarms> clean;        ///< one per detector
   std::vector<std::optional<RocRecord>> roc;  ///< one per detector; absent without clean test fixes
   std::optional<EqualFalseAlarmRecord> equal_false_alarm;
-  std::vector<double> step_us_median;  ///< /latency, one per detector
+  std::vector<double> step_us_median;        ///< /latency, one per detector
   std::optional<OnsetSummaryRecord> onsets;  ///< /onsets, only when attacks.h5 has drawn scenarios
 };
 

@@ -96,11 +96,11 @@ const std::vector<std::string>& profile_names() {
 
 const std::vector<std::string>& profile_override_keys() {
   static const std::vector<std::string> keys = {
-      "position_decimals",      "position_noise_m", "static_hold_speed_mps", "dropped_epoch_probability",
-      "gyro_rate_hz",           "gyro_noise_radps", "gyro_bias_radps",       "gyro_scale",
-      "gyro_scale_sigma",       "gyro_scale_tau_s", "gyro_wobble_radps",     "gyro_wobble_tau_s",
-      "can_speed_scale",        "can_latency_s",    "stop_duration_min_s",   "stop_duration_max_s",
-      "max_lateral_accel_mps2", "max_accel_mps2",   "max_brake_mps2",        "gnss_rate_hz",
+      "position_decimals", "position_noise_m", "static_hold_speed_mps", "dropped_epoch_probability",
+      "gyro_rate_hz", "gyro_noise_radps", "gyro_bias_radps", "gyro_scale", "gyro_scale_sigma",
+      "gyro_scale_tau_s", "gyro_wobble_radps", "gyro_wobble_tau_s", "can_speed_scale", "can_latency_s",
+      "stop_duration_min_s", "stop_duration_max_s", "max_lateral_accel_mps2", "max_accel_mps2",
+      "max_brake_mps2", "gnss_rate_hz",
       // The steering a real car reports against its yaw rate (docs/synthetic-data.md, "Steering").
       "steering_offset_deg", "steering_offset_sigma_deg", "steering_noise_deg", "steering_quantum_deg",
       "steering_latency_s", "steering_ratio", "steering_ratio_sigma", "understeer_gradient_rad_per_mps2",

@@ -39,9 +39,9 @@ struct SynthOptions {
   std::uint64_t seed = 1;
   double duration_s = 60.0;  ///< per segment; comma2k19 segments are one minute
   std::filesystem::path output_dir;
-  bool overwrite = false;          ///< replace an existing output_dir (only once the new tree is complete)
+  bool overwrite = false;  ///< replace an existing output_dir (only once the new tree is complete)
   SynthProfile profile = comma_profile();  ///< [synth] profile and overrides (comma: the real segment's car)
-  std::vector<SynthDrive> drives;  ///< [[synth.drive]]; empty: one drive of road, profile, segments
+  std::vector<SynthDrive> drives;          ///< [[synth.drive]]; empty: one drive of road, profile, segments
   std::function<void(int segments_done, int segments_total)> progress;  ///< optional
   std::string manifest_file;  ///< where the settings came from, named by validate's errors
 

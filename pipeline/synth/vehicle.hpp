@@ -22,10 +22,10 @@ struct VehicleParameters {
   /// angle per m/s^2 of lateral acceleration (passenger cars 0.0035-0.007 rad per m/s^2, 2-4 deg/g).
   /// Only the steering angle it reports changes: the path is the same.
   double understeer_gradient_rad_per_mps2 = 0.0;
-  double steering_lag_s = 0.15;            ///< first-order lag of the steering actuator (the driver's hands)
-  double max_accel_mps2 = 1.5;             ///< comfortable acceleration
-  double max_brake_mps2 = 3.0;             ///< firmest braking the driver uses
-  double planning_decel_mps2 = 1.2;        ///< deceleration the driver plans with before curves and stops
+  double steering_lag_s = 0.15;      ///< first-order lag of the steering actuator (the driver's hands)
+  double max_accel_mps2 = 1.5;       ///< comfortable acceleration
+  double max_brake_mps2 = 3.0;       ///< firmest braking the driver uses
+  double planning_decel_mps2 = 1.2;  ///< deceleration the driver plans with before curves and stops
   double max_jerk_mps3 = 2.0;
   double max_lateral_accel_mps2 = 2.0;  ///< sets the speed in curves
 };
@@ -51,11 +51,11 @@ struct TrueState {
   PlanePose pose;  ///< rear-axle centre; yaw counter-clockwise from east
   double speed_mps = 0.0;
   double accel_forward_mps2 = 0.0;
-  double yaw_rate_radps = 0.0;            ///< counter-clockwise positive
-  double road_wheel_angle_rad = 0.0;      ///< left positive
+  double yaw_rate_radps = 0.0;        ///< counter-clockwise positive
+  double road_wheel_angle_rad = 0.0;  ///< left positive
   /// (road-wheel angle + understeer gradient x lateral acceleration) x the steering ratio
   double steering_wheel_angle_rad = 0.0;
-  double pitch_rad = 0.0;                 ///< nose up positive (road grade)
+  double pitch_rad = 0.0;  ///< nose up positive (road grade)
 };
 
 /// Linear interpolation of the state at t_s (yaw interpolated on the shortest arc).

@@ -31,7 +31,6 @@ NoiseModel hand_model() {
   return m;
 }
 
-
 // The noise fit as first written: one vector of terms per sample, the whole weighted design matrix,
 // and a copy of its active columns decomposed per active set. The reference for the lean fit.
 Eigen::VectorXd reference_non_negative_least_squares(const Eigen::MatrixXd& x, const Eigen::VectorXd& y) {
