@@ -381,8 +381,9 @@ std::optional<Table> onset_table(const DetectData& detect) {
   }
   table.notes.push_back(fmt::format(
       "Each attack injected at many onsets drawn over the test drives, stratified by what the car does at "
-      "the onset (standing, straight, turning); intervals: {}. Caught before {} m: the first alarm after "
-      "the onset comes while the fake is less than that far from the truth. For the no-attack control, "
+      "the onset (standing, straight, turning); intervals: {}. Caught before {} m: an alarm after the onset "
+      "before the fake has been that far from the truth undetected (a replay caught at its first fix "
+      "counts). For the no-attack control, "
       "\"detected\" is the probability of a false alarm after an onset. Offsets and times over the "
       "detected onsets (detect.h5 /onsets).",
       onsets.interval, format_number(onsets.caught_before_offset_m)));

@@ -12,7 +12,7 @@ namespace gnssguard {
 namespace {
 
 ScenarioRun drawn_run(const std::string& base, std::int64_t draw, const std::string& condition, bool detected,
-                      double offset_m, double rate_mps = NAN) {
+                      double offset_m, double rate_mps = NAN, double undetected_offset_m = NAN) {
   ScenarioRun run;
   run.name = base + "#" + std::to_string(draw);
   run.drawn = OnsetDrawInfo{base, draw, condition, rate_mps};
@@ -20,6 +20,8 @@ ScenarioRun drawn_run(const std::string& base, std::int64_t draw, const std::str
   detection.detected = detected;
   if (detected) {
     detection.offset_at_detection_m = offset_m;
+    // A drift: the largest offset before the alarm is about the one at it.
+    detection.max_undetected_offset_m = std::isnan(undetected_offset_m) ? offset_m : undetected_offset_m;
     detection.time_to_detect_s = offset_m;  // a 1 m/s drift: the time is the offset
   }
   run.detections = {detection};
@@ -35,9 +37,12 @@ double value(const OnsetSummaryRecord& record, const std::string& attack, const 
   return NAN;
 }
 
-TEST(OnsetSummary, CountsCaughtBeforeTheOffsetOnlyForAlarmsBelowIt) {
+TEST(OnsetSummary, CountsCaughtBeforeTheOffsetOnlyForAlarmsBeforeTheFakeWasThatFarOff) {
   const std::vector<ScenarioRun> runs = {
       drawn_run("jump", 0, "straight", true, 1.0), drawn_run("jump", 1, "straight", true, 5.0),
+      // a replay 13 m off at its first fix, caught there: nothing was undetected
+      drawn_run("replay", 0, "straight", true, 13.0, NAN, 0.0),
+      drawn_run("replay", 1, "straight", true, 13.0, NAN, 13.0),
       drawn_run("jump", 2, "turning", false, 0.0), drawn_run("jump", 3, "turning", true, 3.4),
       drawn_run("jump", 4, "standing", true, 3.5),  // at 3.5 m: not before it
   };
@@ -59,6 +64,7 @@ TEST(OnsetSummary, CountsCaughtBeforeTheOffsetOnlyForAlarmsBelowIt) {
   EXPECT_DOUBLE_EQ(value(*record, "jump", "turning", "onsets"), 2.0);
   EXPECT_DOUBLE_EQ(value(*record, "jump", "turning", "caught_early"), 1.0);
   EXPECT_DOUBLE_EQ(value(*record, "jump", "standing", "caught_early"), 0.0);
+  EXPECT_DOUBLE_EQ(value(*record, "replay", "all", "caught_early"), 1.0);
 }
 
 TEST(OnsetSummary, WithoutDrawnRunsThereIsNoRecord) {

@@ -27,7 +27,9 @@ struct Tally {
     ++onsets;
     if (!detection.detected) return;
     ++detected;
-    if (detection.offset_at_detection_m < caught_before_offset_m) ++caught_early;
+    // Before the fake was that far off undetected: a replay or a large jump caught at its first
+    // fix counts, as it does in the single-onset "caught before 3.5 m" counts.
+    if (detection.max_undetected_offset_m < caught_before_offset_m) ++caught_early;
     offsets_m.push_back(detection.offset_at_detection_m);
     times_s.push_back(detection.time_to_detect_s);
   }
