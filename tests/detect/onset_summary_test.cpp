@@ -42,8 +42,8 @@ TEST(OnsetSummary, CountsCaughtBeforeTheOffsetOnlyForAlarmsBeforeTheFakeWasThatF
       drawn_run("jump", 0, "straight", true, 1.0), drawn_run("jump", 1, "straight", true, 5.0),
       // a replay 13 m off at its first fix, caught there: nothing was undetected
       drawn_run("replay", 0, "straight", true, 13.0, NAN, 0.0),
-      drawn_run("replay", 1, "straight", true, 13.0, NAN, 13.0),
-      drawn_run("jump", 2, "turning", false, 0.0), drawn_run("jump", 3, "turning", true, 3.4),
+      drawn_run("replay", 1, "straight", true, 13.0, NAN, 13.0), drawn_run("jump", 2, "turning", false, 0.0),
+      drawn_run("jump", 3, "turning", true, 3.4),
       drawn_run("jump", 4, "standing", true, 3.5),  // at 3.5 m: not before it
   };
   ScenarioRun single;  // a scenario of one onset is left out

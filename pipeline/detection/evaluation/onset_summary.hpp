@@ -22,11 +22,11 @@ std::string test_car(const std::string& segment_source);
 /// The /onsets record from the drawn runs among `runs` (others are left out); nullopt without
 /// any. Rows in order of first appearance of each base attack, then detector, then "all" and the
 /// classes with onsets. Caught early: detected before the fake was caught_before_offset_m off
-/// (its largest offset before the first alarm below it; a replay caught at its first fix counts). For a no-attack control "detected" is a false alarm after the onset.
-/// The smallest drift rate (per detector and test car, over the drift scenarios with a constant
-/// cross-track rate): the smallest rate whose caught-early point estimate is >= 0.5, and the
-/// smallest whose Clopper-Pearson lower bound is; NaN when none is. `segment_sources` names the
-/// segment of each run's index (align.h5's source paths).
+/// (its largest offset before the first alarm below it; a replay caught at its first fix counts). For a
+/// no-attack control "detected" is a false alarm after the onset. The smallest drift rate (per detector and
+/// test car, over the drift scenarios with a constant cross-track rate): the smallest rate whose caught-early
+/// point estimate is >= 0.5, and the smallest whose Clopper-Pearson lower bound is; NaN when none is.
+/// `segment_sources` names the segment of each run's index (align.h5's source paths).
 std::optional<OnsetSummaryRecord> summarise_onsets(const std::vector<ScenarioRun>& runs,
                                                    const std::vector<std::string>& detector_ids,
                                                    const std::vector<std::string>& segment_sources,
