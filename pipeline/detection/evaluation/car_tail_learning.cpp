@@ -74,6 +74,10 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
   std::vector<PoisonedSegment> poisoned;
   if (poisoning.enabled) poisoned = poisoned_segments(drives.segments, attacked_segments, poisoning);
   for (std::size_t p = 0; p < poisoned.size(); ++p) poison_of[poisoned[p].segment] = static_cast<int>(p);
+  // Spoofed once here, not once per detector: every detector's history sees the same poisoned drives.
+  std::vector<DetectorInput> poisoned_inputs(poisoned.size());
+  parallel_for(poisoned.size(),
+               [&](std::size_t p) { poisoned_inputs[p] = poisoned_input(drives, poisoned[p], poisoning); });
   for (DetectorSpec& spec : specs) {
     if (spec.row->threshold_setting == ThresholdSetting::published ||
         std::isnan(spec.design.designed_false_alarms_per_hour))
@@ -82,12 +86,9 @@ void learn_car_tails(std::vector<DetectorSpec>& specs, const CleanDrives& drives
     std::vector<ScoredSegment> segments(drives.segments.size());
     parallel_for(drives.segments.size(), [&](std::size_t s) {
       const int poison = poison_of[s];
-      const DetectorOutput output =
-          poison < 0
-              ? run_on_segment(spec, drives, s, drives.inputs[s], options)
-              : run_on_segment(spec, drives, s,
-                               poisoned_input(drives, poisoned[static_cast<std::size_t>(poison)], poisoning),
-                               options);
+      const DetectorInput& input =
+          poison < 0 ? drives.inputs[s] : poisoned_inputs[static_cast<std::size_t>(poison)];
+      const DetectorOutput output = run_on_segment(spec, drives, s, input, options);
       const AlignedSegment& segment = drives.segments[s];
       // A route's first segment learns its noise on its own first 30 s, its second on one segment,
       // the others on two or more, and their tails differ (docs/detection.md, "Thresholds that
