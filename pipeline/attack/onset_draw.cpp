@@ -9,7 +9,6 @@
 
 #include "core/error.hpp"
 #include "core/random_numbers.hpp"
-#include "io/hdf5_reader.hpp"
 #include "schema/label_file.hpp"
 
 namespace gnssguard {
@@ -70,11 +69,11 @@ DriveCondition drive_condition(const AlignedSegment& segment, Eigen::Index fix) 
 
 std::vector<std::vector<std::uint8_t>> read_test_fixes(const std::filesystem::path& label_file,
                                                        const std::vector<AlignedSegment>& segments) {
-  const Hdf5Reader reader(label_file);
-  const std::vector<std::int64_t> segment = reader.read_int64(label_file::kSegment);
-  const auto samples = static_cast<Eigen::Index>(segment.size());
-  const std::vector<std::int64_t> fix = reader.read_int64(label_file::kFixIndex, samples);
-  const std::vector<std::int64_t> split = reader.read_int64(label_file::kSplit, samples);
+  // label.h5's one reader, with its checks of the samples' sizes and values.
+  const LabelSet labels = read_label_file(label_file);
+  const std::vector<std::int64_t>& segment = labels.segment;
+  const std::vector<std::int64_t>& fix = labels.fix_index;
+  const std::vector<std::int64_t>& split = labels.split;
   std::vector<std::vector<std::uint8_t>> test(segments.size());
   for (std::size_t s = 0; s < segments.size(); ++s) test[s].assign(segments[s].fix_count(), 0);
   for (std::size_t k = 0; k < segment.size(); ++k) {
