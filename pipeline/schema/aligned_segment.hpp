@@ -31,9 +31,17 @@ struct AlignedSegment {
   /// 1 where the step from fix i to i+1 is longer than gap_factor x nominal (a dropped epoch); 0 for the last
   /// fix.
   std::vector<std::uint8_t> gap;
+  /// CAN rear wheel speeds at each fix, m/s; empty when the segment logs no wheel speeds. Their
+  /// difference over the track width is a heading rate that no GNSS signal touches.
+  Eigen::VectorXd wheel_speed_rear_left_mps;
+  Eigen::VectorXd wheel_speed_rear_right_mps;
 
   Eigen::Index fix_count() const { return t_boot_s.size(); }
   bool has_gyro() const { return gyro_down_radps.size() == t_boot_s.size() && t_boot_s.size() > 0; }
+  bool has_rear_wheel_speeds() const {
+    return t_boot_s.size() > 0 && wheel_speed_rear_left_mps.size() == t_boot_s.size() &&
+           wheel_speed_rear_right_mps.size() == t_boot_s.size();
+  }
 };
 
 }  // namespace gnssguard

@@ -75,7 +75,11 @@ TEST(DriveCalibration, ARoutesFirstSegmentScoresNothingOfItsLearningStretch) {
   SimulatedDriveOptions car;
   car.duration_s = 60.0;
   const DetectorInput input = simulated_drive(car);
-  DetectorSpec spec{"displacement", &detector_row("displacement"), "", "sigma", "", 5.0, {}, {}, {}, {}};
+  DetectorSpec spec;
+  spec.id = "displacement";
+  spec.row = &detector_row("displacement");
+  spec.units = "sigma";
+  spec.threshold = 5.0;
   const DetectorOutput first = run_detector(spec, input, options, MotionOptions{}, 0.0);
   ASSERT_GT(first.first_scored_fix, 290);  // 30 s of moving driving at 10 Hz
   ASSERT_LT(first.first_scored_fix, input.fix_count());

@@ -133,7 +133,9 @@ DetectorInput fix_stretch(const DetectorInput& input, Eigen::Index first, Eigen:
                     part(input.can_speed_mps),
                     part(input.gyro_down_radps),
                     part(input.steering_deg),
-                    std::vector<std::uint8_t>(input.gap.begin() + first, input.gap.begin() + first + n)};
+                    std::vector<std::uint8_t>(input.gap.begin() + first, input.gap.begin() + first + n),
+                    part(input.wheel_speed_rear_left_mps),
+                    part(input.wheel_speed_rear_right_mps)};
   if (n > 0) out.dt_s[n - 1] = out.gnss_step_m[n - 1] = NAN;  // the stretch's last fix has no step in it
   return out;
 }

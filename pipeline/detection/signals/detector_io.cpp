@@ -32,6 +32,14 @@ void DetectorInput::validate(const std::string& source) const {
     throw DataError(source, "gyro_down_radps",
                     fmt::format("expected {} values or none, got {}", n, gyro_down_radps.size()));
   }
+  for (const auto& [name, column] :
+       {std::pair<const char*, const Eigen::VectorXd*>{"wheel_speed_rear_left_mps", &wheel_speed_rear_left_mps},
+        std::pair<const char*, const Eigen::VectorXd*>{"wheel_speed_rear_right_mps", &wheel_speed_rear_right_mps}}) {
+    if (column->size() != 0 && column->size() != n)
+      throw DataError(source, name, fmt::format("expected {} values or none, got {}", n, column->size()));
+  }
+  if ((wheel_speed_rear_left_mps.size() == 0) != (wheel_speed_rear_right_mps.size() == 0))
+    throw DataError(source, "wheel_speed_rear_right_mps", "expected both rear wheel speeds or neither");
 }
 
 Eigen::VectorXd gnss_step_distances_m(const Eigen::VectorXd& lat_deg, const Eigen::VectorXd& lon_deg) {
@@ -54,7 +62,9 @@ DetectorInput make_detector_input(const AlignedSegment& sensors, const Eigen::Ve
                       sensors.can_speed_mps,
                       sensors.has_gyro() ? sensors.gyro_down_radps : Eigen::VectorXd(),
                       sensors.steering_deg,
-                      sensors.gap};
+                      sensors.gap,
+                      sensors.wheel_speed_rear_left_mps,
+                      sensors.wheel_speed_rear_right_mps};
   input.validate(sensors.source);
   return input;
 }

@@ -24,9 +24,15 @@ struct DetectorInput {
   Eigen::VectorXd gyro_down_radps;  ///< may be empty (no gyro): the steering model is used instead
   Eigen::VectorXd steering_deg;     ///< CAN steering wheel angle, + = left (comma2k19 convention)
   std::vector<std::uint8_t> gap;    ///< 1 where step i is a dropped epoch (longer than nominal)
+  Eigen::VectorXd wheel_speed_rear_left_mps;   ///< may be empty (no wheel speeds logged)
+  Eigen::VectorXd wheel_speed_rear_right_mps;  ///< may be empty; both or neither
 
   Eigen::Index fix_count() const { return lat_deg.size(); }
   bool has_gyro() const { return gyro_down_radps.size() == lat_deg.size() && lat_deg.size() > 0; }
+  bool has_rear_wheel_speeds() const {
+    return lat_deg.size() > 0 && wheel_speed_rear_left_mps.size() == lat_deg.size() &&
+           wheel_speed_rear_right_mps.size() == lat_deg.size();
+  }
   /// Throws DataError naming `source` and the first column whose length differs from lat_deg.
   void validate(const std::string& source) const;
 };
