@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "align/window_mean.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "schema/align_file.hpp"
@@ -23,6 +24,12 @@ Eigen::VectorXd interpolate_at(const SensorStream& stream, Eigen::Index column,
                                const std::vector<double>& query_s) {
   const Eigen::Map<const Eigen::VectorXd> queries(query_s.data(), static_cast<Eigen::Index>(query_s.size()));
   return interpolate_column_sorted(stream.t_boot_s, stream.value, column, queries);
+}
+
+Eigen::VectorXd epoch_means_at(const SensorStream& stream, Eigen::Index column,
+                               const std::vector<double>& query_s, double half_width_s) {
+  const Eigen::Map<const Eigen::VectorXd> queries(query_s.data(), static_cast<Eigen::Index>(query_s.size()));
+  return window_means_sorted(stream.t_boot_s, stream.value, column, queries, half_width_s);
 }
 
 /// The fixes left when each fix less than duplicate_ms after the last one left replaces it: the later
@@ -94,6 +101,8 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
   std::vector<const SensorStream*> interpolated = {&streams.can_speed, &streams.can_steering,
                                                    &streams.accelerometer};
   if (streams.gyro) interpolated.push_back(&*streams.gyro);
+  // comma2k19 and synth stamp the wheel speeds with CAN speed's times, so this narrows no span there.
+  if (streams.wheel_speed) interpolated.push_back(&*streams.wheel_speed);
   double span_begin_s = -std::numeric_limits<double>::infinity();
   double span_end_s = std::numeric_limits<double>::infinity();
   for (const SensorStream* stream : interpolated) {
@@ -151,6 +160,17 @@ AlignedSegment align_segment(const SegmentStreams& streams, const AlignOptions& 
     segment.gyro_forward_radps = interpolate_at(*streams.gyro, 0, query_s);
     segment.gyro_right_radps = interpolate_at(*streams.gyro, 1, query_s);
     segment.gyro_down_radps = interpolate_at(*streams.gyro, 2, query_s);
+  }
+  if (streams.wheel_speed) {
+    // Averaged over the epoch centred on the fix, not sampled at it as CAN speed is: comma's wheel
+    // speeds (83 Hz, from tick counts) have a sample-to-sample noise that cancels over a few samples,
+    // so on the real minute the rear difference's noise per fix falls from 0.030 to 0.008 rad/s
+    // (docs/hdf5-schema.md, align.h5). A stream slower than the receiver keeps its interpolated value.
+    const double half_epoch_s = std::isfinite(epoch_s) ? 0.5 * epoch_s : 0.0;
+    segment.wheel_speed_rear_left_mps =
+        epoch_means_at(*streams.wheel_speed, kWheelRearLeft, query_s, half_epoch_s);
+    segment.wheel_speed_rear_right_mps =
+        epoch_means_at(*streams.wheel_speed, kWheelRearRight, query_s, half_epoch_s);
   }
   set_steps_and_gaps(segment, options, epoch_s, summary);
   return segment;

@@ -1,6 +1,7 @@
 // align: CAN and IMU streams linearly interpolated at each u-blox fix (the paper's "GNSS time is
 // used as the reference time"), with the time step taken from utc_timestamp and dropped epochs marked.
-// The GNSS epoch is the receiver's own (measured per segment) unless the manifest sets it.
+// The GNSS epoch is the receiver's own (measured per segment) unless the manifest sets it. The rear
+// wheel speeds, where logged, are averaged over the epoch centred on each fix (align/window_mean.hpp).
 #pragma once
 
 #include <Eigen/Core>

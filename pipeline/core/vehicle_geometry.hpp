@@ -13,4 +13,10 @@ constexpr double kSteeringRatio = 15.0;
 /// Front-to-rear axle distance, m.
 constexpr double kWheelbaseM = 2.7;
 
+/// Distance between the rear wheels' contact patches, m: the synthetic car's (its inner and outer
+/// wheels differ by half of it x the yaw rate each) and what signal/wheel_yaw_rate divides by.
+/// Passenger cars have 1.5-1.6 m; comma2k19's car's rear wheels give 1.57 m against its gyro
+/// (the slope of their 1 s means, docs/noise-models.md "Rear wheel speeds").
+constexpr double kRearTrackWidthM = 1.6;
+
 }  // namespace gnssguard

@@ -1,6 +1,8 @@
 // align.h5: writing the aligned segments and /summary, and reading the segments back.
 #include "schema/align_file.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "io/provenance_attributes.hpp"
 
@@ -44,6 +46,15 @@ const std::vector<Column>& gyro_columns() {
   return columns;
 }
 
+// Absent when the segment logs no wheel speeds (and in align.h5 files written before them).
+const std::vector<Column>& rear_wheel_columns() {
+  static const std::vector<Column> columns = {
+      {"wheel_speed_rear_left_mps", "m/s", &AlignedSegment::wheel_speed_rear_left_mps},
+      {"wheel_speed_rear_right_mps", "m/s", &AlignedSegment::wheel_speed_rear_right_mps},
+  };
+  return columns;
+}
+
 constexpr const char* kTBootS = "/t_boot_s";
 constexpr const char* kGyroDownRadps = "/gyro_down_radps";  // its presence marks a segment with a gyro
 constexpr const char* kGap = "/gap";
@@ -59,6 +70,10 @@ void write_aligned_segment(Hdf5Writer& writer, const std::string& group, const A
       writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
     }
   }
+  if (segment.has_rear_wheel_speeds()) {
+    for (const Column& column : rear_wheel_columns())
+      writer.write(group + "/" + column.name, segment.*column.member, {column.units, {}, ""});
+  }
   writer.write(group + kGap, segment.gap,
                {"1", {}, "1 where the step from this fix to the next is a dropped epoch"});
 }
@@ -72,6 +87,15 @@ AlignedSegment read_aligned_segment(const Hdf5Reader& reader, const std::string&
     segment.*column.member = reader.read_vector(group + "/" + column.name, count);
   if (reader.has(group + kGyroDownRadps)) {
     for (const Column& column : gyro_columns())
+      segment.*column.member = reader.read_vector(group + "/" + column.name, count);
+  }
+  // Either rear wheel present reads both, so a file holding one of them is a DataError naming the other.
+  const std::vector<Column>& wheels = rear_wheel_columns();
+  const bool has_wheels = std::any_of(wheels.begin(), wheels.end(), [&](const Column& column) {
+    return reader.has(group + "/" + column.name);
+  });
+  if (has_wheels) {
+    for (const Column& column : wheels)
       segment.*column.member = reader.read_vector(group + "/" + column.name, count);
   }
   segment.gap = reader.read_uint8(group + kGap, count);

@@ -33,7 +33,9 @@ struct SegmentStreams {
   SensorStream can_steering;   ///< steering_deg
   SensorStream accelerometer;  ///< accel_forward_mps2, accel_right_mps2, accel_down_mps2
   std::optional<SensorStream> gyro;         ///< gyro_forward_radps, gyro_right_radps, gyro_down_radps
-  std::optional<SensorStream> wheel_speed;  ///< four wheel speeds, m/s
+  /// Four wheel speeds, m/s, in WheelSpeedColumn order (comma2k19's, the synthetic tree's and the CSV
+  /// reader's): their mean is CAN speed, and in a turn the inner pair is the slower one.
+  std::optional<SensorStream> wheel_speed;
   std::optional<GlobalPose> global_pose;
 };
 
@@ -46,6 +48,17 @@ enum GnssColumn : Eigen::Index {
   kGnssUtcMs = 3,
   kGnssAltitude = 4,
   kGnssBearing = 5
+};
+
+/// Columns of the wheel_speed stream. Checked on the real comma minute: the mean of the four is CAN
+/// speed, and the rear-left minus rear-right speed follows the gyro's clockwise yaw rate x 1.57 m
+/// (1 s means, correlation 0.80), the front pair's less (steered wheels), a left-right pair across
+/// the axles hardly (|correlation| below 0.25).
+enum WheelSpeedColumn : Eigen::Index {
+  kWheelFrontLeft = 0,
+  kWheelFrontRight = 1,
+  kWheelRearLeft = 2,
+  kWheelRearRight = 3
 };
 
 }  // namespace gnssguard

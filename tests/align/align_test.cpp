@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "ingest/segment_reader.hpp"
+#include "signal/interpolate.hpp"
 #include "support/test_support.hpp"
 
 namespace gnssguard {
@@ -43,6 +44,30 @@ TEST(AlignSegment, CanSpeedAtAFixMatchesAHandInterpolation) {
   const double expected =
       streams.can_speed.value(j, 0) * (1.0 - weight) + streams.can_speed.value(j + 1, 0) * weight;
   EXPECT_NEAR(segment.can_speed_mps[fix], expected, 1e-12);
+}
+
+TEST(AlignSegment, RearWheelSpeedsAtAFixAreTheirMeanOverTheEpochAroundIt) {
+  GNSSGUARD_SKIP_WITHOUT_REAL_DATA();
+  SegmentStreams streams = read_segment(testing::real_segment_dir());
+  AlignedSegmentSummary summary;
+  const AlignedSegment segment = align_segment(streams, AlignOptions{}, summary);
+  ASSERT_TRUE(segment.has_rear_wheel_speeds());
+  const Eigen::Index fix = 250;
+  const double t_fix = streams.gnss_ublox.t_boot_s[fix];
+  const SensorStream& wheels = *streams.wheel_speed;
+  for (const auto& [column, aligned] : {std::pair{kWheelRearLeft, &segment.wheel_speed_rear_left_mps},
+                                        std::pair{kWheelRearRight, &segment.wheel_speed_rear_right_mps}}) {
+    // The interpolated speed averaged at 10000 midpoints of [fix - 50 ms, fix + 50 ms] (epoch 0.1 s).
+    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(10000, t_fix - 0.05 + 5e-6, t_fix + 0.05 - 5e-6);
+    const double expected =
+        interpolate_linear_sorted(wheels.t_boot_s, wheels.value.col(column), t).mean();
+    EXPECT_NEAR((*aligned)[fix], expected, 1e-6) << column;
+  }
+  // Without the stream the segment has none, and the other columns are the same.
+  streams.wheel_speed.reset();
+  const AlignedSegment without = align_segment(streams, AlignOptions{}, summary);
+  EXPECT_FALSE(without.has_rear_wheel_speeds());
+  EXPECT_EQ(without.can_speed_mps, segment.can_speed_mps);
 }
 
 TEST(AlignSegment, FixesOutsideTheSensorSpanAreDroppedAndCounted) {

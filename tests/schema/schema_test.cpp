@@ -5,6 +5,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -179,7 +180,37 @@ TEST(AlignFile, WhatIsWrittenIsReadBackUnderTheSegmentNamesGiven) {
   EXPECT_EQ(read.lat_deg, segment.lat_deg);
   EXPECT_EQ(read.gap, segment.gap);
   EXPECT_FALSE(read.has_gyro());
+  // Written without wheel speeds, as every align.h5 before them was: it reads with them empty.
+  EXPECT_FALSE(read.has_rear_wheel_speeds());
+  EXPECT_EQ(read.wheel_speed_rear_left_mps.size(), 0);
   EXPECT_EQ(read_aligned_file(dir / "align.h5").size(), 1u);
+}
+
+TEST(AlignFile, RearWheelSpeedsAreWrittenAndReadBackWhenTheSegmentHasThem) {
+  const testing::ScratchDir dir("schema-align-wheels");
+  AlignedSegment segment;
+  segment.source = "route/8";
+  const Eigen::VectorXd ramp = (Eigen::VectorXd(2) << 1.0, 2.0).finished();
+  for (Eigen::VectorXd* column :
+       {&segment.t_boot_s, &segment.t_utc_s, &segment.dt_s, &segment.lat_deg, &segment.lon_deg,
+        &segment.gnss_speed_mps, &segment.bearing_deg, &segment.can_speed_mps, &segment.steering_deg,
+        &segment.accel_forward_mps2, &segment.accel_right_mps2, &segment.accel_down_mps2}) {
+    *column = ramp;
+  }
+  segment.gap = {0, 0};
+  segment.wheel_speed_rear_left_mps = (Eigen::VectorXd(2) << 8.0125, 8.03).finished();
+  segment.wheel_speed_rear_right_mps = (Eigen::VectorXd(2) << 7.95, 7.9725).finished();
+  {
+    AlignFileWriter writer(dir / "align.h5");
+    writer.write_segment("0", segment, {2, 0, 0});
+    writer.finish(AlignFileSummary{}, Provenance{});
+  }
+  const std::vector<std::string> paths = testing::dataset_paths(dir / "align.h5");
+  EXPECT_NE(std::find(paths.begin(), paths.end(), "/segments/0/wheel_speed_rear_left_mps"), paths.end());
+  const AlignedSegment read = AlignFileReader(dir / "align.h5").read_segment("0");
+  ASSERT_TRUE(read.has_rear_wheel_speeds());
+  EXPECT_EQ(read.wheel_speed_rear_left_mps, segment.wheel_speed_rear_left_mps);
+  EXPECT_EQ(read.wheel_speed_rear_right_mps, segment.wheel_speed_rear_right_mps);
 }
 
 TEST(LabelFile, WhatIsWrittenIsReadBackWithTheSettingsItRecords) {
