@@ -1,9 +1,10 @@
 // Per-drive calibration: the constants the motion and step detectors divide by (CAN latency and
 // scale, gyro bias, the noise model and how far its null holds) are learnt on the drive's own
 // earlier driving, instead of being the training car's: on another car the training car's noise
-// model is 2 to 31 times too tight at every speed (docs/detection.md, "Transfer"). A route's first
-// segment learns on its own first stretch of moving driving and scores after it; a later segment
-// learns on the segments before it. Why and what it costs: docs/noise-models.md, "Noise learnt per drive".
+// model is 2 to 31 times too tight at every speed (docs/detection-history.md, "Transfer on the
+// 1260-segment layout"). A route's first segment learns on its own first stretch of moving driving
+// and scores after it; a later segment learns on the segments before it. Why and what it costs:
+// docs/noise-models.md, "Noise learnt per drive".
 #pragma once
 
 #include <vector>
