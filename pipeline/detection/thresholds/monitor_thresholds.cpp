@@ -25,6 +25,11 @@ MonitorThresholds monitor_thresholds_for_rate(const MonitorOptions& options, dou
                                   false_alarms_per_hour, fix_rate_hz));
   }
   MonitorThresholds thresholds;
+  thresholds.designed_per_hour = false_alarms_per_hour;
+  thresholds.designed_fix_rate_hz = fix_rate_hz;
+  // The window sums min(NIS, nis_clip): smaller than the NIS sum, so the chi-square quantile bounds
+  // its tail (the rate is at most the design). The CUSUMs run on clipped components divided by their
+  // standard deviation: mean 0, variance 1, as Siegmund's approximation assumes.
   thresholds.windowed_nis = chi_square_upper_quantile(nis_tail, 2.0 * options.nis_window_fixes);
   thresholds.cusum =
       cusum_threshold_for_run_length(options.cusum_drift_k, fixes_per_hour / (false_alarms_per_hour / 8.0));

@@ -110,19 +110,21 @@ void propagate_covariance(ConsistencyMonitor::Covariance& covariance, const Cons
   for (const Term& t : terms) covariance.col(t.row) += t.value * before_cols.col(t.col);
 }
 
-/// P <- P + Q for one step: the position walk, the heading rate's noise (none standing), the
-/// random walks of the car's constants and the stationary Gauss-Markov states' inflow.
+/// P <- P + Q for one interval h: the position walk, the heading rate's noise over the time moved
+/// (none standing; `rate_sq_time` = the integral of the rate squared over it, `sample_noise_rad2` the
+/// samples' own white noise), the random walks of the car's constants and the stationary
+/// Gauss-Markov states' inflow.
 void add_process_noise(ConsistencyMonitor::Covariance& covariance, const MonitorOptions& options,
-                       const StepMotion& motion, double h_s, double rate_radps) {
+                       const StepMotion& motion, double h_s, double moving_s, double rate_sq_time,
+                       double sample_noise_rad2) {
   const NoiseModel& noise = options.noise;
-  const double rate_scale = noise.gyro_scale_error * rate_radps;
+  const double scale_error = noise.gyro_scale_error;
   covariance(kEast, kEast) += noise.position_walk_m2ps * h_s;
   covariance(kNorth, kNorth) += noise.position_walk_m2ps * h_s;
-  if (!motion.standing) {
-    const double gyro_noise = noise.gyro_noise_rad_per_sqrt_s;
-    covariance(kHeading, kHeading) +=
-        h_s * (gyro_noise * gyro_noise + rate_scale * rate_scale * options.gyro_scale_correlation_s);
-  }
+  const double gyro_noise = noise.gyro_noise_rad_per_sqrt_s;
+  covariance(kHeading, kHeading) += moving_s * gyro_noise * gyro_noise +
+                                    scale_error * scale_error * rate_sq_time * options.gyro_scale_correlation_s +
+                                    sample_noise_rad2;
   const double scale_walk = options.speed_scale_walk_per_sqrt_s;
   const double bias_walk = options.gyro_bias_walk_radps_per_sqrt_s;
   const double gyro_scale_walk = options.gyro_scale_walk_per_sqrt_s, wobble = options.gyro_wobble_radps;
@@ -136,6 +138,8 @@ void add_process_noise(ConsistencyMonitor::Covariance& covariance, const Monitor
   covariance(kErrorRateEast, kErrorRateEast) += rate_var;
   covariance(kErrorRateNorth, kErrorRateNorth) += rate_var;
 }
+
+double standard_normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
 }  // namespace
 
@@ -162,6 +166,13 @@ double ConsistencyMonitor::Signal::at(double t_s) const {
   const Sample& before = *(after - 1);
   const double w = (t_s - before.t_s) / (after->t_s - before.t_s);
   return before.value + w * (after->value - before.value);
+}
+
+double ConsistencyMonitor::Signal::value_from(double t_s) const {
+  if (samples.empty()) return 0.0;
+  const auto at_or_after = std::lower_bound(samples.begin(), samples.end(), t_s,
+                                            [](const Sample& s, double t) { return s.t_s < t; });
+  return at_or_after == samples.end() ? samples.back().value : at_or_after->value;
 }
 
 double ConsistencyMonitor::Signal::next_time_after(double t_s) const {
@@ -210,6 +221,12 @@ void MonitorOptions::validate() const {
   check(standstill_position_sigma_m >= 0.0, "standstill_position_sigma_m", ">= 0",
         standstill_position_sigma_m);
   check(warmup_fixes >= 0, "warmup_fixes", ">= 0", warmup_fixes);
+  check(cusum_clip_sigma > 0.0, "cusum_clip_sigma", "> 0", cusum_clip_sigma);
+  check(update_clip_sigma > 0.0, "update_clip_sigma", "> 0", update_clip_sigma);
+  check(nis_clip > 0.0, "nis_clip", "> 0", nis_clip);
+  check(noise_adaptation_time_s >= 0.0, "noise_adaptation_time_s", ">= 0", noise_adaptation_time_s);
+  check(noise_scale_cap >= 1.0, "noise_scale_cap", ">= 1", noise_scale_cap);
+  check(held_fixes_skipped >= 0, "held_fixes_skipped", ">= 0", held_fixes_skipped);
   each(gyro_wobble_candidates_radps, "gyro_wobble_candidates_radps", false);
   each(gyro_wobble_correlation_candidates_s, "gyro_wobble_correlation_candidates_s", true);
   each(gyro_scale_error_candidates, "gyro_scale_error_candidates", false);
@@ -221,6 +238,18 @@ void MonitorOptions::validate() const {
 ConsistencyMonitor::ConsistencyMonitor(MonitorOptions options) : options_(std::move(options)) {
   options_.validate();
   nis_ring_.assign(static_cast<std::size_t>(options_.nis_window_fixes), 0.0);
+  cusum_clip_sd_ = clipped_normal_sd(options_.cusum_clip_sigma);
+}
+
+double clipped_normal_sd(double clip_sigma) {
+  if (!std::isfinite(clip_sigma)) return 1.0;
+  const double c = clip_sigma, density = std::exp(-0.5 * c * c) / std::sqrt(2.0 * M_PI);
+  const double tail = 1.0 - standard_normal_cdf(c);
+  return std::sqrt((1.0 - 2.0 * tail) - 2.0 * c * density + 2.0 * c * c * tail);
+}
+
+double clipped_chi_square2_mean(double clip) {
+  return std::isfinite(clip) ? 2.0 * (1.0 - std::exp(-0.5 * clip)) : 2.0;
 }
 
 void ConsistencyMonitor::push_speed(double t_s, double can_speed_mps) {
@@ -228,28 +257,67 @@ void ConsistencyMonitor::push_speed(double t_s, double can_speed_mps) {
 }
 
 void ConsistencyMonitor::push_heading_rate(double t_s, double heading_rate_radps) {
+  if (has_rate_noise_) {
+    push_heading_rate(t_s, heading_rate_radps, 0.0);
+    return;
+  }
   rate_.push(t_s, heading_rate_radps, time_s_);
 }
 
-void ConsistencyMonitor::propagate_step(double h_s, double speed_mps, double accel_mps2, double rate_radps) {
-  const StepMotion motion = step_motion(state_, options_, h_s, speed_mps, accel_mps2, rate_radps);
-  propagate_state(state_, motion, h_s);
-  propagate_covariance(covariance_, state_, motion, h_s, speed_mps, accel_mps2, rate_radps);
-  add_process_noise(covariance_, options_, motion, h_s, rate_radps);
+void ConsistencyMonitor::push_heading_rate(double t_s, double heading_rate_radps, double sigma_radps) {
+  if (!(sigma_radps >= 0.0)) {
+    throw DataError("", "monitor samples",
+                    fmt::format("expected a heading-rate sigma >= 0, got {} at t = {} s", sigma_radps, t_s));
+  }
+  // The spacing from the previous heading-rate sample is the time this one is held over.
+  const double spacing_s = rate_.samples.empty() ? 0.0 : std::max(0.0, t_s - rate_.samples.back().t_s);
+  rate_.push(t_s, heading_rate_radps, time_s_);
+  if (!has_rate_noise_ && (sigma_radps == 0.0)) return;  // still the two-argument monitor
+  if (!has_rate_noise_) {  // the first sigma: earlier samples had none
+    has_rate_noise_ = true;
+    for (const Sample& sample : rate_.samples) rate_noise_.samples.push_back({sample.t_s, 0.0});
+  }
+  rate_noise_.push(t_s, sigma_radps * sigma_radps * spacing_s, time_s_);
 }
 
 void ConsistencyMonitor::propagate_to(double t_s) {
-  while (initialised_ && time_s_ < t_s) {
-    const double next = std::min({t_s, speed_.next_time_after(time_s_), rate_.next_time_after(time_s_)});
-    const double speed_before = speed_.at(time_s_), speed_after = speed_.at(next);
-    const double speed = 0.5 * (speed_before + speed_after);  // trapezoid over the sub-step
-    const double rate = 0.5 * (rate_.at(time_s_) + rate_.at(next));
-    propagate_step(next - time_s_, speed, (speed_after - speed_before) / (next - time_s_), rate);
-    time_s_ = next;
+  // The state is integrated sample by sample (trapezoid between samples); the covariance once per
+  // fix interval, with the interval's mean inputs, which is what the Jacobian needs at 10 Hz fixes
+  // and a tenth of the cost with ten samples of each source per fix (docs/noise-models.md).
+  if (initialised_ && time_s_ < t_s) {
+    const double start_s = time_s_;
+    const State before = state_;
+    double distance_speed = 0.0, rate_time = 0.0, rate_sq_time = 0.0, moving_s = 0.0, sample_noise = 0.0;
+    while (time_s_ < t_s) {
+      const double next = std::min({t_s, speed_.next_time_after(time_s_), rate_.next_time_after(time_s_)});
+      const double h = next - time_s_;
+      const double speed_before = speed_.at(time_s_), speed_after = speed_.at(next);
+      const double speed = 0.5 * (speed_before + speed_after);
+      const double rate = 0.5 * (rate_.at(time_s_) + rate_.at(next));
+      const StepMotion motion = step_motion(state_, options_, h, speed, (speed_after - speed_before) / h, rate);
+      propagate_state(state_, motion, h);
+      distance_speed += speed * h;
+      if (!motion.standing) {
+        moving_s += h;
+        rate_time += rate * h;
+        rate_sq_time += rate * rate * h;
+        if (has_rate_noise_) sample_noise += rate_noise_.value_from(next) * h;
+      }
+      time_s_ = next;
+    }
+    const double interval = t_s - start_s;
+    const double mean_speed = distance_speed / interval;
+    const double mean_accel = (speed_.at(t_s) - speed_.at(start_s)) / interval;
+    const double mean_rate = moving_s > 0.0 ? rate_time / moving_s : 0.0;
+    const StepMotion motion = step_motion(before, options_, interval, mean_speed, mean_accel, mean_rate);
+    propagate_covariance(covariance_, state_, motion, interval, mean_speed, mean_accel, mean_rate);
+    add_process_noise(covariance_, options_, motion, interval, motion.standing ? 0.0 : moving_s,
+                      motion.standing ? 0.0 : rate_sq_time, motion.standing ? 0.0 : sample_noise);
   }
   time_s_ = std::max(time_s_, t_s);
   speed_.drop_before(time_s_);
   rate_.drop_before(time_s_);
+  if (has_rate_noise_) rate_noise_.drop_before(time_s_);
 }
 
 bool ConsistencyMonitor::try_initialise(double t_s, const Eigen::Vector2d& en) {
@@ -270,7 +338,7 @@ bool ConsistencyMonitor::try_initialise(double t_s, const Eigen::Vector2d& en) {
       options_.can_latency_prior_sigma_s * options_.can_latency_prior_sigma_s,
       options_.gyro_wobble_radps * options_.gyro_wobble_radps;
   initialised_ = true;
-  time_s_ = t_s;
+  time_s_ = last_update_s_ = t_s;
   return true;
 }
 
@@ -282,8 +350,9 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   const double hold_var = options_.standstill_position_sigma_m * options_.standstill_position_sigma_m;
   if (was_standing_ && !standing) covariance_.topLeftCorner<2, 2>() += hold_var * Eigen::Matrix2d::Identity();
   was_standing_ = standing;
-  const double r =
-      options_.noise.position_white_m * options_.noise.position_white_m + (standing ? hold_var : 0.0);
+  const double noise_var_scale = std::exp(log_noise_var_scale_);
+  const double r = noise_var_scale * options_.noise.position_white_m * options_.noise.position_white_m +
+                   (standing ? hold_var : 0.0);
   const Eigen::Vector2d innovation = en - state_.head<2>();
   const Eigen::Matrix2d s = covariance_.topLeftCorner<2, 2>() + r * Eigen::Matrix2d::Identity();
   const Eigen::Matrix<double, kStates, 2> gain = covariance_.leftCols<2>() * s.inverse();
@@ -298,20 +367,29 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   score.whitened = {v.x() / l00, (v.y() - l10 * v.x() / l00) / l11};
   score.nis = score.whitened.squaredNorm();
   score.log_likelihood = -0.5 * (score.nis + std::log(s.determinant()) + 2.0 * kLogTwoPi);
+  score.noise_scale = std::sqrt(noise_var_scale);
 
   if (!standing) {
-    state_ += gain * innovation;
+    // Huber: an innovation longer than update_clip_sigma (Mahalanobis) moves the state as one of
+    // that length would, so one 4-7 sigma fix does not drag it.
+    const double length = std::sqrt(score.nis);
+    const double weight = length > options_.update_clip_sigma ? options_.update_clip_sigma / length : 1.0;
+    state_ += gain * (weight * innovation);
     covariance_ -= gain * covariance_.topRows<2>();
     covariance_ = 0.5 * (covariance_ + covariance_.transpose());
   }
+  const double since_update_s = time_s_ - last_update_s_;
+  last_update_s_ = time_s_;
 
   if (++updates_ <= options_.warmup_fixes) return score;
-  nis_ring_[static_cast<std::size_t>(ring_at_)] = score.nis;
+  const double bounded_nis = std::min(score.nis, options_.nis_clip);
+  nis_ring_[static_cast<std::size_t>(ring_at_)] = bounded_nis;
   ring_at_ = (ring_at_ + 1) % options_.nis_window_fixes;
   ring_count_ = std::min(ring_count_ + 1, options_.nis_window_fixes);
-  const double k = options_.cusum_drift_k;
-  const std::array<double, 4> signed_components{score.whitened.x(), -score.whitened.x(), score.whitened.y(),
-                                                -score.whitened.y()};
+  const double k = options_.cusum_drift_k, clip = options_.cusum_clip_sigma;
+  const double along = std::clamp(score.whitened.x(), -clip, clip) / cusum_clip_sd_;
+  const double cross = std::clamp(score.whitened.y(), -clip, clip) / cusum_clip_sd_;
+  const std::array<double, 4> signed_components{along, -along, cross, -cross};
   if (!standing) {  // a standing car's innovations are checked by the window, not accumulated
     for (std::size_t c = 0; c < cusum_.size(); ++c)
       cusum_[c] = std::max(0.0, cusum_[c] + signed_components[c] - k);
@@ -324,6 +402,17 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   score.score = std::max(score.windowed_nis / options_.thresholds.windowed_nis,
                          score.cusum / options_.thresholds.cusum);
   score.alarm = score.score > 1.0;
+  // R learnt slowly from the bounded NIS (a stochastic approximation of E[min(NIS, clip)] at its
+  // chi-square(2) value), frozen while a CUSUM is half-way up or the window alarms: a drift builds a
+  // CUSUM long before R could grow, and R never leaves [1, cap^2] x the fitted.
+  const bool frozen = score.cusum > 0.5 * options_.thresholds.cusum ||
+                      score.windowed_nis > options_.thresholds.windowed_nis;
+  if (options_.noise_adaptation_time_s > 0.0 && !standing && !frozen) {
+    const double step = std::min(since_update_s, 1.0) / options_.noise_adaptation_time_s;
+    const double ratio = bounded_nis / clipped_chi_square2_mean(options_.nis_clip);
+    log_noise_var_scale_ = std::clamp(log_noise_var_scale_ + step * (ratio - 1.0), 0.0,
+                                      2.0 * std::log(options_.noise_scale_cap));
+  }
   return score;
 }
 
@@ -350,6 +439,13 @@ MonitorScore ConsistencyMonitor::push_fix(double t_s, double lat_deg, double lon
     return score;
   }
   if (t_s <= time_s_) return {};  // a repeated epoch carries no new information
+  // A held epoch (the same fix again while the wheels turn) is no measurement either, up to the
+  // drive's own pattern; a longer hold is checked, so a frozen fake is caught.
+  const bool held = lat_deg == last_lat_deg_ && lon_deg == last_lon_deg_ &&
+                    speed_.at(t_s) >= options_.noise.standstill_speed_mps;
+  last_lat_deg_ = lat_deg, last_lon_deg_ = lon_deg;
+  held_in_row_ = held ? held_in_row_ + 1 : 0;
+  if (held && held_in_row_ <= options_.held_fixes_skipped) return {};
   propagate_to(t_s);
   return update(en);
 }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <deque>
 #include <optional>
 #include <vector>
@@ -20,8 +21,12 @@
 namespace gnssguard {
 
 struct MonitorThresholds {
-  double windowed_nis = 1e300;  ///< alarm when the sum of NIS over the window exceeds it
+  double windowed_nis = 1e300;  ///< alarm when the sum of bounded NIS over the window exceeds it
   double cusum = 1e300;         ///< alarm when any of the four CUSUMs exceeds it (h)
+  /// The design they were derived from (monitor_thresholds_for_rate; 0 when given by hand), so a
+  /// drive at another fix rate can re-derive them for its own rate (options_for_drive).
+  double designed_per_hour = 0.0;
+  double designed_fix_rate_hz = 0.0;
 };
 
 struct MonitorOptions {
@@ -58,6 +63,28 @@ struct MonitorOptions {
   double unmoved_fix_slack_m = 1.0;
   int nis_window_fixes = 10;   ///< fixes summed in the windowed NIS (dof = 2 x this)
   double cusum_drift_k = 1.0;  ///< CUSUM reference value, in sigmas of the whitened innovation
+  // Heavy tails (docs/noise-models.md, "Robust innovations"): single fixes 4-7 sigma off neither
+  // kick a CUSUM nor drag the state. Infinity for each gives the plain Gaussian monitor.
+  /// Huber clip of each whitened component before the CUSUM, in sigmas; the clipped value is divided
+  /// by its standard deviation under N(0, 1), so the increments keep mean 0 and variance 1 (the
+  /// designed CUSUM threshold stands).
+  double cusum_clip_sigma = 2.5;
+  /// Huber weight of the update: an innovation whose Mahalanobis length exceeds this moves the state
+  /// as one of this length would.
+  double update_clip_sigma = 3.0;
+  /// Each fix's NIS enters the window at most this (chi-square(2) > 16: 3.4e-4 per fix).
+  double nis_clip = 16.0;
+  // The GNSS noise R learnt from the innovations, slowly and within caps, so that a car with a
+  // noisier receiver than the training car's settles, while a spoofer cannot buy noise by spoofing:
+  // a scale on the fitted R's sigma, never below 1 nor above noise_scale_cap, with a time constant
+  // of noise_adaptation_time_s, frozen while any CUSUM is above half its threshold or the window
+  // above its threshold. 0 s: no adaptation (R as fitted).
+  double noise_adaptation_time_s = 120.0;
+  double noise_scale_cap = 2.0;
+  /// A fix identical to the previous one while the car moves is a receiver's held epoch, not a new
+  /// measurement: up to this many in a row are skipped (read off the drive: options_for_drive), the
+  /// next is checked, so a frozen fake is not.
+  int held_fixes_skipped = 0;
   /// Below noise.standstill_speed_mps (CAN) the car cannot turn, so the heading ignores the gyro (a
   /// phone's wobbles by degrees per second); the fixes are only checked, with this much more noise,
   /// and the receiver may release a held fix as a jump of this size when the car pulls away.
@@ -90,6 +117,7 @@ struct MonitorScore {
   Eigen::Vector2d whitened{0, 0};  ///< along- and cross-track innovation, whitened (N(0, I) clean)
   double windowed_nis = 0.0;       ///< sum of nis over the last nis_window_fixes evaluated fixes
   double cusum = 0.0;              ///< the largest of the four one-sided CUSUMs
+  double noise_scale = 1.0;        ///< the learnt scale on the fitted GNSS white sigma (>= 1)
   double score = 0.0;              ///< max(windowed_nis / its threshold, cusum / its threshold)
   bool alarm = false;              ///< score > 1
 };
@@ -113,6 +141,11 @@ class ConsistencyMonitor {
   /// Heading rate at time t, rad/s clockwise from north: the gyro's down axis, or
   /// steering_heading_rate_radps.
   void push_heading_rate(double t_s, double heading_rate_radps);
+  /// The same with the sample's own error: white, of sigma_radps, independent from sample to
+  /// sample, each held over its spacing from the previous heading-rate sample, so over a fix interval
+  /// the heading gains the sum of (sigma x spacing)^2 on top of the process noise (a fused rate's
+  /// sigma). The two-argument form is sigma 0.
+  void push_heading_rate(double t_s, double heading_rate_radps, double sigma_radps);
   /// A GNSS fix at time t: propagates the filter to t with the samples so far, updates it, scores the fix.
   MonitorScore push_fix(double t_s, double lat_deg, double lon_deg);
 
@@ -131,18 +164,20 @@ class ConsistencyMonitor {
     std::deque<Sample> samples;  // the first is the anchor at or before the filter time
     void push(double t_s, double value, double now_s);
     double at(double t_s) const;
+    double value_from(double t_s) const;  // of the first sample at or after t (the last one past the end)
     double next_time_after(double t_s) const;
     void drop_before(double t_s);
   };
 
   void propagate_to(double t_s);
-  void propagate_step(double h_s, double speed_mps, double accel_mps2, double rate_radps);
   bool try_initialise(double t_s, const Eigen::Vector2d& en);
   MonitorScore update(const Eigen::Vector2d& en);
 
   MonitorOptions options_;
   std::optional<EnuFrame> frame_;
   Signal speed_, rate_;
+  Signal rate_noise_;  // per heading-rate sample: sigma^2 x its spacing (rad^2/s); empty when none given
+  bool has_rate_noise_ = false;
   State state_ = State::Zero();
   Covariance covariance_ = Covariance::Zero();
   bool initialised_ = false;
@@ -154,6 +189,17 @@ class ConsistencyMonitor {
   std::vector<double> nis_ring_;
   int ring_at_ = 0, ring_count_ = 0;
   std::array<double, 4> cusum_{0, 0, 0, 0};
+  double cusum_clip_sd_ = 1.0;   // sd of the clipped N(0, 1) component
+  double log_noise_var_scale_ = 0.0;  // ln of the learnt scale on R (0 .. 2 ln cap)
+  bool statistics_high_ = false;  // a statistic above its freeze level at the last scored fix
+  double last_update_s_ = 0.0;
+  double last_lat_deg_ = NAN, last_lon_deg_ = NAN;
+  int held_in_row_ = 0;
 };
+
+/// Standard deviation of min(max(z, -c), c) for z ~ N(0, 1) (1 for c = infinity).
+double clipped_normal_sd(double clip_sigma);
+/// Mean of min(X, a) for X chi-square with 2 degrees of freedom: 2 (1 - exp(-a / 2)).
+double clipped_chi_square2_mean(double clip);
 
 }  // namespace gnssguard

@@ -65,6 +65,10 @@ void DriveMonitor::push_heading_rate(double t_s, double heading_rate_radps) {
   for (ConsistencyMonitor& m : bank_) m.push_heading_rate(t_s, heading_rate_radps);
 }
 
+void DriveMonitor::push_heading_rate(double t_s, double heading_rate_radps, double sigma_radps) {
+  for (ConsistencyMonitor& m : bank_) m.push_heading_rate(t_s, heading_rate_radps, sigma_radps);
+}
+
 MonitorScore DriveMonitor::push_fix(double t_s, double lat_deg, double lon_deg) {
   if (bank_.size() == 1) return bank_.front().push_fix(t_s, lat_deg, lon_deg);
   if (chosen_made_) {  // the chosen filter and the noisiest, until the chosen one scores

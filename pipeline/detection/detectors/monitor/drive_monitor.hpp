@@ -20,6 +20,7 @@ class DriveMonitor {
 
   void push_speed(double t_s, double can_speed_mps);
   void push_heading_rate(double t_s, double heading_rate_radps);
+  void push_heading_rate(double t_s, double heading_rate_radps, double sigma_radps);
   MonitorScore push_fix(double t_s, double lat_deg, double lon_deg);
 
   /// The filters still in the running: every candidate until the choice, then the chosen one (and
