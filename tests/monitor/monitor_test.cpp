@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -86,13 +87,14 @@ TEST(ConsistencyMonitor, NormalisedInnovationsHaveUnitVarianceOnStraightAndTurni
   }
 }
 
-TEST(ConsistencyMonitor, WindowedNisExceedsItsChiSquareQuantileAtTheClaimedRate) {
+TEST(ConsistencyMonitor, WindowedNisExceedsItsClippedQuantileAtTheClaimedRate) {
   testing::SimulatedDriveOptions drive;
   drive.duration_s = 3600.0;
   drive.seed = 21;
   MonitorOptions options = matched_options(drive);
   constexpr double kTail = 0.01;
-  const double quantile = chi_square_upper_quantile(kTail, 2.0 * options.nis_window_fixes);
+  const double quantile =
+      clipped_chi_square_sum_quantile(2 * options.nis_window_fixes, options.window_clip_sigma, kTail);
   const std::vector<MonitorScore> scores = run_monitor(testing::simulated_drive(drive), options, {});
   double exceed = 0, evaluated = 0;
   for (const MonitorScore& s : scores) {
@@ -128,11 +130,19 @@ TEST(MonitorOptions, ValidateNamesTheFieldAndTheManifestKeyWhereItHasOne) {
   EXPECT_THROW(ConsistencyMonitor{window}, std::logic_error);
 }
 
-TEST(ConsistencyMonitor, DesignedThresholdsFollowChiSquareAndSiegmund) {
+TEST(ConsistencyMonitor, DesignedThresholdsFollowTheClippedNullsAndChiSquareAndSiegmundWithoutClips) {
   MonitorOptions options;
   const MonitorThresholds t = monitor_thresholds_for_rate(options, 2.0, 10.0);
-  EXPECT_DOUBLE_EQ(t.windowed_nis, chi_square_upper_quantile(1.0 / 36000.0, 20.0));
-  EXPECT_NEAR(cusum_average_run_length(options.cusum_drift_k, t.cusum), 36000.0 * 4.0, 36000.0 * 4.0 * 1e-6);
+  EXPECT_DOUBLE_EQ(t.windowed_nis, clipped_chi_square_sum_quantile(20, options.window_clip_sigma, 1.0 / 36000.0));
+  EXPECT_NEAR(clipped_cusum_average_run_length(options.cusum_drift_k, options.cusum_clip_sigma, t.cusum),
+              36000.0 * 4.0, 36000.0 * 4.0 * 0.1);  // the chain jumps by a few % as cells cross the atoms
+  MonitorOptions plain = options;  // without the clips: chi-square and (nearly) Siegmund's Gaussian formula
+  plain.window_clip_sigma = plain.cusum_clip_sigma = INFINITY;
+  const MonitorThresholds p = monitor_thresholds_for_rate(plain, 2.0, 10.0);
+  EXPECT_NEAR(p.windowed_nis, chi_square_upper_quantile(1.0 / 36000.0, 20.0), 1e-9);
+  EXPECT_NEAR(p.cusum, cusum_threshold_for_run_length(plain.cusum_drift_k, 36000.0 * 4.0), 0.1);
+  EXPECT_EQ(t.designed_per_hour, 2.0);
+  EXPECT_EQ(t.designed_fix_rate_hz, 10.0);
   EXPECT_THROW(monitor_thresholds_for_rate(options, 0.0, 10.0), ConfigError);
 }
 
@@ -381,6 +391,106 @@ TEST(DriveNoise, ASpooferLeavingOrCoarseningTheGridAfterTheFirstFixesChangesNoth
     lat[i] = std::round(lat[i] * 1e4) / 1e4, lon[i] = std::round(lon[i] * 1e4) / 1e4;
   EXPECT_DOUBLE_EQ(measure_drive_noise(fixes_on(lat, lon)).quantisation_step_deg,
                    1e-6);  // coarser grids are capped at 1e-6 deg
+}
+
+}  // namespace
+}  // namespace gnssguard
+
+// Robust innovations, the learnt R, the receiver's update pattern and the per-sample heading-rate
+// noise (docs/noise-models.md, "Robust innovations" and "The receiver's update pattern").
+namespace gnssguard {
+namespace {
+
+/// Unit-variance components: N(0, 1), or Student-t with 4 degrees of freedom divided by sqrt(2).
+struct Components {
+  bool heavy = false;
+  std::mt19937_64 engine{7};
+  std::normal_distribution<double> normal{0.0, 1.0};
+  std::student_t_distribution<double> student{4.0};
+  double next() { return heavy ? student(engine) / std::sqrt(2.0) : normal(engine); }
+};
+
+TEST(RobustStatistics, ClippedCusumRunsTheDesignedLengthOnGaussianAndHeavyTailedComponents) {
+  MonitorOptions options;  // k = 1, clip 2.5
+  constexpr double kDesignedRunLength = 2000.0;
+  const double h =
+      clipped_cusum_threshold_for_run_length(options.cusum_drift_k, options.cusum_clip_sigma, kDesignedRunLength);
+  const double gaussian_h = cusum_threshold_for_run_length(options.cusum_drift_k, kDesignedRunLength);
+  EXPECT_LT(h, gaussian_h);  // the clipped walk's lighter tail crosses less often
+  EXPECT_NEAR(clipped_cusum_average_run_length(options.cusum_drift_k, INFINITY, gaussian_h) / kDesignedRunLength,
+              1.0, 0.1)
+      << "unclipped, the Markov chain agrees with Siegmund's formula";
+  const double sd = clipped_normal_sd(options.cusum_clip_sigma);
+  EXPECT_NEAR(sd, 0.98869, 1e-4);
+  EXPECT_EQ(clipped_normal_sd(INFINITY), 1.0);
+  for (const bool heavy : {false, true}) {
+    Components z;
+    z.heavy = heavy;
+    double s = 0.0, alarms = 0.0;
+    constexpr int kSamples = 2'000'000;
+    for (int i = 0; i < kSamples; ++i) {
+      s = clipped_cusum_step(s, z.next(), options.cusum_clip_sigma, sd, options.cusum_drift_k);
+      if (s > h) ++alarms, s = 0.0;
+    }
+    const double run_length = kSamples / alarms;  // about 1000 alarms: +-3 % sampling
+    RecordProperty(heavy ? "t4_run_length" : "gaussian_run_length", std::to_string(run_length));
+    if (heavy) {  // the clipped body of t4 is narrower than N(0, 1)'s: fewer alarms, never more
+      EXPECT_GT(run_length, 0.9 * kDesignedRunLength);
+    } else {
+      EXPECT_NEAR(run_length / kDesignedRunLength, 1.0, 0.15);
+    }
+    // Unclipped, one t4 component in a hundred is beyond 2.5 sigma and kicks the CUSUM by up to 7 sigma:
+    // the plain CUSUM's run length on the same components is far shorter.
+    if (heavy) {
+      Components raw;
+      raw.heavy = true;
+      double plain = 0.0, plain_alarms = 0.0;
+      for (int i = 0; i < kSamples; ++i) {
+        plain = clipped_cusum_step(plain, raw.next(), INFINITY, 1.0, options.cusum_drift_k);
+        if (plain > gaussian_h) ++plain_alarms, plain = 0.0;
+      }
+      EXPECT_LT(kSamples / plain_alarms, 0.8 * run_length);
+    }
+  }
+}
+
+TEST(RobustStatistics, ClippedWindowExceedsItsSaddlepointQuantileAtItsTailOnGaussianAndLessOnHeavyTails) {
+  MonitorOptions options;  // window 10 fixes, components clipped at 2.5 sigma
+  constexpr double kTail = 1e-3;
+  const int components = 2 * options.nis_window_fixes;
+  const double quantile = clipped_chi_square_sum_quantile(components, options.window_clip_sigma, kTail);
+  const double chi_square = chi_square_upper_quantile(kTail, components);
+  EXPECT_LT(quantile, chi_square);  // clipped sums are lighter-tailed
+  EXPECT_NEAR(clipped_chi_square_sum_quantile(components, INFINITY, kTail), chi_square, 1e-9);
+  EXPECT_NEAR(clipped_chi_square1_mean(options.window_clip_sigma),
+              clipped_normal_sd(options.window_clip_sigma) * clipped_normal_sd(options.window_clip_sigma), 1e-12);
+  const double c2 = options.window_clip_sigma * options.window_clip_sigma;
+  for (const bool heavy : {false, true}) {
+    Components z;
+    z.heavy = heavy;
+    std::vector<double> ring(static_cast<std::size_t>(components), 0.0), raw_ring = ring;
+    double exceed = 0.0, raw_exceed = 0.0, sum = 0.0, raw_sum = 0.0;
+    constexpr int kFixes = 1'000'000;
+    for (int i = 0; i < kFixes; ++i) {
+      for (int j = 0; j < 2; ++j) {
+        const auto at = static_cast<std::size_t>((2 * i + j) % components);
+        const double v = z.next();
+        sum -= ring[at], raw_sum -= raw_ring[at];
+        raw_ring[at] = v * v, ring[at] = std::min(v * v, c2);
+        sum += ring[at], raw_sum += raw_ring[at];
+      }
+      if (i >= options.nis_window_fixes) exceed += sum > quantile, raw_exceed += raw_sum > chi_square;
+    }
+    // 1e6 overlapping windows, about 1e5 independent ones: 1e-3 +- 3e-4 at 3 sigma.
+    if (heavy) {
+      EXPECT_LT(exceed / kFixes, kTail) << "a t4 tail clipped adds less than a Gaussian one";
+      EXPECT_GT(raw_exceed / kFixes, 2.0 * kTail) << "unclipped, t4 fixes break the chi-square design";
+    } else {
+      EXPECT_NEAR(exceed / kFixes, kTail, 3e-4);
+      EXPECT_NEAR(raw_exceed / kFixes, kTail, 3e-4);
+    }
+    RecordProperty(heavy ? "t4_window_tail" : "gaussian_window_tail", std::to_string(exceed / kFixes));
+  }
 }
 
 }  // namespace

@@ -223,7 +223,7 @@ void MonitorOptions::validate() const {
   check(warmup_fixes >= 0, "warmup_fixes", ">= 0", warmup_fixes);
   check(cusum_clip_sigma > 0.0, "cusum_clip_sigma", "> 0", cusum_clip_sigma);
   check(update_clip_sigma > 0.0, "update_clip_sigma", "> 0", update_clip_sigma);
-  check(nis_clip > 0.0, "nis_clip", "> 0", nis_clip);
+  check(window_clip_sigma > 0.0, "window_clip_sigma", "> 0", window_clip_sigma);
   check(noise_adaptation_time_s >= 0.0, "noise_adaptation_time_s", ">= 0", noise_adaptation_time_s);
   check(noise_scale_cap >= 1.0, "noise_scale_cap", ">= 1", noise_scale_cap);
   check(held_fixes_skipped >= 0, "held_fixes_skipped", ">= 0", held_fixes_skipped);
@@ -239,17 +239,21 @@ ConsistencyMonitor::ConsistencyMonitor(MonitorOptions options) : options_(std::m
   options_.validate();
   nis_ring_.assign(static_cast<std::size_t>(options_.nis_window_fixes), 0.0);
   cusum_clip_sd_ = clipped_normal_sd(options_.cusum_clip_sigma);
+  window_clip_mean_ = clipped_chi_square1_mean(options_.window_clip_sigma);
 }
 
 double clipped_normal_sd(double clip_sigma) {
   if (!std::isfinite(clip_sigma)) return 1.0;
   const double c = clip_sigma, density = std::exp(-0.5 * c * c) / std::sqrt(2.0 * M_PI);
   const double tail = 1.0 - standard_normal_cdf(c);
-  return std::sqrt((1.0 - 2.0 * tail) - 2.0 * c * density + 2.0 * c * c * tail);
+  return std::sqrt((1.0 - 2.0 * tail) - 2.0 * c * density + 2.0 * c * c * tail);  // = E[min(z^2, c^2)]
 }
 
-double clipped_chi_square2_mean(double clip) {
-  return std::isfinite(clip) ? 2.0 * (1.0 - std::exp(-0.5 * clip)) : 2.0;
+double clipped_chi_square1_mean(double clip_sigma) {
+  if (!std::isfinite(clip_sigma)) return 1.0;
+  const double c = clip_sigma, density = std::exp(-0.5 * c * c) / std::sqrt(2.0 * M_PI);
+  const double tail = 1.0 - standard_normal_cdf(c);
+  return (1.0 - 2.0 * tail) - 2.0 * c * density + 2.0 * c * c * tail;
 }
 
 void ConsistencyMonitor::push_speed(double t_s, double can_speed_mps) {
@@ -382,17 +386,18 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   last_update_s_ = time_s_;
 
   if (++updates_ <= options_.warmup_fixes) return score;
-  const double bounded_nis = std::min(score.nis, options_.nis_clip);
+  const double window_c2 = options_.window_clip_sigma * options_.window_clip_sigma;
+  const double bounded_nis = std::min(score.whitened.x() * score.whitened.x(), window_c2) +
+                             std::min(score.whitened.y() * score.whitened.y(), window_c2);
   nis_ring_[static_cast<std::size_t>(ring_at_)] = bounded_nis;
   ring_at_ = (ring_at_ + 1) % options_.nis_window_fixes;
   ring_count_ = std::min(ring_count_ + 1, options_.nis_window_fixes);
   const double k = options_.cusum_drift_k, clip = options_.cusum_clip_sigma;
-  const double along = std::clamp(score.whitened.x(), -clip, clip) / cusum_clip_sd_;
-  const double cross = std::clamp(score.whitened.y(), -clip, clip) / cusum_clip_sd_;
-  const std::array<double, 4> signed_components{along, -along, cross, -cross};
+  const std::array<double, 4> signed_components{score.whitened.x(), -score.whitened.x(), score.whitened.y(),
+                                                -score.whitened.y()};
   if (!standing) {  // a standing car's innovations are checked by the window, not accumulated
     for (std::size_t c = 0; c < cusum_.size(); ++c)
-      cusum_[c] = std::max(0.0, cusum_[c] + signed_components[c] - k);
+      cusum_[c] = clipped_cusum_step(cusum_[c], signed_components[c], clip, cusum_clip_sd_, k);
   }
   if (ring_count_ < options_.nis_window_fixes) return score;
   score.evaluated = true;
@@ -402,14 +407,14 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   score.score = std::max(score.windowed_nis / options_.thresholds.windowed_nis,
                          score.cusum / options_.thresholds.cusum);
   score.alarm = score.score > 1.0;
-  // R learnt slowly from the bounded NIS (a stochastic approximation of E[min(NIS, clip)] at its
-  // chi-square(2) value), frozen while a CUSUM is half-way up or the window alarms: a drift builds a
+  // R learnt slowly from the bounded NIS (a stochastic approximation holding its mean at the clipped
+  // chi-square's), frozen while a CUSUM is half-way up or the window alarms: a drift builds a
   // CUSUM long before R could grow, and R never leaves [1, cap^2] x the fitted.
   const bool frozen = score.cusum > 0.5 * options_.thresholds.cusum ||
                       score.windowed_nis > options_.thresholds.windowed_nis;
   if (options_.noise_adaptation_time_s > 0.0 && !standing && !frozen) {
     const double step = std::min(since_update_s, 1.0) / options_.noise_adaptation_time_s;
-    const double ratio = bounded_nis / clipped_chi_square2_mean(options_.nis_clip);
+    const double ratio = bounded_nis / (2.0 * window_clip_mean_);
     log_noise_var_scale_ = std::clamp(log_noise_var_scale_ + step * (ratio - 1.0), 0.0,
                                       2.0 * std::log(options_.noise_scale_cap));
   }

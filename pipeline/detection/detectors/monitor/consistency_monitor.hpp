@@ -72,8 +72,9 @@ struct MonitorOptions {
   /// Huber weight of the update: an innovation whose Mahalanobis length exceeds this moves the state
   /// as one of this length would.
   double update_clip_sigma = 3.0;
-  /// Each fix's NIS enters the window at most this (chi-square(2) > 16: 3.4e-4 per fix).
-  double nis_clip = 16.0;
+  /// Each whitened component enters the window as min(z^2, this^2): a t4 tail then adds less than a
+  /// Gaussian one (docs/noise-models.md), and the window's null stays known (clipped chi-square(1)).
+  double window_clip_sigma = 2.5;
   // The GNSS noise R learnt from the innovations, slowly and within caps, so that a car with a
   // noisier receiver than the training car's settles, while a spoofer cannot buy noise by spoofing:
   // a scale on the fitted R's sigma, never below 1 nor above noise_scale_cap, with a time constant
@@ -189,7 +190,8 @@ class ConsistencyMonitor {
   std::vector<double> nis_ring_;
   int ring_at_ = 0, ring_count_ = 0;
   std::array<double, 4> cusum_{0, 0, 0, 0};
-  double cusum_clip_sd_ = 1.0;   // sd of the clipped N(0, 1) component
+  double cusum_clip_sd_ = 1.0;      // sd of the clipped N(0, 1) component
+  double window_clip_mean_ = 1.0;   // mean of min(z^2, c^2) on N(0, 1)
   double log_noise_var_scale_ = 0.0;  // ln of the learnt scale on R (0 .. 2 ln cap)
   bool statistics_high_ = false;  // a statistic above its freeze level at the last scored fix
   double last_update_s_ = 0.0;
@@ -197,9 +199,16 @@ class ConsistencyMonitor {
   int held_in_row_ = 0;
 };
 
+/// One step of a one-sided CUSUM on a Huber-clipped whitened component: max(0, s + clip(z, c) / sd - k),
+/// sd = clipped_normal_sd(c), so the increments have mean -k and variance 1 on N(0, 1) components.
+inline double clipped_cusum_step(double s, double z, double clip_sigma, double clipped_sd, double drift_k) {
+  const double clipped = z < -clip_sigma ? -clip_sigma : (z > clip_sigma ? clip_sigma : z);
+  const double next = s + clipped / clipped_sd - drift_k;
+  return next > 0.0 ? next : 0.0;
+}
 /// Standard deviation of min(max(z, -c), c) for z ~ N(0, 1) (1 for c = infinity).
 double clipped_normal_sd(double clip_sigma);
-/// Mean of min(X, a) for X chi-square with 2 degrees of freedom: 2 (1 - exp(-a / 2)).
-double clipped_chi_square2_mean(double clip);
+/// Mean of min(z^2, c^2) for z ~ N(0, 1) (1 for c = infinity).
+double clipped_chi_square1_mean(double clip_sigma);
 
 }  // namespace gnssguard

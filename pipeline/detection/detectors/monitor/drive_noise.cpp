@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "detection/thresholds/monitor_thresholds.hpp"
 
 namespace gnssguard {
 namespace {
@@ -12,6 +15,8 @@ constexpr double kMetresPerDegreeLatitude = 111320.0;
 // spoofer taking over later can neither choose it nor, by leaving it, change it.
 constexpr Eigen::Index kGridFixes = 100;
 constexpr int kMinimumGridFixes = 20;
+constexpr int kMostHeldFixesSkipped = 2;  // a longer hold is checked: a frozen fake is not a receiver
+constexpr double kStandstillSpeedMps = 0.3;  // as NoiseModel's: below it a held fix is the car standing
 
 bool on_grid(const Eigen::VectorXd& degrees, double step_deg) {
   int finite = 0;
@@ -38,11 +43,40 @@ DriveNoise measure_drive_noise(const DetectorInput& input) {
       break;
     }
   }
+  // The update pattern, like the grid, is the receiver's and logger's, set when logging starts.
+  std::vector<double> steps;
+  int held_run = 0;
+  const Eigen::Index n = std::min(input.fix_count(), kGridFixes + 1);
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    if (input.dt_s.size() > i && std::isfinite(input.dt_s[i]) && input.dt_s[i] > 0) steps.push_back(input.dt_s[i]);
+    const bool moving = input.can_speed_mps.size() > i + 1 && input.can_speed_mps[i + 1] >= kStandstillSpeedMps;
+    const bool held = moving && input.lat_deg[i + 1] == input.lat_deg[i] && input.lon_deg[i + 1] == input.lon_deg[i];
+    held_run = held ? held_run + 1 : 0;
+    drive.held_fix_run = std::max(drive.held_fix_run, held_run);
+  }
+  if (static_cast<int>(steps.size()) >= kMinimumGridFixes) {
+    std::vector<double> sorted = steps;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    drive.fix_interval_s = sorted[sorted.size() / 2];
+    double seconds = 0.0;
+    int dropped = 0;
+    for (double step : steps) seconds += step, dropped += step > 1.5 * drive.fix_interval_s ? 1 : 0;
+    drive.fix_rate_hz = static_cast<double>(steps.size()) / seconds;
+    drive.dropped_epoch_fraction = static_cast<double>(dropped) / static_cast<double>(steps.size());
+  }
   return drive;
 }
 
 MonitorOptions options_for_drive(MonitorOptions options, const DriveNoise& drive) {
   options.noise.position_white_m = std::hypot(options.noise.position_white_m, drive.quantisation_sigma_m);
+  options.held_fixes_skipped = std::min(drive.held_fix_run, kMostHeldFixesSkipped);
+  const MonitorThresholds& designed = options.thresholds;
+  if (designed.designed_per_hour > 0.0 && designed.designed_fix_rate_hz > 0.0 && drive.fix_rate_hz > 0.0 &&
+      std::abs(drive.fix_rate_hz / designed.designed_fix_rate_hz - 1.0) > 0.1) {
+    const double window_s = options.nis_window_fixes / designed.designed_fix_rate_hz;
+    options.nis_window_fixes = std::max(2, static_cast<int>(std::lround(window_s / drive.fix_interval_s)));
+    options.thresholds = monitor_thresholds_for_rate(options, designed.designed_per_hour, drive.fix_rate_hz);
+  }
   return options;
 }
 
