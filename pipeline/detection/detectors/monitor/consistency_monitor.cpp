@@ -55,17 +55,6 @@ StepMotion step_motion(const ConsistencyMonitor::State& x, const MonitorOptions&
   return motion;
 }
 
-/// The state moved by one step: position along the mid heading plus the GNSS error's drift, the
-/// heading by the turn, the Gauss-Markov states decayed.
-void propagate_state(ConsistencyMonitor::State& x, const StepMotion& motion, double h_s) {
-  x[kEast] += motion.distance * motion.sin_mid + h_s * x[kErrorRateEast];
-  x[kNorth] += motion.distance * motion.cos_mid + h_s * x[kErrorRateNorth];
-  x[kHeading] += h_s * motion.turn_rate;
-  x[kErrorRateEast] *= motion.decay;
-  x[kErrorRateNorth] *= motion.decay;
-  x[kWobble] *= motion.wobble_decay;
-}
-
 /// P <- F P F' with the step's Jacobian F. F = I but for the rows of east, north and heading,
 /// which mix in other states, and the decays of the Gauss-Markov states; applied row- then
 /// column-wise on those alone it takes a fifth of the dense product's multiply-adds (half the
@@ -292,16 +281,35 @@ void ConsistencyMonitor::propagate_to(double t_s) {
     const double start_s = time_s_;
     const State before = state_;
     double distance_speed = 0.0, rate_time = 0.0, rate_sq_time = 0.0, moving_s = 0.0, sample_noise = 0.0;
+    // Per sample only the position, heading and their sines move: the sines by small rotations from
+    // the interval's start, the Gauss-Markov states held over the interval and decayed at its end
+    // (a tenth of a second against correlations of 0.5 s and more).
+    double sin_h = std::sin(state_[kHeading]), cos_h = std::cos(state_[kHeading]);
+    const auto rotate = [](double& sin_a, double& cos_a, double d) {
+      const double d2 = d * d, sin_d = d * (1.0 - d2 / 6.0), cos_d = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
+      const double s = sin_a * cos_d + cos_a * sin_d;
+      cos_a = cos_a * cos_d - sin_a * sin_d;
+      sin_a = s;
+    };
+    const double turn_offset = -state_[kBias] - state_[kWobble], turn_gain = 1.0 + state_[kGyroScale];
+    const double distance_gain = state_[kScale], latency = state_[kLatency];
+    const double standstill = options_.noise.standstill_speed_mps;
     while (time_s_ < t_s) {
       const double next = std::min({t_s, speed_.next_time_after(time_s_), rate_.next_time_after(time_s_)});
       const double h = next - time_s_;
       const double speed_before = speed_.at(time_s_), speed_after = speed_.at(next);
       const double speed = 0.5 * (speed_before + speed_after);
       const double rate = 0.5 * (rate_.at(time_s_) + rate_.at(next));
-      const StepMotion motion = step_motion(state_, options_, h, speed, (speed_after - speed_before) / h, rate);
-      propagate_state(state_, motion, h);
+      const bool standing = speed < standstill;
+      const double turn = standing ? 0.0 : rate * turn_gain + turn_offset;
+      const double distance = distance_gain * (speed + latency * (speed_after - speed_before) / h) * h;
+      rotate(sin_h, cos_h, 0.5 * h * turn);
+      state_[kEast] += distance * sin_h + h * state_[kErrorRateEast];
+      state_[kNorth] += distance * cos_h + h * state_[kErrorRateNorth];
+      rotate(sin_h, cos_h, 0.5 * h * turn);
+      state_[kHeading] += h * turn;
       distance_speed += speed * h;
-      if (!motion.standing) {
+      if (!standing) {
         moving_s += h;
         rate_time += rate * h;
         rate_sq_time += rate * rate * h;
@@ -314,6 +322,9 @@ void ConsistencyMonitor::propagate_to(double t_s) {
     const double mean_accel = (speed_.at(t_s) - speed_.at(start_s)) / interval;
     const double mean_rate = moving_s > 0.0 ? rate_time / moving_s : 0.0;
     const StepMotion motion = step_motion(before, options_, interval, mean_speed, mean_accel, mean_rate);
+    state_[kErrorRateEast] *= motion.decay;
+    state_[kErrorRateNorth] *= motion.decay;
+    state_[kWobble] *= motion.wobble_decay;
     propagate_covariance(covariance_, state_, motion, interval, mean_speed, mean_accel, mean_rate);
     add_process_noise(covariance_, options_, motion, interval, motion.standing ? 0.0 : moving_s,
                       motion.standing ? 0.0 : rate_sq_time, motion.standing ? 0.0 : sample_noise);

@@ -4,7 +4,8 @@
 // serve every car. For its first noise_selection_fixes updates the drive runs a bank of filters,
 // one per candidate noise (multiple-model adaptive estimation, Magill 1965), and keeps the one whose
 // innovations are the most likely over its first updates while moving (a standing car says nothing
-// of its gyro); meanwhile the noisiest candidate scores. The choice is made once, at the
+// of its gyro); meanwhile the noisiest candidate scores. From the 50th such update on, candidates
+// 30 nats below the best are dropped (multiple-model pruning), which is most of the bank's cost. The choice is made once, at the
 // start of the drive: a spoofer who takes over later cannot buy himself a noisier model.
 #pragma once
 
@@ -34,6 +35,12 @@ class DriveMonitor {
   std::vector<MonitorOptions> candidate_options_;
   std::vector<ConsistencyMonitor> bank_;
   std::vector<double> log_likelihood_;
+  std::vector<char> active_;  // candidates not yet pruned (all until kFirstPruneUpdates moving updates)
+  static constexpr int kFirstPruneUpdates = 50, kPruneEveryUpdates = 25;
+  static constexpr double kPruneMargin = 30.0;  // nats of summed log-likelihood below the best
+  bool active(std::size_t k) const { return chosen_made_ || active_[k]; }
+  std::size_t best_active() const;
+  void prune();
   std::size_t chosen_ = 0;
   bool chosen_made_ = false;
   int moving_updates_ = 0;
