@@ -495,3 +495,127 @@ TEST(RobustStatistics, ClippedWindowExceedsItsSaddlepointQuantileAtItsTailOnGaus
 
 }  // namespace
 }  // namespace gnssguard
+
+namespace gnssguard {
+namespace {
+
+int alarm_events_after(const std::vector<std::uint8_t>& alarm, std::size_t from) {
+  int events = 0;
+  for (std::size_t i = std::max<std::size_t>(from, 1); i < alarm.size(); ++i) events += alarm[i] && !alarm[i - 1];
+  return events;
+}
+
+TEST(NoiseAdaptation, AReceiverNoisierThanTheFittedOneSettlesAndStopsAlarming) {
+  // A straight drive whose receiver has 1.5 x the fitted white noise and 2.25 x its walk: without
+  // adaptation the window sits near its threshold; with it, R's scale settles at 1.5 and later
+  // minutes are quiet.
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 900.0;
+  drive.seed = 71;
+  drive.turning = false;
+  MonitorOptions options = matched_options(drive);
+  drive.position_white_m *= 1.5;
+  drive.position_walk_m2ps *= 1.5 * 1.5;
+  options.gyro_wobble_candidates_radps.clear();
+  options.gyro_scale_error_candidates.clear();
+  const DetectorInput input = testing::simulated_drive(drive);
+  MonitorOptions fixed = options;
+  fixed.noise_adaptation_time_s = 0.0;
+  const std::size_t later = 4000;  // after 400 s: three time constants
+  const int fixed_events = alarm_events_after(run_monitor_detector(input, fixed, {}).alarm, later);
+  const std::vector<MonitorScore> adapted = run_monitor(input, options, {});
+  const int adapted_events = alarm_events_after(run_monitor_detector(input, options, {}).alarm, later);
+  RecordProperty("fixed_events", fixed_events);
+  RecordProperty("adapted_events", adapted_events);
+  EXPECT_GE(fixed_events, 5);
+  EXPECT_LE(adapted_events, 1);
+  EXPECT_GT(adapted.back().noise_scale, 1.3);
+  EXPECT_LE(adapted.back().noise_scale, options.noise_scale_cap);
+}
+
+TEST(NoiseAdaptation, ASpooferWhoseFixesAreNoisyBuysAtMostTheCapAndHisCrossDriftIsStillCaught) {
+  // The fake's fixes carry 3 x the fitted white noise for ten minutes (the monitor alarms on them
+  // and, so frozen much of the time, learns far less than the cap of 2), then walk away at 0.5 m/s
+  // across the track: caught before it is 3.5 m off.
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 660.0;
+  drive.seed = 72;
+  drive.turning = false;  // heading 0.3 rad: the drift east is mostly across the track
+  MonitorOptions options = matched_options(drive);
+  options.gyro_wobble_candidates_radps.clear();
+  options.gyro_scale_error_candidates.clear();
+  drive.position_white_m *= 3.0;
+  drive.drift_mps = 0.5;
+  drive.drift_onset_s = 600.0;
+  const DetectorInput input = testing::simulated_drive(drive);
+  const std::vector<MonitorScore> scores = run_monitor(input, options, {});
+  const auto onset = static_cast<std::size_t>(6000);
+  EXPECT_GT(scores[onset].noise_scale, 1.0);
+  EXPECT_LE(scores[onset].noise_scale, options.noise_scale_cap);
+  RecordProperty("noise_scale_at_onset", std::to_string(scores[onset].noise_scale));
+  std::size_t first = 0;
+  for (std::size_t i = onset + 1; i < scores.size() && first == 0; ++i)
+    if (scores[i].alarm) first = i;
+  ASSERT_GT(first, 0u) << "the drift was never caught";
+  const double offset_m = 0.5 * 0.1 * static_cast<double>(first - onset);
+  RecordProperty("offset_at_detection_m", std::to_string(offset_m));
+  EXPECT_LT(offset_m, 3.5);
+}
+
+TEST(ConsistencyMonitor, AHeadingRateSigmaOfZeroIsTheTwoArgumentFormAndALargerOneWidensTheHeading) {
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 30.0;
+  const DetectorInput input = testing::simulated_drive(drive);
+  const MonitorOptions options = matched_options(drive);
+  const auto run = [&](double sigma, bool three_arguments) {
+    ConsistencyMonitor monitor(options);
+    double t = 0.0;
+    for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+      if (i > 0) t += input.dt_s[i - 1];
+      monitor.push_speed(t, input.can_speed_mps[i]);
+      if (three_arguments) {
+        monitor.push_heading_rate(t, input.gyro_down_radps[i], sigma);
+      } else {
+        monitor.push_heading_rate(t, input.gyro_down_radps[i]);
+      }
+      monitor.push_fix(t, input.lat_deg[i], input.lon_deg[i]);
+    }
+    return monitor.covariance()(2, 2);
+  };
+  EXPECT_EQ(run(0.0, true), run(0.0, false));
+  EXPECT_GT(run(0.02, true), 1.5 * run(0.0, false));
+}
+
+TEST(DriveNoise, AFiveHertzReceiverGetsAWindowOfTheSameSecondsAndThresholdsAtItsOwnRate) {
+  testing::SimulatedDriveOptions drive;
+  drive.duration_s = 30.0;
+  const DetectorInput ten = testing::simulated_drive(drive);
+  DetectorInput five = ten;  // every other fix, a held one among them
+  const Eigen::Index n = ten.fix_count() / 2;
+  for (Eigen::VectorXd* v : {&five.lat_deg, &five.lon_deg, &five.can_speed_mps, &five.dt_s}) v->resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    five.lat_deg[i] = ten.lat_deg[2 * i], five.lon_deg[i] = ten.lon_deg[2 * i];
+    five.can_speed_mps[i] = ten.can_speed_mps[2 * i], five.dt_s[i] = 0.2;
+  }
+  five.lat_deg[31] = five.lat_deg[30], five.lon_deg[31] = five.lon_deg[30];
+  const DriveNoise measured = measure_drive_noise(five);
+  EXPECT_NEAR(measured.fix_interval_s, 0.2, 1e-12);
+  EXPECT_NEAR(measured.fix_rate_hz, 5.0, 1e-9);
+  EXPECT_EQ(measured.dropped_epoch_fraction, 0.0);
+  EXPECT_EQ(measured.held_fix_run, 1);
+  MonitorOptions options;
+  options.thresholds = monitor_thresholds_for_rate(options, 1.0, 10.0);
+  const MonitorOptions for_five = options_for_drive(options, measured);
+  EXPECT_EQ(for_five.nis_window_fixes, 5);
+  EXPECT_EQ(for_five.held_fixes_skipped, 1);
+  const MonitorThresholds expected = monitor_thresholds_for_rate(for_five, 1.0, 5.0);
+  EXPECT_EQ(for_five.thresholds.windowed_nis, expected.windowed_nis);
+  EXPECT_EQ(for_five.thresholds.cusum, expected.cusum);
+  const MonitorOptions for_ten = options_for_drive(options, measure_drive_noise(ten));
+  EXPECT_EQ(for_ten.nis_window_fixes, options.nis_window_fixes);  // the design's own rate: unchanged
+  EXPECT_EQ(for_ten.thresholds.cusum, options.thresholds.cusum);
+  EXPECT_EQ(for_ten.held_fixes_skipped, 0);
+}
+
+}  // namespace
+}  // namespace gnssguard
