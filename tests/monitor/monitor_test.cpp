@@ -31,6 +31,7 @@ MonitorOptions matched_options(const testing::SimulatedDriveOptions& drive) {
   options.noise.gyro_bias_error_radps = 3e-3;  // the initial bias (0) is 2e-3 off
   options.noise.gyro_noise_rad_per_sqrt_s = 1e-4;
   options.noise.gyro_scale_error = 0.0;
+  options.can_latency_variation_s = 0.0;  // the simulated CAN's delay is constant
   options.thresholds = monitor_thresholds_for_rate(options, 1.0, 10.0);
   return options;
 }

@@ -105,8 +105,16 @@ void propagate_covariance(ConsistencyMonitor::Covariance& covariance, const Cons
 /// Gauss-Markov states' inflow.
 void add_process_noise(ConsistencyMonitor::Covariance& covariance, const MonitorOptions& options,
                        const StepMotion& motion, double h_s, double moving_s, double rate_sq_time,
-                       double sample_noise_rad2) {
+                       double sample_noise_rad2, double accel_mps2) {
   const NoiseModel& noise = options.noise;
+  // The CAN delay's variation: a speed error of variation x acceleration along the heading.
+  constexpr double kLatencyVariationCorrelationS = 1.0;
+  const double speed_error = options.can_latency_variation_s * accel_mps2;
+  const double along_var = speed_error * speed_error * kLatencyVariationCorrelationS * h_s;
+  covariance(kEast, kEast) += along_var * motion.sin_mid * motion.sin_mid;
+  covariance(kNorth, kNorth) += along_var * motion.cos_mid * motion.cos_mid;
+  covariance(kEast, kNorth) += along_var * motion.sin_mid * motion.cos_mid;
+  covariance(kNorth, kEast) += along_var * motion.sin_mid * motion.cos_mid;
   const double scale_error = noise.gyro_scale_error;
   covariance(kEast, kEast) += noise.position_walk_m2ps * h_s;
   covariance(kNorth, kNorth) += noise.position_walk_m2ps * h_s;
@@ -193,6 +201,7 @@ void MonitorOptions::validate() const {
         gyro_bias_prior_sigma_radps);
   check(gyro_scale_prior_sigma >= 0.0, "gyro_scale_prior_sigma", ">= 0", gyro_scale_prior_sigma);
   check(can_latency_prior_sigma_s >= 0.0, "can_latency_prior_sigma_s", ">= 0", can_latency_prior_sigma_s);
+  check(can_latency_variation_s >= 0.0, "can_latency_variation_s", ">= 0", can_latency_variation_s);
   check(speed_scale_walk_per_sqrt_s >= 0.0, "speed_scale_walk_per_sqrt_s", ">= 0",
         speed_scale_walk_per_sqrt_s);
   check(gyro_bias_walk_radps_per_sqrt_s >= 0.0, "gyro_bias_walk_radps_per_sqrt_s", ">= 0",
@@ -327,7 +336,8 @@ void ConsistencyMonitor::propagate_to(double t_s) {
     state_[kWobble] *= motion.wobble_decay;
     propagate_covariance(covariance_, state_, motion, interval, mean_speed, mean_accel, mean_rate);
     add_process_noise(covariance_, options_, motion, interval, motion.standing ? 0.0 : moving_s,
-                      motion.standing ? 0.0 : rate_sq_time, motion.standing ? 0.0 : sample_noise);
+                      motion.standing ? 0.0 : rate_sq_time, motion.standing ? 0.0 : sample_noise,
+                      mean_accel);
   }
   time_s_ = std::max(time_s_, t_s);
   speed_.drop_before(time_s_);

@@ -43,6 +43,10 @@ struct MonitorOptions {
   /// a phone's 10-20 % is the turn-proportional noise.gyro_scale_error instead.
   double gyro_scale_prior_sigma = 0.05;
   double can_latency_prior_sigma_s = 0.1;         ///< CAN speed's delay against GNSS time ("within 0.1 s")
+  /// How far the CAN speed's delay may differ from the learnt constant one while the car accelerates
+  /// (wheel-speed filters lag more in hard acceleration): along-track noise of (this x acceleration)
+  /// m/s with a correlation of 1 s. 0: the delay is the latency state alone.
+  double can_latency_variation_s = 0.1;
   double speed_scale_walk_per_sqrt_s = 2e-4;      ///< how fast the CAN scale may change (tyres, load)
   double gyro_bias_walk_radps_per_sqrt_s = 2e-5;  ///< how fast the gyro bias may change
   double gyro_scale_walk_per_sqrt_s =
