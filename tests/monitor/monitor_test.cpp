@@ -608,14 +608,13 @@ TEST(DriveNoise, AFiveHertzReceiverGetsAWindowOfTheSameSecondsAndThresholdsAtIts
   options.thresholds = monitor_thresholds_for_rate(options, 1.0, 10.0);
   const MonitorOptions for_five = options_for_drive(options, measured);
   EXPECT_EQ(for_five.nis_window_fixes, 5);
-  EXPECT_EQ(for_five.held_fixes_skipped, 1);
+  EXPECT_EQ(for_five.held_fixes_skipped, 0);  // read, not applied
   const MonitorThresholds expected = monitor_thresholds_for_rate(for_five, 1.0, 5.0);
   EXPECT_EQ(for_five.thresholds.windowed_nis, expected.windowed_nis);
   EXPECT_EQ(for_five.thresholds.cusum, expected.cusum);
   const MonitorOptions for_ten = options_for_drive(options, measure_drive_noise(ten));
   EXPECT_EQ(for_ten.nis_window_fixes, options.nis_window_fixes);  // the design's own rate: unchanged
   EXPECT_EQ(for_ten.thresholds.cusum, options.thresholds.cusum);
-  EXPECT_EQ(for_ten.held_fixes_skipped, 0);
 }
 
 }  // namespace

@@ -221,6 +221,7 @@ void MonitorOptions::validate() const {
   check(warmup_fixes >= 0, "warmup_fixes", ">= 0", warmup_fixes);
   check(cusum_clip_sigma > 0.0, "cusum_clip_sigma", "> 0", cusum_clip_sigma);
   check(update_clip_sigma > 0.0, "update_clip_sigma", "> 0", update_clip_sigma);
+  check(gross_error_sigma > 0.0, "gross_error_sigma", "> 0", gross_error_sigma);
   check(window_clip_sigma > 0.0, "window_clip_sigma", "> 0", window_clip_sigma);
   check(noise_adaptation_time_s >= 0.0, "noise_adaptation_time_s", ">= 0", noise_adaptation_time_s);
   check(noise_scale_cap >= 1.0, "noise_scale_cap", ">= 1", noise_scale_cap);
@@ -425,8 +426,9 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   score.windowed_nis = 0.0;
   for (double value : nis_ring_) score.windowed_nis += value;  // summed afresh: no drift from running sums
   score.cusum = *std::max_element(cusum_.begin(), cusum_.end());
-  score.score = std::max(score.windowed_nis / options_.thresholds.windowed_nis,
-                         score.cusum / options_.thresholds.cusum);
+  score.score = std::max({score.windowed_nis / options_.thresholds.windowed_nis,
+                          score.cusum / options_.thresholds.cusum,
+                          score.nis / (options_.gross_error_sigma * options_.gross_error_sigma)});
   score.alarm = score.score > 1.0;
   // R learnt slowly from the bounded NIS (a stochastic approximation holding its mean at the clipped
   // chi-square's), frozen while a CUSUM is half-way up or the window alarms: a drift builds a

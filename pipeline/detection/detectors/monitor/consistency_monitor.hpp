@@ -79,6 +79,10 @@ struct MonitorOptions {
   /// Each whitened component enters the window as min(z^2, this^2): a t4 tail then adds less than a
   /// Gaussian one (docs/noise-models.md), and the window's null stays known (clipped chi-square(1)).
   double window_clip_sigma = 2.5;
+  /// A gross error: one fix whose innovation is longer than this (Mahalanobis) alarms on its own, as
+  /// the unclipped window did (a replay's or a freeze's first fix is hundreds of sigmas off). Gaussian
+  /// fixes reach 10 sigma with probability e^-50: the designed rate is untouched.
+  double gross_error_sigma = 10.0;
   // The GNSS noise R learnt from the innovations, slowly and within caps, so that a car with a
   // noisier receiver than the training car's settles, while a spoofer cannot buy noise by spoofing:
   // a scale on the fitted R's sigma, never below 1 nor above noise_scale_cap, with a time constant
@@ -123,7 +127,7 @@ struct MonitorScore {
   double windowed_nis = 0.0;       ///< sum of nis over the last nis_window_fixes evaluated fixes
   double cusum = 0.0;              ///< the largest of the four one-sided CUSUMs
   double noise_scale = 1.0;        ///< the learnt scale on the fitted GNSS white sigma (>= 1)
-  double score = 0.0;              ///< max(windowed_nis / its threshold, cusum / its threshold)
+  double score = 0.0;  ///< max(windowed_nis / its threshold, cusum / its threshold, nis / gross_error_sigma^2)
   bool alarm = false;              ///< score > 1
 };
 

@@ -15,7 +15,6 @@ constexpr double kMetresPerDegreeLatitude = 111320.0;
 // spoofer taking over later can neither choose it nor, by leaving it, change it.
 constexpr Eigen::Index kGridFixes = 100;
 constexpr int kMinimumGridFixes = 20;
-constexpr int kMostHeldFixesSkipped = 2;  // a longer hold is checked: a frozen fake is not a receiver
 constexpr double kStandstillSpeedMps = 0.3;  // as NoiseModel's: below it a held fix is the car standing
 
 bool on_grid(const Eigen::VectorXd& degrees, double step_deg) {
@@ -69,7 +68,6 @@ DriveNoise measure_drive_noise(const DetectorInput& input) {
 
 MonitorOptions options_for_drive(MonitorOptions options, const DriveNoise& drive) {
   options.noise.position_white_m = std::hypot(options.noise.position_white_m, drive.quantisation_sigma_m);
-  options.held_fixes_skipped = std::min(drive.held_fix_run, kMostHeldFixesSkipped);
   const MonitorThresholds& designed = options.thresholds;
   if (designed.designed_per_hour > 0.0 && designed.designed_fix_rate_hz > 0.0 && drive.fix_rate_hz > 0.0 &&
       std::abs(drive.fix_rate_hz / designed.designed_fix_rate_hz - 1.0) > 0.1) {

@@ -17,7 +17,9 @@ struct DriveNoise {
   double fix_interval_s = 0.0;          ///< median step: 0.1 s for 10 Hz, 0.2 s for 5 Hz
   double fix_rate_hz = 0.0;             ///< fixes per second of those steps, dropped epochs included
   double dropped_epoch_fraction = 0.0;  ///< steps longer than 1.5 x the median
-  int held_fix_run = 0;  ///< longest run of fixes repeating the previous one while CAN says moving
+  /// Longest run of fixes repeating the previous one while CAN says moving. Read, not applied: skipping
+  /// held epochs (MonitorOptions::held_fixes_skipped) delayed a freeze's first alarm by their count.
+  int held_fix_run = 0;
 };
 
 /// The grid (1e-6 or 1e-7 deg) on which the drive's first 100 latitudes and longitudes all lie, and
@@ -25,7 +27,7 @@ struct DriveNoise {
 DriveNoise measure_drive_noise(const DetectorInput& input);
 
 /// The monitor's options for this drive: the quantisation variance added to the white GNSS noise;
-/// held epochs skipped up to the drive's own run (at most 2); and, for designed thresholds
+/// and, for designed thresholds
 /// (MonitorThresholds::designed_per_hour > 0) on a drive whose fix rate differs from the design's
 /// by more than 10 %, the window scaled to the same seconds and both thresholds re-derived at the
 /// drive's rate, so the designed rate is per hour whatever the receiver's rate.
