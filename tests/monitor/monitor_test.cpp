@@ -617,5 +617,52 @@ TEST(DriveNoise, AFiveHertzReceiverGetsAWindowOfTheSameSecondsAndThresholdsAtIts
   EXPECT_EQ(for_ten.thresholds.cusum, options.thresholds.cusum);
 }
 
+/// Straight north at 8 m/s, 2 m/s^2 up to 14 m/s at 60 s and down again at 100 s; CAN reads the
+/// speed `can_delay_s` late; fixes at 10 Hz with 1 cm white noise.
+DetectorInput accelerating_drive(double can_delay_s) {
+  const auto speed = [](double t) {
+    return 8.0 + std::clamp(2.0 * (t - 60.0), 0.0, 6.0) - std::clamp(2.0 * (t - 100.0), 0.0, 6.0);
+  };
+  std::mt19937_64 engine(81);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const EnuFrame frame(Geodetic{{37.4, -122.1}, 0.0});
+  constexpr Eigen::Index kFixes = 1400;
+  DetectorInput in;
+  for (Eigen::VectorXd* v : {&in.t_boot_s, &in.dt_s, &in.lat_deg, &in.lon_deg, &in.can_speed_mps,
+                             &in.gyro_down_radps, &in.steering_deg})
+    v->setZero(kFixes);
+  in.gap.assign(static_cast<std::size_t>(kFixes), 0);
+  double north = 0.0;
+  for (Eigen::Index i = 0; i < kFixes; ++i) {
+    const double t = 0.1 * static_cast<double>(i);
+    const Geodetic fix = frame.geodetic_from_enu({0.01 * normal(engine), north + 0.01 * normal(engine), 0.0});
+    in.t_boot_s[i] = t, in.dt_s[i] = i + 1 < kFixes ? 0.1 : NAN;
+    in.lat_deg[i] = fix.lat_deg, in.lon_deg[i] = fix.lon_deg;
+    in.can_speed_mps[i] = speed(t - can_delay_s);
+    for (int k = 0; k < 100; ++k) north += 0.001 * speed(t + 0.001 * (k + 0.5));
+  }
+  in.gnss_step_m = gnss_step_distances_m(in.lat_deg, in.lon_deg);
+  return in;
+}
+
+TEST(ConsistencyMonitor, ACanSpeedThatLagsInHardAccelerationIsNoAlarmWithTheDelaysVariation) {
+  // 0.15 s late: unobservable at constant speed, 0.3 m/s off while the car accelerates at 2 m/s^2.
+  testing::SimulatedDriveOptions drive;
+  MonitorOptions options = matched_options(drive);
+  options.gyro_wobble_candidates_radps.clear();
+  options.gyro_scale_error_candidates.clear();
+  options.can_latency_prior_sigma_s = 0.02;  // a training car whose CAN was on time
+  const DetectorInput input = accelerating_drive(0.15);
+  MonitorOptions constant = options;
+  constant.can_latency_variation_s = 0.0;
+  options.can_latency_variation_s = 0.1;
+  const int without = alarm_events(run_monitor_detector(input, constant, {}).alarm);
+  const int with = alarm_events(run_monitor_detector(input, options, {}).alarm);
+  RecordProperty("events_without", without);
+  RecordProperty("events_with", with);
+  EXPECT_GE(without, 1);
+  EXPECT_EQ(with, 0);
+}
+
 }  // namespace
 }  // namespace gnssguard
