@@ -75,6 +75,7 @@ void fit_monitor_spec(DetectorSpec& spec, const CleanDrives& drives, const Detec
 MotionOptions fit_motion_model(const CleanDrives& drives, const DetectOptions& options) {
   MotionOptions motion;
   motion.window_s = options.residuals.window_s;
+  motion.heading_source = options.residuals.heading_source;
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     const FixRange& train = drives.ranges[s][kSplitTrain];
     if (train.empty()) continue;

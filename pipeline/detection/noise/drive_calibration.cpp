@@ -218,7 +218,7 @@ DriveCalibration calibrate_on_segments(const std::vector<DetectorInput>& earlier
     drive.motion.speed_scale = fit_speed_scale(corrected.back(), 0, last);
   } catch (const DataError&) {
   }
-  if (latest.has_gyro() && training.use_gyro) {
+  if (latest.has_gyro() && training.heading_source == HeadingSource::gyro) {
     try {
       drive.motion.gyro_bias_radps = estimate_gyro_bias_radps(corrected.back(), drive.motion, 0, last);
     } catch (const DataError&) {

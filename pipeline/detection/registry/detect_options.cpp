@@ -174,6 +174,7 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
       rule_at(section, "motion_threshold_rule", thresholds.motion_threshold_rule);
   residuals.window_s = section.number("window_s", residuals.window_s);
   residuals.gap_policy = choice(section, "gap_policy", residuals.gap_policy, kGapPolicyNames);
+  residuals.heading_source = choice(section, "heading_source", residuals.heading_source, kHeadingSourceNames);
   if (section.has("false_alarms_per_hour")) {
     thresholds.false_alarms_per_hour = section.number("false_alarms_per_hour", 1.0);
     // A designed rate replaces these rules: both at once would leave the reader guessing which set a

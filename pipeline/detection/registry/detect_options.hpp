@@ -12,6 +12,7 @@
 
 #include "core/manifest.hpp"
 #include "detection/registry/detector_registry.hpp"
+#include "detection/signals/motion_residuals.hpp"
 #include "detection/signals/step_residuals.hpp"
 #include "detection/thresholds/threshold_rule.hpp"
 #include "detection/tracks/external_trace.hpp"
@@ -42,6 +43,10 @@ struct ResidualOptions {
   /// manifest sets it, run_detect derives it from the model's features (gap_policy_for_model.hpp).
   GapPolicy gap_policy = GapPolicy::scale_prediction;
   std::string gap_policy_key;  ///< the manifest key that set gap_policy; empty: derived from the model
+  /// heading_source: where the displacement, heading and monitor detectors take their heading rate
+  /// from: "gyro" (the steering model on a drive without one, as before), "steering", or "fused"
+  /// (every source the drive has, detection/heading/heading_fusion.hpp).
+  HeadingSource heading_source = HeadingSource::gyro;
 
   void validate(const std::string& manifest_file) const;
 };

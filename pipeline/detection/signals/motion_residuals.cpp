@@ -103,7 +103,9 @@ Eigen::Vector2d dead_reckoned_en(const DetectorInput& input, const Timeline& lin
 }  // namespace
 
 Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptions& options) {
-  if (options.use_gyro && input.has_gyro()) {
+  if (options.heading_source == HeadingSource::fused)
+    return fuse_heading_rate(input, options.heading_fusion, options.speed_scale).rate_radps;
+  if (options.heading_source == HeadingSource::gyro && input.has_gyro()) {
     return (input.gyro_down_radps.array() - options.gyro_bias_radps).matrix();
   }
   const SteeringModel& model = options.steering;
@@ -174,7 +176,7 @@ double estimate_gyro_bias_radps(const DetectorInput& input, const MotionOptions&
   if (!input.has_gyro()) throw DataError("", "gyro_down_radps", "no gyro to estimate a bias for");
   MotionOptions unbiased = options;
   unbiased.gyro_bias_radps = 0.0;
-  unbiased.use_gyro = true;
+  unbiased.heading_source = HeadingSource::gyro;
   const Timeline line = make_timeline(input, unbiased);
   // Least-squares slope of (integrated gyro - unwrapped GNSS course) against time: the bias. A
   // slope uses every course on the stretch, not just its two noisy ends.

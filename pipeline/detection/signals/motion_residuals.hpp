@@ -4,10 +4,16 @@
 // integrated yaw. A spoofer that keeps the true step length (which the paper's step-distance detector cannot
 // see) must still turn the track, and the gyro says it did not. Yaw rate: IMU down-axis gyro (clockwise
 // heading rate on comma2k19, checked on the real segment), or a kinematic bicycle model from the steering
-// angle (Rajamani, "Vehicle Dynamics and Control", 2012, section 2.2) when there is no gyro.
+// angle (Rajamani, "Vehicle Dynamics and Control", 2012, section 2.2) when there is no gyro, or every
+// source fused (detection/heading/heading_fusion.hpp).
 #pragma once
 
+#include <array>
+#include <string_view>
+#include <utility>
+
 #include "core/vehicle_geometry.hpp"
+#include "detection/heading/heading_fusion.hpp"
 #include "detection/signals/detector_io.hpp"
 #include "detection/signals/noise_model.hpp"
 
@@ -22,18 +28,26 @@ struct SteeringModel {
   double gain = 1.0;        ///< fitted correction (tyre slip, understeer); 1 = pure kinematics
 };
 
+/// Where the heading rate comes from: the gyro (the steering model where the drive has none), the
+/// steering model, or every source the drive has fused (gyro, steering, rear wheel speeds).
+enum class HeadingSource { gyro, steering, fused };
+inline constexpr std::array<std::pair<std::string_view, HeadingSource>, 3> kHeadingSourceNames{
+    {{"gyro", HeadingSource::gyro}, {"steering", HeadingSource::steering}, {"fused", HeadingSource::fused}}};
+
 struct MotionOptions {
   double window_s = 1.0;           ///< the window over which displacement and course change are compared
   double course_baseline_s = 0.3;  ///< the GNSS course at fix k is the bearing from the fix this long before
   double min_speed_mps = 3.0;      ///< below it the GNSS course is too noisy to use
   double gyro_bias_radps = 0.0;    ///< subtracted from the gyro (estimate_gyro_bias_radps)
   double speed_scale = 1.0;        ///< CAN speed x scale = true speed (fit_speed_scale)
-  bool use_gyro = true;            ///< false, or no gyro in the input: the steering model
-  SteeringModel steering;
+  HeadingSource heading_source = HeadingSource::gyro;
+  SteeringModel steering;           ///< the steering source's model
+  HeadingFusionOptions heading_fusion;  ///< the fused source's filter
   NoiseModel noise;  ///< divides the residuals (fit_noise_model on the training split)
 };
 
-/// Heading rate clockwise from north, rad/s, per fix, from the gyro (minus bias) or the steering model.
+/// Heading rate clockwise from north, rad/s, per fix, from the gyro (minus bias), the steering
+/// model, or the fusion of every source (which estimates the gyro's bias itself).
 Eigen::VectorXd heading_rate_radps(const DetectorInput& input, const MotionOptions& options);
 
 /// GNSS displacement over the window ending at each fix minus the dead-reckoned one, split along

@@ -3,7 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/error.hpp"
 #include "detection/detectors/monitor/drive_monitor.hpp"
@@ -11,14 +13,43 @@
 
 namespace gnssguard {
 
+double typical_fused_sigma_radps(const FusedHeadingRate& fused, const DetectorInput& input,
+                                 double standstill_speed_mps) {
+  std::vector<double> moving;
+  for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
+    if (input.can_speed_mps[i] >= standstill_speed_mps && std::isfinite(fused.sigma_radps[i]))
+      moving.push_back(fused.sigma_radps[i]);
+  }
+  if (moving.empty()) return fused.sigma_radps.size() > 0 ? fused.sigma_radps.maxCoeff() : 0.0;
+  const auto middle = moving.begin() + static_cast<std::ptrdiff_t>(moving.size() / 2);
+  std::nth_element(moving.begin(), middle, moving.end());
+  return *middle;
+}
+
+MonitorOptions options_for_fused_rate(MonitorOptions options, double fused_sigma_radps) {
+  options.initial_gyro_bias_radps = 0.0;  // the fusion took the gyro's bias out
+  options.gyro_wobble_radps = fused_sigma_radps;
+  options.gyro_wobble_candidates_radps = {fused_sigma_radps, 2.0 * fused_sigma_radps, 4.0 * fused_sigma_radps};
+  return options;
+}
+
 std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorOptions& options,
                                       const MotionOptions& motion) {
   input.validate("");
   MotionOptions raw = motion;
   raw.gyro_bias_radps = 0.0;  // the filter's bias state starts at options.initial_gyro_bias_radps
-  const Eigen::VectorXd rate = heading_rate_radps(input, raw);
+  Eigen::VectorXd rate;
+  MonitorOptions drive_options = options;
+  if (motion.heading_source == HeadingSource::fused) {
+    const FusedHeadingRate fused = fuse_heading_rate(input, motion.heading_fusion, motion.speed_scale);
+    rate = fused.rate_radps;
+    drive_options = options_for_fused_rate(
+        options, typical_fused_sigma_radps(fused, input, options.noise.standstill_speed_mps));
+  } else {
+    rate = heading_rate_radps(input, raw);
+  }
   DriveMonitor monitor(
-      options_for_drive(options, measure_drive_noise(input)));  // the receiver's grid, per drive
+      options_for_drive(drive_options, measure_drive_noise(input)));  // the receiver's grid, per drive
   std::vector<MonitorScore> scores;
   scores.reserve(static_cast<std::size_t>(input.fix_count()));
   double t_s = 0.0;

@@ -10,9 +10,21 @@
 
 namespace gnssguard {
 
-/// The monitor's score at every fix of `input`: speed and heading rate (gyro, or the steering
-/// model of `motion` when there is none or motion.use_gyro is false; no bias subtracted, the
-/// filter estimates it) are pushed at each fix's time on the GNSS clock (cumulative dt_s), then the fix.
+/// The median sigma of the fused heading rate over the drive's moving fixes (CAN speed at or above
+/// standstill_speed_mps; every fix's largest sigma if it never moves).
+double typical_fused_sigma_radps(const FusedHeadingRate& fused, const DetectorInput& input,
+                                 double standstill_speed_mps);
+
+/// The monitor's heading-rate noise for a fused rate of this sigma: the fused rate's error is a
+/// correlated wander of about its sigma, so the wobble candidates are 1, 2 and 4 times it (the bank
+/// chooses among them as it does among a phone's), and the gyro bias starts at 0. The sigma comes
+/// from CAN, steering, wheel speeds and gyro only: a spoofer cannot raise it.
+MonitorOptions options_for_fused_rate(MonitorOptions options, double fused_sigma_radps);
+
+/// The monitor's score at every fix of `input`: speed and heading rate (motion.heading_source: the
+/// gyro, or the steering model when there is none or it is "steering", no bias subtracted, the
+/// filter estimates it; or the fused rate, with the noise of options_for_fused_rate) are pushed at
+/// each fix's time on the GNSS clock (cumulative dt_s), then the fix.
 std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorOptions& options,
                                       const MotionOptions& motion);
 
