@@ -54,9 +54,9 @@ inline HeadingDrive heading_drive(const HeadingDriveOptions& o = {}) {
   const auto n = static_cast<Eigen::Index>(std::lround(o.duration_s / kDt)) + 1;
   HeadingDrive d;
   DetectorInput& in = d.input;
-  for (Eigen::VectorXd* v : {&in.t_boot_s, &in.dt_s, &in.lat_deg, &in.lon_deg, &in.can_speed_mps,
-                             &in.gyro_down_radps, &in.steering_deg, &in.wheel_speed_rear_left_mps,
-                             &in.wheel_speed_rear_right_mps, &d.true_rate_radps})
+  for (Eigen::VectorXd* v :
+       {&in.t_boot_s, &in.dt_s, &in.lat_deg, &in.lon_deg, &in.can_speed_mps, &in.gyro_down_radps,
+        &in.steering_deg, &in.wheel_speed_rear_left_mps, &in.wheel_speed_rear_right_mps, &d.true_rate_radps})
     v->setZero(n);
   in.gap.assign(static_cast<std::size_t>(n), 0);
   const double decay = std::exp(-kDt / 1.0);
@@ -70,7 +70,8 @@ inline HeadingDrive heading_drive(const HeadingDriveOptions& o = {}) {
     in.lat_deg[i] = 37.4 + 1e-5 * static_cast<double>(i);
     in.lon_deg[i] = -122.1;
     in.can_speed_mps[i] = v;
-    in.gyro_down_radps[i] = o.gyro_scale * r + o.gyro_bias_radps + wobble + o.gyro_white_radps * normal(engine);
+    in.gyro_down_radps[i] =
+        o.gyro_scale * r + o.gyro_bias_radps + wobble + o.gyro_white_radps * normal(engine);
     wobble = decay * wobble + o.gyro_wobble_radps * std::sqrt(1.0 - decay * decay) * normal(engine);
     // Bicycle model with understeer, inverted: road-wheel angle for the rate; + steering = left.
     const double road_wheel_rad =

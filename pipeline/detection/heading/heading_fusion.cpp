@@ -29,7 +29,8 @@ double square(double v) { return v * v; }
 void HeadingFusionOptions::validate() const {
   require(yaw_acceleration_radps2_per_sqrt_hz > 0, "yaw_acceleration_radps2_per_sqrt_hz", "> 0",
           yaw_acceleration_radps2_per_sqrt_hz);
-  require(initial_yaw_rate_sigma_radps > 0, "initial_yaw_rate_sigma_radps", "> 0", initial_yaw_rate_sigma_radps);
+  require(initial_yaw_rate_sigma_radps > 0, "initial_yaw_rate_sigma_radps", "> 0",
+          initial_yaw_rate_sigma_radps);
   require(standstill_speed_mps >= 0, "standstill_speed_mps", ">= 0", standstill_speed_mps);
   require(standstill_rate_sigma_radps > 0, "standstill_rate_sigma_radps", "> 0", standstill_rate_sigma_radps);
   require(huber_sigmas > 0, "huber_sigmas", "> 0", huber_sigmas);
@@ -102,7 +103,9 @@ S::Matrix heading_prior_covariance(const HeadingFusionOptions& options) {
 }
 
 HeadingFusion::HeadingFusion(HeadingFusionOptions options)
-    : options_(std::move(options)), x_(heading_prior_state(options_)), p_(heading_prior_covariance(options_)) {
+    : options_(std::move(options)),
+      x_(heading_prior_state(options_)),
+      p_(heading_prior_covariance(options_)) {
   options_.validate();
   const auto source = [](double sigma, double low, double high) {
     Source s;
@@ -138,7 +141,8 @@ void update(S::Vector& x, S::Matrix& p, const SourcePrediction& prediction, doub
 
 }  // namespace
 
-HeadingFusion::CrossCheck HeadingFusion::cross_check(const Observation& o, const std::vector<Observation>& all,
+HeadingFusion::CrossCheck HeadingFusion::cross_check(const Observation& o,
+                                                     const std::vector<Observation>& all,
                                                      const Observation* excluded) const {
   S::Vector x = x_;
   S::Matrix p = p_;
@@ -149,8 +153,8 @@ HeadingFusion::CrossCheck HeadingFusion::cross_check(const Observation& o, const
   const SourcePrediction prediction = predict(o, x);
   CrossCheck check;
   check.innovation = prediction.value - o.value;
-  check.variance = prediction.jacobian.dot(p * prediction.jacobian) + o.source->noise_variance +
-                   o.extra_variance;
+  check.variance =
+      prediction.jacobian.dot(p * prediction.jacobian) + o.source->noise_variance + o.extra_variance;
   check.test_ratio = square(check.innovation) / (square(options_.gate_sigmas) * check.variance);
   return check;
 }
@@ -193,8 +197,9 @@ void HeadingFusion::judge(Observation& o, const CrossCheck& check) {
   // The noise moves slowly towards what the cross-checked innovation says (clipped at 3 sigmas: an
   // outlier cannot raise it), within the source's bounds. Against the other sources, the
   // innovation's variance is the source's noise plus what the others leave uncertain.
-  const double target = std::min(square(innovation), 9.0 * variance) - (variance - source.noise_variance);
+  const double clipped = std::min(square(innovation), 9.0 * variance);
   const double rate = std::min(1.0, last_dt_s_ / options_.noise_learning_time_s);
+  const double target = clipped - (variance - source.noise_variance);
   source.noise_variance = std::clamp(source.noise_variance + rate * (target - source.noise_variance),
                                      source.min_variance, source.max_variance);
   status.noise_sigma_radps = std::sqrt(source.noise_variance);
@@ -280,12 +285,15 @@ HeadingEstimate HeadingFusion::push(const HeadingSample& sample) {
   for (const Observation& o : observations) checks.push_back(cross_check(o, observations, nullptr));
   // One broken source fails every cross-check it takes part in: with three or more, the worst
   // failing source is left out of the others' checks (fault exclusion, as RAIM does).
-  const auto failing = std::count_if(checks.begin(), checks.end(), [](const CrossCheck& c) { return c.test_ratio > 1.0; });
+  const auto failing =
+      std::count_if(checks.begin(), checks.end(), [](const CrossCheck& c) { return c.test_ratio > 1.0; });
   if (failing >= 2 && observations.size() >= 3) {
-    const auto worst = static_cast<std::size_t>(
-        std::max_element(checks.begin(), checks.end(),
-                         [](const CrossCheck& a, const CrossCheck& b) { return a.test_ratio < b.test_ratio; }) -
-        checks.begin());
+    const auto worst =
+        static_cast<std::size_t>(std::max_element(checks.begin(), checks.end(),
+                                                  [](const CrossCheck& a, const CrossCheck& b) {
+                                                    return a.test_ratio < b.test_ratio;
+                                                  }) -
+                                 checks.begin());
     for (std::size_t j = 0; j < observations.size(); ++j) {
       if (j != worst) checks[j] = cross_check(observations[j], observations, &observations[worst]);
     }
@@ -313,7 +321,8 @@ FusedHeadingRate fuse_heading_rate(const DetectorInput& input, const HeadingFusi
                                    double speed_scale) {
   const Eigen::Index n = input.fix_count();
   if (input.can_speed_mps.size() != n)
-    throw DataError("", "can_speed_mps", fmt::format("expected {} values, got {}", n, input.can_speed_mps.size()));
+    throw DataError("", "can_speed_mps",
+                    fmt::format("expected {} values, got {}", n, input.can_speed_mps.size()));
   FusedHeadingRate out{Eigen::VectorXd(n), Eigen::VectorXd(n), {}, {}, {}};
   for (auto* v : {&out.gyro, &out.steering, &out.wheel_speed}) v->reserve(static_cast<std::size_t>(n));
   HeadingFusion fusion(options);

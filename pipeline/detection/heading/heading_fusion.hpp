@@ -39,12 +39,13 @@ struct HeadingFusionOptions {
   /// Below this CAN speed the car stands: the rate is 0 within standstill_rate_sigma_radps.
   double standstill_speed_mps = 0.2;
   double standstill_rate_sigma_radps = 0.002;
-  double gate_sigmas = 5.0;   ///< a sample whose innovation exceeds this many sigmas is not fused (EKF2's gate)
+  double gate_sigmas =
+      5.0;  ///< a sample whose innovation exceeds this many sigmas is not fused (EKF2's gate)
   double huber_sigmas = 2.0;  ///< beyond this, an innovation's variance grows with it (Huber weight)
   /// Each source's noise moves towards what its innovations say with this time constant, far
   /// slower than a turn; bounded by the source's min and max.
   double noise_learning_time_s = 60.0;
-  double time_out_s = 2.0;  ///< a source that has failed its gate this long is held out ...
+  double time_out_s = 2.0;   ///< a source that has failed its gate this long is held out ...
   double hold_out_s = 30.0;  ///< ... for this long (a stuck or broken sensor rarely heals sooner)
   GyroSourceOptions gyro;
   SteeringSourceOptions steering;

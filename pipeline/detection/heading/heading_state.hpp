@@ -8,13 +8,13 @@ namespace gnssguard {
 
 struct HeadingState {
   enum Index : int {
-    yaw_rate = 0,        ///< true heading rate, rad/s clockwise from north
-    gyro_bias,           ///< rad/s
-    gyro_scale,          ///< relative: the gyro reads the rate x (1 + it)
-    gyro_wobble,         ///< rad/s, first-order Gauss-Markov
-    steering_offset,     ///< steering-wheel angle that drives straight, deg
-    steering_gain,       ///< relative error of the nominal ratio's gain: rate x (1 + it)
-    understeer_gradient, ///< rad of road-wheel angle per m/s^2 of lateral acceleration
+    yaw_rate = 0,             ///< true heading rate, rad/s clockwise from north
+    gyro_bias,                ///< rad/s
+    gyro_scale,               ///< relative: the gyro reads the rate x (1 + it)
+    gyro_wobble,              ///< rad/s, first-order Gauss-Markov
+    steering_offset,          ///< steering-wheel angle that drives straight, deg
+    steering_gain,            ///< relative error of the nominal ratio's gain: rate x (1 + it)
+    understeer_gradient,      ///< rad of road-wheel angle per m/s^2 of lateral acceleration
     wheel_radius_difference,  ///< (left - right rear rolling radius) / mean, dimensionless
     count
   };

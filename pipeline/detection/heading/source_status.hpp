@@ -14,11 +14,11 @@ struct HeadingSourceStatus {
   double innovation_variance_radps2 = 0.0;  ///< of the innovation, before the heavy-tail weighting
   /// innovation^2 / (gate^2 x innovation variance): above 1 the sample is not fused.
   double test_ratio = 0.0;
-  double weight = 1.0;            ///< the Huber weight its variance was divided by (1: a Gaussian sample)
-  double noise_sigma_radps = 0.0;  ///< the source's white noise as learnt so far on this drive
-  bool fused = false;              ///< this sample updated the filter
+  double weight = 1.0;               ///< the Huber weight its variance was divided by (1: a Gaussian sample)
+  double noise_sigma_radps = 0.0;    ///< the source's white noise as learnt so far on this drive
+  bool fused = false;                ///< this sample updated the filter
   bool innovation_rejected = false;  ///< this sample failed its gate
-  bool timed_out = false;  ///< the source kept failing and is held out of the fusion for a while
+  bool timed_out = false;            ///< the source kept failing and is held out of the fusion for a while
   std::uint32_t fused_count = 0;     ///< samples fused so far on this drive
   std::uint32_t rejected_count = 0;  ///< samples rejected so far (gate or time-out)
   std::uint32_t time_out_count = 0;  ///< times the source was held out

@@ -28,8 +28,9 @@ double typical_fused_sigma_radps(const FusedHeadingRate& fused, const DetectorIn
 
 MonitorOptions options_for_fused_rate(MonitorOptions options, double fused_sigma_radps) {
   options.initial_gyro_bias_radps = 0.0;  // the fusion took the gyro's bias out
-  options.gyro_wobble_radps = fused_sigma_radps;
-  options.gyro_wobble_candidates_radps = {fused_sigma_radps, 2.0 * fused_sigma_radps, 4.0 * fused_sigma_radps};
+  options.gyro_wobble_radps = std::min(options.gyro_wobble_radps, fused_sigma_radps);
+  options.gyro_wobble_candidates_radps.push_back(fused_sigma_radps);
+  std::sort(options.gyro_wobble_candidates_radps.begin(), options.gyro_wobble_candidates_radps.end());
   return options;
 }
 

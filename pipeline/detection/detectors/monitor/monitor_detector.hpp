@@ -16,9 +16,9 @@ double typical_fused_sigma_radps(const FusedHeadingRate& fused, const DetectorIn
                                  double standstill_speed_mps);
 
 /// The monitor's heading-rate noise for a fused rate of this sigma: the fused rate's error is a
-/// correlated wander of about its sigma, so the wobble candidates are 1, 2 and 4 times it (the bank
-/// chooses among them as it does among a phone's), and the gyro bias starts at 0. The sigma comes
-/// from CAN, steering, wheel speeds and gyro only: a spoofer cannot raise it.
+/// correlated wander of about its sigma, so it joins the wobble candidates and the lowest one tried
+/// is at most it (the bank chooses among them as it does for a gyro), and the gyro bias starts at
+/// 0. The sigma comes from CAN, steering, wheel speeds and gyro only: a spoofer cannot raise it.
 MonitorOptions options_for_fused_rate(MonitorOptions options, double fused_sigma_radps);
 
 /// The monitor's score at every fix of `input`: speed and heading rate (motion.heading_source: the

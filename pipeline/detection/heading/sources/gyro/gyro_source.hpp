@@ -9,13 +9,15 @@
 namespace gnssguard {
 
 struct GyroSourceOptions {
-  double bias_prior_sigma_radps = 0.01;   ///< a phone's bias is about 0.1 deg/s; cars differ
+  double bias_prior_sigma_radps = 0.01;  ///< a phone's bias is about 0.1 deg/s; cars differ
   double bias_walk_radps_per_sqrt_s = 2e-5;
-  double scale_prior_sigma = 0.15;        ///< phones show 10-20 % apparent scale error
-  double scale_walk_per_sqrt_s = 2e-3;    ///< a phone moving in its mount
-  double wobble_radps = 0.045;            ///< a phone's wobble; a car's IMU has far less, learnt below it
+  double scale_prior_sigma = 0.15;      ///< phones show 10-20 % apparent scale error
+  double scale_walk_per_sqrt_s = 2e-3;  ///< a phone moving in its mount
+  /// A phone's wobble; a car's IMU has far less (set it so there: the cross-checks cannot tell the
+  /// wobble's level from the white noise, which is what they learn).
+  double wobble_radps = 0.045;
   double wobble_correlation_s = 1.0;
-  /// White noise per sample, learnt per drive from the innovations between these bounds.
+  /// White noise per sample, learnt per drive from the cross-checks between these bounds.
   double noise_sigma_radps = 0.005;
   double min_noise_sigma_radps = 0.001;
   double max_noise_sigma_radps = 0.05;

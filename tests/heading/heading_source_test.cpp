@@ -1,0 +1,60 @@
+// The heading source as the detectors choose it: [detect] heading_source, MotionOptions and the
+// monitor's options for a fused rate.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/manifest.hpp"
+#include "detection/detectors/monitor/monitor_detector.hpp"
+#include "detection/registry/detect_options.hpp"
+#include "detection/signals/motion_residuals.hpp"
+#include "heading/heading_drive.hpp"
+
+namespace gnssguard {
+namespace {
+
+TEST(HeadingSource, FusedIsTheFusionsRateAndGyroStaysTheGyroMinusItsBias) {
+  const auto drive = testing::heading_drive({.duration_s = 30.0});
+  MotionOptions motion;
+  motion.gyro_bias_radps = 0.01;
+  const Eigen::VectorXd gyro = heading_rate_radps(drive.input, motion);
+  EXPECT_EQ(gyro, (drive.input.gyro_down_radps.array() - 0.01).matrix());
+  motion.heading_source = HeadingSource::fused;
+  EXPECT_EQ(heading_rate_radps(drive.input, motion),
+            fuse_heading_rate(drive.input, motion.heading_fusion, motion.speed_scale).rate_radps);
+}
+
+TEST(HeadingSource, DetectReadsItOnceAndNamesTheChoicesOfABadOne) {
+  EXPECT_EQ(DetectOptions::from_manifest(Manifest::parse("[detect]\n", "m.toml").section("detect"))
+                .residuals.heading_source,
+            HeadingSource::gyro);
+  const Manifest fused = Manifest::parse("[detect]\nheading_source = \"fused\"\n", "m.toml");
+  EXPECT_EQ(DetectOptions::from_manifest(fused.section("detect")).residuals.heading_source,
+            HeadingSource::fused);
+  const Manifest bad = Manifest::parse("[detect]\nheading_source = \"compass\"\n", "m.toml");
+  try {
+    DetectOptions::from_manifest(bad.section("detect"));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.dataset()).find("detect.heading_source"), std::string::npos);
+    EXPECT_NE(error.reason().find("fused"), std::string::npos) << error.reason();
+  }
+}
+
+TEST(HeadingSource, TheMonitorTriesTheFusedSigmaAndStartsWithoutABias) {
+  MonitorOptions options;
+  options.initial_gyro_bias_radps = 0.02;
+  const MonitorOptions fused = options_for_fused_rate(options, 0.004);
+  EXPECT_EQ(fused.initial_gyro_bias_radps, 0.0);
+  EXPECT_LE(fused.gyro_wobble_radps, 0.004);
+  EXPECT_NE(
+      std::find(fused.gyro_wobble_candidates_radps.begin(), fused.gyro_wobble_candidates_radps.end(), 0.004),
+      fused.gyro_wobble_candidates_radps.end());
+  EXPECT_TRUE(
+      std::is_sorted(fused.gyro_wobble_candidates_radps.begin(), fused.gyro_wobble_candidates_radps.end()));
+}
+
+}  // namespace
+}  // namespace gnssguard
