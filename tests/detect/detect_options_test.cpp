@@ -33,6 +33,7 @@ TEST(DetectOptionsValidate, ABadValueOfEachKeyIsOneConfigErrorNamingTheManifestA
       {"drive_learning_moving_s", "drive_learning_moving_s = 0.5", "0.5 is outside [1, 3600]"},
       {"drive_learning_segments", "drive_learning_segments = 0", "0 is outside [1, 1000]"},
       {"monitor_cusum_drift_k", "monitor_cusum_drift_k = 0.0", "0 is outside [0.05, 5]"},
+      {"monitor_continuity", "monitor_continuity = \"hours\"", "\"hours\""},
       {"roc_points", "roc_points = 1", "1 is outside [2, 10000]"},
       {"equal_false_alarm_per_hour", "equal_false_alarm_per_hour = [0.0, -1.0]",
        "-1 is outside [0, 1000000000]"},
@@ -79,6 +80,16 @@ TEST(DetectOptionsValidate, OptionsSetInCodeAreCheckedUnderTheirManifestKey) {
       EXPECT_EQ(error.dataset(), "detect." + key);
     }
   }
+}
+
+TEST(DetectOptions, MonitorContinuityIsPerSegmentUnlessTheManifestSaysRoute) {
+  const auto read = [](const std::string& lines) {
+    return DetectOptions::from_manifest(Manifest::parse("[detect]\n" + lines, "m.toml").section("detect"))
+        .monitor.monitor_continuity;
+  };
+  EXPECT_EQ(read(""), MonitorContinuity::segment);
+  EXPECT_EQ(read("monitor_continuity = \"route\"\n"), MonitorContinuity::route);
+  EXPECT_EQ(read("monitor_continuity = \"segment\"\n"), MonitorContinuity::segment);
 }
 
 }  // namespace

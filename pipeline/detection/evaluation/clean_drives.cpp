@@ -13,6 +13,7 @@
 #include "detection/detectors/monitor/monitor_fit.hpp"
 #include "detection/noise/noise_fit.hpp"
 #include "detection/registry/detect_options.hpp"
+#include "detection/signals/drive_concatenation.hpp"
 #include "detection/thresholds/car_tail.hpp"
 #include "detection/thresholds/designed_threshold.hpp"
 #include "detection/thresholds/monitor_thresholds.hpp"
@@ -129,6 +130,10 @@ CleanDrives make_clean_drives(const TrainedModel& trained, std::vector<AlignedSe
                                            drives.segments[s].lon_deg, drives.predicted[s]);
   }
   drives.motion = fit_motion_model(drives, options);
+  if (options.monitor.monitor_continuity == MonitorContinuity::route) {
+    for (std::size_t split = 0; split < 3; ++split)
+      drives.monitor_runs.push_back(route_runs(drives.segments, drives.ranges, split));
+  }
   drives.route_calibration_of.assign(drives.segments.size(), -1);
   if (options.learning.noise_learning == NoiseLearning::drive) {
     // Segments are sorted by route, then number: a segment after others of its own route learns on
@@ -193,6 +198,13 @@ namespace {
 template <typename Visit>
 void for_each_run_on_split(const DetectorSpec& spec, const CleanDrives& drives, const DetectOptions& options,
                            std::size_t split, Visit visit) {
+  if (runs_through_routes(spec, options)) {
+    for (const std::vector<std::size_t>& run : drives.monitor_runs[split].runs) {
+      const std::vector<DetectorOutput> outputs = run_through_route(spec, drives, run, options);
+      for (std::size_t k = 0; k < run.size(); ++k) visit(run[k], drives.ranges[run[k]][split], outputs[k]);
+    }
+    return;
+  }
   for (std::size_t s = 0; s < drives.segments.size(); ++s) {
     const FixRange& range = drives.ranges[s][split];
     if (range.empty()) continue;
@@ -305,15 +317,89 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
   }
 }
 
-DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment,
-                              const DetectorInput& input, const DetectOptions& options) {
-  DetectorOutput output =
-      run_detector(spec, input, options, drives.motion, drives.gamma_term_m, drives.learnt_before(segment));
+namespace {
+
+/// `output` with its scores divided by segment `segment`'s score scale (the car tail's).
+DetectorOutput scaled_for_segment(const DetectorSpec& spec, std::size_t segment, DetectorOutput output) {
   if (segment < spec.score_scale_of_segment.size() && spec.score_scale_of_segment[segment] != 1.0) {
     output.score /= spec.score_scale_of_segment[segment];
     output.alarm = alarms_above(output.score, spec.threshold);
   }
   return output;
+}
+
+/// Fixes [at, at + count) of `all`, a run over several segments, as one segment's output.
+DetectorOutput cut_out(const DetectorOutput& all, Eigen::Index at, Eigen::Index count) {
+  DetectorOutput part;
+  part.residual = all.residual.segment(at, count);
+  part.score = all.score.segment(at, count);
+  part.alarm.assign(all.alarm.begin() + at, all.alarm.begin() + at + count);
+  part.threshold = all.threshold;
+  part.first_scored_fix = std::clamp<Eigen::Index>(all.first_scored_fix - at, 0, count);
+  return part;
+}
+
+/// The detector through `parts` as one drive, cut back into one output per part.
+std::vector<DetectorOutput> run_through(const DetectorSpec& spec, const CleanDrives& drives,
+                                        const std::vector<std::size_t>& segments,
+                                        const std::vector<DetectorInput>& parts,
+                                        const DetectOptions& options) {
+  // Each boundary's step on the GNSS clock, as dt_s within a segment: the boot clock's difference
+  // carries the fixes' logging jitter (about 10 ms, 0.15 m along the track at 15 m/s, several
+  // sigmas of the monitor's along-track innovation), which alarmed at most boundaries.
+  std::vector<double> boundary_dt_s;
+  for (std::size_t k = 1; k < segments.size(); ++k) {
+    const AlignedSegment& before = drives.segments[segments[k - 1]];
+    boundary_dt_s.push_back(drives.segments[segments[k]].t_utc_s[0] - before.t_utc_s[before.fix_count() - 1]);
+  }
+  const DetectorInput all = concatenate_drive(parts, boundary_dt_s, drives.segments[segments.front()].source);
+  // No learnt_before: a detector that runs through routes learns from the route itself.
+  const DetectorOutput output = run_detector(spec, all, options, drives.motion, drives.gamma_term_m);
+  std::vector<DetectorOutput> outputs;
+  Eigen::Index at = 0;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    outputs.push_back(scaled_for_segment(spec, segments[k], cut_out(output, at, parts[k].fix_count())));
+    at += parts[k].fix_count();
+  }
+  return outputs;
+}
+
+}  // namespace
+
+DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment,
+                              const DetectorInput& input, const DetectOptions& options) {
+  return scaled_for_segment(
+      spec, segment,
+      run_detector(spec, input, options, drives.motion, drives.gamma_term_m, drives.learnt_before(segment)));
+}
+
+bool runs_through_routes(const DetectorSpec& spec, const DetectOptions& options) {
+  return options.monitor.monitor_continuity == MonitorContinuity::route && spec.row->name == "monitor";
+}
+
+std::vector<DetectorOutput> run_through_route(const DetectorSpec& spec, const CleanDrives& drives,
+                                              const std::vector<std::size_t>& run,
+                                              const DetectOptions& options) {
+  std::vector<DetectorInput> parts;
+  for (const std::size_t s : run) parts.push_back(drives.inputs[s]);
+  return run_through(spec, drives, run, parts, options);
+}
+
+DetectorOutput run_on_attacked_segment(const DetectorSpec& spec, const CleanDrives& drives,
+                                       std::size_t segment, const DetectorInput& input,
+                                       const DetectOptions& options) {
+  const int r = runs_through_routes(spec, options) ? drives.monitor_runs[kSplitTest].run_of(segment) : -1;
+  if (r < 0) return run_on_segment(spec, drives, segment, input, options);
+  const std::vector<std::size_t>& run = drives.monitor_runs[kSplitTest].runs[static_cast<std::size_t>(r)];
+  std::vector<std::size_t> warmed;
+  std::vector<DetectorInput> parts;
+  for (std::size_t k = 0; run[k] != segment; ++k) {
+    warmed.push_back(run[k]);
+    parts.push_back(drives.inputs[run[k]]);
+  }
+  warmed.push_back(segment);
+  parts.push_back(input);
+  return std::move(run_through(spec, drives, warmed, parts, options).back());
 }
 
 CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives,

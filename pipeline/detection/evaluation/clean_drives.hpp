@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "detection/evaluation/fix_range.hpp"
 #include "detection/evaluation/metrics.hpp"
+#include "detection/evaluation/route_runs.hpp"
 #include "detection/noise/drive_calibration.hpp"
 #include "detection/registry/detector_spec.hpp"
 #include "detection/thresholds/car_tail.hpp"  // route_of
@@ -19,13 +21,6 @@
 namespace gnssguard {
 
 struct DetectOptions;
-
-/// Fixes [begin, end) of one split in one segment; empty when the split has none there.
-struct FixRange {
-  Eigen::Index begin = -1;
-  Eigen::Index end = -1;  ///< one past the last
-  bool empty() const { return begin < 0 || end <= begin; }
-};
 
 /// Everything the detectors need about the clean drives: predictions, detector inputs, the split
 /// ranges and the motion-model constants, and gamma's prediction-error term.
@@ -41,6 +36,9 @@ struct CleanDrives {
   /// (which learns on its own first fixes, clean or spoofed) and without per-drive learning.
   std::vector<DriveCalibration> route_calibrations;
   std::vector<int> route_calibration_of;
+  /// With [detect] monitor_continuity = "route": the monitor's runs through the routes, per split
+  /// (route_runs.hpp); empty otherwise.
+  std::vector<RouteRuns> monitor_runs;
   /// What segment `s`'s drive learnt before it began; nullptr when it learns on its own fixes.
   const DriveCalibration* learnt_before(std::size_t s) const;
 };
@@ -79,6 +77,23 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
 /// what its drive learnt before it, and its scores divided by DetectorSpec::score_scale_of_segment.
 DetectorOutput run_on_segment(const DetectorSpec& spec, const CleanDrives& drives, std::size_t segment,
                               const DetectorInput& input, const DetectOptions& options);
+
+/// Whether `spec` runs through routes rather than segments: the monitor with monitor_continuity = "route".
+bool runs_through_routes(const DetectorSpec& spec, const DetectOptions& options);
+
+/// One detector through the clean segments `run` (one route's, in time order) as one drive, its
+/// output cut back into one per segment, each scaled as run_on_segment scales it; the learning
+/// stretch (first_scored_fix) is then the first segment's only.
+std::vector<DetectorOutput> run_through_route(const DetectorSpec& spec, const CleanDrives& drives,
+                                              const std::vector<std::size_t>& run,
+                                              const DetectOptions& options);
+
+/// run_on_segment for an attacked segment `segment` (`input`: its spoofed fixes). A detector that
+/// runs through routes is warmed on the clean test segments of its run before this one, so that the
+/// attack meets the monitor as the car has it in mid-drive; without such segments, run_on_segment.
+DetectorOutput run_on_attacked_segment(const DetectorSpec& spec, const CleanDrives& drives,
+                                       std::size_t segment, const DetectorInput& input,
+                                       const DetectOptions& options);
 
 CleanTestRun run_on_clean_test(const DetectorSpec& spec, const CleanDrives& drives,
                                const DetectOptions& options);

@@ -14,6 +14,7 @@
 #include "detection/evaluation/false_alarm_console.hpp"
 #include "detection/evaluation/gap_policy_for_model.hpp"
 #include "detection/evaluation/onset_summary.hpp"
+#include "detection/evaluation/route_runs.hpp"
 #include "schema/detect_file.hpp"
 #include "schema/evaluate_file.hpp"
 #include "schema/model_file.hpp"
@@ -93,6 +94,11 @@ void run_detect(const DetectInputs& inputs, const std::filesystem::path& output,
       gap_policy_for_model(options.residuals.gap_policy, trained.feature_names, source);
   DetectionInputs detection_inputs =
       read_detection_inputs(inputs, std::move(trained), resolved, manifest_file);
+  if (resolved.monitor.monitor_continuity == MonitorContinuity::route) {
+    const std::vector<AlignedSegment>& segments = detection_inputs.segments;
+    std::cout << route_runs_line(
+        route_runs(segments, split_ranges(detection_inputs.labels, segments.size()), kSplitTest), segments);
+  }
   // The computation knows no file: a setting it rejects is the manifest's, anything else is about
   // the clean drives of align.h5 it calibrates and scores on.
   const DetectResult result = naming_file(inputs.align.string(), [&] {

@@ -28,7 +28,7 @@ void score_scenarios(std::vector<ScenarioRun>& runs, const std::vector<DetectorS
     run.gnss_step_m = input.gnss_step_m;
     run.control = is_no_attack_control(run.track, segment);
     for (const DetectorSpec& spec : specs) {
-      run.outputs.push_back(run_on_segment(spec, drives, run.segment, input, options));
+      run.outputs.push_back(run_on_attacked_segment(spec, drives, run.segment, input, options));
       run.detections.push_back(score_attack(segment.t_boot_s, segment.lat_deg, segment.lon_deg, run.track,
                                             run.outputs.back().alarm));
     }

@@ -205,6 +205,8 @@ DetectOptions DetectOptions::from_manifest(ManifestSection section) {
   }
   options.monitor.monitor_cusum_drift_k =
       section.number("monitor_cusum_drift_k", options.monitor.monitor_cusum_drift_k);
+  options.monitor.monitor_continuity =
+      choice(section, "monitor_continuity", options.monitor.monitor_continuity, kMonitorContinuityNames);
   if (section.has("gap_policy")) residuals.gap_policy_key = section.key_name("gap_policy");
   evaluation.roc_points =
       static_cast<int>(section.integer("roc_points", evaluation.roc_points, kIntMin, kIntMax));

@@ -23,6 +23,11 @@ enum class NoiseLearning { training, drive };
 inline constexpr std::array<std::pair<std::string_view, NoiseLearning>, 2> kNoiseLearningNames{
     {{"training", NoiseLearning::training}, {"drive", NoiseLearning::drive}}};
 
+/// [detect] monitor_continuity: one monitor per segment, or one through each route's segments in order.
+enum class MonitorContinuity { segment, route };
+inline constexpr std::array<std::pair<std::string_view, MonitorContinuity>, 2> kMonitorContinuityNames{
+    {{"segment", MonitorContinuity::segment}, {"route", MonitorContinuity::route}}};
+
 /// [detect] threshold_learning: whether each car's tail rescales its scores.
 enum class ThresholdLearning { none, car };
 inline constexpr std::array<std::pair<std::string_view, ThresholdLearning>, 2> kThresholdLearningNames{
@@ -95,6 +100,9 @@ struct NoiseLearningOptions {
 /// What [detect] sets of the consistency monitor; the fit sets the rest (MonitorOptions).
 struct MonitorSettings {
   double monitor_cusum_drift_k = 1.0;  ///< the monitor's CUSUM reference value, sigmas (docs/noise-models.md)
+  /// "segment": a new monitor on every segment; "route": one monitor through a route's segments of
+  /// one split in time order, restarted at a gap or a segment out of order (evaluation/route_runs.hpp).
+  MonitorContinuity monitor_continuity = MonitorContinuity::segment;
 
   void validate(const std::string& manifest_file) const;
 };
