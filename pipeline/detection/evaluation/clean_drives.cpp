@@ -24,6 +24,8 @@ namespace gnssguard {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// 60 s at 10 Hz: about 60 independent samples of a phone's wobble (correlated over 0.5 to 2 s).
+constexpr int kRouteNoiseSelectionFixes = 600;
 
 Eigen::VectorXd predict_segment_steps(const TrainedModel& trained, const AlignedSegment& segment,
                                       const std::string& manifest_file) {
@@ -67,6 +69,12 @@ void fit_monitor_spec(DetectorSpec& spec, const CleanDrives& drives, const Detec
   MonitorOptions base;
   base.cusum_drift_k = options.monitor.monitor_cusum_drift_k;
   spec.monitor = fit_monitor(training, drives.motion, base).options;
+  if (options.monitor.monitor_continuity == MonitorContinuity::route) {
+    // Prototype for the integrator (DriveMonitor's choice belongs to the filter): through a route
+    // the heading-noise choice made once decides hours, not a minute, so it is made on 60 s of
+    // moving updates instead of 15 s; the noisiest candidate scores meanwhile, once per route.
+    spec.monitor.noise_selection_fixes = kRouteNoiseSelectionFixes;
+  }
   spec.monitor.thresholds = monitor_thresholds_for_rate(
       spec.monitor, options.thresholds.false_alarms_per_hour.value_or(1.0), fix_rate_hz(training));
   spec.threshold = 1.0;
