@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/error.hpp"
@@ -43,17 +44,14 @@ TEST(HeadingSource, DetectReadsItOnceAndNamesTheChoicesOfABadOne) {
   }
 }
 
-TEST(HeadingSource, TheMonitorTriesTheFusedSigmaAndStartsWithoutABias) {
+TEST(HeadingSource, TheMonitorStartsWithoutABiasAndTakesTheFusedSigmaAsCorrelatedNoise) {
   MonitorOptions options;
   options.initial_gyro_bias_radps = 0.02;
-  const MonitorOptions fused = options_for_fused_rate(options, 0.004);
-  EXPECT_EQ(fused.initial_gyro_bias_radps, 0.0);
-  EXPECT_LE(fused.gyro_wobble_radps, 0.004);
-  EXPECT_NE(
-      std::find(fused.gyro_wobble_candidates_radps.begin(), fused.gyro_wobble_candidates_radps.end(), 0.004),
-      fused.gyro_wobble_candidates_radps.end());
-  EXPECT_TRUE(
-      std::is_sorted(fused.gyro_wobble_candidates_radps.begin(), fused.gyro_wobble_candidates_radps.end()));
+  EXPECT_EQ(options_for_fused_rate(options).initial_gyro_bias_radps, 0.0);
+  // Per sample (sigma x spacing)^2 summed over 1 s of 10 Hz samples is 2 x 0.3 s x sigma^2.
+  const double sample_sigma = fused_rate_sample_sigma_radps(0.004, 0.1, 0.3);
+  EXPECT_NEAR(10.0 * std::pow(sample_sigma * 0.1, 2), 2.0 * 0.3 * 0.004 * 0.004, 1e-15);
+  EXPECT_EQ(fused_rate_sample_sigma_radps(0.004, 0.0, 0.3), 0.0);
 }
 
 }  // namespace

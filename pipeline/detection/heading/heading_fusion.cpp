@@ -38,6 +38,7 @@ void HeadingFusionOptions::validate() const {
   require(noise_learning_time_s > 0, "noise_learning_time_s", "> 0", noise_learning_time_s);
   require(time_out_s > 0, "time_out_s", "> 0", time_out_s);
   require(hold_out_s >= 0, "hold_out_s", ">= 0", hold_out_s);
+  require(rate_error_correlation_s > 0, "rate_error_correlation_s", "> 0", rate_error_correlation_s);
   require(gyro.wobble_correlation_s > 0, "gyro.wobble_correlation_s", "> 0", gyro.wobble_correlation_s);
   require(gyro.wobble_radps >= 0, "gyro.wobble_radps", ">= 0", gyro.wobble_radps);
   require(steering.steering_ratio > 0, "steering.steering_ratio", "> 0", steering.steering_ratio);

@@ -47,6 +47,11 @@ struct HeadingFusionOptions {
   double noise_learning_time_s = 60.0;
   double time_out_s = 2.0;   ///< a source that has failed its gate this long is held out ...
   double hold_out_s = 30.0;  ///< ... for this long (a stuck or broken sensor rarely heals sooner)
+  /// How long the fused rate's error stays correlated, s, for a consumer that integrates it (the
+  /// monitor): its heading variance grows by 2 x this x sigma^2 per second. Chosen on the transfer
+  /// car's tuning seed among 0, 0.3 and 1 s (docs/heading-sources.md): 0 alarmed twice the design,
+  /// 1 s twentieth of it and missed more slow drifts.
+  double rate_error_correlation_s = 0.3;
   GyroSourceOptions gyro;
   SteeringSourceOptions steering;
   WheelSpeedSourceOptions wheel_speed;

@@ -3,8 +3,8 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -13,25 +13,13 @@
 
 namespace gnssguard {
 
-double typical_fused_sigma_radps(const FusedHeadingRate& fused, const DetectorInput& input,
-                                 double standstill_speed_mps) {
-  std::vector<double> moving;
-  for (Eigen::Index i = 0; i < input.fix_count(); ++i) {
-    if (input.can_speed_mps[i] >= standstill_speed_mps && std::isfinite(fused.sigma_radps[i]))
-      moving.push_back(fused.sigma_radps[i]);
-  }
-  if (moving.empty()) return fused.sigma_radps.size() > 0 ? fused.sigma_radps.maxCoeff() : 0.0;
-  const auto middle = moving.begin() + static_cast<std::ptrdiff_t>(moving.size() / 2);
-  std::nth_element(moving.begin(), middle, moving.end());
-  return *middle;
+MonitorOptions options_for_fused_rate(MonitorOptions options) {
+  options.initial_gyro_bias_radps = 0.0;  // the fusion took the gyro's bias out
+  return options;
 }
 
-MonitorOptions options_for_fused_rate(MonitorOptions options, double fused_sigma_radps) {
-  options.initial_gyro_bias_radps = 0.0;  // the fusion took the gyro's bias out
-  options.gyro_wobble_radps = std::min(options.gyro_wobble_radps, fused_sigma_radps);
-  options.gyro_wobble_candidates_radps.push_back(fused_sigma_radps);
-  std::sort(options.gyro_wobble_candidates_radps.begin(), options.gyro_wobble_candidates_radps.end());
-  return options;
+double fused_rate_sample_sigma_radps(double sigma_radps, double spacing_s, double error_correlation_s) {
+  return spacing_s > 0.0 ? sigma_radps * std::sqrt(2.0 * error_correlation_s / spacing_s) : 0.0;
 }
 
 std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorOptions& options,
@@ -39,13 +27,13 @@ std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorO
   input.validate("");
   MotionOptions raw = motion;
   raw.gyro_bias_radps = 0.0;  // the filter's bias state starts at options.initial_gyro_bias_radps
-  Eigen::VectorXd rate;
+  Eigen::VectorXd rate, rate_sigma_radps;
   MonitorOptions drive_options = options;
   if (motion.heading_source == HeadingSource::fused) {
-    const FusedHeadingRate fused = fuse_heading_rate(input, motion.heading_fusion, motion.speed_scale);
-    rate = fused.rate_radps;
-    drive_options = options_for_fused_rate(
-        options, typical_fused_sigma_radps(fused, input, options.noise.standstill_speed_mps));
+    FusedHeadingRate fused = fuse_heading_rate(input, motion.heading_fusion, motion.speed_scale);
+    rate = std::move(fused.rate_radps);
+    rate_sigma_radps = std::move(fused.sigma_radps);
+    drive_options = options_for_fused_rate(options);
   } else {
     rate = heading_rate_radps(input, raw);
   }
@@ -62,7 +50,14 @@ std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorO
       t_s += input.dt_s[i - 1];
     }
     monitor.push_speed(t_s, input.can_speed_mps[i]);
-    monitor.push_heading_rate(t_s, rate[i]);
+    if (rate_sigma_radps.size() > 0 && std::isfinite(rate_sigma_radps[i])) {
+      const double spacing_s = i > 0 ? input.dt_s[i - 1] : (input.fix_count() > 1 ? input.dt_s[0] : 0.0);
+      monitor.push_heading_rate(t_s, rate[i],
+                                fused_rate_sample_sigma_radps(rate_sigma_radps[i], spacing_s,
+                                                              motion.heading_fusion.rate_error_correlation_s));
+    } else {
+      monitor.push_heading_rate(t_s, rate[i]);
+    }
     scores.push_back(monitor.push_fix(t_s, input.lat_deg[i], input.lon_deg[i]));
   }
   return scores;

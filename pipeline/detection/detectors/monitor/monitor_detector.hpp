@@ -10,20 +10,19 @@
 
 namespace gnssguard {
 
-/// The median sigma of the fused heading rate over the drive's moving fixes (CAN speed at or above
-/// standstill_speed_mps; every fix's largest sigma if it never moves).
-double typical_fused_sigma_radps(const FusedHeadingRate& fused, const DetectorInput& input,
-                                 double standstill_speed_mps);
+/// The monitor's options for a fused heading rate: its gyro bias starts at 0 (the fusion took the
+/// gyro's bias out); its heading-rate noise comes per sample (fused_rate_sample_sigma_radps).
+MonitorOptions options_for_fused_rate(MonitorOptions options);
 
-/// The monitor's heading-rate noise for a fused rate of this sigma: the fused rate's error is a
-/// correlated wander of about its sigma, so it joins the wobble candidates and the lowest one tried
-/// is at most it (the bank chooses among them as it does for a gyro), and the gyro bias starts at
-/// 0. The sigma comes from CAN, steering, wheel speeds and gyro only: a spoofer cannot raise it.
-MonitorOptions options_for_fused_rate(MonitorOptions options, double fused_sigma_radps);
+/// The per-sample sigma that gives the monitor, which adds (sigma x spacing)^2 of heading variance per
+/// sample, the heading variance a rate error of sigma_radps correlated over error_correlation_s builds
+/// up (2 x correlation x sigma^2 per second). The sigma comes from CAN, steering, wheel speeds and
+/// gyro only: a spoofer cannot raise it.
+double fused_rate_sample_sigma_radps(double sigma_radps, double spacing_s, double error_correlation_s);
 
 /// The monitor's score at every fix of `input`: speed and heading rate (motion.heading_source: the
 /// gyro, or the steering model when there is none or it is "steering", no bias subtracted, the
-/// filter estimates it; or the fused rate, with the noise of options_for_fused_rate) are pushed at
+/// filter estimates it; or the fused rate, each sample with its own sigma) are pushed at
 /// each fix's time on the GNSS clock (cumulative dt_s), then the fix.
 std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorOptions& options,
                                       const MotionOptions& motion);
