@@ -32,7 +32,7 @@ struct SegmentStreams {
   SensorStream can_speed;      ///< speed_mps
   SensorStream can_steering;   ///< steering_deg
   SensorStream accelerometer;  ///< accel_forward_mps2, accel_right_mps2, accel_down_mps2
-  std::optional<SensorStream> gyro;         ///< gyro_forward_radps, gyro_right_radps, gyro_down_radps
+  std::optional<SensorStream> gyro;  ///< gyro_forward_radps, gyro_right_radps, gyro_down_radps
   /// Four wheel speeds, m/s, in WheelSpeedColumn order (comma2k19's, the synthetic tree's and the CSV
   /// reader's): their mean is CAN speed, and in a turn the inner pair is the slower one.
   std::optional<SensorStream> wheel_speed;

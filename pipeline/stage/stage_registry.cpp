@@ -107,7 +107,8 @@ const std::vector<StageRow>& stage_rows() {
            "latency_s);\n"
            "dt_s from utc_timestamp; steps longer than gap_factor x the epoch marked as gaps; fixes "
            "outside the\n"
-           "CAN/IMU span dropped (counted), never extrapolated; the rear wheel speeds, where logged, averaged\n"
+           "CAN/IMU span dropped (counted), never extrapolated; the rear wheel speeds, where logged, "
+           "averaged\n"
            "over the epoch around each fix. Manifest table: [align].",
            check_align_settings, nullptr, run_align_stage),
       does(row("label", {input("align", "align.h5", "align")}, "label.h5"),

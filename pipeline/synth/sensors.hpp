@@ -25,9 +25,9 @@ struct SensorParameters {
   double can_latency_s = 0.0;       ///< CAN messages report the state this long before their time
   std::array<double, 4> wheel_scale = {1.0011, 1.0011, 0.9991, 0.9987};  ///< FL FR RL RR / mean
   double wheel_speed_noise_mps = 0.058;
-  double wheel_speed_quantum_mps = 0.01 / 3.6;  ///< 0.01 km/h; CAN speed is the mean of the four
+  double wheel_speed_quantum_mps = 0.01 / 3.6;   ///< 0.01 km/h; CAN speed is the mean of the four
   double half_track_m = 0.5 * kRearTrackWidthM;  ///< inner/outer wheel difference in turns (assumed)
-  double steering_offset_deg = -0.18;           ///< at the steering wheel; each route draws its own around it
+  double steering_offset_deg = -0.18;  ///< at the steering wheel; each route draws its own around it
   double steering_noise_deg = 0.04;
   double steering_quantum_deg = 0.1;  ///< CAN's resolution (comma's and the BMW's: 0.1 deg)
   double steering_latency_s = 0.0;    ///< steering reports the angle this long before its time, after CAN's

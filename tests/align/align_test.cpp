@@ -59,8 +59,7 @@ TEST(AlignSegment, RearWheelSpeedsAtAFixAreTheirMeanOverTheEpochAroundIt) {
                                         std::pair{kWheelRearRight, &segment.wheel_speed_rear_right_mps}}) {
     // The interpolated speed averaged at 10000 midpoints of [fix - 50 ms, fix + 50 ms] (epoch 0.1 s).
     const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(10000, t_fix - 0.05 + 5e-6, t_fix + 0.05 - 5e-6);
-    const double expected =
-        interpolate_linear_sorted(wheels.t_boot_s, wheels.value.col(column), t).mean();
+    const double expected = interpolate_linear_sorted(wheels.t_boot_s, wheels.value.col(column), t).mean();
     EXPECT_NEAR((*aligned)[fix], expected, 1e-6) << column;
   }
   // Without the stream the segment has none, and the other columns are the same.

@@ -134,7 +134,8 @@ TEST(MonitorOptions, ValidateNamesTheFieldAndTheManifestKeyWhereItHasOne) {
 TEST(ConsistencyMonitor, DesignedThresholdsFollowTheClippedNullsAndChiSquareAndSiegmundWithoutClips) {
   MonitorOptions options;
   const MonitorThresholds t = monitor_thresholds_for_rate(options, 2.0, 10.0);
-  EXPECT_DOUBLE_EQ(t.windowed_nis, clipped_chi_square_sum_quantile(20, options.window_clip_sigma, 1.0 / 36000.0));
+  EXPECT_DOUBLE_EQ(t.windowed_nis,
+                   clipped_chi_square_sum_quantile(20, options.window_clip_sigma, 1.0 / 36000.0));
   EXPECT_NEAR(clipped_cusum_average_run_length(options.cusum_drift_k, options.cusum_clip_sigma, t.cusum),
               36000.0 * 4.0, 36000.0 * 4.0 * 0.1);  // the chain jumps by a few % as cells cross the atoms
   MonitorOptions plain = options;  // without the clips: chi-square and (nearly) Siegmund's Gaussian formula
@@ -414,12 +415,13 @@ struct Components {
 TEST(RobustStatistics, ClippedCusumRunsTheDesignedLengthOnGaussianAndHeavyTailedComponents) {
   MonitorOptions options;  // k = 1, clip 2.5
   constexpr double kDesignedRunLength = 2000.0;
-  const double h =
-      clipped_cusum_threshold_for_run_length(options.cusum_drift_k, options.cusum_clip_sigma, kDesignedRunLength);
+  const double h = clipped_cusum_threshold_for_run_length(options.cusum_drift_k, options.cusum_clip_sigma,
+                                                          kDesignedRunLength);
   const double gaussian_h = cusum_threshold_for_run_length(options.cusum_drift_k, kDesignedRunLength);
   EXPECT_LT(h, gaussian_h);  // the clipped walk's lighter tail crosses less often
-  EXPECT_NEAR(clipped_cusum_average_run_length(options.cusum_drift_k, INFINITY, gaussian_h) / kDesignedRunLength,
-              1.0, 0.1)
+  EXPECT_NEAR(
+      clipped_cusum_average_run_length(options.cusum_drift_k, INFINITY, gaussian_h) / kDesignedRunLength, 1.0,
+      0.1)
       << "unclipped, the Markov chain agrees with Siegmund's formula";
   const double sd = clipped_normal_sd(options.cusum_clip_sigma);
   EXPECT_NEAR(sd, 0.98869, 1e-4);
@@ -464,7 +466,8 @@ TEST(RobustStatistics, ClippedWindowExceedsItsSaddlepointQuantileAtItsTailOnGaus
   EXPECT_LT(quantile, chi_square);  // clipped sums are lighter-tailed
   EXPECT_NEAR(clipped_chi_square_sum_quantile(components, INFINITY, kTail), chi_square, 1e-9);
   EXPECT_NEAR(clipped_chi_square1_mean(options.window_clip_sigma),
-              clipped_normal_sd(options.window_clip_sigma) * clipped_normal_sd(options.window_clip_sigma), 1e-12);
+              clipped_normal_sd(options.window_clip_sigma) * clipped_normal_sd(options.window_clip_sigma),
+              1e-12);
   const double c2 = options.window_clip_sigma * options.window_clip_sigma;
   for (const bool heavy : {false, true}) {
     Components z;
@@ -502,7 +505,8 @@ namespace {
 
 int alarm_events_after(const std::vector<std::uint8_t>& alarm, std::size_t from) {
   int events = 0;
-  for (std::size_t i = std::max<std::size_t>(from, 1); i < alarm.size(); ++i) events += alarm[i] && !alarm[i - 1];
+  for (std::size_t i = std::max<std::size_t>(from, 1); i < alarm.size(); ++i)
+    events += alarm[i] && !alarm[i - 1];
   return events;
 }
 

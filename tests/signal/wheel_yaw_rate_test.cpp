@@ -84,9 +84,9 @@ TEST(RearWheelYawRate, FollowsTheGyroOnTheRealCommaMinute) {
   const Agreement raw = agreement(wheels, segment.gyro_down_radps, segment.can_speed_mps);
   EXPECT_NEAR(raw.correlation, 0.389, 0.02);
   EXPECT_NEAR(raw.residual_sd_radps, 0.0080, 0.0005);
-  const Agreement smoothed = agreement(one_second_means(segment.t_boot_s, wheels),
-                                       one_second_means(segment.t_boot_s, segment.gyro_down_radps),
-                                       segment.can_speed_mps);
+  const Agreement smoothed =
+      agreement(one_second_means(segment.t_boot_s, wheels),
+                one_second_means(segment.t_boot_s, segment.gyro_down_radps), segment.can_speed_mps);
   EXPECT_NEAR(smoothed.correlation, 0.797, 0.02);
   EXPECT_NEAR(smoothed.residual_sd_radps, 0.0023, 0.0002);
 }
@@ -116,9 +116,9 @@ TEST(RearWheelYawRate, MatchesTheSyntheticCarsYawRateWithinItsWheelNoise) {
   EXPECT_NEAR(raw.residual_sd_radps, fix_noise_radps, 0.1 * fix_noise_radps);
   // The rear wheels' tyre radii (0.9991 and 0.9987 of the mean) at urban speeds: a few mrad/s.
   EXPECT_LT(std::abs(raw.residual_mean_radps), 0.005);
-  const Agreement smoothed = agreement(one_second_means(segment.t_boot_s, wheels),
-                                       one_second_means(segment.t_boot_s, segment.gyro_down_radps),
-                                       segment.can_speed_mps);
+  const Agreement smoothed =
+      agreement(one_second_means(segment.t_boot_s, wheels),
+                one_second_means(segment.t_boot_s, segment.gyro_down_radps), segment.can_speed_mps);
   EXPECT_GT(smoothed.correlation, 0.95);
 }
 

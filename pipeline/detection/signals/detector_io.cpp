@@ -32,9 +32,10 @@ void DetectorInput::validate(const std::string& source) const {
     throw DataError(source, "gyro_down_radps",
                     fmt::format("expected {} values or none, got {}", n, gyro_down_radps.size()));
   }
-  for (const auto& [name, column] :
-       {std::pair<const char*, const Eigen::VectorXd*>{"wheel_speed_rear_left_mps", &wheel_speed_rear_left_mps},
-        std::pair<const char*, const Eigen::VectorXd*>{"wheel_speed_rear_right_mps", &wheel_speed_rear_right_mps}}) {
+  for (const auto& [name, column] : {std::pair<const char*, const Eigen::VectorXd*>{
+                                         "wheel_speed_rear_left_mps", &wheel_speed_rear_left_mps},
+                                     std::pair<const char*, const Eigen::VectorXd*>{
+                                         "wheel_speed_rear_right_mps", &wheel_speed_rear_right_mps}}) {
     if (column->size() != 0 && column->size() != n)
       throw DataError(source, name, fmt::format("expected {} values or none, got {}", n, column->size()));
   }

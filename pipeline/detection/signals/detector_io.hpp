@@ -21,9 +21,9 @@ struct DetectorInput {
   Eigen::VectorXd
       predicted_step_m;  ///< the model's step distance i -> i+1 (may be empty: motion detectors only)
   Eigen::VectorXd can_speed_mps;
-  Eigen::VectorXd gyro_down_radps;  ///< may be empty (no gyro): the steering model is used instead
-  Eigen::VectorXd steering_deg;     ///< CAN steering wheel angle, + = left (comma2k19 convention)
-  std::vector<std::uint8_t> gap;    ///< 1 where step i is a dropped epoch (longer than nominal)
+  Eigen::VectorXd gyro_down_radps;             ///< may be empty (no gyro): the steering model is used instead
+  Eigen::VectorXd steering_deg;                ///< CAN steering wheel angle, + = left (comma2k19 convention)
+  std::vector<std::uint8_t> gap;               ///< 1 where step i is a dropped epoch (longer than nominal)
   Eigen::VectorXd wheel_speed_rear_left_mps;   ///< may be empty (no wheel speeds logged)
   Eigen::VectorXd wheel_speed_rear_right_mps;  ///< may be empty; both or neither
 

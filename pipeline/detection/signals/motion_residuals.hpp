@@ -41,9 +41,9 @@ struct MotionOptions {
   double gyro_bias_radps = 0.0;    ///< subtracted from the gyro (estimate_gyro_bias_radps)
   double speed_scale = 1.0;        ///< CAN speed x scale = true speed (fit_speed_scale)
   HeadingSource heading_source = HeadingSource::gyro;
-  SteeringModel steering;           ///< the steering source's model
+  SteeringModel steering;               ///< the steering source's model
   HeadingFusionOptions heading_fusion;  ///< the fused source's filter
-  NoiseModel noise;  ///< divides the residuals (fit_noise_model on the training split)
+  NoiseModel noise;                     ///< divides the residuals (fit_noise_model on the training split)
 };
 
 /// Heading rate clockwise from north, rad/s, per fix, from the gyro (minus bias), the steering

@@ -3,10 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Dense>
 
 #include "core/error.hpp"
 #include "stats/cusum_run_length.hpp"
@@ -36,7 +35,6 @@ Moments clipped_mgf(double clip, double theta) {
 }
 
 double standard_normal_upper(double x) { return 0.5 * std::erfc(x / std::sqrt(2.0)); }
-
 
 }  // namespace
 
@@ -97,13 +95,15 @@ double clipped_cusum_threshold_for_run_length(double drift_k, double clip_sigma,
   while (clipped_cusum_average_run_length(drift_k, clip_sigma, high) < run_length_samples) high *= 2.0;
   for (int i = 0; i < 200 && high - low > 1e-7 * high; ++i) {
     const double middle = 0.5 * (low + high);
-    (clipped_cusum_average_run_length(drift_k, clip_sigma, middle) < run_length_samples ? low : high) = middle;
+    (clipped_cusum_average_run_length(drift_k, clip_sigma, middle) < run_length_samples ? low : high) =
+        middle;
   }
   return high;
 }
 
 double clipped_chi_square_sum_quantile(int count, double clip_sigma, double tail) {
-  if (!(tail > 0.0 && tail < 1.0)) throw NumericError("", "", fmt::format("expected 0 < tail < 1, got {}", tail));
+  if (!(tail > 0.0 && tail < 1.0))
+    throw NumericError("", "", fmt::format("expected 0 < tail < 1, got {}", tail));
   if (!std::isfinite(clip_sigma)) return chi_square_upper_quantile(tail, count);
   const double c2 = clip_sigma * clip_sigma;
   double low = 0.0, high = count * c2;
@@ -135,7 +135,7 @@ MonitorThresholds monitor_thresholds_for_rate(const MonitorOptions& options, dou
   thresholds.windowed_nis =
       clipped_chi_square_sum_quantile(2 * options.nis_window_fixes, options.window_clip_sigma, nis_tail);
   thresholds.cusum = clipped_cusum_threshold_for_run_length(options.cusum_drift_k, options.cusum_clip_sigma,
-                                                             fixes_per_hour / (false_alarms_per_hour / 8.0));
+                                                            fixes_per_hour / (false_alarms_per_hour / 8.0));
   return thresholds;
 }
 

@@ -13,8 +13,8 @@ namespace gnssguard {
 /// of the sum of 2 x nis_window_fixes clipped chi-square(1) components (chi-square(2 x window) for
 /// an infinite clip; an upper bound on the alarm-event rate: overlapping windows exceed together);
 /// the other half is split over the four one-sided CUSUMs, each set for the run length
-/// (fixes per hour) / (R / 8) by clipped_cusum_threshold_for_run_length. Records the design in the thresholds. Throws ConfigError for a rate
-/// or fix rate <= 0.
+/// (fixes per hour) / (R / 8) by clipped_cusum_threshold_for_run_length. Records the design in the
+/// thresholds. Throws ConfigError for a rate or fix rate <= 0.
 MonitorThresholds monitor_thresholds_for_rate(const MonitorOptions& options, double false_alarms_per_hour,
                                               double fix_rate_hz);
 

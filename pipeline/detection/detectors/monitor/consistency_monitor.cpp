@@ -119,9 +119,9 @@ void add_process_noise(ConsistencyMonitor::Covariance& covariance, const Monitor
   covariance(kEast, kEast) += noise.position_walk_m2ps * h_s;
   covariance(kNorth, kNorth) += noise.position_walk_m2ps * h_s;
   const double gyro_noise = noise.gyro_noise_rad_per_sqrt_s;
-  covariance(kHeading, kHeading) += moving_s * gyro_noise * gyro_noise +
-                                    scale_error * scale_error * rate_sq_time * options.gyro_scale_correlation_s +
-                                    sample_noise_rad2;
+  covariance(kHeading, kHeading) +=
+      moving_s * gyro_noise * gyro_noise +
+      scale_error * scale_error * rate_sq_time * options.gyro_scale_correlation_s + sample_noise_rad2;
   const double scale_walk = options.speed_scale_walk_per_sqrt_s;
   const double bias_walk = options.gyro_bias_walk_radps_per_sqrt_s;
   const double gyro_scale_walk = options.gyro_scale_walk_per_sqrt_s, wobble = options.gyro_wobble_radps;
@@ -276,7 +276,7 @@ void ConsistencyMonitor::push_heading_rate(double t_s, double heading_rate_radps
   const double spacing_s = rate_.samples.empty() ? 0.0 : std::max(0.0, t_s - rate_.samples.back().t_s);
   rate_.push(t_s, heading_rate_radps, time_s_);
   if (!has_rate_noise_ && (sigma_radps == 0.0)) return;  // still the two-argument monitor
-  if (!has_rate_noise_) {  // the first sigma: earlier samples had none
+  if (!has_rate_noise_) {                                // the first sigma: earlier samples had none
     has_rate_noise_ = true;
     for (const Sample& sample : rate_.samples) rate_noise_.samples.push_back({sample.t_s, 0.0});
   }
@@ -337,8 +337,7 @@ void ConsistencyMonitor::propagate_to(double t_s) {
     state_[kWobble] *= motion.wobble_decay;
     propagate_covariance(covariance_, state_, motion, interval, mean_speed, mean_accel, mean_rate);
     add_process_noise(covariance_, options_, motion, interval, motion.standing ? 0.0 : moving_s,
-                      motion.standing ? 0.0 : rate_sq_time, motion.standing ? 0.0 : sample_noise,
-                      mean_accel);
+                      motion.standing ? 0.0 : rate_sq_time, motion.standing ? 0.0 : sample_noise, mean_accel);
   }
   time_s_ = std::max(time_s_, t_s);
   speed_.drop_before(time_s_);
@@ -433,8 +432,8 @@ MonitorScore ConsistencyMonitor::update(const Eigen::Vector2d& en) {
   // R learnt slowly from the bounded NIS (a stochastic approximation holding its mean at the clipped
   // chi-square's), frozen while a CUSUM is half-way up or the window alarms: a drift builds a
   // CUSUM long before R could grow, and R never leaves [1, cap^2] x the fitted.
-  const bool frozen = score.cusum > 0.5 * options_.thresholds.cusum ||
-                      score.windowed_nis > options_.thresholds.windowed_nis;
+  const bool frozen =
+      score.cusum > 0.5 * options_.thresholds.cusum || score.windowed_nis > options_.thresholds.windowed_nis;
   if (options_.noise_adaptation_time_s > 0.0 && !standing && !frozen) {
     const double step = std::min(since_update_s, 1.0) / options_.noise_adaptation_time_s;
     const double ratio = bounded_nis / (2.0 * window_clip_mean_);

@@ -42,7 +42,7 @@ struct MonitorOptions {
   /// Small on purpose: a scale state learns a wobbling gyro's dilution as scale (docs/noise-models.md);
   /// a phone's 10-20 % is the turn-proportional noise.gyro_scale_error instead.
   double gyro_scale_prior_sigma = 0.05;
-  double can_latency_prior_sigma_s = 0.1;         ///< CAN speed's delay against GNSS time ("within 0.1 s")
+  double can_latency_prior_sigma_s = 0.1;  ///< CAN speed's delay against GNSS time ("within 0.1 s")
   /// How far the CAN speed's delay may differ from the learnt constant one while the car accelerates
   /// (wheel-speed filters lag more in hard acceleration): along-track noise of (this x acceleration)
   /// m/s with a correlation of 1 s. 0: the delay is the latency state alone.
@@ -127,8 +127,9 @@ struct MonitorScore {
   double windowed_nis = 0.0;       ///< sum of nis over the last nis_window_fixes evaluated fixes
   double cusum = 0.0;              ///< the largest of the four one-sided CUSUMs
   double noise_scale = 1.0;        ///< the learnt scale on the fitted GNSS white sigma (>= 1)
-  double score = 0.0;  ///< max(windowed_nis / its threshold, cusum / its threshold, nis / gross_error_sigma^2)
-  bool alarm = false;              ///< score > 1
+  double score =
+      0.0;  ///< max(windowed_nis / its threshold, cusum / its threshold, nis / gross_error_sigma^2)
+  bool alarm = false;  ///< score > 1
 };
 
 class ConsistencyMonitor {
@@ -198,10 +199,10 @@ class ConsistencyMonitor {
   std::vector<double> nis_ring_;
   int ring_at_ = 0, ring_count_ = 0;
   std::array<double, 4> cusum_{0, 0, 0, 0};
-  double cusum_clip_sd_ = 1.0;      // sd of the clipped N(0, 1) component
-  double window_clip_mean_ = 1.0;   // mean of min(z^2, c^2) on N(0, 1)
+  double cusum_clip_sd_ = 1.0;        // sd of the clipped N(0, 1) component
+  double window_clip_mean_ = 1.0;     // mean of min(z^2, c^2) on N(0, 1)
   double log_noise_var_scale_ = 0.0;  // ln of the learnt scale on R (0 .. 2 ln cap)
-  bool statistics_high_ = false;  // a statistic above its freeze level at the last scored fix
+  bool statistics_high_ = false;      // a statistic above its freeze level at the last scored fix
   double last_update_s_ = 0.0;
   double last_lat_deg_ = NAN, last_lon_deg_ = NAN;
   int held_in_row_ = 0;

@@ -5,8 +5,8 @@
 // one per candidate noise (multiple-model adaptive estimation, Magill 1965), and keeps the one whose
 // innovations are the most likely over its first updates while moving (a standing car says nothing
 // of its gyro); meanwhile the noisiest candidate scores. From the 50th such update on, candidates
-// 30 nats below the best are dropped (multiple-model pruning), which is most of the bank's cost. The choice is made once, at the
-// start of the drive: a spoofer who takes over later cannot buy himself a noisier model.
+// 30 nats below the best are dropped (multiple-model pruning), which is most of the bank's cost. The choice
+// is made once, at the start of the drive: a spoofer who takes over later cannot buy himself a noisier model.
 #pragma once
 
 #include <vector>

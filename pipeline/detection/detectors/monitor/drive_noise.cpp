@@ -47,15 +47,19 @@ DriveNoise measure_drive_noise(const DetectorInput& input) {
   int held_run = 0;
   const Eigen::Index n = std::min(input.fix_count(), kGridFixes + 1);
   for (Eigen::Index i = 0; i + 1 < n; ++i) {
-    if (input.dt_s.size() > i && std::isfinite(input.dt_s[i]) && input.dt_s[i] > 0) steps.push_back(input.dt_s[i]);
-    const bool moving = input.can_speed_mps.size() > i + 1 && input.can_speed_mps[i + 1] >= kStandstillSpeedMps;
-    const bool held = moving && input.lat_deg[i + 1] == input.lat_deg[i] && input.lon_deg[i + 1] == input.lon_deg[i];
+    if (input.dt_s.size() > i && std::isfinite(input.dt_s[i]) && input.dt_s[i] > 0)
+      steps.push_back(input.dt_s[i]);
+    const bool moving =
+        input.can_speed_mps.size() > i + 1 && input.can_speed_mps[i + 1] >= kStandstillSpeedMps;
+    const bool held =
+        moving && input.lat_deg[i + 1] == input.lat_deg[i] && input.lon_deg[i + 1] == input.lon_deg[i];
     held_run = held ? held_run + 1 : 0;
     drive.held_fix_run = std::max(drive.held_fix_run, held_run);
   }
   if (static_cast<int>(steps.size()) >= kMinimumGridFixes) {
     std::vector<double> sorted = steps;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                     sorted.end());
     drive.fix_interval_s = sorted[sorted.size() / 2];
     double seconds = 0.0;
     int dropped = 0;

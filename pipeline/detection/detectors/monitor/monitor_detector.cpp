@@ -52,9 +52,10 @@ std::vector<MonitorScore> run_monitor(const DetectorInput& input, const MonitorO
     monitor.push_speed(t_s, input.can_speed_mps[i]);
     if (rate_sigma_radps.size() > 0 && std::isfinite(rate_sigma_radps[i])) {
       const double spacing_s = i > 0 ? input.dt_s[i - 1] : (input.fix_count() > 1 ? input.dt_s[0] : 0.0);
-      monitor.push_heading_rate(t_s, rate[i],
-                                fused_rate_sample_sigma_radps(rate_sigma_radps[i], spacing_s,
-                                                              motion.heading_fusion.rate_error_correlation_s));
+      monitor.push_heading_rate(
+          t_s, rate[i],
+          fused_rate_sample_sigma_radps(rate_sigma_radps[i], spacing_s,
+                                        motion.heading_fusion.rate_error_correlation_s));
     } else {
       monitor.push_heading_rate(t_s, rate[i]);
     }
