@@ -74,7 +74,7 @@ DetectorScores score_drive_with(const Drive& drive, const std::string& detector,
     spec.monitor.thresholds =
         monitor_thresholds_for_rate(spec.monitor, options.false_alarms_per_hour, fix_rate);
     spec.threshold = 1.0;
-    spec.rule_text = fmt::format("designed {}/h: chi-square window NIS and Siegmund CUSUMs at {:.4g} fixes/s",
+    spec.rule_text = fmt::format("designed {}/h: clipped window NIS and clipped CUSUMs at {:.4g} fixes/s",
                                  options.false_alarms_per_hour, fix_rate);
   } else if (row.threshold_setting == ThresholdSetting::validation) {
     if (row.rule_key == "cusum_threshold_rule") {

@@ -299,8 +299,9 @@ void calibrate_on_validation(std::vector<DetectorSpec>& specs, const CleanDrives
     if (spec.row->threshold_setting == ThresholdSetting::published)
       continue;  // the paper's gamma, as published
     if (spec.row->threshold_setting == ThresholdSetting::closed_form_fit) {
-      // Its two statistics have closed-form nulls (chi-square window, Siegmund CUSUM): the fit sets
-      // both thresholds for the rate and scores their ratio, so the alarm threshold is 1.
+      // Its two statistics have closed-form nulls (the clipped window's saddlepoint tail, the
+      // clipped CUSUM's Markov-chain run length): the fit sets both thresholds for the rate and
+      // scores their ratio, so the alarm threshold is 1.
       fit_monitor_spec(spec, drives, options);
       if (options.thresholds.false_alarms_per_hour) {
         spec.design.designed_false_alarms_per_hour = *options.thresholds.false_alarms_per_hour;

@@ -82,11 +82,10 @@ std::vector<DetectorSpec> motion_specs(const DetectorRow& row, const DetectOptio
 }
 
 std::vector<DetectorSpec> monitor_specs(const DetectorRow& row, const DetectOptions& options, double) {
-  const std::string rule =
-      options.thresholds.false_alarms_per_hour
-          ? fmt::format("designed {} per hour: chi-square window NIS and Siegmund CUSUMs",
-                        *options.thresholds.false_alarms_per_hour)
-          : options.thresholds.motion_threshold_rule.text;
+  const std::string rule = options.thresholds.false_alarms_per_hour
+                               ? fmt::format("designed {} per hour: clipped window NIS and clipped CUSUMs",
+                                             *options.thresholds.false_alarms_per_hour)
+                               : options.thresholds.motion_threshold_rule.text;
   DetectorSpec spec = spec_of(row, std::string(row.name), rule, std::string(row.description));
   spec.threshold_rule = options.thresholds.motion_threshold_rule;
   return {spec};
